@@ -1,0 +1,577 @@
+"""One place that turns user input into one clean internal representation.
+
+Every estimator, transformer, metric and loader of skshapelet calls the functions
+of this module first and trusts their output afterwards (SPEC §2, §5):
+
+- :func:`check_collection` turns a list of DataFrames, a list of 2-D arrays or a
+  3-D array into a :class:`Collection` of float64 sample arrays, time arrays in
+  seconds and channel names;
+- :func:`check_labels` turns weak label sets or timed events into a
+  :class:`Labels` object;
+- :func:`check_events` validates timed events alone (metrics);
+- :meth:`Collection.wrap` gives transformer output the kind of the input.
+
+Error messages name the episode as ``episode <i>`` (0-based position in ``X``).
+"""
+
+from __future__ import annotations
+
+import numbers
+import warnings
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from ._config import FT_CHANNELS
+
+__all__ = [
+    "Collection",
+    "Labels",
+    "check_collection",
+    "check_labels",
+    "check_events",
+    "default_channel_names",
+]
+
+# Kinds of collection input; output keeps the kind of the input.
+FRAMES = "frames"
+ARRAYS = "arrays"
+ARRAY3D = "array3d"
+
+
+def default_channel_names(n_channels: int) -> tuple[str, ...]:
+    """Channel names given to numpy input: F/T names for six channels.
+
+    Parameters
+    ----------
+    n_channels : int
+        Number of channels of the episodes.
+
+    Returns
+    -------
+    names : tuple of str
+        ``fx fy fz tx ty tz`` for six channels, else ``ch0, ch1, ...``.
+
+    Examples
+    --------
+    >>> default_channel_names(6)
+    ('fx', 'fy', 'fz', 'tx', 'ty', 'tz')
+    >>> default_channel_names(2)
+    ('ch0', 'ch1')
+    """
+    if n_channels == len(FT_CHANNELS):
+        return FT_CHANNELS
+    return tuple(f"ch{i}" for i in range(n_channels))
+
+
+@dataclass(frozen=True)
+class Collection:
+    """A validated collection of episodes.
+
+    Attributes
+    ----------
+    values : tuple of ndarray
+        One C-contiguous float64 array ``(n_samples_i, n_channels)`` per episode,
+        columns in the order of ``channels``.
+    times : tuple of ndarray
+        One float64 array ``(n_samples_i,)`` of strictly increasing times in
+        seconds per episode.
+    channels : tuple of str
+        Channel names.
+    kind : {"frames", "arrays", "array3d"}
+        The kind of the input, used to give output the same kind.
+    sampling_rate : float
+        The rate used to build times for numpy input (Hz).
+    """
+
+    values: tuple
+    times: tuple
+    channels: tuple
+    kind: str
+    sampling_rate: float
+
+    def __len__(self) -> int:
+        return len(self.values)
+
+    @property
+    def n_channels(self) -> int:
+        """Number of channels."""
+        return len(self.channels)
+
+    @property
+    def lengths(self) -> np.ndarray:
+        """Number of samples of each episode."""
+        return np.array([len(v) for v in self.values], dtype=np.intp)
+
+    def select(self, channels: Sequence[str]) -> Collection:
+        """Return the collection restricted to ``channels`` (in that order)."""
+        idx = [self.channels.index(c) for c in channels]
+        values = tuple(np.ascontiguousarray(v[:, idx]) for v in self.values)
+        return Collection(values, self.times, tuple(channels), self.kind,
+                          self.sampling_rate)
+
+    def subset(self, indices: Sequence[int]) -> Collection:
+        """Return the episodes at ``indices``."""
+        return Collection(
+            tuple(self.values[i] for i in indices),
+            tuple(self.times[i] for i in indices),
+            self.channels,
+            self.kind,
+            self.sampling_rate,
+        )
+
+    def wrap(self, values, times=None, channels=None, kind=None):
+        """Give new per-episode arrays the kind of this collection's input.
+
+        Parameters
+        ----------
+        values : sequence of ndarray
+            One ``(n_samples_i, n_out_channels)`` array per episode.
+        times : sequence of ndarray, optional
+            New time arrays; the collection's own when None.
+        channels : sequence of str, optional
+            Output channel names; the collection's own when None.
+        kind : str, optional
+            Output kind; the collection's own when None.
+
+        Returns
+        -------
+        X_out : list of DataFrame, list of ndarray or ndarray
+            DataFrames (time index named ``time``) for DataFrame input, a 3-D
+            array for 3-D input when all lengths agree, else a list of arrays.
+        """
+        times = self.times if times is None else times
+        channels = self.channels if channels is None else tuple(channels)
+        kind = self.kind if kind is None else kind
+        if kind == FRAMES:
+            return [
+                pd.DataFrame(v, index=pd.Index(t, name="time"), columns=list(channels))
+                for v, t in zip(values, times)
+            ]
+        if kind == ARRAY3D and len({len(v) for v in values}) == 1:
+            return np.stack([np.asarray(v) for v in values])
+        return [np.asarray(v) for v in values]
+
+
+def _time_seconds(index: pd.Index, i: int) -> np.ndarray:
+    """Convert a DataFrame index to float seconds."""
+    if isinstance(index, pd.DatetimeIndex):
+        return (index - index[0]).total_seconds().to_numpy(dtype=np.float64)
+    if isinstance(index, pd.TimedeltaIndex):
+        return index.total_seconds().to_numpy(dtype=np.float64)
+    if isinstance(index, pd.MultiIndex) or not pd.api.types.is_numeric_dtype(
+        index.dtype
+    ):
+        raise TypeError(
+            f"episode {i}: the index must hold the time in seconds (numbers, "
+            f"timedeltas or datetimes), got dtype {index.dtype}"
+        )
+    if isinstance(index, pd.RangeIndex):
+        raise TypeError(
+            f"episode {i}: the DataFrame has a default RangeIndex, not a time "
+            "index; set the time in seconds as index (df.set_index('time')) or "
+            "pass numpy arrays with sampling_rate"
+        )
+    return index.to_numpy(dtype=np.float64)
+
+
+def _check_times(t: np.ndarray, i: int) -> None:
+    if not np.all(np.isfinite(t)):
+        raise ValueError(f"episode {i}: the time index has NaN or infinite values")
+    if t.size > 1:
+        steps = np.diff(t)
+        bad = np.flatnonzero(steps <= 0)
+        if bad.size:
+            j = int(bad[0]) + 1
+            what = "duplicated" if steps[bad[0]] == 0 else "decreasing"
+            raise ValueError(
+                f"episode {i}: the time index must be strictly increasing, but it is "
+                f"{what} at sample {j} (t={t[j - 1]!r} then t={t[j]!r})"
+            )
+
+
+def _check_finite(values: np.ndarray, i: int, channels) -> None:
+    finite = np.isfinite(values)
+    if not finite.all():
+        row, col = np.argwhere(~finite)[0]
+        raise ValueError(
+            f"episode {i} has NaN or infinite values in channel "
+            f"{channels[col]!r} (first at sample {row}); drop or interpolate "
+            "them before fitting or predicting"
+        )
+
+
+def _frame_values(df: pd.DataFrame, i: int) -> tuple[np.ndarray, tuple[str, ...]]:
+    columns = tuple(str(c) for c in df.columns)
+    if len(set(columns)) != len(columns):
+        dup = sorted({c for c in columns if columns.count(c) > 1})
+        raise ValueError(f"episode {i} has duplicated channel names {dup}")
+    for c, dtype in zip(columns, df.dtypes):
+        if not (pd.api.types.is_numeric_dtype(dtype) or pd.api.types.is_bool_dtype(
+            dtype
+        )):
+            raise TypeError(
+                f"episode {i}: channel {c!r} is not numeric (dtype {dtype})"
+            )
+    return df.to_numpy(dtype=np.float64, na_value=np.nan), columns
+
+
+def check_collection(
+    X,
+    *,
+    sampling_rate: float = 25.0,
+    channels: Sequence[str] | None = None,
+    allow_nan: bool = False,
+    reorder: bool = True,
+) -> Collection:
+    """Validate a collection of episodes and convert it to a :class:`Collection`.
+
+    Parameters
+    ----------
+    X : list of DataFrame, list of ndarray or ndarray of shape (n_episodes, \
+n_samples, n_channels)
+        The episodes. A DataFrame's index is its time in seconds (numbers,
+        timedeltas or datetimes, strictly increasing); numpy episodes get
+        ``index / sampling_rate``.
+    sampling_rate : float, default=25.0
+        Sampling rate in Hz of numpy input.
+    channels : sequence of str, optional
+        Expected channel names (e.g. those seen in ``fit``). DataFrame columns
+        are matched by name and reordered; numpy input must have this many
+        channels and takes these names.
+    allow_nan : bool, default=False
+        Accept NaN and inf samples (only streams and some transformers do).
+    reorder : bool, default=True
+        Reorder DataFrame columns to ``channels``; when False the names must
+        match in order.
+
+    Returns
+    -------
+    collection : Collection
+
+    Raises
+    ------
+    TypeError, ValueError
+        With a message that names the episode and the problem.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> c = check_collection([np.zeros((4, 6)), np.ones((3, 6))], sampling_rate=2.0)
+    >>> len(c), c.channels[:3], c.times[1]
+    (2, ('fx', 'fy', 'fz'), array([0. , 0.5, 1. ]))
+    """
+    if not (isinstance(sampling_rate, numbers.Real) and np.isfinite(sampling_rate)
+            and sampling_rate > 0):
+        raise ValueError(f"sampling_rate must be a positive number, got "
+                         f"{sampling_rate!r}")
+    if X is None:
+        raise TypeError("X is None: pass a list of episodes (DataFrames or 2-D "
+                        "arrays) or a 3-D array")
+    if isinstance(X, pd.DataFrame):
+        raise TypeError(
+            "X is a single DataFrame: pass a list of episodes, e.g. [df]"
+        )
+    if isinstance(X, (str, bytes)) or isinstance(X, numbers.Number):
+        raise TypeError(f"X must be a collection of episodes, got {type(X).__name__}")
+    if isinstance(X, np.ndarray) and X.dtype != object:
+        if X.ndim == 3:
+            kind = ARRAY3D
+            episodes = list(X)
+        elif X.ndim == 2:
+            raise ValueError(
+                f"X is a 2-D array of shape {X.shape}: pass a list of 2-D episodes "
+                "(n_samples, n_channels) or a 3-D array (n_episodes, n_samples, "
+                "n_channels); for one episode use [X]"
+            )
+        else:
+            raise ValueError(
+                f"X is a {X.ndim}-D array of shape {X.shape}; expected a 3-D array "
+                "(n_episodes, n_samples, n_channels) or a list of 2-D episodes"
+            )
+    else:
+        if not isinstance(X, Iterable):
+            raise TypeError(
+                f"X must be a list of episodes or a 3-D array, got {type(X).__name__}"
+            )
+        episodes = list(X)
+        kind = None
+    if len(episodes) == 0:
+        raise ValueError("X is empty: at least one episode is required")
+
+    values, times = [], []
+    names = None if channels is None else tuple(str(c) for c in channels)
+    for i, ep in enumerate(episodes):
+        if isinstance(ep, pd.Series):
+            ep = ep.to_frame()
+        if isinstance(ep, pd.DataFrame):
+            ep_kind = FRAMES
+            v, cols = _frame_values(ep, i)
+            t = _time_seconds(ep.index, i)
+            if names is None:
+                names = cols
+            if cols != names:
+                missing = [c for c in names if c not in cols]
+                extra = [c for c in cols if c not in names]
+                if missing or extra or not reorder:
+                    raise ValueError(
+                        f"episode {i} has channels {list(cols)}, expected "
+                        f"{list(names)}"
+                        + (f" (missing {missing})" if missing else "")
+                        + (f" (unexpected {extra})" if extra else "")
+                    )
+                v = v[:, [cols.index(c) for c in names]]
+        else:
+            ep_kind = ARRAYS
+            if isinstance(ep, (str, bytes, numbers.Number)) or ep is None:
+                raise TypeError(
+                    f"episode {i} must be a DataFrame or a 2-D array, got "
+                    f"{type(ep).__name__}"
+                )
+            try:
+                v = np.asarray(ep, dtype=np.float64)
+            except (TypeError, ValueError) as exc:
+                raise TypeError(f"episode {i} cannot be read as a numeric array: "
+                                f"{exc}") from None
+            if v.ndim != 2:
+                raise ValueError(
+                    f"episode {i} is a {v.ndim}-D array of shape {v.shape}; each "
+                    "episode must be 2-D (n_samples, n_channels)"
+                    + ("; use x.reshape(-1, 1) for one channel" if v.ndim == 1
+                       else "")
+                )
+            if names is None:
+                names = default_channel_names(v.shape[1])
+            if v.shape[1] != len(names):
+                raise ValueError(
+                    f"episode {i} has {v.shape[1]} channels, expected {len(names)}"
+                    f" ({list(names)})"
+                )
+            t = np.arange(v.shape[0], dtype=np.float64) / float(sampling_rate)
+        if kind is None:
+            kind = ep_kind
+        elif kind != ep_kind and not (kind == ARRAY3D and ep_kind == ARRAYS):
+            raise TypeError(
+                f"episode {i} is a {'DataFrame' if ep_kind == FRAMES else 'array'}"
+                " but earlier episodes are not; do not mix DataFrames and arrays"
+            )
+        if v.shape[1] == 0:
+            raise ValueError(f"episode {i} has no channels")
+        if v.shape[0] == 0:
+            raise ValueError(f"episode {i} has no samples")
+        _check_times(t, i)
+        if not allow_nan:
+            _check_finite(v, i, names)
+        values.append(np.ascontiguousarray(v))
+        times.append(t)
+    return Collection(tuple(values), tuple(times), tuple(names), kind,
+                      float(sampling_rate))
+
+
+# --------------------------------------------------------------------------- labels
+
+
+@dataclass(frozen=True)
+class Labels:
+    """Validated labels of a collection.
+
+    Attributes
+    ----------
+    sets : tuple of frozenset of str
+        The weak label set of every episode.
+    events : tuple of list of (str, float), or None
+        The timed events of every episode, sorted by time, when ``y`` was given
+        in the timed form; None for weak labels.
+    """
+
+    sets: tuple
+    events: tuple | None
+
+    @property
+    def classes(self) -> list[str]:
+        """Sorted union of all labels."""
+        return sorted(set().union(*self.sets)) if self.sets else []
+
+
+def _as_label(item, where: str, converted: list) -> str:
+    if isinstance(item, str):
+        return item
+    if isinstance(item, np.str_):
+        return str(item)
+    if item is None or isinstance(item, (bytes, float, np.floating)) or not (
+        isinstance(item, (numbers.Integral, np.integer))
+    ):
+        raise TypeError(
+            f"{where}: labels must be strings, got {item!r} "
+            f"({type(item).__name__})"
+        )
+    converted.append(item)
+    return str(item)
+
+
+def _is_event(item) -> bool:
+    return (
+        isinstance(item, (tuple, list))
+        and len(item) >= 2
+        and not isinstance(item[0], (tuple, list))
+    )
+
+
+def _parse_entry(entry, i: int, converted: list):
+    """Return (label set, events or None) of one episode's y entry."""
+    where = f"y[{i}] (episode {i})"
+    if entry is None or isinstance(entry, (numbers.Number, np.number)):
+        raise TypeError(
+            f"{where} must be a set of labels or a list of (label, time) "
+            f"events, got {entry!r}"
+        )
+    if isinstance(entry, (str, bytes)):
+        raise TypeError(
+            f"{where} is a bare string {entry!r}; wrap it in a set: {{{entry!r}}}"
+        )
+    if isinstance(entry, dict):
+        raise TypeError(f"{where} is a dict; use a set of labels or a list of "
+                        "(label, time) events")
+    if not isinstance(entry, Iterable):
+        raise TypeError(f"{where} must be iterable, got {type(entry).__name__}")
+    items = list(entry)
+    timed = [_is_event(it) for it in items]
+    if items and all(timed):
+        events = []
+        for it in items:
+            label = _as_label(it[0], where, converted)
+            t = it[1]
+            if isinstance(t, bool) or not isinstance(t, (numbers.Real, np.number)):
+                raise TypeError(f"{where}: event {tuple(it)!r} has a non-numeric "
+                                "time")
+            t = float(t)
+            if not np.isfinite(t):
+                raise ValueError(f"{where}: event {label!r} has a non-finite time")
+            events.append((label, t))
+        events.sort(key=lambda e: (e[1], e[0]))
+        return frozenset(e[0] for e in events), events
+    if any(timed):
+        raise TypeError(
+            f"{where} mixes (label, time) events and bare labels; use one form"
+        )
+    return frozenset(_as_label(it, where, converted) for it in items), None
+
+
+def check_labels(
+    y,
+    n_episodes: int,
+    *,
+    require_times: bool = False,
+    collection: Collection | None = None,
+) -> Labels:
+    """Validate ``y``: weak label sets or timed ``(label, time)`` events.
+
+    Parameters
+    ----------
+    y : sequence
+        One entry per episode: an iterable of labels (weak form) or a list of
+        ``(label, time_seconds)`` pairs (timed form).
+    n_episodes : int
+        Number of episodes of ``X``.
+    require_times : bool, default=False
+        Raise unless ``y`` has the timed form (scorers need it).
+    collection : Collection, optional
+        When given, timed events must lie inside their episode's time range.
+
+    Returns
+    -------
+    labels : Labels
+
+    Examples
+    --------
+    >>> labels = check_labels([{"a"}, [("a", 1.0), ("b", 0.5)]], 2)
+    >>> labels.sets[1] == {"a", "b"}, labels.events
+    (True, None)
+    >>> check_labels([[("a", 1.0)], []], 2).events
+    ([('a', 1.0)], [])
+    """
+    if y is None:
+        raise TypeError("y is None: pass one label set or event list per episode")
+    if isinstance(y, (str, bytes)) or isinstance(y, numbers.Number):
+        raise TypeError(f"y must be a sequence with one entry per episode, got "
+                        f"{type(y).__name__}")
+    if isinstance(y, np.ndarray) and y.dtype != object:
+        raise TypeError(
+            f"y is a numeric/string array of dtype {y.dtype}; pass one set of labels"
+            " (or list of (label, time) events) per episode"
+        )
+    entries = list(y)
+    if len(entries) != n_episodes:
+        raise ValueError(f"y has {len(entries)} entries but X has {n_episodes} "
+                         "episodes")
+    converted: list = []
+    parsed = [_parse_entry(e, i, converted) for i, e in enumerate(entries)]
+    if converted:
+        warnings.warn(
+            f"labels must be strings; {len(converted)} non-string label(s) such as "
+            f"{converted[0]!r} were converted with str()",
+            UserWarning,
+            stacklevel=3,
+        )
+    sets = tuple(p[0] for p in parsed)
+    n_timed = sum(p[1] is not None for p in parsed)
+    n_nonempty = sum(bool(p[0]) for p in parsed)
+    if n_timed and n_timed < n_nonempty:
+        first = next(i for i, p in enumerate(parsed) if p[0] and p[1] is None)
+        raise TypeError(
+            f"y mixes forms: some entries are (label, time) events but y[{first}] "
+            f"(episode {first}) is a bare label set"
+        )
+    timed = n_timed > 0 or n_nonempty == 0
+    events = tuple(p[1] if p[1] is not None else [] for p in parsed) if timed else None
+    if require_times and events is None:
+        raise ValueError(
+            "y holds label sets only; event-aware scoring needs the timed form, "
+            "a list of (label, time_seconds) pairs per episode"
+        )
+    if events is not None and collection is not None:
+        for i, (ev, t) in enumerate(zip(events, collection.times)):
+            for label, time in ev:
+                if time < t[0] or time > t[-1]:
+                    raise ValueError(
+                        f"episode {i}: event {label!r} at t={time:g} s lies outside "
+                        f"the episode ({t[0]:g} s to {t[-1]:g} s)"
+                    )
+    return Labels(sets, events)
+
+
+def check_events(y, name: str = "y") -> list[list[tuple[str, float]]]:
+    """Validate timed events alone (no episodes), e.g. ``y_true`` of a metric.
+
+    Parameters
+    ----------
+    y : sequence
+        One list of ``(label, time)`` tuples per episode; extra tuple fields
+        (e.g. a distance) are ignored.
+    name : str, default="y"
+        The argument name used in error messages.
+
+    Returns
+    -------
+    events : list of list of (str, float)
+        Events of every episode sorted by time.
+
+    Examples
+    --------
+    >>> check_events([[("b", 2.0, 0.1), ("a", 1.0)]])
+    [[('a', 1.0), ('b', 2.0)]]
+    """
+    if y is None or isinstance(y, (str, bytes, numbers.Number)):
+        raise TypeError(f"{name} must be a sequence of per-episode event lists, got "
+                        f"{y!r}")
+    entries = list(y)
+    try:
+        labels = check_labels(entries, len(entries), require_times=True)
+    except ValueError as exc:
+        raise ValueError(str(exc).replace("y ", f"{name} ", 1).replace(
+            "y[", f"{name}[")) from None
+    except TypeError as exc:
+        raise TypeError(str(exc).replace("y[", f"{name}[")) from None
+    return [list(ev) for ev in labels.events]
