@@ -1,0 +1,441 @@
+"""Rigid-body kernels for force/torque preprocessing (thesis §3.3.1).
+
+Pure functions on numpy arrays, no scikit-learn: the estimators of
+:mod:`skshapelet._preprocessing` validate their input and call these.
+
+Conventions (SPEC §3.6): a quaternion ``(qx, qy, qz, qw)`` (scipy's scalar-last
+order) rotates sensor-frame vectors into the world frame, ``v_world = R(q) v_S``;
+world z points up; a wrench is ``(fx, fy, fz, tx, ty, tz)`` in the sensor frame,
+the torque taken about the sensor origin.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+__all__ = [
+    "PayloadCalibration",
+    "calibrate_payload",
+    "check_quaternions",
+    "continuous_quaternions",
+    "gravity_in_sensor_frame",
+    "gravity_wrench",
+    "normalize_quaternions",
+    "rotate_wrench",
+    "task_frame_rotation",
+]
+
+#: Quaternions whose norm is below this are rejected (they encode no rotation).
+QUAT_NORM_MIN = 1e-6
+
+
+def check_quaternions(quat: np.ndarray) -> None:
+    """Raise a ValueError for quaternions of (near) zero norm.
+
+    Parameters
+    ----------
+    quat : ndarray of shape (n_samples, 4)
+        Scalar-last quaternions.
+
+    Examples
+    --------
+    >>> check_quaternions(np.array([[0.0, 0.0, 0.0, 1.0]]))
+    >>> check_quaternions(np.zeros((2, 4)))
+    Traceback (most recent call last):
+    ...
+    ValueError: the orientation quaternion (qx, qy, qz, qw) has zero norm at sample 0
+    """
+    norm = np.linalg.norm(quat, axis=1)
+    bad = np.flatnonzero(norm < QUAT_NORM_MIN)
+    if bad.size:
+        raise ValueError(
+            "the orientation quaternion (qx, qy, qz, qw) has zero norm at sample "
+            f"{int(bad[0])}"
+        )
+
+
+def normalize_quaternions(quat: np.ndarray) -> np.ndarray:
+    """Scale every quaternion to unit norm.
+
+    Parameters
+    ----------
+    quat : ndarray of shape (n_samples, 4)
+
+    Returns
+    -------
+    unit : ndarray of shape (n_samples, 4)
+
+    Examples
+    --------
+    >>> normalize_quaternions(np.array([[0.0, 0.0, 0.0, 2.0]]))
+    array([[0., 0., 0., 1.]])
+    """
+    check_quaternions(quat)
+    return quat / np.linalg.norm(quat, axis=1, keepdims=True)
+
+
+def continuous_quaternions(quat: np.ndarray) -> np.ndarray:
+    """Flip signs so that consecutive quaternions lie in the same hemisphere.
+
+    ``q`` and ``-q`` are the same rotation; recorders (ROS tf among them) may
+    switch between them. Filtering across such a switch would average ``q`` with
+    ``-q`` (a quaternion near zero), so resampling makes the sign continuous
+    first.
+
+    Parameters
+    ----------
+    quat : ndarray of shape (n_samples, 4)
+
+    Returns
+    -------
+    continuous : ndarray of shape (n_samples, 4)
+        The same rotations, ``dot(q[k], q[k - 1]) >= 0`` for every k.
+
+    Examples
+    --------
+    >>> q = np.array([[0.0, 0.0, 0.0, 1.0], [0.0, 0.0, 0.0, -1.0]])
+    >>> continuous_quaternions(q)
+    array([[0., 0., 0., 1.],
+           [0., 0., 0., 1.]])
+    """
+    quat = np.asarray(quat, dtype=np.float64)
+    if len(quat) < 2:
+        return quat.copy()
+    flips = np.einsum("ij,ij->i", quat[1:], quat[:-1]) < 0
+    parity = np.concatenate([[0], np.cumsum(flips) % 2])
+    return quat * np.where(parity == 1, -1.0, 1.0)[:, None] + 0.0
+
+
+def gravity_in_sensor_frame(quat: np.ndarray, gravity: np.ndarray) -> np.ndarray:
+    """Gravity seen from the sensor, ``g_S = R(q)^T g`` per sample.
+
+    Parameters
+    ----------
+    quat : ndarray of shape (n_samples, 4)
+        Scalar-last quaternions rotating sensor-frame vectors into the world.
+    gravity : ndarray of shape (3,)
+        Gravitational acceleration in the world frame, e.g. ``(0, 0, -9.81)``.
+
+    Returns
+    -------
+    g_sensor : ndarray of shape (n_samples, 3)
+
+    Examples
+    --------
+    >>> # sensor rotated by 90 degrees about world x: its y axis points down
+    >>> q = np.array([[np.sin(np.pi / 4), 0.0, 0.0, np.cos(np.pi / 4)]])
+    >>> np.round(gravity_in_sensor_frame(q, np.array([0.0, 0.0, -9.81])), 6)
+    array([[ 0.  , -9.81,  0.  ]])
+    """
+    check_quaternions(quat)
+    return Rotation.from_quat(quat).apply(np.asarray(gravity, float), inverse=True)
+
+
+def gravity_wrench(
+    g_sensor: np.ndarray, mass: float, first_moment: np.ndarray
+) -> np.ndarray:
+    """Wrench of a static payload, thesis Eq. 3.11.
+
+    ``f_g = m g_S`` and ``tau_g = c x f_g = (m c) x g_S``.
+
+    Parameters
+    ----------
+    g_sensor : ndarray of shape (n_samples, 3)
+        Gravity in the sensor frame (:func:`gravity_in_sensor_frame`).
+    mass : float
+        Payload mass ``m`` (kg).
+    first_moment : ndarray of shape (3,)
+        ``m c``: mass times centre of mass in the sensor frame (kg m).
+
+    Returns
+    -------
+    wrench : ndarray of shape (n_samples, 6)
+        ``(fx, fy, fz, tx, ty, tz)`` caused by the payload (N, N m).
+
+    Examples
+    --------
+    >>> g = np.array([[0.0, 0.0, -9.81]])
+    >>> gravity_wrench(g, 1.0, np.array([0.1, 0.0, 0.0]))
+    array([[ 0.   ,  0.   , -9.81 ,  0.   ,  0.981,  0.   ]])
+    """
+    force = mass * g_sensor
+    torque = np.cross(np.asarray(first_moment, float), g_sensor)
+    return np.hstack([force, torque])
+
+
+def _skew(v: np.ndarray) -> np.ndarray:
+    """Cross-product matrices ``[v]_x`` (``[v]_x w = v x w``) of rows of ``v``."""
+    out = np.zeros(v.shape[:-1] + (3, 3))
+    out[..., 0, 1], out[..., 0, 2] = -v[..., 2], v[..., 1]
+    out[..., 1, 0], out[..., 1, 2] = v[..., 2], -v[..., 0]
+    out[..., 2, 0], out[..., 2, 1] = -v[..., 1], v[..., 0]
+    return out
+
+
+def _spread(regressor: np.ndarray, centre: bool) -> float:
+    """Smallest singular value per sample of a (centred) stacked regressor.
+
+    ``regressor`` is ``(n_samples, 3, k)``, built from unit gravity directions.
+    Centring removes what a constant bias can absorb.
+    """
+    n = regressor.shape[0]
+    if centre:
+        regressor = regressor - regressor.mean(axis=0)
+    sv = np.linalg.svd(regressor.reshape(3 * n, -1), compute_uv=False)
+    return float(sv[-1] / np.sqrt(n))
+
+
+def _solve(blocks: list[np.ndarray], target: np.ndarray) -> tuple[np.ndarray, float]:
+    """Least squares on stacked ``(n, 3, k_j)`` blocks; solution and rms residual."""
+    n = target.shape[0]
+    design = np.concatenate(blocks, axis=2).reshape(3 * n, -1)
+    rhs = target.reshape(3 * n)
+    coef, *_ = np.linalg.lstsq(design, rhs, rcond=None)
+    residual = rhs - design @ coef
+    return coef, float(np.sqrt(np.mean(residual**2)))
+
+
+@dataclass(frozen=True)
+class PayloadCalibration:
+    """Result of :func:`calibrate_payload`.
+
+    Attributes
+    ----------
+    mass : float
+        Payload mass (kg).
+    center_of_mass : ndarray of shape (3,)
+        Centre of mass in the sensor frame (m).
+    bias : ndarray of shape (6,)
+        Constant sensor offset ``(fx, fy, fz, tx, ty, tz)``.
+    residual : ndarray of shape (2,)
+        Root mean square residual of the force (N) and torque (N m) fits.
+    pose_spread : float
+        The identifiability measure compared with ``min_pose_spread``.
+    """
+
+    mass: float
+    center_of_mass: np.ndarray
+    bias: np.ndarray
+    residual: np.ndarray
+    pose_spread: float
+
+
+def calibrate_payload(
+    g_sensor: np.ndarray,
+    wrench: np.ndarray,
+    *,
+    mass: float | None = None,
+    center_of_mass: np.ndarray | None = None,
+    bias: np.ndarray | None = None,
+    min_pose_spread: float = 0.05,
+) -> PayloadCalibration:
+    """Estimate payload mass, centre of mass and sensor bias by least squares.
+
+    A contact-free static reading is ``f = m g_S + b_f`` and
+    ``tau = (m c) x g_S + b_tau = -[g_S]_x (m c) + b_tau`` (Eq. 3.11 plus a
+    constant bias). Both are linear: the force in ``(m, b_f)`` and the torque in
+    ``(m c, b_tau)``, so two linear least-squares problems give the payload;
+    ``c = (m c) / m``. Unknowns given as arguments are held fixed.
+
+    Identifiability: a constant bias absorbs whatever does not change between
+    poses, so the gravity direction seen by the sensor must vary. The force fit
+    needs two distinct directions, the torque fit three (two span only one
+    tilt axis), and rotations about the vertical change nothing. The measure is
+    the smallest singular value, per sample, of the centred regressor built from
+    unit gravity directions (for the torque fit the second principal spread of
+    the directions, about the rms tilt in radians); below ``min_pose_spread``
+    the fit is refused instead of returning garbage.
+
+    Parameters
+    ----------
+    g_sensor : ndarray of shape (n_samples, 3)
+        Gravity in the sensor frame of every calibration sample.
+    wrench : ndarray of shape (n_samples, 6)
+        Measured ``(fx, fy, fz, tx, ty, tz)`` of the same contact-free samples.
+    mass : float, optional
+        Known mass (kg); estimated when None.
+    center_of_mass : ndarray of shape (3,), optional
+        Known centre of mass (m, sensor frame); estimated when None.
+    bias : ndarray of shape (6,), optional
+        Known sensor bias; estimated when None.
+    min_pose_spread : float, default=0.05
+        Smallest accepted identifiability measure (see above).
+
+    Returns
+    -------
+    calibration : PayloadCalibration
+
+    Raises
+    ------
+    ValueError
+        When the poses do not identify the unknowns, or the estimated mass is
+        not positive (typically a quaternion or gravity sign convention error).
+
+    Examples
+    --------
+    >>> from scipy.spatial.transform import Rotation
+    >>> q = Rotation.random(50, random_state=0).as_quat()
+    >>> g = gravity_in_sensor_frame(q, np.array([0.0, 0.0, -9.81]))
+    >>> w = gravity_wrench(g, 0.8, 0.8 * np.array([0.0, 0.01, 0.05])) + 0.5
+    >>> cal = calibrate_payload(g, w)
+    >>> round(cal.mass, 6), np.round(cal.center_of_mass, 6), np.round(cal.bias, 6)
+    (0.8, array([0.  , 0.01, 0.05]), array([0.5, 0.5, 0.5, 0.5, 0.5, 0.5]))
+    """
+    g_sensor = np.asarray(g_sensor, dtype=np.float64)
+    wrench = np.asarray(wrench, dtype=np.float64)
+    n = g_sensor.shape[0]
+    if n == 0:
+        raise ValueError("there are no calibration samples")
+    g_norm = np.linalg.norm(g_sensor, axis=1)
+    if not np.all(g_norm > 0):
+        raise ValueError("gravity must not be the zero vector")
+    unit = g_sensor / g_norm[:, None]
+    eye = np.broadcast_to(np.eye(3), (n, 3, 3))
+    force, torque = wrench[:, :3], wrench[:, 3:]
+    fit_bias = bias is None
+    bias_out = np.zeros(6) if fit_bias else np.asarray(bias, float).copy()
+
+    # Force: f - b_f(known) = g_S m + b_f, unknowns (m?, b_f?).
+    spreads = []
+    target = force - (0.0 if fit_bias else bias_out[:3])
+    blocks = []
+    if mass is None:
+        blocks.append(g_sensor[:, :, None])
+        spreads.append(_spread(unit[:, :, None], fit_bias))
+    else:
+        target = target - float(mass) * g_sensor
+    if fit_bias:
+        blocks.append(eye)
+    force_rms = float(np.sqrt(np.mean(target**2)))
+    if blocks:
+        coef, force_rms = _solve(blocks, target)
+        if mass is None:
+            mass, coef = float(coef[0]), coef[1:]
+        if fit_bias:
+            bias_out[:3] = coef
+
+    # Torque: tau - b_tau(known) = -[g_S]_x (m c) + b_tau, unknowns (m c?, b_tau?).
+    target = torque - (0.0 if fit_bias else bias_out[3:])
+    blocks = []
+    if center_of_mass is None:
+        blocks.append(-_skew(g_sensor))
+        spreads.append(_spread(-_skew(unit), fit_bias))
+    else:
+        moment = float(mass) * np.asarray(center_of_mass, float)
+        target = target - np.cross(moment, g_sensor)
+    if fit_bias:
+        blocks.append(eye)
+    spread = min(spreads) if spreads else float("inf")
+    if spread < min_pose_spread:
+        raise ValueError(
+            "the calibration samples do not identify the payload: the direction "
+            "of gravity in the sensor frame hardly varies between them (pose "
+            f"spread {spread:.3g} < min_pose_spread={min_pose_spread:g}). The "
+            "force fit needs at least 2 and the torque fit at least 3 distinct "
+            "sensor orientations tilted against gravity (rotations about the "
+            "vertical do not count). Record contact-free samples in more "
+            "orientations, or give mass and center_of_mass"
+        )
+    torque_rms = float(np.sqrt(np.mean(target**2)))
+    com = None if center_of_mass is None else np.asarray(center_of_mass, float)
+    if blocks:
+        coef, torque_rms = _solve(blocks, target)
+        if center_of_mass is None:
+            moment, coef = coef[:3], coef[3:]
+        if fit_bias:
+            bias_out[3:] = coef
+    if not mass > 0:
+        raise ValueError(
+            f"the estimated payload mass is {mass:.4g} kg, not positive; check "
+            "that the quaternions rotate sensor-frame vectors into the world frame "
+            "(scalar-last qx qy qz qw) and the sign of gravity, and that the "
+            "calibration samples are contact-free"
+        )
+    if com is None:
+        com = moment / mass
+    return PayloadCalibration(
+        mass=float(mass),
+        center_of_mass=np.asarray(com, dtype=np.float64),
+        bias=bias_out,
+        residual=np.array([force_rms, torque_rms]),
+        pose_spread=spread,
+    )
+
+
+def task_frame_rotation(direction: np.ndarray) -> np.ndarray:
+    """Rotation ``T_{A<-0}`` from the world frame into the task frame, Eq. 3.12.
+
+    ``x`` is the motion direction projected onto the table plane (world z is
+    orthogonal to the table), ``z = (0, 0, -1)`` points into the table and
+    ``y = z x x / |z x x|``; the rows of ``T`` are ``x, y, z``.
+
+    Parameters
+    ----------
+    direction : ndarray of shape (2,) or (3,)
+        Motion direction in the world frame, e.g. ``v_e - v_s``; its vertical
+        component is ignored.
+
+    Returns
+    -------
+    rotation : ndarray of shape (3, 3)
+        A proper rotation matrix (determinant 1).
+
+    Raises
+    ------
+    ValueError
+        When the direction has no component in the table plane.
+
+    Examples
+    --------
+    >>> task_frame_rotation(np.array([0.0, 2.0, 0.5]))
+    array([[ 0.,  1.,  0.],
+           [ 1.,  0.,  0.],
+           [ 0.,  0., -1.]])
+    """
+    d = np.asarray(direction, dtype=np.float64)
+    x = np.array([d[0], d[1], 0.0])
+    norm = np.linalg.norm(x)
+    if not norm > 0:
+        raise ValueError("the motion direction has no component in the table plane")
+    x /= norm
+    z = np.array([0.0, 0.0, -1.0])
+    y = np.cross(z, x)
+    y /= np.linalg.norm(y)
+    return np.vstack([x, y, z]) + 0.0  # + 0.0 turns -0.0 into 0.0
+
+
+def rotate_wrench(
+    quat: np.ndarray, wrench: np.ndarray, world_to_task: np.ndarray
+) -> np.ndarray:
+    """Express sensor-frame wrenches in the task frame, Eq. 3.13.
+
+    ``F_A = T_{A<-0} R(q) F_S`` and the same for the torque, per sample.
+
+    Parameters
+    ----------
+    quat : ndarray of shape (n_samples, 4)
+        Scalar-last quaternions rotating sensor-frame vectors into the world.
+    wrench : ndarray of shape (n_samples, 6)
+        ``(fx, fy, fz, tx, ty, tz)`` in the sensor frame.
+    world_to_task : ndarray of shape (3, 3)
+        ``T_{A<-0}`` from :func:`task_frame_rotation`.
+
+    Returns
+    -------
+    wrench_task : ndarray of shape (n_samples, 6)
+
+    Examples
+    --------
+    >>> q = np.array([[0.0, 0.0, 0.0, 1.0]])   # sensor aligned with the world
+    >>> T = task_frame_rotation(np.array([1.0, 0.0]))
+    >>> rotate_wrench(q, np.array([[1.0, 2, 3, 4, 5, 6]]), T)
+    array([[ 1., -2., -3.,  4., -5., -6.]])
+    """
+    check_quaternions(quat)
+    matrices = np.asarray(world_to_task, float) @ Rotation.from_quat(quat).as_matrix()
+    force = np.einsum("nij,nj->ni", matrices, wrench[:, :3])
+    torque = np.einsum("nij,nj->ni", matrices, wrench[:, 3:])
+    return np.hstack([force, torque])

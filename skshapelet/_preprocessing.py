@@ -1,0 +1,874 @@
+"""Preprocessing transformers for raw robot force/torque episodes (thesis §3.3.1).
+
+Three scikit-learn transformers on collections of episodes (SPEC §2, §3.2):
+
+- :class:`GravityCompensator` removes the payload's weight (Eq. 3.11) and the
+  sensor bias, and calibrates both from contact-free samples;
+- :class:`TaskFrameTransformer` rotates forces and torques from the sensor frame
+  into the task frame (Eq. 3.12-3.13);
+- :class:`Downsampler` resamples anti-aliased and without delay (500 Hz -> 25 Hz).
+
+They compose in a :class:`~sklearn.pipeline.Pipeline` before the detector. The
+numerical kernels live in :mod:`skshapelet._kinematics` and
+:mod:`skshapelet._resample`; this module validates and loops over episodes.
+
+Input is validated by :func:`skshapelet._data.check_collection`, not by
+:func:`sklearn.utils.validation.validate_data`: a collection is ragged (a list
+of episodes of different lengths) or 3-D, carries a time index and named
+channels, and the output must keep the input's kind, none of which
+``validate_data`` (2-D tabular ``X``) supports.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from numbers import Integral, Real
+
+import numpy as np
+from sklearn import get_config
+from sklearn.base import BaseEstimator, TransformerMixin, _fit_context
+from sklearn.utils._param_validation import Interval, StrOptions
+from sklearn.utils.validation import check_is_fitted
+
+from ._config import FT_CHANNELS, POS_CHANNELS, QUAT_CHANNELS
+from ._data import FRAMES, Collection, check_collection
+from ._kinematics import (
+    calibrate_payload,
+    continuous_quaternions,
+    gravity_in_sensor_frame,
+    gravity_wrench,
+    normalize_quaternions,
+    rotate_wrench,
+    task_frame_rotation,
+)
+from ._resample import (
+    check_regular,
+    infer_sampling_rate,
+    rational_ratio,
+    resample,
+    uniform_grid,
+)
+
+__all__ = ["GravityCompensator", "TaskFrameTransformer", "Downsampler"]
+
+_POSE_CHANNELS = QUAT_CHANNELS + POS_CHANNELS
+
+
+@contextmanager
+def _episode(i: int, sep: str = ": ") -> Iterator[None]:
+    """Prefix ValueErrors of the kernels with ``episode <i>``."""
+    try:
+        yield
+    except ValueError as exc:
+        raise ValueError(f"episode {i}{sep}{exc}") from None
+
+
+def _vector(value, size: int, name: str) -> np.ndarray:
+    """Return a parameter as a finite float vector of ``size`` values."""
+    arr = np.asarray(value, dtype=np.float64)
+    if arr.shape != (size,) or not np.all(np.isfinite(arr)):
+        raise ValueError(
+            f"{name} must be {size} finite numbers, got {value!r}"
+        )
+    return arr
+
+
+def _episodes(collection: Collection):
+    """Enumerate ``(values, times)`` of the episodes."""
+    return enumerate(zip(collection.values, collection.times, strict=True))
+
+
+def _indices(channels: Sequence[str], names: Sequence[str]) -> list[int]:
+    return [channels.index(c) for c in names]
+
+
+class _CollectionTransformer(TransformerMixin, BaseEstimator,
+                             auto_wrap_output_keys=None):
+    """Template of the collection transformers: validate once, then compute.
+
+    ``fit`` validates ``X`` with :func:`~skshapelet._data.check_collection`,
+    calls ``_fit(collection)`` and records ``n_features_in_`` and
+    ``feature_names_in_`` (the channel names); ``transform`` validates ``X``
+    against those channels, calls ``_transform(collection)``, which returns
+    per-episode values, times and output channel names, and gives the result
+    the kind of the input (or DataFrames under ``set_output(transform="pandas")``).
+
+    scikit-learn's automatic output wrapping handles 2-D arrays only, so it is
+    switched off (``auto_wrap_output_keys=None``) and :meth:`set_output` is
+    implemented here on the same ``_sklearn_output_config`` attribute, which
+    :func:`~sklearn.base.clone` and :class:`~sklearn.pipeline.Pipeline` honour.
+    """
+
+    _parameter_constraints: dict = {"channels": [None, "array-like"]}
+
+    def __init_subclass__(cls, **kwargs):
+        # Subclasses too: no automatic 2-D wrapping of transform/fit_transform.
+        kwargs["auto_wrap_output_keys"] = None
+        super().__init_subclass__(**kwargs)
+
+    # ----------------------------------------------------------------- hooks
+    def _numpy_rate(self) -> float:
+        """Return the sampling rate (Hz) that gives numpy input its time base."""
+        return float(self.sampling_rate)
+
+    def _fit(self, collection: Collection) -> None:
+        """Learn from a validated collection (default: nothing)."""
+
+    def _transform(self, collection: Collection):
+        """Return ``(values, times, channels)`` of the output."""
+        raise NotImplementedError
+
+    def _feature_names_out(self, channels: tuple[str, ...]) -> tuple[str, ...]:
+        return channels
+
+    # ------------------------------------------------------------ machinery
+    def _check_collection(self, X, *, reset: bool) -> Collection:
+        if reset:
+            channels = (
+                None if self.channels is None else [str(c) for c in self.channels]
+            )
+        else:
+            channels = list(self.feature_names_in_)
+        return check_collection(X, sampling_rate=self._numpy_rate(),
+                                channels=channels)
+
+    def _pandas_output(self) -> bool:
+        config = getattr(self, "_sklearn_output_config", {}).get(
+            "transform", get_config()["transform_output"]
+        )
+        if config not in ("default", "pandas"):
+            raise ValueError(
+                f"{type(self).__name__} returns a list of pandas DataFrames or "
+                f"numpy arrays; transform output {config!r} is not supported"
+            )
+        return config == "pandas"
+
+    @_fit_context(prefer_skip_nested_validation=True)
+    def fit(self, X, y=None):
+        """Validate the collection and fit the transformer.
+
+        Parameters
+        ----------
+        X : list of DataFrame, list of ndarray or ndarray of shape \
+(n_episodes, n_samples, n_channels)
+            The episodes (SPEC §2).
+        y : None
+            Ignored; present for Pipeline compatibility.
+
+        Returns
+        -------
+        self : object
+            The fitted transformer.
+        """
+        collection = self._check_collection(X, reset=True)
+        self._fit(collection)
+        self.n_features_in_ = collection.n_channels
+        self.feature_names_in_ = np.asarray(collection.channels, dtype=object)
+        return self
+
+    def transform(self, X):
+        """Transform every episode of a collection.
+
+        Parameters
+        ----------
+        X : list of DataFrame, list of ndarray or ndarray of shape \
+(n_episodes, n_samples, n_channels)
+            Episodes with the channels seen in ``fit`` (DataFrame columns in
+            any order).
+
+        Returns
+        -------
+        X_out : list of DataFrame, list of ndarray or ndarray
+            The kind of ``X`` (a 3-D array stays 3-D when all output lengths
+            agree); a list of DataFrames with a ``time`` index when pandas
+            output is set.
+        """
+        check_is_fitted(self)
+        collection = self._check_collection(X, reset=False)
+        values, times, channels = self._transform(collection)
+        kind = FRAMES if self._pandas_output() else None
+        return collection.wrap(values, times, channels, kind=kind)
+
+    def get_feature_names_out(self, input_features=None) -> np.ndarray:
+        """Names of the output channels.
+
+        Parameters
+        ----------
+        input_features : array-like of str, optional
+            Must equal ``feature_names_in_`` when given.
+
+        Returns
+        -------
+        feature_names_out : ndarray of str objects
+        """
+        check_is_fitted(self, "n_features_in_")
+        if input_features is not None:
+            names = [str(c) for c in input_features]
+            if names != list(self.feature_names_in_):
+                raise ValueError(
+                    f"input_features {names} differ from feature_names_in_ "
+                    f"{list(self.feature_names_in_)}"
+                )
+        names = self._feature_names_out(tuple(self.feature_names_in_))
+        return np.asarray(names, dtype=object)
+
+    def set_output(self, *, transform=None):
+        """Set the output container of ``transform`` and ``fit_transform``.
+
+        Parameters
+        ----------
+        transform : {"default", "pandas"}, optional
+            ``"pandas"``: a list of DataFrames with a ``time`` index, also for
+            numpy input; ``"default"``: the kind of the input; None: unchanged.
+
+        Returns
+        -------
+        self : object
+        """
+        if transform is None:
+            return self
+        if transform not in ("default", "pandas"):
+            raise ValueError(
+                f"transform must be 'default' or 'pandas', got {transform!r}"
+            )
+        if not hasattr(self, "_sklearn_output_config"):
+            self._sklearn_output_config = {}
+        self._sklearn_output_config["transform"] = transform
+        return self
+
+    def __sklearn_tags__(self):
+        tags = super().__sklearn_tags__()
+        tags.requires_fit = True
+        # Collections of episodes (ragged lists or 3-D arrays), not tabular X.
+        tags.input_tags.two_d_array = False
+        tags.input_tags.three_d_array = True
+        tags.input_tags.allow_nan = False
+        tags.target_tags.required = False
+        return tags
+
+
+def _require(channels: Sequence[str], names: Sequence[str], what: str,
+             why: str) -> None:
+    """Raise a ValueError naming the missing columns."""
+    missing = [c for c in names if c not in channels]
+    if missing:
+        hint = ""
+        if all(c in FT_CHANNELS or c.startswith("ch") for c in channels):
+            hint = ("; numpy episodes get default names, pass channels=[...] to "
+                    "name their columns, e.g. channels=['fx', 'fy', 'fz', 'tx', "
+                    "'ty', 'tz', 'qx', 'qy', 'qz', 'qw', 'px', 'py', 'pz']")
+        raise ValueError(
+            f"episode 0 has no {what} columns {missing}: {why}; its channels are "
+            f"{list(channels)}{hint}"
+        )
+
+
+_WHY_QUAT = ("the sensor orientation per sample is needed as scalar-last "
+             "quaternion columns qx qy qz qw rotating sensor-frame vectors into "
+             "the world frame")
+
+
+class GravityCompensator(_CollectionTransformer):
+    """Remove the payload's weight and the sensor bias from F/T readings.
+
+    Subtracts ``f_g = m g_S`` and ``tau_g = c x f_g`` (thesis Eq. 3.11), with
+    ``g_S = R(q)^T g`` the gravity seen by the sensor at every sample
+    (``R(q)`` from the ``qx qy qz qw`` columns), and the sensor's constant bias.
+    With ``mass=None`` (the default) ``fit`` calibrates: it estimates mass,
+    centre of mass and bias by linear least squares from contact-free samples,
+    which must span several sensor orientations.
+
+    Parameters
+    ----------
+    mass : float, optional
+        Payload mass (kg) below the sensor (gripper, tool); estimated in ``fit``
+        when None.
+    center_of_mass : array-like of shape (3,), optional
+        Payload centre of mass in the sensor frame (m); estimated in ``fit``
+        when None.
+    gravity : array-like of shape (3,), default=(0, 0, -9.81)
+        Gravitational acceleration in the world frame (m/s²), world z up.
+    bias : array-like of shape (6,), "estimate" or None, default=None
+        Constant sensor offset ``(fx, fy, fz, tx, ty, tz)`` to subtract.
+        None: estimated when ``mass`` or ``center_of_mass`` is, else zero;
+        ``"estimate"``: estimated from the calibration samples also with a
+        known payload.
+    calibration_duration : float, default=0.5
+        Without ``calibration_column``, the first ``calibration_duration``
+        seconds of every episode are the contact-free calibration samples.
+    calibration_column : str, optional
+        A boolean (0/1) channel marking the contact-free calibration samples.
+        It must be present in ``transform`` too and is dropped from the output.
+    min_pose_spread : float, default=0.05
+        Smallest accepted spread of the gravity direction over the calibration
+        samples (about the rms tilt between poses in radians, see Notes); below
+        it ``fit`` refuses to calibrate.
+    keep_pose : bool, default=True
+        Keep the orientation and position columns in the output (the
+        :class:`TaskFrameTransformer` needs them next).
+    channels : sequence of str, optional
+        Names of the columns of numpy episodes, e.g.
+        ``["fx", "fy", "fz", "tx", "ty", "tz", "qx", "qy", "qz", "qw"]``;
+        DataFrame episodes must have these columns.
+    sampling_rate : float, default=25.0
+        Sampling rate of numpy episodes (Hz), used for ``calibration_duration``
+        and for the time index of pandas output.
+
+    Attributes
+    ----------
+    mass_ : float
+        Payload mass used (kg).
+    center_of_mass_ : ndarray of shape (3,)
+        Payload centre of mass used (m, sensor frame).
+    bias_ : ndarray of shape (6,)
+        Sensor bias subtracted (N, N m).
+    residual_ : ndarray of shape (2,)
+        Root mean square residual of the calibration fit for the force (N) and
+        the torque (N m); NaN when nothing was estimated. Much more than the
+        sensor noise means contacts or motion in the calibration samples.
+    pose_spread_ : float
+        Identifiability of the calibration (compared with
+        ``min_pose_spread``); NaN when nothing was estimated.
+    n_calibration_samples_ : int
+        Number of samples used to calibrate (0 when nothing was estimated).
+    n_features_in_ : int
+        Number of input channels.
+    feature_names_in_ : ndarray of str objects
+        Input channel names.
+
+    See Also
+    --------
+    TaskFrameTransformer : The next step, rotating F/T into the task frame.
+
+    Notes
+    -----
+    A static contact-free reading is ``f = m g_S + b_f`` and
+    ``tau = (m c) x g_S + b_tau``: linear in ``(m, b_f)`` and in
+    ``(m c, b_tau)``, two linear least-squares problems. The bias absorbs
+    whatever does not change between poses, so the gravity direction in the
+    sensor frame must vary: at least two directions for the force and three
+    for the torque, tilted against gravity (rotating about the vertical changes
+    nothing). ``fit`` measures this as the smallest singular value, per sample,
+    of the centred regressor built from unit gravity directions and raises a
+    ValueError below ``min_pose_spread`` rather than return an arbitrary
+    payload. Accelerations are neglected (static model, as in the thesis,
+    which found the dynamic model worse with joint-state velocities).
+
+    References
+    ----------
+    Thesis §3.3.1.1, Eq. 3.11.
+
+    Examples
+    --------
+    >>> import numpy as np, pandas as pd
+    >>> from scipy.spatial.transform import Rotation
+    >>> q = Rotation.random(200, random_state=0).as_quat()   # 200 static poses
+    >>> g = Rotation.from_quat(q).apply([0, 0, -9.81], inverse=True)
+    >>> m, c = 0.9, np.array([0.0, 0.01, 0.06])
+    >>> ft = np.hstack([m * g, np.cross(m * c, g)]) + [0.3, -0.2, 0.1, 0.01, 0, 0]
+    >>> cols = ["fx", "fy", "fz", "tx", "ty", "tz", "qx", "qy", "qz", "qw"]
+    >>> df = pd.DataFrame(np.hstack([ft, q]), columns=cols,
+    ...                   index=pd.Index(np.arange(200) / 500, name="time"))
+    >>> comp = GravityCompensator(calibration_duration=1.0).fit([df])
+    >>> round(comp.mass_, 6), np.round(comp.center_of_mass_, 6)
+    (0.9, array([0.  , 0.01, 0.06]))
+    >>> out = comp.transform([df])[0]
+    >>> bool(np.abs(out[["fx", "fy", "fz", "tx", "ty", "tz"]]).max().max() < 1e-9)
+    True
+    """
+
+    _parameter_constraints: dict = {
+        **_CollectionTransformer._parameter_constraints,
+        "mass": [Interval(Real, 0, None, closed="neither"), None],
+        "center_of_mass": ["array-like", None],
+        "gravity": ["array-like"],
+        "bias": ["array-like", StrOptions({"estimate"}), None],
+        "calibration_duration": [Interval(Real, 0, None, closed="neither")],
+        "calibration_column": [str, None],
+        "min_pose_spread": [Interval(Real, 0, None, closed="left")],
+        "keep_pose": ["boolean"],
+        "sampling_rate": [Interval(Real, 0, None, closed="neither")],
+    }
+
+    def __init__(
+        self,
+        mass=None,
+        center_of_mass=None,
+        gravity=(0.0, 0.0, -9.81),
+        *,
+        bias=None,
+        calibration_duration=0.5,
+        calibration_column=None,
+        min_pose_spread=0.05,
+        keep_pose=True,
+        channels=None,
+        sampling_rate=25.0,
+    ):
+        self.mass = mass
+        self.center_of_mass = center_of_mass
+        self.gravity = gravity
+        self.bias = bias
+        self.calibration_duration = calibration_duration
+        self.calibration_column = calibration_column
+        self.min_pose_spread = min_pose_spread
+        self.keep_pose = keep_pose
+        self.channels = channels
+        self.sampling_rate = sampling_rate
+
+    def _fit(self, collection: Collection) -> None:
+        channels = collection.channels
+        _require(channels, FT_CHANNELS, "force/torque",
+                 "GravityCompensator corrects fx fy fz tx ty tz")
+        _require(channels, QUAT_CHANNELS, "orientation", _WHY_QUAT)
+        gravity = _vector(self.gravity, 3, "gravity")
+        if not np.linalg.norm(gravity) > 0:
+            raise ValueError("gravity must not be the zero vector")
+        com = (None if self.center_of_mass is None
+               else _vector(self.center_of_mass, 3, "center_of_mass"))
+        if isinstance(self.bias, str):
+            known_bias = None
+        elif self.bias is None:
+            known_bias = None if self.mass is None or com is None else np.zeros(6)
+        else:
+            known_bias = _vector(self.bias, 6, "bias")
+        col = self.calibration_column
+        if col is not None:
+            if col not in channels:
+                raise ValueError(
+                    f"episode 0 has no calibration column {col!r}; its channels "
+                    f"are {list(channels)}"
+                )
+            if col in FT_CHANNELS + QUAT_CHANNELS:
+                raise ValueError(
+                    f"calibration_column={col!r} is a force/torque or orientation "
+                    "channel; it must be a boolean column marking contact-free "
+                    "samples"
+                )
+        self._gravity = gravity
+
+        if self.mass is not None and com is not None and known_bias is not None:
+            self.mass_ = float(self.mass)
+            self.center_of_mass_ = com
+            self.bias_ = known_bias
+            self.residual_ = np.full(2, np.nan)
+            self.pose_spread_ = float("nan")
+            self.n_calibration_samples_ = 0
+            return
+
+        ft = _indices(channels, FT_CHANNELS)
+        qi = _indices(channels, QUAT_CHANNELS)
+        g_parts, w_parts = [], []
+        for i, (v, t) in _episodes(collection):
+            if col is None:
+                mask = t - t[0] < self.calibration_duration
+            else:
+                mask = v[:, channels.index(col)] != 0
+            with _episode(i):
+                g_parts.append(gravity_in_sensor_frame(v[mask][:, qi], gravity))
+            w_parts.append(v[mask][:, ft])
+        g_sensor, wrench = np.concatenate(g_parts), np.concatenate(w_parts)
+        if len(g_sensor) == 0:
+            raise ValueError(
+                f"no calibration samples: the column {col!r} is false in every "
+                "episode; mark contact-free samples in several sensor "
+                "orientations, or give mass and center_of_mass"
+            )
+        calibration = calibrate_payload(
+            g_sensor, wrench,
+            mass=None if self.mass is None else float(self.mass),
+            center_of_mass=com, bias=known_bias,
+            min_pose_spread=float(self.min_pose_spread),
+        )
+        self.mass_ = calibration.mass
+        self.center_of_mass_ = calibration.center_of_mass
+        self.bias_ = calibration.bias
+        self.residual_ = calibration.residual
+        self.pose_spread_ = calibration.pose_spread
+        self.n_calibration_samples_ = int(len(g_sensor))
+
+    def _feature_names_out(self, channels):
+        drop = set() if self.keep_pose else set(_POSE_CHANNELS)
+        if self.calibration_column is not None:
+            drop.add(self.calibration_column)
+        return tuple(c for c in channels if c not in drop)
+
+    def _transform(self, collection: Collection):
+        channels = collection.channels
+        ft = _indices(channels, FT_CHANNELS)
+        qi = _indices(channels, QUAT_CHANNELS)
+        out_channels = self._feature_names_out(channels)
+        keep = _indices(channels, out_channels)
+        moment = self.mass_ * self.center_of_mass_
+        values = []
+        for i, v in enumerate(collection.values):
+            with _episode(i):
+                g_sensor = gravity_in_sensor_frame(v[:, qi], self._gravity)
+            out = v.copy()
+            out[:, ft] = v[:, ft] - gravity_wrench(g_sensor, self.mass_, moment)
+            out[:, ft] -= self.bias_
+            values.append(np.ascontiguousarray(out[:, keep]))
+        return values, collection.times, out_channels
+
+
+class TaskFrameTransformer(_CollectionTransformer):
+    """Rotate forces and torques from the sensor frame into the task frame.
+
+    The task frame A of an episode (thesis Eq. 3.12) has ``x`` along the wipe
+    direction projected onto the table plane, ``z = (0, 0, -1)`` into the
+    table and ``y = z x x / |z x x|``; every sample is rotated by
+    ``F_A = T_{A<-0} R(q) F_S`` (Eq. 3.13), the torque alike, with ``R(q)``
+    from the ``qx qy qz qw`` columns.
+
+    Parameters
+    ----------
+    direction : "auto" or array-like of shape (2,) or (3,), default="auto"
+        ``"auto"``: from each episode's first to its last tool position
+        (``px py pz`` columns) unless ``start`` and ``end`` are given; a vector:
+        one fixed wipe direction in the world frame for every episode (its
+        vertical component is ignored).
+    start, end : array-like of shape (3,) or (n_episodes, 3), optional
+        Explicit start and end positions of the wipe in the world frame (m),
+        one pair for all episodes or one row per episode of ``X`` (then
+        ``transform`` only accepts collections of that many episodes).
+        Position columns are not needed then.
+    keep_pose : bool, default=False
+        Keep the orientation and position columns (their values unchanged).
+    min_displacement : float, default=1e-3
+        Smallest motion in the table plane (m) that defines a direction; an
+        episode whose tool moves less raises a ValueError.
+    channels : sequence of str, optional
+        Names of the columns of numpy episodes; DataFrame episodes must have
+        these columns.
+    sampling_rate : float, default=25.0
+        Sampling rate of numpy episodes (Hz), used for the time index of pandas
+        output.
+
+    Attributes
+    ----------
+    n_features_in_ : int
+        Number of input channels.
+    feature_names_in_ : ndarray of str objects
+        Input channel names.
+
+    See Also
+    --------
+    GravityCompensator : The previous step, removing the payload's weight.
+    Downsampler : The next step.
+
+    Notes
+    -----
+    The world z axis is assumed orthogonal to the table (thesis §3.3.1.2).
+    Torques stay about the sensor origin; only their axes change.
+
+    References
+    ----------
+    Thesis §3.3.1.2, Eq. 3.12-3.13.
+
+    Examples
+    --------
+    >>> import numpy as np, pandas as pd
+    >>> cols = ["fx", "fy", "fz", "tx", "ty", "tz", "qx", "qy", "qz", "qw",
+    ...         "px", "py", "pz"]
+    >>> # sensor aligned with the world, the tool wipes along world +y
+    >>> x = np.zeros((3, 13))
+    >>> x[:, 2], x[:, 9], x[:, 11] = -5.0, 1.0, [0.0, 0.1, 0.2]
+    >>> df = pd.DataFrame(x, columns=cols, index=pd.Index([0.0, 0.5, 1.0]))
+    >>> TaskFrameTransformer().fit_transform([df])[0]
+           fx   fy   fz   tx   ty   tz
+    time
+    0.0   0.0  0.0  5.0  0.0  0.0  0.0
+    0.5   0.0  0.0  5.0  0.0  0.0  0.0
+    1.0   0.0  0.0  5.0  0.0  0.0  0.0
+    """
+
+    _parameter_constraints: dict = {
+        **_CollectionTransformer._parameter_constraints,
+        "direction": [StrOptions({"auto"}), "array-like"],
+        "start": ["array-like", None],
+        "end": ["array-like", None],
+        "keep_pose": ["boolean"],
+        "min_displacement": [Interval(Real, 0, None, closed="left")],
+        "sampling_rate": [Interval(Real, 0, None, closed="neither")],
+    }
+
+    def __init__(
+        self,
+        direction="auto",
+        *,
+        start=None,
+        end=None,
+        keep_pose=False,
+        min_displacement=1e-3,
+        channels=None,
+        sampling_rate=25.0,
+    ):
+        self.direction = direction
+        self.start = start
+        self.end = end
+        self.keep_pose = keep_pose
+        self.min_displacement = min_displacement
+        self.channels = channels
+        self.sampling_rate = sampling_rate
+
+    def _fit(self, collection: Collection) -> None:
+        channels = collection.channels
+        _require(channels, FT_CHANNELS, "force/torque",
+                 "TaskFrameTransformer rotates fx fy fz tx ty tz")
+        _require(channels, QUAT_CHANNELS, "orientation", _WHY_QUAT)
+        self._rotation = None
+        self._displacements = None
+        fixed = not isinstance(self.direction, str)
+        if (self.start is None) != (self.end is None):
+            raise ValueError("give both start and end, or neither")
+        if self.start is not None:
+            if fixed:
+                raise ValueError(
+                    "give either a fixed direction or start and end, not both"
+                )
+            start = np.asarray(self.start, dtype=np.float64)
+            end = np.asarray(self.end, dtype=np.float64)
+            if (start.shape != end.shape or start.shape[-1:] != (3,)
+                    or start.ndim not in (1, 2) or not np.all(np.isfinite(start))
+                    or not np.all(np.isfinite(end))):
+                raise ValueError(
+                    "start and end must be finite positions of shape (3,) or "
+                    f"(n_episodes, 3), got shapes {start.shape} and {end.shape}"
+                )
+            displacement = end - start
+            if displacement.ndim == 1:
+                self._rotation = self._checked_rotation(displacement, "end - start")
+            else:
+                for i, d in enumerate(displacement):
+                    self._checked_rotation(d, f"end[{i}] - start[{i}]")
+                self._displacements = displacement
+        elif fixed:
+            direction = np.asarray(self.direction, dtype=np.float64)
+            if direction.shape not in ((2,), (3,)) or not np.all(
+                    np.isfinite(direction)):
+                raise ValueError(
+                    "direction must be 'auto' or a finite vector of 2 or 3 "
+                    f"numbers, got {self.direction!r}"
+                )
+            self._rotation = self._checked_rotation(direction, "direction", 0.0)
+        else:
+            _require(channels, POS_CHANNELS, "position",
+                     "direction='auto' takes the wipe direction from the first "
+                     "and last tool positions px py pz (world frame, m); give "
+                     "direction= or start/end otherwise")
+
+    def _checked_rotation(self, displacement, name, minimum=None):
+        """Return ``T_{A<-0}`` of a displacement, refusing too short ones."""
+        planar = float(np.hypot(displacement[0], displacement[1]))
+        if minimum is None:
+            minimum = self.min_displacement
+            if not planar > minimum:
+                raise ValueError(
+                    f"{name} is {planar:.3g} m in the table plane (at most "
+                    f"min_displacement={minimum:g} m): the wipe direction is "
+                    "undefined; give direction= or start/end"
+                )
+        elif not planar > minimum:
+            raise ValueError(f"{name} has no component in the table plane")
+        return task_frame_rotation(displacement)
+
+    def _feature_names_out(self, channels):
+        if self.keep_pose:
+            return channels
+        return tuple(c for c in channels if c not in _POSE_CHANNELS)
+
+    def _transform(self, collection: Collection):
+        channels = collection.channels
+        ft = _indices(channels, FT_CHANNELS)
+        qi = _indices(channels, QUAT_CHANNELS)
+        out_channels = self._feature_names_out(channels)
+        keep = _indices(channels, out_channels)
+        if self._displacements is not None and len(self._displacements) != len(
+                collection):
+            raise ValueError(
+                f"start and end hold {len(self._displacements)} episodes but X "
+                f"has {len(collection)}"
+            )
+        values = []
+        for i, v in enumerate(collection.values):
+            if self._rotation is not None:
+                rotation = self._rotation
+            elif self._displacements is not None:
+                rotation = task_frame_rotation(self._displacements[i])
+            else:
+                pos = v[:, _indices(channels, POS_CHANNELS)]
+                with _episode(i):
+                    rotation = self._checked_rotation(
+                        pos[-1] - pos[0],
+                        "the tool motion from the first to the last sample",
+                    )
+            out = v.copy()
+            with _episode(i):
+                out[:, ft] = rotate_wrench(v[:, qi], v[:, ft], rotation)
+            values.append(np.ascontiguousarray(out[:, keep]))
+        return values, collection.times, out_channels
+
+
+class Downsampler(_CollectionTransformer):
+    """Anti-aliased, zero-phase resampling of every episode to one rate.
+
+    The thesis records at 500 Hz and learns at 25 Hz (§3.3.1). Every channel is
+    low-pass filtered below the new Nyquist frequency and resampled without
+    delay; output sample ``k`` is at ``t0 + k / target_rate``, ``t0`` the
+    episode's first time.
+
+    Parameters
+    ----------
+    target_rate : float, default=25.0
+        Output sampling rate (Hz).
+    source_rate : float, optional
+        Input sampling rate (Hz). None: inferred per episode from the median
+        step of the DataFrame's time index; required for numpy input.
+    method : {"decimate", "poly"}, default="decimate"
+        ``"decimate"``: :func:`scipy.signal.decimate` (order-8 Chebyshev I
+        low-pass run forwards and backwards, passband ripple at most 1.2 %) for
+        integer down-sampling factors, else as ``"poly"``; ``"poly"``:
+        :func:`scipy.signal.resample_poly` (linear-phase FIR, delay
+        compensated) by a rational ratio ``up / down``, flatter in the passband
+        (0.2 %) but only 6 dB down at the new Nyquist frequency, where
+        ``"decimate"`` is 23 dB down.
+    tolerance : float, default=0.1
+        Largest accepted deviation of a time step from the nominal step
+        (``1 / source_rate`` or the median step) as a fraction of it; larger
+        deviations (dropped or duplicated messages, merged recordings) raise a
+        ValueError unless ``irregular="interpolate"``.
+    irregular : {"raise", "interpolate"}, default="raise"
+        What to do with an irregular episode: raise, or interpolate it linearly
+        onto the regular grid ``t0 + k / rate`` before resampling.
+    max_denominator : int, default=1000
+        Largest denominator of the rational approximation of
+        ``target_rate / source_rate``
+        (:meth:`fractions.Fraction.limit_denominator`).
+    channels : sequence of str, optional
+        Names of the columns of numpy episodes; DataFrame episodes must have
+        these columns.
+
+    Attributes
+    ----------
+    n_features_in_ : int
+        Number of input channels.
+    feature_names_in_ : ndarray of str objects
+        Input channel names.
+
+    See Also
+    --------
+    TaskFrameTransformer : The previous step.
+
+    Notes
+    -----
+    Quaternion columns ``qx qy qz qw``, when all present, are made sign
+    continuous before filtering and scaled back to unit norm afterwards. Any
+    other channel (positions too) is filtered like the forces. A boolean
+    channel becomes fractional; resample before adding such columns.
+
+    Both methods look at future samples (the filters are non-causal), so this
+    transformer is for recorded episodes; see ``docs/preprocessing.md`` for
+    online use.
+
+    Examples
+    --------
+    >>> import numpy as np, pandas as pd
+    >>> t = np.arange(1000) / 500.0                    # 2 s at 500 Hz
+    >>> df = pd.DataFrame({"fx": np.sin(2 * np.pi * t)}, index=t)
+    >>> out = Downsampler(target_rate=25.0).fit_transform([df])[0]
+    >>> out.shape, out.index[:3].tolist()
+    ((50, 1), [0.0, 0.04, 0.08])
+    >>> x = np.ones((2, 400, 6))                       # numpy: give source_rate
+    >>> Downsampler(25.0, source_rate=200.0).fit_transform(x).shape
+    (2, 50, 6)
+    """
+
+    _parameter_constraints: dict = {
+        **_CollectionTransformer._parameter_constraints,
+        "target_rate": [Interval(Real, 0, None, closed="neither")],
+        "source_rate": [Interval(Real, 0, None, closed="neither"), None],
+        "method": [StrOptions({"decimate", "poly"})],
+        "tolerance": [Interval(Real, 0, None, closed="left")],
+        "irregular": [StrOptions({"raise", "interpolate"})],
+        "max_denominator": [Interval(Integral, 1, None, closed="left")],
+    }
+
+    def __init__(
+        self,
+        target_rate=25.0,
+        source_rate=None,
+        method="decimate",
+        *,
+        tolerance=0.1,
+        irregular="raise",
+        max_denominator=1000,
+        channels=None,
+    ):
+        self.target_rate = target_rate
+        self.source_rate = source_rate
+        self.method = method
+        self.tolerance = tolerance
+        self.irregular = irregular
+        self.max_denominator = max_denominator
+        self.channels = channels
+
+    def _numpy_rate(self) -> float:
+        # numpy input without source_rate is rejected in _check_collection.
+        return 1.0 if self.source_rate is None else float(self.source_rate)
+
+    def _check_collection(self, X, *, reset: bool) -> Collection:
+        collection = super()._check_collection(X, reset=reset)
+        if collection.kind != FRAMES and self.source_rate is None:
+            raise ValueError(
+                "numpy episodes have no time index: give source_rate, the "
+                "sampling rate of X in Hz"
+            )
+        return collection
+
+    def _regular(self, i: int, t: np.ndarray, v: np.ndarray):
+        """Return times, values and rate ratio of episode ``i`` on a regular grid."""
+        with _episode(i, " "):
+            if len(t) < 2:
+                raise ValueError("has a single sample: it cannot be resampled")
+            try:
+                if self.source_rate is None:
+                    rate = infer_sampling_rate(t, float(self.tolerance))
+                else:
+                    rate = float(self.source_rate)
+                    check_regular(t, rate, float(self.tolerance))
+            except ValueError:
+                if self.irregular == "raise":
+                    raise
+                if self.source_rate is None:
+                    rate = 1.0 / float(np.median(np.diff(t)))
+                t, v = uniform_grid(t, v, rate)
+        with _episode(i):
+            up, down = rational_ratio(rate, float(self.target_rate),
+                                      int(self.max_denominator))
+        return t, v, up, down
+
+    def _fit(self, collection: Collection) -> None:
+        # Nothing is learned; check every episode's time base early.
+        for i, (v, t) in _episodes(collection):
+            if self.irregular == "raise":
+                self._regular(i, t, v[:, :0])
+
+    def _transform(self, collection: Collection):
+        channels = collection.channels
+        has_quat = all(c in channels for c in QUAT_CHANNELS)
+        qi = _indices(channels, QUAT_CHANNELS) if has_quat else []
+        values, times = [], []
+        for i, (v, t) in _episodes(collection):
+            t, v, up, down = self._regular(i, t, v)
+            if has_quat:
+                v = v.copy()
+                with _episode(i):
+                    v[:, qi] = continuous_quaternions(normalize_quaternions(v[:, qi]))
+            with _episode(i, " "):
+                out = resample(v, up, down, self.method)
+            if has_quat:
+                with _episode(i):
+                    out[:, qi] = normalize_quaternions(out[:, qi])
+            values.append(out)
+            times.append(t[0] + np.arange(len(out)) / float(self.target_rate))
+        return values, times, channels
