@@ -8,4 +8,13 @@ preprocessing transformers for robot force/torque data.
 
 __version__ = "0.1.0"
 
-__all__ = ["__version__"]
+from ._detector import WeakShapeletEventDetector  # noqa: E402
+from ._normalizer import NpNormalizer  # noqa: E402
+from ._shapelet import Shapelet  # noqa: E402
+
+__all__ = [
+    "WeakShapeletEventDetector",
+    "NpNormalizer",
+    "Shapelet",
+    "__version__",
+]

@@ -1,0 +1,559 @@
+"""WeakShapeletEventDetector: learn event shapelets from weak labels (§3.4-3.5)."""
+
+from __future__ import annotations
+
+import warnings
+from numbers import Integral, Real
+
+import numpy as np
+from joblib import Parallel, delayed
+from sklearn.base import BaseEstimator, _fit_context
+from sklearn.utils import check_random_state
+from sklearn.utils._param_validation import HasMethods, Interval, StrOptions
+from sklearn.utils.validation import check_is_fitted
+
+from . import __version__
+from ._config import DEFAULT_CLUSTER_RADIUS, DEFAULT_DT_MAX, DEFAULT_SIGMA_MIN
+from ._data import check_collection, check_labels
+from ._detection import detect_events, event_time
+from ._distance import METRIC_P, distance_profile
+from ._learn import candidate_lengths, channel_subsets, learn_shapelets
+from ._normalize import estimate_noise_floor
+from ._normalizer import NpNormalizer
+from ._shapelet import Shapelet
+
+__all__ = ["WeakShapeletEventDetector"]
+
+#: transform() value for an episode shorter than a shapelet: the largest
+#: distance two normalised subsequences can have (Theorem 1).
+NO_MATCH_DISTANCE = 2.0
+
+
+def _resolve_sigma_min(spec, channels, episodes, min_length):
+    """One noise floor per channel from a float, array, dict, "auto" or None."""
+    n = len(channels)
+    if isinstance(spec, str):
+        if spec != "auto":
+            raise ValueError(f"sigma_min must be a number, an array, a dict or "
+                             f"'auto', got {spec!r}")
+        return np.array([estimate_noise_floor(episodes, i, min_length)
+                         for i in range(n)])
+    if spec is None or isinstance(spec, dict):
+        table = DEFAULT_SIGMA_MIN if spec is None else spec
+        out = np.empty(n)
+        missing = []
+        for i, name in enumerate(channels):
+            if name in table:
+                out[i] = table[name]
+                continue
+            prefixes = [k for k in table if isinstance(k, str) and name.startswith(k)]
+            if prefixes:
+                out[i] = table[max(prefixes, key=len)]
+            elif spec is None:
+                # not a force/torque channel: estimate its floor from the data
+                out[i] = estimate_noise_floor(episodes, i, min_length)
+            else:
+                missing.append(name)
+        if missing:
+            raise ValueError(
+                f"sigma_min has no entry for channel(s) {missing}; give a value "
+                "for every channel name or prefix, a number, or 'auto'"
+            )
+    else:
+        out = np.asarray(spec, dtype=np.float64)
+        if out.ndim == 0:
+            out = np.full(n, float(out))
+        elif out.shape != (n,):
+            raise ValueError(f"sigma_min has {out.size} values but there are {n} "
+                             f"channels {list(channels)}")
+    if not np.all(np.isfinite(out)) or np.any(out < 0):
+        raise ValueError(f"sigma_min must be finite and non-negative, got {out}")
+    return out
+
+
+def _episode_events(values, times, shapelets, p, sigma, metric):
+    """Alg. 6 for every shapelet on one episode, events sorted by time."""
+    events = []
+    for s in shapelets:
+        idx = list(s.channel_indices)
+        profile = distance_profile(values, idx, s.values, p, sigma[idx], metric)
+        if profile.size == 0:
+            continue
+        starts = detect_events(profile, s.delta, s.length)
+        for start, t in zip(starts, np.atleast_1d(event_time(times, starts,
+                                                             s.length))):
+            events.append((s.label, float(t), float(profile[start])))
+    events.sort(key=lambda e: (e[1], e[0]))
+    return events
+
+
+def _episode_bmd(values, shapelets, p, sigma, metric):
+    out = np.full(len(shapelets), NO_MATCH_DISTANCE)
+    for j, s in enumerate(shapelets):
+        idx = list(s.channel_indices)
+        profile = distance_profile(values, idx, s.values, p, sigma[idx], metric)
+        if profile.size:
+            out[j] = profile.min()
+    return out
+
+
+class WeakShapeletEventDetector(BaseEstimator):
+    """Learn one shapelet per event from weakly labelled episodes and detect events.
+
+    Each training episode is labelled only with the *set* of events that
+    occurred in it. For every label the detector learns a multidimensional
+    shapelet (a short n_p-normalised force/torque profile on a few channels)
+    and a distance threshold delta, so that episodes with the label contain a
+    window closer than delta and episodes without it do not (thesis §3.4,
+    Alg. 1). Detection reports every relative minimum of ``min(delta, BMD)``
+    over a stream (thesis §3.5, Alg. 6).
+
+    Parameters
+    ----------
+    metric : {"euclidean", "manhattan", "angular"}, default="euclidean"
+        Distance between normalised subsequences (thesis §3.4.2.2): euclidean
+        with n2, manhattan with n1 or angular (Eq. 3.7/3.26) with n2
+        normalisation.
+    normalizer : NpNormalizer or None, default=None
+        The normalisation inside the best match distance. None builds
+        ``NpNormalizer(p, sigma_min)`` with ``p`` matching ``metric``; a given
+        normaliser's ``sigma_min`` is used instead of this estimator's.
+    sigma_min : float, array-like, dict, "auto" or None, default=None
+        Noise floor per channel below which a window's channel becomes the zero
+        vector (thesis §3.4.2). A dict maps channel names or name prefixes to
+        values. None means ``{"f": 0.4, "t": 0.08}`` for force/torque channels
+        (thesis §4.2.6) and ``"auto"`` for any other channel. ``"auto"``
+        estimates each channel's floor from the data, see
+        :func:`skshapelet._normalize.estimate_noise_floor`.
+    threshold : "kde", "max_ig" or float, default="kde"
+        How delta is chosen (thesis §3.4.3): KDE-delta (Alg. 3), max-IG-delta
+        (Alg. 2) or a fixed delta for every shapelet (§3.4.3.3).
+    max_length : int, default=50
+        Longest shapelet, in samples (``sl_max`` of Eq. 3.14).
+    n_lengths : int, default=3
+        Number of shapelet lengths (``N_max`` of Eq. 3.14): lengths
+        ``floor(max_length * i / n_lengths)``.
+    max_dims : int, default=3
+        Largest channel subset of a shapelet (``dim_max``).
+    extrema_window : int, float or None, default=None
+        Candidates are centred on extrema within ``±extrema_window`` samples of
+        each channel and its derivative (``w_ext``, thesis §3.4.4.1). None or
+        ``inf`` uses global extrema only (thesis §4.2.6).
+    cluster_radius : float or "auto", default="auto"
+        ``d_max`` of the candidate clustering (Alg. 5); "auto" is 0.5 for the
+        euclidean and manhattan metrics and 0.15 for the angular one. 0 turns
+        clustering off.
+    sampling_rate : float, default=25.0
+        Sampling rate in Hz of numpy input (DataFrames carry their time index).
+    n_jobs : int or None, default=None
+        Parallel jobs through joblib (the active backend is used, e.g. dask).
+    random_state : int, RandomState instance or None, default=None
+        Seeds the random seed order of the clustering (Alg. 5).
+    verbose : int, default=0
+        joblib progress output.
+
+    Attributes
+    ----------
+    classes_ : ndarray of str
+        The labels a shapelet was learned for, sorted.
+    shapelets_ : dict of str to Shapelet
+        The learned shapelet of every label in ``classes_``.
+    skipped_labels_ : dict of str to str
+        Labels seen in ``y`` that could not be learned, with the reason.
+    n_candidates_ : dict of str to int
+        Candidate counts after each stage (thesis Table H.2): all windows of
+        the candidate lengths and channel subsets (``"windows"``), centred on
+        extrema (``"extrema"``), without zero vectors (``"nonzero"``), cluster
+        centres (``"clusters"``).
+    sigma_min_ : ndarray of shape (n_features_in_,)
+        The noise floor used for every channel.
+    cluster_radius_ : float
+        The cluster radius used.
+    lengths_ : list of int
+        The candidate shapelet lengths.
+    sampling_rate_ : float
+        Sampling rate of the training data (Hz), used by :meth:`stream` when a
+        stream has no timestamps.
+    n_features_in_ : int
+        Number of channels.
+    feature_names_in_ : ndarray of str
+        Channel names.
+
+    See Also
+    --------
+    OnlineEventDetector : Sample-by-sample detection with a fitted detector.
+    skshapelet.metrics.make_event_scorer : The event-aware scorer.
+
+    Notes
+    -----
+    ``fit`` uses only the label set of every episode: timed labels are
+    accepted and their times ignored. A label present in every training
+    episode, or in none, cannot be learned and is skipped with a warning.
+
+    References
+    ----------
+    .. [1] Weakly supervised multidimensional shapelets for contact event
+       detection in robotic wiping (thesis in ``shared/seed``), §3.4-3.5.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from skshapelet import WeakShapeletEventDetector
+    >>> rng = np.random.RandomState(0)
+    >>> bump = np.sin(np.linspace(0, np.pi, 12)) * 3
+    >>> X, y = [], []
+    >>> for i in range(20):
+    ...     x = rng.normal(0, 0.05, (100, 1))
+    ...     if i % 2:
+    ...         x[40:52, 0] += bump
+    ...     X.append(x)
+    ...     y.append({"bump"} if i % 2 else set())
+    >>> det = WeakShapeletEventDetector(max_length=12, n_lengths=1,
+    ...                                 sigma_min=0.2, random_state=0).fit(X, y)
+    >>> det.classes_
+    array(['bump'], dtype=object)
+    >>> [(label, round(t, 2)) for label, t, _ in det.predict_events(X[1:2])[0]]
+    [('bump', 1.64)]
+    """
+
+    _parameter_constraints: dict = {
+        "metric": [StrOptions({"euclidean", "manhattan", "angular"})],
+        "normalizer": [HasMethods(["transform"]), None],
+        "sigma_min": [Interval(Real, 0, None, closed="left"), "array-like", dict,
+                      StrOptions({"auto"}), None],
+        "threshold": [StrOptions({"kde", "max_ig"}),
+                      Interval(Real, 0, None, closed="neither")],
+        "max_length": [Interval(Integral, 2, None, closed="left")],
+        "n_lengths": [Interval(Integral, 1, None, closed="left")],
+        "max_dims": [Interval(Integral, 1, None, closed="left")],
+        "extrema_window": [Interval(Real, 1, None, closed="left"), None],
+        "cluster_radius": [Interval(Real, 0, None, closed="left"),
+                           StrOptions({"auto"})],
+        "sampling_rate": [Interval(Real, 0, None, closed="neither")],
+        "n_jobs": [Integral, None],
+        "random_state": ["random_state"],
+        "verbose": ["verbose"],
+    }
+
+    def __init__(
+        self,
+        metric="euclidean",
+        *,
+        normalizer=None,
+        sigma_min=None,
+        threshold="kde",
+        max_length=50,
+        n_lengths=3,
+        max_dims=3,
+        extrema_window=None,
+        cluster_radius="auto",
+        sampling_rate=25.0,
+        n_jobs=None,
+        random_state=None,
+        verbose=0,
+    ):
+        self.metric = metric
+        self.normalizer = normalizer
+        self.sigma_min = sigma_min
+        self.threshold = threshold
+        self.max_length = max_length
+        self.n_lengths = n_lengths
+        self.max_dims = max_dims
+        self.extrema_window = extrema_window
+        self.cluster_radius = cluster_radius
+        self.sampling_rate = sampling_rate
+        self.n_jobs = n_jobs
+        self.random_state = random_state
+        self.verbose = verbose
+
+    # ------------------------------------------------------------------ helpers
+    def _norm_p(self):
+        if self.normalizer is None:
+            return METRIC_P[self.metric]
+        return float(self.normalizer.p)
+
+    def _check_X(self, X):
+        check_is_fitted(self, "shapelets_")
+        return check_collection(X, sampling_rate=self.sampling_rate,
+                                channels=list(self.feature_names_in_))
+
+    # ---------------------------------------------------------------------- fit
+    @_fit_context(prefer_skip_nested_validation=True)
+    def fit(self, X, y):
+        """Learn a shapelet and a threshold for every label.
+
+        Parameters
+        ----------
+        X : list of DataFrame, list of ndarray or ndarray of shape \
+(n_episodes, n_samples, n_channels)
+            Training episodes (SPEC §2).
+        y : sequence of label sets or of timed event lists
+            One entry per episode; only the set of labels is used.
+
+        Returns
+        -------
+        self : WeakShapeletEventDetector
+        """
+        rng = check_random_state(self.random_state)
+        collection = check_collection(X, sampling_rate=self.sampling_rate)
+        labels = check_labels(y, len(collection), collection=collection)
+        lengths = candidate_lengths(self.max_length, self.n_lengths)
+        channels = collection.channels
+        p = self._norm_p()
+        if self.normalizer is not None:
+            if not isinstance(self.normalizer, NpNormalizer):
+                raise TypeError("normalizer must be an NpNormalizer or None, got "
+                                f"{type(self.normalizer).__name__}")
+            if p != METRIC_P[self.metric]:
+                warnings.warn(
+                    f"metric={self.metric!r} is paired with n{METRIC_P[self.metric]}"
+                    f" normalisation in the thesis; with p={p:g} distances are no "
+                    "longer bounded by 2 (Theorem 1)", UserWarning, stacklevel=2)
+
+        n_samples = collection.lengths
+        keep = np.flatnonzero(n_samples >= max(lengths))
+        if keep.size < len(collection):
+            short = np.flatnonzero(n_samples < max(lengths)).tolist()
+            warnings.warn(
+                f"{len(short)} episode(s) shorter than the longest shapelet "
+                f"({max(lengths)} samples) are skipped: episode "
+                + ", episode ".join(map(str, short[:10]))
+                + (" ..." if len(short) > 10 else ""), UserWarning, stacklevel=2)
+        if keep.size == 0:
+            raise ValueError(
+                f"every episode is shorter than the longest shapelet "
+                f"({max(lengths)} samples); lower max_length"
+            )
+        episodes = [collection.values[i] for i in keep]
+        sets = [labels.sets[i] for i in keep]
+
+        sigma_spec = (self.sigma_min if self.normalizer is None
+                      else self.normalizer.sigma_min)
+        self.sigma_min_ = _resolve_sigma_min(sigma_spec, channels, episodes,
+                                             min(lengths))
+        self.cluster_radius_ = float(
+            DEFAULT_CLUSTER_RADIUS[self.metric] if self.cluster_radius == "auto"
+            else self.cluster_radius)
+        window = self.extrema_window
+        window = None if window is None or not np.isfinite(window) else int(window)
+
+        learnable, skipped = [], {}
+        n = len(episodes)
+        for lab in labels.classes:
+            count = sum(lab in s for s in sets)
+            if count == n or count == 0:
+                skipped[lab] = ("present in every training episode" if count == n
+                                else "present in no usable training episode")
+            else:
+                learnable.append(lab)
+        for lab, why in skipped.items():
+            warnings.warn(f"label {lab!r} cannot be learned: {why}; it is skipped",
+                          UserWarning, stacklevel=2)
+
+        result = learn_shapelets(
+            episodes, sets, learnable,
+            lengths=lengths,
+            subsets=channel_subsets(len(channels), self.max_dims),
+            p=p,
+            sigma_min=self.sigma_min_,
+            metric=self.metric,
+            threshold=self.threshold,
+            extrema_window=window,
+            cluster_radius=self.cluster_radius_,
+            random_state=rng,
+            n_jobs=self.n_jobs,
+            verbose=self.verbose,
+        )
+        shapelets = {}
+        for lab in learnable:
+            if lab not in result["best"]:
+                skipped[lab] = "no candidate separates its episodes"
+                warnings.warn(f"label {lab!r} cannot be learned: no candidate "
+                              "separates its episodes; it is skipped",
+                              UserWarning, stacklevel=2)
+                continue
+            g, k, delta, ig, q = result["best"][lab]
+            group = result["groups"][g]
+            ep = int(keep[group.episodes[k]])
+            start = int(group.starts[k])
+            shapelets[lab] = Shapelet(
+                label=lab,
+                values=np.array(group.values[k]),
+                channels=tuple(channels[c] for c in group.channels),
+                channel_indices=tuple(int(c) for c in group.channels),
+                delta=float(delta),
+                info_gain=float(ig),
+                quality=float(q),
+                source_episode=ep,
+                source_start=start,
+                source_time=float(event_time(collection.times[ep], start,
+                                             group.length)),
+            )
+        self.shapelets_ = shapelets
+        self.classes_ = np.array(sorted(shapelets), dtype=object)
+        self.skipped_labels_ = skipped
+        self.n_candidates_ = result["n_candidates"]
+        self.lengths_ = lengths
+        steps = np.concatenate([np.diff(t) for t in collection.times if t.size > 1]
+                               or [np.array([1.0 / self.sampling_rate])])
+        self.sampling_rate_ = float(1.0 / np.median(steps))
+        self.n_features_in_ = len(channels)
+        self.feature_names_in_ = np.array(channels, dtype=object)
+        self._skshapelet_version = __version__
+        return self
+
+    # ------------------------------------------------------------------ predict
+    def _map_episodes(self, func, collection, with_times=False):
+        """Apply a per-episode kernel to every episode, in parallel if asked."""
+        args = ([self.shapelets_[c] for c in self.classes_], self._norm_p(),
+                self.sigma_min_, self.metric)
+        items = (zip(collection.values, collection.times) if with_times
+                 else ((v,) for v in collection.values))
+        if self.n_jobs in (None, 1) or len(collection) < 2:
+            return [func(*item, *args) for item in items]
+        return Parallel(n_jobs=self.n_jobs, verbose=self.verbose)(
+            delayed(func)(*item, *args) for item in items)
+
+    def predict_events(self, X):
+        """Detect and classify the events of every episode (Alg. 6).
+
+        Parameters
+        ----------
+        X : list of DataFrame, list of ndarray or ndarray of shape \
+(n_episodes, n_samples, n_channels)
+
+        Returns
+        -------
+        events : ndarray of object of shape (n_episodes,)
+            For every episode a list of ``(label, time, distance)`` tuples in
+            time order: the match's middle time in seconds (from the episode's
+            index, or ``sample / sampling_rate``) and its distance.
+        """
+        collection = self._check_X(X)
+        per_episode = self._map_episodes(_episode_events, collection, with_times=True)
+        out = np.empty(len(per_episode), dtype=object)
+        for i, ev in enumerate(per_episode):
+            out[i] = ev
+        return out
+
+    def predict(self, X):
+        """Same as :meth:`predict_events`, so Pipelines and scorers work unchanged.
+
+        Parameters
+        ----------
+        X : list of DataFrame, list of ndarray or 3-D ndarray
+
+        Returns
+        -------
+        events : ndarray of object of shape (n_episodes,)
+        """
+        return self.predict_events(X)
+
+    def predict_labels(self, X):
+        """The set of labels detected anywhere in every episode (bag level).
+
+        Parameters
+        ----------
+        X : list of DataFrame, list of ndarray or 3-D ndarray
+
+        Returns
+        -------
+        label_sets : ndarray of object of shape (n_episodes,)
+            A frozenset of labels per episode.
+        """
+        events = self.predict_events(X)
+        out = np.empty(len(events), dtype=object)
+        for i, ev in enumerate(events):
+            out[i] = frozenset(e[0] for e in ev)
+        return out
+
+    def transform(self, X):
+        """Shapelet transform: best match distance of every learned shapelet.
+
+        Parameters
+        ----------
+        X : list of DataFrame, list of ndarray or 3-D ndarray
+
+        Returns
+        -------
+        distances : ndarray of shape (n_episodes, n_classes)
+            Column ``j`` is the best match distance (Def. 16) of the shapelet of
+            ``classes_[j]``; 2.0 (the largest possible distance) for an episode
+            shorter than the shapelet.
+        """
+        collection = self._check_X(X)
+        rows = self._map_episodes(_episode_bmd, collection)
+        return np.asarray(rows, dtype=np.float64).reshape(len(collection),
+                                                          len(self.classes_))
+
+    def get_feature_names_out(self, input_features=None):
+        """Names of the :meth:`transform` columns: ``bmd_<label>``.
+
+        Parameters
+        ----------
+        input_features : None
+            Ignored.
+
+        Returns
+        -------
+        names : ndarray of str
+        """
+        check_is_fitted(self, "shapelets_")
+        return np.array([f"bmd_{c}" for c in self.classes_], dtype=object)
+
+    def score(self, X, y):
+        """Macro event F1 with a 2 s tolerance (thesis §4.1, Alg. 7).
+
+        Parameters
+        ----------
+        X : list of DataFrame, list of ndarray or 3-D ndarray
+        y : sequence of lists of (label, time) events
+            Timed labels (thesis Def. 6).
+
+        Returns
+        -------
+        score : float
+        """
+        from .metrics import event_precision_recall_fscore
+
+        collection = self._check_X(X)
+        labels = check_labels(y, len(collection), require_times=True)
+        y_pred = self.predict_events(X)
+        return float(event_precision_recall_fscore(
+            list(labels.events), y_pred, dt_max=DEFAULT_DT_MAX, average="macro")[2])
+
+    def stream(self, **kwargs):
+        """An :class:`OnlineEventDetector` that runs this detector sample by sample.
+
+        Parameters
+        ----------
+        **kwargs
+            Passed to :class:`OnlineEventDetector`.
+
+        Returns
+        -------
+        online : OnlineEventDetector
+        """
+        from ._online import OnlineEventDetector
+
+        check_is_fitted(self, "shapelets_")
+        return OnlineEventDetector(self, **kwargs)
+
+    # ------------------------------------------------------------- persistence
+    def __setstate__(self, state):
+        version = state.get("_skshapelet_version")
+        if version is not None and version != __version__:
+            warnings.warn(
+                f"this model was saved with skshapelet {version} and is loaded "
+                f"with {__version__}; it may predict differently",
+                UserWarning, stacklevel=2)
+        super().__setstate__(state)
+
+    def __sklearn_tags__(self):
+        tags = super().__sklearn_tags__()
+        tags.input_tags.two_d_array = False
+        tags.input_tags.three_d_array = True
+        tags.target_tags.required = True
+        tags.non_deterministic = False
+        return tags
+

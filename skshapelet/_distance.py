@@ -1,0 +1,266 @@
+"""Distance kernels on n_p-normalised subsequences (thesis §3.4.2, Def. 15-16).
+
+Three metric / normalisation pairs of thesis §3.4.2.2:
+
+- ``"manhattan"``: n1-normalisation with the manhattan (L1) distance;
+- ``"euclidean"``: n2-normalisation with the euclidean distance;
+- ``"angular"``: n2-normalisation with the angular distance ``1 - x.y`` (Eq. 3.7,
+  Eq. 3.24-3.26), 0 when both vectors are zero and 1 when exactly one is.
+
+The distance between two multidimensional subsequences is the mean of the
+per-channel distances over the shapelet's channels (Eq. 3.8). With matching
+normalisation every per-channel distance is at most 2 (Theorem 1), hence so is
+the mean.
+
+Two families of kernels live here:
+
+- batch kernels for learning (:func:`channel_distances`, :func:`group_distances`,
+  :func:`best_match_distances`) that reduce euclidean and angular distances to
+  dot products computed as matrix products (BLAS) over all windows and
+  candidates of one length at once;
+- the detection kernel :func:`distance_profile`, which computes every window's
+  distance row by row (no BLAS), so that a window's distance is bitwise the same
+  whether it is computed in a batch over a whole recording or alone in a stream.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial.distance import cdist
+
+from ._normalize import np_normalize
+
+__all__ = [
+    "METRICS",
+    "METRIC_P",
+    "channel_distances",
+    "group_distances",
+    "best_match_distances",
+    "distance_profile",
+    "normalized_channel_windows",
+]
+
+METRICS = ("euclidean", "manhattan", "angular")
+
+#: The norm order of the normalisation that matches each metric (Theorem 1).
+METRIC_P = {"euclidean": 2, "manhattan": 1, "angular": 2}
+
+
+def _from_dots(dot, sq_a, sq_b, metric):
+    """Per-channel distance from dot products and squared norms, in place."""
+    out = dot
+    if metric == "euclidean":
+        out *= -2.0
+        out += sq_a[:, None]
+        out += sq_b[None, :]
+        np.maximum(out, 0.0, out=out)
+        return np.sqrt(out, out=out)
+    # angular, Eq. 3.24 with the zero-vector cases of Eq. 3.26
+    inv_a = np.divide(1.0, np.sqrt(sq_a), out=np.zeros_like(sq_a), where=sq_a > 0)
+    inv_b = np.divide(1.0, np.sqrt(sq_b), out=np.zeros_like(sq_b), where=sq_b > 0)
+    out *= inv_a[:, None]
+    out *= inv_b[None, :]
+    np.subtract(1.0, out, out=out)
+    zero_a = sq_a == 0
+    zero_b = sq_b == 0
+    if zero_a.any() and zero_b.any():
+        out[np.ix_(zero_a, zero_b)] = 0.0
+    return np.clip(out, 0.0, 2.0, out=out)
+
+
+def channel_distances(a: np.ndarray, b: np.ndarray, metric: str,
+                      dtype=np.float64) -> np.ndarray:
+    """Distances between two sets of normalised one-channel subsequences.
+
+    Parameters
+    ----------
+    a : ndarray of shape (n, length)
+    b : ndarray of shape (m, length)
+    metric : {"euclidean", "manhattan", "angular"}
+    dtype : numpy dtype, default=float64
+        Precision of the computation (learning uses float32 for speed).
+
+    Returns
+    -------
+    distances : ndarray of shape (n, m)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> a = np.array([[0.0, 0.0], [-0.5**0.5, 0.5**0.5]])
+    >>> np.round(channel_distances(a, a, "euclidean"), 6)
+    array([[0., 1.],
+           [1., 0.]])
+    >>> channel_distances(a, a, "angular")
+    array([[0., 1.],
+           [1., 0.]])
+    """
+    a = np.ascontiguousarray(a, dtype=dtype)
+    b = np.ascontiguousarray(b, dtype=dtype)
+    if metric == "manhattan":
+        return cdist(a, b, "cityblock").astype(dtype, copy=False)
+    dot = a @ b.T
+    return _from_dots(dot, np.einsum("ij,ij->i", a, a), np.einsum("ij,ij->i", b, b),
+                      metric)
+
+
+def group_distances(a: np.ndarray, b: np.ndarray, metric: str) -> np.ndarray:
+    """Mean per-channel distances between two sets of multidimensional subsequences.
+
+    Parameters
+    ----------
+    a : ndarray of shape (n, length, n_dims)
+    b : ndarray of shape (m, length, n_dims)
+    metric : {"euclidean", "manhattan", "angular"}
+
+    Returns
+    -------
+    distances : ndarray of shape (n, m)
+        ``mean_x dist(a[:, :, x], b[:, :, x])`` (Eq. 3.8 without the minimum).
+    """
+    n_dims = a.shape[2]
+    if metric == "manhattan":
+        # L1 is additive over channels: one cityblock call on the flattened rows.
+        flat_a = np.ascontiguousarray(a.reshape(a.shape[0], -1))
+        flat_b = np.ascontiguousarray(b.reshape(b.shape[0], -1))
+        return cdist(flat_a, flat_b, "cityblock") / n_dims
+    total = np.zeros((a.shape[0], b.shape[0]))
+    for x in range(n_dims):
+        total += channel_distances(a[:, :, x], b[:, :, x], metric)
+    total /= n_dims
+    return total
+
+
+def normalized_channel_windows(episodes, channel, length, p, sigma_min):
+    """Normalised windows of one channel of several episodes, stacked.
+
+    Parameters
+    ----------
+    episodes : sequence of ndarray of shape (n_samples_i, n_channels)
+    channel : int
+    length : int
+    p : float
+    sigma_min : float
+
+    Returns
+    -------
+    windows : ndarray of shape (sum_i (n_samples_i - length + 1), length)
+    """
+    from numpy.lib.stride_tricks import sliding_window_view
+
+    parts = [sliding_window_view(v[:, channel], length) for v in episodes]
+    raw = np.concatenate(parts, axis=0) if len(parts) > 1 else parts[0]
+    return np_normalize(raw, p, sigma_min)
+
+
+def best_match_distances(episodes, groups, length, p, sigma_min, metric,
+                         dtype=np.float32):
+    """Best match distances (Def. 16) of many shapelets of one length.
+
+    Parameters
+    ----------
+    episodes : sequence of ndarray of shape (n_samples_i, n_channels)
+        Raw episodes, each at least ``length`` samples long.
+    groups : sequence of (channels, centers)
+        ``channels`` is a tuple of channel indices, ``centers`` an array
+        ``(n_centers, length, len(channels))`` of normalised shapelets.
+    length : int
+    p : float
+        Normalisation order.
+    sigma_min : ndarray of shape (n_channels,)
+    metric : {"euclidean", "manhattan", "angular"}
+    dtype : numpy dtype, default=float32
+        Precision of the distance matrices; float32 halves memory traffic and
+        its ~1e-6 error is far below any threshold's resolution.
+
+    Returns
+    -------
+    bmd : list of ndarray of shape (n_episodes, n_centers)
+        One matrix per group, ``bmd[g][i, k] = BMD(centers_k, episode_i)``.
+    """
+    n_windows = np.array([len(v) - length + 1 for v in episodes])
+    seg_starts = np.concatenate([[0], np.cumsum(n_windows)[:-1]])
+    total = [np.zeros((int(n_windows.sum()), len(c)), dtype=dtype) for _, c in groups]
+    used = sorted({x for chans, _ in groups for x in chans})
+    for x in used:
+        members = [(g, j) for g, (chans, _) in enumerate(groups) for j, c in
+                   enumerate(chans) if c == x]
+        stack = np.concatenate([groups[g][1][:, :, j] for g, j in members], axis=0)
+        windows = normalized_channel_windows(episodes, x, length, p, sigma_min[x])
+        dist = channel_distances(windows, stack, metric, dtype=dtype)
+        col = 0
+        for g, _ in members:
+            k = len(groups[g][1])
+            total[g] += dist[:, col:col + k]
+            col += k
+    out = []
+    for (chans, _), acc in zip(groups, total):
+        acc /= len(chans)
+        out.append(np.minimum.reduceat(acc, seg_starts, axis=0))
+    return out
+
+
+def distance_profile(values, channels, shapelet, p, sigma_min, metric):
+    """Distance of a shapelet to every window of one recording (Alg. 6, line 3).
+
+    Row-by-row arithmetic without BLAS, so that each window's value is the same
+    bitwise in a batch and in a one-window stream update.
+
+    Parameters
+    ----------
+    values : ndarray of shape (n_samples, n_channels)
+        Raw samples.
+    channels : sequence of int
+        The shapelet's channel indices into ``values``.
+    shapelet : ndarray of shape (length, n_dims)
+        The normalised shapelet.
+    p : float
+        Normalisation order.
+    sigma_min : ndarray of shape (n_dims,)
+        Noise floor of the shapelet's channels.
+    metric : {"euclidean", "manhattan", "angular"}
+
+    Returns
+    -------
+    distances : ndarray of shape (n_samples - length + 1,)
+        Empty when the recording is shorter than the shapelet.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.sin(np.linspace(0, 6, 40))[:, None]
+    >>> from skshapelet._normalize import np_normalize
+    >>> s = np_normalize(t[None, 10:20], 2, 0.0)[0]
+    >>> d = distance_profile(t, [0], s, 2, np.zeros(1), "euclidean")
+    >>> int(np.argmin(d)), bool(d[10] < 1e-7)
+    (10, True)
+    """
+    from numpy.lib.stride_tricks import sliding_window_view
+
+    length, n_dims = shapelet.shape
+    n = values.shape[0] - length + 1
+    if n <= 0:
+        return np.empty(0)
+    total = np.zeros(n)
+    for j, x in enumerate(channels):
+        w = np_normalize(sliding_window_view(values[:, x], length), p, sigma_min[j])
+        s = shapelet[:, j]
+        if metric == "manhattan":
+            d = np.abs(w - s).sum(axis=1)
+        elif metric == "euclidean":
+            diff = w - s
+            d = np.sqrt(np.einsum("ij,ij->i", diff, diff))
+        else:
+            dot = np.einsum("ij,j->i", w, s)
+            nw = np.sqrt(np.einsum("ij,ij->i", w, w))
+            ns = float(np.sqrt(s @ s))
+            denom = nw * ns
+            d = np.ones(n)
+            np.subtract(1.0, np.divide(dot, denom, out=np.zeros(n), where=denom > 0),
+                        out=d, where=denom > 0)
+            if ns == 0:
+                d[nw == 0] = 0.0
+            np.clip(d, 0.0, 2.0, out=d)
+        total += d
+    total /= n_dims
+    return total

@@ -1,0 +1,307 @@
+"""Shapelet discovery from weakly labelled episodes (thesis Alg. 1 and 4).
+
+Numpy/joblib only: the estimator in ``_detector.py`` validates input, resolves
+parameters and calls :func:`learn_shapelets` on clean arrays.
+
+Work is organised so that the expensive parts are matrix products:
+
+1. candidates (Alg. 4 steps 1-2) and their clustering (Alg. 5) run per
+   (length, channel subset) group, in parallel over groups;
+2. best match distances of every cluster centre of one length to every
+   episode are computed per channel as one matrix product of all normalised
+   windows of a block of episodes with all centres using that channel
+   (parallel over episode blocks, memory bounded by the block size);
+3. thresholds and information gains are vectorised over candidates; the KDE
+   method evaluates candidates in decreasing order of their best achievable
+   gain (the max-IG gain bounds any threshold's gain) and stops once no
+   remaining candidate can win, which gives exactly the result of Alg. 1's
+   exhaustive loop.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from itertools import combinations
+
+import numpy as np
+from joblib import Parallel, delayed
+
+from ._clustering import radius_clustering
+from ._distance import best_match_distances
+from ._extrema import episode_extrema
+from ._normalize import np_normalize
+from ._threshold import (
+    fixed_thresholds,
+    kde_threshold,
+    max_ig_thresholds,
+)
+
+__all__ = ["candidate_lengths", "channel_subsets", "learn_shapelets", "Candidates"]
+
+#: Upper bound on the floats of one block of the best-match-distance matrices.
+BLOCK_FLOATS = 2_000_000
+
+
+def candidate_lengths(max_length: int, n_lengths: int) -> list[int]:
+    """Shapelet lengths of Eq. 3.14: ``floor(max_length * i / n_lengths)``.
+
+    Examples
+    --------
+    >>> candidate_lengths(50, 3)
+    [16, 33, 50]
+    >>> candidate_lengths(5, 4)
+    [2, 3, 5]
+    """
+    lengths = {int(max_length * i // n_lengths) for i in range(1, n_lengths + 1)}
+    return sorted(v for v in lengths if v >= 2)
+
+
+def channel_subsets(n_channels: int, max_dims: int) -> list[tuple[int, ...]]:
+    """Non-empty channel subsets of at most ``max_dims`` channels (Alg. 1, l. 5).
+
+    Examples
+    --------
+    >>> channel_subsets(3, 2)
+    [(0,), (1,), (2,), (0, 1), (0, 2), (1, 2)]
+    """
+    return [c for k in range(1, min(max_dims, n_channels) + 1)
+            for c in combinations(range(n_channels), k)]
+
+
+@dataclass
+class Candidates:
+    """Cluster centres of one (length, channel subset) group."""
+
+    length: int
+    channels: tuple
+    values: np.ndarray  # (n, length, n_dims)
+    episodes: np.ndarray  # source episode of each centre
+    starts: np.ndarray  # source offset of each centre
+    n_windows: int
+    n_extrema: int
+    n_nonzero: int
+
+
+@dataclass
+class _LengthCandidates:
+    """Normalised windows at the extrema of every channel, for one length."""
+
+    episodes: np.ndarray  # (n,) source episode
+    starts: np.ndarray  # (n,) window start
+    values: np.ndarray  # (n, length, n_channels) normalised windows
+    found_by: np.ndarray  # (n, n_channels) bool: extremum of that channel
+    n_windows: int
+
+
+def _length_candidates(episodes, extrema, length, p, sigma_min):
+    """Alg. 4 step 1 for every channel at once: windows centred on extrema."""
+    eps, starts, chans = [], [], []
+    for i, (v, ext) in enumerate(zip(episodes, extrema)):
+        for x, pos in enumerate(ext):
+            eps.append(np.full(pos.size, i))
+            starts.append(np.clip(pos - length // 2, 0, len(v) - length))
+            chans.append(np.full(pos.size, x))
+    eps, starts, chans = (np.concatenate(a).astype(np.intp)
+                          for a in (eps, starts, chans))
+    n_channels = episodes[0].shape[1]
+    offsets = np.concatenate([[0], np.cumsum([len(v) for v in episodes])])
+    key = offsets[eps] + starts  # position in the concatenated episodes
+    uniq, inverse = np.unique(key, return_inverse=True)
+    found_by = np.zeros((uniq.size, n_channels), dtype=bool)
+    found_by[inverse, chans] = True
+    first = np.zeros(uniq.size, dtype=np.intp)
+    first[inverse[::-1]] = np.arange(key.size)[::-1]
+    allv = np.concatenate(episodes, axis=0)
+    windows = allv[uniq[:, None] + np.arange(length)]
+    return _LengthCandidates(
+        episodes=eps[first], starts=starts[first],
+        values=np_normalize(windows, p, sigma_min), found_by=found_by,
+        n_windows=int(sum(len(v) - length + 1 for v in episodes)))
+
+
+def _cluster_group(values, radius, metric, seed):
+    if radius > 0 and len(values):
+        return radius_clustering(values, radius, metric, np.random.RandomState(seed))
+    return np.arange(len(values))
+
+
+def _blocks(lengths_windows, n_cols):
+    """Split episodes into consecutive blocks of bounded matrix size."""
+    limit = max(1, BLOCK_FLOATS // max(1, n_cols))
+    blocks, start, acc = [], 0, 0
+    for i, w in enumerate(lengths_windows):
+        if acc and acc + w > limit:
+            blocks.append((start, i))
+            start, acc = i, 0
+        acc += w
+    blocks.append((start, len(lengths_windows)))
+    return blocks
+
+
+def _bmd_block(episodes, groups, length, p, sigma_min, metric):
+    return best_match_distances(episodes, groups, length, p, sigma_min, metric)
+
+
+def _all_bmd(episodes, cand_groups, p, sigma_min, metric, parallel):
+    """Best match distances of every centre to every episode, (n_centres, n_ep)."""
+    by_length = {}
+    for g, c in enumerate(cand_groups):
+        if len(c.values):
+            by_length.setdefault(c.length, []).append(g)
+    columns = [None] * len(cand_groups)
+    for length, members in by_length.items():
+        groups = [(cand_groups[g].channels, cand_groups[g].values) for g in members]
+        n_cols = sum(len(v) for _, v in groups) + length * 2
+        blocks = _blocks([len(v) - length + 1 for v in episodes], n_cols)
+        results = parallel(
+            delayed(_bmd_block)(episodes[a:b], groups, length, p, sigma_min, metric)
+            for a, b in blocks
+        )
+        for j, g in enumerate(members):
+            columns[g] = np.concatenate([r[j] for r in results], axis=0).T
+    n_ep = len(episodes)
+    return np.concatenate(
+        [c if c is not None else np.empty((0, n_ep)) for c in columns], axis=0
+    )
+
+
+def _select(bmd, possible, y, threshold, kde_order_bound):
+    """Best candidate for one label: Alg. 1's selection rule.
+
+    Returns the index, delta, ig and q of the first candidate (in candidate
+    order) with the lexicographically largest ``(ig, q)`` among those that beat
+    the initial ``(0, 0)``; None when no candidate does.
+    """
+    idx = np.flatnonzero(possible)
+    if idx.size == 0:
+        return None
+    d = bmd[idx]
+    if threshold == "max_ig":
+        deltas, igs, qs = max_ig_thresholds(d, y)
+    elif threshold == "kde":
+        return _select_kde(d, idx, y, kde_order_bound)
+    else:
+        deltas, igs, qs = fixed_thresholds(d, y, float(threshold))
+    ok = (igs > 0) | ((igs == 0) & (qs > 0))
+    if not ok.any():
+        return None
+    # lexicographic max of (ig, q), first in candidate order on ties
+    order = np.lexsort((np.arange(idx.size), -qs, -igs))
+    best = order[0]
+    return int(idx[best]), float(deltas[best]), float(igs[best]), float(qs[best])
+
+
+def _select_kde(d, idx, y, kde_order_bound):
+    bound = max_ig_thresholds(d, y)[1] if kde_order_bound else np.ones(len(d))
+    best = None  # (ig, q, position)
+    for pos in np.lexsort((np.arange(len(d)), -bound)):
+        if best is not None and bound[pos] < best[0]:
+            break
+        delta, ig, q = kde_threshold(d[pos], y)
+        if not (ig > 0 or (ig == 0 and q > 0)):
+            continue
+        key = (ig, q, -pos)
+        if best is None or key > (best[0], best[1], -best[2]):
+            best = (ig, q, pos, delta)
+    if best is None:
+        return None
+    ig, q, pos, delta = best
+    return int(idx[pos]), float(delta), float(ig), float(q)
+
+
+def learn_shapelets(
+    episodes,
+    label_sets,
+    labels,
+    *,
+    lengths,
+    subsets,
+    p,
+    sigma_min,
+    metric,
+    threshold,
+    extrema_window,
+    cluster_radius,
+    random_state,
+    n_jobs=None,
+    verbose=0,
+):
+    """Alg. 1: the best shapelet and its threshold for every label.
+
+    Parameters
+    ----------
+    episodes : list of ndarray of shape (n_samples_i, n_channels)
+        Training episodes, each at least ``max(lengths)`` samples long.
+    label_sets : list of frozenset
+        Weak labels of every episode.
+    labels : list of str
+        Labels to learn (each in some but not all episodes).
+    lengths : list of int
+    subsets : list of tuple of int
+    p : float
+    sigma_min : ndarray of shape (n_channels,)
+    metric : str
+    threshold : "kde", "max_ig" or float
+    extrema_window : int or None
+    cluster_radius : float
+    random_state : numpy.random.RandomState
+    n_jobs : int or None
+    verbose : int
+
+    Returns
+    -------
+    result : dict
+        ``best`` maps label to ``(candidate_group, index, delta, ig, q)``;
+        ``groups`` is the list of :class:`Candidates`; ``n_candidates`` the
+        counts after each pruning stage.
+    """
+    extrema = [episode_extrema(v, extrema_window) for v in episodes]
+    parallel = Parallel(n_jobs=n_jobs, verbose=verbose)
+    cand_groups = []
+    for length in lengths:
+        lc = _length_candidates(episodes, extrema, length, p, sigma_min)
+        for subset in subsets:
+            chans = list(subset)
+            mask = lc.found_by[:, chans].any(axis=1)
+            values = lc.values[mask][:, :, chans]
+            nonzero = np.any(values != 0, axis=(1, 2))  # Alg. 4 step 2
+            cand_groups.append(Candidates(
+                length, tuple(subset), values[nonzero],
+                lc.episodes[mask][nonzero], lc.starts[mask][nonzero],
+                lc.n_windows, int(mask.sum()), int(nonzero.sum())))
+        del lc
+    # Alg. 4 step 3 / Alg. 5, one seed per group drawn up front so that the
+    # result does not depend on n_jobs
+    seeds = random_state.randint(np.iinfo(np.int32).max, size=len(cand_groups))
+    keeps = parallel(
+        delayed(_cluster_group)(c.values, cluster_radius, metric, seed)
+        for c, seed in zip(cand_groups, seeds)
+    )
+    for c, keep in zip(cand_groups, keeps):
+        c.values, c.episodes, c.starts = (c.values[keep], c.episodes[keep],
+                                          c.starts[keep])
+    bmd = _all_bmd(episodes, cand_groups, p, sigma_min, metric, parallel)
+    owner = np.concatenate([np.full(len(c.values), g)
+                            for g, c in enumerate(cand_groups)]).astype(np.intp)
+    local = np.concatenate([np.arange(len(c.values)) for c in cand_groups]
+                           ).astype(np.intp)
+    # Alg. 4, last line: the labels a centre can explain are those of the
+    # episodes it matches within the cluster radius.
+    membership = np.array([[lab in s for s in label_sets] for lab in labels],
+                          dtype=bool).reshape(len(labels), len(episodes))
+    close = bmd <= cluster_radius if cluster_radius > 0 else np.ones_like(bmd, bool)
+    best = {}
+    for j, lab in enumerate(labels):
+        y = membership[j]
+        possible = (close & y[None, :]).any(axis=1)
+        sel = _select(bmd, possible, y, threshold, kde_order_bound=True)
+        if sel is not None:
+            k, delta, ig, q = sel
+            best[lab] = (int(owner[k]), int(local[k]), delta, ig, q)
+    n_candidates = {
+        "windows": int(sum(c.n_windows for c in cand_groups)),
+        "extrema": int(sum(c.n_extrema for c in cand_groups)),
+        "nonzero": int(sum(c.n_nonzero for c in cand_groups)),
+        "clusters": int(sum(len(c.values) for c in cand_groups)),
+    }
+    return {"best": best, "groups": cand_groups, "n_candidates": n_candidates}

@@ -1,0 +1,163 @@
+"""n_p normalisation of subsequences (thesis Def. 14, Eq. 3.6) and window views.
+
+Pure numpy kernels; the public wrapper is :class:`skshapelet.NpNormalizer`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.lib.stride_tricks import sliding_window_view
+
+__all__ = [
+    "np_normalize",
+    "window_view",
+    "sliding_normalized_windows",
+    "estimate_noise_floor",
+]
+
+
+def np_normalize(windows: np.ndarray, p: float, sigma_min) -> np.ndarray:
+    """n_p-normalise every channel of every window (Eq. 3.6).
+
+    ``(w - mean(w)) / ||w - mean(w)||_p`` where the window's standard deviation
+    (population, Def. 9) is at least ``sigma_min`` of its channel, the zero vector
+    elsewhere (thesis §3.4.2: quiet windows become the zero vector instead of
+    amplified noise). A window with zero spread is always the zero vector, even
+    with ``sigma_min=0``.
+
+    Every window is processed on its own (reductions run along the window axis
+    only), so a window's result does not depend on which other windows are in
+    the batch; the online detector relies on this to reproduce batch results
+    exactly.
+
+    Parameters
+    ----------
+    windows : ndarray of shape (n_windows, length, n_channels) or (n_windows, length)
+        Raw subsequences.
+    p : float
+        Order of the norm, 1 or 2 in the thesis.
+    sigma_min : float or ndarray of shape (n_channels,)
+        Noise floor of each channel.
+
+    Returns
+    -------
+    normalized : ndarray of the same shape, float64
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> w = np.array([[1.0, 2.0, 3.0], [5.0, 5.0, 5.1]])
+    >>> np.round(np_normalize(w, 2, 0.2), 3)
+    array([[-0.707,  0.   ,  0.707],
+           [ 0.   ,  0.   ,  0.   ]])
+    """
+    w = np.asarray(windows, dtype=np.float64)
+    squeeze = w.ndim == 2
+    if squeeze:
+        w = w[:, :, None]
+    # (n_windows, n_channels, length): reduce along the contiguous last axis.
+    w = np.ascontiguousarray(np.moveaxis(w, 1, 2))
+    length = w.shape[-1]
+    centred = w - w.mean(axis=-1, keepdims=True)
+    sumsq = np.einsum("ijk,ijk->ij", centred, centred)
+    std = np.sqrt(sumsq / length)
+    if p == 2:
+        norm = np.sqrt(sumsq)
+    elif p == 1:
+        norm = np.abs(centred).sum(axis=-1)
+    else:
+        norm = (np.abs(centred) ** p).sum(axis=-1) ** (1.0 / p)
+    sigma = np.broadcast_to(np.asarray(sigma_min, dtype=np.float64), std.shape[-1:])
+    keep = (std >= sigma) & (norm > 0)
+    scale = np.divide(1.0, norm, out=np.zeros_like(norm), where=keep)
+    out = centred * scale[..., None]
+    out += 0.0  # zero vectors as +0.0, not -0.0
+    out = np.moveaxis(out, 2, 1)
+    return np.ascontiguousarray(out[:, :, 0] if squeeze else out)
+
+
+def window_view(values: np.ndarray, length: int) -> np.ndarray:
+    """All windows of ``length`` samples of one episode, as a read-only view.
+
+    Parameters
+    ----------
+    values : ndarray of shape (n_samples, n_channels)
+    length : int
+
+    Returns
+    -------
+    windows : ndarray of shape (n_samples - length + 1, length, n_channels)
+
+    Examples
+    --------
+    >>> window_view(np.arange(8.0).reshape(4, 2), 3).shape
+    (2, 3, 2)
+    """
+    return np.moveaxis(sliding_window_view(values, length, axis=0), 2, 1)
+
+
+def sliding_normalized_windows(values, length, p, sigma_min):
+    """n_p-normalised windows of one episode (all channels).
+
+    Parameters
+    ----------
+    values : ndarray of shape (n_samples, n_channels)
+    length : int
+    p : float
+    sigma_min : ndarray of shape (n_channels,)
+
+    Returns
+    -------
+    normalized : ndarray of shape (n_samples - length + 1, length, n_channels)
+    """
+    return np_normalize(window_view(values, length), p, sigma_min)
+
+
+#: ``sigma_min="auto"``: multiple of the quiet-window standard deviation.
+AUTO_SIGMA_FACTOR = 3.0
+#: ``sigma_min="auto"``: quantile of window standard deviations taken as "quiet".
+AUTO_SIGMA_QUANTILE = 0.10
+
+
+def estimate_noise_floor(episodes, channel: int, length: int) -> float:
+    """Noise floor of one channel for ``sigma_min="auto"`` (thesis §3.4.2).
+
+    The thesis estimates sigma_min as the standard deviation of short windows
+    of contact-free motion. Without knowing which samples are contact-free, the
+    quietest windows stand in for them: the 10 % quantile of the (positive)
+    standard deviations of all windows of ``length`` samples, times 3, so that
+    windows of pure noise become the zero vector with a wide margin (for white
+    noise of std s and 16-sample windows this gives about 2.2 s, above the 99 %
+    quantile of the noise windows' std, about 1.4 s).
+
+    Parameters
+    ----------
+    episodes : sequence of ndarray of shape (n_samples_i, n_channels)
+    channel : int
+    length : int
+        Window length, the shortest shapelet length.
+
+    Returns
+    -------
+    sigma : float
+        0.0 for a channel that never varies.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> rng = np.random.RandomState(0)
+    >>> noise = [rng.normal(0, 0.1, (500, 1)) for _ in range(4)]
+    >>> 0.15 < estimate_noise_floor(noise, 0, 16) < 0.3
+    True
+    """
+    stds = []
+    for v in episodes:
+        if len(v) >= length:
+            stds.append(sliding_window_view(v[:, channel], length).std(axis=1))
+    if not stds:
+        return 0.0
+    stds = np.concatenate(stds)
+    stds = stds[stds > 0]
+    if stds.size == 0:
+        return 0.0
+    return float(AUTO_SIGMA_FACTOR * np.quantile(stds, AUTO_SIGMA_QUANTILE))

@@ -1,0 +1,310 @@
+"""Separation thresholds and split quality (thesis §3.4.3, Alg. 2-3, Def. 17-18).
+
+Every function takes best match distances ``d`` of training episodes to one
+shapelet candidate (or a matrix of them, one row per candidate) and the binary
+labels ``y`` of the weak split D_binary (True: the episode has the label). The
+split at ``delta`` puts ``d < delta`` on the "has the event" side, as detection
+does (an event needs a distance strictly below delta).
+
+Information gains are rounded to 12 decimals so that splits whose gains are
+equal in exact arithmetic compare equal (the tie-breaks of Alg. 1 and 2 then do
+not depend on floating-point noise).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.optimize import brentq
+from scipy.stats import gaussian_kde
+
+__all__ = [
+    "binary_entropy",
+    "information_gain",
+    "separation_quality",
+    "fixed_thresholds",
+    "max_ig_thresholds",
+    "sorted_splits",
+    "kde_threshold",
+    "KDE_DEGENERATE_STD",
+    "KDE_GRID_SIZE",
+]
+
+#: Standard deviation of the narrow Gaussian that replaces the KDE of a class
+#: whose distances are all equal (thesis §3.4.3.2, e.g. all exactly 1).
+KDE_DEGENERATE_STD = 1e-3
+
+#: Grid points on which the class densities are compared before root refinement.
+KDE_GRID_SIZE = 256
+
+_IG_DECIMALS = 12
+
+
+def binary_entropy(n_pos, n):
+    """Entropy of a two-class set with ``n_pos`` of ``n`` positives (Eq. 3.9).
+
+    Parameters
+    ----------
+    n_pos, n : array-like of int
+
+    Returns
+    -------
+    entropy : ndarray
+        0 for empty or pure sets.
+
+    Examples
+    --------
+    >>> float(binary_entropy(7, 14)), float(binary_entropy(0, 5))
+    (1.0, 0.0)
+    """
+    n_pos = np.asarray(n_pos, dtype=np.float64)
+    n = np.asarray(n, dtype=np.float64)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        p = np.where(n > 0, n_pos / np.where(n > 0, n, 1.0), 0.0)
+        q = 1.0 - p
+        h = -(np.where(p > 0, p * np.log2(np.where(p > 0, p, 1.0)), 0.0)
+              + np.where(q > 0, q * np.log2(np.where(q > 0, q, 1.0)), 0.0))
+    return h
+
+
+def _gain(n_left_pos, n_left, n_pos, n):
+    """Information gain of a split from its counts (Eq. 3.10)."""
+    n_right = n - n_left
+    n_right_pos = n_pos - n_left_pos
+    ig = binary_entropy(n_pos, n) - (
+        n_left / n * binary_entropy(n_left_pos, n_left)
+        + n_right / n * binary_entropy(n_right_pos, n_right)
+    )
+    return np.round(ig, _IG_DECIMALS) + 0.0
+
+
+def information_gain(d, y, delta):
+    """Information gain of splitting ``d`` at ``delta`` (Def. 18).
+
+    Parameters
+    ----------
+    d : ndarray of shape (n,) or (n_candidates, n)
+    y : ndarray of bool of shape (n,)
+    delta : float or ndarray of shape (n_candidates,)
+
+    Returns
+    -------
+    ig : float or ndarray of shape (n_candidates,)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> d = np.array([0.1, 0.2, 0.8, 0.9])
+    >>> float(information_gain(d, np.array([1, 1, 0, 0], bool), 0.5))
+    1.0
+    """
+    d = np.asarray(d, dtype=np.float64)
+    y = np.asarray(y, dtype=bool)
+    delta = np.asarray(delta, dtype=np.float64)
+    left = d < delta[..., None] if d.ndim == 2 else d < delta
+    n = y.size
+    out = _gain((left & y).sum(axis=-1), left.sum(axis=-1), y.sum(), n)
+    return float(out) if out.ndim == 0 else out
+
+
+def separation_quality(d, y):
+    """Secondary measure of Alg. 2: ``mu(D0) - sigma(D0) - (mu(D1) + sigma(D1))``.
+
+    Parameters
+    ----------
+    d : ndarray of shape (n,) or (n_candidates, n)
+    y : ndarray of bool of shape (n,)
+
+    Returns
+    -------
+    q : float or ndarray of shape (n_candidates,)
+        Large when the class without the label lies far above the class with it.
+    """
+    d = np.asarray(d, dtype=np.float64)
+    y = np.asarray(y, dtype=bool)
+    d1 = d[..., y]
+    d0 = d[..., ~y]
+    q = d0.mean(axis=-1) - d0.std(axis=-1) - (d1.mean(axis=-1) + d1.std(axis=-1))
+    return float(q) if np.ndim(q) == 0 else q
+
+
+def fixed_thresholds(d, y, delta):
+    """Fixed-delta method (thesis §3.4.3.3) for one or many candidates.
+
+    Parameters
+    ----------
+    d : ndarray of shape (n_candidates, n)
+    y : ndarray of bool of shape (n,)
+    delta : float
+
+    Returns
+    -------
+    delta, ig, q : ndarray of shape (n_candidates,)
+        The fixed threshold, its information gain and the quality of Alg. 2.
+    """
+    d = np.atleast_2d(np.asarray(d, dtype=np.float64))
+    deltas = np.full(d.shape[0], float(delta))
+    return deltas, information_gain(d, y, deltas), separation_quality(d, y)
+
+
+def sorted_splits(d):
+    """The label-independent part of Alg. 2 for many candidates.
+
+    Parameters
+    ----------
+    d : ndarray of shape (n_candidates, n)
+
+    Returns
+    -------
+    splits : tuple of ndarray
+        ``order`` (argsort of each row), ``mids`` (midpoints of consecutive
+        sorted distances, the thresholds Alg. 2 tests) and ``n_left`` (how many
+        distances lie strictly below each midpoint).
+    """
+    d = np.atleast_2d(np.asarray(d, dtype=np.float64))
+    k, n = d.shape
+    order = np.argsort(d, axis=1, kind="stable")
+    ds = np.take_along_axis(d, order, axis=1)
+    mids = (ds[:, :-1] + ds[:, 1:]) / 2.0
+    # strictly below each midpoint: i + 1, unless the midpoint equals ds[i]
+    # (equal neighbours), then everything before the run of ds[i]
+    idx = np.arange(n)
+    new_run = np.ones((k, n), dtype=bool)
+    new_run[:, 1:] = ds[:, 1:] != ds[:, :-1]
+    run_start = np.maximum.accumulate(np.where(new_run, idx, 0), axis=1)
+    n_left = np.where(ds[:, :-1] < mids, idx[:-1] + 1, run_start[:, :-1])
+    return order, mids, n_left
+
+
+def max_ig_thresholds(d, y, splits=None):
+    """Max-IG method, Alg. 2, for many candidates at once.
+
+    Tests the midpoint between every pair of consecutive sorted distances and
+    keeps the first (smallest) one with the highest information gain; the
+    secondary measure ``q`` does not depend on delta. Exactly Alg. 2's
+    bookkeeping: with no positive gain and ``q <= 0`` it returns
+    ``(0, 0, 0)``.
+
+    Parameters
+    ----------
+    d : ndarray of shape (n_candidates, n)
+    y : ndarray of bool of shape (n,)
+    splits : tuple, optional
+        :func:`sorted_splits` of ``d``, to share the sort between labels.
+
+    Returns
+    -------
+    delta, ig, q : ndarray of shape (n_candidates,)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> d = np.array([[0.1, 0.3, 0.7, 0.9]])
+    >>> delta, ig, q = max_ig_thresholds(d, np.array([1, 1, 0, 0], bool))
+    >>> float(delta[0]), float(ig[0])
+    (0.5, 1.0)
+    """
+    d = np.atleast_2d(np.asarray(d, dtype=np.float64))
+    y = np.asarray(y, dtype=bool)
+    k, n = d.shape
+    q = np.atleast_1d(separation_quality(d, y))
+    if n < 2:
+        zeros = np.zeros(k)
+        return zeros, zeros.copy(), np.where(q > 0, q, 0.0)
+    order, mids, n_left = sorted_splits(d) if splits is None else splits
+    cum_pos = np.zeros((k, n + 1), dtype=np.intp)
+    np.cumsum(y[order], axis=1, out=cum_pos[:, 1:])
+    n_left_pos = np.take_along_axis(cum_pos, n_left, axis=1)
+    ig = _gain(n_left_pos, n_left, int(y.sum()), n)
+    best = np.argmax(ig, axis=1)
+    rows = np.arange(k)
+    best_ig = ig[rows, best]
+    best_delta = mids[rows, best]
+    none = (best_ig <= 0) & (q <= 0)
+    return (np.where(none, 0.0, best_delta), np.where(none, 0.0, best_ig),
+            np.where(none, 0.0, q))
+
+
+def _log_density(values):
+    """Log-density function of one class: Gaussian KDE (Scott's rule).
+
+    A class whose values are all equal gets a narrow Gaussian instead
+    (thesis §3.4.3.2).
+    """
+    values = np.asarray(values, dtype=np.float64)
+    if values.size < 2 or np.ptp(values) <= 1e-12:
+        mu = float(values.mean())
+        s = KDE_DEGENERATE_STD
+
+        def logpdf(x):
+            x = np.asarray(x, dtype=np.float64)
+            return -0.5 * ((x - mu) / s) ** 2 - np.log(s * np.sqrt(2 * np.pi))
+
+        return logpdf
+    return gaussian_kde(values).logpdf
+
+
+def kde_threshold(d, y, grid_size=KDE_GRID_SIZE):
+    """KDE method, Alg. 3, for one candidate.
+
+    Estimates each class's density with a Gaussian KDE, and takes as delta the
+    distance where the posterior ``P1(d) = p1 f1 / (p0 f0 + p1 f1)`` equals 0.5
+    (Eq. 3.27) with the highest information gain. The comparison
+    ``log(p1 f1) = log(p0 f0)`` is made in log space so that well separated
+    classes, whose densities underflow in the gap, still cross (the problem
+    thesis Fig. 3.9 right describes). Crossings are bracketed on a grid over the
+    observed distances and refined with Brent's method.
+
+    Parameters
+    ----------
+    d : ndarray of shape (n,)
+    y : ndarray of bool of shape (n,)
+    grid_size : int, default=256
+
+    Returns
+    -------
+    delta, ig, q : float
+        ``q = -f1(delta)`` (Alg. 3). Without a crossing the candidate cannot
+        separate the classes: ``(nan, 0.0, -inf)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> rng = np.random.RandomState(0)
+    >>> d = np.r_[rng.normal(0.2, 0.03, 30), rng.normal(0.8, 0.05, 30)]
+    >>> y = np.r_[np.ones(30, bool), np.zeros(30, bool)]
+    >>> delta, ig, q = kde_threshold(d, y)
+    >>> bool(0.3 < delta < 0.7), ig
+    (True, 1.0)
+    """
+    d = np.asarray(d, dtype=np.float64)
+    y = np.asarray(y, dtype=bool)
+    n = d.size
+    n1 = int(y.sum())
+    if n1 == 0 or n1 == n:
+        return np.nan, 0.0, -np.inf
+    logf1 = _log_density(d[y])
+    logf0 = _log_density(d[~y])
+    shift = np.log(n1) - np.log(n - n1)
+
+    def g(x):
+        return logf1(x) - logf0(x) + shift
+
+    lo, hi = float(d.min()), float(d.max())
+    if hi <= lo:
+        return np.nan, 0.0, -np.inf
+    grid = np.linspace(lo, hi, grid_size)
+    vals = g(grid)
+    roots = list(grid[vals == 0])
+    sign = np.sign(vals)
+    for i in np.flatnonzero(sign[:-1] * sign[1:] < 0):
+        a, b = float(grid[i]), float(grid[i + 1])
+        roots.append(brentq(lambda x: float(g(np.array([x]))[0]), a, b,
+                            xtol=1e-12))
+    if not roots:
+        return np.nan, 0.0, -np.inf
+    roots = np.unique(roots)
+    gains = information_gain(np.broadcast_to(d, (roots.size, n)), y, roots)
+    best = int(np.argmax(gains))
+    delta = float(roots[best])
+    q = -float(np.exp(logf1(np.array([delta]))[0]))
+    return delta, float(gains[best]), q
