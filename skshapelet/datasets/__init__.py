@@ -1,0 +1,13 @@
+"""Data sets: the simulated wiping episodes and the real HIRO snap assembly data.
+
+- :func:`make_wiping_episodes` simulates the thesis's wiping setup (thesis §3.3):
+  500 Hz sensor-frame readings with the payload's weight, or the gravity-free
+  25 Hz task-frame form the learner sees, with timed contact events.
+- :func:`load_hiro_snap_assembly` reads the real HIRO snap assembly recordings
+  (ODbL) from a folder outside the package and returns the crops of their fixed
+  evaluation protocol as episodes with timed events.
+"""
+
+from ._wiping import make_wiping_episodes
+
+__all__ = ["make_wiping_episodes"]

@@ -1,0 +1,866 @@
+"""Simulated wiping episodes: a physical model of the thesis's setup (thesis §3.3).
+
+A 6-DOF arm holds a sponge in a gripper under a wrist force/torque sensor and
+wipes a table. Every episode is simulated from a trajectory (tool position and
+sensor orientation at 500 Hz) and a set of contacts, each a force acting on the
+tool at a known contact point. The sensor reads the wrench the payload exerts on
+it about its own origin, in its own frame::
+
+    f_S   = R^T (f_contact + m (g - a)) + b_f + noise
+    tau_S = R^T tau_contact + c x (m R^T (g - a)) + b_tau + noise
+
+with ``R`` the sensor orientation (sensor frame -> world frame), ``g`` gravity,
+``a`` the tool's acceleration, ``m`` and ``c`` the payload's mass and centre of
+mass (sensor frame), ``b`` a constant sensor bias and ``tau_contact`` the sum of
+``r x f`` over the contacts, ``r`` pointing from the sensor origin to the contact
+point. The task-frame form (``raw=False``) is computed from the raw form by the
+private pipeline of this module (:func:`_raw_to_task`).
+"""
+
+from __future__ import annotations
+
+import numbers
+from fractions import Fraction
+
+import numpy as np
+import pandas as pd
+from scipy.signal import resample_poly
+from scipy.spatial.transform import Rotation
+from sklearn.utils import check_random_state
+
+from .._config import FT_CHANNELS, POS_CHANNELS, QUAT_CHANNELS
+
+__all__ = ["make_wiping_episodes"]
+
+#: Sampling rate of the raw sensor stream and of the task-frame form (Hz, §3.3.1).
+RAW_RATE = 500.0
+TASK_RATE = 25.0
+
+#: World gravity (world z up), m/s^2.
+GRAVITY = np.array([0.0, 0.0, -9.81])
+
+#: Standard deviation of the white sensor noise (N, N m).
+FORCE_NOISE = 0.1
+TORQUE_NOISE = 0.01
+_NOISE = np.repeat([FORCE_NOISE, TORQUE_NOISE], 3)
+
+#: Boundary assumption of the anti-aliased resampling: the signal is held at its
+#: first and last value, so episodes that start or end in contact (cut slide
+#: recordings) get no artificial step at their edges.
+RESAMPLE_PADTYPE = "edge"
+
+RAW_COLUMNS = FT_CHANNELS + QUAT_CHANNELS + POS_CHANNELS
+
+_E_Z = np.array([0.0, 0.0, 1.0])
+# Regularising speed of Coulomb friction (m/s) and Stribeck speed (m/s).
+_V_COULOMB = 0.002
+_V_STRIBECK = 0.01
+# Minimum gap between two events and between an event and the wipe's ends (s).
+_GAP = 1.2
+
+# Episode mix per 520 episodes: (kind, cut, count). The counts reproduce the label
+# counts of thesis Table 4.2 (wipe_start 430, wipe_end 420, force_inc/dec 30,
+# slide_left 50, slide_right 60, moveable_box 80, fixed_screw 170) as closely as
+# a physical episode mix allows; see docs/datasets.md.
+_MIX = (
+    ("contact_free", None, 35),
+    ("empty", None, 127),
+    ("screws", None, 78),
+    ("moveable_box", None, 64),
+    ("screw_and_moveable_box", None, 16),
+    ("fixed_box_left", None, 36),
+    ("fixed_box_left", "first", 14),
+    ("fixed_box_left", "second", 14),
+    ("fixed_box_right", None, 44),
+    ("fixed_box_right", "first", 16),
+    ("fixed_box_right", "second", 16),
+    ("force_inc", None, 30),
+    ("force_dec", None, 30),
+)
+
+# Share of moveable_box episodes with the unlabelled push_end confound (thesis §4.3).
+_PUSH_END_SHARE = 0.7
+
+
+def make_wiping_episodes(
+    n_episodes: int = 520,
+    *,
+    raw: bool = True,
+    random_state: int | np.random.Generator | np.random.RandomState | None = 0,
+) -> tuple[list[pd.DataFrame], list[list[tuple[str, float]]]]:
+    """Simulate wiping episodes with timed contact events (thesis §3.3).
+
+    A physically motivated stand-in for the thesis's 520 private recordings: a
+    gripper holding a sponge (about 1 kg, centre of mass a few cm off the sensor
+    axis) under a wrist F/T sensor approaches the table from above, touches down,
+    wipes in a straight line, lifts off and retreats. Speed, distance, normal
+    force, sensor orientation and the wipe direction relative to the gripper vary
+    between episodes; the orientation also drifts slowly within an episode. The
+    environments produce the ten event classes of thesis §3.3: an empty table
+    (``wipe_start``, ``wipe_end``), one to three screws (``fixed_screw``), a box
+    fixed beside the path (``slide_left_start``/``_end`` or
+    ``slide_right_start``/``_end``), a movable box in the path
+    (``moveable_box``, most of them with the unlabelled push_end confound of
+    thesis §4.3) and commanded force ramps (``force_inc``, ``force_dec``). Some
+    slide recordings are cut between their start and end event (thesis §3.3.1).
+    The physical model is described in ``docs/datasets.md``.
+
+    Parameters
+    ----------
+    n_episodes : int, default=520
+        Number of episodes. The mix of environments is that of the thesis data
+        set (label counts like thesis Table 4.2) scaled to ``n_episodes``; from
+        13 episodes on every kind of episode occurs at least once.
+    raw : bool, default=True
+        If True, return the 500 Hz sensor-frame readings including the payload's
+        weight and the sensor bias, with the columns ``fx fy fz tx ty tz`` (N,
+        N m), ``qx qy qz qw`` (scipy scalar-last quaternion rotating sensor-frame
+        vectors into the world frame; world z up) and ``px py pz`` (tool
+        position in the world frame, m). If False, return what the thesis's
+        learner saw: the same episodes with the known payload wrench and bias
+        removed (Eq. 3.11), rotated into the task frame (x along the wipe,
+        z into the table, y = z x x; Eq. 3.12-3.13) and resampled to 25 Hz,
+        columns ``fx fy fz tx ty tz``.
+    random_state : int, numpy.random.Generator, numpy.random.RandomState or None, \
+default=0
+        Seed of the simulation. The same seed gives the same episodes for both
+        values of ``raw``.
+
+    Returns
+    -------
+    X : list of pandas.DataFrame
+        One episode per item; the index is the time in seconds from 0 (float,
+        name ``"time"``, exactly ``k / 500`` or ``k / 25``). ``DataFrame.attrs``
+        holds the ground truth: ``mass`` (kg), ``center_of_mass`` (m, sensor
+        frame), ``sensor_bias`` (6 values), ``tool_center_point`` (m, sensor
+        frame), ``gravity``, ``environment``, ``cut`` (None, ``"first"`` or
+        ``"second"``), ``wipe_direction`` (unit vector, world frame),
+        ``contact_intervals`` (list of ``(start, end)`` seconds during which any
+        contact force acts), ``unlabelled_events`` (physical moments that carry
+        no label, such as ``push_end``), ``frame`` and ``sampling_rate``.
+    y : list of list of (str, float)
+        Timed labels per episode, sorted by time: the physical moment of each
+        event (first contact, impact, release; the mid point of a force ramp).
+
+    See Also
+    --------
+    load_hiro_snap_assembly : Real force/torque recordings with timed events.
+
+    Notes
+    -----
+    The sensor reads the wrench the payload exerts on it, so the weight shows as
+    ``m R^T g`` (Eq. 3.11) and a contact force enters with the direction it has
+    on the tool: the table's reaction points up (world +z), which is ``-fz`` in
+    the task frame whose z axis points into the table; friction opposes the
+    motion (``-fx`` in the task frame).
+
+    The task-frame form is computed from the raw form by exactly these steps:
+    subtract ``sensor_bias`` and the gravity wrench ``f_g = m R^T g``,
+    ``tau_g = c x f_g``; rotate force and torque with the per-sample orientation
+    ``R`` into the world frame and then into the task frame ``T_A0`` built from
+    the episode's first and last tool position projected onto the table
+    (Eq. 3.12); resample with
+    ``scipy.signal.resample_poly(x, 1, 20, axis=0, padtype="edge")``. The small
+    inertial force of the accelerating payload is not removed, as in the thesis.
+
+    References
+    ----------
+    Thesis §3.3 (experimental setup and events), §3.3.1 (data set, Eq. 3.11-3.13),
+    §4.3 (push_end), appendix A.5 (examples), Table 4.2 (label counts).
+
+    Examples
+    --------
+    >>> from skshapelet.datasets import make_wiping_episodes
+    >>> X, y = make_wiping_episodes(5, random_state=0)
+    >>> list(X[0].columns)
+    ['fx', 'fy', 'fz', 'tx', 'ty', 'tz', 'qx', 'qy', 'qz', 'qw', 'px', 'py', 'pz']
+    >>> float(X[0].index[1])
+    0.002
+    >>> X[4].attrs["environment"]
+    'screws'
+    >>> [(label, round(time, 2)) for label, time in y[4]]
+    [('wipe_start', 1.97), ('fixed_screw', 3.31), ('fixed_screw', 6.11),
+     ('wipe_end', 8.06)]
+    >>> Xt, yt = make_wiping_episodes(5, raw=False, random_state=0)
+    >>> list(Xt[0].columns), float(Xt[0].index[1])
+    (['fx', 'fy', 'fz', 'tx', 'ty', 'tz'], 0.04)
+    >>> yt == y
+    True
+    """
+    if isinstance(n_episodes, bool) or not isinstance(n_episodes, numbers.Integral):
+        raise TypeError(f"n_episodes must be an int, got {type(n_episodes).__name__}.")
+    if n_episodes < 1:
+        raise ValueError(f"n_episodes must be at least 1, got {n_episodes}.")
+    rng = _check_generator(random_state)
+    payload = _draw_payload(rng)
+    kinds = _allocate_kinds(int(n_episodes))
+    order = rng.permutation(len(kinds))
+    X, y = [], []
+    for index in order:
+        kind, cut = kinds[index]
+        frame, events = _simulate_episode(kind, cut, payload, rng)
+        if not raw:
+            frame = _raw_to_task(frame)
+        X.append(frame)
+        y.append(events)
+    return X, y
+
+
+# --------------------------------------------------------------------------
+# The shared pipeline raw (sensor frame, 500 Hz) -> task frame, 25 Hz
+# --------------------------------------------------------------------------
+
+
+def _gravity_wrench(
+    quat: np.ndarray, mass: float, center_of_mass, gravity=GRAVITY
+) -> np.ndarray:
+    """Wrench of the payload's weight in the sensor frame, Eq. 3.11.
+
+    ``f_g = m R^T g`` and ``tau_g = c x f_g`` per sample, ``R`` from ``quat``
+    (scalar-last, sensor -> world). Returns an array ``(n, 6)``.
+    """
+    force = mass * Rotation.from_quat(quat).apply(np.asarray(gravity), inverse=True)
+    torque = np.cross(np.asarray(center_of_mass, dtype=float), force)
+    return np.hstack([force, torque])
+
+
+def _remove_payload(
+    wrench: np.ndarray, quat: np.ndarray, mass: float, center_of_mass, bias
+) -> np.ndarray:
+    """Subtract the sensor bias and the payload's gravity wrench (sensor frame)."""
+    return (
+        wrench
+        - np.asarray(bias, dtype=float)
+        - _gravity_wrench(quat, mass, center_of_mass)
+    )
+
+
+def _task_frame_matrix(positions: np.ndarray) -> np.ndarray:
+    """Rotation ``T_A0`` from the world frame into the task frame, Eq. 3.12.
+
+    x along the first-to-last tool position projected onto the table plane,
+    z = (0, 0, -1) into the table, y = z x x. Rows are the task axes.
+    """
+    delta = np.asarray(positions[-1], dtype=float) - np.asarray(positions[0], float)
+    delta[2] = 0.0
+    length = np.linalg.norm(delta)
+    if length < 1e-9:
+        raise ValueError(
+            "The first and last tool positions coincide on the table plane; the "
+            "wipe direction is undefined."
+        )
+    x_axis = delta / length
+    z_axis = np.array([0.0, 0.0, -1.0])
+    y_axis = np.cross(z_axis, x_axis)
+    y_axis /= np.linalg.norm(y_axis)
+    return np.vstack([x_axis, y_axis, z_axis])
+
+
+def _to_task_frame(
+    wrench: np.ndarray, quat: np.ndarray, task_matrix: np.ndarray
+) -> np.ndarray:
+    """Rotate sensor-frame force and torque into the task frame, Eq. 3.13."""
+    rotation = Rotation.from_quat(quat)
+    force = rotation.apply(wrench[:, :3]) @ task_matrix.T
+    torque = rotation.apply(wrench[:, 3:6]) @ task_matrix.T
+    return np.hstack([force, torque])
+
+
+def _resample(values: np.ndarray, source_rate: float, target_rate: float) -> np.ndarray:
+    """Anti-aliased zero-phase polyphase resampling along the time axis."""
+    ratio = Fraction(target_rate / source_rate).limit_denominator(10_000)
+    return resample_poly(
+        values,
+        ratio.numerator,
+        ratio.denominator,
+        axis=0,
+        padtype=RESAMPLE_PADTYPE,
+    )
+
+
+def _raw_to_task(frame: pd.DataFrame, target_rate: float = TASK_RATE) -> pd.DataFrame:
+    """Turn one raw episode into its gravity-free, task-frame, 25 Hz form."""
+    attrs = frame.attrs
+    wrench = frame.loc[:, list(FT_CHANNELS)].to_numpy(dtype=float)
+    quat = frame.loc[:, list(QUAT_CHANNELS)].to_numpy(dtype=float)
+    positions = frame.loc[:, list(POS_CHANNELS)].to_numpy(dtype=float)
+    compensated = _remove_payload(
+        wrench, quat, attrs["mass"], attrs["center_of_mass"], attrs["sensor_bias"]
+    )
+    task = _to_task_frame(compensated, quat, _task_frame_matrix(positions))
+    values = _resample(task, attrs["sampling_rate"], target_rate)
+    time = pd.Index(np.arange(len(values)) / target_rate, name="time")
+    out = pd.DataFrame(values, index=time, columns=list(FT_CHANNELS))
+    out.attrs = dict(attrs, frame="task", sampling_rate=float(target_rate))
+    return out
+
+
+# --------------------------------------------------------------------------
+# Random state, payload and episode mix
+# --------------------------------------------------------------------------
+
+
+def _check_generator(random_state) -> np.random.Generator:
+    """Turn an int, None, a Generator or a RandomState into a Generator."""
+    if isinstance(random_state, np.random.Generator):
+        return random_state
+    if isinstance(random_state, numbers.Integral) and not isinstance(
+        random_state, bool
+    ):
+        if random_state < 0:
+            raise ValueError(
+                f"random_state must be a non-negative int, got {random_state}."
+            )
+        return np.random.default_rng(int(random_state))
+    if random_state is None or isinstance(random_state, np.random.RandomState):
+        state = check_random_state(random_state)
+        return np.random.default_rng(state.randint(np.iinfo(np.int32).max))
+    raise ValueError(
+        "random_state must be an int, None, a numpy Generator or a RandomState, "
+        f"got {random_state!r}."
+    )
+
+
+def _draw_payload(rng: np.random.Generator) -> dict:
+    """The robot's payload, fixed for one call: gripper, sponge and sensor."""
+    return {
+        "mass": float(rng.uniform(0.9, 1.1)),
+        "center_of_mass": np.array(
+            [
+                rng.uniform(-0.02, 0.02),
+                rng.uniform(-0.02, 0.02),
+                rng.uniform(0.03, 0.06),
+            ]
+        ),
+        # sponge bottom centre (the tool centre point) in the sensor frame
+        "tool_center_point": np.array(
+            [
+                rng.uniform(-0.005, 0.005),
+                rng.uniform(-0.005, 0.005),
+                rng.uniform(0.16, 0.2),
+            ]
+        ),
+        "sensor_bias": np.concatenate(
+            [rng.normal(0.0, 1.5, 3), rng.normal(0.0, 0.05, 3)]
+        ),
+        "sponge_half_length": float(rng.uniform(0.03, 0.045)),
+        "gripper_half_width": float(rng.uniform(0.03, 0.05)),
+    }
+
+
+def _allocate_kinds(n_episodes: int) -> list[tuple[str, str | None]]:
+    """Episode kinds in the proportions of ``_MIX`` (largest remainder)."""
+    weights = np.array([count for *_, count in _MIX], dtype=float)
+    quota = weights / weights.sum() * n_episodes
+    counts = np.floor(quota).astype(int)
+    remainder = n_episodes - counts.sum()
+    counts[np.argsort(-(quota - counts), kind="stable")[:remainder]] += 1
+    if n_episodes >= len(_MIX):
+        for i in np.flatnonzero(counts == 0):
+            counts[np.argmax(counts)] -= 1
+            counts[i] += 1
+    kinds = []
+    for (kind, cut, _), count in zip(_MIX, counts):
+        kinds.extend([(kind, cut)] * int(count))
+    return kinds
+
+
+# --------------------------------------------------------------------------
+# Signal helpers. Vectors are stored component-major, shape (3, n_samples).
+# --------------------------------------------------------------------------
+
+
+def _min_jerk(x: np.ndarray) -> np.ndarray:
+    """Minimum-jerk profile 0 -> 1 on [0, 1], clipped outside."""
+    x = np.clip(x, 0.0, 1.0)
+    return x**3 * (10.0 - 15.0 * x + 6.0 * x**2)
+
+
+def _smooth_noise(
+    t: np.ndarray, rng: np.random.Generator, low: float, high: float, n_terms: int = 4
+) -> np.ndarray:
+    """Band-limited random signal of unit standard deviation (sum of sines).
+
+    Evaluated on a 100 Hz grid and interpolated linearly (all its frequencies
+    stay below 10 Hz).
+    """
+    freq = rng.uniform(low, high, n_terms)
+    phase = rng.uniform(0.0, 2.0 * np.pi, n_terms)
+    if len(t) == 0:
+        return np.zeros(0)
+    coarse = np.arange(t[0], t[-1] + 0.02, 0.01)
+    values = np.sin(2.0 * np.pi * coarse[:, None] * freq + phase).sum(axis=1)
+    return np.interp(t, coarse, values) * np.sqrt(2.0 / n_terms)
+
+
+def _cross(a, b) -> np.ndarray:
+    """Cross product of component-major vectors ``(3, ...)`` (broadcasting)."""
+    return np.array(
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
+    )
+
+
+def _rotate(matrix: np.ndarray, vectors, inverse: bool = False) -> np.ndarray:
+    """``R v`` (or ``R^T v``) per sample; ``matrix`` is ``(3, 3, n)``."""
+    if inverse:
+        return matrix[0] * vectors[0] + matrix[1] * vectors[1] + matrix[2] * vectors[2]
+    return (
+        matrix[:, 0] * vectors[0]
+        + matrix[:, 1] * vectors[1]
+        + matrix[:, 2] * vectors[2]
+    )
+
+
+def _quat_to_matrix(quat: np.ndarray) -> np.ndarray:
+    """Rotation matrices ``(3, 3, n)`` of unit scalar-last quaternions ``(4, n)``."""
+    x, y, z, w = quat
+    xx, yy, zz = x * x, y * y, z * z
+    xy, xz, yz, xw, yw, zw = x * y, x * z, y * z, x * w, y * w, z * w
+    return 2.0 * np.array(
+        [
+            [0.5 - (yy + zz), xy - zw, xz + yw],
+            [xy + zw, 0.5 - (xx + zz), yz - xw],
+            [xz - yw, yz + xw, 0.5 - (xx + yy)],
+        ]
+    )
+
+
+def _spaced_times(
+    rng: np.random.Generator, low: float, high: float, count: int, gap: float
+) -> np.ndarray:
+    """``count`` sorted random times in [low, high], at least ``gap`` apart."""
+    room = high - low - (count - 1) * gap
+    if room < 0:  # pragma: no cover - the wipe duration is chosen to avoid this
+        raise RuntimeError("wipe too short for its events")
+    return low + np.sort(rng.uniform(0.0, room, count)) + gap * np.arange(count)
+
+
+def _crossing(t: np.ndarray, values: np.ndarray, start: int, upward: bool) -> float:
+    """Time of the first zero crossing of ``values`` at or after index ``start``.
+
+    Linear interpolation between the two samples around the crossing.
+    """
+    after = values[start:] > 0 if upward else values[start:] <= 0
+    i = start + int(np.argmax(after))
+    if i == 0:
+        return float(t[0])
+    v0, v1 = values[i - 1], values[i]
+    return float(t[i - 1] + (t[i] - t[i - 1]) * v0 / (v0 - v1))
+
+
+def _decaying_pulse(tau: np.ndarray, rise: float, decay: float) -> np.ndarray:
+    """``(1 - exp(-tau/rise)) exp(-tau/decay)`` for tau >= 0, peak 1, else 0."""
+    tau_c = np.maximum(tau, 0.0)
+    peak_at = rise * np.log1p(decay / rise)
+    peak = (1.0 - np.exp(-peak_at / rise)) * np.exp(-peak_at / decay)
+    return (1.0 - np.exp(-tau_c / rise)) * np.exp(-tau_c / decay) / peak
+
+
+def _release(t: np.ndarray, end: float, duration: float) -> np.ndarray:
+    """1 before ``end - duration``, cosine fall to 0 at ``end``, 0 after."""
+    x = np.clip((t - (end - duration)) / duration, 0.0, 1.0)
+    return 0.5 * (1.0 + np.cos(np.pi * x))
+
+
+def _ringing(tau: np.ndarray, freq: float, decay: float) -> np.ndarray:
+    """Damped sine starting at tau = 0 (0 before)."""
+    tau_c = np.maximum(tau, 0.0)
+    return np.exp(-tau_c / decay) * np.sin(2.0 * np.pi * freq * tau_c)
+
+
+# --------------------------------------------------------------------------
+# One episode
+# --------------------------------------------------------------------------
+
+
+def _simulate_episode(
+    kind: str, cut: str | None, payload: dict, rng: np.random.Generator
+) -> tuple[pd.DataFrame, list[tuple[str, float]]]:
+    """Simulate one raw episode of ``kind`` and return it with its timed labels."""
+    fs = RAW_RATE
+    dt = 1.0 / fs
+    has_box = kind in ("moveable_box", "screw_and_moveable_box")
+    side = {"fixed_box_left": 1.0, "fixed_box_right": -1.0}.get(kind)
+
+    # ---- what the wipe must make room for (seconds of motion) -------------------
+    n_screws = 0
+    if kind == "screws":
+        n_screws = int(rng.choice([1, 2, 3], p=[0.3, 0.45, 0.25]))
+    elif kind == "screw_and_moveable_box":
+        n_screws = 1
+    slide_length = ramp_time = 0.0
+    if side is not None:
+        slide_length = rng.uniform(3.0, 6.0) if cut else rng.uniform(1.5, 5.0)
+        need = 2 * _GAP + slide_length + 0.3
+    elif has_box:
+        need = 2 * _GAP + 0.8 + (2.0 if n_screws else 0.0) + 0.5
+    elif kind in ("force_inc", "force_dec"):
+        # force_inc recordings are longer on average (thesis §4.6)
+        ramp_time = (
+            rng.uniform(3.0, 7.0) if kind == "force_inc" else rng.uniform(2.0, 7.0)
+        )
+        need = ramp_time + 1.1
+    else:
+        need = 2 * _GAP + max(n_screws - 1, 0) * 1.3 + 0.5
+
+    # ---- timeline -------------------------------------------------------------
+    hold = rng.uniform(0.2, 0.8)
+    approach = rng.uniform(1.5, 3.0)
+    start_height = rng.uniform(0.04, 0.10)
+    dwell_start = rng.uniform(0.2, 0.7)
+    accel_time = rng.uniform(0.3, 0.7)
+    speed = rng.uniform(0.025, 0.08)
+    wipe_time = max(rng.uniform(3.5, 9.0), need + rng.uniform(0.0, 1.5))
+    dwell_end = rng.uniform(0.1, 0.5)
+    lift = rng.uniform(1.5, 2.5)
+    box_height = rng.uniform(0.03, 0.06)
+    end_height = max(rng.uniform(0.05, 0.10), box_height + 0.03)
+    tail = rng.uniform(0.5, 1.5)
+
+    t_app0 = hold
+    t_app1 = t_app0 + approach
+    t_move0 = t_app1 + dwell_start
+    t_move1 = t_move0 + wipe_time
+    t_lift0 = t_move1 + dwell_end
+    duration = t_lift0 + lift + tail
+    n = int(np.ceil(duration * fs))
+    t = np.arange(n) / fs
+
+    def span(start: float, stop: float = np.inf) -> slice:
+        """Samples with ``start <= t < stop``."""
+        return slice(
+            int(np.searchsorted(t, start)),
+            int(np.searchsorted(t, stop)) if np.isfinite(stop) else n,
+        )
+
+    approach_s, wipe_s, lift_s = span(0.0, t_app1), span(t_app1, t_lift0), span(t_lift0)
+    move_s = span(t_move0, t_move1)
+
+    # ---- commanded normal force -> sponge penetration (position into a spring) ----
+    stiffness = rng.uniform(2500.0, 4500.0)  # N/m, sponge
+    damping = rng.uniform(60.0, 150.0)  # N s/m, sponge
+    t_wipe = t[wipe_s]
+    ramp_mid = None
+    if kind == "contact_free":  # the same motion, hovering above the table
+        level_app = level_lift = -stiffness * rng.uniform(0.005, 0.03)
+        force_nom = np.full(len(t_wipe), level_app)
+        force_level = 0.0
+    elif kind in ("force_inc", "force_dec"):
+        low, high = rng.uniform(0.1, 0.3), rng.uniform(12.0, 25.0)
+        if kind == "force_dec":
+            low, high = high, low
+        ramp_start = t_move0 + 0.3 + rng.uniform(0.0, wipe_time - ramp_time - 0.6)
+        ramp_mid = ramp_start + 0.5 * ramp_time
+        force_nom = low + (high - low) * _min_jerk((t_wipe - ramp_start) / ramp_time)
+        level_app, level_lift = low, high
+        force_level = max(low, high)
+    else:
+        force_level = level_app = level_lift = rng.uniform(5.0, 20.0)
+        force_nom = np.full(len(t_wipe), force_level)
+    window = _min_jerk((t_wipe - t_app1) / 0.4) * _min_jerk((t_lift0 - t_wipe) / 0.4)
+    unevenness = 0.04 * _smooth_noise(t_wipe, rng, 0.3, 3.0) * window
+    depth_app, depth_lift = level_app / stiffness, level_lift / stiffness
+    z = np.empty(n)
+    z[approach_s] = start_height - (depth_app + start_height) * _min_jerk(
+        (t[approach_s] - t_app0) / approach
+    )
+    z[wipe_s] = -force_nom / stiffness * (1.0 + unevenness)
+    z[lift_s] = -depth_lift + (end_height + depth_lift) * _min_jerk(
+        (t[lift_s] - t_lift0) / lift
+    )
+
+    # ---- horizontal motion: straight wipe of varying speed ---------------------------
+    heading = rng.uniform(0.0, 2.0 * np.pi)
+    u = np.array([np.cos(heading), np.sin(heading), 0.0])  # wipe direction (world)
+    y_task = np.cross(-_E_Z, u)  # task-frame y axis in the world frame
+    t_move = t[move_s]
+    v = np.zeros(n)
+    v[move_s] = (
+        speed
+        * (
+            1.0
+            + rng.uniform(0.0, 0.15)
+            * np.sin(2 * np.pi * rng.uniform(0.05, 0.3) * t_move + rng.uniform(0, 6.3))
+        )
+        * _min_jerk((t_move - t_move0) / accel_time)
+        * _min_jerk((t_move1 - t_move) / accel_time)
+    )
+    s = np.cumsum(v) * dt
+    start_xy = np.array([rng.uniform(0.35, 0.55), rng.uniform(-0.2, 0.2), 0.0])
+    offset_app = rng.uniform(-0.003, 0.003, 2)
+    offset_ret = rng.uniform(-0.003, 0.003, 2)
+    position = np.empty((3, n))
+    position[:2] = start_xy[:2, None] + u[:2, None] * s
+    position[:2, approach_s] += offset_app[:, None] * (
+        1.0 - _min_jerk((t[approach_s] - t_app0) / approach)
+    )
+    position[:2, lift_s] += offset_ret[:, None] * _min_jerk(
+        (t[lift_s] - t_lift0) / lift
+    )
+    position[2] = z
+    accel = np.gradient(np.gradient(position, dt, axis=1), dt, axis=1)
+
+    # ---- sensor orientation: gripper yaw, tilt and their slow drift ------------------
+    yaw = rng.uniform(0.0, 2.0 * np.pi) + np.deg2rad(rng.uniform(-5, 5)) * t / duration
+    tilt_dir = rng.uniform(0.0, 2.0 * np.pi)
+    tilt_mag = np.deg2rad(rng.uniform(0.0, 25.0))
+    drift_dir = rng.uniform(0.0, 2.0 * np.pi)
+    drift_phase = rng.uniform(0.0, 2.0 * np.pi)
+    drift = np.deg2rad(rng.uniform(1.0, 4.0)) * (
+        np.sin(2 * np.pi * t / rng.uniform(8.0, 30.0) + drift_phase)
+        - np.sin(drift_phase)
+    )
+    tilt_x = tilt_mag * np.cos(tilt_dir) + drift * np.cos(drift_dir)
+    tilt_y = tilt_mag * np.sin(tilt_dir) + drift * np.sin(drift_dir)
+    # q = yaw (about world z) * tilt (horizontal rotation vector) * 180 degrees
+    # about x, the last one pointing the sensor's z axis down to the tool; closed
+    # form, so that q stays continuous (no sign flips) along the episode
+    tilt_angle = np.hypot(tilt_x, tilt_y)
+    tilt_sin = np.sin(0.5 * tilt_angle) / np.maximum(tilt_angle, 1e-12)
+    tx, ty, tw = tilt_x * tilt_sin, tilt_y * tilt_sin, np.cos(0.5 * tilt_angle)
+    yz, yw = np.sin(0.5 * yaw), np.cos(0.5 * yaw)
+    qx, qy, qz, qw = yw * tx - yz * ty, yw * ty + yz * tx, yz * tw, yw * tw
+    quat = np.array([qw, qz, -qy, -qx])  # q * (1, 0, 0, 0)
+    matrix = _quat_to_matrix(quat)  # sensor -> world, (3, 3, n)
+    # arm from the sensor origin to the table point below the tool centre point
+    to_table = _rotate(matrix, payload["tool_center_point"])
+    to_table[2] -= z
+
+    # Contact forces on the tool (world frame) and their moments about the table
+    # point below the tool centre point; the moment about the sensor follows.
+    force_w = np.zeros((3, n))
+    moment_w = np.zeros((3, n))
+
+    def add_contact(where: slice, arm: np.ndarray, force: np.ndarray) -> None:
+        force_w[:, where] += force
+        moment_w[:, where] += _cross(arm[:, None], force)
+
+    # ---- table contact: sponge normal force and friction ------------------------
+    penetration = -z
+    normal_raw = stiffness * penetration + damping * -np.gradient(z, dt)
+    normal = np.where(penetration > 0, np.maximum(normal_raw, 0.0), 0.0)
+    mu_dyn = rng.uniform(0.3, 0.7)
+    mu_static = mu_dyn * rng.uniform(1.1, 1.4)
+    v_move = v[move_s]
+    mu = (
+        (mu_dyn + (mu_static - mu_dyn) * np.exp(-((v_move / _V_STRIBECK) ** 2)))
+        * np.tanh(v_move / _V_COULOMB)
+        * (1.0 + 0.05 * _smooth_noise(t_move, rng, 0.5, 5.0))
+    )
+    force_w[2] = normal
+    force_w[:, move_s] -= u[:, None] * (mu * normal[move_s])
+
+    events: list[tuple[str, float]] = []
+    unlabelled: list[tuple[str, float]] = []
+    contacts: list[tuple[float, float]] = []
+    t_touch = t_release = None
+    if kind != "contact_free":
+        i_touch = int(np.argmax(penetration > 0))
+        t_touch = _crossing(t, penetration, i_touch, upward=True)
+        i_release = i_touch + int(np.argmax(normal[i_touch:] <= 0))
+        t_release = _crossing(t, normal_raw, i_release, upward=False)
+        contacts.append((t_touch, t_release))
+        # A force ramp from (almost) zero has no touch-down or release shape, so
+        # it is not labelled (thesis Fig. A.1, row 7: force_inc with wipe_end).
+        if kind == "force_inc":
+            unlabelled.append(("touch_down", t_touch))
+        else:
+            events.append(("wipe_start", t_touch))
+        if kind == "force_dec":
+            unlabelled.append(("lift_off", t_release))
+        else:
+            events.append(("wipe_end", t_release))
+    # cruise window for the environment's events
+    low = max(t_move0 + accel_time, (t_touch or 0.0) + _GAP)
+    high = t_move1 - _GAP
+    half_length = payload["sponge_half_length"]
+
+    # ---- force ramps ---------------------------------------------------------------
+    if ramp_mid is not None:
+        events.append((kind, ramp_mid))
+
+    # ---- screws: short snag while the sponge's front edge slides over the head -----
+    box_time = None
+    if n_screws:
+        if has_box:  # the box lies directly behind the screw (thesis Fig. A.1, row 8)
+            gap = rng.uniform(1.3, 2.0)
+            box_time = rng.uniform(low + gap, high - 0.8)
+            screw_times = [box_time - gap]
+        else:
+            screw_times = list(_spaced_times(rng, low, high, n_screws, 1.3))
+        for t_k in screw_times:
+            where = span(t_k, t_k + 1.5)
+            tau = t[where] - t_k
+            decay = rng.uniform(0.06, 0.15)
+            snag = rng.uniform(2.0, 6.0) + 0.2 * force_level
+            drag = snag * (
+                _decaying_pulse(tau, rng.uniform(0.01, 0.03), decay)
+                + rng.uniform(0.1, 0.3) * _ringing(tau, rng.uniform(4.0, 9.0), decay)
+            )
+            bump = rng.uniform(0.5, 2.5) * _decaying_pulse(
+                tau, rng.uniform(0.01, 0.03), 1.5 * decay
+            )
+            arm = half_length * u + rng.uniform(-0.02, 0.02) * y_task
+            add_contact(where, arm, _E_Z[:, None] * bump - u[:, None] * drag)
+            events.append(("fixed_screw", float(t_k)))
+
+    # ---- movable box in the path: impact, push, optional push_end -----------------
+    if has_box:
+        if box_time is None:
+            box_time = rng.uniform(low, high - 0.8)
+        where = span(box_time)
+        tw = t[where]
+        tau = tw - box_time
+        box_mass = rng.uniform(0.3, 1.5)
+        f_static = rng.uniform(0.45, 0.7) * box_mass * 9.81
+        f_dynamic = f_static * rng.uniform(0.55, 0.8)
+        contact_stiffness = rng.uniform(400.0, 1200.0)  # N/m, sponge against box
+        v_hit = max(float(np.interp(box_time, t, v)), 0.5 * speed)
+        compress = min(f_static / (contact_stiffness * v_hit), 0.4)
+        sliding = f_dynamic * (1.0 + 0.1 * _smooth_noise(tw, rng, 2.0, 8.0)) + (
+            f_static - f_dynamic
+        ) * np.exp(-np.maximum(tau - compress, 0.0) / rng.uniform(0.02, 0.06))
+        moving = np.tanh(v[where] / (3.0 * _V_COULOMB))
+        confound = rng.random() < _PUSH_END_SHARE
+        residual = rng.uniform(1.0, 3.0) if confound else 0.0
+        push = np.where(
+            tau < compress,
+            f_static * (tau / compress) ** 1.3,
+            sliding * moving + residual * (1.0 - moving),
+        )
+        vertical = np.zeros(len(tw))
+        if confound:
+            # the compressed sponge keeps pressing on the box while it lifts and
+            # the box pushes back until the sponge clears its top (thesis §4.3)
+            i_lift = int(np.searchsorted(t, t_lift0))
+            t_clear = _crossing(t, z - box_height, i_lift, upward=True)
+            drop = rng.uniform(0.03, 0.08)
+            releasing = _release(tw, t_clear, drop)
+            push = np.where(tw > t_release, residual, push) * releasing
+            push += (
+                residual
+                * rng.uniform(0.1, 0.3)
+                * _ringing(tw - t_clear, rng.uniform(3.0, 6.0), rng.uniform(0.08, 0.2))
+            )
+            climbing = (tw > t_release) & (tw < t_clear)
+            vertical = np.where(climbing, -rng.uniform(0.2, 0.5) * residual, 0.0)
+            vertical *= releasing
+            unlabelled.append(("push_end", t_clear))
+            contacts.append((t_release, t_clear))
+        angle = rng.uniform(-0.25, 0.25)
+        direction = -(np.cos(angle) * u + np.sin(angle) * y_task)
+        arm = (half_length + rng.uniform(0.0, 0.01)) * u + rng.uniform(
+            0.01, 0.04
+        ) * _E_Z
+        add_contact(where, arm, direction[:, None] * push + _E_Z[:, None] * vertical)
+        events.append(("moveable_box", float(box_time)))
+
+    # ---- box fixed beside the path: lateral slide -----------------------------------
+    t_cut = None
+    if side is not None:
+        slide_start = rng.uniform(low, high - slide_length)
+        slide_end = slide_start + slide_length
+        where = span(slide_start, slide_end + 1.5)
+        tw = t[where]
+        tau = tw - slide_start
+        level = rng.uniform(3.0, 10.0)
+        rise_time = rng.uniform(0.03, 0.12)
+        overshoot_time = rng.uniform(0.03, 0.08)
+        rise = (1.0 - np.exp(-tau / rise_time)) + rng.uniform(0.1, 0.4) * (
+            tau / overshoot_time
+        ) * np.exp(1.0 - tau / overshoot_time)
+        modulation = (
+            1.0
+            + rng.uniform(-0.3, 0.3) * np.minimum(tau / slide_length, 1.0)
+            + 0.08 * _smooth_noise(tw, rng, 0.5, 4.0)
+        )
+        lateral = (
+            level * rise * modulation * _release(tw, slide_end, rng.uniform(0.02, 0.06))
+        )
+        ring = (
+            level
+            * rng.uniform(0.1, 0.3)
+            * _ringing(tw - slide_end, rng.uniform(3.0, 7.0), rng.uniform(0.08, 0.2))
+        )
+        wall_friction = (
+            rng.uniform(0.15, 0.45) * lateral * np.tanh(v[where] / _V_COULOMB)
+        )
+        arm = (
+            -side * payload["gripper_half_width"] * y_task
+            + rng.uniform(0.02, 0.05) * _E_Z
+        )
+        add_contact(
+            where,
+            arm,
+            y_task[:, None] * (side * (lateral + ring)) - u[:, None] * wall_friction,
+        )
+        name = "slide_left" if side > 0 else "slide_right"
+        events.append((f"{name}_start", float(slide_start)))
+        events.append((f"{name}_end", float(slide_end)))
+        if cut:
+            t_cut = rng.uniform(slide_start + _GAP, slide_end - _GAP)
+
+    # ---- sensor reading: contacts, weight, inertia, bias, noise ----------------------
+    mass = payload["mass"]
+    com = payload["center_of_mass"]
+    torque_w = moment_w + _cross(to_table, force_w)
+    weight_s = _rotate(matrix, mass * (GRAVITY[:, None] - accel), inverse=True)
+    values = np.empty((13, n))
+    values[:3] = _rotate(matrix, force_w, inverse=True) + weight_s
+    values[3:6] = _rotate(matrix, torque_w, inverse=True) + _cross(com, weight_s)
+    values[:6] += payload["sensor_bias"][:, None]
+    values[:6] += rng.standard_normal((6, n)) * _NOISE[:, None]
+    values[6:10] = quat
+    values[10:] = position
+
+    # ---- cut slide recordings (thesis §3.3.1) ---------------------------------------
+    offset = 0.0
+    if t_cut is not None:
+        i_cut = int(round(t_cut * fs))
+        if cut == "first":
+            values = values[:, :i_cut]
+            kept = (0.0, i_cut * dt)
+        else:
+            values = values[:, i_cut:]
+            offset = i_cut * dt
+            kept = (offset, duration + 1.0)
+        length = (values.shape[1] - 1) * dt
+        events = [
+            (lab, time - offset) for lab, time in events if kept[0] < time < kept[1]
+        ]
+        unlabelled = [
+            (lab, time - offset) for lab, time in unlabelled if kept[0] < time < kept[1]
+        ]
+        contacts = [
+            (max(a - offset, 0.0), min(b - offset, length))
+            for a, b in contacts
+            if b - offset > 0 and a - offset < length
+        ]
+
+    events.sort(key=lambda event: (event[1], event[0]))
+    unlabelled.sort(key=lambda event: (event[1], event[0]))
+    time_index = pd.Index(np.arange(values.shape[1]) / fs, name="time")
+    frame = pd.DataFrame(
+        values.T, index=time_index, columns=list(RAW_COLUMNS), copy=False
+    )
+    frame.attrs = {
+        "mass": mass,
+        "center_of_mass": tuple(float(c) for c in com),
+        "sensor_bias": tuple(float(b) for b in payload["sensor_bias"]),
+        "tool_center_point": tuple(float(c) for c in payload["tool_center_point"]),
+        "gravity": tuple(float(g) for g in GRAVITY),
+        "environment": kind,
+        "cut": cut,
+        "wipe_direction": tuple(float(c) for c in u),
+        "normal_force": float(force_level),
+        "speed": float(speed),
+        "contact_intervals": [(float(a), float(b)) for a, b in contacts],
+        "unlabelled_events": [(lab, float(time)) for lab, time in unlabelled],
+        "frame": "sensor",
+        "sampling_rate": fs,
+    }
+    return frame, [(lab, float(time)) for lab, time in events]
