@@ -153,9 +153,23 @@ def normalized_channel_windows(episodes, channel, length, p, sigma_min):
     return np_normalize(raw, p, sigma_min)
 
 
+def _zero_window_distance(stack, metric):
+    """Distance of the zero vector to each shapelet channel: its norm, or for the
+    angular metric 1 (0 when the shapelet channel is zero too)."""
+    if metric == "manhattan":
+        return np.abs(stack).sum(axis=1)
+    norms = np.sqrt(np.einsum("ij,ij->i", stack, stack))
+    return norms if metric == "euclidean" else (norms > 0).astype(np.float64)
+
+
 def best_match_distances(episodes, groups, length, p, sigma_min, metric,
                          dtype=np.float32):
     """Best match distances (Def. 16) of many shapelets of one length.
+
+    Quiet windows (a channel below its noise floor is the zero vector) are
+    common in force/torque data and their distance to a shapelet channel is a
+    constant; only the non-zero windows of each channel go through the matrix
+    product.
 
     Parameters
     ----------
@@ -180,18 +194,38 @@ def best_match_distances(episodes, groups, length, p, sigma_min, metric,
     """
     n_windows = np.array([len(v) - length + 1 for v in episodes])
     seg_starts = np.concatenate([[0], np.cumsum(n_windows)[:-1]])
-    total = [np.zeros((int(n_windows.sum()), len(c)), dtype=dtype) for _, c in groups]
-    used = sorted({x for chans, _ in groups for x in chans})
-    for x in used:
-        members = [(g, j) for g, (chans, _) in enumerate(groups) for j, c in
-                   enumerate(chans) if c == x]
-        stack = np.concatenate([groups[g][1][:, :, j] for g, j in members], axis=0)
+    n_total = int(n_windows.sum())
+    members_of = {}
+    for g, (chans, _) in enumerate(groups):
+        for j, x in enumerate(chans):
+            members_of.setdefault(x, []).append((g, j))
+    stacks = {x: np.concatenate([groups[g][1][:, :, j] for g, j in m], axis=0)
+              for x, m in members_of.items()}
+    zero_dist = {x: _zero_window_distance(stacks[x], metric).astype(dtype)
+                 for x in stacks}
+    # start every entry at the distance of an all-quiet window
+    total = []
+    for g, (chans, centers) in enumerate(groups):
+        base = np.zeros(len(centers), dtype=dtype)
+        for x in chans:
+            col = 0
+            for gg, j in members_of[x]:
+                k = len(groups[gg][1])
+                if gg == g:
+                    base += zero_dist[x][col:col + k]
+                col += k
+        total.append(np.broadcast_to(base, (n_total, len(centers))).copy())
+    for x, members in members_of.items():
         windows = normalized_channel_windows(episodes, x, length, p, sigma_min[x])
-        dist = channel_distances(windows, stack, metric, dtype=dtype)
+        active = np.flatnonzero(np.any(windows != 0, axis=1))
+        if active.size == 0:
+            continue
+        dist = channel_distances(windows[active], stacks[x], metric, dtype=dtype)
+        dist -= zero_dist[x][None, :]
         col = 0
         for g, _ in members:
             k = len(groups[g][1])
-            total[g] += dist[:, col:col + k]
+            total[g][active] += dist[:, col:col + k]
             col += k
     out = []
     for (chans, _), acc in zip(groups, total):

@@ -34,6 +34,7 @@ from ._threshold import (
     fixed_thresholds,
     kde_threshold,
     max_ig_thresholds,
+    sorted_splits,
 )
 
 __all__ = ["candidate_lengths", "channel_subsets", "learn_shapelets", "Candidates"]
@@ -165,7 +166,7 @@ def _all_bmd(episodes, cand_groups, p, sigma_min, metric, parallel):
     )
 
 
-def _select(bmd, possible, y, threshold, kde_order_bound):
+def _select(bmd, possible, y, threshold, splits):
     """Best candidate for one label: Alg. 1's selection rule.
 
     Returns the index, delta, ig and q of the first candidate (in candidate
@@ -176,10 +177,11 @@ def _select(bmd, possible, y, threshold, kde_order_bound):
     if idx.size == 0:
         return None
     d = bmd[idx]
-    if threshold == "max_ig":
-        deltas, igs, qs = max_ig_thresholds(d, y)
-    elif threshold == "kde":
-        return _select_kde(d, idx, y, kde_order_bound)
+    if threshold in ("max_ig", "kde"):
+        sub = tuple(a[idx] for a in splits)
+        deltas, igs, qs = max_ig_thresholds(d, y, splits=sub)
+        if threshold == "kde":
+            return _select_kde(d, idx, y, igs)
     else:
         deltas, igs, qs = fixed_thresholds(d, y, float(threshold))
     ok = (igs > 0) | ((igs == 0) & (qs > 0))
@@ -191,8 +193,8 @@ def _select(bmd, possible, y, threshold, kde_order_bound):
     return int(idx[best]), float(deltas[best]), float(igs[best]), float(qs[best])
 
 
-def _select_kde(d, idx, y, kde_order_bound):
-    bound = max_ig_thresholds(d, y)[1] if kde_order_bound else np.ones(len(d))
+def _select_kde(d, idx, y, bound):
+    """KDE-delta selection; ``bound`` (the max-IG gain) bounds any delta's gain."""
     best = None  # (ig, q, position)
     for pos in np.lexsort((np.arange(len(d)), -bound)):
         if best is not None and bound[pos] < best[0]:
@@ -290,11 +292,12 @@ def learn_shapelets(
     membership = np.array([[lab in s for s in label_sets] for lab in labels],
                           dtype=bool).reshape(len(labels), len(episodes))
     close = bmd <= cluster_radius if cluster_radius > 0 else np.ones_like(bmd, bool)
+    splits = sorted_splits(bmd) if threshold in ("max_ig", "kde") else None
     best = {}
     for j, lab in enumerate(labels):
         y = membership[j]
         possible = (close & y[None, :]).any(axis=1)
-        sel = _select(bmd, possible, y, threshold, kde_order_bound=True)
+        sel = _select(bmd, possible, y, threshold, splits)
         if sel is not None:
             k, delta, ig, q = sel
             best[lab] = (int(owner[k]), int(local[k]), delta, ig, q)
