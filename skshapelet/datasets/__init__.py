@@ -8,6 +8,7 @@
   evaluation protocol as episodes with timed events.
 """
 
+from ._hiro import load_hiro_snap_assembly
 from ._wiping import make_wiping_episodes
 
-__all__ = ["make_wiping_episodes"]
+__all__ = ["load_hiro_snap_assembly", "make_wiping_episodes"]
