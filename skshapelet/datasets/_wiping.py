@@ -132,12 +132,20 @@ default=0
         One episode per item; the index is the time in seconds from 0 (float,
         name ``"time"``, exactly ``k / 500`` or ``k / 25``). ``DataFrame.attrs``
         holds the ground truth: ``mass`` (kg), ``center_of_mass`` (m, sensor
-        frame), ``sensor_bias`` (6 values), ``tool_center_point`` (m, sensor
-        frame), ``gravity``, ``environment``, ``cut`` (None, ``"first"`` or
-        ``"second"``), ``wipe_direction`` (unit vector, world frame),
-        ``contact_intervals`` (list of ``(start, end)`` seconds during which any
-        contact force acts), ``unlabelled_events`` (physical moments that carry
-        no label, such as ``push_end``), ``frame`` and ``sampling_rate``.
+        frame), ``sensor_bias`` (``fx ... tz``), ``tool_center_point`` (m,
+        sensor frame), ``gravity``, ``environment`` (one of
+        ``"contact_free"``, ``"empty"``, ``"screws"``, ``"moveable_box"``,
+        ``"screw_and_moveable_box"``, ``"fixed_box_left"``,
+        ``"fixed_box_right"``, ``"force_inc"``, ``"force_dec"``), ``cut``
+        (None, ``"first"`` or ``"second"`` half of a slide recording),
+        ``wipe_direction`` (unit vector, world frame), ``normal_force``
+        (commanded, N), ``speed`` (cruise speed, m/s), ``contact_intervals``
+        (list of ``(start, end)`` seconds during which any contact force acts),
+        ``unlabelled_events`` (physical moments that carry no label:
+        ``push_end``, and the force-free ``touch_down``/``lift_off`` of force
+        ramps), ``frame`` (``"sensor"`` or ``"task"``) and ``sampling_rate``.
+        The payload and the sensor bias are drawn once per call (one robot);
+        everything else varies per episode.
     y : list of list of (str, float)
         Timed labels per episode, sorted by time: the physical moment of each
         event (first contact, impact, release; the mid point of a force ramp).
@@ -212,26 +220,26 @@ default=0
 
 
 def _gravity_wrench(
-    quat: np.ndarray, mass: float, center_of_mass, gravity=GRAVITY
+    rotation: Rotation, mass: float, center_of_mass, gravity=GRAVITY
 ) -> np.ndarray:
     """Wrench of the payload's weight in the sensor frame, Eq. 3.11.
 
-    ``f_g = m R^T g`` and ``tau_g = c x f_g`` per sample, ``R`` from ``quat``
-    (scalar-last, sensor -> world). Returns an array ``(n, 6)``.
+    ``f_g = m R^T g`` and ``tau_g = c x f_g`` per sample, ``R`` the sensor
+    orientation (sensor -> world). Returns an array ``(n, 6)``.
     """
-    force = mass * Rotation.from_quat(quat).apply(np.asarray(gravity), inverse=True)
+    force = mass * rotation.apply(np.asarray(gravity, dtype=float), inverse=True)
     torque = np.cross(np.asarray(center_of_mass, dtype=float), force)
     return np.hstack([force, torque])
 
 
 def _remove_payload(
-    wrench: np.ndarray, quat: np.ndarray, mass: float, center_of_mass, bias
+    wrench: np.ndarray, rotation: Rotation, mass: float, center_of_mass, bias
 ) -> np.ndarray:
     """Subtract the sensor bias and the payload's gravity wrench (sensor frame)."""
     return (
         wrench
         - np.asarray(bias, dtype=float)
-        - _gravity_wrench(quat, mass, center_of_mass)
+        - _gravity_wrench(rotation, mass, center_of_mass)
     )
 
 
@@ -257,10 +265,9 @@ def _task_frame_matrix(positions: np.ndarray) -> np.ndarray:
 
 
 def _to_task_frame(
-    wrench: np.ndarray, quat: np.ndarray, task_matrix: np.ndarray
+    wrench: np.ndarray, rotation: Rotation, task_matrix: np.ndarray
 ) -> np.ndarray:
     """Rotate sensor-frame force and torque into the task frame, Eq. 3.13."""
-    rotation = Rotation.from_quat(quat)
     force = rotation.apply(wrench[:, :3]) @ task_matrix.T
     torque = rotation.apply(wrench[:, 3:6]) @ task_matrix.T
     return np.hstack([force, torque])
@@ -279,18 +286,26 @@ def _resample(values: np.ndarray, source_rate: float, target_rate: float) -> np.
 
 
 def _raw_to_task(frame: pd.DataFrame, target_rate: float = TASK_RATE) -> pd.DataFrame:
-    """Turn one raw episode into its gravity-free, task-frame, 25 Hz form."""
+    """Turn one raw episode into its gravity-free, task-frame, 25 Hz form.
+
+    Uses the episode's columns, its per-sample orientation and the payload and
+    bias stored in its ``attrs``.
+    """
     attrs = frame.attrs
-    wrench = frame.loc[:, list(FT_CHANNELS)].to_numpy(dtype=float)
-    quat = frame.loc[:, list(QUAT_CHANNELS)].to_numpy(dtype=float)
-    positions = frame.loc[:, list(POS_CHANNELS)].to_numpy(dtype=float)
+    columns = frame.columns.get_indexer(list(RAW_COLUMNS))
+    if (columns < 0).any():
+        raise ValueError(f"A raw episode needs the columns {' '.join(RAW_COLUMNS)}.")
+    values = frame.to_numpy(dtype=float)
+    wrench = values[:, columns[:6]]
+    rotation = Rotation.from_quat(values[:, columns[6:10]])
+    positions = values[:, columns[10:]]
     compensated = _remove_payload(
-        wrench, quat, attrs["mass"], attrs["center_of_mass"], attrs["sensor_bias"]
+        wrench, rotation, attrs["mass"], attrs["center_of_mass"], attrs["sensor_bias"]
     )
-    task = _to_task_frame(compensated, quat, _task_frame_matrix(positions))
-    values = _resample(task, attrs["sampling_rate"], target_rate)
-    time = pd.Index(np.arange(len(values)) / target_rate, name="time")
-    out = pd.DataFrame(values, index=time, columns=list(FT_CHANNELS))
+    task = _to_task_frame(compensated, rotation, _task_frame_matrix(positions))
+    resampled = _resample(task, attrs["sampling_rate"], target_rate)
+    time = pd.Index(np.arange(len(resampled)) / target_rate, name="time")
+    out = pd.DataFrame(resampled, index=time, columns=list(FT_CHANNELS))
     out.attrs = dict(attrs, frame="task", sampling_rate=float(target_rate))
     return out
 
@@ -512,7 +527,7 @@ def _simulate_episode(
     approach = rng.uniform(1.5, 3.0)
     start_height = rng.uniform(0.04, 0.10)
     dwell_start = rng.uniform(0.2, 0.7)
-    accel_time = rng.uniform(0.3, 0.7)
+    accel_time = rng.uniform(0.4, 0.8)
     speed = rng.uniform(0.025, 0.08)
     wipe_time = max(rng.uniform(3.5, 9.0), need + rng.uniform(0.0, 1.5))
     dwell_end = rng.uniform(0.1, 0.5)
@@ -562,7 +577,10 @@ def _simulate_episode(
         force_level = level_app = level_lift = rng.uniform(5.0, 20.0)
         force_nom = np.full(len(t_wipe), force_level)
     window = _min_jerk((t_wipe - t_app1) / 0.4) * _min_jerk((t_lift0 - t_wipe) / 0.4)
+    # table unevenness and force-control ripple (none while hovering in the air)
     unevenness = 0.04 * _smooth_noise(t_wipe, rng, 0.3, 3.0) * window
+    if kind == "contact_free":
+        unevenness[:] = 0.0
     depth_app, depth_lift = level_app / stiffness, level_lift / stiffness
     z = np.empty(n)
     z[approach_s] = start_height - (depth_app + start_height) * _min_jerk(
@@ -607,7 +625,7 @@ def _simulate_episode(
     # ---- sensor orientation: gripper yaw, tilt and their slow drift ------------------
     yaw = rng.uniform(0.0, 2.0 * np.pi) + np.deg2rad(rng.uniform(-5, 5)) * t / duration
     tilt_dir = rng.uniform(0.0, 2.0 * np.pi)
-    tilt_mag = np.deg2rad(rng.uniform(0.0, 25.0))
+    tilt_mag = np.deg2rad(rng.uniform(0.0, 15.0))
     drift_dir = rng.uniform(0.0, 2.0 * np.pi)
     drift_phase = rng.uniform(0.0, 2.0 * np.pi)
     drift = np.deg2rad(rng.uniform(1.0, 4.0)) * (
