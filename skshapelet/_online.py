@@ -1,0 +1,766 @@
+"""OnlineEventDetector: Alg. 6 sample by sample, exactly as in batch (thesis §3.5).
+
+The detector keeps, per shapelet length, the last ``length - 1`` samples and the
+last ``2 * order`` window distances (``order = length // 2``, the half-width of
+the relative-minimum neighbourhood of Alg. 6). Every new sample completes one
+window per shapelet; its distance is computed with the batch kernel's
+arithmetic (:mod:`skshapelet._streaming`), so the distances, and hence the
+events, are bitwise those of :meth:`WeakShapeletEventDetector.predict_events`
+on the whole stream. A window is confirmed as a minimum once the ``order``
+windows after it are known, i.e. ``order + length - 1`` samples after its first
+sample; :meth:`OnlineEventDetector.flush` decides the last ones as batch
+detection does at the end of an episode.
+"""
+
+from __future__ import annotations
+
+import numbers
+import warnings
+
+import numpy as np
+import pandas as pd
+
+from ._data import ARRAYS, Collection
+from ._detection import event_time
+from ._streaming import (
+    confirmed_minima,
+    make_groups,
+    stream_windows,
+    window_distances,
+)
+
+__all__ = ["OnlineEventDetector", "StreamGapWarning", "OnlineStepError"]
+
+#: Default gap tolerance in sample periods of the stream's nominal rate.
+GAP_PERIODS = 3.0
+#: Largest number of samples processed in one block (bounds the temporary
+#: window arrays of a large chunk; the result does not depend on it).
+BLOCK_SIZE = 1024
+
+
+class StreamGapWarning(UserWarning):
+    """A stream had a time gap or non-finite samples; its windows restarted."""
+
+
+class OnlineStepError(TypeError):
+    """A pipeline step cannot run causally, sample by sample."""
+
+
+# ---------------------------------------------------------------- pipeline steps
+
+
+class _PerSampleStep:
+    """A transformer whose output at sample k depends on sample k only.
+
+    ``GravityCompensator`` and ``TaskFrameTransformer`` with a fixed rotation
+    are such transformers: this wrapper calls their validated-collection
+    kernel ``_transform`` on every chunk, which skips the per-call validation
+    and DataFrame construction of ``transform`` (the stream validates once).
+    """
+
+    def __init__(self, step):
+        self.step = step
+        self.channels = tuple(str(c) for c in step.feature_names_in_)
+        self.channels_out = tuple(str(c) for c in step.get_feature_names_out())
+
+    def __call__(self, values, times):
+        collection = Collection((values,), (times,), self.channels, ARRAYS, 1.0)
+        out, _, _ = self.step._transform(collection)
+        return np.asarray(out[0], dtype=np.float64)
+
+    def reset(self):
+        pass
+
+
+class _ProtocolStep:
+    """A user transformer with ``stream_transform(values, times)``."""
+
+    def __init__(self, step):
+        self.step = step
+        self.channels = tuple(str(c) for c in step.feature_names_in_)
+        self.channels_out = tuple(str(c) for c in step.get_feature_names_out())
+
+    def __call__(self, values, times):
+        return np.asarray(self.step.stream_transform(values, times),
+                          dtype=np.float64)
+
+    def reset(self):
+        if hasattr(self.step, "reset_stream"):
+            self.step.reset_stream()
+
+
+def _online_step(name, step):
+    """Return the streaming path of one pipeline step, or raise OnlineStepError."""
+    from ._preprocessing import Downsampler, GravityCompensator, TaskFrameTransformer
+
+    kind = type(step).__name__
+    if hasattr(step, "stream_transform"):
+        return _ProtocolStep(step)
+    if isinstance(step, GravityCompensator):
+        # memoryless: sample k uses sample k's wrench and orientation and the
+        # payload calibrated in fit (Eq. 3.11)
+        return _PerSampleStep(step)
+    if isinstance(step, TaskFrameTransformer):
+        if getattr(step, "_rotation", None) is not None:
+            return _PerSampleStep(step)
+        why = ("its direction='auto' takes the wipe direction from the "
+               "episode's first and LAST tool positions, which a stream does not "
+               "know yet" if getattr(step, "_displacements", None) is None else
+               "it holds one start/end pair per training episode, and a stream "
+               "is not one of those episodes")
+        raise OnlineStepError(
+            f"pipeline step {name!r} ({kind}) cannot run online: {why}; give "
+            "the planned wipe direction instead, e.g. "
+            "TaskFrameTransformer(direction=(1.0, 0.0)), or a single start/end "
+            "pair"
+        )
+    if isinstance(step, Downsampler):
+        raise OnlineStepError(
+            f"pipeline step {name!r} ({kind}) cannot run online: its zero-phase "
+            "anti-aliasing filters look at future samples (method='decimate' "
+            "filters forwards and backwards over the whole episode, "
+            "method='poly' centres a symmetric FIR on every output sample). "
+            "Stream samples already at the detector's rate (filter causally, "
+            "e.g. scipy.signal.sosfilt with carried state, and decimate before "
+            "update()), and fit the model on data prepared the same way; see "
+            "docs/online.md"
+        )
+    raise OnlineStepError(
+        f"pipeline step {name!r} ({kind}) cannot run online: skshapelet does not "
+        "know whether it is causal. GravityCompensator and TaskFrameTransformer "
+        "with a fixed direction run per sample; any other transformer must "
+        "provide stream_transform(values, times) returning the transformed "
+        "chunk (and optionally reset_stream())"
+    )
+
+
+def _order_error(where, before, after):
+    what = "duplicated" if before == after else "out of order"
+    return ValueError(
+        f"timestamps must be strictly increasing: sample {where} of this update "
+        f"is {what} (t={after!r} s after t={before!r} s); the stream state is "
+        "unchanged")
+
+
+def _unpack(detector):
+    """Split a fitted detector or Pipeline into (steps, detector)."""
+    from sklearn.pipeline import Pipeline
+    from sklearn.utils.validation import check_is_fitted
+
+    from ._detector import WeakShapeletEventDetector
+
+    steps = []
+    if isinstance(detector, Pipeline):
+        final = detector.steps[-1][1]
+        if not isinstance(final, WeakShapeletEventDetector):
+            raise TypeError(
+                "the Pipeline must end in a WeakShapeletEventDetector, got "
+                f"{type(final).__name__}"
+            )
+        for name, step in detector.steps[:-1]:
+            if step is None or (isinstance(step, str) and step == "passthrough"):
+                continue
+            check_is_fitted(step)
+            steps.append(_online_step(name, step))
+        detector = final
+    elif not isinstance(detector, WeakShapeletEventDetector):
+        raise TypeError(
+            "OnlineEventDetector needs a fitted WeakShapeletEventDetector or a "
+            f"Pipeline ending in one, got {type(detector).__name__}"
+        )
+    check_is_fitted(detector, "shapelets_")
+    return steps, detector
+
+
+# ------------------------------------------------------------------ the detector
+
+
+class OnlineEventDetector:
+    """Detect events in a stream, sample by sample, exactly as in batch.
+
+    Runs Alg. 6 of the thesis incrementally: per shapelet it keeps the last
+    ``len(s) - 1`` samples and the last ``2 * (len(s) // 2)`` window
+    distances, computes one distance per new sample with the batch kernel's
+    arithmetic, and reports a relative minimum of ``min(delta, distance)`` as
+    soon as the ``len(s) // 2`` windows after it are known.
+
+    Parameters
+    ----------
+    detector : WeakShapeletEventDetector or Pipeline
+        A fitted detector, or a fitted Pipeline ending in one whose other
+        steps can run causally (see Notes).
+    gap_tolerance : float, optional
+        Largest time step (seconds) between consecutive samples that is not
+        a gap. None: 3 sample periods of ``sampling_rate``.
+    sampling_rate : float, optional
+        Rate (Hz) of samples given without timestamps. None: the rate
+        ``predict_events`` gives numpy episodes (the detector's
+        ``sampling_rate``), or the training data's rate ``sampling_rate_``
+        when the two differ by more than 0.1 %.
+
+    Attributes
+    ----------
+    detector_ : WeakShapeletEventDetector
+        The detector (the final step of a pipeline).
+    classes_ : ndarray of str
+        The labels it detects.
+    channels_ : tuple of str
+        The channels ``update`` expects, in order (the pipeline's input
+        channels for a pipeline).
+    sampling_rate_ : float
+        Rate of samples given without timestamps (Hz).
+    gap_tolerance_ : float
+        The gap tolerance used (seconds).
+    max_delay_samples_ : dict of str to int
+        For every label, how many samples after a match's *first* sample its
+        event is confirmed: ``len(s) - 1 + len(s) // 2``.
+    n_samples_seen_ : int
+        Samples received since the start (or the last :meth:`reset`/:meth:`flush`).
+
+    See Also
+    --------
+    WeakShapeletEventDetector.stream : Builds this object.
+    WeakShapeletEventDetector.predict_events : The batch detection it equals.
+
+    Notes
+    -----
+    **Exactness.** For any stream and any split into chunks, the events
+    returned by all :meth:`update` calls and :meth:`flush`, sorted by
+    ``(time, label)``, equal ``predict_events([stream])[0]``: same labels,
+    times and distances, bitwise. Events are returned in the order they are
+    confirmed (sorted by time within one call); a short shapelet's event can
+    be confirmed before an earlier event of a longer one.
+
+    **Latency** (thesis §4.6). A match starting at sample ``i`` is confirmed
+    by sample ``i + len(s) - 1 + len(s) // 2``: the whole shapelet and the
+    following half window must have been seen. The event time is the match's
+    middle, so the reported delay is about one shapelet length.
+
+    **Gaps and bad samples.** A time step above ``gap_tolerance`` or a sample
+    with NaN or infinite values ends the current segment: its pending minima
+    are decided as at the end of a stream (their delay counts until the
+    sample that revealed the gap), a :class:`StreamGapWarning` is issued,
+    non-finite samples are dropped and the windows restart with the next
+    good sample, so no window and no event spans a gap. The events then
+    equal ``predict_events`` on each segment. Out-of-order or duplicated
+    timestamps raise a ValueError and leave the state unchanged.
+
+    **Pipelines.** Steps before the detector must be causal.
+    ``GravityCompensator`` and ``TaskFrameTransformer`` with a fixed
+    ``direction`` (or one start/end pair) are applied per sample; a
+    transformer of your own runs online if it has a method
+    ``stream_transform(values, times)`` returning the transformed chunk
+    (and, optionally, ``reset_stream()``). ``Downsampler`` (zero-phase
+    filters) and ``TaskFrameTransformer(direction="auto")`` (needs the last
+    position of the episode) cannot run online and raise
+    :class:`OnlineStepError`, a TypeError.
+
+    Memory is ``O(max(len(s)) + BLOCK_SIZE)`` samples whatever the stream's
+    length.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from skshapelet import WeakShapeletEventDetector
+    >>> rng = np.random.RandomState(0)
+    >>> bump = np.sin(np.linspace(0, np.pi, 12)) * 3
+    >>> X, y = [], []
+    >>> for i in range(20):
+    ...     x = rng.normal(0, 0.05, (100, 1))
+    ...     if i % 2:
+    ...         x[40:52, 0] += bump
+    ...     X.append(x)
+    ...     y.append({"bump"} if i % 2 else set())
+    >>> det = WeakShapeletEventDetector(max_length=12, n_lengths=1,
+    ...                                 sigma_min=0.2, random_state=0).fit(X, y)
+    >>> online = det.stream()
+    >>> events = []
+    >>> for sample in X[1]:                       # one sample at a time, 25 Hz
+    ...     events += online.update(sample)
+    >>> events += online.flush()
+    >>> [(label, round(t, 2), round(delay, 2)) for label, t, _, delay in events]
+    [('bump', 1.64, 0.44)]
+    >>> [e[:3] for e in events] == det.predict_events(X[1:2])[0]
+    True
+    """
+
+    def __init__(self, detector, *, gap_tolerance=None, sampling_rate=None):
+        self.steps_, self.detector_ = _unpack(detector)
+        det = self.detector_
+        self.classes_ = det.classes_
+        det_channels = tuple(str(c) for c in det.feature_names_in_)
+        self.channels_ = self.steps_[0].channels if self.steps_ else det_channels
+        produced = self.steps_[-1].channels_out if self.steps_ else det_channels
+        if self.steps_:
+            for prev, nxt in zip(self.steps_[:-1], self.steps_[1:]):
+                if prev.channels_out != nxt.channels:
+                    raise ValueError(
+                        f"pipeline step outputs {list(prev.channels_out)} but the "
+                        f"next step expects {list(nxt.channels)}")
+            missing = [c for c in det_channels if c not in produced]
+            if missing:
+                raise ValueError(
+                    f"the pipeline's last transformer outputs {list(produced)}, "
+                    f"the detector needs {list(det_channels)} (missing {missing})")
+        self._det_columns = np.array([produced.index(c) for c in det_channels],
+                                     dtype=np.intp)
+
+        if sampling_rate is None:
+            rate = float(det.sampling_rate)
+            fitted = float(getattr(det, "sampling_rate_", rate))
+            if abs(fitted - rate) > 1e-3 * rate:
+                rate = fitted
+        else:
+            if not (isinstance(sampling_rate, numbers.Real) and sampling_rate > 0
+                    and np.isfinite(sampling_rate)):
+                raise ValueError(f"sampling_rate must be a positive number, got "
+                                 f"{sampling_rate!r}")
+            rate = float(sampling_rate)
+        self.sampling_rate_ = rate
+        if gap_tolerance is None:
+            gap_tolerance = GAP_PERIODS / rate
+        if not (isinstance(gap_tolerance, numbers.Real) and gap_tolerance > 0):
+            raise ValueError(f"gap_tolerance must be a positive number of seconds, "
+                             f"got {gap_tolerance!r}")
+        self.gap_tolerance_ = float(gap_tolerance)
+
+        shapelets = [det.shapelets_[c] for c in det.classes_]
+        self._labels = [s.label for s in shapelets]
+        self._groups = make_groups(
+            [s.values for s in shapelets],
+            [tuple(s.channel_indices) for s in shapelets],
+            [s.delta for s in shapelets],
+            np.asarray(det.sigma_min_, dtype=np.float64), det._norm_p(), det.metric)
+        self._max_length = max((g.length for g in self._groups), default=1)
+        self._keep = self._max_length - 1
+        self._capacity = self._keep + BLOCK_SIZE
+        self.max_delay_samples_ = {
+            s.label: s.length - 1 + s.length // 2 for s in shapelets}
+        self.reset()
+
+    # ------------------------------------------------------------------ state
+    def reset(self):
+        """Forget the stream: empty buffers, time restarts at 0.
+
+        Returns
+        -------
+        self : OnlineEventDetector
+        """
+        n_channels = len(self._det_columns)
+        self._samples = np.zeros((n_channels, self._capacity))
+        self._times = np.zeros(self._capacity)
+        self._end = 0          # valid columns of the buffers
+        self._segment = 0      # samples in the current segment
+        # per group: ring of the last 2 * order + 1 window distances (+inf
+        # before the segment's first window) and the row the next one goes to
+        self._rings = [np.full((2 * g.order + 1, len(g.members)), np.inf)
+                       for g in self._groups]
+        self._heads = [0] * len(self._groups)
+        self._last_time = None  # time of the last sample (any)
+        self._last_bad = False  # the last sample was non-finite
+        self._origin = None     # first timestamp of a datetime-indexed stream
+        self._explicit = False  # some timestamps were given
+        self.n_samples_seen_ = 0
+        for step in self.steps_:
+            step.reset()
+        return self
+
+    @property
+    def nbytes(self) -> int:
+        """Bytes held by the stream's buffers (bounded, see Notes)."""
+        return int(self._samples.nbytes + self._times.nbytes
+                   + sum(r.nbytes for r in self._rings))
+
+    # ------------------------------------------------------------------ input
+    def _parse(self, samples, timestamps):
+        """Validate one update's input without touching the stream's state.
+
+        Returns ``(values (k, n_in), times (k,), explicit, origin)``.
+        """
+        channels = self.channels_
+        origin = self._origin
+        if isinstance(samples, pd.Series):
+            samples = samples.to_frame().T
+            if timestamps is None:
+                values = self._frame_values(samples)
+                return values, self._implicit_times(1), False, origin
+            samples.index = pd.Index(np.atleast_1d(np.asarray(timestamps, float)))
+            timestamps = None
+        if isinstance(samples, pd.DataFrame):
+            if timestamps is not None:
+                raise TypeError("a DataFrame chunk carries its times in its index; "
+                                "do not also pass timestamps")
+            values = self._frame_values(samples)
+            index = samples.index
+            if isinstance(index, pd.DatetimeIndex):
+                if origin is None and len(index):
+                    origin = index[0]
+                times = (index - origin).total_seconds().to_numpy(dtype=np.float64)
+            elif isinstance(index, pd.TimedeltaIndex):
+                times = index.total_seconds().to_numpy(dtype=np.float64)
+            elif (isinstance(index, (pd.RangeIndex, pd.MultiIndex))
+                  or not pd.api.types.is_numeric_dtype(index.dtype)):
+                raise TypeError(
+                    "a DataFrame chunk's index must be its time (seconds as "
+                    "numbers, timedeltas or datetimes), got "
+                    f"{type(index).__name__} of dtype {index.dtype}; use "
+                    "df.set_index('time')")
+            else:
+                times = index.to_numpy(dtype=np.float64)
+            explicit = True
+        else:
+            try:
+                values = np.asarray(samples, dtype=np.float64)
+            except (TypeError, ValueError) as exc:
+                raise TypeError(f"samples cannot be read as numbers: {exc}") from None
+            single = values.ndim == 1
+            if single:
+                values = values[None, :]
+            if values.ndim != 2 or values.shape[1] != len(channels):
+                raise ValueError(
+                    f"a sample must have {len(channels)} values, one per channel "
+                    f"{list(channels)}; got "
+                    + (f"{values.shape[1]} values" if single else
+                       f"an array of shape {np.shape(samples)}, expected "
+                       f"(n_samples, {len(channels)})"))
+            k = values.shape[0]
+            if timestamps is None:
+                times, explicit = self._implicit_times(k), False
+            else:
+                try:
+                    times = np.atleast_1d(np.asarray(timestamps, dtype=np.float64))
+                except (TypeError, ValueError) as exc:
+                    raise TypeError(f"timestamps must be numbers: {exc}") from None
+                if times.shape != (k,):
+                    raise ValueError(f"{k} sample(s) need {k} timestamp(s), got "
+                                     f"shape {np.shape(timestamps)}")
+                explicit = True
+        if explicit and not np.all(np.isfinite(times)):
+            raise ValueError("timestamps must be finite, got "
+                             f"{times[~np.isfinite(times)][:3]}")
+        self._check_order(times)
+        return values, times, explicit, origin
+
+    def _frame_values(self, frame):
+        cols = [str(c) for c in frame.columns]
+        missing = [c for c in self.channels_ if c not in cols]
+        if missing:
+            raise ValueError(
+                f"the DataFrame chunk has columns {cols}; the stream expects "
+                f"channels {list(self.channels_)} (missing {missing})")
+        idx = [cols.index(c) for c in self.channels_]
+        try:
+            return frame.iloc[:, idx].to_numpy(dtype=np.float64, na_value=np.nan)
+        except (TypeError, ValueError) as exc:
+            raise TypeError(f"the DataFrame chunk is not numeric: {exc}") from None
+
+    def _implicit_times(self, k):
+        if self._explicit and self._last_time is not None:
+            return self._last_time + np.arange(1, k + 1) / self.sampling_rate_
+        start = self.n_samples_seen_
+        return (np.arange(k, dtype=np.float64) + start) / self.sampling_rate_
+
+    def _check_order(self, times):
+        if times.size == 0:
+            return
+        previous = self._last_time
+        where = None
+        if previous is not None and not times[0] > previous:
+            where, before, after = 0, previous, float(times[0])
+        else:
+            bad = np.flatnonzero(np.diff(times) <= 0)
+            if bad.size:
+                j = int(bad[0])
+                where, before, after = j + 1, float(times[j]), float(times[j + 1])
+        if where is not None:
+            raise _order_error(where, before, after)
+
+    # ------------------------------------------------------------------ update
+    def update(self, samples, timestamps=None) -> list:
+        """Feed samples; return the events they confirm.
+
+        Parameters
+        ----------
+        samples : array-like of shape (n_channels,) or (k, n_channels), or DataFrame
+            One sample, a chunk of ``k`` samples, or a DataFrame chunk whose
+            index is the time in seconds (numbers, timedeltas or datetimes)
+            and whose columns are matched by name to :attr:`channels_`
+            (extra columns are ignored).
+        timestamps : float or array-like of shape (k,), optional
+            Times (seconds) of numpy samples. None: the stream continues at
+            :attr:`sampling_rate_`, the first sample at t=0 (or one period
+            after the last timestamp given).
+
+        Returns
+        -------
+        events : list of (label, time, distance, delay)
+            Events confirmed by these samples, sorted by time: the label, the
+            event time (match middle, seconds), the distance of the match, and
+            the delay (seconds) from the event time to the sample that
+            confirmed it.
+        """
+        if (type(samples) is np.ndarray and samples.ndim == 1
+                and samples.dtype.kind in "fiu" and not self.steps_
+                and samples.shape[0] == len(self.channels_)
+                and (timestamps is None or isinstance(timestamps, numbers.Real))):
+            return self._update_one(samples, timestamps)
+        values, times, explicit, origin = self._parse(samples, timestamps)
+        k = len(times)
+        if k == 0:
+            return []
+        self._explicit |= explicit
+        self._origin = origin
+        events: list = []
+        finite = np.isfinite(values).all(axis=1)
+        if self.steps_:
+            values, finite = self._preprocess(values, times, finite)
+        previous = self._last_time
+        gap = np.diff(times, prepend=times[0] if previous is None else previous)
+        gap = gap > self.gap_tolerance_
+        if finite.all() and not gap.any() and not self._last_bad:
+            self._push(values, times, events)
+        else:
+            self._push_interrupted(values, times, finite, gap, previous, events)
+        self._last_time = float(times[-1])
+        self.n_samples_seen_ += k
+        events.sort(key=lambda e: (e[1], e[0]))
+        return events
+
+    def _update_one(self, sample, timestamp):
+        """:meth:`update` with one numpy sample, with little Python overhead."""
+        previous = self._last_time
+        if timestamp is None:
+            if self._explicit and previous is not None:
+                time = previous + 1.0 / self.sampling_rate_
+            else:
+                time = float(self.n_samples_seen_) / self.sampling_rate_
+        else:
+            time = float(timestamp)
+            if not np.isfinite(time):
+                raise ValueError(f"timestamps must be finite, got {time!r}")
+            if previous is not None and not time > previous:
+                raise _order_error(0, previous, time)
+            self._explicit = True
+        value = sample.astype(np.float64, copy=False)
+        events: list = []
+        finite = bool(np.isfinite(value).all())
+        gap = previous is not None and time - previous > self.gap_tolerance_
+        if finite and not gap and not self._last_bad:
+            self._push_one(value, time, events)
+        else:
+            self._push_interrupted(value[None], np.array([time]),
+                                   np.array([finite]), np.array([gap]),
+                                   previous, events)
+        self._last_time = time
+        self.n_samples_seen_ += 1
+        if len(events) > 1:
+            events.sort(key=lambda e: (e[1], e[0]))
+        return events
+
+    def _push_interrupted(self, values, times, finite, gap, previous, events):
+        """Split a chunk at gaps and bad samples; each ends the segment."""
+        gaps, bad_rows = [], 0
+        last_bad = self._last_bad
+        start = 0
+        for r in range(len(times)):
+            if finite[r] and not gap[r] and not last_bad:
+                continue
+            if r > start:
+                self._push(values[start:r], times[start:r], events)
+            if not finite[r]:
+                bad_rows += 1
+                if not last_bad:
+                    self._end_segment(float(times[r]), events)
+                last_bad = True
+                start = r + 1
+            else:
+                if gap[r] and not last_bad:
+                    gaps.append((float(times[r - 1]) if r else previous,
+                                 float(times[r])))
+                    self._end_segment(float(times[r]), events)
+                last_bad = False
+                start = r
+        if start < len(times):
+            self._push(values[start:], times[start:], events)
+        self._last_bad = last_bad
+        self._warn(gaps, bad_rows)
+
+    def _warn(self, gaps, bad_rows):
+        if not gaps and not bad_rows:
+            return
+        parts = []
+        if gaps:
+            t0, t1 = gaps[0]
+            parts.append(f"{len(gaps)} time gap(s) longer than gap_tolerance="
+                         f"{self.gap_tolerance_:g} s (first from t={t0:g} to "
+                         f"t={t1:g} s)")
+        if bad_rows:
+            parts.append(f"{bad_rows} sample(s) with NaN or infinite values "
+                         "(dropped)")
+        warnings.warn(
+            "stream interrupted: " + " and ".join(parts) + "; pending matches "
+            "were decided as at the end of a stream and the windows restart "
+            "after each interruption, so no event spans it",
+            StreamGapWarning, stacklevel=4)
+
+    def _preprocess(self, values, times, finite):
+        out = np.full((len(values), len(self._det_columns)), np.nan)
+        if finite.any():
+            v, t = values[finite], times[finite]
+            for step in self.steps_:
+                v = step(np.ascontiguousarray(v), t)
+            out[finite] = v[:, self._det_columns]
+        return out, finite & np.isfinite(out).all(axis=1)
+
+    def flush(self) -> list:
+        """End the stream: decide the pending matches and return their events.
+
+        The last windows are decided as batch detection decides them at the
+        end of an episode (a minimum needs a later window, the neighbourhood
+        is clipped). The delay counts until the last sample. The detector is
+        then reset for a new stream.
+
+        Returns
+        -------
+        events : list of (label, time, distance, delay)
+        """
+        events: list = []
+        if self._end:
+            self._end_segment(float(self._times[self._end - 1]), events)
+        self.reset()
+        events.sort(key=lambda e: (e[1], e[0]))
+        return events
+
+    # ---------------------------------------------------------------- kernels
+    def _push(self, values, times, events):
+        """Append consecutive good samples of one segment and detect."""
+        if len(values) == 1:
+            self._push_one(values[0], float(times[0]), events)
+            return
+        for start in range(0, len(values), BLOCK_SIZE):
+            self._push_block(values[start:start + BLOCK_SIZE],
+                             times[start:start + BLOCK_SIZE], events)
+
+    def _ordered(self, gi):
+        """The ring of group ``gi``, oldest window first."""
+        ring, head = self._rings[gi], self._heads[gi]
+        return ring if head == 0 else np.concatenate([ring[head:], ring[:head]])
+
+    def _make_room(self, k):
+        if self._end + k > self._capacity:
+            keep = min(self._end, self._keep)
+            self._samples[:, :keep] = self._samples[:, self._end - keep:self._end]
+            self._times[:keep] = self._times[self._end - keep:self._end]
+            self._end = keep
+
+    def _push_one(self, value, time, events):
+        """Append one good sample (the single-sample fast path)."""
+        self._make_room(1)
+        end = self._end
+        self._samples[:, end] = value
+        self._times[end] = time
+        self._end = end = end + 1
+        self._segment = new = self._segment + 1
+        base = new - end
+        for gi, group in enumerate(self._groups):
+            length = group.length
+            if new < length:
+                continue
+            col = new - length - base   # start column of the new window
+            windows = self._samples[group.used, col:col + length][None]
+            distance = window_distances(windows, group)[0]
+            ring, head = self._rings[gi], self._heads[gi]
+            ring[head] = distance
+            head += 1
+            if head == len(ring):
+                head = 0
+            self._heads[gi] = head
+            # candidate: the window ``order`` before the new one, the middle row
+            order = group.order
+            middle = head + order
+            if middle >= len(ring):
+                middle -= len(ring)
+            if (ring[middle] < group.deltas).any():
+                history = self._ordered(gi)
+                rows, members = confirmed_minima(history, group.deltas, order,
+                                                 order, 1)
+                if rows.size:
+                    # row r of the ring is window (new - length) - 2 * order + r
+                    self._emit(group, rows, members, history,
+                               new - length - 2 * order, base, None, events)
+
+    def _push_block(self, values, times, events):
+        k = len(values)
+        self._make_room(k)
+        end = self._end + k
+        self._samples[:, self._end:end] = values.T
+        self._times[self._end:end] = times
+        self._end = end
+        old = self._segment
+        self._segment = new = old + k
+        base = new - end  # segment index of buffer column 0
+        for gi, group in enumerate(self._groups):
+            length = group.length
+            first = max(0, old - length + 1)   # first new window
+            n_new = max(0, new - length + 1)   # windows after this block
+            count = n_new - first
+            if count <= 0:
+                continue
+            col = first - base
+            if count == 1:
+                windows = self._samples[group.used, col:col + length][None]
+            else:
+                windows = stream_windows(
+                    self._samples[group.used, col:col + length + count - 1], length)
+            distances = window_distances(windows, group)
+            order = group.order
+            # the last 2 * order windows before this block, then the new ones
+            history = np.concatenate([self._ordered(gi)[1:], distances])
+            self._rings[gi] = history[-(2 * order + 1):].copy()
+            self._heads[gi] = 0
+            rows, members = confirmed_minima(history, group.deltas, order, order,
+                                             count)
+            if rows.size:
+                # row r of history is window first - 2 * order + r
+                self._emit(group, rows, members, history, first - 2 * order,
+                           base, None, events)
+
+    def _end_segment(self, reveal_time, events):
+        """Decide the pending windows of the segment as at a stream's end."""
+        for gi, group in enumerate(self._groups):
+            n = self._segment - group.length + 1
+            order = group.order
+            if n >= 3:
+                history = np.concatenate([
+                    self._ordered(gi)[1:],
+                    np.full((order, len(group.members)), np.inf)])
+                rows, members = confirmed_minima(history, group.deltas, order,
+                                                 order, order)
+                window0 = n - 2 * order
+                ok = (rows + window0 >= 1) & (rows + window0 <= n - 2)
+                if ok.any():
+                    self._emit(group, rows[ok], members[ok], history, window0,
+                               self._segment - self._end, reveal_time, events)
+            self._rings[gi][:] = np.inf
+            self._heads[gi] = 0
+        self._segment = 0
+        self._end = 0
+
+    def _emit(self, group, rows, members, history, window0, base, reveal_time,
+              events):
+        length = group.length
+        starts = rows + window0                      # window index in segment
+        keep = starts >= 1                           # never the first window
+        rows, members, starts = rows[keep], members[keep], starts[keep]
+        if not rows.size:
+            return
+        cols = starts - base
+        when = np.atleast_1d(event_time(self._times, cols, length))
+        if reveal_time is None:
+            confirm = self._times[cols + group.order + length - 1]
+        else:
+            confirm = np.full(len(cols), reveal_time)
+        for r, m, t, c in zip(rows, members, when, confirm):
+            t = float(t)
+            events.append((self._labels[group.members[m]], t,
+                           float(history[r, m]), float(c) - t))
