@@ -10,10 +10,20 @@ __version__ = "0.1.0"
 
 from ._detector import WeakShapeletEventDetector  # noqa: E402
 from ._normalizer import NpNormalizer  # noqa: E402
+from ._online import OnlineEventDetector  # noqa: E402
+from ._preprocessing import (  # noqa: E402
+    Downsampler,
+    GravityCompensator,
+    TaskFrameTransformer,
+)
 from ._shapelet import Shapelet  # noqa: E402
 
 __all__ = [
     "WeakShapeletEventDetector",
+    "OnlineEventDetector",
+    "GravityCompensator",
+    "TaskFrameTransformer",
+    "Downsampler",
     "NpNormalizer",
     "Shapelet",
     "__version__",
