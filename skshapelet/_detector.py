@@ -177,7 +177,8 @@ class WeakShapeletEventDetector(BaseEstimator):
     n_features_in_ : int
         Number of channels.
     feature_names_in_ : ndarray of str
-        Channel names.
+        Channel names; DataFrame columns are matched by name and kept in
+        sorted order.
 
     See Also
     --------
@@ -296,6 +297,10 @@ class WeakShapeletEventDetector(BaseEstimator):
         """
         rng = check_random_state(self.random_state)
         collection = check_collection(X, sampling_rate=self.sampling_rate)
+        if collection.kind == "frames":
+            # DataFrame channels are matched by name: learn in a canonical order
+            # so that the model does not depend on the column order
+            collection = collection.select(sorted(collection.channels))
         labels = check_labels(y, len(collection), collection=collection)
         lengths = candidate_lengths(self.max_length, self.n_lengths)
         channels = collection.channels

@@ -1,0 +1,300 @@
+import warnings
+
+import numpy as np
+import pandas as pd
+import pytest
+from sklearn.base import clone
+from sklearn.exceptions import NotFittedError
+from sklearn.utils._param_validation import InvalidParameterError
+
+from skshapelet import Shapelet, WeakShapeletEventDetector
+from skshapelet._normalize import np_normalize
+
+from ._synthetic import make_toy_events
+
+FAST = dict(max_length=20, n_lengths=2, max_dims=2, random_state=0)
+
+
+@pytest.fixture(scope="module")
+def toy():
+    return make_toy_events(40, seed=0)
+
+
+@pytest.fixture(scope="module")
+def fitted(toy):
+    X, y = toy
+    return WeakShapeletEventDetector(**FAST).fit(X, y)
+
+
+def _same_model(a, b):
+    assert list(a.classes_) == list(b.classes_)
+    for lab in a.classes_:
+        sa, sb = a.shapelets_[lab], b.shapelets_[lab]
+        np.testing.assert_array_equal(sa.values, sb.values)
+        assert (sa.channels, sa.delta, sa.info_gain, sa.quality, sa.source_episode,
+                sa.source_start) == (sb.channels, sb.delta, sb.info_gain,
+                                     sb.quality, sb.source_episode, sb.source_start)
+
+
+def test_learns_every_label_and_finds_the_events(toy, fitted):
+    X, y = toy
+    assert list(fitted.classes_) == ["bump", "step", "wave"]
+    for lab, s in fitted.shapelets_.items():
+        assert isinstance(s, Shapelet) and s.label == lab
+        assert s.values.shape == (s.length, len(s.channels))
+        assert 0 < s.delta < 2 and s.info_gain > 0.9
+    # the shapelet of every label comes from its own channel
+    assert "fx" in fitted.shapelets_["bump"].channels
+    assert "fz" in fitted.shapelets_["step"].channels
+    assert "ty" in fitted.shapelets_["wave"].channels
+    X_test, y_test = make_toy_events(20, seed=1)
+    from skshapelet.metrics import event_precision_recall_fscore
+
+    p, r, f, _ = event_precision_recall_fscore(
+        y_test, fitted.predict_events(X_test), average="macro")
+    # KDE-delta sits close to the quiet episodes' distance of 1 here (thesis
+    # Fig. 3.9 right), so a shifted half-match of the wave is reported too
+    assert r == 1.0 and p > 0.8
+    fixed = WeakShapeletEventDetector(threshold=0.2, **FAST).fit(X, y)
+    assert fixed.score(X_test, y_test) > 0.95
+
+
+def test_shapelets_come_from_the_true_events(toy, fitted):
+    X, y = toy
+    for lab, s in fitted.shapelets_.items():
+        times = [t for label, t in y[s.source_episode] if label == lab]
+        assert times, f"{lab} shapelet cut from an episode without the event"
+        assert min(abs(t - s.source_time) for t in times) < 1.0
+
+
+def test_predict_events_form(toy, fitted):
+    X, _ = toy
+    events = fitted.predict_events(X[:5])
+    assert isinstance(events, np.ndarray) and events.dtype == object
+    assert events.shape == (5,)
+    for ev in events:
+        assert isinstance(ev, list)
+        assert [e[1] for e in ev] == sorted(e[1] for e in ev)
+        for e in ev:
+            assert isinstance(e[0], str) and isinstance(e[1], float)
+            assert isinstance(e[2], float)
+    assert list(fitted.predict(X[:5])) == list(events)
+    labels = fitted.predict_labels(X[:5])
+    assert all(lab == frozenset(e[0] for e in ev) for lab, ev in zip(labels, events))
+
+
+def test_transform_and_feature_names(toy, fitted):
+    X, y = toy
+    Z = fitted.transform(X)
+    assert Z.shape == (len(X), 3)
+    assert list(fitted.get_feature_names_out()) == ["bmd_bump", "bmd_step", "bmd_wave"]
+    has = np.array([any(lab == "bump" for lab, _ in ev) for ev in y])
+    # the bump shapelet's feature separates the episodes (thesis Fig. 3.2)
+    delta = fitted.shapelets_["bump"].delta
+    assert np.all(Z[has, 0] < delta) and np.all(Z[~has, 0] >= delta)
+    assert np.all((Z >= 0) & (Z <= 2))
+
+
+def test_numpy_and_3d_input_match_dataframes(toy, fitted):
+    X, _ = toy
+    arrays = [x.to_numpy() for x in X[:6]]
+    ev_df = fitted.predict_events(X[:6])
+    ev_np = fitted.predict_events(arrays)
+    ev_3d = fitted.predict_events(np.stack(arrays))
+    assert list(ev_df) == list(ev_np) == list(ev_3d)
+
+
+def test_fit_uses_only_the_label_sets(toy):
+    X, y = toy
+    sets = [{lab for lab, _ in ev} for ev in y]
+    shifted = [[(lab, 0.0) for lab, _ in ev] for ev in y]
+    a = WeakShapeletEventDetector(**FAST).fit(X, y)
+    b = WeakShapeletEventDetector(**FAST).fit(X, sets)
+    c = WeakShapeletEventDetector(**FAST).fit(X, shifted)
+    _same_model(a, b)
+    _same_model(a, c)
+
+
+def test_deterministic_and_independent_of_n_jobs(toy):
+    X, y = toy
+    a = WeakShapeletEventDetector(**FAST).fit(X, y)
+    b = WeakShapeletEventDetector(**FAST).fit(X, y)
+    c = WeakShapeletEventDetector(**FAST, n_jobs=2).fit(X, y)
+    _same_model(a, b)
+    _same_model(a, c)
+    assert list(a.predict_events(X)) == list(c.predict_events(X))
+
+
+def test_channel_order_of_dataframes_does_not_matter(toy, fitted):
+    X, y = toy
+    reordered = [x[x.columns[::-1]] for x in X]
+    _same_model(fitted, WeakShapeletEventDetector(**FAST).fit(reordered, y))
+    assert list(fitted.predict_events(reordered[:5])) == list(
+        fitted.predict_events(X[:5]))
+
+
+@pytest.mark.parametrize("metric", ["euclidean", "manhattan", "angular"])
+@pytest.mark.parametrize("threshold", ["kde", "max_ig", 0.2])
+def test_every_metric_and_threshold_method(toy, metric, threshold):
+    X, y = toy
+    if metric == "angular" and threshold == 0.2:
+        threshold = 0.05  # angular distances are about half the squared euclidean
+    det = WeakShapeletEventDetector(metric, threshold=threshold, **FAST).fit(X, y)
+    assert len(det.classes_) == 3
+    X_test, y_test = make_toy_events(20, seed=2)
+    assert det.score(X_test, y_test) > 0.8
+
+
+def test_thesis_toy_example():
+    """Thesis Fig. 3.1/3.2: four 1-D series, the shape unique to l1 wins."""
+    rate = 25.0
+    flat = np.zeros(60)
+    common = np.r_[np.zeros(5), np.linspace(0, 1, 5), np.ones(5), np.zeros(5)]
+    unique = np.r_[np.zeros(4), np.sin(np.linspace(0, 2 * np.pi, 12)), np.zeros(4)]
+    rng = np.random.RandomState(0)
+
+    def series(parts):
+        x = flat.copy()
+        for start, shape in parts:
+            x[start:start + len(shape)] += shape
+        return (x + rng.normal(0, 0.01, x.size))[:, None]
+
+    X = [series([(10, common)]), series([(5, common), (35, unique)]),
+         series([(30, unique), (5, common)]), series([(20, common)])]
+    y = [set(), {"l1"}, {"l1"}, set()]
+    X, y = X * 3, y * 3  # a few copies so that the KDE has points
+    det = WeakShapeletEventDetector(max_length=20, n_lengths=1, sigma_min=0.05,
+                                    random_state=0).fit(X, y)
+    s = det.shapelets_["l1"]
+    assert s.source_episode % 4 in (1, 2)
+    start = 35 if s.source_episode % 4 == 1 else 30
+    assert abs(s.source_start - start) <= 10
+    events = det.predict_events(X[:4])
+    assert [len(e) for e in events] == [0, 1, 1, 0]
+    assert abs(events[1][0][1] - (35 + 10) / rate) < 0.5
+
+
+def test_label_in_every_episode_is_skipped(toy):
+    X, y = toy
+    y2 = [list(ev) + [("always", 0.1)] for ev in y]
+    with pytest.warns(UserWarning, match="'always' cannot be learned"):
+        det = WeakShapeletEventDetector(**FAST).fit(X, y2)
+    assert "always" not in det.classes_ and "always" in det.skipped_labels_
+
+
+def test_short_episodes_are_skipped_with_a_warning(toy):
+    X, y = toy
+    X2 = list(X) + [X[0].iloc[:10]]
+    y2 = list(y) + [[]]
+    with pytest.warns(UserWarning, match="episode 40"):
+        det = WeakShapeletEventDetector(**FAST).fit(X2, y2)
+    assert det.predict_events([X[0].iloc[:5]])[0] == []
+    assert np.all(det.transform([X[0].iloc[:5]]) == 2.0)
+
+
+def test_no_episode_long_enough_raises(toy):
+    X, y = toy
+    with pytest.raises(ValueError, match="shorter than the longest shapelet"):
+        WeakShapeletEventDetector(**FAST).fit([x.iloc[:5] for x in X],
+                                              [{lab for lab, _ in ev} for ev in y])
+
+
+def test_not_fitted_and_invalid_parameters(toy):
+    X, y = toy
+    with pytest.raises(NotFittedError):
+        WeakShapeletEventDetector().predict_events(X)
+    with pytest.raises(InvalidParameterError):
+        WeakShapeletEventDetector(metric="cosine").fit(X, y)
+    with pytest.raises(InvalidParameterError):
+        WeakShapeletEventDetector(threshold=-1.0).fit(X, y)
+    with pytest.raises(InvalidParameterError):
+        WeakShapeletEventDetector(max_length=1).fit(X, y)
+
+
+def test_predict_with_other_channels_raises(toy, fitted):
+    X, _ = toy
+    with pytest.raises(ValueError, match="episode 0 has channels"):
+        fitted.predict_events([X[0].drop(columns="fx")])
+    with pytest.raises(ValueError, match="episode 0 has 5 channels"):
+        fitted.predict_events([X[0].to_numpy()[:, :5]])
+
+
+def test_score_needs_timed_labels(toy, fitted):
+    X, y = toy
+    with pytest.raises(ValueError, match="timed form"):
+        fitted.score(X, [{lab for lab, _ in ev} for ev in y])
+
+
+@pytest.mark.parametrize("spec, expected", [
+    (None, [0.4, 0.4, 0.4, 0.08, 0.08, 0.08]),
+    ({"f": 0.3, "t": 0.05, "tz": 0.01}, [0.3, 0.3, 0.3, 0.05, 0.05, 0.01]),
+    (0.2, [0.2] * 6),
+    (np.arange(6) / 10, list(np.arange(6) / 10)),
+])
+def test_sigma_min_forms(toy, spec, expected):
+    X, y = toy
+    det = WeakShapeletEventDetector(sigma_min=spec, **FAST).fit(X, y)
+    np.testing.assert_allclose(det.sigma_min_, expected)
+
+
+def test_sigma_min_auto_estimates_the_noise_floor(toy):
+    X, y = toy
+    det = WeakShapeletEventDetector(sigma_min="auto", **FAST).fit(X, y)
+    # force noise 0.05, torque noise 0.01 in the toy data
+    assert np.all((det.sigma_min_[:3] > 0.05) & (det.sigma_min_[:3] < 0.3))
+    assert np.all((det.sigma_min_[3:] > 0.01) & (det.sigma_min_[3:] < 0.06))
+    assert len(det.classes_) == 3
+
+
+def test_sigma_min_errors(toy):
+    X, y = toy
+    with pytest.raises(ValueError, match="no entry for channel"):
+        WeakShapeletEventDetector(sigma_min={"f": 0.4}, **FAST).fit(X, y)
+    with pytest.raises(ValueError, match="6 channels"):
+        WeakShapeletEventDetector(sigma_min=[0.1, 0.2], **FAST).fit(X, y)
+
+
+def test_given_normalizer_is_used(toy):
+    from skshapelet import NpNormalizer
+
+    X, y = toy
+    det = WeakShapeletEventDetector(normalizer=NpNormalizer(2, sigma_min=0.3),
+                                    **FAST).fit(X, y)
+    np.testing.assert_allclose(det.sigma_min_, 0.3)
+    with pytest.warns(UserWarning, match="Theorem 1"):
+        WeakShapeletEventDetector(normalizer=NpNormalizer(1, sigma_min=0.3),
+                                  **FAST).fit(X, y)
+
+
+def test_n_candidates_shrink_at_every_stage(fitted):
+    n = fitted.n_candidates_
+    assert n["windows"] >= n["extrema"] >= n["nonzero"] >= n["clusters"] > 0
+
+
+def test_clone_and_params_round_trip():
+    det = WeakShapeletEventDetector("angular", threshold=0.1, sigma_min={"f": 0.2})
+    params = det.get_params()
+    other = clone(det)
+    assert other.get_params() == params
+    other.set_params(max_dims=2)
+    assert other.max_dims == 2 and det.max_dims == 3
+
+
+def test_stored_shapelet_is_normalised(fitted):
+    for s in fitted.shapelets_.values():
+        again = np_normalize(s.values[None], 2, 0.0)[0]
+        nonzero = np.any(s.values != 0, axis=0)
+        np.testing.assert_allclose(again[:, nonzero], s.values[:, nonzero],
+                                   atol=1e-12)
+
+
+def test_fit_does_not_keep_training_data(toy, fitted):
+    for value in vars(fitted).values():
+        assert not isinstance(value, (list, pd.DataFrame)) or len(value) < 10
+
+
+def test_warning_free_fit_on_clean_data(toy):
+    X, y = toy
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        WeakShapeletEventDetector(**FAST).fit(X, y)
