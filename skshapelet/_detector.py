@@ -313,22 +313,22 @@ class WeakShapeletEventDetector(BaseEstimator):
                 warnings.warn(
                     f"metric={self.metric!r} is paired with n{METRIC_P[self.metric]}"
                     f" normalisation in the thesis; with p={p:g} distances are no "
-                    "longer bounded by 2 (Theorem 1)", UserWarning, stacklevel=2)
+                    "longer bounded by 2 (Theorem 1)", UserWarning, stacklevel=3)
 
         n_samples = collection.lengths
         keep = np.flatnonzero(n_samples >= max(lengths))
+        if keep.size == 0:
+            raise ValueError(
+                f"every episode is shorter than the longest shapelet "
+                f"({max(lengths)} samples); lower max_length"
+            )
         if keep.size < len(collection):
             short = np.flatnonzero(n_samples < max(lengths)).tolist()
             warnings.warn(
                 f"{len(short)} episode(s) shorter than the longest shapelet "
                 f"({max(lengths)} samples) are skipped: episode "
                 + ", episode ".join(map(str, short[:10]))
-                + (" ..." if len(short) > 10 else ""), UserWarning, stacklevel=2)
-        if keep.size == 0:
-            raise ValueError(
-                f"every episode is shorter than the longest shapelet "
-                f"({max(lengths)} samples); lower max_length"
-            )
+                + (" ..." if len(short) > 10 else ""), UserWarning, stacklevel=3)
         episodes = [collection.values[i] for i in keep]
         sets = [labels.sets[i] for i in keep]
 
@@ -353,7 +353,7 @@ class WeakShapeletEventDetector(BaseEstimator):
                 learnable.append(lab)
         for lab, why in skipped.items():
             warnings.warn(f"label {lab!r} cannot be learned: {why}; it is skipped",
-                          UserWarning, stacklevel=2)
+                          UserWarning, stacklevel=3)
 
         result = learn_shapelets(
             episodes, sets, learnable,
@@ -375,7 +375,7 @@ class WeakShapeletEventDetector(BaseEstimator):
                 skipped[lab] = "no candidate separates its episodes"
                 warnings.warn(f"label {lab!r} cannot be learned: no candidate "
                               "separates its episodes; it is skipped",
-                              UserWarning, stacklevel=2)
+                              UserWarning, stacklevel=3)
                 continue
             g, k, delta, ig, q = result["best"][lab]
             group = result["groups"][g]
@@ -551,7 +551,7 @@ class WeakShapeletEventDetector(BaseEstimator):
             warnings.warn(
                 f"this model was saved with skshapelet {version} and is loaded "
                 f"with {__version__}; it may predict differently",
-                UserWarning, stacklevel=2)
+                UserWarning, stacklevel=3)
         super().__setstate__(state)
 
     def __sklearn_tags__(self):
