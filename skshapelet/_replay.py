@@ -1,0 +1,248 @@
+"""Replay a recording through a saved model, as the thesis's ROS tool (§4.6).
+
+The command line (``skshapelet replay`` / ``skshapelet detect``) calls
+:func:`replay` and :func:`detect`; both take a fitted model (a
+:class:`~skshapelet.WeakShapeletEventDetector` or a Pipeline ending in one) or
+the path of a joblib file holding one.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import time as _time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+__all__ = ["load_model", "load_recording", "replay", "detect", "format_event"]
+
+_BAG_SUFFIXES = (".bag", ".db3", ".mcap")
+
+
+class _Stdout:
+    """Default of ``out``: the current ``sys.stdout`` when the function runs."""
+
+    def __repr__(self):
+        return "sys.stdout"
+
+
+_STDOUT = _Stdout()
+
+
+def load_model(model):
+    """Return ``model``, loading it with joblib when it is a path.
+
+    Parameters
+    ----------
+    model : estimator, str or path-like
+
+    Returns
+    -------
+    model : estimator
+    """
+    if isinstance(model, (str, os.PathLike)):
+        import joblib
+
+        path = Path(model)
+        if not path.exists():
+            raise FileNotFoundError(f"no such model file: {path}")
+        return joblib.load(path)
+    return model
+
+
+def load_recording(recording, *, topic=None) -> pd.DataFrame:
+    """Read a recording as one episode DataFrame.
+
+    Parameters
+    ----------
+    recording : DataFrame, str or path-like
+        A DataFrame (time index), a ``.csv`` or ``.parquet``/``.pq`` file, or
+        a ROS bag (``.bag``, ``.db3``, ``.mcap`` or a ROS2 bag folder).
+    topic : str, optional
+        The WrenchStamped topic of a bag (see :func:`skshapelet.io.read_rosbag`).
+
+    Returns
+    -------
+    episode : DataFrame
+    """
+    from . import io
+
+    if isinstance(recording, pd.DataFrame):
+        return recording
+    if not isinstance(recording, (str, os.PathLike)):
+        raise TypeError("recording must be a DataFrame or the path of a CSV, "
+                        f"Parquet or ROS bag file, got {type(recording).__name__}")
+    path = Path(recording)
+    suffix = path.suffix.lower()
+    if suffix == ".csv":
+        return io.read_csv(path)
+    if suffix in (".parquet", ".pq"):
+        return io.read_parquet(path)
+    if suffix in _BAG_SUFFIXES or path.is_dir():
+        return io.read_rosbag(path, topic)
+    if not path.exists():
+        raise FileNotFoundError(f"no such recording: {path}")
+    raise ValueError(f"{path}: unknown recording format {suffix!r}; expected .csv, "
+                     ".parquet, .bag, .db3, .mcap or a ROS2 bag folder")
+
+
+def _model_channels(model):
+    names = getattr(model, "feature_names_in_", None)
+    if names is None:
+        raise TypeError(f"{type(model).__name__} is not a fitted skshapelet model")
+    return [str(c) for c in names]
+
+
+def _select(frame, channels, name):
+    missing = [c for c in channels if c not in frame.columns]
+    if missing:
+        raise ValueError(f"{name}: the model needs channels {channels}, the "
+                         f"recording has {[str(c) for c in frame.columns]} "
+                         f"(missing {missing})")
+    return frame[channels]
+
+
+def format_event(event) -> str:
+    """One printed line per event: time, label, delay and distance.
+
+    Parameters
+    ----------
+    event : tuple
+        ``(label, time, distance[, delay])``.
+
+    Returns
+    -------
+    line : str
+
+    Examples
+    --------
+    >>> format_event(("wipe_start", 3.52, 0.1234, 0.76))
+    't=    3.520 s  wipe_start            delay= 0.760 s  distance=0.1234'
+    """
+    label, t, distance = event[:3]
+    delay = f"  delay={event[3]:6.3f} s" if len(event) > 3 else ""
+    return f"t={t:9.3f} s  {label:<20s}{delay}  distance={distance:.4f}"
+
+
+def replay(model, recording, *, topic=None, realtime=False, chunk_size=1,
+           out=_STDOUT, **stream_params) -> list:
+    """Stream a recording through a model and print events as they are confirmed.
+
+    Parameters
+    ----------
+    model : estimator, str or path-like
+        A fitted detector or pipeline, or its joblib file.
+    recording : DataFrame, str or path-like
+        See :func:`load_recording`.
+    topic : str, optional
+        The WrenchStamped topic of a bag.
+    realtime : bool, default=False
+        Wait between chunks so that samples arrive at their recorded times.
+    chunk_size : int, default=1
+        Samples per :meth:`~skshapelet.OnlineEventDetector.update`.
+    out : file-like or None, default=sys.stdout
+        Where to print events (the current ``sys.stdout`` by default; None:
+        do not print).
+    **stream_params
+        Passed to :class:`~skshapelet.OnlineEventDetector` (e.g.
+        ``gap_tolerance``).
+
+    Returns
+    -------
+    events : list of (label, time, distance, delay)
+        In the order they were confirmed.
+
+    Examples
+    --------
+    >>> import io, numpy as np, pandas as pd
+    >>> from skshapelet import WeakShapeletEventDetector
+    >>> rng = np.random.RandomState(0)
+    >>> bump = np.sin(np.linspace(0, np.pi, 12)) * 3
+    >>> X, y = [], []
+    >>> for i in range(20):
+    ...     x = rng.normal(0, 0.05, (100, 1))
+    ...     if i % 2:
+    ...         x[40:52, 0] += bump
+    ...     X.append(x)
+    ...     y.append({"bump"} if i % 2 else set())
+    >>> det = WeakShapeletEventDetector(max_length=12, n_lengths=1,
+    ...                                 sigma_min=0.2, random_state=0).fit(X, y)
+    >>> rec = pd.DataFrame(X[1], columns=["ch0"], index=np.arange(100) / 25)
+    >>> events = replay(det, rec)
+    t=    1.640 s  bump                  delay= 0.440 s  distance=0.0427
+    """
+    from ._online import OnlineEventDetector
+
+    if not (isinstance(chunk_size, (int, np.integer)) and chunk_size >= 1):
+        raise ValueError(f"chunk_size must be a positive integer, got {chunk_size!r}")
+    if out is _STDOUT:
+        out = sys.stdout
+    model = load_model(model)
+    online = OnlineEventDetector(model, **stream_params)
+    name = str(recording) if not isinstance(recording, pd.DataFrame) else "recording"
+    frame = _select(load_recording(recording, topic=topic), list(online.channels_),
+                    name)
+    values = frame.to_numpy(dtype=np.float64)
+    from ._data import _time_seconds
+
+    times = _time_seconds(frame.index, 0)
+    events: list = []
+    start = _time.monotonic()
+
+    def report(found):
+        for event in found:
+            events.append(event)
+            if out is not None:
+                print(format_event(event), file=out, flush=True)
+
+    for pos in range(0, len(values), chunk_size):
+        stop = min(pos + chunk_size, len(values))
+        if realtime:
+            wait = (times[stop - 1] - times[0]) - (_time.monotonic() - start)
+            if wait > 0:
+                _time.sleep(wait)
+        if chunk_size == 1:
+            report(online.update(values[pos], float(times[pos])))
+        else:
+            report(online.update(values[pos:stop], times[pos:stop]))
+    report(online.flush())
+    return events
+
+
+def detect(model, paths, *, topic=None, out=None) -> list:
+    """Detect the events of recordings offline (``predict_events``).
+
+    Parameters
+    ----------
+    model : estimator, str or path-like
+        A fitted detector or pipeline, or its joblib file.
+    paths : sequence of (str, path-like or DataFrame)
+        Recordings, see :func:`load_recording`.
+    topic : str, optional
+        The WrenchStamped topic of bags.
+    out : file-like, optional
+        Print the events of every recording there.
+
+    Returns
+    -------
+    events : list of list of (label, time, distance)
+        One list per recording, in time order.
+    """
+    model = load_model(model)
+    channels = _model_channels(model)
+    if isinstance(paths, (str, os.PathLike, pd.DataFrame)):
+        paths = [paths]
+    frames = [
+        _select(load_recording(p, topic=topic), channels,
+                str(p) if not isinstance(p, pd.DataFrame) else f"recording {i}")
+        for i, p in enumerate(paths)]
+    result = [list(ev) for ev in model.predict(frames)]
+    if out is not None:
+        for p, events in zip(paths, result):
+            name = str(p) if not isinstance(p, pd.DataFrame) else "recording"
+            print(f"{name}: {len(events)} event(s)", file=out)
+            for event in events:
+                print("  " + format_event(event), file=out)
+    return result
