@@ -1,0 +1,663 @@
+"""Plots of learned shapelets, detections, reports and feature spaces.
+
+Each function returns a :class:`matplotlib.figure.Figure` and draws what the
+thesis shows for its method:
+
+- :func:`plot_shapelets`: every label's shapelet on its channels (thesis
+  Fig. 4.9);
+- :func:`plot_detection`: an episode's signal, the distance series
+  ``min(delta, distance)`` of Alg. 6 with the delta line, and the detected and
+  labelled events (thesis Fig. 3.14);
+- :func:`plot_event_report`: per-label precision and recall bars of a
+  :func:`skshapelet.metrics.event_report` table (thesis Table 4.2);
+- :func:`plot_feature_space`: the one-dimensional best-match-distance feature
+  space of one shapelet with its delta, episodes with and without the label in
+  two colours (thesis Fig. 3.7);
+- :func:`save_demo_plots`: all of them as PNG files.
+
+matplotlib is an optional dependency (``pip install skshapelet[plot]``); it
+is imported when a function is called, never when this module is imported.
+Figures are made with :mod:`matplotlib.pyplot`, so they show with
+``plt.show()`` or inline in notebooks; close them with ``plt.close(fig)`` when
+making many.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+
+from ._data import check_collection, check_labels
+from ._detection import detect_events, event_time
+from ._distance import METRIC_P, distance_profile
+
+__all__ = [
+    "plot_detection",
+    "plot_event_report",
+    "plot_feature_space",
+    "plot_shapelets",
+    "save_demo_plots",
+]
+
+#: Colours of the labelled-events class and of the others (thesis Fig. 3.7:
+#: red = with the label, blue = without).
+WITH_LABEL_COLOR = "tab:red"
+WITHOUT_LABEL_COLOR = "tab:blue"
+#: Detected events (solid lines, triangles) and labelled events (dotted lines);
+#: neither colour is one of the channel colours.
+DETECTED_COLOR = "black"
+TRUE_EVENT_COLOR = "#e6007e"
+
+
+def _pyplot():
+    """Import :mod:`matplotlib.pyplot` or explain how to install it."""
+    try:
+        import matplotlib.pyplot as plt
+    except ImportError as exc:  # pragma: no cover - depends on the environment
+        raise ImportError(
+            "skshapelet.plotting needs matplotlib, which is not installed; "
+            "install it with: pip install skshapelet[plot]  "
+            "(or pip install matplotlib)"
+        ) from exc
+    return plt
+
+
+def _split_model(model):
+    """Return ``(preprocessing, detector)`` of a detector or a Pipeline.
+
+    ``preprocessing`` is None for a bare detector, else the Pipeline without
+    its last step.
+    """
+    from sklearn.pipeline import Pipeline
+    from sklearn.utils.validation import check_is_fitted
+
+    from ._detector import WeakShapeletEventDetector
+
+    pre = None
+    detector = model
+    if isinstance(model, Pipeline):
+        detector = model.steps[-1][1]
+        pre = model[:-1] if len(model.steps) > 1 else None
+    if not isinstance(detector, WeakShapeletEventDetector):
+        raise TypeError(
+            "expected a fitted WeakShapeletEventDetector or a Pipeline ending in "
+            f"one, got {type(detector).__name__}"
+        )
+    check_is_fitted(detector, "shapelets_")
+    return pre, detector
+
+
+def _check_label(detector, label):
+    if label not in detector.shapelets_:
+        learned = list(detector.classes_)
+        skipped = getattr(detector, "skipped_labels_", {})
+        why = f" (skipped at fit: {skipped[label]})" if label in skipped else ""
+        raise ValueError(
+            f"no shapelet was learned for label {label!r}{why}; learned labels: "
+            f"{learned}"
+        )
+    return detector.shapelets_[label]
+
+
+def _channel_colors(channels):
+    """One fixed colour per channel name, the same in every panel."""
+    palette = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple",
+               "tab:brown", "tab:pink", "tab:gray", "tab:olive", "tab:cyan"]
+    return {c: palette[i % len(palette)] for i, c in enumerate(channels)}
+
+
+def _episode_for_detector(pre, detector, episode):
+    """Validate one episode (after the pipeline's preprocessing) for the detector.
+
+    Returns ``(values, times)`` in the detector's channel order.
+    """
+    X = [episode]
+    if isinstance(episode, np.ndarray) and episode.ndim == 3:
+        if episode.shape[0] != 1:
+            raise ValueError(
+                "plot_detection draws one episode: pass a DataFrame, a 2-D array "
+                f"(n_samples, n_channels) or X[i], got an array of shape "
+                f"{episode.shape}"
+            )
+        X = episode
+    if pre is not None:
+        X = pre.transform(X)
+    collection = check_collection(X, sampling_rate=detector.sampling_rate,
+                                  channels=list(detector.feature_names_in_))
+    return collection.values[0], collection.times[0]
+
+
+def _norm_p(detector):
+    if detector.normalizer is None:
+        return METRIC_P[detector.metric]
+    return float(detector.normalizer.p)
+
+
+def _distance_series(detector, shapelet, values):
+    """The distances of Alg. 6, computed exactly as ``predict_events`` does."""
+    idx = list(shapelet.channel_indices)
+    return distance_profile(values, idx, shapelet.values, _norm_p(detector),
+                            detector.sigma_min_[idx], detector.metric)
+
+
+def _true_events(events, label=None):
+    """``(label, time)`` pairs of one episode's labelled events."""
+    if events is None:
+        return []
+    out = []
+    for e in events:
+        if isinstance(e, str):
+            raise TypeError(
+                "events must be the timed labels of the episode, a list of "
+                f"(label, time) pairs, got the string {e!r}"
+            )
+        lab, t = str(e[0]), float(e[1])
+        if label is None or lab == label:
+            out.append((lab, t))
+    return out
+
+
+# ------------------------------------------------------------------ shapelets
+
+
+def plot_shapelets(detector, *, labels=None, n_cols=None, figsize=None):
+    """Plot every learned shapelet on its channels (thesis Fig. 4.9).
+
+    One panel per label shows the n_p-normalised shapelet values against time
+    from the shapelet's start, one line per channel; a channel keeps its colour
+    in every panel. Panel titles give the label, delta, the information gain
+    and the training episode the shapelet was cut from.
+
+    Parameters
+    ----------
+    detector : WeakShapeletEventDetector or Pipeline
+        A fitted detector, or a fitted Pipeline ending in one.
+    labels : list of str, optional
+        Labels to draw, in this order; default all of ``classes_``.
+    n_cols : int, optional
+        Panels per row; default up to 5.
+    figsize : tuple of float, optional
+        Figure size in inches; default scales with the number of panels.
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+
+    See Also
+    --------
+    plot_detection : A shapelet at work on one episode.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import numpy as np
+    >>> from skshapelet import WeakShapeletEventDetector
+    >>> from skshapelet.plotting import plot_shapelets
+    >>> rng = np.random.RandomState(0)
+    >>> X = [rng.normal(0, 0.05, (80, 1)) for _ in range(10)]
+    >>> for x in X[::2]:
+    ...     x[30:40, 0] += np.hanning(10)
+    >>> y = [{"bump"} if i % 2 == 0 else set() for i in range(10)]
+    >>> det = WeakShapeletEventDetector(max_length=10, n_lengths=1,
+    ...                                 sigma_min=0.2, random_state=0).fit(X, y)
+    >>> fig = plot_shapelets(det)
+    >>> [ax.get_title().splitlines()[0] for ax in fig.axes]
+    ['bump']
+    """
+    plt = _pyplot()
+    _, det = _split_model(detector)
+    labels = list(det.classes_) if labels is None else list(labels)
+    shapelets = [_check_label(det, lab) for lab in labels]
+    if not shapelets:
+        raise ValueError("the detector learned no shapelet; nothing to plot")
+    n = len(shapelets)
+    n_cols = min(n, 5) if n_cols is None else max(1, int(n_cols))
+    n_rows = -(-n // n_cols)
+    if figsize is None:
+        figsize = (3.0 * n_cols, 2.6 * n_rows + 0.6)
+    fig, axes = plt.subplots(n_rows, n_cols, figsize=figsize, squeeze=False,
+                             sharey=True)
+    colors = _channel_colors(list(det.feature_names_in_))
+    rate = float(getattr(det, "sampling_rate_", det.sampling_rate))
+    used = []
+    for ax, s in zip(axes.flat, shapelets):
+        t = np.arange(s.length) / rate
+        for j, ch in enumerate(s.channels):
+            ax.plot(t, s.values[:, j], color=colors[ch], lw=1.6, label=ch)
+            if ch not in used:
+                used.append(ch)
+        ax.axhline(0.0, color="0.8", lw=0.8, zorder=0)
+        ax.set_title(
+            f"{s.label}\nδ={s.delta:.3g}  IG={s.info_gain:.3g}  "
+            f"ep. {s.source_episode}", fontsize=9)
+        ax.set_xlabel("time from shapelet start [s]", fontsize=8)
+        ax.tick_params(labelsize=8)
+        ax.grid(alpha=0.3)
+    for ax in axes.flat[n:]:
+        ax.set_visible(False)
+    for ax in axes[:, 0]:
+        ax.set_ylabel("normalised value", fontsize=8)
+    order = [c for c in det.feature_names_in_ if c in used]
+    handles = [plt.Line2D([], [], color=colors[c], lw=2) for c in order]
+    fig.legend(handles, order, loc="lower center", ncol=len(order), fontsize=9,
+               frameon=False)
+    fig.suptitle(f"Learned shapelets ({det.metric} distance)", fontsize=11)
+    fig.tight_layout(rect=(0, 0.07, 1, 0.96))
+    return fig
+
+
+# ------------------------------------------------------------------ detection
+
+
+def _plot_detection_one(plt, det, s, values, times, events, figsize):
+    """Three panels for one label: signal, shapelet, distance series."""
+    colors = _channel_colors(list(det.feature_names_in_))
+    profile = _distance_series(det, s, values)
+    fig, (ax_sig, ax_shp, ax_dist) = plt.subplots(
+        3, 1, figsize=figsize or (9.0, 7.0),
+        gridspec_kw={"height_ratios": [3, 1.6, 2]})
+    for j, ch in enumerate(s.channels):
+        ax_sig.plot(times, values[:, s.channel_indices[j]], color=colors[ch],
+                    lw=1.0, label=ch)
+    ax_sig.set_ylabel("signal")
+    ax_sig.set_title(f"{s.label}: the episode's channels of the shapelet",
+                     loc="left", fontsize=10)
+    rate = float(getattr(det, "sampling_rate_", det.sampling_rate))
+    ts = np.arange(s.length) / rate
+    for j, ch in enumerate(s.channels):
+        ax_shp.plot(ts, s.values[:, j], color=colors[ch], lw=1.6, label=ch)
+    ax_shp.set_title(f"shapelet ({s.length} samples, {s.length / rate:.2g} s)",
+                     loc="left", fontsize=9)
+    ax_shp.set_xlabel("time from shapelet start [s]", fontsize=8)
+    ax_shp.set_ylabel("normalised")
+    ax_shp.legend(fontsize=8, loc="lower right", bbox_to_anchor=(1.0, 1.0),
+                  ncol=len(s.channels), frameon=False)
+    true = _true_events(events, s.label)
+    if profile.size:
+        starts = np.arange(profile.size)
+        mid = np.atleast_1d(event_time(times, starts, s.length))
+        clipped = np.minimum(profile, s.delta)
+        ax_dist.plot(mid, profile, color="0.75", lw=0.8, label="distance")
+        ax_dist.plot(mid, clipped, color="tab:blue", lw=1.2,
+                     label="min(δ, distance)")
+        found = detect_events(profile, s.delta, s.length)
+        ax_dist.plot(mid[found], profile[found], "v", color=DETECTED_COLOR,
+                     ms=8, label="detected")
+        for t in mid[found]:
+            ax_sig.axvline(t, color=DETECTED_COLOR, lw=1.2)
+        ax_dist.set_xlim(times[0], times[-1])
+    else:
+        ax_dist.text(0.5, 0.5, "episode shorter than the shapelet",
+                     ha="center", va="center", transform=ax_dist.transAxes)
+    ax_dist.axhline(s.delta, color="tab:red", ls="--", lw=1.0,
+                    label=f"δ = {s.delta:.3g}")
+    for k, (_, t) in enumerate(true):
+        for ax in (ax_sig, ax_dist):
+            ax.axvline(t, color=TRUE_EVENT_COLOR, ls=":", lw=1.2,
+                       label="labelled" if (k == 0 and ax is ax_dist) else None)
+    ax_dist.set_ylim(0, max(1.05 * s.delta, min(2.0, float(np.max(profile))
+                                                 if profile.size else 1.0)))
+    ax_dist.set_xlabel("time [s] (distance drawn at the window's middle)")
+    ax_dist.set_ylabel("distance")
+    ax_dist.set_title("distance series (Alg. 6)", loc="left", fontsize=9)
+    ax_dist.legend(fontsize=8, loc="lower right", bbox_to_anchor=(1.0, 1.0),
+                   ncol=5, frameon=False)
+    ax_sig.legend(fontsize=8, loc="lower right", bbox_to_anchor=(1.0, 1.0),
+                  ncol=len(s.channels), frameon=False)
+    ax_sig.set_xlim(times[0], times[-1])
+    for ax in (ax_sig, ax_dist):
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def _plot_detection_all(plt, det, values, times, events, figsize):
+    """Signal panel plus one distance panel per label."""
+    labels = list(det.classes_)
+    n = len(labels)
+    fig, axes = plt.subplots(
+        n + 1, 1, sharex=True, figsize=figsize or (9.0, 2.2 + 0.9 * n),
+        gridspec_kw={"height_ratios": [3] + [1] * n})
+    colors = _channel_colors(list(det.feature_names_in_))
+    ax_sig = axes[0]
+    for j, ch in enumerate(det.feature_names_in_):
+        ax_sig.plot(times, values[:, j], color=colors[ch], lw=0.9, label=ch)
+    ax_sig.set_ylabel("signal")
+    ax_sig.legend(fontsize=7, loc="lower right", bbox_to_anchor=(1.0, 1.0),
+                  ncol=len(det.feature_names_in_), frameon=False)
+    ax_sig.set_title("detected (solid, ▼) and labelled (dotted) events",
+                     loc="left", fontsize=10)
+    ax_sig.grid(alpha=0.3)
+    for ax, lab in zip(axes[1:], labels):
+        s = det.shapelets_[lab]
+        profile = _distance_series(det, s, values)
+        if profile.size:
+            mid = np.atleast_1d(event_time(times, np.arange(profile.size),
+                                           s.length))
+            ax.plot(mid, np.minimum(profile, s.delta), color="tab:blue", lw=1.0)
+            found = detect_events(profile, s.delta, s.length)
+            ax.plot(mid[found], profile[found], "v", color=DETECTED_COLOR, ms=6)
+            for t in mid[found]:
+                ax_sig.axvline(t, color=DETECTED_COLOR, lw=1.0, alpha=0.8)
+                ax_sig.text(t, 1.0, f" {lab}", rotation=90, va="top", ha="right",
+                            fontsize=6, transform=ax_sig.get_xaxis_transform())
+        ax.axhline(s.delta, color="tab:red", ls="--", lw=0.8)
+        for _, t in _true_events(events, lab):
+            ax.axvline(t, color=TRUE_EVENT_COLOR, ls=":", lw=1.2)
+            ax_sig.axvline(t, color=TRUE_EVENT_COLOR, ls=":", lw=1.0)
+        ax.set_ylim(0, 1.08 * s.delta)
+        ax.set_yticks([0, s.delta])
+        ax.tick_params(labelsize=7)
+        ax.set_ylabel(lab, rotation=0, ha="right", va="center", fontsize=8)
+        ax.grid(alpha=0.3)
+    axes[-1].set_xlabel("time [s]")
+    axes[-1].set_xlim(times[0], times[-1])
+    fig.tight_layout(h_pad=0.3)
+    return fig
+
+
+def plot_detection(detector, episode, label=None, events=None, *, figsize=None):
+    """Plot detection on one episode (thesis Fig. 3.14, Alg. 6).
+
+    The distance of the shapelet to every window of the episode is computed
+    exactly as :meth:`~skshapelet.WeakShapeletEventDetector.predict_events`
+    does, and drawn at each window's middle time (start + length / 2, the time
+    detection reports), so a relative minimum of ``min(delta, distance)``
+    lines up with its detected event.
+
+    Parameters
+    ----------
+    detector : WeakShapeletEventDetector or Pipeline
+        A fitted detector, or a fitted Pipeline ending in one; a Pipeline's
+        preprocessing steps are applied to ``episode`` first and the signal
+        is drawn as the detector sees it.
+    episode : DataFrame or ndarray of shape (n_samples, n_channels)
+        One episode (SPEC §2), e.g. ``X[i]``.
+    label : str, optional
+        Draw this label in three panels like Fig. 3.14: the episode's channels
+        of the shapelet, the shapelet, and the distance series with delta.
+        None draws all channels and one distance panel per learned label.
+    events : list of (label, time), optional
+        The episode's labelled events (timed form), drawn as dotted lines.
+
+    figsize : tuple of float, optional
+        Figure size in inches.
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+
+    See Also
+    --------
+    plot_shapelets : All learned shapelets.
+    skshapelet.WeakShapeletEventDetector.predict_events : The detections drawn.
+    """
+    plt = _pyplot()
+    pre, det = _split_model(detector)
+    values, times = _episode_for_detector(pre, det, episode)
+    if label is None:
+        if not len(det.classes_):
+            raise ValueError("the detector learned no shapelet; nothing to plot")
+        return _plot_detection_all(plt, det, values, times, events, figsize)
+    s = _check_label(det, label)
+    return _plot_detection_one(plt, det, s, values, times, events, figsize)
+
+
+# --------------------------------------------------------------------- report
+
+
+def _report_columns(report):
+    """Labels, precision, recall, support and macro row of an event report."""
+    import pandas as pd
+
+    if not isinstance(report, pd.DataFrame):
+        raise TypeError(
+            "report must be the DataFrame of skshapelet.metrics.event_report, "
+            f"got {type(report).__name__}"
+        )
+    missing = [c for c in ("precision", "recall") if c not in report.columns]
+    if missing:
+        raise ValueError(
+            f"report has no column(s) {missing}; pass the output of "
+            "skshapelet.metrics.event_report"
+        )
+    if "label" in report.columns:
+        labels = report["label"].astype(str).to_numpy()
+    else:
+        labels = report.index.astype(str).to_numpy()
+    is_avg = np.array([lab.endswith(" avg") for lab in labels])
+    support = (report["#"].to_numpy() if "#" in report.columns
+               else np.full(len(labels), -1))
+    return (labels[~is_avg], report["precision"].to_numpy(float)[~is_avg],
+            report["recall"].to_numpy(float)[~is_avg], support[~is_avg],
+            report[is_avg], labels[is_avg])
+
+
+def plot_event_report(report, *, title=None, figsize=None):
+    """Bar chart of per-label event precision and recall (thesis Table 4.2).
+
+    Parameters
+    ----------
+    report : DataFrame
+        The output of :func:`skshapelet.metrics.event_report`: one row per
+        label with the columns ``label``, ``precision`` and ``recall`` (``#``
+        is shown when present); rows whose label ends in `` avg`` are drawn
+        as horizontal lines instead of bars.
+    title : str, optional
+        Figure title.
+    figsize : tuple of float, optional
+        Figure size in inches.
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+
+    See Also
+    --------
+    skshapelet.metrics.event_report : Builds ``report``.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from skshapelet.metrics import event_report
+    >>> from skshapelet.plotting import plot_event_report
+    >>> report = event_report([[("a", 1.0), ("b", 5.0)]], [[("a", 1.2)]])
+    >>> fig = plot_event_report(report)
+    >>> [t.get_text() for t in fig.axes[0].get_yticklabels()]
+    ['a (1)', 'b (1)']
+    """
+    plt = _pyplot()
+    labels, precision, recall, support, avg_rows, avg_labels = \
+        _report_columns(report)
+    n = len(labels)
+    fig, ax = plt.subplots(figsize=figsize or (7.5, 1.2 + 0.45 * max(n, 1)))
+    pos = np.arange(n)
+    h = 0.38
+    ax.barh(pos - h / 2, precision, height=h, color="tab:blue", label="precision")
+    ax.barh(pos + h / 2, recall, height=h, color="tab:orange", label="recall")
+    for i in range(n):
+        for v, off in ((precision[i], -h / 2), (recall[i], h / 2)):
+            ax.text(min(v, 1.0) + 0.01, i + off, f"{v:.2f}", va="center",
+                    fontsize=7)
+    names = [f"{lab} ({int(k)})" if k >= 0 else lab
+             for lab, k in zip(labels, support)]
+    ax.set_yticks(pos)
+    ax.set_yticklabels(names)
+    ax.invert_yaxis()
+    ax.set_xlim(0, 1.12)
+    ax.set_xlabel("event precision / recall")
+    styles = iter(["--", ":", "-."])
+    for lab, (_, row) in zip(avg_labels, avg_rows.iterrows()):
+        ls = next(styles, "--")
+        ax.axvline(row["precision"], color="tab:blue", ls=ls, lw=1,
+                   label=f"{lab} precision {row['precision']:.3f}")
+        ax.axvline(row["recall"], color="tab:orange", ls=ls, lw=1,
+                   label=f"{lab} recall {row['recall']:.3f}")
+    ax.legend(fontsize=8, loc="lower left", bbox_to_anchor=(0, 1.0), ncol=2,
+              frameon=False)
+    ax.grid(axis="x", alpha=0.3)
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
+# -------------------------------------------------------------- feature space
+
+
+def plot_feature_space(detector, X, y, label, *, random_state=0, figsize=None):
+    """Plot one shapelet's 1-D best-match-distance feature space (Fig. 3.7).
+
+    Every episode becomes a point at its best match distance (Def. 16) to the
+    label's shapelet; episodes with the label are red, the others blue, on two
+    rows with a little vertical jitter. The dashed line is the shapelet's
+    delta: a good shapelet has the red points left of it and the blue points
+    right of it.
+
+    Parameters
+    ----------
+    detector : WeakShapeletEventDetector or Pipeline
+        A fitted detector, or a fitted Pipeline ending in one (the Pipeline's
+        preprocessing is applied to ``X``).
+    X : list of DataFrame, list of ndarray or ndarray
+        Episodes (SPEC §2).
+    y : sequence of label sets or of timed event lists
+        One entry per episode; only the label sets are used.
+    label : str
+        A learned label.
+    random_state : int, default=0
+        Seed of the vertical jitter.
+    figsize : tuple of float, optional
+        Figure size in inches.
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+
+    See Also
+    --------
+    skshapelet.WeakShapeletEventDetector.transform : The distances drawn.
+    """
+    plt = _pyplot()
+    _, det = _split_model(detector)
+    s = _check_label(det, label)
+    distances = np.asarray(detector.transform(X))
+    sets = check_labels(y, len(distances)).sets
+    return _draw_feature_space(plt, det, s, distances, sets, random_state,
+                               figsize)
+
+
+def _draw_feature_space(plt, det, s, distances, sets, random_state, figsize):
+    """Draw the feature space of shapelet ``s`` from the transform output."""
+    label = s.label
+    d = distances[:, list(det.classes_).index(label)]
+    has = np.array([label in st for st in sets], dtype=bool)
+    rng = np.random.RandomState(random_state)
+    jitter = rng.uniform(-0.18, 0.18, size=len(d))
+    fig, ax = plt.subplots(figsize=figsize or (8.0, 2.8))
+    ax.scatter(d[has], 1 + jitter[has], s=18, color=WITH_LABEL_COLOR, alpha=0.7,
+               label=f"with {label} ({has.sum()})", edgecolors="none")
+    ax.scatter(d[~has], jitter[~has], s=18, color=WITHOUT_LABEL_COLOR, alpha=0.7,
+               label=f"without ({(~has).sum()})", edgecolors="none")
+    ax.axvline(s.delta, color="black", ls="--", lw=1.2, label=f"δ = {s.delta:.3g}")
+    below_with = int(np.sum(d[has] < s.delta))
+    below_without = int(np.sum(d[~has] < s.delta))
+    ax.set_yticks([0, 1])
+    ax.set_yticklabels([f"without\n{below_without}/{(~has).sum()} < δ",
+                        f"with\n{below_with}/{has.sum()} < δ"], fontsize=8)
+    ax.set_ylim(-0.5, 1.5)
+    ax.set_xlim(0, max(1.05, float(np.max(d)) * 1.02 if d.size else 1.05))
+    ax.set_xlabel(f"best match distance to the {label} shapelet")
+    ax.set_title(f"Feature space of {label} ({s.length} samples, "
+                 f"{', '.join(s.channels)}; IG={s.info_gain:.3g})", fontsize=10)
+    ax.legend(fontsize=8, loc="upper right")
+    ax.grid(axis="x", alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+# ------------------------------------------------------------------ all plots
+
+
+def _file_label(label):
+    return "".join(c if c.isalnum() or c in "-_" else "_" for c in str(label))
+
+
+def save_demo_plots(detector, X, y, directory, *, y_pred=None, dpi=110):
+    """Write the plots of a fitted model on a data set as PNG files.
+
+    Writes ``shapelets.png``; ``detection.png`` (all labels on the episode
+    with the most distinct labelled events); ``detection_<label>.png`` (each
+    label on the first episode holding it, or an episode where it was
+    detected); ``feature_space_<label>.png`` for every label; and, when ``y``
+    has the timed form, ``event_report.png``. ``skshapelet demo --plots DIR``
+    calls this function.
+
+    Parameters
+    ----------
+    detector : WeakShapeletEventDetector or Pipeline
+        A fitted detector or Pipeline ending in one.
+    X : list of DataFrame, list of ndarray or ndarray
+        Episodes to draw (SPEC §2), e.g. a test set.
+    y : sequence of label sets or of timed event lists
+        Their labels. Timed labels are drawn in the detection plots and give
+        the event report.
+    directory : str or path-like
+        Output folder; created if needed. Existing files are overwritten.
+    y_pred : sequence of event lists, optional
+        ``detector.predict_events(X)`` if already computed (saves time).
+    dpi : int, default=110
+        Resolution of the PNG files.
+
+    Returns
+    -------
+    paths : list of pathlib.Path
+        The files written, in the order above.
+    """
+    plt = _pyplot()
+    _, det = _split_model(detector)
+    out = Path(os.fspath(directory))
+    out.mkdir(parents=True, exist_ok=True)
+    labels = check_labels(y, len(X))
+    timed = labels.events
+    if y_pred is None and (timed is not None or len(det.classes_)):
+        y_pred = detector.predict_events(X)
+    paths = []
+
+    def save(fig, name):
+        path = out / name
+        fig.savefig(path, dpi=dpi)
+        plt.close(fig)
+        paths.append(path)
+
+    save(plot_shapelets(detector), "shapelets.png")
+    if len(X):
+        richest = int(np.argmax([len(st) for st in labels.sets]))
+        save(plot_detection(detector, X[richest],
+                            events=None if timed is None else timed[richest]),
+             "detection.png")
+        for lab in det.classes_:
+            with_label = [i for i, st in enumerate(labels.sets) if lab in st]
+            detected = [i for i, ev in enumerate(y_pred)
+                        if any(e[0] == lab for e in ev)]
+            pick = (with_label or detected or [richest])[0]
+            save(plot_detection(detector, X[pick], label=lab,
+                                events=None if timed is None else timed[pick]),
+                 f"detection_{_file_label(lab)}.png")
+    if len(det.classes_):
+        distances = np.asarray(detector.transform(X))
+        for lab in det.classes_:
+            save(_draw_feature_space(plt, det, det.shapelets_[lab], distances,
+                                     labels.sets, 0, None),
+                 f"feature_space_{_file_label(lab)}.png")
+    if timed is not None:
+        from .metrics import event_report
+
+        report = event_report(list(timed), list(y_pred))
+        save(plot_event_report(report, title="Event detection report "
+                               "(Δt_max = 2 s)"), "event_report.png")
+    return paths
