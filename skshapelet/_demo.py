@@ -25,7 +25,7 @@ def _fold(estimator, X, y, train, test):
     t0 = time.perf_counter()
     est.fit([X[i] for i in train], [y[i] for i in train])
     fit_time = time.perf_counter() - t0
-    pred = est.predict_events([X[i] for i in test])
+    pred = est.predict([X[i] for i in test])  # events; works for Pipelines too
     return test, list(pred), fit_time
 
 
@@ -35,7 +35,7 @@ def cross_validate_events(estimator, X, y, *, n_splits=10, random_state=0,
 
     Parameters
     ----------
-    estimator : estimator with ``fit`` and ``predict_events``
+    estimator : estimator or Pipeline whose ``predict`` returns events
     X : list of episodes
     y : list of timed events
     n_splits : int, default=10
