@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numbers
 import warnings
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -32,6 +32,7 @@ __all__ = [
     "check_collection",
     "check_labels",
     "check_events",
+    "check_label_names",
     "default_channel_names",
 ]
 
@@ -188,7 +189,8 @@ def _check_times(t: np.ndarray, i: int) -> None:
             what = "duplicated" if steps[bad[0]] == 0 else "decreasing"
             raise ValueError(
                 f"episode {i}: the time index must be strictly increasing, but it is "
-                f"{what} at sample {j} (t={t[j - 1]!r} then t={t[j]!r})"
+                f"{what} at sample {j} (t={float(t[j - 1])!r} then "
+                f"t={float(t[j])!r})"
             )
 
 
@@ -208,14 +210,50 @@ def _frame_values(df: pd.DataFrame, i: int) -> tuple[np.ndarray, tuple[str, ...]
     if len(set(columns)) != len(columns):
         dup = sorted({c for c in columns if columns.count(c) > 1})
         raise ValueError(f"episode {i} has duplicated channel names {dup}")
+    if len(df) == 0:
+        raise ValueError(f"episode {i} has no samples")
     for c, dtype in zip(columns, df.dtypes):
+        if pd.api.types.is_complex_dtype(dtype):
+            raise TypeError(
+                f"episode {i}: channel {c!r} is complex (dtype {dtype}); channels "
+                "must be real numbers"
+            )
         if not (pd.api.types.is_numeric_dtype(dtype) or pd.api.types.is_bool_dtype(
             dtype
         )):
             raise TypeError(
                 f"episode {i}: channel {c!r} is not numeric (dtype {dtype})"
             )
-    return df.to_numpy(dtype=np.float64, na_value=np.nan), columns
+    try:
+        return df.to_numpy(dtype=np.float64, na_value=np.nan), columns
+    except (TypeError, ValueError) as exc:
+        raise TypeError(f"episode {i} cannot be read as numbers: {exc}") from None
+
+
+def _array_values(ep, i: int) -> np.ndarray:
+    """Read one numpy-like episode as a float64 array, refusing non-numbers."""
+    try:
+        raw = np.asarray(ep)
+    except ValueError:  # nested lists of unequal lengths
+        raise ValueError(
+            f"episode {i} is ragged: its rows have different numbers of values; "
+            "each episode must be a 2-D array (n_samples, n_channels)"
+        ) from None
+    kind = raw.dtype.kind
+    if kind in "fiub":
+        return raw.astype(np.float64, copy=False)
+    if kind == "c":
+        raise TypeError(f"episode {i} is complex (dtype {raw.dtype}); samples must "
+                        "be real numbers")
+    if kind == "O":
+        bad = next((x for x in raw.ravel() if not isinstance(
+            x, (numbers.Real, np.bool_))), None)
+        if bad is None:
+            return raw.astype(np.float64)
+        raise TypeError(f"episode {i} cannot be read as a numeric array: it holds "
+                        f"{bad!r} ({type(bad).__name__})")
+    raise TypeError(f"episode {i} cannot be read as a numeric array: its values "
+                    f"have dtype {raw.dtype}")
 
 
 def check_collection(
@@ -276,7 +314,17 @@ n_samples, n_channels)
         )
     if isinstance(X, (str, bytes)) or isinstance(X, numbers.Number):
         raise TypeError(f"X must be a collection of episodes, got {type(X).__name__}")
+    if isinstance(X, Mapping):
+        raise TypeError(
+            f"X is a {type(X).__name__}: pass a list of episodes (e.g. "
+            "list(d.values())), not a mapping"
+        )
     if isinstance(X, np.ndarray) and X.dtype != object:
+        if X.dtype.kind not in "fiub":
+            raise TypeError(
+                f"X is an array of dtype {X.dtype}; the samples must be real "
+                "numbers"
+            )
         if X.ndim == 3:
             kind = ARRAY3D
             episodes = list(X)
@@ -330,11 +378,7 @@ n_samples, n_channels)
                     f"episode {i} must be a DataFrame or a 2-D array, got "
                     f"{type(ep).__name__}"
                 )
-            try:
-                v = np.asarray(ep, dtype=np.float64)
-            except (TypeError, ValueError) as exc:
-                raise TypeError(f"episode {i} cannot be read as a numeric array: "
-                                f"{exc}") from None
+            v = _array_values(ep, i)
             if v.ndim != 2:
                 raise ValueError(
                     f"episode {i} is a {v.ndim}-D array of shape {v.shape}; each "
@@ -400,7 +444,8 @@ def _as_label(item, where: str, converted: list) -> str:
         return item
     if isinstance(item, np.str_):
         return str(item)
-    if item is None or isinstance(item, (bytes, float, np.floating)) or not (
+    if item is None or isinstance(item, (bytes, float, np.floating, bool,
+                                         np.bool_)) or not (
         isinstance(item, (numbers.Integral, np.integer))
     ):
         raise TypeError(
@@ -431,9 +476,17 @@ def _parse_entry(entry, i: int, converted: list):
         raise TypeError(
             f"{where} is a bare string {entry!r}; wrap it in a set: {{{entry!r}}}"
         )
-    if isinstance(entry, dict):
-        raise TypeError(f"{where} is a dict; use a set of labels or a list of "
-                        "(label, time) events")
+    if isinstance(entry, Mapping):
+        raise TypeError(f"{where} is a {type(entry).__name__}; use a set of labels "
+                        "or a list of (label, time) events")
+    if (isinstance(entry, tuple) and len(entry) == 2 and isinstance(
+            entry[0], (str, np.str_)) and isinstance(entry[1], (numbers.Real,
+                                                                np.number))
+            and not isinstance(entry[1], (bool, np.bool_))):
+        raise TypeError(
+            f"{where} is a single (label, time) event {entry!r}; wrap the "
+            f"episode's events in a list: [{entry!r}]"
+        )
     if not isinstance(entry, Iterable):
         raise TypeError(f"{where} must be iterable, got {type(entry).__name__}")
     items = list(entry)
@@ -486,17 +539,27 @@ def check_labels(
 
     Examples
     --------
-    >>> labels = check_labels([{"a"}, [("a", 1.0), ("b", 0.5)]], 2)
+    >>> labels = check_labels([{"a"}, ["a", "b"]], 2)
     >>> labels.sets[1] == {"a", "b"}, labels.events
     (True, None)
-    >>> check_labels([[("a", 1.0)], []], 2).events
-    ([('a', 1.0)], [])
+    >>> check_labels([[("b", 1.0), ("a", 0.5)], []], 2).events
+    ([('a', 0.5), ('b', 1.0)], [])
+    >>> check_labels([{"a"}, [("a", 1.0)]], 2)
+    Traceback (most recent call last):
+    ...
+    TypeError: y mixes forms: some entries are (label, time) events but y[0] \
+(episode 0) is a bare label set
     """
     if y is None:
         raise TypeError("y is None: pass one label set or event list per episode")
     if isinstance(y, (str, bytes)) or isinstance(y, numbers.Number):
         raise TypeError(f"y must be a sequence with one entry per episode, got "
                         f"{type(y).__name__}")
+    if isinstance(y, (Mapping, pd.DataFrame)):
+        raise TypeError(
+            f"y is a {type(y).__name__}; pass a sequence with one label set (or "
+            "list of (label, time) events) per episode"
+        )
     if isinstance(y, np.ndarray) and y.dtype != object:
         raise TypeError(
             f"y is a numeric/string array of dtype {y.dtype}; pass one set of labels"
@@ -540,6 +603,46 @@ def check_labels(
                         f"the episode ({t[0]:g} s to {t[-1]:g} s)"
                     )
     return Labels(sets, events)
+
+
+def check_label_names(labels, name: str = "labels") -> list[str]:
+    """Validate a list of label names with the same rules as :func:`check_labels`.
+
+    Strings are kept; integers are converted with ``str()`` and a UserWarning
+    (so ``labels=[1]`` selects the events that :func:`check_labels` turned into
+    ``"1"``); anything else (floats, None, bytes, booleans) is a TypeError.
+
+    Parameters
+    ----------
+    labels : iterable of str
+        The label names, e.g. the ``labels`` argument of a metric.
+    name : str, default="labels"
+        The argument name used in error messages.
+
+    Returns
+    -------
+    labels : list of str
+
+    Examples
+    --------
+    >>> check_label_names(["a", "b"])
+    ['a', 'b']
+    """
+    if isinstance(labels, (str, bytes)) or not isinstance(labels, Iterable):
+        raise TypeError(
+            f"{name} must be a list of label strings, got {labels!r}"
+            + (f"; use [{labels!r}]" if isinstance(labels, str) else "")
+        )
+    converted: list = []
+    out = [_as_label(label, name, converted) for label in labels]
+    if converted:
+        warnings.warn(
+            f"labels must be strings; {len(converted)} non-string label(s) such as "
+            f"{converted[0]!r} in {name} were converted with str()",
+            UserWarning,
+            stacklevel=3,
+        )
+    return out
 
 
 def check_events(y, name: str = "y") -> list[list[tuple[str, float]]]:
