@@ -40,6 +40,11 @@ def _resolve_sigma_min(spec, channels, episodes, min_length):
                          for i in range(n)])
     if spec is None or isinstance(spec, dict):
         table = DEFAULT_SIGMA_MIN if spec is None else spec
+        bad = {k: v for k, v in table.items()
+               if isinstance(v, (bool, np.bool_))
+               or not isinstance(v, (Real, np.number))}
+        if bad:
+            raise TypeError(f"sigma_min values must be numbers, got {bad}")
         out = np.empty(n)
         missing = []
         for i, name in enumerate(channels):
@@ -60,10 +65,14 @@ def _resolve_sigma_min(spec, channels, episodes, min_length):
                 "for every channel name or prefix, a number, or 'auto'"
             )
     else:
-        out = np.asarray(spec, dtype=np.float64)
+        try:
+            out = np.asarray(spec, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise TypeError(f"sigma_min must be a number, an array of numbers, a "
+                            f"dict or 'auto', got {spec!r}") from None
         if out.ndim == 0:
             out = np.full(n, float(out))
-        elif out.shape != (n,):
+        elif out.ndim > 1 or out.shape != (n,):
             raise ValueError(f"sigma_min has {out.size} values but there are {n} "
                              f"channels {list(channels)}")
     if not np.all(np.isfinite(out)) or np.any(out < 0):
@@ -231,7 +240,8 @@ class WeakShapeletEventDetector(BaseEstimator):
         "cluster_radius": [Interval(Real, 0, None, closed="left"),
                            StrOptions({"auto"})],
         "sampling_rate": [Interval(Real, 0, None, closed="neither")],
-        "n_jobs": [Integral, None],
+        "n_jobs": [Interval(Integral, None, -1, closed="right"),
+                   Interval(Integral, 1, None, closed="left"), None],
         "random_state": ["random_state"],
         "verbose": ["verbose"],
     }
@@ -522,7 +532,8 @@ class WeakShapeletEventDetector(BaseEstimator):
         from .metrics import event_precision_recall_fscore
 
         collection = self._check_X(X)
-        labels = check_labels(y, len(collection), require_times=True)
+        labels = check_labels(y, len(collection), require_times=True,
+                              collection=collection)
         y_pred = self.predict_events(X)
         return float(event_precision_recall_fscore(
             list(labels.events), y_pred, dt_max=DEFAULT_DT_MAX, average="macro")[2])
