@@ -16,6 +16,7 @@ Everything else is the ordinary ``Pipeline``: ``fit``, ``score``,
 from __future__ import annotations
 
 from sklearn.pipeline import Pipeline, make_pipeline
+from sklearn.utils import get_tags
 from sklearn.utils.metaestimators import available_if
 from sklearn.utils.validation import check_is_fitted
 
@@ -27,7 +28,7 @@ def _final_step_has(method: str):
 
     def check(self) -> bool:
         final = self.steps[-1][1]
-        if final is None or (isinstance(final, str) and final == "passthrough"):
+        if _is_passthrough(final):
             raise AttributeError(
                 f"this {type(self).__name__}'s final step is 'passthrough': it "
                 f"has no {method!r}"
@@ -42,6 +43,10 @@ def _final_step_has(method: str):
 def _skip_set_output(step) -> bool:
     """True for a step whose output cannot be configured (no ``set_output``)."""
     return not hasattr(step, "set_output")
+
+
+def _is_passthrough(step) -> bool:
+    return step is None or (isinstance(step, str) and step == "passthrough")
 
 
 class EventPipeline(Pipeline):
@@ -86,6 +91,11 @@ class EventPipeline(Pipeline):
     instead when a step with ``transform`` has no ``set_output``, which is the
     case of the detector (its ``transform`` returns a 2-D numpy array of best
     match distances).
+
+    Its tags (``__sklearn_tags__``) take the input kinds (2-D, 3-D arrays,
+    NaN) from the first step and require a target when a step does, so a
+    pipeline of collection transformers and the detector is tagged like the
+    detector; ``Pipeline`` itself keeps the 2-D tabular defaults.
 
     Without metadata routing, ``**params`` of the event methods go to the final
     step's method, as in ``Pipeline.predict``.
@@ -194,6 +204,23 @@ class EventPipeline(Pipeline):
 
         check_is_fitted(self)
         return OnlineEventDetector(self, **kwargs)
+
+    def __sklearn_tags__(self):
+        tags = super().__sklearn_tags__()
+        try:
+            steps = [step for _, step in self.steps if not _is_passthrough(step)]
+            if steps:
+                first = get_tags(steps[0]).input_tags
+                tags.input_tags.one_d_array = first.one_d_array
+                tags.input_tags.two_d_array = first.two_d_array
+                tags.input_tags.three_d_array = first.three_d_array
+                tags.input_tags.allow_nan = first.allow_nan
+                tags.target_tags.required = any(
+                    get_tags(step).target_tags.required for step in steps)
+        except (ValueError, AttributeError, TypeError):
+            # steps not validated yet (not a list of (name, estimator) pairs)
+            pass
+        return tags
 
     def set_output(self, *, transform=None):
         """Set the output container of the steps that support it.
