@@ -178,11 +178,12 @@ def _unpack(detector):
 class OnlineEventDetector:
     """Detect events in a stream, sample by sample, exactly as in batch.
 
-    Runs Alg. 6 of the thesis incrementally: per shapelet it keeps the last
-    ``len(s) - 1`` samples and the last ``2 * (len(s) // 2)`` window
-    distances, computes one distance per new sample with the batch kernel's
-    arithmetic, and reports a relative minimum of ``min(delta, distance)`` as
-    soon as the ``len(s) // 2`` windows after it are known.
+    Runs Alg. 6 of the thesis incrementally: per shapelet length it keeps the
+    last ``len(s) - 1`` samples and the last ``2 * (len(s) // 2) + 1`` window
+    distances, computes one distance per new sample and shapelet with the
+    batch kernel's arithmetic, and reports a relative minimum of
+    ``min(delta, distance)`` as soon as the ``len(s) // 2`` windows after it
+    are known.
 
     Parameters
     ----------
@@ -375,18 +376,19 @@ class OnlineEventDetector:
     def _parse(self, samples, timestamps):
         """Validate one update's input without touching the stream's state.
 
-        Returns ``(values (k, n_in), times (k,), explicit, origin)``.
+        Returns ``(values (k, n_in), times (k,), explicit, origin, steps)``:
+        whether the times were given, the origin of a datetime index and the
+        time steps within the update.
         """
         channels = self.channels_
         origin = self._origin
-        if isinstance(samples, pd.Series):
-            samples = samples.to_frame().T
+        if isinstance(samples, pd.Series):  # one sample, matched by name
+            values = self._frame_values(samples.to_frame().T)
             if timestamps is None:
-                values = self._frame_values(samples)
-                return values, self._implicit_times(1), False, origin
-            samples.index = pd.Index(np.atleast_1d(np.asarray(timestamps, float)))
-            timestamps = None
-        if isinstance(samples, pd.DataFrame):
+                times, explicit = self._implicit_times(1), False
+            else:
+                times, explicit = self._explicit_times(timestamps, 1), True
+        elif isinstance(samples, pd.DataFrame):
             if timestamps is not None:
                 raise TypeError("a DataFrame chunk carries its times in its index; "
                                 "do not also pass timestamps")
@@ -427,19 +429,23 @@ class OnlineEventDetector:
             if timestamps is None:
                 times, explicit = self._implicit_times(k), False
             else:
-                try:
-                    times = np.atleast_1d(np.asarray(timestamps, dtype=np.float64))
-                except (TypeError, ValueError) as exc:
-                    raise TypeError(f"timestamps must be numbers: {exc}") from None
-                if times.shape != (k,):
-                    raise ValueError(f"{k} sample(s) need {k} timestamp(s), got "
-                                     f"shape {np.shape(timestamps)}")
-                explicit = True
+                times, explicit = self._explicit_times(timestamps, k), True
         if explicit and not np.all(np.isfinite(times)):
             raise ValueError("timestamps must be finite, got "
                              f"{times[~np.isfinite(times)][:3]}")
-        self._check_order(times)
-        return values, times, explicit, origin
+        steps = self._check_order(times)
+        return values, times, explicit, origin, steps
+
+    @staticmethod
+    def _explicit_times(timestamps, k):
+        try:
+            times = np.atleast_1d(np.asarray(timestamps, dtype=np.float64))
+        except (TypeError, ValueError) as exc:
+            raise TypeError(f"timestamps must be numbers: {exc}") from None
+        if times.shape != (k,):
+            raise ValueError(f"{k} sample(s) need {k} timestamp(s), got shape "
+                             f"{np.shape(timestamps)}")
+        return times
 
     def _frame_values(self, frame):
         cols = [str(c) for c in frame.columns]
@@ -461,19 +467,22 @@ class OnlineEventDetector:
         return (np.arange(k, dtype=np.float64) + start) / self.sampling_rate_
 
     def _check_order(self, times):
+        """Raise unless times increase strictly; return their steps."""
+        steps = times[1:] - times[:-1]
         if times.size == 0:
-            return
+            return steps
         previous = self._last_time
         where = None
         if previous is not None and not times[0] > previous:
             where, before, after = 0, previous, float(times[0])
-        else:
-            bad = np.flatnonzero(np.diff(times) <= 0)
+        elif not (steps > 0).all():
+            bad = np.flatnonzero(~(steps > 0))
             if bad.size:
                 j = int(bad[0])
                 where, before, after = j + 1, float(times[j]), float(times[j + 1])
         if where is not None:
             raise _order_error(where, before, after)
+        return steps
 
     # ------------------------------------------------------------------ update
     def update(self, samples, timestamps=None) -> list:
@@ -481,15 +490,17 @@ class OnlineEventDetector:
 
         Parameters
         ----------
-        samples : array-like of shape (n_channels,) or (k, n_channels), or DataFrame
-            One sample, a chunk of ``k`` samples, or a DataFrame chunk whose
-            index is the time in seconds (numbers, timedeltas or datetimes)
-            and whose columns are matched by name to :attr:`channels_`
-            (extra columns are ignored).
+        samples : array-like of shape (n_channels,) or (k, n_channels), \
+DataFrame or Series
+            One sample, a chunk of ``k`` samples, a DataFrame chunk whose index
+            is the time in seconds (numbers, timedeltas, or datetimes counted
+            from the stream's first sample) and whose columns are matched by
+            name to :attr:`channels_` (extra columns are ignored), or one
+            sample as a Series indexed by channel name.
         timestamps : float or array-like of shape (k,), optional
-            Times (seconds) of numpy samples. None: the stream continues at
-            :attr:`sampling_rate_`, the first sample at t=0 (or one period
-            after the last timestamp given).
+            Times (seconds) of numpy or Series samples. None: the stream
+            continues at :attr:`sampling_rate_`, the first sample at t=0 (or
+            one period after the last timestamp given).
 
         Returns
         -------
@@ -498,25 +509,41 @@ class OnlineEventDetector:
             event time (match middle, seconds), the distance of the match, and
             the delay (seconds) from the event time to the sample that
             confirmed it.
+
+        Raises
+        ------
+        ValueError
+            For a sample of the wrong width, a missing DataFrame column, a
+            wrong number of timestamps, non-finite, duplicated or decreasing
+            timestamps; the stream's state is then unchanged.
+        TypeError
+            For non-numeric samples or a DataFrame without a time index.
+
+        Warns
+        -----
+        StreamGapWarning
+            When these samples hold a time gap or non-finite values (see
+            Notes of :class:`OnlineEventDetector`).
         """
         if (type(samples) is np.ndarray and samples.ndim == 1
                 and samples.dtype.kind in "fiu" and not self.steps_
                 and samples.shape[0] == len(self.channels_)
                 and (timestamps is None or isinstance(timestamps, numbers.Real))):
             return self._update_one(samples, timestamps)
-        values, times, explicit, origin = self._parse(samples, timestamps)
+        values, times, explicit, origin, steps = self._parse(samples, timestamps)
         k = len(times)
         if k == 0:
             return []
-        self._explicit |= explicit
-        self._origin = origin
-        events: list = []
         finite = np.isfinite(values).all(axis=1)
         if self.steps_:
             values, finite = self._preprocess(values, times, finite)
+        self._explicit |= explicit
+        self._origin = origin
+        events: list = []
         previous = self._last_time
-        gap = np.diff(times, prepend=times[0] if previous is None else previous)
-        gap = gap > self.gap_tolerance_
+        gap = np.empty(k, dtype=bool)
+        gap[0] = previous is not None and times[0] - previous > self.gap_tolerance_
+        np.greater(steps, self.gap_tolerance_, out=gap[1:])
         if finite.all() and not gap.any() and not self._last_bad:
             self._push(values, times, events)
         else:
@@ -608,7 +635,12 @@ class OnlineEventDetector:
         if finite.any():
             v, t = values[finite], times[finite]
             for step in self.steps_:
-                v = step(np.ascontiguousarray(v), t)
+                try:
+                    v = step(np.ascontiguousarray(v), t)
+                except ValueError as exc:
+                    raise ValueError(
+                        f"pipeline step {type(step.step).__name__} failed on this "
+                        f"update: {exc}; the stream state is unchanged") from None
             out[finite] = v[:, self._det_columns]
         return out, finite & np.isfinite(out).all(axis=1)
 
@@ -662,25 +694,28 @@ class OnlineEventDetector:
         self._end = end = end + 1
         self._segment = new = self._segment + 1
         base = new - end
+        samples, rings, heads = self._samples, self._rings, self._heads
         for gi, group in enumerate(self._groups):
             length = group.length
             if new < length:
                 continue
-            col = new - length - base   # start column of the new window
-            windows = self._samples[group.used, col:col + length][None]
-            distance = window_distances(windows, group)[0]
-            ring, head = self._rings[gi], self._heads[gi]
-            ring[head] = distance
+            col = end - length   # start column of the new window
+            rows = group.rows
+            windows = (samples[rows, col:end] if rows is not None
+                       else samples[group.used, col:end])[None]
+            ring, head = rings[gi], heads[gi]
+            ring[head] = window_distances(windows, group)[0]
             head += 1
-            if head == len(ring):
+            size = ring.shape[0]
+            if head == size:
                 head = 0
-            self._heads[gi] = head
+            heads[gi] = head
             # candidate: the window ``order`` before the new one, the middle row
             order = group.order
             middle = head + order
-            if middle >= len(ring):
-                middle -= len(ring)
-            if (ring[middle] < group.deltas).any():
+            if middle >= size:
+                middle -= size
+            if np.logical_or.reduce(ring[middle] < group.deltas):
                 history = self._ordered(gi)
                 rows, members = confirmed_minima(history, group.deltas, order,
                                                  order, 1)

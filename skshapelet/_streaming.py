@@ -32,6 +32,12 @@ from __future__ import annotations
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 
+try:  # np.einsum(..., optimize=False) is this function behind a dispatcher,
+    # whose Python overhead is a third of a one-window update
+    from numpy._core.multiarray import c_einsum as _einsum
+except ImportError:  # pragma: no cover - other numpy layouts
+    _einsum = np.einsum
+
 __all__ = [
     "ShapeletGroup",
     "make_groups",
@@ -83,6 +89,17 @@ class ShapeletGroup:
         self.used = np.array(sorted({c for ch in channels for c in ch}), dtype=np.intp)
         self.sigma = np.asarray(sigma_min, dtype=np.float64)[self.used]
         self.positive_floor = bool(np.all(self.sigma > 0))
+        # smallest sum of squares that passes the noise floor (see _normalize)
+        self.sumsq_floor = np.array([_sumsq_floor(s, self.length)
+                                     for s in self.sigma])
+        if self.p == 2:
+            self.sumsq_floor = np.maximum(self.sumsq_floor, _TINY)
+        first = int(self.used[0])
+        #: the used channels as a slice when they are consecutive, else None
+        self.rows = (slice(first, first + len(self.used))
+                     if np.array_equal(self.used, np.arange(first, first
+                                                            + len(self.used)))
+                     else None)
         position = {int(c): k for k, c in enumerate(self.used)}
         n_dims = [len(ch) for ch in channels]
         self.n_dims = np.asarray(n_dims, dtype=np.float64)
@@ -125,6 +142,9 @@ class ShapeletGroup:
         self.n_pairs = offset
         #: (max_dims, n_members) columns of the per-channel distances to add
         self.columns = np.ascontiguousarray(column.T)
+        #: every member has one channel and its column is its position
+        self.one_channel = bool(max_dims == 1 and np.array_equal(
+            column[:, 0], np.arange(len(channels))))
 
 
 def make_groups(shapelets, channels, deltas, sigma_min, p, metric):
@@ -156,33 +176,77 @@ def make_groups(shapelets, channels, deltas, sigma_min, p, metric):
     return groups
 
 
-def _normalize(windows, p, sigma, positive_floor):
+#: The smallest positive double: ``sumsq >= _TINY`` is ``sumsq > 0``.
+_TINY = float(np.nextafter(0.0, 1.0))
+
+
+def _sumsq_floor(sigma: float, length: int) -> float:
+    """Smallest ``y`` with ``sqrt(y / length) >= sigma`` in float64 arithmetic.
+
+    :func:`~skshapelet._normalize.np_normalize` keeps a window's channel when
+    ``std = sqrt(sumsq / length) >= sigma``. Division by a positive constant
+    and the square root are monotone (correctly rounded), so that test is
+    ``sumsq >= _sumsq_floor(sigma, length)``, exactly, for every ``sumsq``
+    (NaN fails both). Found by bisection over the ordered bit patterns of the
+    non-negative doubles.
+
+    Examples
+    --------
+    >>> y = _sumsq_floor(0.4, 16)
+    >>> bool(np.sqrt(y / 16) >= 0.4), bool(np.sqrt(np.nextafter(y, 0) / 16) >= 0.4)
+    (True, False)
+    """
+    if not sigma > 0:
+        return 0.0
+
+    def passes(bits):
+        y = np.array(bits, dtype=np.int64).view(np.float64)
+        return bool(np.sqrt(y / length) >= sigma)
+
+    lo = 0
+    hi = int(np.array(np.inf).view(np.int64))
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if passes(mid):
+            hi = mid
+        else:
+            lo = mid + 1
+    return float(np.array(lo, dtype=np.int64).view(np.float64))
+
+
+def _normalize(windows, group):
     """n_p normalisation of ``(n, n_channels, length)`` windows, rows contiguous.
 
-    The same floating-point operations as
+    The same floating-point results as
     :func:`skshapelet._normalize.np_normalize` (which takes ``(n, length,
     n_channels)`` input and moves the window axis last), with fewer calls:
-    ``mean`` is numpy's pairwise sum divided by the length (what
-    :meth:`numpy.ndarray.mean` computes); with a positive noise floor on every
-    channel ``std >= sigma`` already implies a positive norm; the scale is
-    ``1 / norm`` where the window is kept and 0 elsewhere. The result may hold
-    ``-0.0`` where ``np_normalize`` holds ``+0.0``; no distance depends on the
-    sign of a zero (squares, absolute values, and a dot product that is a
-    signed zero only when it is zero).
+
+    - ``mean`` is numpy's pairwise sum divided by the length, which is what
+      :meth:`numpy.ndarray.mean` computes;
+    - ``keep = (sqrt(sumsq / length) >= sigma) & (norm > 0)`` is
+      ``sumsq >= floor`` with ``floor`` from :func:`_sumsq_floor` (for p=2,
+      where ``norm > 0`` is ``sumsq > 0``; a positive floor implies it for any
+      p <= 2);
+    - the scale is ``1 / norm`` where the channel is kept and 0 elsewhere.
+
+    The result may hold ``-0.0`` where ``np_normalize`` holds ``+0.0``; no
+    distance depends on the sign of a zero (squares, absolute values, and a
+    dot product that is a signed zero only when it is zero).
     """
     length = windows.shape[-1]
+    p = group.p
     centred = windows - np.add.reduce(windows, axis=-1, keepdims=True) / length
-    sumsq = np.einsum("ijk,ijk->ij", centred, centred)
-    std = np.sqrt(sumsq / length)
+    sumsq = _einsum("ijk,ijk->ij", centred, centred)
+    keep = sumsq >= group.sumsq_floor
     if p == 2:
         norm = np.sqrt(sumsq)
-    elif p == 1:
-        norm = np.abs(centred).sum(axis=-1)
     else:
-        norm = (np.abs(centred) ** p).sum(axis=-1) ** (1.0 / p)
-    keep = std >= sigma
-    if not positive_floor:
-        keep &= norm > 0
+        if p == 1:
+            norm = np.abs(centred).sum(axis=-1)
+        else:
+            norm = (np.abs(centred) ** p).sum(axis=-1) ** (1.0 / p)
+        if not (group.positive_floor and p <= 2):
+            keep &= norm > 0
     scale = keep / np.where(keep, norm, 1.0)
     centred *= scale[..., None]
     return centred
@@ -218,10 +282,9 @@ def window_distances(windows: np.ndarray, group: ShapeletGroup) -> np.ndarray:
     ...                                   "euclidean")))
     True
     """
-    windows = _normalize(windows, group.p, group.sigma, group.positive_floor)
+    windows = _normalize(windows, group)
     n = windows.shape[0]
-    per_pair = np.empty((n, group.n_pairs + 1))
-    per_pair[:, -1] = 0.0
+    per_pair = np.zeros((n, group.n_pairs + 1))
     offset = 0
     for rows, vectors, norms, zero_norms in group.blocks:
         m = len(norms)
@@ -232,10 +295,10 @@ def window_distances(windows: np.ndarray, group: ShapeletGroup) -> np.ndarray:
             np.add.reduce(np.abs(diff, out=diff), axis=-1, out=out)
         elif group.metric == "euclidean":
             diff = w - vectors
-            np.sqrt(np.einsum("ijk,ijk->ij", diff, diff), out=out)
+            np.sqrt(_einsum("ijk,ijk->ij", diff, diff), out=out)
         else:
-            dot = np.einsum("ijk,jk->ij", w, vectors)
-            nw = np.sqrt(np.einsum("ijk,ijk->ij", w, w))
+            dot = _einsum("ijk,jk->ij", w, vectors)
+            nw = np.sqrt(_einsum("ijk,ijk->ij", w, w))
             denom = nw * norms
             positive = denom > 0
             d = np.where(positive, 1.0 - dot / np.where(positive, denom, 1.0), 1.0)
@@ -243,6 +306,8 @@ def window_distances(windows: np.ndarray, group: ShapeletGroup) -> np.ndarray:
                 d[(nw == 0) & (norms == 0)] = 0.0
             np.clip(d, 0.0, 2.0, out=out)
         offset += m
+    if group.one_channel:
+        return per_pair[:, :-1]
     # sum over each member's channels in channel order, then the mean (Eq. 3.8)
     per_member = per_pair[:, group.columns]  # (n, max_dims, n_members)
     total = per_member[:, 0]
@@ -271,14 +336,13 @@ def stream_windows(samples: np.ndarray, length: int) -> np.ndarray:
     array([[1., 2., 3.],
            [5., 6., 7.]])
     """
-    samples = np.ascontiguousarray(samples)
+    samples = np.ascontiguousarray(samples, dtype=np.float64)
     n_channels, n = samples.shape
     if n == length:
         return samples[None]
     step = samples.itemsize
-    view = np.lib.stride_tricks.as_strided(
-        samples, (n - length + 1, n_channels, length), (step, n * step, step),
-        writeable=False)
+    view = np.ndarray((n - length + 1, n_channels, length), np.float64,
+                      buffer=samples, strides=(step, n * step, step))
     return np.ascontiguousarray(view)
 
 

@@ -502,6 +502,27 @@ def test_series_sample(detector, stream):
     for k, row in enumerate(stream):
         out += online.update(pd.Series(row[::-1], index=names[::-1]), k / RATE)
     assert by_time(out + online.flush()) == batch(detector, stream)
+    out = []  # without timestamps: the detector's rate, like numpy samples
+    for row in stream:
+        out += online.update(pd.Series(row, index=names))
+    assert by_time(out + online.flush()) == detector.predict_events([stream])[0]
+
+
+def test_pipeline_step_failure_keeps_state(raw_training):
+    from skshapelet._preprocessing import GravityCompensator
+
+    frames, y = raw_training
+    model = make_pipeline(
+        GravityCompensator(1.0, (0.0, 0.0, 0.05)),
+        WeakShapeletEventDetector(max_length=10, n_lengths=1, max_dims=1,
+                                  random_state=0),
+    ).fit(frames[:10], y[:10])
+    online = OnlineEventDetector(model)
+    chunk = frames[0].iloc[:5].copy()
+    chunk.iloc[2, 6:10] = 0.0  # a zero quaternion
+    with pytest.raises(ValueError, match="GravityCompensator failed.*zero norm"):
+        online.update(chunk)
+    assert online.n_samples_seen_ == 0
 
 
 def test_custom_stream_transform_protocol(detector, stream):
