@@ -36,6 +36,9 @@ __all__ = [
     "default_channel_names",
 ]
 
+#: Largest accepted sample magnitude: sums of squares of windows stay finite.
+MAX_ABS_VALUE = 1e150
+
 # Kinds of collection input; output keeps the kind of the input.
 FRAMES = "frames"
 ARRAYS = "arrays"
@@ -205,6 +208,20 @@ def _check_finite(values: np.ndarray, i: int, channels) -> None:
         )
 
 
+def _check_magnitude(values: np.ndarray, i: int, channels) -> None:
+    """Refuse values whose squares overflow float64 (distances would be wrong)."""
+    with np.errstate(invalid="ignore"):
+        big = np.abs(values) > MAX_ABS_VALUE
+    big &= np.isfinite(values)
+    if big.any():
+        row, col = np.argwhere(big)[0]
+        raise ValueError(
+            f"episode {i} has values of magnitude above {MAX_ABS_VALUE:g} in channel "
+            f"{channels[col]!r} (first at sample {row}: {values[row, col]:g}); "
+            "their squares overflow, rescale the channel"
+        )
+
+
 def _frame_values(df: pd.DataFrame, i: int) -> tuple[np.ndarray, tuple[str, ...]]:
     columns = tuple(str(c) for c in df.columns)
     if len(set(columns)) != len(columns):
@@ -214,9 +231,9 @@ def _frame_values(df: pd.DataFrame, i: int) -> tuple[np.ndarray, tuple[str, ...]
         raise ValueError(f"episode {i} has no samples")
     for c, dtype in zip(columns, df.dtypes):
         if pd.api.types.is_complex_dtype(dtype):
-            raise TypeError(
-                f"episode {i}: channel {c!r} is complex (dtype {dtype}); channels "
-                "must be real numbers"
+            raise ValueError(
+                f"episode {i}: channel {c!r} is complex (dtype {dtype}); Complex "
+                "data not supported, channels must be real numbers"
             )
         if not (pd.api.types.is_numeric_dtype(dtype) or pd.api.types.is_bool_dtype(
             dtype
@@ -243,8 +260,8 @@ def _array_values(ep, i: int) -> np.ndarray:
     if kind in "fiub":
         return raw.astype(np.float64, copy=False)
     if kind == "c":
-        raise TypeError(f"episode {i} is complex (dtype {raw.dtype}); samples must "
-                        "be real numbers")
+        raise ValueError(f"episode {i} is complex (dtype {raw.dtype}); Complex data "
+                         "not supported, samples must be real numbers")
     if kind == "O":
         bad = next((x for x in raw.ravel() if not isinstance(
             x, (numbers.Real, np.bool_))), None)
@@ -320,6 +337,9 @@ n_samples, n_channels)
             "list(d.values())), not a mapping"
         )
     if isinstance(X, np.ndarray) and X.dtype != object:
+        if X.dtype.kind == "c":
+            raise ValueError(f"X is complex (dtype {X.dtype}); Complex data not "
+                             "supported, samples must be real numbers")
         if X.dtype.kind not in "fiub":
             raise TypeError(
                 f"X is an array of dtype {X.dtype}; the samples must be real "
@@ -408,6 +428,7 @@ n_samples, n_channels)
         _check_times(t, i)
         if not allow_nan:
             _check_finite(v, i, names)
+        _check_magnitude(v, i, names)
         values.append(np.ascontiguousarray(v))
         times.append(t)
     return Collection(tuple(values), tuple(times), tuple(names), kind,
