@@ -8,6 +8,7 @@ import numpy as np
 from sklearn.base import BaseEstimator, TransformerMixin, _fit_context
 from sklearn.utils._param_validation import Interval
 
+from ._data import MAX_ABS_VALUE
 from ._normalize import np_normalize
 
 __all__ = ["NpNormalizer"]
@@ -72,7 +73,11 @@ default=0.0
                 f"sigma_min={self.sigma_min!r} needs channel names and data; use it "
                 "through WeakShapeletEventDetector(normalizer=...) or pass numbers"
             )
-        sigma = np.asarray(self.sigma_min, dtype=np.float64)
+        try:
+            sigma = np.asarray(self.sigma_min, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise TypeError(f"sigma_min must be a number or one number per channel, "
+                            f"got {self.sigma_min!r}") from None
         if sigma.ndim > 1 or (sigma.ndim == 1 and sigma.size != n_channels):
             raise ValueError(
                 f"sigma_min has {sigma.size} values but the windows have "
@@ -84,14 +89,41 @@ default=0.0
 
     @staticmethod
     def _check_windows(X):
-        X = np.asarray(X, dtype=np.float64)
+        if X is None or isinstance(X, (str, bytes)):
+            raise TypeError(f"expected an array of windows, got {X!r}")
+        try:
+            raw = np.asarray(X)
+        except ValueError:  # nested lists of unequal lengths
+            raise ValueError("the windows are ragged: every window must have the "
+                             "same length and channels") from None
+        if raw.dtype.kind == "O":
+            try:
+                raw = raw.astype(np.float64)
+            except (TypeError, ValueError) as exc:
+                raise TypeError(f"windows must be real numbers: {exc}") from None
+        if raw.dtype.kind == "c":
+            raise ValueError(f"Complex data not supported: windows must be real "
+                             f"numbers, got dtype {raw.dtype}")
+        if raw.dtype.kind not in "fiub":
+            raise TypeError(f"windows must be real numbers, got an array of dtype "
+                            f"{raw.dtype}")
+        X = raw.astype(np.float64, copy=False)
         if X.ndim not in (2, 3):
             raise ValueError(
                 f"expected windows of shape (n_windows, length, n_channels) or "
                 f"(n_windows, length), got an array of shape {X.shape}"
+                + ("; Reshape your data with x.reshape(1, -1) for one window"
+                   if X.ndim == 1 else "")
             )
         if not np.all(np.isfinite(X)):
             raise ValueError("windows contain NaN or infinite values")
+        if X.size and np.abs(X).max() > MAX_ABS_VALUE:
+            raise ValueError(f"windows contain values of magnitude above "
+                             f"{MAX_ABS_VALUE:g}, whose squares overflow; rescale "
+                             "them")
+        if X.shape[1] == 0:
+            raise ValueError(f"windows of length 0 cannot be normalised (array of "
+                             f"shape {X.shape})")
         return X
 
     @_fit_context(prefer_skip_nested_validation=True)
