@@ -66,7 +66,11 @@ def _episode(i: int, sep: str = ": ") -> Iterator[None]:
 
 def _vector(value, size: int, name: str) -> np.ndarray:
     """Return a parameter as a finite float vector of ``size`` values."""
-    arr = np.asarray(value, dtype=np.float64)
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be {size} finite numbers, got "
+                         f"{value!r}") from None
     if arr.shape != (size,) or not np.all(np.isfinite(arr)):
         raise ValueError(
             f"{name} must be {size} finite numbers, got {value!r}"
@@ -626,8 +630,12 @@ class TaskFrameTransformer(_CollectionTransformer):
                 raise ValueError(
                     "give either a fixed direction or start and end, not both"
                 )
-            start = np.asarray(self.start, dtype=np.float64)
-            end = np.asarray(self.end, dtype=np.float64)
+            try:
+                start = np.asarray(self.start, dtype=np.float64)
+                end = np.asarray(self.end, dtype=np.float64)
+            except (TypeError, ValueError):
+                raise ValueError("start and end must be positions of 3 numbers, got "
+                                 f"{self.start!r} and {self.end!r}") from None
             if (start.shape != end.shape or start.shape[-1:] != (3,)
                     or start.ndim not in (1, 2) or not np.all(np.isfinite(start))
                     or not np.all(np.isfinite(end))):
@@ -643,7 +651,10 @@ class TaskFrameTransformer(_CollectionTransformer):
                     self._checked_rotation(d, f"end[{i}] - start[{i}]")
                 self._displacements = displacement
         elif fixed:
-            direction = np.asarray(self.direction, dtype=np.float64)
+            try:
+                direction = np.asarray(self.direction, dtype=np.float64)
+            except (TypeError, ValueError):
+                direction = np.full(0, np.nan)  # reported just below
             if direction.shape not in ((2,), (3,)) or not np.all(
                     np.isfinite(direction)):
                 raise ValueError(
