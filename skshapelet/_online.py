@@ -411,6 +411,12 @@ class OnlineEventDetector:
                 times = index.to_numpy(dtype=np.float64)
             explicit = True
         else:
+            if samples is None:
+                raise TypeError("samples is None: pass one sample (n_channels,), a "
+                                "chunk (k, n_channels) or a DataFrame chunk")
+            if np.iscomplexobj(samples):
+                raise ValueError("samples are complex; Complex data not supported, "
+                                 "samples must be real numbers")
             try:
                 values = np.asarray(samples, dtype=np.float64)
             except (TypeError, ValueError) as exc:
@@ -455,6 +461,11 @@ class OnlineEventDetector:
                 f"the DataFrame chunk has columns {cols}; the stream expects "
                 f"channels {list(self.channels_)} (missing {missing})")
         idx = [cols.index(c) for c in self.channels_]
+        complex_cols = [cols[i] for i in idx
+                        if pd.api.types.is_complex_dtype(frame.dtypes.iloc[i])]
+        if complex_cols:
+            raise ValueError(f"the DataFrame chunk has complex channels "
+                             f"{complex_cols}; Complex data not supported")
         try:
             return frame.iloc[:, idx].to_numpy(dtype=np.float64, na_value=np.nan)
         except (TypeError, ValueError) as exc:
