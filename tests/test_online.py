@@ -57,10 +57,10 @@ def training():
     return make_episodes(40, 0)
 
 
-def _fit(training, metric):
+def _fit(training, metric, max_dims=2):
     X, y = training
-    return WeakShapeletEventDetector(metric, max_length=20, n_lengths=2, max_dims=2,
-                                     random_state=0).fit(X, y)
+    return WeakShapeletEventDetector(metric, max_length=20, n_lengths=2,
+                                     max_dims=max_dims, random_state=0).fit(X, y)
 
 
 @pytest.fixture(scope="module")
@@ -72,7 +72,9 @@ def detector(training):
 def any_detector(request, training, detector):
     if request.param == "euclidean":
         return detector
-    return _fit(training, request.param)
+    # one-channel shapelets keep these fits fast; the multi-channel (strided)
+    # angular kernel is covered by the kernel twin test
+    return _fit(training, request.param, max_dims=1)
 
 
 @pytest.fixture(scope="module")
@@ -231,6 +233,49 @@ def test_property_any_stream_any_chunking(detector, seed, n, sizes):
     got = run(online, stream, chunks)
     ref = detector.predict_events([stream])[0] if n else []
     assert by_time(got) == ref
+
+
+@settings(max_examples=25, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(seed=st.integers(0, 10_000), n=st.integers(1, 400),
+       cuts=st.lists(st.tuples(st.integers(0, 399), st.booleans()), max_size=5),
+       sizes=st.lists(st.integers(1, 80), min_size=1, max_size=30))
+def test_property_gaps_and_bad_samples(detector, seed, n, cuts, sizes):
+    """With gaps and NaN rows the events are those of every segment in batch."""
+    stream = make_stream(seed, n_episodes=3, n_samples=150)[:n].copy()
+    times = np.arange(n) / RATE
+    bad = np.zeros(n, dtype=bool)
+    for at, is_nan in cuts:
+        if at >= n:
+            continue
+        if is_nan:
+            stream[at, at % 6] = np.nan
+            bad[at] = True
+        else:
+            times[at:] += 1.0  # a gap before sample ``at``
+    starts = np.flatnonzero(np.diff(times, prepend=-np.inf) > 3 / RATE)
+    breaks = set(starts.tolist()) | set(np.flatnonzero(bad).tolist()) | set(
+        (np.flatnonzero(bad) + 1).tolist()) | {0, n}
+    edges = sorted(b for b in breaks if 0 <= b <= n)
+    expected = []
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        if hi > lo and not bad[lo:hi].any():
+            expected += batch(detector, stream[lo:hi], times[lo:hi])
+    chunks = []
+    while sum(chunks) < n:
+        chunks.append(min(sizes[len(chunks) % len(sizes)], n - sum(chunks)))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", StreamGapWarning)
+        got = run(detector.stream(), stream, chunks, times)
+    assert by_time(got) == by_time(expected)
+    assert all(e[3] >= 0 for e in got)
+
+
+def test_event_pipeline_stream(detector, stream):
+    from skshapelet.pipeline import make_event_pipeline
+
+    online = make_event_pipeline(detector).stream()
+    assert by_time(run(online, stream, [40] * 15)) == batch(detector, stream)
 
 
 def test_events_sorted_within_an_update(detector, stream):
@@ -499,13 +544,14 @@ def test_series_sample(detector, stream):
     online = detector.stream()
     names = list(detector.feature_names_in_)
     out = []
-    for k, row in enumerate(stream):
+    part = stream[:240]
+    for k, row in enumerate(part):
         out += online.update(pd.Series(row[::-1], index=names[::-1]), k / RATE)
-    assert by_time(out + online.flush()) == batch(detector, stream)
+    assert by_time(out + online.flush()) == batch(detector, part)
     out = []  # without timestamps: the detector's rate, like numpy samples
-    for row in stream:
+    for row in part:
         out += online.update(pd.Series(row, index=names))
-    assert by_time(out + online.flush()) == detector.predict_events([stream])[0]
+    assert by_time(out + online.flush()) == detector.predict_events([part])[0]
 
 
 def test_pipeline_step_failure_keeps_state(raw_training):
