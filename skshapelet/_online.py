@@ -366,6 +366,11 @@ class OnlineEventDetector:
             step.reset()
         return self
 
+    def __repr__(self) -> str:
+        return (f"OnlineEventDetector(labels={list(self.classes_)}, "
+                f"channels={list(self.channels_)}, "
+                f"n_samples_seen={self.n_samples_seen_})")
+
     @property
     def nbytes(self) -> int:
         """Bytes held by the stream's buffers (bounded, see Notes)."""
