@@ -10,7 +10,7 @@ __version__ = "0.1.0"
 
 from ._detector import WeakShapeletEventDetector  # noqa: E402
 from ._normalizer import NpNormalizer  # noqa: E402
-from ._online import OnlineEventDetector  # noqa: E402
+from ._online import OnlineEventDetector, OnlineStepError, StreamGapWarning  # noqa: E402
 from ._preprocessing import (  # noqa: E402
     Downsampler,
     GravityCompensator,
@@ -21,6 +21,8 @@ from ._shapelet import Shapelet  # noqa: E402
 __all__ = [
     "WeakShapeletEventDetector",
     "OnlineEventDetector",
+    "OnlineStepError",
+    "StreamGapWarning",
     "GravityCompensator",
     "TaskFrameTransformer",
     "Downsampler",
