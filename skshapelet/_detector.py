@@ -314,11 +314,12 @@ class WeakShapeletEventDetector(BaseEstimator):
         labels = check_labels(y, len(collection), collection=collection)
         lengths = candidate_lengths(self.max_length, self.n_lengths)
         channels = collection.channels
+        if self.normalizer is not None and not isinstance(self.normalizer,
+                                                           NpNormalizer):
+            raise TypeError("normalizer must be an NpNormalizer or None, got "
+                            f"{type(self.normalizer).__name__}")
         p = self._norm_p()
         if self.normalizer is not None:
-            if not isinstance(self.normalizer, NpNormalizer):
-                raise TypeError("normalizer must be an NpNormalizer or None, got "
-                                f"{type(self.normalizer).__name__}")
             if p != METRIC_P[self.metric]:
                 warnings.warn(
                     f"metric={self.metric!r} is paired with n{METRIC_P[self.metric]}"
