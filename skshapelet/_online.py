@@ -15,6 +15,7 @@ detection does at the end of an episode.
 from __future__ import annotations
 
 import numbers
+import reprlib
 import warnings
 
 import numpy as np
@@ -424,8 +425,9 @@ class OnlineEventDetector:
                                  "samples must be real numbers")
             try:
                 values = np.asarray(samples, dtype=np.float64)
-            except (TypeError, ValueError) as exc:
-                raise TypeError(f"samples cannot be read as numbers: {exc}") from None
+            except (TypeError, ValueError):
+                raise TypeError("samples cannot be read as numbers: got "
+                                f"{reprlib.repr(samples)}") from None
             single = values.ndim == 1
             if single:
                 values = values[None, :]
@@ -451,8 +453,9 @@ class OnlineEventDetector:
     def _explicit_times(timestamps, k):
         try:
             times = np.atleast_1d(np.asarray(timestamps, dtype=np.float64))
-        except (TypeError, ValueError) as exc:
-            raise TypeError(f"timestamps must be numbers: {exc}") from None
+        except (TypeError, ValueError):
+            raise TypeError("timestamps must be numbers (seconds), got "
+                            f"{reprlib.repr(timestamps)}") from None
         if times.shape != (k,):
             raise ValueError(f"{k} sample(s) need {k} timestamp(s), got shape "
                              f"{np.shape(timestamps)}")
