@@ -263,10 +263,11 @@ def _array_values(ep, i: int) -> np.ndarray:
         raise ValueError(f"episode {i} is complex (dtype {raw.dtype}); Complex data "
                          "not supported, samples must be real numbers")
     if kind == "O":
-        bad = next((x for x in raw.ravel() if not isinstance(
-            x, (numbers.Real, np.bool_))), None)
-        if bad is None:
+        bad = [x for x in raw.ravel() if not isinstance(x, (numbers.Real,
+                                                            np.bool_))][:1]
+        if not bad:
             return raw.astype(np.float64)
+        bad = bad[0]
         raise TypeError(f"episode {i} cannot be read as a numeric array: it holds "
                         f"{bad!r} ({type(bad).__name__})")
     raise TypeError(f"episode {i} cannot be read as a numeric array: its values "
