@@ -1,0 +1,821 @@
+"""Bad input, edge cases and determinism of every public entry point (issue 10).
+
+SPEC §5: bad input gets a ValueError or TypeError whose message names the
+problem and, where an episode is at fault, the episode as ``episode <i>``;
+never an IndexError, KeyError or a numpy message from deep inside, never a
+silently wrong result. The tables below drive one test each:
+
+- ``BAD_INPUT``: ``(entry point, bad input, exception type, message regex)``;
+- ``CLI_CASES``: ``(argv, exit code, stderr regex)`` of the command line;
+- ``EDGE_CASES``: inputs that must work, with a UserWarning or silently.
+
+Every input is built lazily from the module's fixture ``ctx`` (small seeded
+episodes and tiny fitted detectors), so the whole file runs in seconds.
+"""
+
+import contextlib
+import io
+import re
+import warnings
+from types import SimpleNamespace
+
+import joblib
+import numpy as np
+import pandas as pd
+import pytest
+from sklearn.exceptions import NotFittedError
+from sklearn.utils._param_validation import InvalidParameterError
+
+from skshapelet import (
+    Downsampler,
+    GravityCompensator,
+    NpNormalizer,
+    TaskFrameTransformer,
+    WeakShapeletEventDetector,
+)
+from skshapelet import io as skio
+from skshapelet._cli import main as cli_main
+from skshapelet.datasets import load_hiro_snap_assembly, make_wiping_episodes
+from skshapelet.metrics import (
+    event_precision_recall_fscore,
+    event_report,
+    make_event_scorer,
+    match_events,
+)
+
+from ._synthetic import make_toy_events
+
+TINY = dict(max_length=10, n_lengths=1, max_dims=1, threshold=0.2, random_state=0)
+RAW = ["fx", "fy", "fz", "tx", "ty", "tz", "qx", "qy", "qz", "qw", "px", "py", "pz"]
+# Messages that must never reach the user: numpy/pandas internals.
+DEEP = re.compile(r"could not convert|setting an array element|inhomogeneous|"
+                  r"index \d+ is out of bounds|operands could not be broadcast|"
+                  r"np\.float64\(|Casting complex")
+
+
+def tiny(**kwargs):
+    return WeakShapeletEventDetector(**{**TINY, **kwargs})
+
+
+@pytest.fixture(scope="module")
+def ctx(tmp_path_factory):
+    X, y = make_toy_events(12, seed=0, length=150)  # DataFrames, timed labels
+    Xn = [x.to_numpy() for x in X]
+    weak = [{e[0] for e in ev} for ev in y]
+    det = tiny().fit(Xn, y)
+    assert list(det.classes_) == ["bump", "step", "wave"]
+    raw = make_wiping_episodes(2, raw=True, random_state=0)[0]
+
+    tmp = tmp_path_factory.mktemp("validation")
+    files = {}
+
+    def write(name, text):
+        files[name] = str(tmp / f"{name}.csv")
+        with open(files[name], "w") as f:
+            f.write(text)
+
+    names = []
+    for i, (x, ev) in enumerate(zip(X, y)):
+        names.append(f"ep{i}")
+        files[f"ep{i}"] = str(tmp / f"ep{i}.csv")
+        x.to_csv(files[f"ep{i}"])
+    rows = [(f"ep{i}", lab, t) for i, ev in enumerate(y) for lab, t in ev]
+    table = pd.DataFrame(rows, columns=["episode", "label", "time"])
+    files["labels"] = str(tmp / "labels.csv")
+    table.to_csv(files["labels"], index=False)
+    write("labels_nolabel", "episode,time\nep0,1.0\n")
+    write("labels_strtime", "episode,label,time\nep0,bump,abc\n")
+    write("labels_emptylabel", "episode,label,time\nep0,,1.0\n")
+    write("labels_outside", "episode,label,time\nep0,bump,1000.0\n"
+          + "".join(f"ep{i},bump,1.0\n" for i in range(1, 12)))
+    write("nan", X[0].assign(fx=np.nan).to_csv())
+    write("reversed", X[0].iloc[::-1].to_csv())
+    write("duplicated", X[0].set_axis(pd.Index(np.r_[0.0, X[0].index[:-1]],
+                                               name="time")).to_csv())
+    write("five", X[0].drop(columns="fx").to_csv())
+    write("strcol", "time,fx\n0.0,a\n0.04,b\n")
+    write("header_only", "time,fx,fy\n")
+    write("notime", X[0].reset_index(drop=True).to_csv(index=False))
+    write("garbage", 'a,b\n1\n"\n')
+    write("not_a_model", "hello")
+    files["txt"] = str(tmp / "episode.txt")
+    with open(files["txt"], "w") as f:
+        f.write("time,fx\n0,1\n")
+    files["model"] = str(tmp / "model.joblib")
+    joblib.dump(tiny().fit(X, y), files["model"])
+    files["list_model"] = str(tmp / "list.joblib")
+    joblib.dump([1, 2, 3], files["list_model"])
+    files["out"] = str(tmp / "out.joblib")
+    files["nodir"] = str(tmp / "no" / "such" / "dir" / "m.joblib")
+    files["missing"] = str(tmp / "missing.csv")
+    files["dir"] = str(tmp)
+    return SimpleNamespace(X=X, Xn=Xn, y=y, weak=weak, det=det, raw=raw,
+                           files=files, names=names)
+
+
+# ------------------------------------------------------------ entry points
+# Each takes the context and the bad input (already built from the context).
+
+
+def fit_X(c, X):
+    return tiny().fit(X, c.weak)
+
+
+def fit_y(c, y):
+    return tiny().fit(c.Xn, y)
+
+
+def fit_y_frames(c, y):
+    return tiny().fit(c.X, y)
+
+
+def fit_params(c, params):
+    return WeakShapeletEventDetector(**params).fit(c.Xn, c.weak)
+
+
+def predict_events(c, X):
+    return c.det.predict_events(X)
+
+
+def predict(c, X):
+    return c.det.predict(X)
+
+
+def predict_labels(c, X):
+    return c.det.predict_labels(X)
+
+
+def transform(c, X):
+    return c.det.transform(X)
+
+
+def score_X(c, X):
+    return c.det.score(X, c.y[:1])
+
+
+def score_y(c, y):
+    return c.det.score(c.Xn[:2], y)
+
+
+def unfitted(c, method):
+    det = WeakShapeletEventDetector()
+    if method == "score":
+        return det.score(c.Xn, c.y)
+    if method == "stream":
+        return det.stream()
+    return getattr(det, method)(c.Xn)
+
+
+def update(c, sample):
+    return c.det.stream().update(sample)
+
+
+def update_ts(c, args):
+    return c.det.stream().update(*args)
+
+
+def update_after(c, args):
+    online = c.det.stream()
+    first, second = args
+    online.update(*first)
+    return online.update(*second)
+
+
+def stream_kwargs(c, kwargs):
+    return c.det.stream(**kwargs)
+
+
+def normalizer(c, args):
+    params, windows = args
+    return NpNormalizer(**params).fit_transform(windows)
+
+
+def compensator_fit(c, args):
+    params, X = args
+    return GravityCompensator(**params).fit(X)
+
+
+def compensator_transform(c, X):
+    return GravityCompensator(mass=1.0, center_of_mass=[0, 0, 0.05]).fit(
+        c.raw).transform(X)
+
+
+def task_frame(c, args):
+    params, X = args
+    return TaskFrameTransformer(**params).fit_transform(X)
+
+
+def downsampler(c, args):
+    params, X = args
+    return Downsampler(**params).fit_transform(X)
+
+
+def metric(c, args):
+    func, y_true, y_pred, kwargs = args
+    return func(y_true, y_pred, **kwargs)
+
+
+def scorer(c, y):
+    return make_event_scorer()(c.det, c.Xn[:2], y)
+
+
+def reader(c, args):
+    func, name, kwargs = args
+    return func(c.files.get(name, name), **kwargs)
+
+
+def loader(c, args):
+    func, kwargs = args
+    return func(**kwargs)
+
+
+def known_bug(reason):
+    """Marks of a row that documents a known weakness (fails until fixed)."""
+    return pytest.mark.xfail(strict=True, reason=reason)
+
+
+def cases(entry, rows):
+    """Parametrize rows ``(id, bad input builder, exception, regex[, marks])``."""
+    return [pytest.param(entry, *row[1:4], marks=row[4] if len(row) > 4 else (),
+                         id=f"{entry.__name__}-{row[0]}")
+            for row in rows]
+
+
+def frame(c, i=0):
+    return c.X[i]
+
+
+BAD_INPUT = [
+    # -------------------------------------------------- the collection X (fit)
+    *cases(fit_X, [
+        ("None", lambda c: None, TypeError, "X is None"),
+        ("bare-string", lambda c: "episodes", TypeError, "got str"),
+        ("number", lambda c: 3.0, TypeError, "got float"),
+        ("dict", lambda c: {"a": c.Xn[0]}, TypeError, "X is a dict"),
+        ("single-DataFrame", lambda c: c.X[0], TypeError, r"single DataFrame.*\[df\]"),
+        ("1-D-array", lambda c: np.zeros(100), ValueError, "1-D array"),
+        ("2-D-array", lambda c: c.Xn[0], ValueError, r"2-D array.*\[X\]"),
+        ("4-D-array", lambda c: np.zeros((2, 50, 3, 1)), ValueError, "4-D array"),
+        ("empty-list", lambda c: [], ValueError, "X is empty"),
+        ("empty-3-D", lambda c: np.zeros((0, 50, 6)), ValueError, "X is empty"),
+        ("1-D-episode", lambda c: [c.Xn[0], np.zeros(50)], ValueError,
+         r"episode 1 is a 1-D array.*reshape\(-1, 1\)"),
+        ("3-D-episode", lambda c: [np.zeros((5, 50, 6))], ValueError,
+         "episode 0 is a 3-D array"),
+        ("no-samples", lambda c: [c.Xn[0], np.zeros((0, 6))], ValueError,
+         "episode 1 has no samples"),
+        ("no-samples-frame", lambda c: [c.X[0], c.X[1].iloc[:0]], ValueError,
+         "episode 1 has no samples"),
+        ("no-channels", lambda c: [np.zeros((50, 0))], ValueError,
+         "episode 0 has no channels"),
+        ("NaN", lambda c: [c.Xn[0], np.where(np.arange(150)[:, None] == 7, np.nan,
+                                             c.Xn[1])], ValueError,
+         "episode 1 has NaN or infinite values in channel 'fx' .*sample 7"),
+        ("inf-frame", lambda c: [c.X[0], c.X[1].assign(tz=np.inf)], ValueError,
+         "episode 1 has NaN or infinite values in channel 'tz'"),
+        ("pandas-NA", lambda c: [c.X[0].astype("Float64").mask(c.X[0] > 0.1)],
+         ValueError, "episode 0 has NaN"),
+        ("overflowing-magnitude", lambda c: [c.Xn[0] * 1e300], ValueError,
+         "episode 0 has values of magnitude above 1e\\+150"),
+        ("complex", lambda c: [c.Xn[0].astype(complex)], ValueError,
+         "episode 0 is complex"),
+        ("complex-3-D", lambda c: np.zeros((2, 50, 6), complex), ValueError,
+         "X is complex"),
+        ("complex-frame", lambda c: [c.X[0].astype(complex)], ValueError,
+         "episode 0: channel 'fx' is complex"),
+        ("strings", lambda c: [np.full((50, 6), "1.0")], TypeError,
+         "episode 0 cannot be read as a numeric array"),
+        ("objects", lambda c: [np.array([[1.0, None]] * 50, dtype=object)],
+         TypeError, "episode 0 cannot be read as a numeric array: it holds None"),
+        ("ragged-rows", lambda c: [[[1.0, 2.0], [1.0]]], ValueError,
+         "episode 0 is ragged"),
+        ("episode-None", lambda c: [c.Xn[0], None], TypeError,
+         "episode 1 must be a DataFrame or a 2-D array, got NoneType"),
+        ("str-column", lambda c: [c.X[0].assign(fx="a")], TypeError,
+         "episode 0: channel 'fx' is not numeric"),
+        ("category-column", lambda c: [c.X[0].assign(fx=pd.Categorical(
+            ["a"] * 150))], TypeError, "channel 'fx' is not numeric"),
+        ("duplicated-column", lambda c: [pd.concat([c.X[0], c.X[0][["fx"]]],
+                                                   axis=1)],
+         ValueError, r"episode 0 has duplicated channel names \['fx'\]"),
+        ("duplicated-time", lambda c: [c.X[0], c.X[1].set_axis(
+            np.r_[0.0, c.X[1].index[:-1]])], ValueError,
+         r"episode 1: the time index must be strictly increasing, but it is "
+         r"duplicated at sample 1 \(t=0\.0 then t=0\.0\)"),
+        ("decreasing-time", lambda c: [c.X[0].iloc[::-1]], ValueError,
+         "episode 0: .*strictly increasing.*decreasing at sample 1"),
+        ("NaN-time", lambda c: [c.X[0].set_axis(np.r_[np.nan, c.X[0].index[1:]])],
+         ValueError, "episode 0: the time index has NaN"),
+        ("RangeIndex", lambda c: [c.X[0].reset_index(drop=True)], TypeError,
+         "episode 0: the DataFrame has a default RangeIndex"),
+        ("string-index", lambda c: [c.X[0].set_axis(c.X[0].index.astype(str))],
+         TypeError, "episode 0: the index must hold the time"),
+        ("channel-names-differ", lambda c: [c.X[0], c.X[1].rename(
+            columns={"fx": "ax"})], ValueError,
+         r"episode 1 has channels .*missing \['fx'\].*unexpected \['ax'\]"),
+        ("channel-count-differs-frame", lambda c: [c.X[0], c.X[1].iloc[:, :5]],
+         ValueError, r"episode 1 has channels .*missing \['tz'\]"),
+        ("channel-count-differs-array", lambda c: [c.Xn[0], c.Xn[1][:, :5]],
+         ValueError, "episode 1 has 5 channels, expected 6"),
+        ("mixed-kinds", lambda c: [c.X[0], c.Xn[1]], TypeError,
+         "episode 1 is a array but earlier episodes are not"),
+    ]),
+    # -------------------------------------------------------- the labels y
+    *cases(fit_y, [
+        ("None", lambda c: None, TypeError, "y is None"),
+        ("bare-string", lambda c: "bump", TypeError, "y must be a sequence"),
+        ("number", lambda c: 3, TypeError, "y must be a sequence"),
+        ("dict", lambda c: {i: s for i, s in enumerate(c.weak)}, TypeError,
+         "y is a dict"),
+        ("DataFrame", lambda c: pd.DataFrame({"label": ["a"] * 12}), TypeError,
+         "y is a DataFrame"),
+        ("numeric-array", lambda c: np.zeros(12), TypeError,
+         "numeric/string array"),
+        ("too-short", lambda c: c.weak[:5], ValueError,
+         "y has 5 entries but X has 12 episodes"),
+        ("too-long", lambda c: c.weak + [set()], ValueError,
+         "y has 13 entries but X has 12 episodes"),
+        ("numbers", lambda c: list(range(12)), TypeError,
+         r"y\[0\] \(episode 0\) must be a set of labels"),
+        ("None-entry", lambda c: c.weak[:3] + [None] + c.weak[4:], TypeError,
+         r"y\[3\] \(episode 3\) must be a set"),
+        ("bare-string-entries", lambda c: ["bump"] * 12, TypeError,
+         r"y\[0\] \(episode 0\) is a bare string 'bump'; wrap it in a set"),
+        ("dict-entry", lambda c: [{"bump": 1}] + c.weak[1:], TypeError,
+         r"y\[0\] \(episode 0\) is a dict"),
+        ("float-label", lambda c: [{1.5}] + c.weak[1:], TypeError,
+         r"episode 0\): labels must be strings, got 1.5"),
+        ("None-label", lambda c: [{None}] + c.weak[1:], TypeError,
+         "labels must be strings, got None"),
+        ("bytes-label", lambda c: [{b"bump"}] + c.weak[1:], TypeError,
+         "labels must be strings, got b'bump'"),
+        ("bool-label", lambda c: [{True}] + c.weak[1:], TypeError,
+         "labels must be strings, got True"),
+        ("single-event-not-in-list", lambda c: [("bump", 1.0)] + c.y[1:],
+         TypeError, r"y\[0\] \(episode 0\) is a single \(label, time\) event"),
+        ("event-string-time", lambda c: [[("bump", "1.0")]] + c.y[1:], TypeError,
+         "non-numeric time"),
+        ("event-NaN-time", lambda c: [[("bump", np.nan)]] + c.y[1:], ValueError,
+         "event 'bump' has a non-finite time"),
+        ("mixed-forms", lambda c: c.y[:11] + [{"bump"}], TypeError,
+         r"y mixes forms.*y\[11\] \(episode 11\)"),
+        ("mixed-within-entry", lambda c: [[("bump", 1.0), "step"]] + c.y[1:],
+         TypeError, "mixes .*events and bare labels"),
+        ("event-after-end", lambda c: c.y[:4] + [[("bump", 100.0)]] + c.y[5:],
+         ValueError, r"episode 4: event 'bump' at t=100 s lies outside the "
+         r"episode \(0 s to 5.96 s\)"),
+        ("event-before-start", lambda c: c.y[:4] + [[("bump", -0.5)]] + c.y[5:],
+         ValueError, "episode 4: event 'bump' at t=-0.5 s lies outside"),
+    ]),
+    *cases(fit_y_frames, [
+        ("event-outside-frame", lambda c: [[("bump", 6.0)]] + c.y[1:], ValueError,
+         "episode 0: event 'bump' at t=6 s lies outside"),
+    ]),
+    # --------------------------------------------------------- parameters
+    *cases(fit_params, [
+        (name, lambda c, p=params: {**TINY, **p}, InvalidParameterError,
+         f"'{list(params)[0]}' parameter")
+        for name, params in [
+            ("metric", {"metric": "cosine"}),
+            ("threshold-negative", {"threshold": -0.1}),
+            ("threshold-string", {"threshold": "otsu"}),
+            ("threshold-NaN", {"threshold": float("nan")}),
+            ("max_length", {"max_length": 1}),
+            ("n_lengths", {"n_lengths": 0}),
+            ("max_dims", {"max_dims": 0}),
+            ("extrema_window", {"extrema_window": 0}),
+            ("cluster_radius", {"cluster_radius": -1.0}),
+            ("sampling_rate", {"sampling_rate": 0.0}),
+            ("n_jobs-zero", {"n_jobs": 0}),
+            ("n_jobs-float", {"n_jobs": 1.5}),
+            ("sigma_min-negative", {"sigma_min": -1.0}),
+            ("sigma_min-string", {"sigma_min": "quiet"}),
+            ("normalizer", {"normalizer": "n2"}),
+            ("random_state", {"random_state": "seed"}),
+        ]
+    ]),
+    *cases(fit_params, [
+        ("sigma_min-array-length", lambda c: {**TINY, "sigma_min": [0.1] * 5},
+         ValueError, r"sigma_min has 5 values but there are 6 channels"),
+        ("sigma_min-array-negative", lambda c: {**TINY, "sigma_min": [-1.0] * 6},
+         ValueError, "sigma_min must be finite and non-negative"),
+        ("sigma_min-array-strings", lambda c: {**TINY, "sigma_min": ["a"] * 6},
+         TypeError, "sigma_min must be a number, an array of numbers"),
+        ("sigma_min-dict-missing", lambda c: {**TINY, "sigma_min": {"f": 0.4}},
+         ValueError, r"sigma_min has no entry for channel\(s\) \['tx'"),
+        ("sigma_min-dict-string", lambda c: {**TINY, "sigma_min": {"f": "x",
+                                                                   "t": 0.1}},
+         TypeError, "sigma_min values must be numbers"),
+        ("max_length-too-long", lambda c: {**TINY, "max_length": 1000}, ValueError,
+         "every episode is shorter than the longest shapelet"),
+        ("normalizer-other-transformer", lambda c: {
+            **TINY, "normalizer": Downsampler()}, TypeError,
+         "normalizer must be an NpNormalizer or None, got Downsampler"),
+    ]),
+    # ------------------------------------------------ predict and friends
+    *[p for entry in (predict_events, predict, predict_labels, transform, score_X)
+      for p in cases(entry, [
+          ("None", lambda c: None, TypeError, "X is None"),
+          ("4-D-array", lambda c: np.zeros((1, 50, 6, 1)), ValueError, "4-D array"),
+          ("empty", lambda c: [], ValueError, "X is empty"),
+          ("other-channel-count", lambda c: [c.Xn[0][:, :5]], ValueError,
+           r"episode 0 has 5 channels, expected 6"),
+          ("other-channel-names", lambda c: [c.X[0].rename(columns={"fx": "ax"})],
+           ValueError, r"episode 0 has channels .*missing \['fx'\]"),
+          ("extra-channel", lambda c: [c.X[0].assign(zz=0.0)], ValueError,
+           r"unexpected \['zz'\]"),
+          ("NaN", lambda c: [np.full((50, 6), np.nan)], ValueError,
+           "episode 0 has NaN"),
+      ])],
+    *cases(score_y, [
+        ("weak-labels", lambda c: c.weak[:2], ValueError, "needs the timed form"),
+        ("wrong-length", lambda c: c.y[:1], ValueError,
+         "y has 1 entries but X has 2 episodes"),
+        ("event-outside", lambda c: [[("bump", 1000.0)], []], ValueError,
+         "episode 0: event 'bump' at t=1000 s lies outside"),
+        ("bare-strings", lambda c: ["bump", "step"], TypeError, "bare string"),
+    ]),
+    *cases(unfitted, [
+        (m, lambda c, m=m: m, NotFittedError, "not fitted")
+        for m in ("predict_events", "predict", "predict_labels", "transform",
+                  "score", "stream")
+    ]),
+    # --------------------------------------------------------- streaming
+    *cases(update, [
+        ("short-sample", lambda c: np.zeros(5), ValueError,
+         r"a sample must have 6 values.*got 5 values"),
+        ("long-sample-list", lambda c: [0.0] * 7, ValueError, "got 7 values"),
+        ("chunk-of-wrong-width", lambda c: np.zeros((3, 5)), ValueError,
+         r"shape \(3, 5\), expected \(n_samples, 6\)"),
+        ("3-D-chunk", lambda c: np.zeros((3, 6, 1)), ValueError,
+         r"expected \(n_samples, 6\)"),
+        ("scalar", lambda c: 1.0, ValueError, "a sample must have 6 values"),
+        ("None", lambda c: None, TypeError, "samples is None"),
+        ("strings", lambda c: ["a"] * 6, TypeError,
+         "samples cannot be read as numbers"),
+        ("complex", lambda c: np.zeros(6, complex), ValueError,
+         "samples are complex"),
+        ("frame-other-channels", lambda c: c.X[0].rename(columns={"fx": "ax"}),
+         ValueError, r"stream expects channels .*missing \['fx'\]"),
+        ("frame-complex", lambda c: c.X[0].astype(complex), ValueError,
+         "complex channels"),
+        ("frame-RangeIndex", lambda c: c.X[0].reset_index(drop=True), TypeError,
+         "index must be its time"),
+    ]),
+    *cases(update_ts, [
+        ("timestamp-NaN", lambda c: (np.zeros(6), float("nan")), ValueError,
+         "timestamps must be finite"),
+        ("timestamp-string", lambda c: (np.zeros((2, 6)), ["a", "b"]), TypeError,
+         "timestamps must be numbers"),
+        ("timestamps-count", lambda c: (np.zeros((3, 6)), [0.0, 1.0]), ValueError,
+         r"3 sample\(s\) need 3 timestamp\(s\)"),
+        ("timestamps-decreasing", lambda c: (np.zeros((3, 6)), [0.0, 2.0, 1.0]),
+         ValueError, "strictly increasing.*out of order"),
+        ("frame-with-timestamps", lambda c: (c.X[0], np.arange(150.0)),
+         TypeError, "do not also pass timestamps"),
+    ]),
+    *cases(update_after, [
+        ("duplicated-across-updates", lambda c: ((np.zeros(6), 1.0),
+                                                 (np.zeros(6), 1.0)),
+         ValueError, "duplicated"),
+        ("backwards-across-updates", lambda c: ((np.zeros(6), 1.0),
+                                                (np.zeros(6), 0.5)),
+         ValueError, "out of order"),
+    ]),
+    *cases(stream_kwargs, [
+        ("gap_tolerance", lambda c: {"gap_tolerance": -1.0}, ValueError,
+         "gap_tolerance must be a positive"),
+        ("sampling_rate", lambda c: {"sampling_rate": 0.0}, ValueError,
+         "sampling_rate must be a positive"),
+    ]),
+    # --------------------------------------------------------- NpNormalizer
+    *cases(normalizer, [
+        ("None", lambda c: ({}, None), TypeError, "expected an array of windows"),
+        ("1-D", lambda c: ({}, np.zeros(5)), ValueError,
+         r"got an array of shape \(5,\).*Reshape"),
+        ("4-D", lambda c: ({}, np.zeros((2, 5, 3, 1))), ValueError,
+         r"shape \(2, 5, 3, 1\)"),
+        ("NaN", lambda c: ({}, np.full((2, 5, 3), np.nan)), ValueError,
+         "NaN or infinite"),
+        ("strings", lambda c: ({}, np.full((2, 5, 3), "a")), TypeError,
+         "windows must be real numbers"),
+        ("complex", lambda c: ({}, np.ones((2, 5, 3), complex)), ValueError,
+         "Complex data not supported"),
+        ("ragged", lambda c: ({}, [[1.0, 2.0], [1.0]]), ValueError, "ragged"),
+        ("length-0", lambda c: ({}, np.zeros((2, 0, 3))), ValueError, "length 0"),
+        ("overflowing", lambda c: ({}, np.ones((2, 5, 3)) * 1e300), ValueError,
+         "magnitude above"),
+        ("sigma-length", lambda c: ({"sigma_min": [0.1, 0.2]}, np.zeros((2, 5, 3))),
+         ValueError, "sigma_min has 2 values but the windows have 3 channels"),
+        ("sigma-strings", lambda c: ({"sigma_min": ["a"] * 3}, np.zeros((2, 5, 3))),
+         TypeError, "sigma_min must be a number"),
+        ("sigma-auto", lambda c: ({"sigma_min": "auto"}, np.zeros((2, 5, 3))),
+         ValueError, "needs channel names and data"),
+        ("p", lambda c: ({"p": 0}, np.zeros((2, 5, 3))), InvalidParameterError,
+         "'p' parameter"),
+    ]),
+    # ------------------------------------------------------- transformers
+    *cases(compensator_fit, [
+        ("no-quaternions", lambda c: ({}, [r.drop(columns="qw") for r in c.raw]),
+         ValueError, r"episode 0 has no orientation columns \['qw'\]"),
+        ("numpy-without-names", lambda c: ({}, [r.to_numpy() for r in c.raw]),
+         ValueError, "no force/torque columns.*pass channels="),
+        ("NaN", lambda c: ({}, [c.raw[0], c.raw[1].assign(fz=np.nan)]), ValueError,
+         "episode 1 has NaN"),
+        ("gravity-strings", lambda c: ({"gravity": ["a", "b", "c"]}, c.raw),
+         ValueError, "gravity must be 3 finite numbers"),
+        ("gravity-length", lambda c: ({"gravity": [0, 0]}, c.raw), ValueError,
+         "gravity must be 3 finite numbers"),
+        ("bias-length", lambda c: ({"bias": [1, 2]}, c.raw), ValueError,
+         "bias must be 6 finite numbers"),
+        ("mass", lambda c: ({"mass": -1.0}, c.raw), InvalidParameterError,
+         "'mass' parameter"),
+        ("no-pose-spread", lambda c: ({}, [c.raw[0].assign(qx=0.0, qy=0.0, qz=0.0,
+                                                           qw=1.0)]),
+         ValueError, "do not identify the payload"),
+        ("calibration-column-missing", lambda c: ({"calibration_column": "still"},
+                                                  c.raw),
+         ValueError, "no calibration column 'still'"),
+        ("empty", lambda c: ({}, []), ValueError, "X is empty"),
+    ]),
+    *cases(compensator_transform, [
+        ("zero-quaternion", lambda c: [c.raw[0].assign(qx=0.0, qy=0.0, qz=0.0,
+                                                       qw=0.0)],
+         ValueError, "episode 0: the orientation quaternion .* zero norm"),
+        ("other-channels", lambda c: [c.raw[0].drop(columns="px")], ValueError,
+         r"episode 0 has channels .*missing \['px'\]"),
+        ("NaN-orientation", lambda c: [c.raw[0], c.raw[1].assign(qx=np.nan)],
+         ValueError, "episode 1 has NaN or infinite values in channel 'qx'"),
+    ]),
+    *cases(task_frame, [
+        ("no-positions", lambda c: ({}, [r.drop(columns="px") for r in c.raw]),
+         ValueError, r"no position columns \['px'\]"),
+        ("tool-at-rest", lambda c: ({}, [c.raw[0], c.raw[1].assign(px=0.0, py=0.0)]),
+         ValueError, "episode 1: the tool motion .* wipe direction is undefined"),
+        ("direction-strings", lambda c: ({"direction": ["a", "b"]}, c.raw),
+         ValueError, "direction must be 'auto' or a finite vector"),
+        ("direction-vertical", lambda c: ({"direction": [0, 0, 1]}, c.raw),
+         ValueError, "no component in the table plane"),
+        ("start-without-end", lambda c: ({"start": [0, 0, 0]}, c.raw), ValueError,
+         "give both start and end"),
+        ("start-strings", lambda c: ({"start": ["a"] * 3, "end": [1, 0, 0]},
+                                     c.raw),
+         ValueError, "start and end must be positions"),
+    ]),
+    *cases(downsampler, [
+        ("numpy-without-source_rate", lambda c: ({}, [r.to_numpy() for r in c.raw]),
+         ValueError, "give source_rate"),
+        ("single-sample", lambda c: ({}, [c.raw[0], c.raw[1].iloc[:1]]), ValueError,
+         "episode 1 has a single sample"),
+        ("too-short", lambda c: ({}, [c.raw[0].iloc[:10]]), ValueError,
+         "episode 0 is too short to resample"),
+        ("irregular", lambda c: ({}, [c.raw[0].iloc[np.r_[0:100, 200:300]]]),
+         ValueError, "episode 0 is not sampled regularly"),
+        ("method", lambda c: ({"method": "fft"}, c.raw), InvalidParameterError,
+         "'method' parameter"),
+    ]),
+    # -------------------------------------------------------------- metrics
+    *cases(metric, [
+        (f"{f.__name__}-{name}", lambda c, f=f, a=args: (f, *a), exc, match)
+        for f in (event_precision_recall_fscore, match_events, event_report)
+        for name, args, exc, match in [
+            ("y_true-None", (None, [[]], {}), TypeError, "y_true must be a sequence"),
+            ("lengths-differ", ([[("a", 1.0)], []], [[]], {}), ValueError,
+             "y_true has 2 episodes but y_pred has 1"),
+            ("weak-y_true", ([{"a"}], [[("a", 1.0)]], {}), ValueError,
+             "y_true holds label sets only"),
+            ("weak-y_pred", ([[("a", 1.0)]], [{"a"}], {}), ValueError,
+             "y_pred holds label sets only"),
+            ("bare-string", (["a"], [[]], {}), TypeError,
+             r"y_true\[0\] \(episode 0\) is a bare string"),
+            ("numbers", ([1.0], [[]], {}), TypeError,
+             r"y_true\[0\] \(episode 0\) must be a set"),
+            ("NaN-time", ([[("a", np.nan)]], [[]], {}), ValueError,
+             r"y_true\[0\] \(episode 0\): event 'a' has a non-finite time"),
+            ("string-time", ([[("a", 1.0)]], [[("a", "x")]], {}), TypeError,
+             r"y_pred\[0\] \(episode 0\): event .* non-numeric time"),
+            ("float-label", ([[(1.5, 1.0)]], [[]], {}), TypeError,
+             "labels must be strings, got 1.5"),
+            ("dt_max", ([[]], [[]], {"dt_max": -1.0}), ValueError,
+             "dt_max must be positive"),
+            ("dt_max-string", ([[]], [[]], {"dt_max": "2"}), TypeError,
+             "dt_max must be a number"),
+            ("matching", ([[]], [[]], {"matching": "hungarian"}), ValueError,
+             "matching must be one of"),
+            ("labels-string", ([[]], [[]], {"labels": "a"}), TypeError,
+             r"labels must be a list of label strings.*\['a'\]"),
+            ("labels-float", ([[]], [[]], {"labels": [1.5]}), TypeError,
+             "labels must be strings, got 1.5"),
+            ("labels-duplicated", ([[]], [[]], {"labels": ["a", "a"]}), ValueError,
+             "duplicated"),
+        ]
+    ]),
+    *cases(metric, [
+        ("average", lambda c: (event_precision_recall_fscore, [[]], [[]],
+                               {"average": "samples"}), ValueError,
+         "average must be one of"),
+    ]),
+    *cases(scorer, [
+        ("weak-labels", lambda c: c.weak[:2], ValueError, "timed form"),
+        ("wrong-length", lambda c: c.y[:1], ValueError,
+         "predicted events for 2 episodes but y has 1"),
+    ]),
+    # -------------------------------------------------------------- readers
+    *cases(reader, [
+        ("csv-missing", lambda c: (skio.read_csv, "missing", {}), FileNotFoundError,
+         "no such file"),
+        ("csv-NaN", lambda c: (skio.read_csv, "nan", {}), ValueError,
+         r"nan\.csv has NaN or infinite values in channel 'fx'"),
+        ("csv-reversed", lambda c: (skio.read_csv, "reversed", {}), ValueError,
+         r"reversed.*strictly increasing.*decreasing at sample 1 \(t=5\.96"),
+        ("csv-duplicated", lambda c: (skio.read_csv, "duplicated", {}), ValueError,
+         "duplicated.*strictly increasing.*duplicated at sample 1"),
+        ("csv-string-column", lambda c: (skio.read_csv, "strcol", {}), TypeError,
+         "strcol.*channel 'fx' is not numeric"),
+        ("csv-header-only", lambda c: (skio.read_csv, "header_only", {}),
+         ValueError, "header_only.* has no samples"),
+        ("csv-no-time-column", lambda c: (skio.read_csv, "notime", {}), ValueError,
+         "notime.*no time column 'time'"),
+        ("csv-no-rate", lambda c: (skio.read_csv, "notime", {"time_column": None}),
+         ValueError, "give sampling_rate"),
+        ("csv-garbage", lambda c: (skio.read_csv, "garbage", {}), ValueError,
+         "garbage.*cannot be read as CSV"),
+        ("csv-missing-channel", lambda c: (skio.read_csv, "ep0",
+                                           {"channels": ["fx", "zz"]}),
+         ValueError, r"no column\(s\) \['zz'\]"),
+        ("csv-zero-rate", lambda c: (skio.read_csv, "notime",
+                                     {"time_column": None, "sampling_rate": 0}),
+         ValueError, "sampling_rate",
+         known_bug("io.read_csv does not validate sampling_rate: 0 is reported "
+                   "as NaN times, a negative rate as a decreasing time index")),
+        ("csv-channels-string", lambda c: (skio.read_csv, "ep0",
+                                           {"channels": "fx"}),
+         TypeError, "channels",
+         known_bug("io.read_csv(channels='fx') splits the string into "
+                   "['f', 'x'] instead of asking for a list")),
+        ("parquet-garbage", lambda c: (skio.read_parquet, "ep0", {}), ValueError,
+         "cannot be read as Parquet"),
+        ("rosbag-time_source", lambda c: (skio.read_rosbag, "ep0",
+                                          {"time_source": "wall"}),
+         ValueError, "time_source must be 'header' or 'receive'"),
+    ]),
+    *cases(loader, [
+        ("wiping-zero", lambda c: (make_wiping_episodes, {"n_episodes": 0}),
+         ValueError, "n_episodes must be at least 1"),
+        ("wiping-string", lambda c: (make_wiping_episodes, {"n_episodes": "3"}),
+         TypeError, "n_episodes must be an int"),
+        ("wiping-random_state", lambda c: (make_wiping_episodes,
+                                           {"n_episodes": 1, "random_state": "x"}),
+         ValueError, "random_state must be"),
+        ("hiro-missing-folder", lambda c: (load_hiro_snap_assembly,
+                                           {"path": "/nonexistent/hiro"}),
+         FileNotFoundError, "does not exist"),
+    ]),
+]
+
+
+@pytest.mark.parametrize("entry, build, exc, match", BAD_INPUT)
+def test_bad_input_raises_a_clear_error(ctx, entry, build, exc, match):
+    bad = build(ctx)
+    with warnings.catch_warnings():
+        # the error must come first; warnings raised on the way are irrelevant
+        warnings.simplefilter("ignore", UserWarning)
+        with pytest.raises(exc, match=match) as info:
+            entry(ctx, bad)
+    message = str(info.value)
+    assert not DEEP.search(message), f"numpy/pandas internals leak: {message}"
+
+
+def test_every_episode_error_names_the_episode(ctx):
+    """The row ids above cover it case by case; here the form is pinned."""
+    bad = [ctx.Xn[0], ctx.Xn[1], np.where(np.eye(150, 6, -3) > 0, np.inf,
+                                          ctx.Xn[2])]
+    for entry in (fit_X, predict_events, transform, predict_labels):
+        with pytest.raises(ValueError, match=r"^episode 2 has NaN"):
+            entry(ctx, bad)
+
+
+# --------------------------------------------------------------------- CLI
+
+
+def run_cli(argv):
+    """Run the console script in-process: (exit code, stdout, stderr)."""
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err), \
+            warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        try:
+            code = cli_main(argv)
+        except SystemExit as exc:  # argparse, and messages given to SystemExit
+            code = exc.code if isinstance(exc.code, int) else 1
+            if not isinstance(exc.code, int):
+                err.write(str(exc.code))
+    return code, out.getvalue(), err.getvalue()
+
+
+def episodes(c, n=12):
+    return [c.files[f"ep{i}"] for i in range(n)]
+
+
+FIT_TINY = ["--param", "max_length=10", "--param", "n_lengths=1",
+            "--param", "max_dims=1", "--param", "threshold=0.2"]
+CLI_CASES = [
+    ("fit-invalid-parameter", lambda c: ["fit", *episodes(c), "--labels",
+                                         c.files["labels"], "-o", c.files["out"],
+                                         "--param", "max_length=-1"],
+     2, "'max_length' parameter"),
+    ("fit-unknown-parameter", lambda c: ["fit", *episodes(c), "--labels",
+                                         c.files["labels"], "-o", c.files["out"],
+                                         "--param", "window=3"],
+     2, "unexpected keyword argument 'window'"),
+    ("fit-param-without-value", lambda c: ["fit", *episodes(c), "--labels",
+                                           c.files["labels"], "-o",
+                                           c.files["out"], "--param", "max_length"],
+     1, "--param expects key=value"),
+    ("fit-labels-without-label-column", lambda c: [
+        "fit", *episodes(c), "--labels", c.files["labels_nolabel"], "-o",
+        c.files["out"]], 1, r"needs columns 'episode' and 'label'"),
+    ("fit-missing-labels-file", lambda c: [
+        "fit", *episodes(c), "--labels", c.files["missing"], "-o",
+        c.files["out"]], 2, "No such file"),
+    ("fit-NaN-episode", lambda c: ["fit", c.files["nan"], "--labels",
+                                   c.files["labels"], "-o", c.files["out"]],
+     2, r"nan\.csv has NaN or infinite values"),
+    ("fit-reversed-episode", lambda c: ["fit", c.files["reversed"], "--labels",
+                                        c.files["labels"], "-o", c.files["out"]],
+     2, "strictly increasing"),
+    ("fit-unsupported-file", lambda c: ["fit", c.files["txt"], "--labels",
+                                        c.files["labels"], "-o", c.files["out"]],
+     1, "unsupported episode file"),
+    ("fit-unwritable-output", lambda c: ["fit", *episodes(c), "--labels",
+                                         c.files["labels"], "-o",
+                                         c.files["nodir"], *FIT_TINY],
+     2, "No such file or directory"),
+    ("fit-non-numeric-label-time", lambda c: [
+        "fit", *episodes(c), "--labels", c.files["labels_strtime"], "-o",
+        c.files["out"]], 2, r"labels_strtime.*time",
+     known_bug("_cli._read_labels: a non-numeric time gives numpy's 'could not "
+               "convert string to float' without the file or row")),
+    ("fit-empty-label", lambda c: [
+        "fit", *episodes(c), "--labels", c.files["labels_emptylabel"], "-o",
+        c.files["out"], *FIT_TINY], 2, "label",
+     known_bug("_cli._read_labels: an empty label cell becomes the label 'nan' "
+               "silently")),
+    ("detect-other-channels", lambda c: ["detect", c.files["model"],
+                                         c.files["five"]],
+     2, r"episode 0 has channels .*missing \['fx'\]"),
+    ("detect-NaN", lambda c: ["detect", c.files["model"], c.files["nan"]],
+     2, "NaN or infinite"),
+    ("detect-missing-model", lambda c: ["detect", c.files["missing"],
+                                        c.files["ep0"]], 2, "No such file"),
+    ("detect-not-a-model", lambda c: ["detect", c.files["list_model"],
+                                      c.files["ep0"]], 2, "model",
+     known_bug("_cli._cmd_detect: a joblib file holding no detector ends in an "
+               "AttributeError traceback")),
+    ("detect-not-a-joblib-file", lambda c: ["detect", c.files["not_a_model"],
+                                            c.files["ep0"]], 2, "model",
+     known_bug("_cli: joblib.load of a non-pickle file ends in an "
+               "UnpicklingError/IndexError traceback")),
+    ("evaluate-negative-dt-max", lambda c: ["evaluate", c.files["model"],
+                                            *episodes(c), "--labels",
+                                            c.files["labels"], "--dt-max", "-1"],
+     2, "dt_max must be positive"),
+    ("evaluate-event-outside-episode", lambda c: [
+        "evaluate", c.files["model"], *episodes(c), "--labels",
+        c.files["labels_outside"]], 2, "outside",
+     known_bug("_cli._cmd_evaluate scores labels outside their episode "
+               "without checking them against the episodes")),
+    ("replay-other-channels", lambda c: ["replay", c.files["model"],
+                                         c.files["five"]],
+     2, r"model needs channels .*missing \['fx'\]"),
+    ("replay-chunk-size", lambda c: ["replay", c.files["model"], c.files["ep0"],
+                                     "--chunk-size", "0"],
+     2, "chunk_size must be a positive integer"),
+    ("replay-missing-recording", lambda c: ["replay", c.files["model"],
+                                            c.files["missing"]],
+     2, "no such file"),
+    ("replay-not-a-model", lambda c: ["replay", c.files["list_model"],
+                                      c.files["ep0"]],
+     2, "needs a fitted WeakShapeletEventDetector"),
+    ("demo-no-episodes", lambda c: ["demo", "--n-episodes", "0"], 2,
+     "n_episodes must be at least 1"),
+]
+
+
+@pytest.mark.parametrize("build, code, match", [
+    pytest.param(*row[1:4], marks=row[4] if len(row) > 4 else (), id=row[0])
+    for row in CLI_CASES])
+def test_cli_reports_bad_input(ctx, build, code, match):
+    got, _, err = run_cli(build(ctx))
+    assert got == code, err
+    assert "Traceback" not in err
+    assert re.search(match, err), err
+
+
+def test_cli_good_run_for_reference(ctx):
+    code, out, err = run_cli(["fit", *episodes(ctx), "--labels",
+                              ctx.files["labels"], "-o", ctx.files["out"],
+                              *FIT_TINY])
+    assert code == 0 and "learned 3 shapelets" in out, err
+    code, out, err = run_cli(["detect", ctx.files["out"], ctx.files["ep1"]])
+    assert code == 0 and "bump" in out, err
