@@ -74,9 +74,7 @@ def ctx(tmp_path_factory):
         with open(files[name], "w") as f:
             f.write(text)
 
-    names = []
-    for i, (x, ev) in enumerate(zip(X, y)):
-        names.append(f"ep{i}")
+    for i, x in enumerate(X):
         files[f"ep{i}"] = str(tmp / f"ep{i}.csv")
         x.to_csv(files[f"ep{i}"])
     rows = [(f"ep{i}", lab, t) for i, ev in enumerate(y) for lab, t in ev]
@@ -110,7 +108,7 @@ def ctx(tmp_path_factory):
     files["missing"] = str(tmp / "missing.csv")
     files["dir"] = str(tmp)
     return SimpleNamespace(X=X, Xn=Xn, y=y, weak=weak, det=det, raw=raw,
-                           files=files, names=names)
+                           files=files)
 
 
 # ------------------------------------------------------------ entry points
@@ -819,3 +817,225 @@ def test_cli_good_run_for_reference(ctx):
     assert code == 0 and "learned 3 shapelets" in out, err
     code, out, err = run_cli(["detect", ctx.files["out"], ctx.files["ep1"]])
     assert code == 0 and "bump" in out, err
+
+
+# -------------------------------------------------------------- edge cases
+# Inputs that must work: with the UserWarning given (regex) or none at all.
+
+
+def _short_at_fit(c):
+    det = tiny().fit(c.Xn + [c.Xn[0][:5]], c.weak + [set()])
+    assert list(det.classes_) == ["bump", "step", "wave"]
+    return det
+
+
+def _short_at_predict(c):
+    short = c.Xn[1][:5]
+    events = c.det.predict_events([short, c.Xn[1], c.Xn[1][:1]])
+    assert events[0] == [] and events[2] == [] and events[1]
+    assert c.det.predict_labels([short])[0] == frozenset()
+    np.testing.assert_array_equal(c.det.transform([short]), [[2.0, 2.0, 2.0]])
+    online = c.det.stream()
+    assert online.update(short) + online.flush() == []
+
+
+def _label_everywhere(c):
+    det = tiny().fit(c.Xn, [s | {"always"} for s in c.weak])
+    assert "always" not in det.classes_ and "always" in det.skipped_labels_
+    assert list(det.classes_) == ["bump", "step", "wave"]
+
+
+def _label_nowhere_usable(c):
+    det = tiny().fit(c.Xn + [c.Xn[0][:5]], c.weak + [{"rare"}])
+    assert "rare" in det.skipped_labels_ and "rare" not in det.classes_
+
+
+def _constant_channel(c):
+    X = [np.column_stack([x[:, :5], np.full(len(x), 5.0)]) for x in c.Xn]
+    det = tiny().fit(X, c.weak)
+    assert "bump" in det.classes_
+    assert len(det.predict_events(X)) == len(X)
+
+
+def _all_constant(c):
+    X = [np.full((60, 3), float(i)) for i in range(6)]
+    det = tiny().fit(X, [{"a"}, set()] * 3)
+    assert len(det.classes_) == 0
+    assert [list(e) for e in det.predict_events(X)] == [[]] * 6
+    assert det.transform(X).shape == (6, 0)
+    online = det.stream()
+    assert online.update(X[0]) + online.flush() == []
+
+
+def _near_constant(c):
+    rng = np.random.RandomState(0)
+    X = [1.0 + 1e-12 * rng.standard_normal((60, 3)) for _ in range(6)]
+    det = tiny(sigma_min="auto").fit(X, [{"a"}, set()] * 3)
+    events = det.predict_events(X)
+    assert len(events) == 6
+    assert np.all(np.isfinite(det.transform(X)))
+
+
+def _single_episode(c):
+    det = tiny().fit([c.Xn[1]], [c.weak[1]])
+    assert len(det.classes_) == 0  # every label is in every (= the one) episode
+    assert det.predict_events([c.Xn[1]])[0] == []
+    assert det.score([c.Xn[1]], [c.y[1]]) == 0.0
+
+
+def _int_labels(c):
+    codes = {"bump": 1, "step": 2, "wave": 3}
+    y_int = [[(codes[lab], t) for lab, t in ev] for ev in c.y]
+    det = tiny().fit(c.Xn, y_int)
+    assert list(det.classes_) == ["1", "2", "3"]
+    renamed = [[(str(codes[lab]), t, *rest) for lab, t, *rest in ev]
+               for ev in c.det.predict_events(c.Xn)]
+    assert [list(ev) for ev in det.predict_events(c.Xn)] == renamed
+    # the metrics convert the same way, so int y_true matches str predictions
+    f_int = event_precision_recall_fscore(y_int, det.predict_events(c.Xn),
+                                          average="macro")[2]
+    f_str = event_precision_recall_fscore(c.y, c.det.predict_events(c.Xn),
+                                          average="macro")[2]
+    assert f_int == f_str > 0.5
+    p, r, f, s = event_precision_recall_fscore(y_int, det.predict_events(c.Xn),
+                                               labels=[2, 1])
+    assert list(s) == [sum(e[0] == lab for ev in c.y for e in ev)
+                       for lab in ("step", "bump")]
+    assert det.score(c.Xn, y_int) == f_int
+
+
+def _no_learnable_label(c):
+    det = tiny().fit(c.Xn, [set()] * len(c.Xn))
+    assert len(det.classes_) == 0
+    assert det.transform(c.Xn).shape == (len(c.Xn), 0)
+    assert det.score(c.Xn, c.y) == 0.0
+
+
+def _y_forms(c):
+    reference = tiny().fit(c.Xn, c.weak)
+    for y in (np.array(c.weak, dtype=object), tuple(list(s) for s in c.weak),
+              (frozenset(s) for s in c.weak), pd.Series(c.weak), c.y):
+        det = tiny().fit(c.Xn, y)
+        assert _model(det) == _model(reference)
+
+
+def _time_index_kinds(c):
+    events = c.det.predict_events(c.X[:2])
+    start = pd.Timestamp("2026-01-01 12:00")
+    for index, offset in [
+        (lambda x: pd.to_timedelta(x.index, unit="s"), 0.0),
+        (lambda x: start + pd.to_timedelta(x.index, unit="s"), 0.0),  # relative
+        (lambda x: x.index + 1000.0, 1000.0),
+    ]:
+        got = c.det.predict_events([x.set_axis(index(x)) for x in c.X[:2]])
+        for a, b in zip(got, events):
+            assert [(e[0], round(e[1] - offset, 9)) for e in a] == \
+                [(e[0], round(e[1], 9)) for e in b]
+
+
+def _array_kinds(c):
+    as_list = c.det.predict_events(c.Xn[:3])
+    as_3d = c.det.predict_events(np.stack(c.Xn[:3]))
+    as_bool = c.det.predict_events([x > 0.5 for x in c.Xn[:3]])
+    as_lists = c.det.predict_events([x.tolist() for x in c.Xn[:3]])
+    assert [list(e) for e in as_3d] == [list(e) for e in as_list]
+    assert [list(e) for e in as_lists] == [list(e) for e in as_list]
+    assert len(as_bool) == 3
+
+
+EDGE_CASES = [
+    ("episode-shorter-than-shapelet-at-fit", _short_at_fit,
+     r"shorter than the longest shapelet .* skipped: episode 12"),
+    ("episode-shorter-than-shapelet-at-predict", _short_at_predict, None),
+    ("label-in-every-episode", _label_everywhere,
+     "'always' cannot be learned: present in every training episode"),
+    ("label-in-no-usable-episode", _label_nowhere_usable,
+     "'rare' cannot be learned: present in no usable training episode"),
+    ("constant-channel", _constant_channel, None),
+    ("all-channels-constant", _all_constant,
+     "'a' cannot be learned: no candidate separates"),
+    ("near-constant-channels", _near_constant, "cannot be learned"),
+    ("single-episode", _single_episode, "present in every training episode"),
+    ("integer-labels", _int_labels, r"converted with str\(\)"),
+    ("no-learnable-label", _no_learnable_label, None),
+    ("other-forms-of-y", _y_forms, None),
+    ("timedelta-datetime-offset-index", _time_index_kinds, None),
+    ("3-D-bool-and-nested-list-input", _array_kinds, None),
+]
+
+
+@pytest.mark.parametrize("run, warns", [pytest.param(*row[1:], id=row[0])
+                                        for row in EDGE_CASES])
+def test_edge_cases_work(ctx, run, warns):
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        run(ctx)
+    messages = [str(w.message) for w in caught]
+    # only UserWarnings (and subclasses) are documented; no RuntimeWarning etc.
+    assert all(issubclass(w.category, UserWarning) for w in caught), messages
+    if warns is None:
+        assert not caught, messages
+    else:
+        assert any(re.search(warns, m) for m in messages), messages
+
+
+# ------------------------------------------------------------- determinism
+
+
+def _model(det):
+    return [(lab, s.channels, s.values.tobytes(), s.delta, s.info_gain, s.quality,
+             s.source_episode, s.source_start)
+            for lab, s in sorted(det.shapelets_.items())]
+
+
+def _events(events):
+    return [list(ev) for ev in events]
+
+
+@pytest.fixture(scope="module")
+def kde_setup(ctx):
+    params = dict(max_length=12, n_lengths=2, max_dims=2, random_state=3)
+    det = WeakShapeletEventDetector(**params).fit(ctx.X, ctx.y)
+    return params, det
+
+
+def test_equal_random_state_gives_identical_models_and_events(ctx, kde_setup):
+    params, det = kde_setup
+    again = WeakShapeletEventDetector(**params).fit(ctx.X, ctx.y)
+    assert _model(again) == _model(det) and len(det.classes_) == 3
+    assert _events(again.predict_events(ctx.X)) == _events(det.predict_events(ctx.X))
+    np.testing.assert_array_equal(again.transform(ctx.X), det.transform(ctx.X))
+
+
+def test_results_do_not_depend_on_n_jobs(ctx, kde_setup):
+    params, det = kde_setup
+    parallel = WeakShapeletEventDetector(**params, n_jobs=2).fit(ctx.X, ctx.y)
+    assert _model(parallel) == _model(det)
+    assert _events(parallel.predict_events(ctx.X)) == \
+        _events(det.predict_events(ctx.X))
+
+
+def test_results_do_not_depend_on_the_column_order(ctx, kde_setup):
+    params, det = kde_setup
+    rng = np.random.RandomState(0)
+    order = list(rng.permutation(ctx.X[0].columns))
+    assert order != list(ctx.X[0].columns)
+    shuffled = [x[order] for x in ctx.X]
+    other = WeakShapeletEventDetector(**params).fit(shuffled, ctx.y)
+    assert _model(other) == _model(det)
+    assert list(other.feature_names_in_) == sorted(order)
+    expected = _events(det.predict_events(ctx.X))
+    assert _events(other.predict_events(shuffled)) == expected
+    # a model predicts by name, whatever order the columns come in
+    assert _events(det.predict_events(shuffled)) == expected
+    online = det.stream()
+    streamed = online.update(shuffled[1]) + online.flush()
+    assert sorted(e[:3] for e in streamed) == sorted(expected[1])
+
+
+def test_numpy_and_dataframe_input_give_the_same_model(ctx, kde_setup):
+    params, det = kde_setup
+    numpy_det = WeakShapeletEventDetector(**params).fit(ctx.Xn, ctx.y)
+    assert _model(numpy_det) == _model(det)
+    assert _events(numpy_det.predict_events(ctx.Xn)) == \
+        _events(det.predict_events(ctx.X))
