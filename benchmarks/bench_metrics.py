@@ -1,0 +1,141 @@
+"""Benchmark of the event matching: 10,000 episodes x 20 labelled events.
+
+Times (median of repeated runs, seconds):
+
+- ``kernel_*``: the matching kernels alone on the flattened arrays;
+- ``match_events_*``: the public function end to end, including the validation
+  of ``y_true`` and ``y_pred`` with ``skshapelet._data.check_events``;
+- ``validation``: that validation alone (both event lists);
+- ``scores_macro``: ``event_precision_recall_fscore(..., average="macro")``.
+
+Run ``python benchmarks/bench_metrics.py [--repeats N]``; it prints the figures
+and writes ``benchmarks/results/bench_metrics.json``.
+"""
+
+import argparse
+import json
+import os
+import platform
+import statistics
+import time
+from pathlib import Path
+
+import numpy as np
+
+import skshapelet
+from skshapelet._data import check_events
+from skshapelet.metrics import event_precision_recall_fscore, match_events
+from skshapelet.metrics._classification import _flatten
+from skshapelet.metrics._matching import match_greedy, match_optimal
+
+LABELS = ["wipe_start", "wipe_end", "force_inc", "force_dec", "slide_left_start",
+          "slide_left_end", "slide_right_start", "slide_right_end", "movable_box",
+          "fixed_screw"]
+
+
+def make_events(n_episodes=10_000, n_events=20, duration=60.0, seed=0):
+    """Labelled events and a plausible detector's output for them.
+
+    Each labelled event is missed (10 %), found once (70 %) or twice (20 %,
+    a trivial match) with a N(0.1 s, 0.5 s) time error; 3 spurious detections
+    per episode.
+    """
+    rng = np.random.default_rng(seed)
+    y_true, y_pred = [], []
+    for _ in range(n_episodes):
+        times = np.sort(rng.uniform(0, duration, n_events))
+        labels = rng.choice(LABELS, n_events)
+        true = [(str(lab), float(t)) for lab, t in zip(labels, times, strict=True)]
+        copies = rng.choice(3, n_events, p=[0.1, 0.7, 0.2])
+        pred = [(lab, t + float(rng.normal(0.1, 0.5)))
+                for (lab, t), k in zip(true, copies, strict=True) for _ in range(k)]
+        pred += [(str(rng.choice(LABELS)), float(rng.uniform(0, duration)))
+                 for _ in range(3)]
+        pred.sort(key=lambda e: e[1])
+        y_true.append(true)
+        y_pred.append(pred)
+    return y_true, y_pred
+
+
+def median_time(func, repeats):
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        func()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times), times
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=7)
+    parser.add_argument("--episodes", type=int, default=10_000)
+    parser.add_argument("--events", type=int, default=20)
+    args = parser.parse_args()
+
+    y_true, y_pred = make_events(args.episodes, args.events)
+    n_true = sum(map(len, y_true))
+    n_pred = sum(map(len, y_pred))
+
+    true, pred = check_events(y_true, "y_true"), check_events(y_pred, "y_pred")
+    code_of = {label: i for i, label in enumerate(sorted(LABELS))}
+    t_ep, t_code, t_time = _flatten(true, code_of)
+    p_ep, p_code, p_time = _flatten(pred, code_of)
+    t_group = t_ep * len(code_of) + t_code
+    p_group = p_ep * len(code_of) + p_code
+
+    results = {}
+    cases = {
+        "kernel_greedy": lambda: match_greedy(t_group, t_time, p_group, p_time, 2.0),
+        "kernel_optimal": lambda: match_optimal(t_group, t_time, p_group, p_time,
+                                                2.0),
+        "validation": lambda: (check_events(y_true, "y_true"),
+                               check_events(y_pred, "y_pred")),
+        "match_events_greedy": lambda: match_events(y_true, y_pred),
+        "match_events_optimal": lambda: match_events(y_true, y_pred,
+                                                     matching="optimal"),
+        "scores_macro": lambda: event_precision_recall_fscore(
+            y_true, y_pred, average="macro"),
+    }
+    print(f"{args.episodes} episodes, {n_true} labelled and {n_pred} predicted "
+          f"events, median of {args.repeats} runs:")
+    for name, func in cases.items():
+        median, runs = median_time(func, args.repeats)
+        results[name] = {"median_s": median, "runs_s": runs}
+        print(f"  {name:<22s} {median * 1e3:9.1f} ms")
+
+    greedy = match_events(y_true, y_pred)
+    optimal = match_events(y_true, y_pred, matching="optimal")
+    summary = {
+        "tp_greedy": int(greedy["tp"].sum()),
+        "tp_optimal": int(optimal["tp"].sum()),
+        "macro_f1_greedy": event_precision_recall_fscore(
+            y_true, y_pred, average="macro")[2],
+    }
+    print("  " + ", ".join(f"{k}={v:.4g}" for k, v in summary.items()))
+
+    out = {
+        "benchmark": "event matching (skshapelet.metrics)",
+        "n_episodes": args.episodes,
+        "n_events_per_episode": args.events,
+        "n_true_events": n_true,
+        "n_pred_events": n_pred,
+        "dt_max": 2.0,
+        "repeats": args.repeats,
+        "results": results,
+        "summary": summary,
+        "skshapelet": skshapelet.__version__,
+        "numpy": np.__version__,
+        "python": platform.python_version(),
+        "machine": platform.machine(),
+        "cpu_count": os.cpu_count(),
+        "load_average_1_5_15min": list(os.getloadavg()),
+    }
+    path = Path(__file__).parent / "results" / "bench_metrics.json"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(out, indent=2) + "\n")
+    print(f"wrote {path}")
+
+
+if __name__ == "__main__":
+    main()
