@@ -625,7 +625,7 @@ def save_demo_plots(detector, X, y, directory, *, y_pred=None, dpi=110):
     labels = check_labels(y, len(X))
     timed = labels.events
     if y_pred is None and (timed is not None or len(det.classes_)):
-        y_pred = detector.predict_events(X)
+        y_pred = detector.predict(X)  # the events, for a Pipeline too
     paths = []
 
     def save(fig, name):

@@ -130,7 +130,7 @@ def test_plot_detection_numpy_episode_and_bad_input(data, detector):
         plot_detection(object(), X[0])
 
 
-def test_plot_detection_runs_the_pipeline(data):
+def test_plot_detection_runs_the_pipeline(data, tmp_path):
     X, y = data
     # a pipeline whose first step changes the time base: 25 Hz -> 12.5 Hz
     model = make_pipeline(
@@ -144,6 +144,14 @@ def test_plot_detection_runs_the_pipeline(data):
     markers = [ln for ln in fig.axes[2].get_lines() if ln.get_label() == "detected"]
     expected = [t for lab, t, _ in model.predict([X[i]])[0] if lab == label]
     np.testing.assert_array_equal(markers[0].get_xdata(), expected)
+    fig = plot_feature_space(model, X, y, label)
+    d = model.transform(X)[:, list(model[-1].classes_).index(label)]
+    offsets = np.concatenate([c.get_offsets()[:, 0] for c in fig.axes[0].collections])
+    np.testing.assert_array_equal(np.sort(offsets), np.sort(d))
+    plt.close("all")
+    # save_demo_plots works on a plain sklearn Pipeline (no predict_events)
+    paths = save_demo_plots(model, X[:4], y[:4], tmp_path)
+    assert (tmp_path / "event_report.png") in paths
 
 
 def test_plot_feature_space_points_are_the_transform(data, detector):
