@@ -135,18 +135,12 @@ EXPECTED_FAILED = {
         "check_n_features_in_after_fitting": (
             "by design: windows of any length are normalised, only the number "
             "of channels is fixed; a 2-D X has one channel"),
-        "check_complex_data": f"{_NP_VALIDATION}: complex X raises numpy's "
-            "TypeError, not ValueError('Complex data not supported')",
         "check_estimators_empty_data_messages": f"{_NP_VALIDATION}: an empty "
             "X (0 windows) is accepted instead of raising a ValueError",
         "check_estimator_sparse_tag": f"{_NP_VALIDATION}: sparse X is not "
             "rejected with a message saying sparse input is unsupported",
         "check_estimator_sparse_array": f"{_NP_VALIDATION}: same, sparse array",
         "check_estimator_sparse_matrix": f"{_NP_VALIDATION}: same, sparse matrix",
-        "check_fit2d_predict1d": f"{_NP_VALIDATION}: the 1-D X error message "
-            "lacks 'Reshape your data'",
-        "check_dtype_object": f"{_NP_VALIDATION}: an object array of numbers "
-            "raises a TypeError instead of being converted to float",
     },
     "WeakShapeletEventDetector": {
         "check_requires_y_none": (

@@ -113,17 +113,29 @@ def test_grid_search_default_score_on_dask(client, data):
 def test_detector_n_jobs_uses_active_backend(client, data):
     X, y = data
     local = WeakShapeletEventDetector(**CHEAP, n_jobs=1).fit(X, y)
-    with distributed.get_task_stream(client) as stream, \
-            joblib.parallel_backend("dask"):
-        remote = WeakShapeletEventDetector(**CHEAP, n_jobs=2).fit(X, y)
-        events = remote.predict_events(X)
-    names = task_names(stream)
-    # the learner's clustering and distance blocks and the per-episode
-    # detection ran as tasks on the cluster's workers
-    for kernel in ("_cluster_group", "_bmd_block", "_episode_events"):
-        assert any(kernel in name for name in names), (kernel, names)
-    assert {record["worker"] for record in stream.data} <= set(
-        client.scheduler_info()["workers"])
+    workers = set(client.scheduler_info()["workers"])
+    with joblib.parallel_backend("dask"):
+        # nothing else runs in these blocks: every recorded task is the
+        # detector's own joblib work (clustering and distance blocks in fit,
+        # one batch of episodes per task in predict_events)
+        with distributed.get_task_stream(client) as fit_stream:
+            remote = WeakShapeletEventDetector(**CHEAP, n_jobs=2).fit(X, y)
+        with distributed.get_task_stream(client) as predict_stream:
+            events = remote.predict_events(X)
+    for stream in (fit_stream, predict_stream):
+        assert stream.data, "no task ran on the cluster"
+        assert all(name.startswith("batch_of_") for name in task_names(stream))
+        assert {record["worker"] for record in stream.data} <= workers
     assert_same_shapelets(remote, local)
     for a, b in zip(events, local.predict_events(X)):
         assert a == b
+
+
+def test_detector_n_jobs_none_fits_on_the_cluster(client, data):
+    # n_jobs=None means "the active backend's default" inside the block
+    X, y = data
+    with joblib.parallel_backend("dask"), \
+            distributed.get_task_stream(client) as stream:
+        remote = WeakShapeletEventDetector(**CHEAP).fit(X, y)
+    assert stream.data
+    assert_same_shapelets(remote, WeakShapeletEventDetector(**CHEAP).fit(X, y))
