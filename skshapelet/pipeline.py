@@ -97,6 +97,12 @@ class EventPipeline(Pipeline):
     pipeline of collection transformers and the detector is tagged like the
     detector; ``Pipeline`` itself keeps the 2-D tabular defaults.
 
+    ``cross_val_predict(pipe, X, y)`` returns the events, as a 1-D object array
+    of per-episode event lists in the order of ``X`` (``predict`` is the
+    detector's events); scikit-learn accepts no other method name there, so
+    ``method="predict_events"`` is refused, but gives nothing ``predict`` does
+    not.
+
     Without metadata routing, ``**params`` of the event methods go to the final
     step's method, as in ``Pipeline.predict``.
 

@@ -237,15 +237,26 @@ def test_grid_search_default_score_equals_event_f1(task_data):
 
 def test_randomized_search(task_data):
     X, y = task_data
+    pipe = make_event_pipeline(Downsampler(25.0), cheap_detector(max_length=10))
     search = RandomizedSearchCV(
-        cheap_detector(),
-        {"threshold": uniform(0.1, 0.2), "metric": ["euclidean", "manhattan"]},
+        pipe,
+        {"weakshapeleteventdetector__threshold": uniform(0.1, 0.2),
+         "weakshapeleteventdetector__metric": ["euclidean", "manhattan"],
+         "downsampler__target_rate": [25.0, 12.5]},
         n_iter=3, cv=3, n_jobs=2, random_state=0, scoring=make_event_scorer(),
     ).fit(X, y)
     params = search.cv_results_["params"]
     assert len(params) == 3
-    assert all(0.1 <= p["threshold"] <= 0.3 for p in params)
-    assert search.best_estimator_.threshold == search.best_params_["threshold"]
+    assert all(0.1 <= p["weakshapeleteventdetector__threshold"] <= 0.3
+               for p in params)
+    best = search.best_estimator_
+    assert best[-1].threshold == search.best_params_[
+        "weakshapeleteventdetector__threshold"]
+    assert best[0].target_rate == search.best_params_["downsampler__target_rate"]
+    # same draws, same scores on a second run
+    again = clone(search).fit(X, y)
+    np.testing.assert_array_equal(again.cv_results_["mean_test_score"],
+                                  search.cv_results_["mean_test_score"])
 
 
 def test_multimetric_search_refit_f1(task_data):
