@@ -573,7 +573,9 @@ def check_labels(
 (episode 0) is a bare label set
     """
     if y is None:
-        raise TypeError("y is None: pass one label set or event list per episode")
+        raise ValueError("y is None: this estimator requires y to be passed, but "
+                         "the target y is None; pass one label set or event "
+                         "list per episode")
     if isinstance(y, (str, bytes)) or isinstance(y, numbers.Number):
         raise TypeError(f"y must be a sequence with one entry per episode, got "
                         f"{type(y).__name__}")

@@ -320,7 +320,8 @@ BAD_INPUT = [
     ]),
     # -------------------------------------------------------- the labels y
     *cases(fit_y, [
-        ("None", lambda c: None, TypeError, "y is None"),
+        ("None", lambda c: None, ValueError,
+         "y is None: .*requires y to be passed"),
         ("bare-string", lambda c: "bump", TypeError, "y must be a sequence"),
         ("number", lambda c: 3, TypeError, "y must be a sequence"),
         ("dict", lambda c: {i: s for i, s in enumerate(c.weak)}, TypeError,
