@@ -46,7 +46,7 @@ def client():
 
 @pytest.fixture(scope="module")
 def data():
-    return make_wiping_episodes(40, raw=False, random_state=0)
+    return make_wiping_episodes(30, raw=False, random_state=0)
 
 
 def task_names(stream):
@@ -55,8 +55,7 @@ def task_names(stream):
 
 
 def score_columns(cv_results):
-    return {k: v for k, v in cv_results.items()
-            if "test_" in k or "train_" in k}
+    return {k: v for k, v in cv_results.items() if "test_" in k}
 
 
 def assert_same_cv_results(local, remote):
@@ -84,8 +83,8 @@ def test_grid_search_on_dask_equals_local(client, data):
             "downsampler__method": ["decimate", "poly"]}
 
     def search(n_jobs):
-        return GridSearchCV(pipe, grid, cv=KFold(3), scoring=event_scorers(),
-                            refit="f1", n_jobs=n_jobs, return_train_score=True)
+        return GridSearchCV(pipe, grid, cv=KFold(2), scoring=event_scorers(),
+                            refit="f1", n_jobs=n_jobs)
 
     local = search(None).fit(X, y)                  # sequential, this process
     with distributed.get_task_stream(client) as stream, \

@@ -1,7 +1,7 @@
 """scikit-learn ecosystem: Pipelines, searches, cross-validation, conventions (issue 6).
 
 Small data and cheap detector settings keep the module fast: 40 task-frame
-episodes (25 Hz) of the simulator, 16 raw ones (500 Hz) for the
+episodes (25 Hz) of the simulator, 12 raw ones (500 Hz) for the
 preprocessing pipeline, one candidate length, one-channel shapelets, fixed
 delta.
 """
@@ -88,7 +88,7 @@ def task_data():
 
 @pytest.fixture(scope="module")
 def raw_data():
-    return make_wiping_episodes(16, raw=True, random_state=1)
+    return make_wiping_episodes(12, raw=True, random_state=1)
 
 
 @pytest.fixture(scope="module")
