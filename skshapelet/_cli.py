@@ -7,6 +7,8 @@ import json
 import sys
 from pathlib import Path
 
+import numpy as np
+
 __all__ = ["main"]
 
 
@@ -47,7 +49,7 @@ def _read_labels(path, names):
     """Labels file: CSV with columns episode, label and optionally time."""
     import pandas as pd
 
-    table = pd.read_csv(path)
+    table = pd.read_csv(path, dtype={"episode": str, "label": str})
     missing = {"episode", "label"} - set(table.columns)
     if missing:
         raise SystemExit(f"{path}: the labels file needs columns 'episode' and "
@@ -56,6 +58,18 @@ def _read_labels(path, names):
     unknown = sorted(set(table["episode"].astype(str)) - set(names))
     if unknown:
         raise SystemExit(f"{path}: labels for unknown episodes {unknown[:5]}")
+    empty = table["label"].isna() | (table["label"].astype(str).str.strip() == "")
+    if empty.any():
+        row = int(np.flatnonzero(empty.to_numpy())[0])
+        raise ValueError(f"{path}: row {row + 2} has an empty label")
+    if timed:
+        times = pd.to_numeric(table["time"], errors="coerce")
+        bad = times.isna() | ~np.isfinite(times.to_numpy(dtype=float, na_value=np.nan))
+        if bad.any():
+            row = int(np.flatnonzero(bad.to_numpy())[0])
+            raise ValueError(f"{path}: row {row + 2} has a time that is not a "
+                             f"finite number: {table['time'].iloc[row]!r}")
+        table = table.assign(time=times)
     y = []
     for name in names:
         rows = table[table["episode"].astype(str) == name]
@@ -64,6 +78,24 @@ def _read_labels(path, names):
         else:
             y.append({str(v) for v in rows["label"]})
     return y
+
+
+def _load_model(path):
+    """Load a joblib model file with a clear error when it holds no model."""
+    import joblib
+
+    try:
+        model = joblib.load(path)
+    except FileNotFoundError:
+        raise
+    except Exception as exc:  # unpickling errors of every kind
+        raise ValueError(f"{path} is not a model file saved with joblib.dump "
+                         f"({type(exc).__name__}: {exc})") from None
+    if not hasattr(model, "predict_events") and not hasattr(model, "predict"):
+        raise ValueError(f"{path} holds a {type(model).__name__}, not a model: "
+                         "skshapelet needs a fitted WeakShapeletEventDetector or a "
+                         "Pipeline ending in one")
+    return model
 
 
 def _cmd_demo(args):
@@ -91,34 +123,30 @@ def _cmd_fit(args):
 
 
 def _cmd_detect(args):
-    import joblib
-
-    model = joblib.load(args.model)
+    model = _load_model(args.model)
     for path in args.files:
-        events = model.predict_events([_read_episode(path)])[0]
+        events = model.predict([_read_episode(path)])[0]
         for event in events:
             print(f"{path}\t{event[0]}\t{event[1]:.3f}")
     return 0
 
 
 def _cmd_evaluate(args):
-    import joblib
-
+    from ._data import check_collection, check_labels
     from .metrics import event_report
 
-    model = joblib.load(args.model)
+    model = _load_model(args.model)
     X = [_read_episode(p) for p in args.files]
     y = _read_labels(args.labels, [_episode_name(p) for p in args.files])
-    print(event_report(y, list(model.predict_events(X)), dt_max=args.dt_max))
+    check_labels(y, len(X), require_times=True, collection=check_collection(X))
+    print(event_report(y, list(model.predict(X)), dt_max=args.dt_max))
     return 0
 
 
 def _cmd_replay(args):
-    import joblib
-
     from ._replay import replay
 
-    model = joblib.load(args.model)
+    model = _load_model(args.model)
     replay(model, args.recording, topic=args.topic, realtime=args.realtime,
            chunk_size=args.chunk_size)
     return 0

@@ -38,6 +38,9 @@ WRENCH_TYPES = ("geometry_msgs/msg/WrenchStamped", "geometry_msgs/WrenchStamped"
 def _episode(frame: pd.DataFrame, path, channels) -> pd.DataFrame:
     """Validate a frame read from ``path`` and give it a float time index."""
     if channels is not None:
+        if isinstance(channels, (str, bytes)):
+            raise TypeError(f"channels must be a list of column names, got the "
+                            f"string {channels!r}; use [{channels!r}]")
         channels = [str(c) for c in channels]
         missing = [c for c in channels if c not in frame.columns]
         if missing:
@@ -58,6 +61,11 @@ def _set_time(frame, path, time_column, sampling_rate):
         if sampling_rate is None:
             raise ValueError(f"{path}: without a time column give sampling_rate "
                              "(Hz) to build the time index")
+        if isinstance(sampling_rate, bool) or not isinstance(
+                sampling_rate, (int, float, np.number)) or not (
+                np.isfinite(sampling_rate) and sampling_rate > 0):
+            raise ValueError(f"sampling_rate must be a positive number (Hz), got "
+                             f"{sampling_rate!r}")
         frame = frame.copy()
         frame.index = pd.Index(np.arange(len(frame)) / float(sampling_rate),
                                name="time")

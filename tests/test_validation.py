@@ -644,14 +644,10 @@ BAD_INPUT = [
          ValueError, r"no column\(s\) \['zz'\]"),
         ("csv-zero-rate", lambda c: (skio.read_csv, "notime",
                                      {"time_column": None, "sampling_rate": 0}),
-         ValueError, "sampling_rate",
-         known_bug("io.read_csv does not validate sampling_rate: 0 is reported "
-                   "as NaN times, a negative rate as a decreasing time index")),
+         ValueError, "sampling_rate"),
         ("csv-channels-string", lambda c: (skio.read_csv, "ep0",
                                            {"channels": "fx"}),
-         TypeError, "channels",
-         known_bug("io.read_csv(channels='fx') splits the string into "
-                   "['f', 'x'] instead of asking for a list")),
+         TypeError, "channels"),
         ("parquet-garbage", lambda c: (skio.read_parquet, "ep0", {}), ValueError,
          "cannot be read as Parquet"),
         ("rosbag-time_source", lambda c: (skio.read_rosbag, "ep0",
@@ -752,14 +748,10 @@ CLI_CASES = [
      2, "No such file or directory"),
     ("fit-non-numeric-label-time", lambda c: [
         "fit", *episodes(c), "--labels", c.files["labels_strtime"], "-o",
-        c.files["out"]], 2, r"labels_strtime.*time",
-     known_bug("_cli._read_labels: a non-numeric time gives numpy's 'could not "
-               "convert string to float' without the file or row")),
+        c.files["out"]], 2, r"labels_strtime.*time"),
     ("fit-empty-label", lambda c: [
         "fit", *episodes(c), "--labels", c.files["labels_emptylabel"], "-o",
-        c.files["out"], *FIT_TINY], 2, "label",
-     known_bug("_cli._read_labels: an empty label cell becomes the label 'nan' "
-               "silently")),
+        c.files["out"], *FIT_TINY], 2, "label"),
     ("detect-other-channels", lambda c: ["detect", c.files["model"],
                                          c.files["five"]],
      2, r"episode 0 has channels .*missing \['fx'\]"),
@@ -768,22 +760,16 @@ CLI_CASES = [
     ("detect-missing-model", lambda c: ["detect", c.files["missing"],
                                         c.files["ep0"]], 2, "No such file"),
     ("detect-not-a-model", lambda c: ["detect", c.files["list_model"],
-                                      c.files["ep0"]], 2, "model",
-     known_bug("_cli._cmd_detect: a joblib file holding no detector ends in an "
-               "AttributeError traceback")),
+                                      c.files["ep0"]], 2, "model"),
     ("detect-not-a-joblib-file", lambda c: ["detect", c.files["not_a_model"],
-                                            c.files["ep0"]], 2, "model",
-     known_bug("_cli: joblib.load of a non-pickle file ends in an "
-               "UnpicklingError/IndexError traceback")),
+                                            c.files["ep0"]], 2, "model"),
     ("evaluate-negative-dt-max", lambda c: ["evaluate", c.files["model"],
                                             *episodes(c), "--labels",
                                             c.files["labels"], "--dt-max", "-1"],
      2, "dt_max must be positive"),
     ("evaluate-event-outside-episode", lambda c: [
         "evaluate", c.files["model"], *episodes(c), "--labels",
-        c.files["labels_outside"]], 2, "outside",
-     known_bug("_cli._cmd_evaluate scores labels outside their episode "
-               "without checking them against the episodes")),
+        c.files["labels_outside"]], 2, "outside"),
     ("replay-other-channels", lambda c: ["replay", c.files["model"],
                                          c.files["five"]],
      2, r"model needs channels .*missing \['fx'\]"),
