@@ -142,12 +142,6 @@ EXPECTED_FAILED = {
         "check_estimator_sparse_array": f"{_NP_VALIDATION}: same, sparse array",
         "check_estimator_sparse_matrix": f"{_NP_VALIDATION}: same, sparse matrix",
     },
-    "WeakShapeletEventDetector": {
-        "check_requires_y_none": (
-            "fit(X, None) raises TypeError('y is None: pass one label set or "
-            "event list per episode'); sklearn expects a ValueError containing "
-            "'requires y to be passed, but the target y is None'"),
-    },
     "GravityCompensator": {
         "check_estimators_pickle": (
             "(the readonly_memmap=True variant) transform after "
