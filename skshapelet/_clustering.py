@@ -6,7 +6,70 @@ import numpy as np
 
 from ._distance import group_distances
 
-__all__ = ["radius_clustering"]
+__all__ = ["radius_clustering", "NN_TIE_TOL"]
+
+#: Distances to the cluster mean within this of the smallest one are ties;
+#: the first such candidate by index becomes the centre. A two-member cluster
+#: has both members exactly equidistant from its mean, so without a tolerance
+#: the centre would be decided by floating-point rounding.
+NN_TIE_TOL = 1e-9
+
+# Bound on the rounding error of the seed rows (matrix products); pruning
+# decisions keep this margin so that they never drop a candidate that the
+# plain algorithm would consider.
+_SLACK = 1e-6
+
+
+class _Direct:
+    """Row-wise distances of one vector to many candidates, without BLAS.
+
+    Every distance is computed from its own row only (differences, then a
+    reduction along the contiguous sample axis), so its value does not depend
+    on which other candidates are in the batch; ties to the cluster mean are
+    then resolved the same way however the search is pruned.
+    """
+
+    def __init__(self, candidates, metric):
+        self.metric = metric
+        # (n, n_dims, length): reductions along the contiguous last axis
+        self.c = np.ascontiguousarray(np.moveaxis(candidates, 1, 2), dtype=np.float64)
+        self.n_dims = self.c.shape[1]
+        if metric == "angular":
+            self.norm = np.sqrt(np.einsum("ndl,ndl->nd", self.c, self.c))
+
+    def __call__(self, vec, idx):
+        v = np.ascontiguousarray(vec.T, dtype=np.float64)  # (n_dims, length)
+        c = self.c[idx]
+        if self.metric == "angular":
+            nv = np.sqrt(np.einsum("dl,dl->d", v, v))
+            nc = self.norm[idx]
+            denom = nc * nv
+            cos = np.divide(np.einsum("ndl,dl->nd", c, v), denom,
+                            out=np.zeros_like(denom), where=denom > 0)
+            per = np.where(denom > 0, 1.0 - cos, np.where((nc == 0) & (nv == 0),
+                                                          0.0, 1.0))
+            per = np.clip(per, 0.0, 2.0)
+        elif self.metric == "euclidean":
+            c -= v
+            per = np.sqrt(np.einsum("ndl,ndl->nd", c, c))
+        else:
+            c -= v
+            per = np.abs(c, out=c).sum(axis=-1)
+        return per.sum(axis=1) / self.n_dims
+
+
+def _to_metric(d, metric, n_dims):
+    """A monotone map of the distance onto a true metric (triangle inequality).
+
+    Euclidean and manhattan group distances are means of per-channel norms of
+    differences, hence metrics. The angular distance of unit (or zero)
+    channels is ``|a - b|^2 / 2`` per channel (zero to unit: 1, that is a
+    metric distance of sqrt(2)), so ``sqrt(2 * n_dims * d)`` is the euclidean
+    product metric of the per-channel direction distances.
+    """
+    if metric == "angular":
+        return np.sqrt(2.0 * n_dims * np.maximum(d, 0.0))
+    return d
 
 
 def radius_clustering(candidates, radius, metric, rng, block_size=32):
@@ -15,16 +78,18 @@ def radius_clustering(candidates, radius, metric, rng, block_size=32):
     While candidates are left outside every cluster ("outs"): take the first
     remaining one in a random order as seed, gather every remaining candidate
     within ``radius`` of it, move the centre to the remaining candidate nearest
-    to their mean (Eq. 3.28), and drop every remaining candidate within
+    to their mean (Eq. 3.28; among candidates within :data:`NN_TIE_TOL` of
+    the nearest, the first by index), and drop every remaining candidate within
     ``radius`` of that centre. The loop ends because the centre itself is
     always dropped.
 
-    Two exact shortcuts keep this near-linear: distances from the seeds are
-    computed for blocks of upcoming seeds with one matrix product, and since
-    the mean of the gathered candidates lies within ``radius`` of the seed, the
-    centre lies within ``2 radius`` of it and everything it drops within
-    ``3 radius``; the search for the centre and the drop are therefore limited
-    to the seed's ``3 radius`` neighbourhood.
+    Exact shortcuts keep this fast without changing the result: distances
+    from the seeds are computed for blocks of upcoming seeds with one matrix
+    product over the remaining candidates only, and the triangle inequality
+    (on a metric that is a monotone function of the distance, see
+    ``_to_metric``) bounds the distances to the mean and to the centre from
+    the seed's row, so that only candidates that can be nearest to the mean or
+    lie within ``radius`` of the centre are evaluated.
 
     Parameters
     ----------
@@ -56,12 +121,13 @@ def radius_clustering(candidates, radius, metric, rng, block_size=32):
     n = len(candidates)
     if n == 0:
         return np.empty(0, dtype=np.intp)
+    candidates = np.asarray(candidates, dtype=np.float64)
+    n_dims = candidates.shape[2]
     order = rng.permutation(n)
     alive = np.ones(n, dtype=bool)
+    direct = _Direct(candidates, metric)
+    m_radius = float(_to_metric(np.float64(radius), metric, n_dims))
     centers = []
-    # The angular distance breaks the triangle inequality, so the neighbourhood
-    # shortcut is exact only for the euclidean and manhattan metrics.
-    reach = 3 * radius if metric in ("euclidean", "manhattan") else np.inf
     pos = 0
     while True:
         upcoming = np.flatnonzero(alive[order[pos:]])
@@ -69,19 +135,39 @@ def radius_clustering(candidates, radius, metric, rng, block_size=32):
             break
         pos += int(upcoming[0])
         block = order[pos + upcoming[:block_size] - upcoming[0]]
-        rows = group_distances(candidates[block], candidates, metric)
-        for seed, row in zip(block, rows):
+        # rows over the candidates still alive when the block starts; a
+        # candidate that dies later gets an infinite distance in every row
+        idx = np.flatnonzero(alive)
+        rows = group_distances(candidates[block], candidates[idx], metric)
+        m_rows = rows if metric != "angular" else _to_metric(rows, metric, n_dims)
+        for b, seed in enumerate(block):
+            row, m_row = rows[b], m_rows[b]
             # Alg. 5 keeps taking the first remaining candidate as seed, so a
             # seed that its own centre does not absorb seeds the next cluster.
             while alive[seed]:
-                hood = np.flatnonzero(alive & (row <= reach))
-                ins = hood[row[hood] <= radius]
+                ins = idx[row <= radius]
                 mean = candidates[ins].mean(axis=0)  # Eq. 3.28
-                d_mean = group_distances(mean[None], candidates[hood], metric)[0]
-                center = int(hood[np.argmin(d_mean)])
+                # nearest remaining candidate to the mean: first the members,
+                # then only those whose bound |m(seed, t) - m(seed, mean)|
+                # does not exceed the best distance found among the members
+                d_ins = direct(mean, ins)
+                to_mean = float(_to_metric(d_ins[ins == seed][0], metric, n_dims))
+                best = float(_to_metric(d_ins.min() + NN_TIE_TOL, metric, n_dims))
+                hood = np.flatnonzero(np.abs(m_row - to_mean) <= best + _SLACK)
+                d_hood = direct(mean, idx[hood])
+                first = hood[np.flatnonzero(d_hood <= d_hood.min() + NN_TIE_TOL)[0]]
+                center = int(idx[first])
                 centers.append(center)
-                d_center = group_distances(candidates[center][None],
-                                           candidates[hood], metric)[0]
-                alive[hood[d_center <= radius]] = False
+                # drop every remaining candidate within radius of the centre;
+                # only those with |m(seed, t) - m(seed, centre)| <= radius can be
+                reach = np.flatnonzero(np.abs(m_row - m_row[first])
+                                       <= m_radius + _SLACK)
+                d_center = direct(candidates[center], idx[reach])
+                dead = reach[d_center <= radius]  # holds the centre itself
+                alive[idx[dead]] = False
                 alive[center] = False
+                rows[b, first] = np.inf
+                rows[:, dead] = np.inf
+                if m_rows is not rows:
+                    m_rows[:, dead] = np.inf
     return np.asarray(centers, dtype=np.intp)

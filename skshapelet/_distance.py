@@ -36,6 +36,8 @@ __all__ = [
     "channel_distances",
     "group_distances",
     "best_match_distances",
+    "BmdPlan",
+    "bmd_block",
     "distance_profile",
     "normalized_channel_windows",
 ]
@@ -154,12 +156,201 @@ def normalized_channel_windows(episodes, channel, length, p, sigma_min):
 
 
 def _zero_window_distance(stack, metric):
-    """Distance of the zero vector to each shapelet channel: its norm, or for the
-    angular metric 1 (0 when the shapelet channel is zero too)."""
+    """Distance of the zero vector to each shapelet channel.
+
+    Its norm, or for the angular metric 1 (0 when the shapelet channel is zero
+    too).
+    """
     if metric == "manhattan":
         return np.abs(stack).sum(axis=1)
     norms = np.sqrt(np.einsum("ij,ij->i", stack, stack))
     return norms if metric == "euclidean" else (norms > 0).astype(np.float64)
+
+
+#: Windows (with at least one non-zero channel) per tile of the BMD kernel:
+#: the per-group accumulators of one tile then stay in the CPU cache.
+BMD_TILE_WINDOWS = 1024
+
+
+def _augment(v, metric, is_window, dtype):
+    """Rows extended so that one matrix product yields the per-channel distance.
+
+    euclidean: ``[w, |w|^2, 1] . [-2 s, 1, |s|^2] = |w - s|^2``;
+    angular (Eq. 3.24/3.26 on unit directions ``u``, ``z = [u != 0]``):
+    ``[u_w, z_w, 1] . [-u_s, 1 - z_s, z_s] = z_w + z_s - z_w z_s - u_w . u_s``.
+    """
+    v = np.asarray(v, dtype=np.float64)
+    sq = np.einsum("ij,ij->i", v, v)
+    out = np.empty((v.shape[0], v.shape[1] + 2), dtype=np.float64)
+    if metric == "euclidean":
+        if is_window:
+            out[:, :-2], out[:, -2], out[:, -1] = v, sq, 1.0
+        else:
+            out[:, :-2], out[:, -2], out[:, -1] = -2.0 * v, 1.0, sq
+    else:
+        norm = np.sqrt(sq)
+        nonzero = norm > 0
+        unit = np.divide(v, norm[:, None], out=np.zeros_like(v),
+                         where=nonzero[:, None])
+        z = nonzero.astype(np.float64)
+        if is_window:
+            out[:, :-2], out[:, -2], out[:, -1] = unit, z, 1.0
+        else:
+            out[:, :-2], out[:, -2], out[:, -1] = -unit, 1.0 - z, z
+    return out.astype(dtype)
+
+
+class BmdPlan:
+    """Shapelets of one length prepared for :func:`bmd_block`.
+
+    The centres of all groups are split into channels; every channel keeps only
+    its distinct shapelet channels (the same source window is a centre in many
+    channel subsets, so this removes most of the work), and each group keeps
+    for each of its channels the row of every centre in that channel's stack.
+
+    Parameters
+    ----------
+    groups : sequence of (channels, centers)
+        ``channels`` a tuple of channel indices, ``centers`` an array
+        ``(n_centers, length, len(channels))`` of normalised shapelets.
+    metric : {"euclidean", "manhattan", "angular"}
+    dtype : numpy dtype, default=float32
+    """
+
+    def __init__(self, groups, metric, dtype=np.float32):
+        self.metric = metric
+        self.dtype = np.dtype(dtype)
+        self.sizes = [len(c) for _, c in groups]
+        self.n_dims = [len(ch) for ch, _ in groups]
+        self.group_channels = [tuple(int(x) for x in ch) for ch, _ in groups]
+        members = {}
+        for g, (chans, _) in enumerate(groups):
+            for j, x in enumerate(chans):
+                members.setdefault(int(x), []).append((g, j))
+        self.channels = sorted(members)
+        self.stacks = {}  # channel -> distinct shapelet channels (rows)
+        self.rows = [[None] * len(ch) for ch, _ in groups]
+        base = [np.zeros(len(c)) for _, c in groups]
+        for x in self.channels:
+            parts = [np.asarray(groups[g][1][:, :, j], dtype=np.float64)
+                     for g, j in members[x]]
+            stack = np.concatenate(parts, axis=0)
+            uniq, inverse = np.unique(stack, axis=0, return_inverse=True)
+            inverse = inverse.reshape(-1)
+            zero = _zero_window_distance(uniq, metric)
+            if metric == "manhattan":
+                self.stacks[x] = uniq.astype(dtype)
+            else:
+                self.stacks[x] = _augment(uniq, metric, False, dtype)
+            start = 0
+            for (g, j), part in zip(members[x], parts):
+                rows = inverse[start:start + len(part)]
+                start += len(part)
+                self.rows[g][j] = np.ascontiguousarray(rows, dtype=np.intp)
+                base[g] += zero[rows]
+        # an all-quiet window: every channel is the zero vector
+        self.base = [b.astype(dtype) for b in base]
+
+
+def _channel_tile(plan, x, windows):
+    """Per-channel distances of the distinct shapelet channels to some windows.
+
+    Returns an array ``(n_distinct, n_windows)``.
+    """
+    stack = plan.stacks[x]
+    if plan.metric == "manhattan":
+        return cdist(stack, windows, "cityblock").astype(plan.dtype)
+    out = stack @ _augment(windows, plan.metric, True, plan.dtype).T
+    if plan.metric == "euclidean":
+        np.maximum(out, 0.0, out=out)
+        np.sqrt(out, out=out)
+    return out
+
+
+def bmd_block(episodes, plan, length, p, sigma_min):
+    """Best match distances of the shapelets of a :class:`BmdPlan` to episodes.
+
+    Windows whose channels are all below the noise floor (zero vectors) have a
+    constant distance (``plan.base``) and skip the matrix products; the others
+    are processed in tiles of :data:`BMD_TILE_WINDOWS`.
+
+    Parameters
+    ----------
+    episodes : sequence of ndarray of shape (n_samples_i, n_channels)
+        Raw episodes, each at least ``length`` samples long.
+    plan : BmdPlan
+    length : int
+    p : float
+    sigma_min : ndarray of shape (n_channels,)
+
+    Returns
+    -------
+    bmd : list of ndarray of shape (n_centers, n_episodes)
+        One matrix per group of the plan.
+    """
+    from numpy.lib.stride_tricks import sliding_window_view
+
+    n_ep = len(episodes)
+    out = [np.empty((k, n_ep), dtype=plan.dtype) for k in plan.sizes]
+    # tiles of consecutive episodes with about BMD_TILE_WINDOWS active windows
+    a = 0
+    while a < n_ep:
+        wins, act, count, b = {x: [] for x in plan.channels}, [], 0, a
+        while b < n_ep and (count < BMD_TILE_WINDOWS or b == a):
+            v = episodes[b]
+            any_active = None
+            for x in plan.channels:
+                w = np_normalize(sliding_window_view(v[:, x], length), p,
+                                 sigma_min[x])
+                wins[x].append(w)
+                nz = np.any(w != 0, axis=1)
+                any_active = nz if any_active is None else any_active | nz
+            act.append(any_active)
+            count += int(any_active.sum())
+            b += 1
+        _bmd_tile(plan, wins, act, [o[:, a:b] for o in out])
+        a = b
+    for o, d in zip(out, plan.n_dims):
+        o /= d
+        if plan.metric == "angular":
+            np.clip(o, 0.0, 2.0, out=o)
+    return out
+
+
+def _bmd_tile(plan, wins, act, outs):
+    """Sums of the per-channel distances and their minimum per episode."""
+    counts = np.array([a.sum() for a in act])
+    quiet = np.array([a.size for a in act]) > counts  # has an all-zero window
+    present = np.flatnonzero(counts > 0)
+    for g, o in enumerate(outs):
+        o[:] = plan.base[g][:, None]
+    if not present.size:
+        return
+    seg = np.concatenate([[0], np.cumsum(counts[present])[:-1]])
+    q = quiet[present]
+    tiles = {}
+    for x in plan.channels:
+        rows = np.concatenate([w[m] for w, m in zip(wins[x], act)], axis=0)
+        tiles[x] = _channel_tile(plan, x, rows)
+    single = {}
+    for g, o in enumerate(outs):
+        if not o.shape[0]:
+            continue
+        chans, rows_g = plan.group_channels[g], plan.rows[g]
+        if len(chans) == 1:
+            x = chans[0]
+            if x not in single:  # shared by every single-channel group on x
+                single[x] = np.minimum.reduceat(tiles[x], seg, axis=1)
+            best = single[x][rows_g[0]]
+        else:
+            # (fancy indexing copies whole rows; faster than np.take here)
+            acc = tiles[chans[0]][rows_g[0]]
+            for x, r in zip(chans[1:], rows_g[1:]):
+                acc += tiles[x][r]
+            best = np.minimum.reduceat(acc, seg, axis=1)
+        if q.any():
+            best[:, q] = np.minimum(best[:, q], plan.base[g][:, None])
+        o[:, present] = best
 
 
 def best_match_distances(episodes, groups, length, p, sigma_min, metric,
@@ -168,8 +359,9 @@ def best_match_distances(episodes, groups, length, p, sigma_min, metric,
 
     Quiet windows (a channel below its noise floor is the zero vector) are
     common in force/torque data and their distance to a shapelet channel is a
-    constant; only the non-zero windows of each channel go through the matrix
-    product.
+    constant; windows whose channels are all quiet skip the computation, and
+    each distinct shapelet channel is compared with the windows once, however
+    many groups share it (see :class:`BmdPlan` and :func:`bmd_block`).
 
     Parameters
     ----------
@@ -192,46 +384,8 @@ def best_match_distances(episodes, groups, length, p, sigma_min, metric,
     bmd : list of ndarray of shape (n_episodes, n_centers)
         One matrix per group, ``bmd[g][i, k] = BMD(centers_k, episode_i)``.
     """
-    n_windows = np.array([len(v) - length + 1 for v in episodes])
-    seg_starts = np.concatenate([[0], np.cumsum(n_windows)[:-1]])
-    n_total = int(n_windows.sum())
-    members_of = {}
-    for g, (chans, _) in enumerate(groups):
-        for j, x in enumerate(chans):
-            members_of.setdefault(x, []).append((g, j))
-    stacks = {x: np.concatenate([groups[g][1][:, :, j] for g, j in m], axis=0)
-              for x, m in members_of.items()}
-    zero_dist = {x: _zero_window_distance(stacks[x], metric).astype(dtype)
-                 for x in stacks}
-    # start every entry at the distance of an all-quiet window
-    total = []
-    for g, (chans, centers) in enumerate(groups):
-        base = np.zeros(len(centers), dtype=dtype)
-        for x in chans:
-            col = 0
-            for gg, j in members_of[x]:
-                k = len(groups[gg][1])
-                if gg == g:
-                    base += zero_dist[x][col:col + k]
-                col += k
-        total.append(np.broadcast_to(base, (n_total, len(centers))).copy())
-    for x, members in members_of.items():
-        windows = normalized_channel_windows(episodes, x, length, p, sigma_min[x])
-        active = np.flatnonzero(np.any(windows != 0, axis=1))
-        if active.size == 0:
-            continue
-        dist = channel_distances(windows[active], stacks[x], metric, dtype=dtype)
-        dist -= zero_dist[x][None, :]
-        col = 0
-        for g, _ in members:
-            k = len(groups[g][1])
-            total[g][active] += dist[:, col:col + k]
-            col += k
-    out = []
-    for (chans, _), acc in zip(groups, total):
-        acc /= len(chans)
-        out.append(np.minimum.reduceat(acc, seg_starts, axis=0))
-    return out
+    plan = BmdPlan(groups, metric, dtype)
+    return [b.T for b in bmd_block(episodes, plan, length, p, sigma_min)]
 
 
 def distance_profile(values, channels, shapelet, p, sigma_min, metric):

@@ -24,10 +24,11 @@ from dataclasses import dataclass
 from itertools import combinations
 
 import numpy as np
-from joblib import Parallel, delayed
+from joblib import Parallel, delayed, effective_n_jobs
+from threadpoolctl import threadpool_limits
 
 from ._clustering import radius_clustering
-from ._distance import best_match_distances
+from ._distance import BmdPlan, bmd_block
 from ._extrema import episode_extrema
 from ._normalize import np_normalize
 from ._threshold import (
@@ -38,10 +39,6 @@ from ._threshold import (
 )
 
 __all__ = ["candidate_lengths", "channel_subsets", "learn_shapelets", "Candidates"]
-
-#: Upper bound on the floats of one block of the best-match-distance matrices.
-BLOCK_FLOATS = 2_000_000
-
 
 def candidate_lengths(max_length: int, n_lengths: int) -> list[int]:
     """Shapelet lengths of Eq. 3.14: ``floor(max_length * i / n_lengths)``.
@@ -126,44 +123,43 @@ def _cluster_group(values, radius, metric, seed):
     return np.arange(len(values))
 
 
-def _blocks(lengths_windows, n_cols):
-    """Split episodes into consecutive blocks of bounded matrix size."""
-    limit = max(1, BLOCK_FLOATS // max(1, n_cols))
-    blocks, start, acc = [], 0, 0
-    for i, w in enumerate(lengths_windows):
-        if acc and acc + w > limit:
-            blocks.append((start, i))
-            start, acc = i, 0
-        acc += w
-    blocks.append((start, len(lengths_windows)))
-    return blocks
+def _chunks(n_items, n_chunks):
+    """Split ``range(n_items)`` into at most ``n_chunks`` consecutive ranges."""
+    n_chunks = max(1, min(n_chunks, n_items))
+    edges = np.linspace(0, n_items, n_chunks + 1).round().astype(int)
+    return [(int(a), int(b)) for a, b in zip(edges[:-1], edges[1:]) if b > a]
 
 
-def _bmd_block(episodes, groups, length, p, sigma_min, metric):
-    return best_match_distances(episodes, groups, length, p, sigma_min, metric)
+def _bmd_task(episodes, plan, length, p, sigma_min):
+    return bmd_block(episodes, plan, length, p, sigma_min)
 
 
-def _all_bmd(episodes, cand_groups, p, sigma_min, metric, parallel):
-    """Best match distances of every centre to every episode, (n_centres, n_ep)."""
+def _all_bmd(episodes, cand_groups, p, sigma_min, metric, parallel, n_workers):
+    """Best match distances of every centre to every episode, (n_centres, n_ep).
+
+    One :class:`BmdPlan` per length (distinct shapelet channels shared by all
+    groups); the episodes are split into a few chunks per worker.
+    """
+    n_ep = len(episodes)
+    out = np.empty((sum(len(c.values) for c in cand_groups), n_ep), np.float32)
+    offsets = np.concatenate([[0], np.cumsum([len(c.values) for c in cand_groups])])
     by_length = {}
     for g, c in enumerate(cand_groups):
         if len(c.values):
             by_length.setdefault(c.length, []).append(g)
-    columns = [None] * len(cand_groups)
+    chunks = _chunks(n_ep, 1 if n_workers == 1 else 4 * n_workers)
+    tasks, where = [], []
     for length, members in by_length.items():
-        groups = [(cand_groups[g].channels, cand_groups[g].values) for g in members]
-        n_cols = sum(len(v) for _, v in groups) + length * 2
-        blocks = _blocks([len(v) - length + 1 for v in episodes], n_cols)
-        results = parallel(
-            delayed(_bmd_block)(episodes[a:b], groups, length, p, sigma_min, metric)
-            for a, b in blocks
-        )
-        for j, g in enumerate(members):
-            columns[g] = np.concatenate([r[j] for r in results], axis=0).T
-    n_ep = len(episodes)
-    return np.concatenate(
-        [c if c is not None else np.empty((0, n_ep)) for c in columns], axis=0
-    )
+        plan = BmdPlan([(cand_groups[g].channels, cand_groups[g].values)
+                        for g in members], metric, np.float32)
+        for a, b in chunks:
+            tasks.append(delayed(_bmd_task)(episodes[a:b], plan, length, p,
+                                            sigma_min))
+            where.append((members, a, b))
+    for (members, a, b), res in zip(where, parallel(tasks)):
+        for g, r in zip(members, res):
+            out[offsets[g]:offsets[g + 1], a:b] = r
+    return out
 
 
 def _select(bmd, possible, y, threshold, splits):
@@ -257,6 +253,17 @@ def learn_shapelets(
         ``groups`` is the list of :class:`Candidates`; ``n_candidates`` the
         counts after each pruning stage.
     """
+    # The kernels call BLAS on many small products, and several processes
+    # share the cores: one BLAS thread per worker, parallelism from joblib.
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _learn(episodes, label_sets, labels, lengths, subsets, p,
+                      sigma_min, metric, threshold, extrema_window,
+                      cluster_radius, random_state, n_jobs, verbose)
+
+
+def _learn(episodes, label_sets, labels, lengths, subsets, p, sigma_min, metric,
+           threshold, extrema_window, cluster_radius, random_state, n_jobs,
+           verbose):
     extrema = [episode_extrema(v, extrema_window) for v in episodes]
     parallel = Parallel(n_jobs=n_jobs, verbose=verbose)
     cand_groups = []
@@ -282,7 +289,8 @@ def learn_shapelets(
     for c, keep in zip(cand_groups, keeps):
         c.values, c.episodes, c.starts = (c.values[keep], c.episodes[keep],
                                           c.starts[keep])
-    bmd = _all_bmd(episodes, cand_groups, p, sigma_min, metric, parallel)
+    bmd = _all_bmd(episodes, cand_groups, p, sigma_min, metric, parallel,
+                   effective_n_jobs(n_jobs))
     owner = np.concatenate([np.full(len(c.values), g)
                             for g, c in enumerate(cand_groups)]).astype(np.intp)
     local = np.concatenate([np.arange(len(c.values)) for c in cand_groups]
