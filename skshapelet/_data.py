@@ -16,7 +16,9 @@ Error messages name the episode as ``episode <i>`` (0-based position in ``X``).
 
 from __future__ import annotations
 
+import math
 import numbers
+import operator
 import warnings
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -486,6 +488,10 @@ def _is_event(item) -> bool:
     )
 
 
+_FAST_TIME_TYPES = (float, int, np.float64)
+_TIME_LABEL = operator.itemgetter(1, 0)
+
+
 def _parse_entry(entry, i: int, converted: list):
     """Return (label set, events or None) of one episode's y entry."""
     where = f"y[{i}] (episode {i})"
@@ -512,6 +518,13 @@ def _parse_entry(entry, i: int, converted: list):
     if not isinstance(entry, Iterable):
         raise TypeError(f"{where} must be iterable, got {type(entry).__name__}")
     items = list(entry)
+    # fast path for the common form: tuples of a str label and a number time
+    if items and all(type(it) is tuple and len(it) >= 2 and type(it[0]) is str
+                     and type(it[1]) in _FAST_TIME_TYPES for it in items):
+        events = [(it[0], float(it[1])) for it in items]
+        if all(math.isfinite(t) for _, t in events):
+            events.sort(key=_TIME_LABEL)
+            return frozenset(label for label, _ in events), events
     timed = [_is_event(it) for it in items]
     if items and all(timed):
         events = []
