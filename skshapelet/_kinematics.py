@@ -131,7 +131,8 @@ def gravity_in_sensor_frame(quat: np.ndarray, gravity: np.ndarray) -> np.ndarray
     array([[ 0.  , -9.81,  0.  ]])
     """
     check_quaternions(quat)
-    return Rotation.from_quat(quat).apply(np.asarray(gravity, float), inverse=True)
+    # a copy: a read-only (memory-mapped) gravity vector breaks Rotation.apply
+    return Rotation.from_quat(quat).apply(np.array(gravity, dtype=float), inverse=True)
 
 
 def gravity_wrench(
@@ -231,6 +232,7 @@ def calibrate_payload(
     center_of_mass: np.ndarray | None = None,
     bias: np.ndarray | None = None,
     min_pose_spread: float = 0.05,
+    require_positive_mass: bool = True,
 ) -> PayloadCalibration:
     """Estimate payload mass, centre of mass and sensor bias by least squares.
 
@@ -263,6 +265,9 @@ def calibrate_payload(
         Known sensor bias; estimated when None.
     min_pose_spread : float, default=0.05
         Smallest accepted identifiability measure (see above).
+    require_positive_mass : bool, default=True
+        Raise when the estimated mass is not positive; False returns the fit
+        anyway (used while screening calibration samples for contacts).
 
     Returns
     -------
@@ -347,7 +352,7 @@ def calibrate_payload(
             moment, coef = coef[:3], coef[3:]
         if fit_bias:
             bias_out[3:] = coef
-    if not mass > 0:
+    if require_positive_mass and not mass > 0:
         raise ValueError(
             f"the estimated payload mass is {mass:.4g} kg, not positive; check "
             "that the quaternions rotate sensor-frame vectors into the world frame "
@@ -355,7 +360,7 @@ def calibrate_payload(
             "calibration samples are contact-free"
         )
     if com is None:
-        com = moment / mass
+        com = moment / mass if mass != 0 else np.zeros(3)
     return PayloadCalibration(
         mass=float(mass),
         center_of_mass=np.asarray(com, dtype=np.float64),

@@ -21,6 +21,7 @@ channels, and the output must keep the input's kind, none of which
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from numbers import Integral, Real
@@ -273,6 +274,45 @@ _WHY_QUAT = ("the sensor orientation per sample is needed as scalar-last "
              "the world frame")
 
 
+#: Screening of calibration samples: an episode is left out when its force rms
+#: residual exceeds this many times the median episode's (and the median plus
+#: this many robust standard deviations).
+_OUTLIER_FACTOR = 3.0
+_OUTLIER_SIGMAS = 5.0
+
+
+def _contact_free_episodes(g_parts, w_parts, fixed, max_rounds=5):
+    """Episodes whose calibration samples fit one static payload.
+
+    A recording that starts in contact (a cut recording, a tool resting on the
+    table) spoils the least-squares payload fit of every episode. Fit on all,
+    measure each episode's force residual, drop the episodes far above the
+    median (both ``_OUTLIER_FACTOR`` times it and ``_OUTLIER_SIGMAS`` robust
+    standard deviations above it), refit, until nothing changes.
+    """
+    use = np.array([len(g) > 0 for g in g_parts])
+    for _ in range(max_rounds):
+        if use.sum() < 2:
+            break
+        cal = calibrate_payload(
+            np.concatenate([g for g, u in zip(g_parts, use) if u]),
+            np.concatenate([w for w, u in zip(w_parts, use) if u]),
+            require_positive_mass=False, **fixed)
+        moment = cal.mass * cal.center_of_mass
+        rms = np.array([
+            np.sqrt(np.mean((w[:, :3] - gravity_wrench(g, cal.mass, moment)[:, :3]
+                             - cal.bias[:3]) ** 2)) if len(g) else np.inf
+            for g, w in zip(g_parts, w_parts)])
+        med = float(np.median(rms[use]))
+        mad = 1.4826 * float(np.median(np.abs(rms[use] - med)))
+        limit = max(_OUTLIER_FACTOR * med, med + _OUTLIER_SIGMAS * mad)
+        new = np.isfinite(rms) & (rms <= limit)
+        if np.array_equal(new, use) or new.sum() < 2:
+            break
+        use = new
+    return use
+
+
 class GravityCompensator(_CollectionTransformer):
     """Remove the payload's weight and the sensor bias from F/T readings.
 
@@ -336,6 +376,10 @@ class GravityCompensator(_CollectionTransformer):
         ``min_pose_spread``); NaN when nothing was estimated.
     n_calibration_samples_ : int
         Number of samples used to calibrate (0 when nothing was estimated).
+    calibration_outliers_ : ndarray of int
+        Episodes left out of the calibration because their calibration samples
+        do not fit a static payload (a warning names them); empty when nothing
+        was estimated.
     n_features_in_ : int
         Number of input channels.
     feature_names_in_ : ndarray of str objects
@@ -458,6 +502,7 @@ class GravityCompensator(_CollectionTransformer):
             self.residual_ = np.full(2, np.nan)
             self.pose_spread_ = float("nan")
             self.n_calibration_samples_ = 0
+            self.calibration_outliers_ = np.empty(0, dtype=np.intp)
             return
 
         ft = _indices(channels, FT_CHANNELS)
@@ -478,12 +523,21 @@ class GravityCompensator(_CollectionTransformer):
                 "episode; mark contact-free samples in several sensor "
                 "orientations, or give mass and center_of_mass"
             )
-        calibration = calibrate_payload(
-            g_sensor, wrench,
-            mass=None if self.mass is None else float(self.mass),
-            center_of_mass=com, bias=known_bias,
-            min_pose_spread=float(self.min_pose_spread),
-        )
+        fixed = dict(mass=None if self.mass is None else float(self.mass),
+                     center_of_mass=com, bias=known_bias,
+                     min_pose_spread=float(self.min_pose_spread))
+        use = _contact_free_episodes(g_parts, w_parts, fixed)
+        self.calibration_outliers_ = np.flatnonzero(~use)
+        if not use.all():
+            warnings.warn(
+                f"{int((~use).sum())} episode(s) whose calibration samples do not "
+                "fit a static payload (contact or motion, e.g. a recording that "
+                "starts in contact) are left out of the calibration: episode "
+                + ", episode ".join(map(str, self.calibration_outliers_[:10]))
+                + (" ..." if (~use).sum() > 10 else ""), UserWarning, stacklevel=3)
+        g_sensor = np.concatenate([g for g, u in zip(g_parts, use) if u])
+        wrench = np.concatenate([w for w, u in zip(w_parts, use) if u])
+        calibration = calibrate_payload(g_sensor, wrench, **fixed)
         self.mass_ = calibration.mass
         self.center_of_mass_ = calibration.center_of_mass
         self.bias_ = calibration.bias

@@ -663,3 +663,24 @@ def test_pipeline_of_the_three_transformers():
     out_np = pipe_np.fit_transform(arrays)
     for a, b in zip(out_np, out, strict=True):
         pd.testing.assert_frame_equal(a, b)
+
+
+def test_calibration_leaves_out_episodes_that_start_in_contact():
+    """A recording that starts in contact must not spoil the payload fit."""
+    from skshapelet.datasets import make_wiping_episodes
+
+    X, _ = make_wiping_episodes(60, raw=True, random_state=3)
+    # press on the tool during the calibration window of a few episodes
+    spoiled = [2, 11, 25]
+    X = [x.copy() for x in X]
+    for i in spoiled:
+        start = X[i].index < 0.5
+        X[i].loc[start, "fz"] += 12.0
+        X[i].loc[start, "fx"] -= 4.0
+    with pytest.warns(UserWarning, match="left out of the calibration"):
+        gc = GravityCompensator().fit(X)
+    assert set(spoiled) <= set(gc.calibration_outliers_.tolist())
+    mass = X[0].attrs["mass"]
+    com = np.asarray(X[0].attrs["center_of_mass"])
+    assert abs(gc.mass_ - mass) / mass < 0.01
+    assert np.linalg.norm(gc.center_of_mass_ - com) < 2e-3
