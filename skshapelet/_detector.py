@@ -6,8 +6,8 @@ import warnings
 from numbers import Integral, Real
 
 import numpy as np
-from joblib import Parallel, delayed
-from sklearn.base import BaseEstimator, _fit_context
+from joblib import Parallel, delayed, effective_n_jobs
+from sklearn.base import BaseEstimator, TransformerMixin, _fit_context
 from sklearn.utils import check_random_state
 from sklearn.utils._param_validation import HasMethods, Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted
@@ -106,7 +106,7 @@ def _episode_bmd(values, shapelets, p, sigma, metric):
     return out
 
 
-class WeakShapeletEventDetector(BaseEstimator):
+class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
     """Learn one shapelet per event from weakly labelled episodes and detect events.
 
     Each training episode is labelled only with the *set* of events that
@@ -425,7 +425,8 @@ class WeakShapeletEventDetector(BaseEstimator):
                 self.sigma_min_, self.metric)
         items = (zip(collection.values, collection.times) if with_times
                  else ((v,) for v in collection.values))
-        if self.n_jobs in (None, 1) or len(collection) < 2:
+        # effective_n_jobs follows an active joblib backend (e.g. dask)
+        if effective_n_jobs(self.n_jobs) == 1 or len(collection) < 2:
             return [func(*item, *args) for item in items]
         return Parallel(n_jobs=self.n_jobs, verbose=self.verbose)(
             delayed(func)(*item, *args) for item in items)

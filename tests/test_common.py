@@ -142,13 +142,6 @@ EXPECTED_FAILED = {
         "check_estimator_sparse_array": f"{_NP_VALIDATION}: same, sparse array",
         "check_estimator_sparse_matrix": f"{_NP_VALIDATION}: same, sparse matrix",
     },
-    "GravityCompensator": {
-        "check_estimators_pickle": (
-            "(the readonly_memmap=True variant) transform after "
-            "joblib.load(mmap_mode='r') fails: the read-only gravity vector "
-            "reaches scipy's Rotation.apply, whose Cython code "
-            "needs a writable buffer ('buffer source array is read-only')"),
-    },
 }
 
 

@@ -174,11 +174,6 @@ def test_memory_mapped_load_detector(tmp_path, detector, task_data):
     assert_same_events(loaded.predict_events(X), detector.predict_events(X))
 
 
-@pytest.mark.xfail(raises=ValueError, strict=True,
-                   reason="GravityCompensator.transform passes its read-only "
-                   "gravity vector to scipy's Rotation.apply, which needs a "
-                   "writable buffer (skshapelet/_kinematics.py "
-                   "gravity_in_sensor_frame)")
 def test_memory_mapped_load_pipeline(tmp_path, pipeline, raw_data):
     X_raw, _ = raw_data
     path = tmp_path / "pipeline.joblib"

@@ -567,10 +567,6 @@ def test_set_output_pandas_event_pipeline():
     assert sum(map(len, plain.predict_events(X))) > 0
 
 
-@pytest.mark.xfail(raises=ValueError, strict=True,
-                   reason="sklearn's Pipeline.set_output needs set_output on every "
-                   "step with transform; WeakShapeletEventDetector has transform but "
-                   "no set_output (use EventPipeline, which skips it)")
 def test_sklearn_pipeline_set_output_with_detector():
     make_pipeline(Downsampler(), WeakShapeletEventDetector()).set_output(
         transform="pandas")
