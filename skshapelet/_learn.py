@@ -31,12 +31,7 @@ from ._clustering import radius_clustering
 from ._distance import BmdPlan, bmd_block
 from ._extrema import episode_extrema
 from ._normalize import np_normalize
-from ._threshold import (
-    fixed_thresholds,
-    kde_threshold,
-    max_ig_thresholds,
-    sorted_splits,
-)
+from ._threshold import gain_table, kde_threshold, label_scores
 
 __all__ = ["candidate_lengths", "channel_subsets", "learn_shapelets", "Candidates"]
 
@@ -162,40 +157,83 @@ def _all_bmd(episodes, cand_groups, p, sigma_min, metric, parallel, n_workers):
     return out
 
 
-def _select(bmd, possible, y, threshold, splits):
-    """Best candidate for one label: Alg. 1's selection rule.
+#: Candidates whose scores are computed at once (bounds the temporaries).
+SELECT_CHUNK = 2048
+
+
+def _decide(idx, delta, ig, q, rows, y, threshold):
+    """Alg. 1's rule among the candidates ``idx`` of one label.
 
     Returns the index, delta, ig and q of the first candidate (in candidate
     order) with the lexicographically largest ``(ig, q)`` among those that beat
-    the initial ``(0, 0)``; None when no candidate does.
+    the initial ``(0, 0)``; None when no candidate does. ``rows(idx)`` gives
+    the best match distances (KDE method only, whose ``ig`` is the max-IG gain
+    that bounds any threshold's gain).
     """
-    idx = np.flatnonzero(possible)
     if idx.size == 0:
         return None
-    d = bmd[idx]
-    if threshold in ("max_ig", "kde"):
-        sub = tuple(a[idx] for a in splits)
-        deltas, igs, qs = max_ig_thresholds(d, y, splits=sub)
-        if threshold == "kde":
-            return _select_kde(d, idx, y, igs)
-    else:
-        deltas, igs, qs = fixed_thresholds(d, y, float(threshold))
-    ok = (igs > 0) | ((igs == 0) & (qs > 0))
+    if threshold == "kde":
+        return _select_kde(rows, idx, y, ig)
+    ok = (ig > 0) | ((ig == 0) & (q > 0))
     if not ok.any():
         return None
     # lexicographic max of (ig, q), first in candidate order on ties
-    order = np.lexsort((np.arange(idx.size), -qs, -igs))
+    order = np.lexsort((np.arange(idx.size), -q, -ig))
     best = order[0]
-    return int(idx[best]), float(deltas[best]), float(igs[best]), float(qs[best])
+    return int(idx[best]), float(delta[best]), float(ig[best]), float(q[best])
 
 
-def _select_kde(d, idx, y, bound):
-    """KDE-delta selection; ``bound`` (the max-IG gain) bounds any delta's gain."""
+def _select(bmd, possible, y, threshold):
+    """Best candidate for one label (Alg. 1), see :func:`_decide`."""
+    idx = np.flatnonzero(possible)
+    if idx.size == 0:
+        return None
+    d = np.asarray(bmd[idx], dtype=np.float64)
+    method = "max_ig" if threshold in ("max_ig", "kde") else float(threshold)
+    delta, ig, q = (a[0] for a in label_scores(d, np.asarray(y, bool)[None], method))
+    return _decide(idx, delta, ig, q, lambda rows: bmd[rows], y, threshold)
+
+
+def _select_all(bmd, membership, cluster_radius, threshold):
+    """:func:`_select` for every label, scoring candidates in chunks."""
+    n_labels, n_ep = membership.shape
+    n_c = bmd.shape[0]
+    method = "max_ig" if threshold in ("max_ig", "kde") else float(threshold)
+    tables = [gain_table(int(m.sum()), n_ep) for m in membership]
+    possible = np.zeros((n_labels, n_c), dtype=bool)
+    scores = np.zeros((3, n_labels, n_c))
+    ind = membership.T.astype(np.float32)
+    for a in range(0, n_c, SELECT_CHUNK):
+        d = np.asarray(bmd[a:a + SELECT_CHUNK], dtype=np.float64)
+        # Alg. 4, last line: the labels a centre can explain are those of
+        # the episodes it matches within the cluster radius.
+        if cluster_radius > 0:
+            possible[:, a:a + len(d)] = ((d <= cluster_radius).astype(np.float32)
+                                         @ ind).T > 0
+        else:
+            possible[:, a:a + len(d)] = True
+        scores[:, :, a:a + len(d)] = label_scores(d, membership, method, tables)
+    best = []
+    for j in range(n_labels):
+        idx = np.flatnonzero(possible[j])
+        best.append(_decide(idx, *(s[j, idx] for s in scores),
+                            lambda rows: bmd[rows], membership[j], threshold))
+    return best
+
+
+def _select_kde(rows, idx, y, bound):
+    """KDE-delta selection; ``bound`` (the max-IG gain) bounds any delta's gain.
+
+    Candidates are evaluated in decreasing order of the bound; once it falls
+    below the best gain found no later candidate can win, which gives exactly
+    the result of Alg. 1's exhaustive loop. ``rows(i)`` returns candidate
+    ``i``'s best match distances.
+    """
     best = None  # (ig, q, position)
-    for pos in np.lexsort((np.arange(len(d)), -bound)):
+    for pos in np.lexsort((np.arange(len(idx)), -bound)):
         if best is not None and bound[pos] < best[0]:
             break
-        delta, ig, q = kde_threshold(d[pos], y)
+        delta, ig, q = kde_threshold(rows(idx[pos]), y)
         if not (ig > 0 or (ig == 0 and q > 0)):
             continue
         key = (ig, q, -pos)
@@ -295,17 +333,11 @@ def _learn(episodes, label_sets, labels, lengths, subsets, p, sigma_min, metric,
                             for g, c in enumerate(cand_groups)]).astype(np.intp)
     local = np.concatenate([np.arange(len(c.values)) for c in cand_groups]
                            ).astype(np.intp)
-    # Alg. 4, last line: the labels a centre can explain are those of the
-    # episodes it matches within the cluster radius.
     membership = np.array([[lab in s for s in label_sets] for lab in labels],
                           dtype=bool).reshape(len(labels), len(episodes))
-    close = bmd <= cluster_radius if cluster_radius > 0 else np.ones_like(bmd, bool)
-    splits = sorted_splits(bmd) if threshold in ("max_ig", "kde") else None
     best = {}
-    for j, lab in enumerate(labels):
-        y = membership[j]
-        possible = (close & y[None, :]).any(axis=1)
-        sel = _select(bmd, possible, y, threshold, splits)
+    for lab, sel in zip(labels, _select_all(bmd, membership, cluster_radius,
+                                            threshold)):
         if sel is not None:
             k, delta, ig, q = sel
             best[lab] = (int(owner[k]), int(local[k]), delta, ig, q)

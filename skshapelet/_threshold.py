@@ -25,6 +25,9 @@ __all__ = [
     "sorted_splits",
     "kde_threshold",
     "scott_bandwidth",
+    "gain_table",
+    "separation_quality_many",
+    "label_scores",
     "KDE_DEGENERATE_STD",
     "KDE_GRID_SIZE",
 ]
@@ -224,6 +227,111 @@ def max_ig_thresholds(d, y, splits=None):
             np.where(none, 0.0, q))
 
 
+def gain_table(n_pos, n):
+    """Information gain of every split of ``n`` items with ``n_pos`` positives.
+
+    ``table[a, b]`` is the (rounded) gain of a split whose left side holds
+    ``b`` items of which ``a`` are positive, as :func:`information_gain`
+    computes it; impossible entries (``a > b``) are 0.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = gain_table(2, 4)
+    >>> float(t[2, 2]), float(t[1, 2])
+    (1.0, 0.0)
+    """
+    a = np.arange(n_pos + 1)[:, None]
+    b = np.arange(n + 1)[None, :]
+    ok = (a <= b) & (n_pos - a <= n - b)
+    table = _gain(np.where(ok, a, 0), np.where(ok, b, 0), n_pos, n)
+    return np.where(ok, table, 0.0)
+
+
+def separation_quality_many(d, labels):
+    """:func:`separation_quality` of many candidates for many labels at once.
+
+    Class means and standard deviations from sums and sums of squares
+    (matrix products with the label indicators).
+
+    Parameters
+    ----------
+    d : ndarray of shape (n_candidates, n)
+    labels : ndarray of bool of shape (n_labels, n)
+        Each row a weak split with both classes non-empty.
+
+    Returns
+    -------
+    q : ndarray of shape (n_labels, n_candidates)
+    """
+    d = np.asarray(d, dtype=np.float64)
+    ind = np.asarray(labels, dtype=np.float64).T  # (n, n_labels)
+    n = d.shape[1]
+    n1 = ind.sum(axis=0)
+    n0 = n - n1
+    sq = d * d
+    s1, s2 = d @ ind, sq @ ind
+    total, total_sq = d.sum(axis=1)[:, None], sq.sum(axis=1)[:, None]
+    m1 = s1 / n1
+    m0 = (total - s1) / n0
+    sd1 = np.sqrt(np.maximum(s2 / n1 - m1 * m1, 0.0))
+    sd0 = np.sqrt(np.maximum((total_sq - s2) / n0 - m0 * m0, 0.0))
+    return (m0 - sd0 - (m1 + sd1)).T
+
+
+def label_scores(d, labels, threshold, tables=None):
+    """Alg. 2 (``"max_ig"``) or the fixed-delta method for many labels.
+
+    Same results as :func:`max_ig_thresholds` / :func:`fixed_thresholds` per
+    label (``q`` from :func:`separation_quality_many`), with the sort shared
+    by the labels and the gains looked up in :func:`gain_table`.
+
+    Parameters
+    ----------
+    d : ndarray of shape (n_candidates, n)
+    labels : ndarray of bool of shape (n_labels, n)
+    threshold : "max_ig" or float
+    tables : list of ndarray, optional
+        ``gain_table`` of every label, to share between calls.
+
+    Returns
+    -------
+    delta, ig, q : ndarray of shape (n_labels, n_candidates)
+    """
+    d = np.atleast_2d(np.asarray(d, dtype=np.float64))
+    labels = np.atleast_2d(np.asarray(labels, dtype=bool))
+    k, n = d.shape
+    n_pos = labels.sum(axis=1)
+    if tables is None:
+        tables = [gain_table(int(m), n) for m in n_pos]
+    q = separation_quality_many(d, labels)
+    delta = np.empty((len(labels), k))
+    ig = np.empty((len(labels), k))
+    if threshold != "max_ig":
+        left = d < float(threshold)
+        n_left = left.sum(axis=1)
+        n_left_pos = (left.astype(np.float64) @ labels.T.astype(np.float64)
+                      ).round().astype(np.intp)
+        for j, table in enumerate(tables):
+            ig[j] = table[n_left_pos[:, j], n_left]
+        delta[:] = float(threshold)
+        return delta, ig, q
+    if n < 2:
+        return np.zeros_like(delta), np.zeros_like(ig), np.where(q > 0, q, 0.0)
+    order, mids, n_left = sorted_splits(d)
+    rows = np.arange(k)
+    cum = np.zeros((k, n + 1), dtype=np.intp)
+    for j, table in enumerate(tables):
+        np.cumsum(labels[j][order], axis=1, out=cum[:, 1:])
+        gains = table[np.take_along_axis(cum, n_left, axis=1), n_left]
+        best = np.argmax(gains, axis=1)
+        ig[j] = gains[rows, best]
+        delta[j] = mids[rows, best]
+    none = (ig <= 0) & (q <= 0)
+    return (np.where(none, 0.0, delta), np.where(none, 0.0, ig),
+            np.where(none, 0.0, q))
+
+
 def scott_bandwidth(values) -> float:
     """Gaussian KDE bandwidth of Scott's rule, as :class:`scipy.stats.gaussian_kde`.
 
@@ -232,7 +340,8 @@ def scott_bandwidth(values) -> float:
     Examples
     --------
     >>> import numpy as np
-    >>>     >>> v = np.random.RandomState(0).rand(50)
+    >>> from scipy.stats import gaussian_kde
+    >>> v = np.random.RandomState(0).rand(50)
     >>> bool(np.isclose(scott_bandwidth(v), np.sqrt(gaussian_kde(v).covariance[0, 0])))
     True
     """

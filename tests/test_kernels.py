@@ -25,6 +25,7 @@ from skshapelet._extrema import candidate_starts, episode_extrema, relative_extr
 from skshapelet._learn import (
     _length_candidates,
     _select,
+    _select_all,
     candidate_lengths,
     channel_subsets,
     learn_shapelets,
@@ -429,8 +430,14 @@ def test_select_matches_alg1_loop(seed, threshold):
     bmd = np.clip(np.round(bmd, 2), 0, 2)
     bmd[len(bmd) // 2:] = bmd[: len(bmd) - len(bmd) // 2]  # duplicate rows: ties
     possible = rng.rand(len(bmd)) < 0.8
-    splits = sorted_splits(bmd) if threshold != 0.3 else None
-    got = _select(bmd, possible, y, threshold, splits)
+    got = _select(bmd, possible, y, threshold)
+    both = _select_all(bmd, np.array([y, ~y]), 0.0, threshold)
+    # _select_all with no radius considers every candidate
+    alone = _select(bmd, np.ones(len(bmd), bool), y, threshold)
+    assert (both[0] is None) == (alone is None)
+    if alone is not None:
+        assert both[0][0] == alone[0]
+        np.testing.assert_allclose(both[0][1:], alone[1:], rtol=1e-9, atol=1e-12)
     if threshold == "max_ig":
         fn = naive.max_ig_threshold
     elif threshold == "kde":
