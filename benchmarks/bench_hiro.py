@@ -157,6 +157,23 @@ def bag_scores(y, bags, labels):
     return float(macro), {lab: float(v) for lab, v in zip(labels, per_label)}
 
 
+def git_state():
+    """The repository's commit and whether the working tree had local changes."""
+    import subprocess
+
+    try:
+        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=REPO,
+                                capture_output=True, text=True, check=True
+                                ).stdout.strip()
+        dirty = bool(subprocess.run(["git", "status", "--porcelain",
+                                     "--untracked-files=no"], cwd=REPO,
+                                    capture_output=True, text=True, check=True
+                                    ).stdout.strip())
+    except (OSError, subprocess.CalledProcessError):
+        return None, None
+    return commit, dirty
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--data", type=Path, default=None,
@@ -186,6 +203,7 @@ def main(argv=None):
         X = [X[i] for i in keep]
         y = [y[i] for i in keep]
         groups = groups[keep]
+    commit, dirty = git_state()  # the code this run imported
     print(f"{len(X)} crops of {len(set(groups))} trials loaded in {load_s:.1f} s "
           f"from {folder}")
     print(data.licence)
@@ -239,6 +257,8 @@ def main(argv=None):
         "cpu_seconds_this_process": round(cpu, 1),
         "environment": {
             "skshapelet": skshapelet.__version__,
+            "git_commit": commit,
+            "git_local_changes": dirty,
             "python": platform.python_version(),
             "machine": platform.machine(),
             "cpu_count": os.cpu_count(),

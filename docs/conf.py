@@ -159,6 +159,11 @@ class OptionalTocTree(TocTree):
     """
 
     def run(self):
+        # re-read this page in every build, so a page added later is picked up
+        # by incremental builds too (see _reread_optional_toctrees)
+        if not hasattr(self.env, "skshapelet_optional_toc_docs"):
+            self.env.skshapelet_optional_toc_docs = set()
+        self.env.skshapelet_optional_toc_docs.add(self.env.docname)
         found = self.env.found_docs
         kept = [(line, src) for line, src in zip(self.content,
                                                  self.content.items)
@@ -188,9 +193,28 @@ def _escape_type_references(app, what, name, obj, options, lines):
             lines[i] = m.group(1) + _TRAILING_UNDERSCORE.sub(r"\1\\_", m.group(2))
 
 
+def _reread_optional_toctrees(app, env, added, changed, removed):
+    return sorted(getattr(env, "skshapelet_optional_toc_docs", set())
+                  & env.found_docs)
+
+
+def _purge_optional_toctrees(app, env, docname):
+    getattr(env, "skshapelet_optional_toc_docs", set()).discard(docname)
+
+
+def _merge_optional_toctrees(app, env, docnames, other):
+    if not hasattr(env, "skshapelet_optional_toc_docs"):
+        env.skshapelet_optional_toc_docs = set()
+    env.skshapelet_optional_toc_docs |= getattr(
+        other, "skshapelet_optional_toc_docs", set())
+
+
 def setup(app):
     app.add_directive("skshapelet-api", SkshapeletAPI)
     app.add_directive("optional-toctree", OptionalTocTree)
+    app.connect("env-get-outdated", _reread_optional_toctrees)
+    app.connect("env-purge-doc", _purge_optional_toctrees)
+    app.connect("env-merge-info", _merge_optional_toctrees)
     # before numpydoc's own autodoc-process-docstring handler (priority 500)
     app.connect("autodoc-process-docstring", _escape_type_references, priority=400)
     return {"parallel_read_safe": True}

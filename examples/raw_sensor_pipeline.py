@@ -44,10 +44,10 @@ def main():
         X_raw, y, test_size=0.25, random_state=0)
     y_weak = [{label for label, _ in events} for events in y_train]
 
-    # Calibrate the payload once. Only recordings that start in free space may
-    # be used: the simulator's cut slide recordings (attrs["cut"] == "second")
-    # start in contact, and their first 0.5 s would spoil the fit (a force
-    # residual of several N instead of the sensor's 0.1 N noise).
+    # Calibrate the payload once, as on a robot, from recordings that start in
+    # free space: the simulator's cut slide recordings (attrs["cut"] == "second")
+    # start in contact. (GravityCompensator() inside the pipeline would also
+    # work: it leaves such episodes out of its fit, with a warning.)
     free_start = [x for x in X_train if x.attrs.get("cut") != "second"]
     calibration = GravityCompensator().fit(free_start)  # mass=None: estimate
     truth = X_raw[0].attrs  # the simulator stores the true payload
