@@ -194,8 +194,10 @@ def _escape_type_references(app, what, name, obj, options, lines):
 
 
 def _reread_optional_toctrees(app, env, added, changed, removed):
-    return sorted(getattr(env, "skshapelet_optional_toc_docs", set())
-                  & env.found_docs)
+    # an environment cached before this hook existed does not know the pages:
+    # re-read the root page, which holds the optional toctree
+    docs = getattr(env, "skshapelet_optional_toc_docs", {app.config.root_doc})
+    return sorted(docs & env.found_docs)
 
 
 def _purge_optional_toctrees(app, env, docname):
