@@ -750,6 +750,15 @@ def _simulate_episode(
             f_static * (tau / compress) ** 1.3,
             sliding * moving + residual * (1.0 - moving),
         )
+        # collision: the sponge (stiffness k) brings the box's mass up to the
+        # wiping speed, a half-sine force pulse of duration pi sqrt(m / k) and
+        # peak v sqrt(k m) on top of the friction it then has to overcome
+        pulse_time = np.pi * np.sqrt(box_mass / contact_stiffness)
+        pulse_peak = v_hit * np.sqrt(contact_stiffness * box_mass) * rng.uniform(
+            3.0, 6.0)  # the box is hit by the rigid gripper edge through the sponge
+        in_pulse = (tau >= 0) & (tau < pulse_time)
+        push = push + np.where(in_pulse, pulse_peak * np.sin(
+            np.pi * np.clip(tau, 0.0, None) / pulse_time), 0.0)
         vertical = np.zeros(len(tw))
         if confound:
             # the compressed sponge keeps pressing on the box while it lifts and
