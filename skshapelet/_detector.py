@@ -174,7 +174,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         the candidate lengths and channel subsets (``"windows"``), centred on
         extrema (``"extrema"``), without zero vectors (``"nonzero"``), cluster
         centres (``"clusters"``).
-    sigma_min_ : ndarray of shape (n_features_in_,)
+    sigma_min_ : ndarray of shape ``(n_features_in_,)``
         The noise floor used for every channel.
     cluster_radius_ : float
         The cluster radius used.

@@ -15,7 +15,9 @@ __all__ = ["NpNormalizer"]
 
 
 class NpNormalizer(TransformerMixin, BaseEstimator):
-    """n_p normalisation of subsequences, per channel (thesis Def. 14, Eq. 3.6).
+    """Per-channel n_p normalisation of subsequences (thesis Definition 14).
+
+    This is Eq. 3.6 of the thesis as a scikit-learn transformer.
 
     Every channel of every window is centred and divided by its p-norm,
     ``(w - mean(w)) / ||w - mean(w)||_p``, unless its standard deviation is

@@ -11,7 +11,9 @@ __all__ = ["Shapelet"]
 
 @dataclass(frozen=True, eq=False)
 class Shapelet:
-    """A multidimensional time series shapelet ``(s, delta, l)`` (Def. 7).
+    """A learned multidimensional time series shapelet ``(s, delta, l)``.
+
+    The triple of thesis Definition 7.
 
     Attributes
     ----------
