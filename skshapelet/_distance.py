@@ -167,9 +167,12 @@ def _zero_window_distance(stack, metric):
     return norms if metric == "euclidean" else (norms > 0).astype(np.float64)
 
 
-#: Windows (with at least one non-zero channel) per tile of the BMD kernel:
-#: the per-group accumulators of one tile then stay in the CPU cache.
+#: Windows per tile of the BMD kernel (bounds the per-channel distance tiles).
 BMD_TILE_WINDOWS = 1024
+#: Windows normalised at once (bounds the memory of one call).
+BMD_CHUNK_WINDOWS = 16384
+#: Activity patterns with fewer windows share one tile (fewer, larger products).
+BMD_MIN_PATTERN = 128
 
 
 def _augment(v, metric, is_window, dtype):
@@ -231,6 +234,7 @@ class BmdPlan:
         self.stacks = {}  # channel -> distinct shapelet channels (rows)
         self.rows = [[None] * len(ch) for ch, _ in groups]
         base = [np.zeros(len(c)) for _, c in groups]
+        self.zero = [[None] * len(ch) for ch, _ in groups]
         for x in self.channels:
             parts = [np.asarray(groups[g][1][:, :, j], dtype=np.float64)
                      for g, j in members[x]]
@@ -247,6 +251,7 @@ class BmdPlan:
                 rows = inverse[start:start + len(part)]
                 start += len(part)
                 self.rows[g][j] = np.ascontiguousarray(rows, dtype=np.intp)
+                self.zero[g][j] = zero[rows].astype(dtype)
                 base[g] += zero[rows]
         # an all-quiet window: every channel is the zero vector
         self.base = [b.astype(dtype) for b in base]
@@ -270,9 +275,13 @@ def _channel_tile(plan, x, windows):
 def bmd_block(episodes, plan, length, p, sigma_min):
     """Best match distances of the shapelets of a :class:`BmdPlan` to episodes.
 
-    Windows whose channels are all below the noise floor (zero vectors) have a
-    constant distance (``plan.base``) and skip the matrix products; the others
-    are processed in tiles of :data:`BMD_TILE_WINDOWS`.
+    A window channel below its noise floor is the zero vector, whose distance
+    to a shapelet channel is a constant (``d(0, s_x)``). Windows are therefore
+    sorted by their pattern of non-zero channels: a channel's distances are
+    computed only for the windows where it is non-zero, a group's sum over its
+    channels is formed only where two or more of them are non-zero (one non-zero
+    channel: its per-episode minimum plus constants; none: the constant), and
+    the minimum per episode is taken tile by tile.
 
     Parameters
     ----------
@@ -288,27 +297,14 @@ def bmd_block(episodes, plan, length, p, sigma_min):
     bmd : list of ndarray of shape (n_centers, n_episodes)
         One matrix per group of the plan.
     """
-    from numpy.lib.stride_tricks import sliding_window_view
-
     n_ep = len(episodes)
-    out = [np.empty((k, n_ep), dtype=plan.dtype) for k in plan.sizes]
-    # tiles of consecutive episodes with about BMD_TILE_WINDOWS active windows
+    out = [np.full((k, n_ep), np.inf, dtype=plan.dtype) for k in plan.sizes]
+    n_win = np.array([len(v) - length + 1 for v in episodes])
     a = 0
     while a < n_ep:
-        wins, act, count, b = {x: [] for x in plan.channels}, [], 0, a
-        while b < n_ep and (count < BMD_TILE_WINDOWS or b == a):
-            v = episodes[b]
-            any_active = None
-            for x in plan.channels:
-                w = np_normalize(sliding_window_view(v[:, x], length), p,
-                                 sigma_min[x])
-                wins[x].append(w)
-                nz = np.any(w != 0, axis=1)
-                any_active = nz if any_active is None else any_active | nz
-            act.append(any_active)
-            count += int(any_active.sum())
-            b += 1
-        _bmd_tile(plan, wins, act, [o[:, a:b] for o in out])
+        b = a + max(1, int(np.searchsorted(np.cumsum(n_win[a:]), BMD_CHUNK_WINDOWS)))
+        _bmd_chunk(episodes[a:b], plan, length, p, sigma_min,
+                   [o[:, a:b] for o in out])
         a = b
     for o, d in zip(out, plan.n_dims):
         o /= d
@@ -317,40 +313,93 @@ def bmd_block(episodes, plan, length, p, sigma_min):
     return out
 
 
-def _bmd_tile(plan, wins, act, outs):
-    """Sums of the per-channel distances and their minimum per episode."""
-    counts = np.array([a.sum() for a in act])
-    quiet = np.array([a.size for a in act]) > counts  # has an all-zero window
-    present = np.flatnonzero(counts > 0)
+def _bmd_chunk(episodes, plan, length, p, sigma_min, outs):
+    from numpy.lib.stride_tricks import sliding_window_view
+
+    n_win = np.array([len(v) - length + 1 for v in episodes])
+    ep_of = np.repeat(np.arange(len(episodes)), n_win)
+    wins, active = {}, {}
+    pattern = np.zeros(int(n_win.sum()), dtype=np.int64)
+    for bit, x in enumerate(plan.channels):
+        raw = np.concatenate([sliding_window_view(v[:, x], length) for v in episodes])
+        wins[x] = np_normalize(raw, p, sigma_min[x])
+        active[x] = np.any(wins[x] != 0, axis=1)
+        pattern |= active[x].astype(np.int64) << bit
+    # windows with none of a group's channels non-zero: the constant base
     for g, o in enumerate(outs):
-        o[:] = plan.base[g][:, None]
-    if not present.size:
-        return
-    seg = np.concatenate([[0], np.cumsum(counts[present])[:-1]])
-    q = quiet[present]
-    tiles = {}
-    for x in plan.channels:
-        rows = np.concatenate([w[m] for w, m in zip(wins[x], act)], axis=0)
-        tiles[x] = _channel_tile(plan, x, rows)
+        quiet = ~np.any([active[x] for x in plan.group_channels[g]], axis=0)
+        has_quiet = np.bincount(ep_of[quiet], minlength=len(episodes)) > 0
+        o[:, has_quiet] = plan.base[g][:, None]
+    # tiles of windows sharing a pattern (rare patterns pooled), each tile in
+    # episode order
+    order = np.argsort(pattern, kind="stable")
+    values, starts, counts = np.unique(pattern[order], return_index=True,
+                                       return_counts=True)
+    blocks, pooled = [], []
+    for val, st, cnt in zip(values, starts, counts):
+        if val == 0:
+            continue
+        if cnt < BMD_MIN_PATTERN:
+            pooled.append((val, order[st:st + cnt]))
+        else:
+            blocks.append((int(val), order[st:st + cnt]))
+    if pooled:
+        val = int(np.bitwise_or.reduce([v for v, _ in pooled]))
+        blocks.append((val, np.sort(np.concatenate([i for _, i in pooled]))))
+    for val, idx in blocks:
+        chans = [x for bit, x in enumerate(plan.channels) if val >> bit & 1]
+        for tile, seg, seg_eps in _tiles(idx, ep_of[idx]):
+            _bmd_tile(plan, {x: wins[x][tile] for x in chans}, seg, seg_eps, outs)
+
+
+def _tiles(idx, eps):
+    """Tiles of whole runs of one episode's windows (``idx`` in episode order).
+
+    Yields the windows of a tile, the start of each run in it (for
+    ``np.minimum.reduceat``) and each run's episode.
+    """
+    starts = np.flatnonzero(np.r_[True, eps[1:] != eps[:-1]])
+    lengths = np.diff(np.r_[starts, idx.size])
+    a = 0
+    while a < starts.size:
+        b, count = a, 0
+        while b < starts.size and (b == a or count + lengths[b] <= BMD_TILE_WINDOWS):
+            count += lengths[b]
+            b += 1
+        seg = np.r_[0, np.cumsum(lengths[a:b])[:-1]]
+        yield idx[starts[a]:starts[a] + count], seg, eps[starts[a:b]]
+        a = b
+
+
+def _bmd_tile(plan, tile_wins, seg, seg_eps, outs):
+    """Fold one tile of windows into the running per-episode minima."""
+    def reduce(m):
+        return np.minimum.reduceat(m, seg, axis=1)
+
+    dist = {x: _channel_tile(plan, x, w) for x, w in tile_wins.items()}
     single = {}
     for g, o in enumerate(outs):
         if not o.shape[0]:
             continue
         chans, rows_g = plan.group_channels[g], plan.rows[g]
-        if len(chans) == 1:
-            x = chans[0]
-            if x not in single:  # shared by every single-channel group on x
-                single[x] = np.minimum.reduceat(tiles[x], seg, axis=1)
-            best = single[x][rows_g[0]]
+        on = [j for j, x in enumerate(chans) if x in dist]
+        if not on:
+            continue
+        if len(on) == 1:
+            x = chans[on[0]]
+            if x not in single:  # shared by every group on x
+                single[x] = reduce(dist[x])
+            best = single[x][rows_g[on[0]]]
         else:
             # (fancy indexing copies whole rows; faster than np.take here)
-            acc = tiles[chans[0]][rows_g[0]]
-            for x, r in zip(chans[1:], rows_g[1:]):
-                acc += tiles[x][r]
-            best = np.minimum.reduceat(acc, seg, axis=1)
-        if q.any():
-            best[:, q] = np.minimum(best[:, q], plan.base[g][:, None])
-        o[:, present] = best
+            acc = dist[chans[on[0]]][rows_g[on[0]]]
+            for j in on[1:]:
+                acc += dist[chans[j]][rows_g[j]]
+            best = reduce(acc)
+        off = [j for j in range(len(chans)) if j not in on]
+        if off:  # channels that are zero in every window of the tile
+            best += np.sum([plan.zero[g][j] for j in off], axis=0)[:, None]
+        o[:, seg_eps] = np.minimum(o[:, seg_eps], best)
 
 
 def best_match_distances(episodes, groups, length, p, sigma_min, metric,

@@ -548,3 +548,34 @@ def test_learn_shapelets_matches_naive_pipeline(seed, metric, threshold):
                            random_state=np.random.RandomState(seed), n_jobs=2, **kw)
     assert res2["best"] == res["best"]
     assert res2["n_candidates"] == res["n_candidates"]
+
+
+@pytest.mark.parametrize("metric", METRICS)
+@pytest.mark.parametrize("tiles", [(1, 5, 1, 2), (3, 17, 40, 4), (2, 9, 80, 1000),
+                                   (128, 1024, 16384, 64)])
+def test_best_match_distances_tiling_does_not_matter(metric, tiles, monkeypatch):
+    import skshapelet._distance as dist_mod
+
+    rng = np.random.RandomState(5)
+    p = METRIC_P[metric]
+    episodes = [_walk(rng, rng.randint(15, 50), 3) for _ in range(9)]
+    sigma = np.array([0.3, 0.8, 0.05])
+    groups = []
+    for chans in [(0,), (1, 2), (0, 1, 2), (2,), (0, 2)]:
+        cs = []
+        for _ in range(3):
+            e = episodes[rng.randint(len(episodes))]
+            s = rng.randint(0, len(e) - 6)
+            cs.append(np_normalize(e[s:s + 6, list(chans)][None], p,
+                                   sigma[list(chans)])[0])
+        groups.append((chans, np.array(cs)))
+    want = [np.array([[naive.best_match_distance(c, e, ch, p, sigma, metric)
+                       for c in cs] for e in episodes]) for ch, cs in groups]
+    pool, tile, chunk, _ = tiles
+    monkeypatch.setattr(dist_mod, "BMD_MIN_PATTERN", pool)
+    monkeypatch.setattr(dist_mod, "BMD_TILE_WINDOWS", tile)
+    monkeypatch.setattr(dist_mod, "BMD_CHUNK_WINDOWS", chunk)
+    got = best_match_distances(episodes, groups, 6, p, sigma, metric,
+                               dtype=np.float64)
+    for g, w in zip(got, want):
+        np.testing.assert_allclose(g, w, atol=1e-6)
