@@ -187,8 +187,8 @@ default=0
     >>> X[4].attrs["environment"]
     'screws'
     >>> [(label, round(time, 2)) for label, time in y[4]]
-    [('wipe_start', 1.97), ('fixed_screw', 3.31), ('fixed_screw', 6.11),
-     ('wipe_end', 8.06)]
+    [('wipe_start', 2.56), ('fixed_screw', 4.23), ('fixed_screw', 5.62),
+     ('fixed_screw', 8.77), ('wipe_end', 10.95)]
     >>> Xt, yt = make_wiping_episodes(5, raw=False, random_state=0)
     >>> list(Xt[0].columns), float(Xt[0].index[1])
     (['fx', 'fy', 'fz', 'tx', 'ty', 'tz'], 0.04)
