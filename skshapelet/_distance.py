@@ -488,7 +488,9 @@ def distance_profile(values, channels, shapelet, p, sigma_min, metric):
             diff = w - s
             d = np.sqrt(np.einsum("ij,ij->i", diff, diff))
         else:
-            dot = np.einsum("ij,j->i", w, s)
+            # elementwise product, then a sum along the contiguous window axis:
+            # the same bits whatever the layout of s (the stream relies on it)
+            dot = np.add.reduce(w * s, axis=1)
             nw = np.sqrt(np.einsum("ij,ij->i", w, w))
             ns = float(np.sqrt(s @ s))
             denom = nw * ns

@@ -297,7 +297,7 @@ def window_distances(windows: np.ndarray, group: ShapeletGroup) -> np.ndarray:
             diff = w - vectors
             np.sqrt(_einsum("ijk,ijk->ij", diff, diff), out=out)
         else:
-            dot = _einsum("ijk,jk->ij", w, vectors)
+            dot = np.add.reduce(w * vectors, axis=-1)  # as distance_profile
             nw = np.sqrt(_einsum("ijk,ijk->ij", w, w))
             denom = nw * norms
             positive = denom > 0

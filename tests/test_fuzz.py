@@ -205,13 +205,10 @@ def test_random_collections_fit_predict_stream(data, det, stream_seed):
     event("stream emitted events" if got else "stream emitted nothing")
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "known bug found by exploring this fuzz test: with metric='angular' and "
-    "multi-channel shapelets the online distance can differ from the batch "
-    "one in the last bit (e.g. 0.179551924088528 vs 0.17955192408852794), so "
-    "stream() does not equal predict_events bitwise (SPEC §3.4/§5)"))
-def test_stream_equals_batch_bitwise_angular_multichannel():
-    rng = np.random.default_rng(7)
+@pytest.mark.parametrize("seed", range(40))
+def test_stream_equals_batch_bitwise_angular_multichannel(seed):
+    """Regression: the angular dot product once differed in the last bit."""
+    rng = np.random.default_rng(seed)
     X, y = [], []
     for e in range(6):
         x = rng.standard_normal((120, 4))
