@@ -129,32 +129,68 @@ def _bmd_task(episodes, plan, length, p, sigma_min):
     return bmd_block(episodes, plan, length, p, sigma_min)
 
 
-def _all_bmd(episodes, cand_groups, p, sigma_min, metric, parallel, n_workers):
-    """Best match distances of every centre to every episode, (n_centres, n_ep).
+#: Centres whose best match distances are computed together (one plan); their
+#: rows are scored and dropped before the next unit, so that the full
+#: (centres x episodes) matrix is never held in memory.
+UNIT_CENTRES = 4096
 
-    One :class:`BmdPlan` per length (distinct shapelet channels shared by all
-    groups); the episodes are split into a few chunks per worker.
+
+def _units(cand_groups):
+    """Consecutive groups of one length with at most UNIT_CENTRES centres."""
+    units, cur, size = [], [], 0
+    for g, c in enumerate(cand_groups):
+        if not len(c.values):
+            continue
+        if cur and (cand_groups[cur[0]].length != c.length
+                    or size + len(c.values) > UNIT_CENTRES):
+            units.append(cur)
+            cur, size = [], 0
+        cur.append(g)
+        size += len(c.values)
+    if cur:
+        units.append(cur)
+    return units
+
+
+def _stream_bmd(episodes, cand_groups, p, sigma_min, metric, n_jobs, verbose,
+                consume):
+    """Best match distances of every centre to every episode, unit by unit.
+
+    ``consume(start, rows)`` receives the float32 rows ``(n_centres_unit,
+    n_episodes)`` of the centres ``start:start + n_centres_unit``. Each unit's
+    :class:`BmdPlan` shares the distinct shapelet channels of its groups; the
+    episodes are split into a few chunks per worker.
     """
     n_ep = len(episodes)
-    out = np.empty((sum(len(c.values) for c in cand_groups), n_ep), np.float32)
+    n_workers = effective_n_jobs(n_jobs)
     offsets = np.concatenate([[0], np.cumsum([len(c.values) for c in cand_groups])])
-    by_length = {}
-    for g, c in enumerate(cand_groups):
-        if len(c.values):
-            by_length.setdefault(c.length, []).append(g)
     chunks = _chunks(n_ep, 1 if n_workers == 1 else 4 * n_workers)
-    tasks, where = [], []
-    for length, members in by_length.items():
-        plan = BmdPlan([(cand_groups[g].channels, cand_groups[g].values)
-                        for g in members], metric, np.float32)
+    units = _units(cand_groups)
+
+    def tasks():
+        for unit in units:
+            plan = BmdPlan([(cand_groups[g].channels, cand_groups[g].values)
+                            for g in unit], metric, np.float32)
+            length = cand_groups[unit[0]].length
+            for a, b in chunks:
+                yield delayed(_bmd_task)(episodes[a:b], plan, length, p, sigma_min)
+
+    results = Parallel(n_jobs=n_jobs, verbose=verbose, return_as="generator")(
+        tasks())
+    for unit in units:
+        start, stop = offsets[unit[0]], offsets[unit[-1] + 1]
+        rows = np.empty((stop - start, n_ep), dtype=np.float32)
         for a, b in chunks:
-            tasks.append(delayed(_bmd_task)(episodes[a:b], plan, length, p,
-                                            sigma_min))
-            where.append((members, a, b))
-    for (members, a, b), res in zip(where, parallel(tasks)):
-        for g, r in zip(members, res):
-            out[offsets[g]:offsets[g + 1], a:b] = r
-    return out
+            res = next(results)
+            for g, r in zip(unit, res):
+                rows[offsets[g] - start:offsets[g + 1] - start, a:b] = r
+        consume(int(start), rows)
+
+
+def _candidate_row(episodes, group, k, p, sigma_min, metric):
+    """Best match distances of one centre to every episode (float32)."""
+    plan = BmdPlan([(group.channels, group.values[k:k + 1])], metric, np.float32)
+    return bmd_block(episodes, plan, group.length, p, sigma_min)[0][0]
 
 
 #: Candidates whose scores are computed at once (bounds the temporaries).
@@ -194,31 +230,88 @@ def _select(bmd, possible, y, threshold):
     return _decide(idx, delta, ig, q, lambda rows: bmd[rows], y, threshold)
 
 
+#: KDE method: best match distances kept per label for the candidates with
+#: the largest max-IG bounds (the order in which Alg. 3 evaluates them); a
+#: candidate further down is recomputed.
+KDE_KEEP_ROWS = 256
+
+
+class _Scores:
+    """Alg. 1's scores of all candidates, fed rows of best match distances.
+
+    ``add(start, rows)`` scores the candidates ``start:start + len(rows)`` for
+    every label; ``select(row_of)`` applies the selection rule (``row_of(i)``
+    recomputes candidate ``i``'s distances when the KDE method needs a row it
+    did not keep).
+    """
+
+    def __init__(self, n_candidates, membership, cluster_radius, threshold):
+        self.membership = membership
+        self.radius = cluster_radius
+        self.threshold = threshold
+        self.method = ("max_ig" if threshold in ("max_ig", "kde")
+                       else float(threshold))
+        n_labels, n_ep = membership.shape
+        self.tables = [gain_table(int(m.sum()), n_ep) for m in membership]
+        self.possible = np.zeros((n_labels, n_candidates), dtype=bool)
+        self.scores = np.zeros((3, n_labels, n_candidates))
+        self.ind = membership.T.astype(np.float32)
+        # KDE: per label, kept candidate indices, their bounds and rows
+        self.kept = [(np.empty(0, np.intp), np.empty(0), np.empty((0, n_ep),
+                                                                  np.float32))
+                     for _ in range(n_labels)]
+
+    def add(self, start, rows):
+        for a in range(0, len(rows), SELECT_CHUNK):
+            block = rows[a:a + SELECT_CHUNK]
+            d = np.asarray(block, dtype=np.float64)
+            sl = slice(start + a, start + a + len(d))
+            # Alg. 4, last line: the labels a centre can explain are those of
+            # the episodes it matches within the cluster radius.
+            if self.radius > 0:
+                self.possible[:, sl] = ((d <= self.radius).astype(np.float32)
+                                        @ self.ind).T > 0
+            else:
+                self.possible[:, sl] = True
+            self.scores[:, :, sl] = label_scores(d, self.membership, self.method,
+                                                 self.tables)
+            if self.threshold == "kde":
+                self._keep(start + a, block, sl)
+
+    def _keep(self, start, block, sl):
+        for j, (idx, bound, kept) in enumerate(self.kept):
+            new = np.flatnonzero(self.possible[j, sl])
+            new_bound = self.scores[1, j, sl][new]
+            if idx.size >= KDE_KEEP_ROWS:
+                new = new[new_bound >= bound.min()]
+                new_bound = self.scores[1, j, sl][new]
+            if not new.size:
+                continue
+            all_idx = np.concatenate([idx, start + new])
+            all_bound = np.concatenate([bound, new_bound])
+            order = np.lexsort((all_idx, -all_bound))[:KDE_KEEP_ROWS]
+            all_rows = np.concatenate([kept, block[new]])
+            self.kept[j] = (all_idx[order], all_bound[order], all_rows[order])
+
+    def select(self, row_of):
+        best = []
+        for j in range(self.membership.shape[0]):
+            idx = np.flatnonzero(self.possible[j])
+            lookup = dict(zip(self.kept[j][0].tolist(), self.kept[j][2]))
+
+            def rows(i, lookup=lookup):
+                return lookup[i] if i in lookup else row_of(i)
+
+            best.append(_decide(idx, *(s[j, idx] for s in self.scores), rows,
+                                self.membership[j], self.threshold))
+        return best
+
+
 def _select_all(bmd, membership, cluster_radius, threshold):
     """:func:`_select` for every label, scoring candidates in chunks."""
-    n_labels, n_ep = membership.shape
-    n_c = bmd.shape[0]
-    method = "max_ig" if threshold in ("max_ig", "kde") else float(threshold)
-    tables = [gain_table(int(m.sum()), n_ep) for m in membership]
-    possible = np.zeros((n_labels, n_c), dtype=bool)
-    scores = np.zeros((3, n_labels, n_c))
-    ind = membership.T.astype(np.float32)
-    for a in range(0, n_c, SELECT_CHUNK):
-        d = np.asarray(bmd[a:a + SELECT_CHUNK], dtype=np.float64)
-        # Alg. 4, last line: the labels a centre can explain are those of
-        # the episodes it matches within the cluster radius.
-        if cluster_radius > 0:
-            possible[:, a:a + len(d)] = ((d <= cluster_radius).astype(np.float32)
-                                         @ ind).T > 0
-        else:
-            possible[:, a:a + len(d)] = True
-        scores[:, :, a:a + len(d)] = label_scores(d, membership, method, tables)
-    best = []
-    for j in range(n_labels):
-        idx = np.flatnonzero(possible[j])
-        best.append(_decide(idx, *(s[j, idx] for s in scores),
-                            lambda rows: bmd[rows], membership[j], threshold))
-    return best
+    scores = _Scores(len(bmd), membership, cluster_radius, threshold)
+    scores.add(0, bmd)
+    return scores.select(lambda i: bmd[i])
 
 
 def _select_kde(rows, idx, y, bound):
@@ -327,17 +420,22 @@ def _learn(episodes, label_sets, labels, lengths, subsets, p, sigma_min, metric,
     for c, keep in zip(cand_groups, keeps):
         c.values, c.episodes, c.starts = (c.values[keep], c.episodes[keep],
                                           c.starts[keep])
-    bmd = _all_bmd(episodes, cand_groups, p, sigma_min, metric, parallel,
-                   effective_n_jobs(n_jobs))
     owner = np.concatenate([np.full(len(c.values), g)
                             for g, c in enumerate(cand_groups)]).astype(np.intp)
     local = np.concatenate([np.arange(len(c.values)) for c in cand_groups]
                            ).astype(np.intp)
     membership = np.array([[lab in s for s in label_sets] for lab in labels],
                           dtype=bool).reshape(len(labels), len(episodes))
+    scores = _Scores(len(owner), membership, cluster_radius, threshold)
+    _stream_bmd(episodes, cand_groups, p, sigma_min, metric, n_jobs, verbose,
+                scores.add)
+
+    def row_of(i):
+        return _candidate_row(episodes, cand_groups[owner[i]], local[i], p,
+                              sigma_min, metric)
+
     best = {}
-    for lab, sel in zip(labels, _select_all(bmd, membership, cluster_radius,
-                                            threshold)):
+    for lab, sel in zip(labels, scores.select(row_of)):
         if sel is not None:
             k, delta, ig, q = sel
             best[lab] = (int(owner[k]), int(local[k]), delta, ig, q)

@@ -579,3 +579,36 @@ def test_best_match_distances_tiling_does_not_matter(metric, tiles, monkeypatch)
                                dtype=np.float64)
     for g, w in zip(got, want):
         np.testing.assert_allclose(g, w, atol=1e-6)
+
+
+@pytest.mark.parametrize("threshold", ["kde", "max_ig", 0.3])
+def test_learn_shapelets_streaming_settings_do_not_matter(threshold, monkeypatch):
+    import skshapelet._learn as learn_mod
+
+    rng = np.random.RandomState(11)
+    episodes, sets = [], []
+    bump = np.sin(np.linspace(0, np.pi, 6)) * 4
+    for i in range(16):
+        v = _walk(rng, rng.randint(24, 36), 2, quiet=0.2) * 0.3
+        if i % 2 == 0:
+            s = rng.randint(0, len(v) - 6)
+            v[s:s + 6, i % 2] += bump
+        episodes.append(v)
+        sets.append(frozenset({"a"} if i % 2 == 0 else set())
+                    | ({"b"} if i % 3 == 0 else set()))
+    kw = dict(lengths=[4, 7], subsets=channel_subsets(2, 2), p=2,
+              sigma_min=np.array([0.2, 0.3]), metric="euclidean",
+              threshold=threshold, extrema_window=3, cluster_radius=0.5)
+    ref = learn_shapelets(episodes, sets, ["a", "b"],
+                          random_state=np.random.RandomState(0), **kw)
+    monkeypatch.setattr(learn_mod, "UNIT_CENTRES", 3)
+    monkeypatch.setattr(learn_mod, "SELECT_CHUNK", 2)
+    monkeypatch.setattr(learn_mod, "KDE_KEEP_ROWS", 1)
+    got = learn_shapelets(episodes, sets, ["a", "b"],
+                          random_state=np.random.RandomState(0), **kw)
+    assert got["best"].keys() == ref["best"].keys()
+    for lab in ref["best"]:
+        assert got["best"][lab][:2] == ref["best"][lab][:2]
+        # a recomputed row (KDE_KEEP_ROWS=1) differs by float32 rounding
+        np.testing.assert_allclose(got["best"][lab][2:], ref["best"][lab][2:],
+                                   rtol=1e-5, atol=1e-6)
