@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import sys
 import time
+import warnings
 
 import numpy as np
 from joblib import Parallel, delayed
@@ -138,10 +139,18 @@ def run_demo(*, n_episodes=520, n_splits=10, raw_pipeline=True, plots=None,
         pipe = make_pipeline(
             GravityCompensator(), TaskFrameTransformer(), Downsampler(25.0),
             WeakShapeletEventDetector(random_state=random_state))
-        y_pred, times = cross_validate_events(pipe, X_raw, y_raw,
-                                              n_splits=n_splits,
-                                              random_state=random_state,
-                                              n_jobs=n_jobs)
+        with warnings.catch_warnings():
+            # cut recordings start in contact; the calibration leaves them out
+            # (and says so once per fold); one line below says it instead
+            warnings.filterwarnings("ignore", message=".*left out of the calibration")
+            y_pred, times = cross_validate_events(pipe, X_raw, y_raw,
+                                                  n_splits=n_splits,
+                                                  random_state=random_state,
+                                                  n_jobs=n_jobs)
+        n_cut = sum(bool(x.attrs.get("cut")) for x in X_raw)
+        print(f"(GravityCompensator calibrates the payload from the first 0.5 s "
+              f"of every training episode and leaves out those that start in "
+              f"contact; {n_cut} recordings are cut halves)", file=out)
         title = ("raw pipeline: GravityCompensator -> TaskFrameTransformer -> "
                  "Downsampler -> default detector")
         reports[title] = _report(f"{n_splits}-fold CV, {title}", y_raw, y_pred,
