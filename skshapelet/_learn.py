@@ -132,7 +132,7 @@ def _bmd_task(episodes, plan, length, p, sigma_min):
 #: Centres whose best match distances are computed together (one plan); their
 #: rows are scored and dropped before the next unit, so that the full
 #: (centres x episodes) matrix is never held in memory.
-UNIT_CENTRES = 4096
+UNIT_CENTRES = 16384
 
 
 def _units(cand_groups):
