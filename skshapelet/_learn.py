@@ -397,29 +397,33 @@ def _learn(episodes, label_sets, labels, lengths, subsets, p, sigma_min, metric,
            verbose):
     extrema = [episode_extrema(v, extrema_window) for v in episodes]
     parallel = Parallel(n_jobs=n_jobs, verbose=verbose)
+    # Alg. 4 step 3 / Alg. 5, one seed per group drawn up front so that the
+    # result does not depend on n_jobs
+    seeds = iter(random_state.randint(np.iinfo(np.int32).max,
+                                      size=len(lengths) * len(subsets)))
     cand_groups = []
     for length in lengths:
         lc = _length_candidates(episodes, extrema, length, p, sigma_min)
+        groups = []
         for subset in subsets:
             chans = list(subset)
             mask = lc.found_by[:, chans].any(axis=1)
             values = lc.values[mask][:, :, chans]
             nonzero = np.any(values != 0, axis=(1, 2))  # Alg. 4 step 2
-            cand_groups.append(Candidates(
+            groups.append(Candidates(
                 length, tuple(subset), values[nonzero],
                 lc.episodes[mask][nonzero], lc.starts[mask][nonzero],
                 lc.n_windows, int(mask.sum()), int(nonzero.sum())))
         del lc
-    # Alg. 4 step 3 / Alg. 5, one seed per group drawn up front so that the
-    # result does not depend on n_jobs
-    seeds = random_state.randint(np.iinfo(np.int32).max, size=len(cand_groups))
-    keeps = parallel(
-        delayed(_cluster_group)(c.values, cluster_radius, metric, seed)
-        for c, seed in zip(cand_groups, seeds)
-    )
-    for c, keep in zip(cand_groups, keeps):
-        c.values, c.episodes, c.starts = (c.values[keep], c.episodes[keep],
-                                          c.starts[keep])
+        # cluster one length at a time: only its candidates are held at once
+        keeps = parallel(
+            delayed(_cluster_group)(c.values, cluster_radius, metric, next(seeds))
+            for c in groups
+        )
+        for c, keep in zip(groups, keeps):
+            c.values, c.episodes, c.starts = (c.values[keep], c.episodes[keep],
+                                              c.starts[keep])
+        cand_groups += groups
     owner = np.concatenate([np.full(len(c.values), g)
                             for g, c in enumerate(cand_groups)]).astype(np.intp)
     local = np.concatenate([np.arange(len(c.values)) for c in cand_groups]
