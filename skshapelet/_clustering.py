@@ -145,6 +145,16 @@ def radius_clustering(candidates, radius, metric, rng, block_size=32):
             # Alg. 5 keeps taking the first remaining candidate as seed, so a
             # seed that its own centre does not absorb seeds the next cluster.
             while alive[seed]:
+                if np.count_nonzero(row <= radius + _SLACK) == 1:
+                    # isolated seed (nothing else within radius, even allowing
+                    # for rounding): its cluster is itself, so is its centre
+                    first = int(np.searchsorted(idx, seed))
+                    centers.append(int(seed))
+                    alive[seed] = False
+                    rows[:, first] = np.inf
+                    if m_rows is not rows:
+                        m_rows[:, first] = np.inf
+                    break
                 ins = idx[row <= radius]
                 mean = candidates[ins].mean(axis=0)  # Eq. 3.28
                 # nearest remaining candidate to the mean: first the members,

@@ -154,10 +154,29 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         clustering off.
     sampling_rate : float, default=25.0
         Sampling rate in Hz of numpy input (DataFrames carry their time index).
+    screen_size : int or None, default=128
+        Screening of the cluster centres (not in the thesis; see
+        ``docs/scaling.md``): with more training episodes than this, every
+        centre is first scored on a label-stratified random sample of about
+        ``screen_size`` episodes, and only the ``screen_top_k`` best centres per
+        label (by the gain and quality of the threshold method; Alg. 2 gains
+        for KDE-delta) are scored on all episodes, where Alg. 1 then chooses
+        among them exactly as the thesis does. ``None`` scores every centre on
+        every episode (thesis Alg. 1).
+    screen_top_k : int, default=256
+        Centres per label kept by the screening.
+    max_source_episodes : int or None, default=1000
+        Candidates are cut from a label-stratified random sample of at most
+        about this many training episodes (every label keeps at least 16 of
+        its positive and negative episodes or all of them); the gains are still
+        computed on every episode. ``None`` cuts candidates from every episode
+        (thesis Alg. 4). Bounds the number of cluster centres, so that the fit
+        time grows about linearly with the number of episodes beyond it.
     n_jobs : int or None, default=None
         Parallel jobs through joblib (the active backend is used, e.g. dask).
     random_state : int, RandomState instance or None, default=None
-        Seeds the random seed order of the clustering (Alg. 5).
+        Seeds the random seed order of the clustering (Alg. 5) and the
+        samples of ``max_source_episodes`` and ``screen_size``.
     verbose : int, default=0
         joblib progress output.
 
@@ -173,7 +192,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         Candidate counts after each stage (thesis Table H.2): all windows of
         the candidate lengths and channel subsets (``"windows"``), centred on
         extrema (``"extrema"``), without zero vectors (``"nonzero"``), cluster
-        centres (``"clusters"``).
+        centres (``"clusters"``), centres scored on all episodes after the
+        screening (``"screened"``, equal to ``"clusters"`` without screening).
     sigma_min_ : ndarray of shape ``(n_features_in_,)``
         The noise floor used for every channel.
     cluster_radius_ : float
@@ -240,6 +260,9 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         "cluster_radius": [Interval(Real, 0, None, closed="left"),
                            StrOptions({"auto"})],
         "sampling_rate": [Interval(Real, 0, None, closed="neither")],
+        "screen_size": [Interval(Integral, 2, None, closed="left"), None],
+        "screen_top_k": [Interval(Integral, 1, None, closed="left")],
+        "max_source_episodes": [Interval(Integral, 1, None, closed="left"), None],
         "n_jobs": [Interval(Integral, None, -1, closed="right"),
                    Interval(Integral, 1, None, closed="left"), None],
         "random_state": ["random_state"],
@@ -259,6 +282,9 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         extrema_window=None,
         cluster_radius="auto",
         sampling_rate=25.0,
+        screen_size=128,
+        screen_top_k=256,
+        max_source_episodes=1000,
         n_jobs=None,
         random_state=None,
         verbose=0,
@@ -273,6 +299,9 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         self.extrema_window = extrema_window
         self.cluster_radius = cluster_radius
         self.sampling_rate = sampling_rate
+        self.screen_size = screen_size
+        self.screen_top_k = screen_top_k
+        self.max_source_episodes = max_source_episodes
         self.n_jobs = n_jobs
         self.random_state = random_state
         self.verbose = verbose
@@ -377,6 +406,9 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             extrema_window=window,
             cluster_radius=self.cluster_radius_,
             random_state=rng,
+            max_sources=self.max_source_episodes,
+            screen_size=self.screen_size,
+            screen_top_k=self.screen_top_k,
             n_jobs=self.n_jobs,
             verbose=self.verbose,
         )

@@ -338,6 +338,70 @@ def _select_kde(rows, idx, y, bound):
     return int(idx[pos]), float(delta), float(ig), float(q)
 
 
+def stratified_sample(membership, size, rng, min_per_class=16):
+    """Indices of at most about ``size`` episodes that keep every label learnable.
+
+    For every label (rarest first) the sample holds at least
+    ``min(n_rare, max(min_per_class, size * n_rare // n))`` episodes of the
+    label's rarer class (present or absent) and ``min(n_common,
+    max(min_per_class, size - that))`` of the other, drawn in one random
+    order; the rest of the sample is filled from the same order. Only the label
+    sets are used.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> membership = np.zeros((1, 100), dtype=bool)
+    >>> membership[0, :5] = True  # a rare label
+    >>> idx = stratified_sample(membership, 20, np.random.RandomState(0), 4)
+    >>> len(idx), int(membership[0, idx].sum())
+    (20, 4)
+    """
+    n = membership.shape[1]
+    if size is None or size >= n:
+        return np.arange(n)
+    order = rng.permutation(n)
+    chosen = np.zeros(n, dtype=bool)
+    for row in membership[np.argsort(membership.sum(axis=1), kind="stable")]:
+        rare, common = (row, ~row) if 2 * row.sum() <= n else (~row, row)
+        n_rare, n_common = int(rare.sum()), int(common.sum())
+        need_rare = min(n_rare, max(min_per_class, size * n_rare // n))
+        need_common = min(n_common, max(min_per_class, size - need_rare))
+        for cls, need in ((rare, need_rare), (common, need_common)):
+            members = order[cls[order]]
+            missing = need - int(chosen[members].sum())
+            if missing > 0:
+                chosen[members[~chosen[members]][:missing]] = True
+    rest = order[~chosen[order]][:max(0, size - int(chosen.sum()))]
+    chosen[rest] = True
+    return np.flatnonzero(chosen)
+
+
+def _screen(episodes, cand_groups, membership, sources, p, sigma_min, metric,
+            threshold, cluster_radius, sample, top_k, n_jobs, verbose):
+    """Candidates worth scoring on every episode: the screening pass.
+
+    Every centre is scored on the episodes ``sample`` only (best match
+    distances to those episodes, Alg. 2 gains for the KDE method, the
+    method's own gains otherwise); per label the ``top_k`` best by (gain,
+    quality) among the centres that can explain it are kept. A centre can
+    always explain the labels of its own source episode (``sources``).
+    Returns the kept global candidate indices, sorted.
+    """
+    sub = [episodes[i] for i in sample]
+    method = "max_ig" if threshold == "kde" else threshold
+    scores = _Scores(len(sources), membership[:, sample], cluster_radius, method)
+    _stream_bmd(sub, cand_groups, p, sigma_min, metric, n_jobs, verbose,
+                scores.add)
+    possible = scores.possible | membership[:, sources]
+    keep = np.zeros(len(sources), dtype=bool)
+    for j in range(membership.shape[0]):
+        idx = np.flatnonzero(possible[j])
+        ig, q = scores.scores[1, j, idx], scores.scores[2, j, idx]
+        keep[idx[np.lexsort((idx, -q, -ig))[:top_k]]] = True
+    return np.flatnonzero(keep)
+
+
 def learn_shapelets(
     episodes,
     label_sets,
@@ -352,6 +416,9 @@ def learn_shapelets(
     extrema_window,
     cluster_radius,
     random_state,
+    max_sources=None,
+    screen_size=None,
+    screen_top_k=256,
     n_jobs=None,
     verbose=0,
 ):
@@ -374,6 +441,14 @@ def learn_shapelets(
     extrema_window : int or None
     cluster_radius : float
     random_state : numpy.random.RandomState
+    max_sources : int or None
+        Candidates come from a :func:`stratified_sample` of at most about
+        this many episodes (None: from every episode, as in the thesis).
+    screen_size : int or None
+        Score every centre on a :func:`stratified_sample` of about this many
+        episodes first and only the ``screen_top_k`` best per label on all
+        episodes (None: every centre on every episode, as in the thesis).
+    screen_top_k : int
     n_jobs : int or None
     verbose : int
 
@@ -389,21 +464,30 @@ def learn_shapelets(
     with threadpool_limits(limits=1, user_api="blas"):
         return _learn(episodes, label_sets, labels, lengths, subsets, p,
                       sigma_min, metric, threshold, extrema_window,
-                      cluster_radius, random_state, n_jobs, verbose)
+                      cluster_radius, random_state, max_sources, screen_size,
+                      screen_top_k, n_jobs, verbose)
 
 
 def _learn(episodes, label_sets, labels, lengths, subsets, p, sigma_min, metric,
-           threshold, extrema_window, cluster_radius, random_state, n_jobs,
-           verbose):
-    extrema = [episode_extrema(v, extrema_window) for v in episodes]
+           threshold, extrema_window, cluster_radius, random_state, max_sources,
+           screen_size, screen_top_k, n_jobs, verbose):
+    membership = np.array([[lab in s for s in label_sets] for lab in labels],
+                          dtype=bool).reshape(len(labels), len(episodes))
     parallel = Parallel(n_jobs=n_jobs, verbose=verbose)
     # Alg. 4 step 3 / Alg. 5, one seed per group drawn up front so that the
     # result does not depend on n_jobs
     seeds = iter(random_state.randint(np.iinfo(np.int32).max,
                                       size=len(lengths) * len(subsets)))
+    src = stratified_sample(membership, max_sources, random_state)
+    src_episodes = [episodes[i] for i in src]
+    extrema = [episode_extrema(v, extrema_window) for v in src_episodes]
+    n_windows = {length: int(sum(len(v) - length + 1 for v in episodes))
+                 for length in lengths}
     cand_groups = []
     for length in lengths:
-        lc = _length_candidates(episodes, extrema, length, p, sigma_min)
+        lc = _length_candidates(src_episodes, extrema, length, p, sigma_min)
+        lc.episodes = src[lc.episodes]
+        lc.n_windows = n_windows[length]
         groups = []
         for subset in subsets:
             chans = list(subset)
@@ -424,12 +508,22 @@ def _learn(episodes, label_sets, labels, lengths, subsets, p, sigma_min, metric,
             c.values, c.episodes, c.starts = (c.values[keep], c.episodes[keep],
                                               c.starts[keep])
         cand_groups += groups
+    n_clusters = int(sum(len(c.values) for c in cand_groups))
+    if screen_size is not None and len(episodes) > screen_size and n_clusters:
+        sample = stratified_sample(membership, screen_size, random_state)
+        sources = np.concatenate([c.episodes for c in cand_groups])
+        kept = _screen(episodes, cand_groups, membership, sources, p, sigma_min,
+                       metric, threshold, cluster_radius, sample, screen_top_k,
+                       n_jobs, verbose)
+        offsets = np.cumsum([0] + [len(c.values) for c in cand_groups])
+        for c, a, b in zip(cand_groups, offsets[:-1], offsets[1:]):
+            mine = kept[(kept >= a) & (kept < b)] - a
+            c.values, c.episodes, c.starts = (c.values[mine], c.episodes[mine],
+                                              c.starts[mine])
     owner = np.concatenate([np.full(len(c.values), g)
                             for g, c in enumerate(cand_groups)]).astype(np.intp)
     local = np.concatenate([np.arange(len(c.values)) for c in cand_groups]
                            ).astype(np.intp)
-    membership = np.array([[lab in s for s in label_sets] for lab in labels],
-                          dtype=bool).reshape(len(labels), len(episodes))
     scores = _Scores(len(owner), membership, cluster_radius, threshold)
     _stream_bmd(episodes, cand_groups, p, sigma_min, metric, n_jobs, verbose,
                 scores.add)
@@ -447,6 +541,7 @@ def _learn(episodes, label_sets, labels, lengths, subsets, p, sigma_min, metric,
         "windows": int(sum(c.n_windows for c in cand_groups)),
         "extrema": int(sum(c.n_extrema for c in cand_groups)),
         "nonzero": int(sum(c.n_nonzero for c in cand_groups)),
-        "clusters": int(sum(len(c.values) for c in cand_groups)),
+        "clusters": n_clusters,
+        "screened": int(sum(len(c.values) for c in cand_groups)),
     }
     return {"best": best, "groups": cand_groups, "n_candidates": n_candidates}

@@ -298,3 +298,99 @@ def test_warning_free_fit_on_clean_data(toy):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         WeakShapeletEventDetector(**FAST).fit(X, y)
+
+
+# ---------------------------------------------------------------- screening
+def test_stratified_sample_keeps_every_label_learnable():
+    from skshapelet._learn import stratified_sample
+
+    rng = np.random.RandomState(0)
+    membership = rng.rand(4, 300) < np.array([[0.02], [0.3], [0.5], [0.97]])
+    for size in (20, 64, 150):
+        idx = stratified_sample(membership, size, np.random.RandomState(1), 8)
+        assert np.all(np.diff(idx) > 0) and idx.size >= size
+        sub = membership[:, idx]
+        for row, sub_row in zip(membership, sub):
+            rare, sub_rare = (row, sub_row) if row.sum() <= 150 else (~row, ~sub_row)
+            need_rare = min(rare.sum(), max(8, size * rare.sum() // 300))
+            assert sub_rare.sum() >= need_rare
+            assert (~sub_rare).sum() >= min((~rare).sum(), max(8, size - need_rare))
+        # the minimum per class only adds episodes to the rare class
+        assert idx.size <= size + 8 * len(membership)
+        np.testing.assert_array_equal(
+            idx, stratified_sample(membership, size, np.random.RandomState(1), 8))
+    np.testing.assert_array_equal(
+        stratified_sample(membership, 300, np.random.RandomState(0)), np.arange(300))
+    np.testing.assert_array_equal(
+        stratified_sample(membership, None, np.random.RandomState(0)), np.arange(300))
+
+
+def test_screening_with_room_for_every_centre_is_exhaustive(toy):
+    X, y = toy
+    exhaustive = WeakShapeletEventDetector(**FAST, screen_size=None).fit(X, y)
+    screened = WeakShapeletEventDetector(**FAST, screen_size=8,
+                                         screen_top_k=10**6).fit(X, y)
+    _same_model(exhaustive, screened)
+    assert screened.n_candidates_["screened"] == screened.n_candidates_["clusters"]
+    # fewer episodes than screen_size: no screening at all
+    _same_model(exhaustive, WeakShapeletEventDetector(**FAST).fit(X, y))
+
+
+@pytest.mark.parametrize("threshold", ["kde", "max_ig", 0.2])
+def test_screening_keeps_the_best_centres(toy, threshold):
+    X, y = toy
+    exhaustive = WeakShapeletEventDetector(**FAST, threshold=threshold,
+                                           screen_size=None).fit(X, y)
+    det = WeakShapeletEventDetector(**FAST, threshold=threshold, screen_size=12,
+                                    screen_top_k=5).fit(X, y)
+    counts = det.n_candidates_
+    assert counts["screened"] <= 5 * 3 < counts["clusters"]
+    assert list(det.classes_) == list(exhaustive.classes_)
+    for lab, s in det.shapelets_.items():
+        # the events are clear enough that the screened search finds a shapelet
+        # as good as the exhaustive one
+        assert s.info_gain >= exhaustive.shapelets_[lab].info_gain - 1e-9
+    X_test, y_test = make_toy_events(20, seed=1)
+    assert det.score(X_test, y_test) >= exhaustive.score(X_test, y_test) - 0.05
+
+
+def test_screening_is_honest_deterministic_and_independent_of_n_jobs(toy):
+    X, y = toy
+    params = dict(FAST, screen_size=12, screen_top_k=5, max_source_episodes=20)
+    a = WeakShapeletEventDetector(**params).fit(X, y)
+    _same_model(a, WeakShapeletEventDetector(**params).fit(X, y))
+    _same_model(a, WeakShapeletEventDetector(**params, n_jobs=2).fit(X, y))
+    sets = [{lab for lab, _ in ev} for ev in y]
+    shifted = [[(lab, 0.0) for lab, _ in ev] for ev in y]
+    _same_model(a, WeakShapeletEventDetector(**params).fit(X, sets))
+    _same_model(a, WeakShapeletEventDetector(**params).fit(X, shifted))
+
+
+def test_max_source_episodes(toy):
+    from skshapelet._learn import stratified_sample
+
+    X, y = toy
+    exhaustive = WeakShapeletEventDetector(**FAST, max_source_episodes=None).fit(X, y)
+    _same_model(exhaustive, WeakShapeletEventDetector(
+        **FAST, max_source_episodes=len(X)).fit(X, y))
+    det = WeakShapeletEventDetector(**FAST, max_source_episodes=12).fit(X, y)
+    assert det.n_candidates_["extrema"] < exhaustive.n_candidates_["extrema"]
+    assert det.n_candidates_["windows"] == exhaustive.n_candidates_["windows"]
+    assert list(det.classes_) == ["bump", "step", "wave"]
+    # every shapelet is cut from one of the sampled episodes, which is the
+    # sample drawn right after the clustering seeds
+    rng = np.random.RandomState(0)
+    rng.randint(np.iinfo(np.int32).max, size=len(det.lengths_) * 21)
+    labels = sorted({lab for ev in y for lab, _ in ev})
+    sets = [{lab for lab, _ in ev} for ev in y]
+    membership = np.array([[lab in s for s in sets] for lab in labels])
+    sources = set(stratified_sample(membership, 12, rng).tolist())
+    assert {s.source_episode for s in det.shapelets_.values()} <= sources
+
+
+def test_screening_parameters_are_validated(toy):
+    X, y = toy
+    for bad in (dict(screen_size=1), dict(screen_top_k=0),
+                dict(max_source_episodes=0), dict(screen_size=2.5)):
+        with pytest.raises(InvalidParameterError):
+            WeakShapeletEventDetector(**FAST, **bad).fit(X, y)
