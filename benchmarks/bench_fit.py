@@ -7,6 +7,9 @@ thesis's per-fold timings). Figures (seconds, median of ``--repeats`` runs):
 - ``fit[metric][threshold]``: every metric x threshold method ("kde",
   "max_ig", fixed delta 0.2), all other parameters at their defaults
   (thesis Table 4.2 parameters);
+- ``fit_exhaustive[metric][threshold]`` (``--exhaustive``): the same for the
+  thesis's exhaustive search (``screen_size=None, max_source_episodes=None``)
+  of the configurations run, measured in the same run as the defaults;
 - ``cv10``: 10-fold ``cross_validate`` (fit + event-F1 scoring) of the thesis
   best configuration (euclidean, fixed delta 0.2), once with ``n_jobs=1`` and
   once with the folds in parallel (``--cv-jobs``, default 2).
@@ -53,6 +56,8 @@ def main():
     parser.add_argument("--quick", action="store_true",
                         help="only the best configuration and the default one")
     parser.add_argument("--no-cv", action="store_true")
+    parser.add_argument("--exhaustive", action="store_true",
+                        help="also time the thesis's exhaustive search")
     args = parser.parse_args()
 
     X, y = make_wiping_episodes(520, raw=False, random_state=0)
@@ -60,17 +65,27 @@ def main():
     configs = ([("euclidean", 0.2), ("euclidean", "kde")] if args.quick
                else [(m, t) for m in METRICS for t in THRESHOLDS])
     results = {"fit": {}, "n_candidates": {}}
+    searches = [("fit", {})]
+    if args.exhaustive:
+        results["fit_exhaustive"] = {}
+        searches.append(("fit_exhaustive",
+                         {"screen_size": None, "max_source_episodes": None}))
     for metric, threshold in configs:
-        est = WeakShapeletEventDetector(metric, threshold=threshold, random_state=0,
-                                        n_jobs=args.n_jobs)
-        med, times, _ = timed(lambda est=est: est.fit(X_fit, y_fit), args.repeats)
-        results["fit"].setdefault(metric, {})[str(threshold)] = {
-            "median_s": round(med, 3), "runs_s": [round(t, 3) for t in times]}
-        results["n_candidates"].setdefault(metric, {})[str(threshold)] = {
-            k: int(v) for k, v in est.n_candidates_.items()}
-        print(f"fit {metric:9s} threshold={threshold!s:6s}: {med:7.2f} s "
-              f"(runs {', '.join(f'{t:.2f}' for t in times)}) "
-              f"clusters={est.n_candidates_['clusters']}", flush=True)
+        for key, search in searches:
+            est = WeakShapeletEventDetector(metric, threshold=threshold,
+                                            random_state=0, n_jobs=args.n_jobs,
+                                            **search)
+            med, times, _ = timed(lambda est=est: est.fit(X_fit, y_fit),
+                                  args.repeats)
+            results[key].setdefault(metric, {})[str(threshold)] = {
+                "median_s": round(med, 3), "runs_s": [round(t, 3) for t in times]}
+            if key == "fit":
+                results["n_candidates"].setdefault(metric, {})[str(threshold)] = {
+                    k: int(v) for k, v in est.n_candidates_.items()}
+            print(f"{key:14s} {metric:9s} threshold={threshold!s:6s}: {med:7.2f} s"
+                  f" (runs {', '.join(f'{t:.2f}' for t in times)}) "
+                  f"clusters={est.n_candidates_['clusters']} "
+                  f"screened={est.n_candidates_['screened']}", flush=True)
 
     if not args.no_cv:
         scorer = make_event_scorer()
