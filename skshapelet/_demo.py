@@ -13,7 +13,8 @@ from sklearn.model_selection import KFold
 
 from ._detector import WeakShapeletEventDetector
 
-__all__ = ["cross_validate_events", "run_demo", "THESIS_BEST", "DEFAULT"]
+__all__ = ["cross_validate_events", "run_demo", "shapelet_origins",
+           "THESIS_BEST", "DEFAULT"]
 
 #: Thesis Table 4.2: euclidean distance with a fixed delta of 0.2.
 THESIS_BEST = {"metric": "euclidean", "threshold": 0.2}
@@ -76,6 +77,55 @@ def _report(title, y, y_pred, fit_times, out):
     return report
 
 
+def shapelet_origins(detector, X, y):
+    """Where each learned shapelet was cut, against the true events (issue 4).
+
+    For every shapelet: its channels and length, the source episode and time
+    (centre of the source window), and the nearest event of that episode, timed
+    (``y``) or unlabelled (``X[i].attrs["unlabelled_events"]`` of the
+    simulator, e.g. push_end), with the time difference.
+
+    Parameters
+    ----------
+    detector : fitted WeakShapeletEventDetector
+    X : list of DataFrame
+        The training episodes the detector was fitted on.
+    y : list of list of (str, float)
+        Their timed events.
+
+    Returns
+    -------
+    origins : pandas.DataFrame
+        One row per label, indexed by label.
+
+    Examples
+    --------
+    >>> from skshapelet import WeakShapeletEventDetector
+    >>> from skshapelet.datasets import make_wiping_episodes
+    >>> X, y = make_wiping_episodes(60, raw=False, random_state=0)
+    >>> det = WeakShapeletEventDetector(random_state=0).fit(X, y)
+    >>> origins = shapelet_origins(det, X, y)
+    >>> origins.loc["wipe_start", "nearest_event"]
+    'wipe_start'
+    """
+    import pandas as pd
+
+    rows = {}
+    for lab, s in detector.shapelets_.items():
+        i = s.source_episode
+        attrs = getattr(X[i], "attrs", {}) or {}
+        events = [(str(e[0]), float(e[1])) for e in y[i]]
+        events += [(str(e[0]), float(e[1]))
+                   for e in attrs.get("unlabelled_events", [])]
+        near = min(events, key=lambda e: abs(e[1] - s.source_time),
+                   default=(None, float("nan")))
+        rows[lab] = {"channels": " ".join(s.channels), "length": s.length,
+                     "source_episode": i, "source_time": s.source_time,
+                     "nearest_event": near[0],
+                     "offset_s": s.source_time - near[1]}
+    return pd.DataFrame.from_dict(rows, orient="index").rename_axis("label")
+
+
 def run_demo(*, n_episodes=520, n_splits=10, raw_pipeline=True, plots=None,
              n_jobs=None, random_state=0, out=None):
     """Run the main job on the embedded simulated wiping data.
@@ -102,6 +152,8 @@ def run_demo(*, n_episodes=520, n_splits=10, raw_pipeline=True, plots=None,
     Returns
     -------
     reports : dict of str to EventReport
+        Also ``"origins"``: :func:`shapelet_origins` of the default
+        configuration fitted on all episodes.
     """
     from .datasets import make_wiping_episodes
 
@@ -122,6 +174,11 @@ def run_demo(*, n_episodes=520, n_splits=10, raw_pipeline=True, plots=None,
                                               n_jobs=n_jobs)
         reports[title] = _report(f"{n_splits}-fold CV, {title}", y, y_pred,
                                  times, out)
+    det = WeakShapeletEventDetector(random_state=random_state).fit(X, y)
+    origins = shapelet_origins(det, X, y)
+    print("\n== where the default configuration's shapelets come from (fit on "
+          "all episodes): the nearest true event of the source episode", file=out)
+    print(origins.to_string(float_format=lambda v: f"{v:.2f}"), file=out)
     if raw_pipeline:
         from sklearn.pipeline import make_pipeline
 
@@ -159,10 +216,10 @@ def run_demo(*, n_episodes=520, n_splits=10, raw_pipeline=True, plots=None,
         f1_raw = reports[title].iloc[-1]["F1"]
         print(f"\nmacro F1: raw pipeline {f1_raw:.3f} vs task-frame data "
               f"{f1_task:.3f} (difference {f1_raw - f1_task:+.3f})", file=out)
+    reports["origins"] = origins
     if plots:
         from .plotting import save_demo_plots
 
-        det = WeakShapeletEventDetector(random_state=random_state).fit(X, y)
         paths = save_demo_plots(det, X, y, plots)
         print(f"\nsaved {len(paths)} figures to {plots}", file=out)
     return reports
