@@ -193,8 +193,11 @@ def _candidate_row(episodes, group, k, p, sigma_min, metric):
     return bmd_block(episodes, plan, group.length, p, sigma_min)[0][0]
 
 
-#: Candidates whose scores are computed at once (bounds the temporaries).
+#: Candidates whose scores are computed at once (bounds the temporaries) ...
 SELECT_CHUNK = 2048
+#: ... and at most this many (candidate, episode) pairs per chunk, so that the
+#: temporaries of the sort-based scoring stay small with many episodes.
+SELECT_CHUNK_PAIRS = 2**21
 
 
 def _decide(idx, delta, ig, q, rows, y, threshold):
@@ -262,8 +265,9 @@ class _Scores:
                      for _ in range(n_labels)]
 
     def add(self, start, rows):
-        for a in range(0, len(rows), SELECT_CHUNK):
-            block = rows[a:a + SELECT_CHUNK]
+        step = max(16, min(SELECT_CHUNK, SELECT_CHUNK_PAIRS // max(1, rows.shape[1])))
+        for a in range(0, len(rows), step):
+            block = rows[a:a + step]
             d = np.asarray(block, dtype=np.float64)
             sl = slice(start + a, start + a + len(d))
             # Alg. 4, last line: the labels a centre can explain are those of

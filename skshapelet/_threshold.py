@@ -26,6 +26,7 @@ __all__ = [
     "kde_threshold",
     "scott_bandwidth",
     "gain_table",
+    "split_gains",
     "separation_quality_many",
     "label_scores",
     "KDE_DEGENERATE_STD",
@@ -227,12 +228,20 @@ def max_ig_thresholds(d, y, splits=None):
             np.where(none, 0.0, q))
 
 
+#: Largest gain table (entries) that :func:`gain_table` builds; above it the
+#: gains are computed from the counts when needed (same values). The table has
+#: ``(n_pos + 1) * (n + 1)`` entries, which grows with the square of the data.
+GAIN_TABLE_MAX = 2**22
+
+
 def gain_table(n_pos, n):
     """Information gain of every split of ``n`` items with ``n_pos`` positives.
 
     ``table[a, b]`` is the (rounded) gain of a split whose left side holds
     ``b`` items of which ``a`` are positive, as :func:`information_gain`
-    computes it; impossible entries (``a > b``) are 0.
+    computes it; impossible entries (``a > b``) are 0. Returns None when the
+    table would have more than :data:`GAIN_TABLE_MAX` entries: callers then
+    compute the gains they need with :func:`split_gains`.
 
     Examples
     --------
@@ -241,11 +250,32 @@ def gain_table(n_pos, n):
     >>> float(t[2, 2]), float(t[1, 2])
     (1.0, 0.0)
     """
+    if (n_pos + 1) * (n + 1) > GAIN_TABLE_MAX:
+        return None
     a = np.arange(n_pos + 1)[:, None]
     b = np.arange(n + 1)[None, :]
     ok = (a <= b) & (n_pos - a <= n - b)
     table = _gain(np.where(ok, a, 0), np.where(ok, b, 0), n_pos, n)
     return np.where(ok, table, 0.0)
+
+
+def split_gains(table, n_left_pos, n_left, n_pos, n):
+    """Gains of splits given by their counts.
+
+    Looked up in ``table`` if there is one (see :func:`gain_table`), computed
+    otherwise (the same values).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> a, b = np.array([2, 1]), np.array([2, 2])
+    >>> np.array_equal(split_gains(gain_table(2, 4), a, b, 2, 4),
+    ...                split_gains(None, a, b, 2, 4))
+    True
+    """
+    if table is not None:
+        return table[n_left_pos, n_left]
+    return _gain(n_left_pos, n_left, n_pos, n)
 
 
 def separation_quality_many(d, labels):
@@ -313,7 +343,7 @@ def label_scores(d, labels, threshold, tables=None):
         n_left_pos = (left.astype(np.float64) @ labels.T.astype(np.float64)
                       ).round().astype(np.intp)
         for j, table in enumerate(tables):
-            ig[j] = table[n_left_pos[:, j], n_left]
+            ig[j] = split_gains(table, n_left_pos[:, j], n_left, int(n_pos[j]), n)
         delta[:] = float(threshold)
         return delta, ig, q
     if n < 2:
@@ -323,7 +353,8 @@ def label_scores(d, labels, threshold, tables=None):
     cum = np.zeros((k, n + 1), dtype=np.intp)
     for j, table in enumerate(tables):
         np.cumsum(labels[j][order], axis=1, out=cum[:, 1:])
-        gains = table[np.take_along_axis(cum, n_left, axis=1), n_left]
+        gains = split_gains(table, np.take_along_axis(cum, n_left, axis=1),
+                            n_left, int(n_pos[j]), n)
         best = np.argmax(gains, axis=1)
         ig[j] = gains[rows, best]
         delta[j] = mids[rows, best]

@@ -298,6 +298,29 @@ def test_max_ig_matches_alg2_loop(seed):
     np.testing.assert_array_equal(ig, ig2)
 
 
+@pytest.mark.parametrize("threshold", ["max_ig", 0.4])
+def test_label_scores_without_gain_tables(threshold, monkeypatch):
+    """Above GAIN_TABLE_MAX the gains are computed from the counts: same result."""
+    import skshapelet._threshold as thr
+
+    rng = np.random.RandomState(3)
+    n = 60
+    d = np.round(rng.rand(40, n), 2)  # ties
+    labels = rng.rand(3, n) < np.array([[0.1], [0.5], [0.9]])
+    with_tables = thr.label_scores(d, labels, threshold)
+    monkeypatch.setattr(thr, "GAIN_TABLE_MAX", 10)
+    assert thr.gain_table(5, n) is None
+    without = thr.label_scores(d, labels, threshold)
+    for a, b in zip(with_tables, without):
+        np.testing.assert_array_equal(a, b)
+    for k in range(len(d)):  # and both are Alg. 2 / the fixed split
+        if threshold == "max_ig":
+            nd, nig, nq = naive.max_ig_threshold(d[k], labels[1])
+        else:
+            nd, nig, nq = naive.fixed_threshold(d[k], labels[1], threshold)
+        assert without[1][1, k] == pytest.approx(nig, abs=1e-12)
+
+
 def test_scott_bandwidth_and_log_density_match_scipy():
     rng = np.random.RandomState(0)
     for n in (2, 5, 50, 400):
