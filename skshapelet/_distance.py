@@ -257,15 +257,55 @@ class BmdPlan:
         self.base = [b.astype(dtype) for b in base]
 
 
+def _prepared_windows(raw, p, sigma_min, metric, dtype):
+    """n_p-normalised windows of one channel, ready for :func:`_channel_tile`.
+
+    The arithmetic of :func:`~skshapelet._normalize.np_normalize` on rows
+    that are already contiguous (no transposed copies), followed for the
+    euclidean and angular metrics by the window side of :func:`_augment`,
+    written straight into one ``dtype`` array: ``[w, |w|^2, 1]`` or
+    ``[w, z, 1]``, where a normalised window has ``|w|^2 = z = 1`` unless it is
+    the zero vector. Learning only; detection uses ``np_normalize`` itself.
+
+    Returns
+    -------
+    windows : ndarray of shape (n, length) (manhattan, float64) or
+        (n, length + 2) (``dtype``)
+    active : ndarray of bool of shape (n,)
+        Windows that are not the zero vector.
+    """
+    raw = np.asarray(raw, dtype=np.float64)
+    length = raw.shape[1]
+    centred = raw - raw.mean(axis=1, keepdims=True)
+    sumsq = np.einsum("ij,ij->i", centred, centred)
+    std = np.sqrt(sumsq / length)
+    norm = np.sqrt(sumsq) if p == 2 else (
+        np.abs(centred).sum(axis=1) if p == 1
+        else (np.abs(centred) ** p).sum(axis=1) ** (1.0 / p))
+    active = (std >= sigma_min) & (norm > 0)
+    scale = np.divide(1.0, norm, out=np.zeros_like(norm), where=active)
+    if metric == "manhattan":
+        centred *= scale[:, None]
+        return centred, active
+    if p != 2:  # unit-norm rows only for n2: keep the general augmentation
+        return _augment(centred * scale[:, None], metric, True, dtype), active
+    out = np.empty((raw.shape[0], length + 2), dtype=dtype)
+    np.multiply(centred, scale[:, None], out=out[:, :length], casting="unsafe")
+    out[:, length] = active
+    out[:, length + 1] = 1.0
+    return out, active
+
+
 def _channel_tile(plan, x, windows):
     """Per-channel distances of the distinct shapelet channels to some windows.
 
-    Returns an array ``(n_distinct, n_windows)``.
+    ``windows`` come from :func:`_prepared_windows`. Returns an array
+    ``(n_distinct, n_windows)``.
     """
     stack = plan.stacks[x]
     if plan.metric == "manhattan":
         return cdist(stack, windows, "cityblock").astype(plan.dtype)
-    out = stack @ _augment(windows, plan.metric, True, plan.dtype).T
+    out = stack @ windows.T
     if plan.metric == "euclidean":
         np.maximum(out, 0.0, out=out)
         np.sqrt(out, out=out)
@@ -322,8 +362,8 @@ def _bmd_chunk(episodes, plan, length, p, sigma_min, outs):
     pattern = np.zeros(int(n_win.sum()), dtype=np.int64)
     for bit, x in enumerate(plan.channels):
         raw = np.concatenate([sliding_window_view(v[:, x], length) for v in episodes])
-        wins[x] = np_normalize(raw, p, sigma_min[x])
-        active[x] = np.any(wins[x] != 0, axis=1)
+        wins[x], active[x] = _prepared_windows(raw, p, sigma_min[x], plan.metric,
+                                               plan.dtype)
         pattern |= active[x].astype(np.int64) << bit
     # windows with none of a group's channels non-zero: the constant base
     for g, o in enumerate(outs):
