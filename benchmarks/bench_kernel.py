@@ -12,9 +12,17 @@ Reference, measured in the same run: the plain matrix product of all
 normalised windows ``(n_windows, 33)`` with the stacked shapelet channels
 ``(33, sum_g n_shapelets_g * n_dims_g)``, in float32 and float64, i.e. the dot
 products a per-channel matrix-product kernel needs before any post-processing.
-``gemm_fraction`` = kernel pairs/s / GEMM pairs/s. ``stumpy.mass`` per
-(shapelet channel, episode) pair is compared when stumpy is installed (aeon's
-shapelet distance likewise); otherwise they are reported as skipped.
+``gemm_fraction`` = kernel pairs/s / GEMM pairs/s.
+
+Peers, when installed (otherwise reported as skipped), on (window, one-channel
+query) pairs, i.e. beside skshapelet's ``channel_pairs_per_s`` (pairs times the
+shapelets' mean number of channels): ``stumpy.mass`` (z-normalised distance
+profile of one query over one episode, FFT based) and aeon's best-match distance
+of ``RandomShapeletTransform`` (``_online_shapelet_distance``, numba, z-normalised
+euclidean with early abandoning; a private function of aeon 1.x, timed after a
+warm-up call so that numba's compilation is excluded), each over the 468 episodes'
+first channel for 20 queries. Both need their own environment here: see
+``benchmarks/README.md`` (aeon pins pandas < 3.1).
 
 Run ``python benchmarks/bench_kernel.py [--repeats N] [--centres K]``; it prints
 the table and writes ``benchmarks/results/bench_kernel.json``.
@@ -108,8 +116,10 @@ def main():
                     "seconds": round(t, 3), "gflops": round(flops / t / 1e9, 1),
                     "pairs_per_s": pairs / t}
             rate = pairs / t_kernel
+            mean_dims = np.mean([c.shape[2] for _, c in groups for _ in c])
             results[metric] = {
                 "n_windows": n_windows, "n_shapelets": n_shapelets,
+                "channel_pairs_per_s": rate * mean_dims,
                 "kernel_seconds": round(t_kernel, 3), "pairs_per_s": rate,
                 "gemm": gemm,
                 "gemm_fraction_f32": round(rate / gemm["float32"]["pairs_per_s"], 3),
@@ -129,15 +139,57 @@ def main():
         if importlib.util.find_spec(peer) is None:
             results[peer] = "skipped: not installed"
             print(f"{peer}: not installed, skipped")
+    series = [np.ascontiguousarray(v[:, 0]) for v in episodes]
+    rng = np.random.RandomState(1)
+    queries = []
+    while len(queries) < 20:
+        v = series[rng.randint(len(series))]
+        s = rng.randint(0, len(v) - LENGTH + 1)
+        q = v[s:s + LENGTH]
+        if q.std() > SIGMA[0]:
+            queries.append(((q - q.mean()) / q.std(), s))
+    peer_pairs = len(queries) * n_windows
     if importlib.util.find_spec("stumpy") is not None:
         import stumpy
 
-        v = episodes[0][:, 0]
-        q = np.ascontiguousarray(episodes[1][:LENGTH, 0])
-        t = timed(lambda: stumpy.mass(q, v), max(3, args.repeats))
-        results["stumpy"] = {"mass_seconds_per_pair": t,
-                             "pairs_per_s": (len(v) - LENGTH + 1) / t}
-        print(f"stumpy.mass: {(len(v) - LENGTH + 1) / t / 1e6:.2f} M pairs/s")
+        stumpy.mass(queries[0][0], series[0])  # warm-up (numba compilation)
+
+        def run_stumpy():
+            for q, _ in queries:
+                for v in series:
+                    stumpy.mass(q, v)
+
+        t = timed(run_stumpy, args.repeats)
+        results["stumpy"] = {"seconds": round(t, 3), "pairs_per_s": peer_pairs / t,
+                             "version": stumpy.__version__}
+        print(f"stumpy.mass: {peer_pairs / t / 1e6:.2f} M pairs/s ({t:.2f} s)")
+    if importlib.util.find_spec("aeon") is not None:
+        import aeon
+        from aeon.transformations.collection.shapelet_based._shapelet_transform import (
+            _online_shapelet_distance,
+        )
+
+        prepared = [(q, np.argsort(-np.abs(q), kind="mergesort").astype(np.int32), s)
+                    for q, s in queries]
+        _online_shapelet_distance(series[0], *prepared[0][:2], 0, LENGTH)  # warm-up
+
+        def run_aeon():
+            for q, order, s in prepared:
+                for v in series:
+                    _online_shapelet_distance(v, q, order, min(s, len(v) - LENGTH),
+                                              LENGTH)
+
+        t = timed(run_aeon, args.repeats)
+        results["aeon"] = {"seconds": round(t, 3), "pairs_per_s": peer_pairs / t,
+                           "version": aeon.__version__}
+        print(f"aeon _online_shapelet_distance: {peer_pairs / t / 1e6:.2f} M pairs/s "
+              f"({t:.2f} s)")
+    for peer in ("stumpy", "aeon"):
+        if isinstance(results.get(peer), dict):
+            for metric in ("euclidean", "angular", "manhattan"):
+                results[peer][f"skshapelet_{metric}_speedup"] = round(
+                    results[metric]["channel_pairs_per_s"]
+                    / results[peer]["pairs_per_s"], 1)
     results["meta"] = {
         "skshapelet": skshapelet.__version__, "numpy": np.__version__,
         "python": platform.python_version(), "cpus": os.cpu_count(),
