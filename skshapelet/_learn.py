@@ -399,11 +399,32 @@ def _screen(episodes, cand_groups, membership, sources, p, sigma_min, metric,
                 scores.add)
     possible = scores.possible | membership[:, sources]
     keep = np.zeros(len(sources), dtype=bool)
-    for j in range(membership.shape[0]):
-        idx = np.flatnonzero(possible[j])
-        ig, q = scores.scores[1, j, idx], scores.scores[2, j, idx]
-        keep[idx[np.lexsort((idx, -q, -ig))[:top_k]]] = True
+    for ranking in screen_rankings(scores.scores, possible):
+        keep[ranking[:top_k]] = True
     return np.flatnonzero(keep)
+
+
+def screen_rankings(scores, possible):
+    """Per label, the centres that can explain it, best first.
+
+    ``scores`` is ``(3, n_labels, n_centres)`` (delta, gain, quality); the
+    order is by gain, then quality, then index (Alg. 1's preference).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> scores = np.zeros((3, 1, 4))
+    >>> scores[1, 0] = [0.2, 0.5, 0.5, 0.9]
+    >>> scores[2, 0] = [0.0, 0.1, 0.3, 0.0]
+    >>> screen_rankings(scores, np.array([[True, True, True, False]]))[0]
+    array([2, 1, 0])
+    """
+    rankings = []
+    for j in range(possible.shape[0]):
+        idx = np.flatnonzero(possible[j])
+        ig, q = scores[1, j, idx], scores[2, j, idx]
+        rankings.append(idx[np.lexsort((idx, -q, -ig))])
+    return rankings
 
 
 def learn_shapelets(
