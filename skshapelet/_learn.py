@@ -6,16 +6,21 @@ parameters and calls :func:`learn_shapelets` on clean arrays.
 Work is organised so that the expensive parts are matrix products:
 
 1. candidates (Alg. 4 steps 1-2) and their clustering (Alg. 5) run per
-   (length, channel subset) group, in parallel over groups;
-2. best match distances of every cluster centre of one length to every
+   (length, channel subset) group, in parallel over groups; with many
+   episodes the candidates come from a label-stratified sample of them
+   (``max_sources``, not in the thesis);
+2. optionally (``screen_size``, not in the thesis) every centre is first
+   scored on a stratified sample of the episodes and only the best
+   ``screen_top_k`` per label go on to step 3;
+3. best match distances of every cluster centre of one length to every
    episode are computed per channel as one matrix product of all normalised
    windows of a block of episodes with all centres using that channel
    (parallel over episode blocks, memory bounded by the block size);
-3. thresholds and information gains are vectorised over candidates; the KDE
+4. thresholds and information gains are vectorised over candidates; the KDE
    method evaluates candidates in decreasing order of their best achievable
    gain (the max-IG gain bounds any threshold's gain) and stops once no
    remaining candidate can win, which gives exactly the result of Alg. 1's
-   exhaustive loop.
+   exhaustive loop over the centres of step 3.
 """
 
 from __future__ import annotations
