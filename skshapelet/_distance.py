@@ -28,7 +28,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial.distance import cdist
 
-from ._normalize import np_normalize
+from ._normalize import centred_scale, np_normalize
 
 __all__ = [
     "METRICS",
@@ -148,11 +148,16 @@ def normalized_channel_windows(episodes, channel, length, p, sigma_min):
     -------
     windows : ndarray of shape (sum_i (n_samples_i - length + 1), length)
     """
+    return np_normalize(_raw_channel_windows(episodes, channel, length), p,
+                        sigma_min)
+
+
+def _raw_channel_windows(episodes, channel, length):
+    """All windows of one channel of every episode, stacked ``(n, length)``."""
     from numpy.lib.stride_tricks import sliding_window_view
 
     parts = [sliding_window_view(v[:, channel], length) for v in episodes]
-    raw = np.concatenate(parts, axis=0) if len(parts) > 1 else parts[0]
-    return np_normalize(raw, p, sigma_min)
+    return np.concatenate(parts, axis=0) if len(parts) > 1 else parts[0]
 
 
 def _zero_window_distance(stack, metric):
@@ -260,8 +265,9 @@ class BmdPlan:
 def _prepared_windows(raw, p, sigma_min, metric, dtype):
     """n_p-normalised windows of one channel, ready for :func:`_channel_tile`.
 
-    The arithmetic of :func:`~skshapelet._normalize.np_normalize` on rows
-    that are already contiguous (no transposed copies), followed for the
+    The arithmetic of :func:`~skshapelet._normalize.np_normalize`
+    (:func:`~skshapelet._normalize.centred_scale`) on rows that are already
+    contiguous (no transposed copies), followed for the
     euclidean and angular metrics by the window side of :func:`_augment`,
     written straight into one ``dtype`` array: ``[w, |w|^2, 1]`` or
     ``[w, z, 1]``, where a normalised window has ``|w|^2 = z = 1`` unless it is
@@ -276,14 +282,7 @@ def _prepared_windows(raw, p, sigma_min, metric, dtype):
     """
     raw = np.asarray(raw, dtype=np.float64)
     length = raw.shape[1]
-    centred = raw - raw.mean(axis=1, keepdims=True)
-    sumsq = np.einsum("ij,ij->i", centred, centred)
-    std = np.sqrt(sumsq / length)
-    norm = np.sqrt(sumsq) if p == 2 else (
-        np.abs(centred).sum(axis=1) if p == 1
-        else (np.abs(centred) ** p).sum(axis=1) ** (1.0 / p))
-    active = (std >= sigma_min) & (norm > 0)
-    scale = np.divide(1.0, norm, out=np.zeros_like(norm), where=active)
+    centred, scale, active = centred_scale(raw, p, sigma_min)
     if metric == "manhattan":
         centred *= scale[:, None]
         return centred, active
@@ -354,16 +353,14 @@ def bmd_block(episodes, plan, length, p, sigma_min):
 
 
 def _bmd_chunk(episodes, plan, length, p, sigma_min, outs):
-    from numpy.lib.stride_tricks import sliding_window_view
-
     n_win = np.array([len(v) - length + 1 for v in episodes])
     ep_of = np.repeat(np.arange(len(episodes)), n_win)
     wins, active = {}, {}
     pattern = np.zeros(int(n_win.sum()), dtype=np.int64)
     for bit, x in enumerate(plan.channels):
-        raw = np.concatenate([sliding_window_view(v[:, x], length) for v in episodes])
-        wins[x], active[x] = _prepared_windows(raw, p, sigma_min[x], plan.metric,
-                                               plan.dtype)
+        wins[x], active[x] = _prepared_windows(
+            _raw_channel_windows(episodes, x, length), p, sigma_min[x],
+            plan.metric, plan.dtype)
         pattern |= active[x].astype(np.int64) << bit
     # windows with none of a group's channels non-zero: the constant base
     for g, o in enumerate(outs):

@@ -79,6 +79,11 @@ class Candidates:
     n_extrema: int
     n_nonzero: int
 
+    def keep_only(self, idx):
+        """Keep the centres ``idx`` (indices or a boolean mask), in place."""
+        self.values, self.episodes, self.starts = (
+            self.values[idx], self.episodes[idx], self.starts[idx])
+
 
 @dataclass
 class _LengthCandidates:
@@ -88,7 +93,7 @@ class _LengthCandidates:
     starts: np.ndarray  # (n,) window start
     values: np.ndarray  # (n, length, n_channels) normalised windows
     found_by: np.ndarray  # (n, n_channels) bool: extremum of that channel
-    n_windows: int
+    n_windows: int  # windows of this length in the episodes given
 
 
 def _length_candidates(episodes, extrema, length, p, sigma_min):
@@ -128,10 +133,6 @@ def _chunks(n_items, n_chunks):
     n_chunks = max(1, min(n_chunks, n_items))
     edges = np.linspace(0, n_items, n_chunks + 1).round().astype(int)
     return [(int(a), int(b)) for a, b in zip(edges[:-1], edges[1:]) if b > a]
-
-
-def _bmd_task(episodes, plan, length, p, sigma_min):
-    return bmd_block(episodes, plan, length, p, sigma_min)
 
 
 #: Centres whose best match distances are computed together (one plan); their
@@ -178,7 +179,7 @@ def _stream_bmd(episodes, cand_groups, p, sigma_min, metric, n_jobs, verbose,
                             for g in unit], metric, np.float32)
             length = cand_groups[unit[0]].length
             for a, b in chunks:
-                yield delayed(_bmd_task)(episodes[a:b], plan, length, p, sigma_min)
+                yield delayed(bmd_block)(episodes[a:b], plan, length, p, sigma_min)
 
     results = Parallel(n_jobs=n_jobs, verbose=verbose, return_as="generator")(
         tasks())
@@ -233,9 +234,18 @@ def _select(bmd, possible, y, threshold):
     if idx.size == 0:
         return None
     d = np.asarray(bmd[idx], dtype=np.float64)
-    method = "max_ig" if threshold in ("max_ig", "kde") else float(threshold)
-    delta, ig, q = (a[0] for a in label_scores(d, np.asarray(y, bool)[None], method))
+    delta, ig, q = (a[0] for a in label_scores(d, np.asarray(y, bool)[None],
+                                               _scoring_method(threshold)))
     return _decide(idx, delta, ig, q, lambda rows: bmd[rows], y, threshold)
+
+
+def _scoring_method(threshold):
+    """The gains candidates are scored with.
+
+    Alg. 2's for the KDE method too (they bound any threshold's gain), the
+    fixed split for a float.
+    """
+    return "max_ig" if threshold in ("max_ig", "kde") else float(threshold)
 
 
 #: KDE method: best match distances kept per label for the candidates with
@@ -257,8 +267,7 @@ class _Scores:
         self.membership = membership
         self.radius = cluster_radius
         self.threshold = threshold
-        self.method = ("max_ig" if threshold in ("max_ig", "kde")
-                       else float(threshold))
+        self.method = _scoring_method(threshold)
         n_labels, n_ep = membership.shape
         self.tables = [gain_table(int(m.sum()), n_ep) for m in membership]
         self.possible = np.zeros((n_labels, n_candidates), dtype=bool)
@@ -398,8 +407,9 @@ def _screen(episodes, cand_groups, membership, sources, p, sigma_min, metric,
     Returns the kept global candidate indices, sorted.
     """
     sub = [episodes[i] for i in sample]
-    method = "max_ig" if threshold == "kde" else threshold
-    scores = _Scores(len(sources), membership[:, sample], cluster_radius, method)
+    # scored like the final pass, without keeping rows for KDE evaluations
+    scores = _Scores(len(sources), membership[:, sample], cluster_radius,
+                     _scoring_method(threshold))
     _stream_bmd(sub, cand_groups, p, sigma_min, metric, n_jobs, verbose,
                 scores.add)
     possible = scores.possible | membership[:, sources]
@@ -517,7 +527,6 @@ def _learn(episodes, label_sets, labels, lengths, subsets, p, sigma_min, metric,
     for length in lengths:
         lc = _length_candidates(src_episodes, extrema, length, p, sigma_min)
         lc.episodes = src[lc.episodes]
-        lc.n_windows = n_windows[length]
         groups = []
         for subset in subsets:
             chans = list(subset)
@@ -527,7 +536,7 @@ def _learn(episodes, label_sets, labels, lengths, subsets, p, sigma_min, metric,
             groups.append(Candidates(
                 length, tuple(subset), values[nonzero],
                 lc.episodes[mask][nonzero], lc.starts[mask][nonzero],
-                lc.n_windows, int(mask.sum()), int(nonzero.sum())))
+                n_windows[length], int(mask.sum()), int(nonzero.sum())))
         del lc
         # cluster one length at a time: only its candidates are held at once
         keeps = parallel(
@@ -535,8 +544,7 @@ def _learn(episodes, label_sets, labels, lengths, subsets, p, sigma_min, metric,
             for c in groups
         )
         for c, keep in zip(groups, keeps):
-            c.values, c.episodes, c.starts = (c.values[keep], c.episodes[keep],
-                                              c.starts[keep])
+            c.keep_only(keep)
         cand_groups += groups
     n_clusters = int(sum(len(c.values) for c in cand_groups))
     if screen_size is not None and len(episodes) > screen_size and n_clusters:
@@ -547,9 +555,7 @@ def _learn(episodes, label_sets, labels, lengths, subsets, p, sigma_min, metric,
                        n_jobs, verbose)
         offsets = np.cumsum([0] + [len(c.values) for c in cand_groups])
         for c, a, b in zip(cand_groups, offsets[:-1], offsets[1:]):
-            mine = kept[(kept >= a) & (kept < b)] - a
-            c.values, c.episodes, c.starts = (c.values[mine], c.episodes[mine],
-                                              c.starts[mine])
+            c.keep_only(kept[(kept >= a) & (kept < b)] - a)
     owner = np.concatenate([np.full(len(c.values), g)
                             for g, c in enumerate(cand_groups)]).astype(np.intp)
     local = np.concatenate([np.arange(len(c.values)) for c in cand_groups]

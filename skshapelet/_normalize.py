@@ -57,10 +57,32 @@ def np_normalize(windows: np.ndarray, p: float, sigma_min) -> np.ndarray:
         w = w[:, :, None]
     # (n_windows, n_channels, length): reduce along the contiguous last axis.
     w = np.ascontiguousarray(np.moveaxis(w, 1, 2))
-    length = w.shape[-1]
+    centred, scale, _ = centred_scale(w, p, sigma_min)
+    out = centred * scale[..., None]
+    out += 0.0  # zero vectors as +0.0, not -0.0
+    out = np.moveaxis(out, 2, 1)
+    return np.ascontiguousarray(out[:, :, 0] if squeeze else out)
+
+
+def centred_scale(w: np.ndarray, p: float, sigma_min):
+    """The parts of Eq. 3.6 along the last axis of ``w`` (2-D or 3-D, float64).
+
+    Returns the centred windows ``w - mean(w)``, the factor ``1 / ||.||_p`` that
+    normalises them (0 for a window that becomes the zero vector) and the mask
+    of the windows that do not (standard deviation at least ``sigma_min`` of
+    their channel, the last-but-one axis of a 3-D ``w``, and a non-zero norm).
+    :func:`np_normalize` and the learning kernels share this arithmetic.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> centred, scale, keep = centred_scale(np.array([[1.0, 2.0, 3.0]]), 2, 0.2)
+    >>> centred, np.round(scale, 4), keep
+    (array([[-1.,  0.,  1.]]), array([0.7071]), array([ True]))
+    """
     centred = w - w.mean(axis=-1, keepdims=True)
-    sumsq = np.einsum("ijk,ijk->ij", centred, centred)
-    std = np.sqrt(sumsq / length)
+    sumsq = np.einsum("ijk,ijk->ij" if w.ndim == 3 else "ij,ij->i", centred, centred)
+    std = np.sqrt(sumsq / w.shape[-1])
     if p == 2:
         norm = np.sqrt(sumsq)
     elif p == 1:
@@ -70,10 +92,7 @@ def np_normalize(windows: np.ndarray, p: float, sigma_min) -> np.ndarray:
     sigma = np.broadcast_to(np.asarray(sigma_min, dtype=np.float64), std.shape[-1:])
     keep = (std >= sigma) & (norm > 0)
     scale = np.divide(1.0, norm, out=np.zeros_like(norm), where=keep)
-    out = centred * scale[..., None]
-    out += 0.0  # zero vectors as +0.0, not -0.0
-    out = np.moveaxis(out, 2, 1)
-    return np.ascontiguousarray(out[:, :, 0] if squeeze else out)
+    return centred, scale, keep
 
 
 def window_view(values: np.ndarray, length: int) -> np.ndarray:
