@@ -19,14 +19,10 @@ prints the table and writes ``benchmarks/results/bench_fit.json``.
 """
 
 import argparse
-import json
-import os
-import platform
-import statistics
 import time
-from pathlib import Path
 
 import numpy as np
+from _common import machine_meta, timed, write_results
 from sklearn.model_selection import KFold, cross_validate
 
 import skshapelet
@@ -36,15 +32,6 @@ from skshapelet.metrics import make_event_scorer
 
 METRICS = ("euclidean", "manhattan", "angular")
 THRESHOLDS = ("kde", "max_ig", 0.2)
-
-
-def timed(func, repeats):
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        out = func()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times), times, out
 
 
 def main():
@@ -106,17 +93,11 @@ def main():
                   f"{elapsed:.1f} s, macro F1 {np.mean(res['test_score']):.3f}",
                   flush=True)
 
-    results["meta"] = {
-        "skshapelet": skshapelet.__version__, "numpy": np.__version__,
-        "python": platform.python_version(), "cpus": os.cpu_count(),
-        "detector_n_jobs": args.n_jobs, "repeats": args.repeats,
-        "load_average": os.getloadavg(),
-        "data": "make_wiping_episodes(520, raw=False, random_state=0), fit on [:468]",
-    }
-    out = Path(__file__).parent / "results" / "bench_fit.json"
-    out.parent.mkdir(exist_ok=True)
-    out.write_text(json.dumps(results, indent=2) + "\n")
-    print(f"wrote {out}")
+    results["meta"] = machine_meta(
+        skshapelet=skshapelet.__version__, numpy=np.__version__,
+        detector_n_jobs=args.n_jobs, repeats=args.repeats,
+        data="make_wiping_episodes(520, raw=False, random_state=0), fit on [:468]")
+    write_results("bench_fit.json", results)
 
 
 if __name__ == "__main__":

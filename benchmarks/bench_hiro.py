@@ -33,7 +33,6 @@ Data: HIRO snap assembly data, AIST / HongminWu/HIRO_SA_DATA. Open Database Lice
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import platform
 import sys
@@ -41,6 +40,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from _common import git_state, write_results
 from sklearn.metrics import f1_score
 from sklearn.model_selection import GroupKFold
 from sklearn.preprocessing import MultiLabelBinarizer
@@ -157,23 +157,6 @@ def bag_scores(y, bags, labels):
     return float(macro), {lab: float(v) for lab, v in zip(labels, per_label)}
 
 
-def git_state():
-    """The repository's commit and whether the working tree had local changes."""
-    import subprocess
-
-    try:
-        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=REPO,
-                                capture_output=True, text=True, check=True
-                                ).stdout.strip()
-        dirty = bool(subprocess.run(["git", "status", "--porcelain",
-                                     "--untracked-files=no"], cwd=REPO,
-                                    capture_output=True, text=True, check=True
-                                    ).stdout.strip())
-    except (OSError, subprocess.CalledProcessError):
-        return None, None
-    return commit, dirty
-
-
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--data", type=Path, default=None,
@@ -269,9 +252,7 @@ def main(argv=None):
     }
     path = args.output or (None if args.trials else RESULTS)
     if path is not None:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps(out, indent=1, ensure_ascii=False) + "\n")
-        print(f"wrote {path}")
+        write_results(path, out, indent=1, ensure_ascii=False)
     return 0
 
 

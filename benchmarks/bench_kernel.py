@@ -30,14 +30,9 @@ the table and writes ``benchmarks/results/bench_kernel.json``.
 
 import argparse
 import importlib.util
-import json
-import os
-import platform
-import statistics
-import time
 from itertools import combinations
-from pathlib import Path
 
+import _common
 import numpy as np
 from threadpoolctl import threadpool_limits
 
@@ -51,12 +46,8 @@ LENGTH = 33
 
 
 def timed(func, repeats):
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        func()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+    """Median seconds of ``repeats`` runs of ``func``."""
+    return _common.timed(func, repeats)[0]
 
 
 def make_groups(episodes, p, n_centres, rng):
@@ -190,15 +181,10 @@ def main():
                 results[peer][f"skshapelet_{metric}_speedup"] = round(
                     results[metric]["channel_pairs_per_s"]
                     / results[peer]["pairs_per_s"], 1)
-    results["meta"] = {
-        "skshapelet": skshapelet.__version__, "numpy": np.__version__,
-        "python": platform.python_version(), "cpus": os.cpu_count(),
-        "repeats": args.repeats, "load_average": os.getloadavg(),
-    }
-    out = Path(__file__).parent / "results" / "bench_kernel.json"
-    out.parent.mkdir(exist_ok=True)
-    out.write_text(json.dumps(results, indent=2) + "\n")
-    print(f"wrote {out}")
+    results["meta"] = _common.machine_meta(
+        skshapelet=skshapelet.__version__, numpy=np.__version__,
+        repeats=args.repeats)
+    _common.write_results("bench_kernel.json", results)
 
 
 if __name__ == "__main__":

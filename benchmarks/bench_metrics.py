@@ -13,14 +13,11 @@ and writes ``benchmarks/results/bench_metrics.json``.
 """
 
 import argparse
-import json
 import os
 import platform
-import statistics
-import time
-from pathlib import Path
 
 import numpy as np
+from _common import timed, write_results
 
 import skshapelet
 from skshapelet._data import check_events
@@ -58,12 +55,8 @@ def make_events(n_episodes=10_000, n_events=20, duration=60.0, seed=0):
 
 
 def median_time(func, repeats):
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        func()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times), times
+    """Median seconds of ``repeats`` runs of ``func`` and all runs."""
+    return timed(func, repeats)[:2]
 
 
 def main():
@@ -131,10 +124,7 @@ def main():
         "cpu_count": os.cpu_count(),
         "load_average_1_5_15min": list(os.getloadavg()),
     }
-    path = Path(__file__).parent / "results" / "bench_metrics.json"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(out, indent=2) + "\n")
-    print(f"wrote {path}")
+    write_results("bench_metrics.json", out)
 
 
 if __name__ == "__main__":

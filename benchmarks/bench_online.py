@@ -23,13 +23,13 @@ processes' load (the load average is recorded).
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import platform
 import time
 from pathlib import Path
 
 import numpy as np
+from _common import write_results
 
 from skshapelet import WeakShapeletEventDetector
 from skshapelet._online import OnlineEventDetector
@@ -176,9 +176,7 @@ def main():
               f"{r['us_per_update_p99']:>15.1f}")
     print(f"single-sample: {single_us / n_labels:.1f} us per label per update vs "
           f"the thesis's {THESIS_MS_PER_LABEL} ms ({thesis_us / single_us:.0f}x)")
-    RESULTS.parent.mkdir(parents=True, exist_ok=True)
-    RESULTS.write_text(json.dumps(report, indent=2) + "\n")
-    print(f"wrote {RESULTS}")
+    write_results(RESULTS, report)
 
 
 if __name__ == "__main__":

@@ -63,17 +63,16 @@ scores of the last fit). It prints the tables and writes
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import platform
 import statistics
-import subprocess
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
 import sklearn
+from _common import git_state, write_results
 from sklearn.metrics import f1_score
 from sklearn.model_selection import GroupKFold, KFold
 from sklearn.preprocessing import MultiLabelBinarizer
@@ -276,18 +275,6 @@ def print_table(title, res, labels):
     print(flush=True)
 
 
-def git_state():
-    try:
-        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=REPO,
-                                capture_output=True, text=True, check=True
-                                ).stdout.strip()
-        dirty = bool(subprocess.run(["git", "status", "--porcelain",
-                                     "--untracked-files=no"], cwd=REPO,
-                                    capture_output=True, text=True, check=True
-                                    ).stdout.strip())
-    except (OSError, subprocess.CalledProcessError):
-        return None, None
-    return commit, dirty
 
 
 def version(module):
@@ -388,9 +375,7 @@ def main(argv=None):
     }
     path = args.output or (None if args.quick else RESULTS)
     if path is not None:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps(results, indent=1, ensure_ascii=False) + "\n")
-        print(f"wrote {path}")
+        write_results(path, results, indent=1, ensure_ascii=False)
     return 0
 
 

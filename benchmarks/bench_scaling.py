@@ -20,12 +20,11 @@ table and writes ``benchmarks/results/bench_scaling.json``.
 
 import argparse
 import json
-import os
-import platform
 import statistics
 import subprocess
 import sys
-from pathlib import Path
+
+from _common import machine_meta, write_results
 
 CHILD = r"""
 import json, resource, sys, time, tracemalloc
@@ -121,12 +120,8 @@ def main():
             print(f"threshold={threshold} n={row['n_episodes']}: exhaustive / default "
                   f"fit time {row['fit_s'] / fast['fit_s']:.2f}x, same shapelet for "
                   f"{same} of {len(row['shapelets'])} labels")
-    results["meta"] = {"python": platform.python_version(), "cpus": os.cpu_count(),
-                       "load_average": os.getloadavg()}
-    out = Path(__file__).parent / "results" / "bench_scaling.json"
-    out.parent.mkdir(exist_ok=True)
-    out.write_text(json.dumps(results, indent=2) + "\n")
-    print(f"wrote {out}")
+    results["meta"] = machine_meta()
+    write_results("bench_scaling.json", results)
 
 
 if __name__ == "__main__":

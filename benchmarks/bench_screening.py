@@ -15,11 +15,9 @@ Run ``python benchmarks/bench_screening.py [--sizes 520,2600] [--screen-size
 """
 
 import argparse
-import json
-import os
-import platform
 import time
-from pathlib import Path
+
+from _common import machine_meta, write_results
 
 import skshapelet._learn as learn
 from skshapelet import WeakShapeletEventDetector
@@ -77,13 +75,8 @@ def main():
             print(f"{key}: worst position {max(pos.values())} of "
                   f"{counts['clusters']} centres; "
                   + ", ".join(f"{k} {v}" for k, v in sorted(pos.items())), flush=True)
-    results["meta"] = {"python": platform.python_version(), "cpus": os.cpu_count(),
-                       "screen_size": args.screen_size,
-                       "load_average": os.getloadavg()}
-    out = Path(__file__).parent / "results" / "bench_screening.json"
-    out.parent.mkdir(exist_ok=True)
-    out.write_text(json.dumps(results, indent=2) + "\n")
-    print(f"wrote {out}")
+    results["meta"] = machine_meta(screen_size=args.screen_size)
+    write_results("bench_screening.json", results)
 
 
 if __name__ == "__main__":
