@@ -7,8 +7,12 @@ so that every centre is scored on all episodes and the fit learns exactly what
 the exhaustive search learns (``tests/test_detector.py`` checks this). The
 screening's ranking of every label (``skshapelet._learn.screen_rankings``) and
 the exhaustive winners (``_Scores.select``) are recorded, and the script prints
-the winner's position in its label's screening ranking. The default
-``screen_top_k`` (256) is safe where every position is below it.
+the winner's position in its label's ranking of each screening round: the
+first round (every centre on a stratified half of the sample) passes on the
+``SCREEN_FIRST_ROUND * screen_top_k`` (1,024) best per label, the second (the
+whole sample) keeps the ``screen_top_k`` (256) best. The defaults are safe
+where every first-round position is below 1,024 and every second-round one
+below 256.
 
 Run ``python benchmarks/bench_screening.py [--sizes 520,2600] [--screen-size
 128]``; it prints the table and writes ``benchmarks/results/bench_screening.json``.
@@ -29,8 +33,8 @@ def winner_positions(X, y, threshold, screen_size):
     rankings, select = learn.screen_rankings, learn._Scores.select
 
     def spy_rankings(scores, possible):
-        captured["rankings"] = rankings(scores, possible)
-        return captured["rankings"]
+        captured.setdefault("rankings", []).append(rankings(scores, possible))
+        return captured["rankings"][-1]
 
     def spy_select(self, row_of):
         best = select(self, row_of)
@@ -49,9 +53,10 @@ def winner_positions(X, y, threshold, screen_size):
     labels = sorted(lab for lab in set().union(*sets)
                     if 0 < sum(lab in s for s in sets) < len(sets))
     out = {}
-    for lab, ranking, k in zip(labels, captured["rankings"], captured["best"]):
-        if k is not None:
-            out[lab] = int(list(ranking).index(k))
+    for r, per_label in enumerate(captured["rankings"]):
+        for lab, ranking, k in zip(labels, per_label, captured["best"]):
+            if k is not None:
+                out.setdefault(f"round{r + 1}", {})[lab] = int(list(ranking).index(k))
     return out, det.n_candidates_
 
 
@@ -69,13 +74,18 @@ def main():
             pos, counts = winner_positions(X[:n_fit], y[:n_fit], threshold,
                                            args.screen_size)
             key = f"n={n_fit} threshold={threshold}"
-            results[key] = {"positions": pos, "worst": max(pos.values()),
+            worst = {r: max(p.values()) for r, p in pos.items()}
+            results[key] = {"positions": pos, "worst": worst,
                             "n_candidates": counts,
                             "seconds": round(time.perf_counter() - start, 1)}
-            print(f"{key}: worst position {max(pos.values())} of "
-                  f"{counts['clusters']} centres; "
-                  + ", ".join(f"{k} {v}" for k, v in sorted(pos.items())), flush=True)
-    results["meta"] = machine_meta(screen_size=args.screen_size)
+            for r, p in pos.items():
+                print(f"{key} {r}: worst position {worst[r]} of "
+                      f"{counts['clusters']} centres; "
+                      + ", ".join(f"{k} {v}" for k, v in sorted(p.items())),
+                      flush=True)
+    results["meta"] = machine_meta(screen_size=args.screen_size,
+                                   first_round=learn.SCREEN_FIRST_ROUND,
+                                   first_min_per_class=learn.SCREEN_FIRST_MIN_PER_CLASS)
     write_results("bench_screening.json", results)
 
 

@@ -128,6 +128,30 @@ def _cluster_group(values, radius, metric, seed):
     return np.arange(len(values))
 
 
+def _length_groups(episodes, extrema, sources, length, subsets, seeds, p,
+                   sigma_min, metric, cluster_radius, n_windows):
+    """Alg. 4 for one length and some channel subsets: the cluster centres.
+
+    Candidates at the extrema (step 1), without the zero vector (step 2),
+    clustered by Alg. 5 with one seed per subset (step 3). ``episodes`` are the
+    source episodes, ``sources`` their indices among all episodes.
+    """
+    lc = _length_candidates(episodes, extrema, length, p, sigma_min)
+    groups = []
+    for subset, seed in zip(subsets, seeds):
+        chans = list(subset)
+        mask = lc.found_by[:, chans].any(axis=1)
+        values = lc.values[mask][:, :, chans]
+        nonzero = np.any(values != 0, axis=(1, 2))
+        c = Candidates(length, tuple(subset), values[nonzero],
+                       sources[lc.episodes[mask][nonzero]],
+                       lc.starts[mask][nonzero], n_windows, int(mask.sum()),
+                       int(nonzero.sum()))
+        c.keep_only(_cluster_group(c.values, cluster_radius, metric, seed))
+        groups.append(c)
+    return groups
+
+
 def _chunks(n_items, n_chunks):
     """Split ``range(n_items)`` into at most ``n_chunks`` consecutive ranges."""
     n_chunks = max(1, min(n_chunks, n_items))
@@ -395,28 +419,96 @@ def stratified_sample(membership, size, rng, min_per_class=16):
     return np.flatnonzero(chosen)
 
 
-def _screen(episodes, cand_groups, membership, sources, p, sigma_min, metric,
-            threshold, cluster_radius, sample, top_k, n_jobs, verbose):
-    """Candidates worth scoring on every episode: the screening pass.
+#: The screening runs in two rounds: every centre on half of the screening
+#: sample, then the ``SCREEN_FIRST_ROUND * top_k`` best per label on the whole
+#: sample, of which the ``top_k`` best per label are kept (None: one round).
+SCREEN_FIRST_ROUND = 4
+#: Positives and negatives per label at least in the first round's half.
+SCREEN_FIRST_MIN_PER_CLASS = 8
+
+
+def _stream_scores(episodes, cand_groups, membership, cols, known, p, sigma_min,
+                   metric, cluster_radius, threshold, n_jobs, verbose,
+                   keep_rows=False):
+    """Alg. 1's scores of every centre on the episodes ``cols`` (sorted).
+
+    ``known`` is None or ``(known_cols, known_rows)``: best match distances
+    already computed for the episodes ``known_cols`` (a sorted subset of
+    ``cols``), one float32 row per centre; only the other episodes are
+    streamed. Returns the :class:`_Scores` and, with ``keep_rows``, the rows
+    ``(n_centres, len(cols))``.
+    """
+    n = int(sum(len(c.values) for c in cand_groups))
+    known_cols, known_rows = known if known is not None else (
+        np.empty(0, np.intp), np.empty((n, 0), np.float32))
+    new = np.setdiff1d(cols, known_cols)
+    at_new, at_known = np.searchsorted(cols, new), np.searchsorted(cols, known_cols)
+    scores = _Scores(n, membership[:, cols], cluster_radius, threshold)
+    saved = np.empty((n, len(cols)), dtype=np.float32) if keep_rows else None
+
+    def consume(start, rows):
+        stop = start + len(rows)
+        if known_cols.size:
+            full = np.empty((len(rows), len(cols)), dtype=np.float32)
+            full[:, at_known] = known_rows[start:stop]
+            full[:, at_new] = rows
+        else:
+            full = rows
+        if saved is not None:
+            saved[start:stop] = full
+        scores.add(start, full)
+
+    _stream_bmd([episodes[i] for i in new], cand_groups, p, sigma_min, metric,
+                n_jobs, verbose, consume)
+    return scores, saved
+
+
+def _keep_centres(cand_groups, kept):
+    """Keep the global centre indices ``kept`` (sorted) of every group."""
+    offsets = np.cumsum([0] + [len(c.values) for c in cand_groups])
+    for c, a, b in zip(cand_groups, offsets[:-1], offsets[1:]):
+        c.keep_only(kept[(kept >= a) & (kept < b)] - a)
+
+
+def _screen(episodes, cand_groups, membership, p, sigma_min, metric, threshold,
+            cluster_radius, sample, top_k, random_state, n_jobs, verbose):
+    """Keep the centres worth scoring on every episode: the screening pass.
 
     Every centre is scored on the episodes ``sample`` only (best match
     distances to those episodes, Alg. 2 gains for the KDE method, the
     method's own gains otherwise); per label the ``top_k`` best by (gain,
     quality) among the centres that can explain it are kept. A centre can
-    always explain the labels of its own source episode (``sources``).
-    Returns the kept global candidate indices, sorted.
+    always explain the labels of its own source episode. With
+    :data:`SCREEN_FIRST_ROUND`, a first round scores every centre on a
+    stratified half of the sample and passes the ``SCREEN_FIRST_ROUND *
+    top_k`` best per label on to the whole sample.
+
+    Modifies ``cand_groups`` in place and returns ``(sample, rows)``: the best
+    match distances of the kept centres to the sample, reused by the final
+    pass.
     """
-    sub = [episodes[i] for i in sample]
-    # scored like the final pass, without keeping rows for KDE evaluations
-    scores = _Scores(len(sources), membership[:, sample], cluster_radius,
-                     _scoring_method(threshold))
-    _stream_bmd(sub, cand_groups, p, sigma_min, metric, n_jobs, verbose,
-                scores.add)
-    possible = scores.possible | membership[:, sources]
-    keep = np.zeros(len(sources), dtype=bool)
-    for ranking in screen_rankings(scores.scores, possible):
-        keep[ranking[:top_k]] = True
-    return np.flatnonzero(keep)
+    rounds = [(sample, top_k)]
+    if SCREEN_FIRST_ROUND is not None:
+        half = sample[stratified_sample(membership[:, sample], len(sample) // 2,
+                                        random_state, SCREEN_FIRST_MIN_PER_CLASS)]
+        if half.size < sample.size:
+            rounds.insert(0, (half, SCREEN_FIRST_ROUND * top_k))
+    method = _scoring_method(threshold)
+    known = None
+    for cols, k in rounds:
+        sources = np.concatenate([c.episodes for c in cand_groups])
+        scores, rows = _stream_scores(episodes, cand_groups, membership, cols,
+                                      known, p, sigma_min, metric,
+                                      cluster_radius, method, n_jobs, verbose,
+                                      keep_rows=True)
+        possible = scores.possible | membership[:, sources]
+        keep = np.zeros(len(sources), dtype=bool)
+        for ranking in screen_rankings(scores.scores, possible):
+            keep[ranking[:k]] = True
+        kept = np.flatnonzero(keep)
+        _keep_centres(cand_groups, kept)
+        known = (cols, rows[kept])
+    return known
 
 
 def screen_rankings(scores, possible):
@@ -513,56 +605,45 @@ def _learn(episodes, label_sets, labels, lengths, subsets, p, sigma_min, metric,
            screen_size, screen_top_k, n_jobs, verbose):
     membership = np.array([[lab in s for s in label_sets] for lab in labels],
                           dtype=bool).reshape(len(labels), len(episodes))
-    parallel = Parallel(n_jobs=n_jobs, verbose=verbose)
     # Alg. 4 step 3 / Alg. 5, one seed per group drawn up front so that the
     # result does not depend on n_jobs
-    seeds = iter(random_state.randint(np.iinfo(np.int32).max,
-                                      size=len(lengths) * len(subsets)))
+    seeds = random_state.randint(np.iinfo(np.int32).max,
+                                 size=(len(lengths), len(subsets)))
     src = stratified_sample(membership, max_sources, random_state)
     src_episodes = [episodes[i] for i in src]
     extrema = [episode_extrema(v, extrema_window) for v in src_episodes]
-    n_windows = {length: int(sum(len(v) - length + 1 for v in episodes))
-                 for length in lengths}
-    cand_groups = []
-    for length in lengths:
-        lc = _length_candidates(src_episodes, extrema, length, p, sigma_min)
-        lc.episodes = src[lc.episodes]
-        groups = []
-        for subset in subsets:
-            chans = list(subset)
-            mask = lc.found_by[:, chans].any(axis=1)
-            values = lc.values[mask][:, :, chans]
-            nonzero = np.any(values != 0, axis=(1, 2))  # Alg. 4 step 2
-            groups.append(Candidates(
-                length, tuple(subset), values[nonzero],
-                lc.episodes[mask][nonzero], lc.starts[mask][nonzero],
-                n_windows[length], int(mask.sum()), int(nonzero.sum())))
-        del lc
-        # cluster one length at a time: only its candidates are held at once
-        keeps = parallel(
-            delayed(_cluster_group)(c.values, cluster_radius, metric, next(seeds))
-            for c in groups
-        )
-        for c, keep in zip(groups, keeps):
-            c.keep_only(keep)
-        cand_groups += groups
+    # one task per length and block of channel subsets; each task cuts its own
+    # candidates, so only the source episodes travel to the workers and only
+    # the centres come back
+    # (interleaved blocks: the subsets grow in size along the list)
+    n_blocks = min(effective_n_jobs(n_jobs), len(subsets))
+    tasks = [(li, np.arange(b, len(subsets), n_blocks))
+             for li in range(len(lengths)) for b in range(n_blocks)]
+    results = Parallel(n_jobs=n_jobs, verbose=verbose)(
+        delayed(_length_groups)(
+            src_episodes, extrema, src, lengths[li], [subsets[j] for j in idx],
+            seeds[li, idx], p, sigma_min, metric, cluster_radius,
+            int(sum(len(v) - lengths[li] + 1 for v in episodes)))
+        for li, idx in tasks)
+    slots = {}
+    for (li, idx), groups in zip(tasks, results):
+        slots.update({(li, int(j)): c for j, c in zip(idx, groups)})
+    cand_groups = [slots[key] for key in sorted(slots)]
     n_clusters = int(sum(len(c.values) for c in cand_groups))
+    known = None
     if screen_size is not None and len(episodes) > screen_size and n_clusters:
         sample = stratified_sample(membership, screen_size, random_state)
-        sources = np.concatenate([c.episodes for c in cand_groups])
-        kept = _screen(episodes, cand_groups, membership, sources, p, sigma_min,
-                       metric, threshold, cluster_radius, sample, screen_top_k,
-                       n_jobs, verbose)
-        offsets = np.cumsum([0] + [len(c.values) for c in cand_groups])
-        for c, a, b in zip(cand_groups, offsets[:-1], offsets[1:]):
-            c.keep_only(kept[(kept >= a) & (kept < b)] - a)
+        known = _screen(episodes, cand_groups, membership, p, sigma_min, metric,
+                        threshold, cluster_radius, sample, screen_top_k,
+                        random_state, n_jobs, verbose)
     owner = np.concatenate([np.full(len(c.values), g)
                             for g, c in enumerate(cand_groups)]).astype(np.intp)
     local = np.concatenate([np.arange(len(c.values)) for c in cand_groups]
                            ).astype(np.intp)
-    scores = _Scores(len(owner), membership, cluster_radius, threshold)
-    _stream_bmd(episodes, cand_groups, p, sigma_min, metric, n_jobs, verbose,
-                scores.add)
+    # the screening sample's distances are known: only the rest is computed
+    scores, _ = _stream_scores(episodes, cand_groups, membership,
+                               np.arange(len(episodes)), known, p, sigma_min,
+                               metric, cluster_radius, threshold, n_jobs, verbose)
 
     def row_of(i):
         return _candidate_row(episodes, cand_groups[owner[i]], local[i], p,

@@ -354,6 +354,68 @@ def test_screening_keeps_the_best_centres(toy, threshold):
     assert det.score(X_test, y_test) >= exhaustive.score(X_test, y_test) - 0.05
 
 
+def test_screening_rounds(toy, monkeypatch):
+    """The first round only narrows the field: on clear events one round and
+    two rounds learn the same model, and two rounds stream three times."""
+    import skshapelet._learn as learn
+
+    X, y = toy
+    params = dict(FAST, screen_size=12, screen_top_k=5)
+    calls = []
+    stream = learn._stream_scores
+
+    def spy(episodes, cand_groups, membership, cols, known, *args, **kwargs):
+        calls.append((sum(len(c.values) for c in cand_groups), len(cols),
+                      0 if known is None else len(known[0])))
+        return stream(episodes, cand_groups, membership, cols, known, *args,
+                      **kwargs)
+
+    monkeypatch.setattr(learn, "_stream_scores", spy)
+    two = WeakShapeletEventDetector(**params).fit(X, y)
+    (n1, cols1, known1), (n2, cols2, known2), (n3, cols3, known3) = calls
+    assert known1 == 0 and cols1 < cols2 and known2 == cols1
+    assert n3 == two.n_candidates_["screened"] <= 5 * 3 <= n2 <= 4 * 5 * 3 < n1
+    assert cols3 == len(X) and known3 == cols2
+    calls.clear()
+    monkeypatch.setattr(learn, "SCREEN_FIRST_ROUND", None)
+    one = WeakShapeletEventDetector(**params).fit(X, y)
+    assert len(calls) == 2 and calls[0][2] == 0
+    _same_model(one, two)
+
+
+def test_stream_scores_reuse_known_rows(toy):
+    """Scores from rows computed in two parts equal those computed at once."""
+    from skshapelet._learn import _stream_scores, learn_shapelets
+
+    X, y = toy
+    det = WeakShapeletEventDetector(**FAST).fit(X, y)  # resolved parameters
+    episodes = [v.to_numpy() for v in X]
+    labels = sorted({lab for ev in y for lab, _ in ev})
+    sets = [frozenset(lab for lab, _ in ev) for ev in y]
+    membership = np.array([[lab in s for s in sets] for lab in labels])
+    subsets = [(0,), (1,), (0, 1)]
+    groups = learn_shapelets(
+        episodes, sets, labels, lengths=list(det.lengths_), subsets=subsets, p=2,
+        sigma_min=det.sigma_min_, metric="euclidean", threshold=0.5,
+        extrema_window=det.extrema_window, cluster_radius=det.cluster_radius_,
+        random_state=np.random.RandomState(0))["groups"]
+    args = (det.sigma_min_, "euclidean", det.cluster_radius_, 0.5, None, 0)
+    every = np.arange(len(episodes))
+    whole, rows = _stream_scores(episodes, groups, membership, every, None, 2,
+                                 *args, keep_rows=True)
+    part = np.array([1, 4, 5, 9])
+    _, part_rows = _stream_scores(episodes, groups, membership, part, None, 2,
+                                  *args, keep_rows=True)
+    # (float32 products over other tiles of windows: equal up to rounding)
+    np.testing.assert_allclose(part_rows, rows[:, part], rtol=1e-5, atol=1e-6)
+    again, rows2 = _stream_scores(episodes, groups, membership, every,
+                                  (part, part_rows), 2, *args, keep_rows=True)
+    np.testing.assert_array_equal(rows2[:, part], part_rows)
+    np.testing.assert_allclose(rows2, rows, rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(again.scores, whole.scores, atol=1e-5)
+    np.testing.assert_array_equal(again.possible, whole.possible)
+
+
 def test_screening_is_honest_deterministic_and_independent_of_n_jobs(toy):
     X, y = toy
     params = dict(FAST, screen_size=12, screen_top_k=5, max_source_episodes=20)
