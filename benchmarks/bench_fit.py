@@ -14,8 +14,9 @@ thesis's per-fold timings). Figures (seconds, median of ``--repeats`` runs):
   best configuration (euclidean, fixed delta 0.2), once with ``n_jobs=1`` and
   once with the folds in parallel (``--cv-jobs``, default 2).
 
-Run ``python benchmarks/bench_fit.py [--repeats N] [--n-jobs J] [--quick]``; it
-prints the table and writes ``benchmarks/results/bench_fit.json``.
+Run ``python benchmarks/bench_fit.py [--repeats N] [--n-jobs J] [--quick]
+[--out NAME]``; it prints the table and writes ``benchmarks/results/NAME``
+(default ``bench_fit.json``).
 """
 
 import argparse
@@ -45,6 +46,8 @@ def main():
     parser.add_argument("--no-cv", action="store_true")
     parser.add_argument("--exhaustive", action="store_true",
                         help="also time the thesis's exhaustive search")
+    parser.add_argument("--out", default="bench_fit.json",
+                        help="file name under benchmarks/results/")
     args = parser.parse_args()
 
     X, y = make_wiping_episodes(520, raw=False, random_state=0)
@@ -97,7 +100,7 @@ def main():
         skshapelet=skshapelet.__version__, numpy=np.__version__,
         detector_n_jobs=args.n_jobs, repeats=args.repeats,
         data="make_wiping_episodes(520, raw=False, random_state=0), fit on [:468]")
-    write_results("bench_fit.json", results)
+    write_results(args.out, results)
 
 
 if __name__ == "__main__":

@@ -161,8 +161,10 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         ``screen_size`` episodes, and only the ``screen_top_k`` best centres per
         label (by the gain and quality of the threshold method; Alg. 2 gains
         for KDE-delta) are scored on all episodes, where Alg. 1 then chooses
-        among them exactly as the thesis does. ``None`` scores every centre on
-        every episode (thesis Alg. 1).
+        among them exactly as the thesis does. The screening itself runs in
+        two rounds: every centre on a stratified half of the sample, the
+        ``4 * screen_top_k`` best per label on the whole sample. ``None``
+        scores every centre on every episode (thesis Alg. 1).
     screen_top_k : int, default=256
         Centres per label kept by the screening.
     max_source_episodes : int or None, default=1000

@@ -96,30 +96,54 @@ class _LengthCandidates:
     n_windows: int  # windows of this length in the episodes given
 
 
-def _length_candidates(episodes, extrema, length, p, sigma_min):
+@dataclass
+class _Sources:
+    """The source episodes and their extrema in a few flat arrays.
+
+    ``values`` holds the episodes one after another (``offsets`` their starts,
+    with the total at the end); every extremum of Alg. 4 step 1 is an
+    (``ext_episode``, ``ext_channel``, ``ext_position``) triple, episode by
+    episode and channel by channel. Flat arrays cost little to send to a
+    joblib worker, unlike thousands of small ones.
+    """
+
+    values: np.ndarray
+    offsets: np.ndarray
+    ext_episode: np.ndarray
+    ext_channel: np.ndarray
+    ext_position: np.ndarray
+
+    @classmethod
+    def pack(cls, episodes, extrema):
+        eps, chans, pos = [np.empty(0, np.intp)], [np.empty(0, np.intp)], [
+            np.empty(0, np.intp)]
+        for i, ext in enumerate(extrema):
+            for x, at in enumerate(ext):
+                eps.append(np.full(at.size, i))
+                chans.append(np.full(at.size, x))
+                pos.append(at)
+        return cls(np.concatenate(episodes, axis=0),
+                   np.concatenate([[0], np.cumsum([len(v) for v in episodes])]
+                                  ).astype(np.intp),
+                   *(np.concatenate(a).astype(np.intp) for a in (eps, chans, pos)))
+
+
+def _length_candidates(sources, length, p, sigma_min):
     """Alg. 4 step 1 for every channel at once: windows centred on extrema."""
-    eps, starts, chans = [], [], []
-    for i, (v, ext) in enumerate(zip(episodes, extrema)):
-        for x, pos in enumerate(ext):
-            eps.append(np.full(pos.size, i))
-            starts.append(np.clip(pos - length // 2, 0, len(v) - length))
-            chans.append(np.full(pos.size, x))
-    eps, starts, chans = (np.concatenate(a).astype(np.intp)
-                          for a in (eps, starts, chans))
-    n_channels = episodes[0].shape[1]
-    offsets = np.concatenate([[0], np.cumsum([len(v) for v in episodes])])
-    key = offsets[eps] + starts  # position in the concatenated episodes
+    eps, chans = sources.ext_episode, sources.ext_channel
+    lengths = np.diff(sources.offsets)
+    starts = np.clip(sources.ext_position - length // 2, 0, lengths[eps] - length)
+    key = sources.offsets[eps] + starts  # position in the concatenated episodes
     uniq, inverse = np.unique(key, return_inverse=True)
-    found_by = np.zeros((uniq.size, n_channels), dtype=bool)
+    found_by = np.zeros((uniq.size, sources.values.shape[1]), dtype=bool)
     found_by[inverse, chans] = True
     first = np.zeros(uniq.size, dtype=np.intp)
     first[inverse[::-1]] = np.arange(key.size)[::-1]
-    allv = np.concatenate(episodes, axis=0)
-    windows = allv[uniq[:, None] + np.arange(length)]
+    windows = sources.values[uniq[:, None] + np.arange(length)]
     return _LengthCandidates(
         episodes=eps[first], starts=starts[first],
         values=np_normalize(windows, p, sigma_min), found_by=found_by,
-        n_windows=int(sum(len(v) - length + 1 for v in episodes)))
+        n_windows=int((lengths - length + 1).sum()))
 
 
 def _cluster_group(values, radius, metric, seed):
@@ -128,15 +152,16 @@ def _cluster_group(values, radius, metric, seed):
     return np.arange(len(values))
 
 
-def _length_groups(episodes, extrema, sources, length, subsets, seeds, p,
-                   sigma_min, metric, cluster_radius, n_windows):
+def _length_groups(sources, source_index, length, subsets, seeds, p, sigma_min,
+                   metric, cluster_radius, n_windows):
     """Alg. 4 for one length and some channel subsets: the cluster centres.
 
     Candidates at the extrema (step 1), without the zero vector (step 2),
-    clustered by Alg. 5 with one seed per subset (step 3). ``episodes`` are the
-    source episodes, ``sources`` their indices among all episodes.
+    clustered by Alg. 5 with one seed per subset (step 3). ``sources`` are the
+    packed source episodes (:class:`_Sources`), ``source_index`` their
+    indices among all episodes.
     """
-    lc = _length_candidates(episodes, extrema, length, p, sigma_min)
+    lc = _length_candidates(sources, length, p, sigma_min)
     groups = []
     for subset, seed in zip(subsets, seeds):
         chans = list(subset)
@@ -144,7 +169,7 @@ def _length_groups(episodes, extrema, sources, length, subsets, seeds, p,
         values = lc.values[mask][:, :, chans]
         nonzero = np.any(values != 0, axis=(1, 2))
         c = Candidates(length, tuple(subset), values[nonzero],
-                       sources[lc.episodes[mask][nonzero]],
+                       source_index[lc.episodes[mask][nonzero]],
                        lc.starts[mask][nonzero], n_windows, int(mask.sum()),
                        int(nonzero.sum()))
         c.keep_only(_cluster_group(c.values, cluster_radius, metric, seed))
@@ -611,7 +636,8 @@ def _learn(episodes, label_sets, labels, lengths, subsets, p, sigma_min, metric,
                                  size=(len(lengths), len(subsets)))
     src = stratified_sample(membership, max_sources, random_state)
     src_episodes = [episodes[i] for i in src]
-    extrema = [episode_extrema(v, extrema_window) for v in src_episodes]
+    sources = _Sources.pack(src_episodes, [episode_extrema(v, extrema_window)
+                                           for v in src_episodes])
     # one task per length and block of channel subsets; each task cuts its own
     # candidates, so only the source episodes travel to the workers and only
     # the centres come back
@@ -621,7 +647,7 @@ def _learn(episodes, label_sets, labels, lengths, subsets, p, sigma_min, metric,
              for li in range(len(lengths)) for b in range(n_blocks)]
     results = Parallel(n_jobs=n_jobs, verbose=verbose)(
         delayed(_length_groups)(
-            src_episodes, extrema, src, lengths[li], [subsets[j] for j in idx],
+            sources, src, lengths[li], [subsets[j] for j in idx],
             seeds[li, idx], p, sigma_min, metric, cluster_radius,
             int(sum(len(v) - lengths[li] + 1 for v in episodes)))
         for li, idx in tasks)

@@ -26,6 +26,7 @@ from skshapelet._learn import (
     _length_candidates,
     _select,
     _select_all,
+    _Sources,
     candidate_lengths,
     channel_subsets,
     learn_shapelets,
@@ -423,7 +424,7 @@ def test_length_candidates_match_naive(seed):
     episodes = [_walk(rng, rng.randint(20, 50), 3) for _ in range(4)]
     ext = [episode_extrema(v, 3) for v in episodes]
     sigma = np.array([0.2, 0.5, 0.1])
-    lc = _length_candidates(episodes, ext, 8, 2, sigma)
+    lc = _length_candidates(_Sources.pack(episodes, ext), 8, 2, sigma)
     want = []
     for i, (v, e) in enumerate(zip(episodes, ext)):
         by_start = {}
