@@ -162,16 +162,18 @@ def _length_groups(sources, source_index, length, subsets, seeds, p, sigma_min,
     indices among all episodes.
     """
     lc = _length_candidates(sources, length, p, sigma_min)
+    planes = np.moveaxis(lc.values, 2, 0).copy()  # (n_channels, n, length)
+    active = np.any(lc.values != 0, axis=1)  # (n, n_channels)
     groups = []
     for subset, seed in zip(subsets, seeds):
         chans = list(subset)
         mask = lc.found_by[:, chans].any(axis=1)
-        values = lc.values[mask][:, :, chans]
-        nonzero = np.any(values != 0, axis=(1, 2))
-        c = Candidates(length, tuple(subset), values[nonzero],
-                       source_index[lc.episodes[mask][nonzero]],
-                       lc.starts[mask][nonzero], n_windows, int(mask.sum()),
-                       int(nonzero.sum()))
+        # without the candidates that are the zero vector on every channel
+        keep = np.flatnonzero(mask & active[:, chans].any(axis=1))
+        values = np.stack([planes[x][keep] for x in chans], axis=2)
+        c = Candidates(length, tuple(subset), values,
+                       source_index[lc.episodes[keep]], lc.starts[keep],
+                       n_windows, int(mask.sum()), int(keep.size))
         c.keep_only(_cluster_group(c.values, cluster_radius, metric, seed))
         groups.append(c)
     return groups
