@@ -6,12 +6,14 @@ parameters and calls :func:`learn_shapelets` on clean arrays.
 Work is organised so that the expensive parts are matrix products:
 
 1. candidates (Alg. 4 steps 1-2) and their clustering (Alg. 5) run per
-   (length, channel subset) group, in parallel over groups; with many
-   episodes the candidates come from a label-stratified sample of them
-   (``max_sources``, not in the thesis);
+   (length, channel subset) group, in parallel over lengths and blocks of
+   subsets; with many episodes the candidates come from a label-stratified
+   sample of them (``max_sources``, not in the thesis);
 2. optionally (``screen_size``, not in the thesis) every centre is first
-   scored on a stratified sample of the episodes and only the best
-   ``screen_top_k`` per label go on to step 3;
+   scored on a stratified sample of the episodes, in two rounds (all centres
+   on half the sample, the best ``SCREEN_FIRST_ROUND * screen_top_k`` per
+   label on all of it), and only the best ``screen_top_k`` per label go on to
+   step 3, which reuses their distances to the sample;
 3. best match distances of every cluster centre of one length to every
    episode are computed per channel as one matrix product of all normalised
    windows of a block of episodes with all centres using that channel
