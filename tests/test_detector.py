@@ -383,6 +383,22 @@ def test_screening_rounds(toy, monkeypatch):
     _same_model(one, two)
 
 
+def test_screening_sample_of_every_episode():
+    """A screening sample that needs every episode (16 positives and negatives
+    per label) leaves nothing for the final pass to compute: still exhaustive."""
+    from skshapelet._learn import stratified_sample
+
+    X, y = make_toy_events(30, seed=0)
+    sets = [{lab for lab, _ in ev} for ev in y]
+    labels = sorted(set().union(*sets))
+    membership = np.array([[lab in s for s in sets] for lab in labels])
+    assert stratified_sample(membership, 25, np.random.RandomState(0)).size == 30
+    exhaustive = WeakShapeletEventDetector(**FAST, screen_size=None).fit(X, y)
+    screened = WeakShapeletEventDetector(**FAST, screen_size=25,
+                                         screen_top_k=10**6).fit(X, y)
+    _same_model(exhaustive, screened)
+
+
 def test_stream_scores_reuse_known_rows(toy):
     """Scores from rows computed in two parts equal those computed at once."""
     from skshapelet._learn import _stream_scores, learn_shapelets
