@@ -154,6 +154,11 @@ def _cluster_group(values, radius, metric, seed):
     return np.arange(len(values))
 
 
+#: Tasks per candidate length in the clustering phase (each cuts and
+#: normalises the windows at the extrema of its length once).
+MAX_SUBSET_BLOCKS = 4
+
+
 def _length_groups(sources, source_index, length, subsets, seeds, p, sigma_min,
                    metric, cluster_radius, n_windows):
     """Alg. 4 for one length and some channel subsets: the cluster centres.
@@ -525,13 +530,13 @@ def _screen(episodes, cand_groups, membership, p, sigma_min, metric, threshold,
     method = _scoring_method(threshold)
     known = None
     for cols, k in rounds:
-        sources = np.concatenate([c.episodes for c in cand_groups])
+        source_of = np.concatenate([c.episodes for c in cand_groups])
         scores, rows = _stream_scores(episodes, cand_groups, membership, cols,
                                       known, p, sigma_min, metric,
                                       cluster_radius, method, n_jobs, verbose,
                                       keep_rows=True)
-        possible = scores.possible | membership[:, sources]
-        keep = np.zeros(len(sources), dtype=bool)
+        possible = scores.possible | membership[:, source_of]
+        keep = np.zeros(len(source_of), dtype=bool)
         for ranking in screen_rankings(scores.scores, possible):
             keep[ranking[:k]] = True
         kept = np.flatnonzero(keep)
@@ -645,8 +650,9 @@ def _learn(episodes, label_sets, labels, lengths, subsets, p, sigma_min, metric,
     # one task per length and block of channel subsets; each task cuts its own
     # candidates, so only the source episodes travel to the workers and only
     # the centres come back
-    # (interleaved blocks: the subsets grow in size along the list)
-    n_blocks = min(effective_n_jobs(n_jobs), len(subsets))
+    # (interleaved blocks: the subsets grow in size along the list; at most
+    # MAX_SUBSET_BLOCKS per length, as every task holds its length's windows)
+    n_blocks = min(effective_n_jobs(n_jobs), MAX_SUBSET_BLOCKS, len(subsets))
     tasks = [(li, np.arange(b, len(subsets), n_blocks))
              for li in range(len(lengths)) for b in range(n_blocks)]
     results = Parallel(n_jobs=n_jobs, verbose=verbose)(
