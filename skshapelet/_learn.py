@@ -653,13 +653,14 @@ def _learn(episodes, label_sets, labels, lengths, subsets, p, sigma_min, metric,
     # (interleaved blocks: the subsets grow in size along the list; at most
     # MAX_SUBSET_BLOCKS per length, as every task holds its length's windows)
     n_blocks = min(effective_n_jobs(n_jobs), MAX_SUBSET_BLOCKS, len(subsets))
+    n_windows = [int(sum(len(v) - length + 1 for v in episodes))
+                 for length in lengths]
     tasks = [(li, np.arange(b, len(subsets), n_blocks))
              for li in range(len(lengths)) for b in range(n_blocks)]
     results = Parallel(n_jobs=n_jobs, verbose=verbose)(
         delayed(_length_groups)(
             sources, src, lengths[li], [subsets[j] for j in idx],
-            seeds[li, idx], p, sigma_min, metric, cluster_radius,
-            int(sum(len(v) - lengths[li] + 1 for v in episodes)))
+            seeds[li, idx], p, sigma_min, metric, cluster_radius, n_windows[li])
         for li, idx in tasks)
     slots = {}
     for (li, idx), groups in zip(tasks, results):
