@@ -555,6 +555,9 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
     def score(self, X, y):
         """Macro event F1 with a 2 s tolerance (thesis §4.1, Alg. 7).
 
+        The macro average runs over the labels of ``y``, of the predictions
+        and ``classes_``, as the event scorers do.
+
         Parameters
         ----------
         X : list of DataFrame, list of ndarray or 3-D ndarray
@@ -566,13 +569,16 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         score : float
         """
         from .metrics import event_precision_recall_fscore
+        from .metrics._classification import default_labels
 
         collection = self._check_X(X)
         labels = check_labels(y, len(collection), require_times=True,
                               collection=collection)
         y_pred = self.predict_events(X)
+        names = default_labels(labels.events, y_pred, self.classes_)
         return float(event_precision_recall_fscore(
-            list(labels.events), y_pred, dt_max=DEFAULT_DT_MAX, average="macro")[2])
+            list(labels.events), y_pred, dt_max=DEFAULT_DT_MAX, labels=names,
+            average="macro")[2])
 
     def stream(self, **kwargs):
         """An :class:`OnlineEventDetector` that runs this detector sample by sample.

@@ -111,13 +111,49 @@ def test_fig_4_1_situations(case, matching):
     assert {k: (v["tp"], v["fp"], v["fn"]) for k, v in naive.items()} == expected
 
 
-def test_fig_4_1_situation_2_default_labels_exclude_unseen_prediction():
+def test_fig_4_1_situation_2_default_labels_include_predicted_only_label():
+    # thesis Fig. 4.1 case 2: the prediction of B, absent from y_true, is a
+    # false positive of B with default arguments (as in scikit-learn, the
+    # default labels are the union of true and predicted labels)
     y_true, y_pred, _, _ = FIG_4_1["2_wrong_class"]
-    assert counts(y_true, y_pred) == {"A": (1, 0, 0)}
-    p, r, f, s = event_precision_recall_fscore(y_true, y_pred, labels=["A", "B"])
-    np.testing.assert_array_equal(p, [1.0, 0.0])  # B: only a false positive
-    np.testing.assert_array_equal(r, [1.0, 0.0])  # B: no true events -> 0
-    np.testing.assert_array_equal(s, [1, 0])
+    assert counts(y_true, y_pred) == {"A": (1, 0, 0), "B": (0, 1, 0)}
+    for labels in (None, ["A", "B"]):
+        p, r, f, s = event_precision_recall_fscore(y_true, y_pred, labels=labels)
+        np.testing.assert_array_equal(p, [1.0, 0.0])  # B: only a false positive
+        np.testing.assert_array_equal(r, [1.0, 0.0])  # B: no true events -> 0
+        np.testing.assert_array_equal(s, [1, 0])
+    assert event_precision_recall_fscore(y_true, y_pred, average="macro")[2] == 0.5
+    assert list(event_report(y_true, y_pred)["label"]) == ["A", "B", "macro avg"]
+    # naming the labels still restricts the evaluation to them
+    assert counts(y_true, y_pred, labels=["A"]) == {"A": (1, 0, 0)}
+
+
+def test_scorer_counts_false_alarms_of_labels_absent_from_the_fold():
+    from sklearn.base import BaseEstimator
+
+    class Fixed(BaseEstimator):
+        classes_ = np.array(["A", "B", "C"], dtype=object)
+
+        def fit(self, X, y=None):
+            return self
+
+        def predict_events(self, X):
+            return [[("A", 1.0), ("B", 5.0)] for _ in X]
+
+    X = np.zeros((2, 10, 1))
+    y = [[("A", 1.0)], [("A", 1.2)]]  # no B, no C in this fold
+    est = Fixed()
+    # A perfect, B: 2 false alarms (precision 0), C: predicted never, no events
+    assert make_event_scorer("precision")(est, X, y) == pytest.approx(1 / 3)
+    assert make_event_scorer("f1")(est, X, y) == pytest.approx(1 / 3)
+    assert make_event_scorer("f1", average="micro")(est, X, y) == pytest.approx(
+        2 * 2 / (2 * 2 + 2))
+    # the multi-metric dict gives the same numbers through cross_validate's path
+    from sklearn.model_selection import cross_validate
+
+    res = cross_validate(est, X, y, cv=[(np.array([0, 1]), np.array([0, 1]))],
+                         scoring=event_scorers())
+    assert res["test_precision"][0] == pytest.approx(1 / 3)
 
 
 # ----------------------------------------------------------- greedy vs optimal
@@ -396,15 +432,20 @@ def test_empty_predictions(matching):
 def test_empty_truth(matching):
     y_true = [[], []]
     y_pred = [[("A", 1.0)], []]
+    # no labelled event: the predicted label is still evaluated by default
     df = match_events(y_true, y_pred, matching=matching)
-    assert len(df) == 0
     assert list(df.columns[:6]) == ["label", "tp", "fp", "fn", "mean_dt", "std_dt"]
+    assert counts(y_true, y_pred, matching=matching) == {"A": (0, 1, 0)}
     p, r, f, s = event_precision_recall_fscore(y_true, y_pred)
-    assert p.shape == r.shape == f.shape == s.shape == (0,)
+    assert p.shape == r.shape == f.shape == s.shape == (1,)
     assert event_precision_recall_fscore(y_true, y_pred, average="macro") == (
         0.0, 0.0, 0.0, None)
     assert event_precision_recall_fscore(y_true, y_pred, average="micro") == (
         0.0, 0.0, 0.0, None)
+    # nothing labelled, nothing predicted: no label at all
+    assert len(match_events(y_true, [[], []], matching=matching)) == 0
+    p, r, f, s = event_precision_recall_fscore(y_true, [[], []])
+    assert p.shape == (0,)
     assert counts(y_true, y_pred, labels=["A"]) == {"A": (0, 1, 0)}
     p, r, f, s = event_precision_recall_fscore(y_true, y_pred, labels=["A"])
     assert (p[0], r[0], f[0], s[0]) == (0.0, 0.0, 0.0, 0)
@@ -418,10 +459,15 @@ def test_no_episodes_at_all():
 def test_unknown_predicted_labels():
     y_true = [[("A", 1.0)], [("A", 5.0)]]
     y_pred = [[("A", 1.1), ("ghost", 1.0)], [("ghost", 5.0), ("ghost", 6.0)]]
-    # left out of the default label list, so not in the micro sums either
-    assert counts(y_true, y_pred) == {"A": (1, 0, 1)}
-    assert event_precision_recall_fscore(y_true, y_pred, average="micro")[0] == 1.0
-    # but false positives of their label when named
+    # in the default label list (union of true and predicted labels), so in
+    # the micro sums too
+    assert counts(y_true, y_pred) == {"A": (1, 0, 1), "ghost": (0, 3, 0)}
+    assert event_precision_recall_fscore(
+        y_true, y_pred, average="micro")[0] == pytest.approx(1 / 4)
+    # left out when the labels are named without it
+    assert counts(y_true, y_pred, labels=["A"]) == {"A": (1, 0, 1)}
+    assert event_precision_recall_fscore(y_true, y_pred, labels=["A"],
+                                         average="micro")[0] == 1.0
     assert counts(y_true, y_pred, labels=["A", "ghost"]) == {
         "A": (1, 0, 1), "ghost": (0, 3, 0)}
     p_micro = event_precision_recall_fscore(

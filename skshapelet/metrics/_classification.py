@@ -127,10 +127,30 @@ def _flatten(events, code_of: dict):
     return episode, code, time
 
 
+def default_labels(true, pred, extra=()) -> list:
+    """The labels evaluated by default: the sorted union of true and predicted.
+
+    As in scikit-learn's classification metrics, a label that is only
+    predicted is evaluated too, so its false alarms count (thesis Fig. 4.1,
+    case 2). ``extra`` adds further labels (the scorers add the estimator's
+    ``classes_``, so that a cross-validation fold without a label still
+    reports that label's false positives).
+
+    Examples
+    --------
+    >>> default_labels([[("b", 1.0)]], [[("a", 2.0)]], extra=["c"])
+    ['a', 'b', 'c']
+    """
+    found = {label for ev in true for label, *_ in ev}
+    found.update(label for ev in pred for label, *_ in ev)
+    found.update(str(label) for label in extra)
+    return sorted(found)
+
+
 def _count(true, pred, *, dt_max, matching, labels) -> _Counts:
     """Match validated events and count TP, FP, FN per label."""
     if labels is None:
-        labels = sorted({label for ev in true for label, _ in ev})
+        labels = default_labels(true, pred)
     n_labels = len(labels)
     code_of = {label: i for i, label in enumerate(labels)}
     t_ep, t_code, t_time = _flatten(true, code_of)
@@ -193,9 +213,9 @@ def match_events(
         labelled event. ``"optimal"`` is the one-to-one assignment with the most
         true positives and, among those, the smallest total ``|dt|``.
     labels : list of str, optional
-        The labels to report, in this order. By default the sorted labels of
-        ``y_true``: predictions of a label absent from ``y_true`` are false
-        positives of that label, reported only if ``labels`` names it.
+        The labels to report, in this order. By default the sorted union of
+        the labels of ``y_true`` and ``y_pred`` (as in scikit-learn): a label
+        that is only predicted gets a row with its false positives.
 
     Returns
     -------
@@ -322,9 +342,11 @@ def event_precision_recall_fscore(
         Thesis Alg. 7, or the one-to-one assignment with the most true
         positives (see :func:`match_events`).
     labels : list of str, optional
-        Labels to evaluate, in this order. By default the sorted labels of
-        ``y_true``; predicted labels absent from ``y_true`` are then left out,
-        also from the ``"micro"`` sums, unless ``labels`` names them.
+        Labels to evaluate, in this order. By default the sorted union of the
+        labels of ``y_true`` and ``y_pred``, as in scikit-learn: the false
+        positives of a label that is only predicted count (precision 0,
+        recall 0 for it). Events of labels not in ``labels`` are left out,
+        also from the ``"micro"`` sums.
     average : {None, "macro", "micro", "weighted"}, default=None
         None returns arrays over ``labels``; ``"macro"`` the unweighted mean of
         the per-label scores, ``"weighted"`` their mean weighted by support,
@@ -456,8 +478,8 @@ def event_report(
         Thesis Alg. 7, or the one-to-one assignment with the most true
         positives (see :func:`match_events`).
     labels : list of str, optional
-        Labels to report; by default the sorted labels of ``y_true`` (see
-        :func:`match_events`).
+        Labels to report; by default the sorted union of the labels of
+        ``y_true`` and ``y_pred`` (see :func:`match_events`).
     digits : int, default=3
         Decimals of the ratios and significant digits of the times in ``str()``.
 

@@ -20,6 +20,7 @@ from ._classification import (
     _check_matching,
     _count,
     _scores,
+    default_labels,
 )
 
 __all__ = ["EVENT_SCORERS", "event_scorers", "make_event_scorer"]
@@ -30,8 +31,14 @@ _METRICS = {"precision": 0, "recall": 1, "f1": 2}
 RESPONSE_METHODS = ("predict_events", "predict")
 
 
-def _event_score(y_true, y_pred, *, metric, average, dt_max, matching) -> float:
-    """Score function of the event scorers: one averaged event-aware metric."""
+def _event_score(y_true, y_pred, *, metric, average, dt_max, matching,
+                 classes=()) -> float:
+    """Score function of the event scorers: one averaged event-aware metric.
+
+    The labels averaged over are those of ``y_true``, of ``y_pred`` and the
+    estimator's ``classes``: in a fold without some label, that label's false
+    alarms still count.
+    """
     true = check_events(y_true, "y")
     pred = check_events(y_pred, "the predicted events")
     if len(true) != len(pred):
@@ -39,8 +46,37 @@ def _event_score(y_true, y_pred, *, metric, average, dt_max, matching) -> float:
             f"the estimator predicted events for {len(pred)} episodes but y has "
             f"{len(true)} entries"
         )
-    counts = _count(true, pred, dt_max=dt_max, matching=matching, labels=None)
+    labels = default_labels(true, pred, classes)
+    counts = _count(true, pred, dt_max=dt_max, matching=matching, labels=labels)
     return _scores(counts, average, 0.0)[_METRICS[metric]]
+
+
+def _estimator_classes(estimator) -> tuple:
+    """The labels an estimator can predict: its ``classes_``, if it has them."""
+    try:
+        classes = getattr(estimator, "classes_", None)
+    except (AttributeError, TypeError):  # e.g. a Pipeline whose last step has none
+        classes = None
+    if classes is None:
+        return ()
+    return tuple(str(c) for c in classes)
+
+
+_SklearnScorer = type(make_scorer(_event_score))
+
+
+class _EventScorer(_SklearnScorer):
+    """scikit-learn's scorer, with the estimator's ``classes_`` in the labels.
+
+    A plain :func:`~sklearn.metrics.make_scorer` scorer only sees ``y_true``
+    and the predictions; this subclass also passes the estimator's
+    ``classes_`` to the score function. It stays a scikit-learn scorer, so a
+    multi-metric ``scoring`` dict still predicts only once.
+    """
+
+    def _score(self, method_caller, estimator, X, y_true, **kwargs):
+        return super()._score(method_caller, estimator, X, y_true,
+                              classes=_estimator_classes(estimator), **kwargs)
 
 
 def make_event_scorer(
@@ -54,7 +90,9 @@ def make_event_scorer(
     The scorer predicts events with ``estimator.predict_events(X)`` (or
     ``estimator.predict(X)`` when there is no ``predict_events``, e.g. on a
     ``Pipeline``), matches them to the timed labels ``y`` and returns
-    :func:`event_precision_recall_fscore` averaged over the labels of ``y``.
+    :func:`event_precision_recall_fscore` averaged over the labels of ``y``,
+    of the predictions and of the estimator's ``classes_`` (a label absent
+    from a cross-validation fold still counts its false alarms).
     It works as ``scoring=`` of ``GridSearchCV``, ``cross_validate`` and
     ``cross_val_score``, also with ``n_jobs > 1``.
 
@@ -121,7 +159,7 @@ def make_event_scorer(
     average = _check_average(average)
     dt_max = _check_dt_max(dt_max)
     matching = _check_matching(matching)
-    return make_scorer(
+    scorer = make_scorer(
         _event_score,
         response_method=RESPONSE_METHODS,
         metric=metric,
@@ -129,6 +167,9 @@ def make_event_scorer(
         dt_max=dt_max,
         matching=matching,
     )
+    event_scorer = _EventScorer.__new__(_EventScorer)
+    event_scorer.__dict__.update(scorer.__dict__)
+    return event_scorer
 
 
 def event_scorers(
