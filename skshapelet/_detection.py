@@ -3,23 +3,57 @@
 from __future__ import annotations
 
 import numpy as np
-from numpy.lib.stride_tricks import sliding_window_view
+from scipy.signal import argrelmin
 
-__all__ = ["minima_order", "relative_minima", "event_time", "detect_events"]
+__all__ = [
+    "SUPPRESSION_WINDOWS",
+    "minima_order",
+    "relative_minima",
+    "event_time",
+    "detect_events",
+]
+
+#: Rules for the neighbourhood in which a detection must be the smallest value
+#: of ``min(delta, BMD)`` (Alg. 6: "a relative minimum in an area the length
+#: of the shapelet"), as the half-width in samples of a shapelet of length L:
+#: ``"shapelet"`` is ``±L``, Alg. 6's pseudo-code read literally
+#: (``relative_minima(d, len(s))``); ``"half_shapelet"`` is ``±L // 2``, a
+#: window of total width L (skshapelet 0.1).
+SUPPRESSION_WINDOWS = {
+    "shapelet": lambda length: max(1, int(length)),
+    "half_shapelet": lambda length: max(1, int(length) // 2),
+}
 
 
-def minima_order(length: int) -> int:
+def minima_order(length: int, window: str = "shapelet") -> int:
     """Half-width of the neighbourhood in which a detection must be minimal.
 
-    Alg. 6 asks for a relative minimum "in an area the length of the
-    shapelet": the neighbourhood ``[i - length // 2, i + length // 2]``.
+    Parameters
+    ----------
+    length : int
+        Shapelet length in samples.
+    window : {"shapelet", "half_shapelet"}, default="shapelet"
+        ``"shapelet"``: ``±length`` samples, Alg. 6's
+        ``relative_minima(d, len(s))``; ``"half_shapelet"``: ``±length // 2``
+        (skshapelet 0.1). See :data:`SUPPRESSION_WINDOWS`.
+
+    Returns
+    -------
+    order : int
 
     Examples
     --------
     >>> minima_order(50), minima_order(16), minima_order(1)
-    (25, 8, 1)
+    (50, 16, 1)
+    >>> minima_order(50, "half_shapelet"), minima_order(1, "half_shapelet")
+    (25, 1)
     """
-    return max(1, int(length) // 2)
+    try:
+        rule = SUPPRESSION_WINDOWS[window]
+    except (KeyError, TypeError):
+        raise ValueError(f"window must be one of {sorted(SUPPRESSION_WINDOWS)}, "
+                         f"got {window!r}") from None
+    return rule(length)
 
 
 def relative_minima(series: np.ndarray, order: int) -> np.ndarray:
@@ -27,7 +61,7 @@ def relative_minima(series: np.ndarray, order: int) -> np.ndarray:
 
     ``series[i]`` is a minimum when it is strictly lower than every other value
     in ``[i - order, i + order]`` clipped to the series, and it has a neighbour
-    on both sides (a minimum at either end is not confirmed). This is
+    on both sides (a minimum at either end is not confirmed): this is
     :func:`scipy.signal.argrelmin` with ``mode="clip"``.
 
     Parameters
@@ -49,16 +83,10 @@ def relative_minima(series: np.ndarray, order: int) -> np.ndarray:
     >>> relative_minima(np.array([1.0, 0.5, 0.4]), 1)  # lowest at the end
     array([], dtype=int64)
     """
-    n = series.size
-    if n < 3:
+    series = np.asarray(series, dtype=np.float64)
+    if series.size < 3:
         return np.empty(0, dtype=np.intp)
-    padded = np.concatenate([np.full(order, np.inf), series, np.full(order, np.inf)])
-    win = sliding_window_view(padded, 2 * order + 1)
-    centre = series[:, None]
-    others = np.concatenate([win[:, :order], win[:, order + 1:]], axis=1)
-    is_min = (centre < others).all(axis=1)
-    is_min[0] = is_min[-1] = False
-    return np.flatnonzero(is_min)
+    return argrelmin(series, order=int(order), mode="clip")[0].astype(np.intp)
 
 
 def event_time(times: np.ndarray, start, length: int):
@@ -91,8 +119,13 @@ def event_time(times: np.ndarray, start, length: int):
     return (times[mid] + times[mid + 1]) / 2.0
 
 
-def detect_events(distances: np.ndarray, delta: float, length: int) -> np.ndarray:
+def detect_events(distances: np.ndarray, delta: float, length: int,
+                  window: str = "shapelet") -> np.ndarray:
     """Window starts of the events found in one distance series (Alg. 6).
+
+    The events are the strict relative minima of ``min(delta, distances)``
+    within ``±minima_order(length, window)`` windows; a series that never
+    falls below ``delta`` is flat and has none.
 
     Parameters
     ----------
@@ -102,6 +135,8 @@ def detect_events(distances: np.ndarray, delta: float, length: int) -> np.ndarra
         The shapelet's threshold; the series is ``min(delta, distances)``.
     length : int
         Shapelet length.
+    window : {"shapelet", "half_shapelet"}, default="shapelet"
+        The neighbourhood rule, see :func:`minima_order`.
 
     Returns
     -------
@@ -113,6 +148,8 @@ def detect_events(distances: np.ndarray, delta: float, length: int) -> np.ndarra
     >>> d = np.array([0.9, 0.8, 0.1, 0.7, 0.9, 0.9, 0.15, 0.9, 0.9])
     >>> detect_events(d, 0.5, 2)
     array([2, 6])
+    >>> detect_events(d, 0.5, 4), detect_events(d, 0.5, 4, "half_shapelet")
+    (array([2]), array([2, 6]))
     """
     clipped = np.minimum(distances, delta)
-    return relative_minima(clipped, minima_order(length))
+    return relative_minima(clipped, minima_order(length, window))

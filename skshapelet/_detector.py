@@ -80,7 +80,7 @@ def _resolve_sigma_min(spec, channels, episodes, min_length):
     return out
 
 
-def _episode_events(values, times, shapelets, p, sigma, metric):
+def _episode_events(values, times, shapelets, p, sigma, metric, window):
     """Alg. 6 for every shapelet on one episode, events sorted by time."""
     events = []
     for s in shapelets:
@@ -88,7 +88,7 @@ def _episode_events(values, times, shapelets, p, sigma, metric):
         profile = distance_profile(values, idx, s.values, p, sigma[idx], metric)
         if profile.size == 0:
             continue
-        starts = detect_events(profile, s.delta, s.length)
+        starts = detect_events(profile, s.delta, s.length, window)
         for start, t in zip(starts, np.atleast_1d(event_time(times, starts,
                                                              s.length))):
             events.append((s.label, float(t), float(profile[start])))
@@ -96,7 +96,7 @@ def _episode_events(values, times, shapelets, p, sigma, metric):
     return events
 
 
-def _episode_bmd(values, shapelets, p, sigma, metric):
+def _episode_bmd(values, shapelets, p, sigma, metric, window):
     out = np.full(len(shapelets), NO_MATCH_DISTANCE)
     for j, s in enumerate(shapelets):
         idx = list(s.channel_indices)
@@ -174,6 +174,16 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         computed on every episode. ``None`` cuts candidates from every episode
         (thesis Alg. 4). Bounds the number of cluster centres, so that the fit
         time grows about linearly with the number of episodes beyond it.
+    suppression_window : {"shapelet", "half_shapelet"}, default="shapelet"
+        Neighbourhood in which a detection must be the smallest value of
+        ``min(delta, BMD)`` (thesis Alg. 6, "a relative minimum in an area the
+        length of the shapelet"): ``"shapelet"`` is ``±len(s)`` windows, Alg.
+        6's ``relative_minima(d, len(s))`` read literally, so an event longer
+        than its shapelet, or with inner structure, gives one detection;
+        ``"half_shapelet"`` is ``±len(s) // 2`` (skshapelet 0.1, the window of
+        total width ``len(s)``). Batch and online detection use the same rule;
+        the online confirmation delay is ``len(s) - 1`` samples plus this
+        half-width. See ``docs/precision.md`` for the measured effect.
     n_jobs : int or None, default=None
         Parallel jobs through joblib (the active backend is used, e.g. dask).
     random_state : int, RandomState instance or None, default=None
@@ -265,6 +275,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         "screen_size": [Interval(Integral, 2, None, closed="left"), None],
         "screen_top_k": [Interval(Integral, 1, None, closed="left")],
         "max_source_episodes": [Interval(Integral, 1, None, closed="left"), None],
+        "suppression_window": [StrOptions({"shapelet", "half_shapelet"})],
         "n_jobs": [Interval(Integral, None, -1, closed="right"),
                    Interval(Integral, 1, None, closed="left"), None],
         "random_state": ["random_state"],
@@ -287,6 +298,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         screen_size=128,
         screen_top_k=256,
         max_source_episodes=1000,
+        suppression_window="shapelet",
         n_jobs=None,
         random_state=None,
         verbose=0,
@@ -304,6 +316,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         self.screen_size = screen_size
         self.screen_top_k = screen_top_k
         self.max_source_episodes = max_source_episodes
+        self.suppression_window = suppression_window
         self.n_jobs = n_jobs
         self.random_state = random_state
         self.verbose = verbose
@@ -456,7 +469,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
     def _map_episodes(self, func, collection, with_times=False):
         """Apply a per-episode kernel to every episode, in parallel if asked."""
         args = ([self.shapelets_[c] for c in self.classes_], self._norm_p(),
-                self.sigma_min_, self.metric)
+                self.sigma_min_, self.metric, self.suppression_window)
         items = (zip(collection.values, collection.times) if with_times
                  else ((v,) for v in collection.values))
         # effective_n_jobs follows an active joblib backend (e.g. dask)
@@ -599,6 +612,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
 
     # ------------------------------------------------------------- persistence
     def __setstate__(self, state):
+        # parameters added after 0.1 take the behaviour the model was made with
+        state.setdefault("suppression_window", "half_shapelet")
         version = state.get("_skshapelet_version")
         if version is not None and version != __version__:
             warnings.warn(

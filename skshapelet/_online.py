@@ -22,7 +22,7 @@ import numpy as np
 import pandas as pd
 
 from ._data import ARRAYS, Collection
-from ._detection import event_time
+from ._detection import event_time, minima_order
 from ._streaming import (
     confirmed_minima,
     make_groups,
@@ -333,11 +333,17 @@ class OnlineEventDetector:
             [tuple(s.channel_indices) for s in shapelets],
             [s.delta for s in shapelets],
             np.asarray(det.sigma_min_, dtype=np.float64), det._norm_p(), det.metric)
+        for group in self._groups:  # Alg. 6's neighbourhood, as in batch
+            group.order = minima_order(group.length, det.suppression_window)
         self._max_length = max((g.length for g in self._groups), default=1)
-        self._keep = self._max_length - 1
+        # samples kept across updates: a window is confirmed ``order`` windows
+        # after it starts, and its event time needs its samples' times
+        self._keep = max((g.length - 1 + g.order for g in self._groups),
+                         default=0)
         self._capacity = self._keep + BLOCK_SIZE
         self.max_delay_samples_ = {
-            s.label: s.length - 1 + s.length // 2 for s in shapelets}
+            s.label: s.length - 1 + minima_order(s.length, det.suppression_window)
+            for s in shapelets}
         self.reset()
 
     # ------------------------------------------------------------------ state

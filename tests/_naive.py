@@ -11,7 +11,6 @@ import math
 
 import numpy as np
 from scipy.optimize import brentq
-from scipy.signal import argrelmin
 from scipy.stats import gaussian_kde, norm
 
 #: Same tie resolution as the kernels: gains equal to 12 decimals are equal.
@@ -235,18 +234,23 @@ def radius_clustering(candidates, radius, metric, order, nn_tie_tol=1e-9):
 
 # ------------------------------------------------------------- Alg. 6
 def relative_minima(series, order):
-    """Strict relative minima in ``±order`` samples, not at either end."""
-    series = np.asarray(series, dtype=np.float64)
-    if series.size < 3:
-        return np.empty(0, dtype=np.intp)
-    idx = argrelmin(series, order=order, mode="clip")[0]
-    return idx[(idx > 0) & (idx < series.size - 1)]
+    """Strict relative minima in ``±order`` samples, not at either end (loops)."""
+    series = [float(v) for v in series]
+    n = len(series)
+    found = []
+    for i in range(1, n - 1):
+        others = [series[k] for k in range(max(0, i - order), min(n, i + order + 1))
+                  if k != i]
+        if all(series[i] < v for v in others):
+            found.append(i)
+    return np.array(found, dtype=np.intp)
 
 
-def detect_events(distances, delta, length):
-    """Alg. 6: relative minima of ``min(delta, d)`` within half the length."""
+def detect_events(distances, delta, length, window="shapelet"):
+    """Alg. 6: relative minima of ``min(delta, d)`` within ``±len`` (or half)."""
     clipped = [min(delta, float(v)) for v in distances]
-    return relative_minima(clipped, max(1, length // 2))
+    order = max(1, length) if window == "shapelet" else max(1, length // 2)
+    return relative_minima(clipped, order)
 
 
 # ------------------------------------------------------- extrema (Alg. 4)

@@ -395,13 +395,20 @@ def test_relative_minima_match_argrelmin(seed, order):
 
 
 @pytest.mark.parametrize("seed", range(20))
-def test_detect_events_match_alg6(seed):
+@pytest.mark.parametrize("window", ["shapelet", "half_shapelet"])
+def test_detect_events_match_alg6(seed, window):
     rng = np.random.RandomState(seed)
     d = rng.rand(rng.randint(1, 120))
     length = rng.randint(1, 20)
-    got = detect_events(d, 0.3, length)
-    assert got.tolist() == naive.detect_events(d, 0.3, length).tolist()
-    assert minima_order(length) == max(1, length // 2)
+    got = detect_events(d, 0.3, length, window)
+    assert got.tolist() == naive.detect_events(d, 0.3, length, window).tolist()
+    expected = max(1, length) if window == "shapelet" else max(1, length // 2)
+    assert minima_order(length, window) == expected
+
+
+def test_minima_order_rejects_unknown_rule():
+    with pytest.raises(ValueError, match="window must be one of"):
+        minima_order(10, "full")
 
 
 def test_event_time_is_window_middle():

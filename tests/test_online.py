@@ -5,6 +5,7 @@ chunking, the events of ``update`` + ``flush`` must equal
 ``predict_events([stream])[0]`` bitwise (compared with ``==``).
 """
 
+import copy
 import warnings
 
 import numpy as np
@@ -15,6 +16,7 @@ from hypothesis import strategies as st
 from sklearn.pipeline import make_pipeline
 
 from skshapelet import WeakShapeletEventDetector
+from skshapelet._detection import minima_order
 from skshapelet._distance import distance_profile
 from skshapelet._normalize import np_normalize
 from skshapelet._online import OnlineEventDetector, OnlineStepError, StreamGapWarning
@@ -296,16 +298,28 @@ def test_delay_is_confirm_time_minus_event_time(detector, stream):
     for event, t_confirm in seen:
         assert event[3] == t_confirm - event[1]
         assert event[3] >= 0
-        # confirmed len - 1 + len // 2 samples after the match start
+        # confirmed len - 1 + order samples after the match start, the event
+        # time is the match's middle (start + len / 2)
         length = detector.shapelets_[event[0]].length
-        expected = (length - 1) / RATE if length % 2 == 0 else (length - 1.5) / RATE
+        order = minima_order(length, detector.suppression_window)
+        expected = (length - 1 + order - length / 2) / RATE
         assert event[3] == pytest.approx(expected)
     tail = online.flush()
     for event in tail:
         assert event[3] == pytest.approx(times[-1] - event[1])
         assert event[3] >= 0
     assert online.max_delay_samples_ == {
-        s.label: s.length - 1 + s.length // 2 for s in detector.shapelets_.values()}
+        s.label: s.length - 1 + minima_order(s.length, detector.suppression_window)
+        for s in detector.shapelets_.values()}
+
+
+@pytest.mark.parametrize("window", ["shapelet", "half_shapelet"])
+def test_stream_equals_batch_for_each_suppression_window(detector, stream, window):
+    # the rule acts on detection only: the same model with the other rule
+    det = copy.deepcopy(detector).set_params(suppression_window=window)
+    ref = batch(det, stream)
+    for sizes in ([1] * len(stream), random_sizes(len(stream), 5), [len(stream)]):
+        assert by_time(run(det.stream(), stream, sizes)) == ref
 
 
 def test_delays_do_not_depend_on_chunking(detector, stream):
