@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy.signal import argrelmin
+from scipy.ndimage import minimum_filter1d
 
 __all__ = [
     "SUPPRESSION_WINDOWS",
@@ -61,12 +61,16 @@ def relative_minima(series: np.ndarray, order: int) -> np.ndarray:
 
     ``series[i]`` is a minimum when it is strictly lower than every other value
     in ``[i - order, i + order]`` clipped to the series, and it has a neighbour
-    on both sides (a minimum at either end is not confirmed): this is
-    :func:`scipy.signal.argrelmin` with ``mode="clip"``.
+    on both sides (a minimum at either end is not confirmed): the result of
+    :func:`scipy.signal.argrelmin` with ``mode="clip"``. It is computed with
+    :func:`scipy.ndimage.minimum_filter1d`, whose cost does not grow with
+    ``order``, and a strictness check of the few positions that equal their
+    neighbourhood's minimum.
 
     Parameters
     ----------
     series : ndarray of shape (n,)
+        May hold ``+inf`` (no window there, e.g. between two episodes).
     order : int
 
     Returns
@@ -82,11 +86,26 @@ def relative_minima(series: np.ndarray, order: int) -> np.ndarray:
     array([3])
     >>> relative_minima(np.array([1.0, 0.5, 0.4]), 1)  # lowest at the end
     array([], dtype=int64)
+    >>> relative_minima(np.array([1.0, 0.5, 0.5, 1.0]), 1)  # a tie: not strict
+    array([], dtype=int64)
     """
     series = np.asarray(series, dtype=np.float64)
-    if series.size < 3:
+    n = series.size
+    order = int(order)
+    if n < 3:
         return np.empty(0, dtype=np.intp)
-    return argrelmin(series, order=int(order), mode="clip")[0].astype(np.intp)
+    low = minimum_filter1d(series, 2 * order + 1, mode="constant", cval=np.inf)
+    inner = series[1:-1]
+    # equal to the neighbourhood's minimum and below both direct neighbours
+    at = 1 + np.flatnonzero((inner == low[1:-1]) & (inner < series[:-2])
+                            & (inner < series[2:]))
+    if not at.size:
+        return at.astype(np.intp)
+    # strict: no other value of the neighbourhood equals the minimum
+    padded = np.concatenate([np.full(order, np.inf), series, np.full(order, np.inf)])
+    hood = padded[at[:, None] + np.arange(2 * order + 1)]
+    strict = (hood == series[at, None]).sum(axis=1) == 1
+    return at[strict].astype(np.intp)
 
 
 def event_time(times: np.ndarray, start, length: int):

@@ -17,12 +17,24 @@ from ._config import DEFAULT_CLUSTER_RADIUS, DEFAULT_DT_MAX, DEFAULT_SIGMA_MIN
 from ._data import check_collection, check_labels
 from ._detection import detect_events, event_time
 from ._distance import METRIC_P, distance_profile
-from ._learn import candidate_lengths, channel_subsets, learn_shapelets
+from ._learn import (
+    candidate_lengths,
+    channel_subsets,
+    learn_shapelets,
+    stratified_sample,
+)
 from ._normalize import estimate_noise_floor
 from ._normalizer import NpNormalizer
+from ._refine import choose_by_detections, detections_of
 from ._shapelet import Shapelet
 
 __all__ = ["WeakShapeletEventDetector"]
+
+#: selection="detections": detections are counted on a label-stratified sample
+#: of about this many training episodes ...
+REFINE_EPISODES = 128
+#: ... that keeps at least this many positive and negative episodes per label.
+REFINE_MIN_PER_CLASS = 16
 
 #: transform() value for an episode shorter than a shapelet: the largest
 #: distance two normalised subsequences can have (Theorem 1).
@@ -174,6 +186,15 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         computed on every episode. ``None`` cuts candidates from every episode
         (thesis Alg. 4). Bounds the number of cluster centres, so that the fit
         time grows about linearly with the number of episodes beyond it.
+    selection : {"detections", "gain"}, default="detections"
+        How Alg. 1 chooses among the candidates of a label. ``"gain"`` is the
+        thesis: the largest information gain of the best match distances (then
+        the largest quality). ``"detections"`` (not in the thesis) runs Alg. 6
+        on the training episodes for the candidates whose gain is within 5 %
+        of the best and keeps the one with the best weak detection F1: a
+        detection in an episode without the label is a false positive, and
+        detections beyond an episode's likely number of events are surplus
+        (see ``docs/precision.md``); ties keep the thesis's order.
     suppression_window : {"shapelet", "half_shapelet"}, default="shapelet"
         Neighbourhood in which a detection must be the smallest value of
         ``min(delta, BMD)`` (thesis Alg. 6, "a relative minimum in an area the
@@ -276,6 +297,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         "screen_top_k": [Interval(Integral, 1, None, closed="left")],
         "max_source_episodes": [Interval(Integral, 1, None, closed="left"), None],
         "suppression_window": [StrOptions({"shapelet", "half_shapelet"})],
+        "selection": [StrOptions({"detections", "gain"})],
         "n_jobs": [Interval(Integral, None, -1, closed="right"),
                    Interval(Integral, 1, None, closed="left"), None],
         "random_state": ["random_state"],
@@ -299,6 +321,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         screen_top_k=256,
         max_source_episodes=1000,
         suppression_window="shapelet",
+        selection="detections",
         n_jobs=None,
         random_state=None,
         verbose=0,
@@ -317,6 +340,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         self.screen_top_k = screen_top_k
         self.max_source_episodes = max_source_episodes
         self.suppression_window = suppression_window
+        self.selection = selection
         self.n_jobs = n_jobs
         self.random_state = random_state
         self.verbose = verbose
@@ -424,9 +448,14 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             max_sources=self.max_source_episodes,
             screen_size=self.screen_size,
             screen_top_k=self.screen_top_k,
+            shortlist=self.selection == "detections",
             n_jobs=self.n_jobs,
             verbose=self.verbose,
         )
+        self.selection_report_ = {}
+        if self.selection == "detections":
+            self.selection_report_ = self._choose_by_detections(
+                result, episodes, sets, p, rng)
         shapelets = {}
         for lab in learnable:
             if lab not in result["best"]:
@@ -464,6 +493,45 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         self.feature_names_in_ = np.array(channels, dtype=object)
         self._skshapelet_version = __version__
         return self
+
+    def _choose_by_detections(self, result, episodes, sets, p, rng):
+        """Replace Alg. 1's choice by the shortlisted candidate that detects best.
+
+        The detections are counted on a label-stratified sample of at most
+        about ``REFINE_EPISODES`` training episodes (every label keeps at
+        least ``REFINE_MIN_PER_CLASS`` of its positive and negative episodes or
+        all of them). Modifies ``result["best"]`` in place; returns, per label,
+        the size of the shortlist, the rank of the chosen candidate in it and
+        the weak detection F1 of Alg. 1's choice and of the chosen one.
+        """
+        labels = [lab for lab, short in result["shortlists"].items()
+                  if len(short) > 1]
+        if not labels:
+            return {}
+        membership = np.array([[lab in s for s in sets] for lab in labels])
+        sample = stratified_sample(membership, REFINE_EPISODES, rng,
+                                   REFINE_MIN_PER_CLASS)
+        cands, owner = [], []
+        for j, lab in enumerate(labels):
+            for g, k, delta, _, _ in result["shortlists"][lab]:
+                group = result["groups"][g]
+                cands.append((group.values[k], group.channels, delta))
+                owner.append(j)
+        found = detections_of([episodes[i] for i in sample], cands, p,
+                              self.sigma_min_, self.metric,
+                              self.suppression_window)
+        owner = np.array(owner)
+        report = {}
+        for j, lab in enumerate(labels):
+            short = result["shortlists"][lab]
+            mine = [found[i] for i in np.flatnonzero(owner == j)]
+            choice, f1 = choose_by_detections(mine, membership[j, sample],
+                                              len(sample))
+            result["best"][lab] = short[choice]
+            report[lab] = {"shortlisted": len(short), "chosen_rank": choice,
+                           "weak_f1_gain_choice": float(f1[0]),
+                           "weak_f1": float(f1[choice])}
+        return report
 
     # ------------------------------------------------------------------ predict
     def _map_episodes(self, func, collection, with_times=False):
@@ -614,6 +682,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
     def __setstate__(self, state):
         # parameters added after 0.1 take the behaviour the model was made with
         state.setdefault("suppression_window", "half_shapelet")
+        state.setdefault("selection", "gain")
         version = state.get("_skshapelet_version")
         if version is not None and version != __version__:
             warnings.warn(

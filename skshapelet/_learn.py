@@ -264,26 +264,44 @@ SELECT_CHUNK = 2048
 SELECT_CHUNK_PAIRS = 2**21
 
 
-def _decide(idx, delta, ig, q, rows, y, threshold):
+#: Shortlist of Alg. 1 (``shortlist=True``, for the detection-aware choice of
+#: :mod:`skshapelet._refine`): the candidates whose gain is at least
+#: ``(1 - GAIN_TOLERANCE)`` times the best gain of their label ...
+GAIN_TOLERANCE = 0.05
+#: ... at most this many, best first (Alg. 1's order) ...
+SHORTLIST_SIZE = 8
+#: ... and, for KDE-delta, at most this many KDE thresholds computed beyond
+#: those the exact Alg. 1 choice needs.
+SHORTLIST_EXTRA_KDE = 16
+
+
+def _decide(idx, delta, ig, q, rows, y, threshold, shortlist=False):
     """Alg. 1's rule among the candidates ``idx`` of one label.
 
     Returns the index, delta, ig and q of the first candidate (in candidate
     order) with the lexicographically largest ``(ig, q)`` among those that beat
     the initial ``(0, 0)``; None when no candidate does. ``rows(idx)`` gives
     the best match distances (KDE method only, whose ``ig`` is the max-IG gain
-    that bounds any threshold's gain).
+    that bounds any threshold's gain). With ``shortlist``, returns the list of
+    candidates of near-equal gain instead (see :data:`GAIN_TOLERANCE`), Alg.
+    1's choice first; an empty list when no candidate beats ``(0, 0)``.
     """
     if idx.size == 0:
-        return None
+        return [] if shortlist else None
     if threshold == "kde":
-        return _select_kde(rows, idx, y, ig)
+        return _select_kde(rows, idx, y, ig, shortlist)
     ok = (ig > 0) | ((ig == 0) & (q > 0))
     if not ok.any():
-        return None
+        return [] if shortlist else None
     # lexicographic max of (ig, q), first in candidate order on ties
     order = np.lexsort((np.arange(idx.size), -q, -ig))
-    best = order[0]
-    return int(idx[best]), float(delta[best]), float(ig[best]), float(q[best])
+    if not shortlist:
+        best = order[0]
+        return int(idx[best]), float(delta[best]), float(ig[best]), float(q[best])
+    order = order[ok[order]]
+    near = order[ig[order] >= (1.0 - GAIN_TOLERANCE) * ig[order[0]]]
+    return [(int(idx[k]), float(delta[k]), float(ig[k]), float(q[k]))
+            for k in near[:SHORTLIST_SIZE]]
 
 
 def _select(bmd, possible, y, threshold):
@@ -369,7 +387,7 @@ class _Scores:
             all_rows = np.concatenate([kept, block[new]])
             self.kept[j] = (all_idx[order], all_bound[order], all_rows[order])
 
-    def select(self, row_of):
+    def select(self, row_of, shortlist=False):
         best = []
         for j in range(self.membership.shape[0]):
             idx = np.flatnonzero(self.possible[j])
@@ -379,7 +397,7 @@ class _Scores:
                 return lookup[i] if i in lookup else row_of(i)
 
             best.append(_decide(idx, *(s[j, idx] for s in self.scores), rows,
-                                self.membership[j], self.threshold))
+                                self.membership[j], self.threshold, shortlist))
         return best
 
 
@@ -390,24 +408,41 @@ def _select_all(bmd, membership, cluster_radius, threshold):
     return scores.select(lambda i: bmd[i])
 
 
-def _select_kde(rows, idx, y, bound):
+def _select_kde(rows, idx, y, bound, shortlist=False):
     """KDE-delta selection; ``bound`` (the max-IG gain) bounds any delta's gain.
 
     Candidates are evaluated in decreasing order of the bound; once it falls
     below the best gain found no later candidate can win, which gives exactly
     the result of Alg. 1's exhaustive loop. ``rows(i)`` returns candidate
-    ``i``'s best match distances.
+    ``i``'s best match distances. With ``shortlist``, the evaluation goes on
+    while the bound reaches ``(1 - GAIN_TOLERANCE)`` times the best gain (for
+    at most :data:`SHORTLIST_EXTRA_KDE` more candidates) and the near-equal
+    candidates are returned, best first.
     """
-    best = None  # (ig, q, position)
+    best = None  # (ig, q, position, delta)
+    found = []
+    extra = 0
     for pos in np.lexsort((np.arange(len(idx)), -bound)):
         if best is not None and bound[pos] < best[0]:
-            break
+            if not shortlist or bound[pos] < (1.0 - GAIN_TOLERANCE) * best[0]:
+                break
+            extra += 1
+            if extra > SHORTLIST_EXTRA_KDE:
+                break
         delta, ig, q = kde_threshold(rows(idx[pos]), y)
         if not (ig > 0 or (ig == 0 and q > 0)):
             continue
+        found.append((ig, q, pos, delta))
         key = (ig, q, -pos)
         if best is None or key > (best[0], best[1], -best[2]):
             best = (ig, q, pos, delta)
+    if shortlist:
+        if best is None:
+            return []
+        found.sort(key=lambda f: (-f[0], -f[1], f[2]))
+        return [(int(idx[pos]), float(delta), float(ig), float(q))
+                for ig, q, pos, delta in found
+                if ig >= (1.0 - GAIN_TOLERANCE) * best[0]][:SHORTLIST_SIZE]
     if best is None:
         return None
     ig, q, pos, delta = best
@@ -585,6 +620,7 @@ def learn_shapelets(
     max_sources=None,
     screen_size=None,
     screen_top_k=256,
+    shortlist=False,
     n_jobs=None,
     verbose=0,
 ):
@@ -615,6 +651,9 @@ def learn_shapelets(
         episodes first and only the ``screen_top_k`` best per label on all
         episodes (None: every centre on every episode, as in the thesis).
     screen_top_k : int
+    shortlist : bool
+        Also return, per label, the candidates of near-equal gain (see
+        :data:`GAIN_TOLERANCE`), Alg. 1's choice first.
     n_jobs : int or None
     verbose : int
 
@@ -623,7 +662,8 @@ def learn_shapelets(
     result : dict
         ``best`` maps label to ``(candidate_group, index, delta, ig, q)``;
         ``groups`` is the list of :class:`Candidates`; ``n_candidates`` the
-        counts after each pruning stage.
+        counts after each pruning stage; with ``shortlist``, ``shortlists``
+        maps label to a list of such tuples, ``best`` first.
     """
     # The kernels call BLAS on many small products, and several processes
     # share the cores: one BLAS thread per worker, parallelism from joblib.
@@ -631,12 +671,12 @@ def learn_shapelets(
         return _learn(episodes, label_sets, labels, lengths, subsets, p,
                       sigma_min, metric, threshold, extrema_window,
                       cluster_radius, random_state, max_sources, screen_size,
-                      screen_top_k, n_jobs, verbose)
+                      screen_top_k, shortlist, n_jobs, verbose)
 
 
 def _learn(episodes, label_sets, labels, lengths, subsets, p, sigma_min, metric,
            threshold, extrema_window, cluster_radius, random_state, max_sources,
-           screen_size, screen_top_k, n_jobs, verbose):
+           screen_size, screen_top_k, shortlist, n_jobs, verbose):
     membership = np.array([[lab in s for s in label_sets] for lab in labels],
                           dtype=bool).reshape(len(labels), len(episodes))
     # Alg. 4 step 3 / Alg. 5, one seed per group drawn up front so that the
@@ -686,8 +726,12 @@ def _learn(episodes, label_sets, labels, lengths, subsets, p, sigma_min, metric,
         return _candidate_row(episodes, cand_groups[owner[i]], local[i], p,
                               sigma_min, metric)
 
-    best = {}
-    for lab, sel in zip(labels, scores.select(row_of)):
+    best, shortlists = {}, {}
+    for lab, sel in zip(labels, scores.select(row_of, shortlist)):
+        if shortlist:
+            shortlists[lab] = [(int(owner[k]), int(local[k]), delta, ig, q)
+                               for k, delta, ig, q in sel]
+            sel = sel[0][:4] if sel else None
         if sel is not None:
             k, delta, ig, q = sel
             best[lab] = (int(owner[k]), int(local[k]), delta, ig, q)
@@ -698,4 +742,7 @@ def _learn(episodes, label_sets, labels, lengths, subsets, p, sigma_min, metric,
         "clusters": n_clusters,
         "screened": int(sum(len(c.values) for c in cand_groups)),
     }
-    return {"best": best, "groups": cand_groups, "n_candidates": n_candidates}
+    result = {"best": best, "groups": cand_groups, "n_candidates": n_candidates}
+    if shortlist:
+        result["shortlists"] = shortlists
+    return result

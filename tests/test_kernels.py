@@ -388,10 +388,18 @@ def test_episode_extrema_and_candidate_starts():
 @pytest.mark.parametrize("seed", range(30))
 @pytest.mark.parametrize("order", [1, 2, 3, 8])
 def test_relative_minima_match_argrelmin(seed, order):
+    from scipy.signal import argrelmin
+
     rng = np.random.RandomState(seed)
-    s = np.round(rng.rand(rng.randint(0, 80)), 1)
+    s = np.round(rng.rand(rng.randint(0, 80)), 1)  # many ties
     want = naive.relative_minima(s, order).tolist()
     assert relative_minima(s, order).tolist() == want
+    if s.size >= 3:
+        assert argrelmin(s, order=order, mode="clip")[0].tolist() == want
+    # +inf marks the absence of windows: never a minimum, never a blocker
+    s[rng.rand(s.size) < 0.2] = np.inf
+    assert relative_minima(s, order).tolist() == naive.relative_minima(
+        s, order).tolist()
 
 
 @pytest.mark.parametrize("seed", range(20))

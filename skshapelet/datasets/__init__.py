@@ -6,9 +6,14 @@
 - :func:`load_hiro_snap_assembly` reads the real HIRO snap assembly recordings
   (ODbL) from a folder outside the package and returns the crops of their fixed
   evaluation protocol as episodes with timed events.
+- :func:`make_contact_episodes` builds synthetic events of known structure
+  (oscillating, double contacts, ramps, look-alikes, confounds) for
+  precision studies.
 """
 
+from ._contacts import CONTACT_KINDS, make_contact_episodes
 from ._hiro import load_hiro_snap_assembly
 from ._wiping import make_wiping_episodes
 
-__all__ = ["load_hiro_snap_assembly", "make_wiping_episodes"]
+__all__ = ["CONTACT_KINDS", "load_hiro_snap_assembly", "make_contact_episodes",
+           "make_wiping_episodes"]

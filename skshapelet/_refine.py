@@ -1,0 +1,201 @@
+"""Detection-aware choice among shapelets of near-equal gain (beyond the thesis).
+
+Alg. 1 ranks a candidate by the information gain of one number per episode,
+its best match distance (BMD). A shapelet that also matches other moments of
+the episodes that hold its label costs nothing there, although each such
+match is a false detection (thesis §4.3 notes the look-alike problem). Weak
+labels still say something about detections:
+
+- a detection in an episode without the label is a false positive;
+- an episode with the label holds at least one event of it, and detections
+  beyond its likely number of events are surplus.
+
+Among the candidates whose gain is near the best (the shortlist of
+:func:`skshapelet._learn.learn_shapelets`), :func:`choose_by_detections` runs
+Alg. 6 on the training episodes and picks the one with the best *weak
+detection F1*: hits are detections up to the likely count of a positive
+episode, false alarms are the surplus and every detection in a negative
+episode, misses are the likely events without a detection. The likely count
+of a positive episode is the smallest number of detections by which a
+shortlisted candidate explains it (at least 1): a candidate that fires once in
+every positive episode shows that one event per episode suffices, while a
+label whose events really repeat (several screws in one wipe) makes every
+candidate fire several times. Ties keep Alg. 1's order.
+
+All functions are pure numpy on clean arrays.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._detection import minima_order, relative_minima
+from ._distance import channel_distances
+from ._normalize import centred_scale, np_normalize
+
+__all__ = ["detections_of", "weak_detection_scores", "choose_by_detections"]
+
+#: Candidates whose distance rows are computed at once (bounds the memory of
+#: the (windows x candidates) block).
+PROFILE_BLOCK = 32
+
+
+def _windows(episodes, channel, length):
+    from numpy.lib.stride_tricks import sliding_window_view
+
+    return np.concatenate([sliding_window_view(v[:, channel], length)
+                           for v in episodes], axis=0)
+
+
+def _normalized(windows, p, sigma_min):
+    """Eq. 3.6 on rows of one channel (the arithmetic of ``np_normalize``)."""
+    centred, scale, _ = centred_scale(windows, p, sigma_min)
+    centred *= scale[:, None]
+    return centred
+
+
+def detections_of(episodes, candidates, p, sigma_min, metric, window):
+    """Alg. 6 for many shapelets on many episodes: where each one fires.
+
+    Parameters
+    ----------
+    episodes : sequence of ndarray of shape (n_samples_i, n_channels)
+    candidates : sequence of (values, channels, delta)
+        ``values`` the normalised shapelet ``(length, n_dims)``, ``channels``
+        its channel indices, ``delta`` its threshold.
+    p : float
+    sigma_min : ndarray of shape (n_channels,)
+    metric : {"euclidean", "manhattan", "angular"}
+    window : {"shapelet", "half_shapelet"}
+        The neighbourhood rule of Alg. 6 (:func:`minima_order`).
+
+    Returns
+    -------
+    found : list of (ndarray of int, ndarray of float)
+        For every candidate, the episode and the distance of each detection.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> rng = np.random.RandomState(0)
+    >>> x = rng.normal(0, 0.05, (60, 1))
+    >>> x[20:30, 0] += np.sin(np.linspace(0, np.pi, 10))
+    >>> s = np_normalize(x[None, 20:30], 2, 0.1)[0]
+    >>> (ep, dist), = detections_of([x, x[::-1]], [(s, (0,), 0.5)], 2,
+    ...                             np.array([0.1]), "euclidean", "shapelet")
+    >>> ep.tolist(), bool(dist[0] < 1e-6)
+    ([0, 1], True)
+    """
+    found = [None] * len(candidates)
+    by_length: dict = {}
+    for i, (values, _, _) in enumerate(candidates):
+        by_length.setdefault(int(values.shape[0]), []).append(i)
+    for length, members in by_length.items():
+        n_win = np.array([max(0, len(v) - length + 1) for v in episodes])
+        usable = [v for v, n in zip(episodes, n_win) if n > 0]
+        if not usable:
+            for i in members:
+                found[i] = (np.empty(0, np.intp), np.empty(0))
+            continue
+        order = minima_order(length, window)
+        # all episodes in one series, separated by +inf runs wider than the
+        # neighbourhood, whose first and last windows are never minima
+        n_win = n_win[n_win > 0]
+        ep_of = np.repeat(np.flatnonzero([len(v) >= length for v in episodes]),
+                          n_win)
+        first = np.cumsum(n_win) - n_win
+        position = np.arange(ep_of.size) + order * np.searchsorted(
+            first, np.arange(ep_of.size), side="right")
+        edge = np.zeros(ep_of.size, dtype=bool)
+        edge[first] = edge[first + n_win - 1] = True
+        padded = np.full(int(position[-1]) + 1 + order, np.inf)
+        used = sorted({int(c) for i in members for c in candidates[i][1]})
+        normalized = {c: _normalized(_windows(usable, c, length), p, sigma_min[c])
+                      for c in used}
+        for a in range(0, len(members), PROFILE_BLOCK):
+            block = members[a:a + PROFILE_BLOCK]
+            total = np.zeros((ep_of.size, len(block)))
+            for c in used:
+                cols = [k for k, i in enumerate(block) if c in candidates[i][1]]
+                if not cols:
+                    continue
+                shapes = np.stack([
+                    candidates[block[k]][0][:, list(candidates[block[k]][1]).index(c)]
+                    for k in cols])
+                total[:, cols] += channel_distances(normalized[c], shapes, metric)
+            for k, i in enumerate(block):
+                _, channels, delta = candidates[i]
+                series = np.minimum(total[:, k] / len(channels), delta)
+                padded[position] = series
+                at = relative_minima(padded, order)
+                win = np.searchsorted(position, at)
+                win = win[~edge[win]]
+                found[i] = (ep_of[win], series[win])
+    return found
+
+
+def weak_detection_scores(counts, positive):
+    """Weak detection F1 of candidates from their detection counts.
+
+    Parameters
+    ----------
+    counts : ndarray of int of shape (n_candidates, n_episodes)
+        Detections of every candidate in every training episode.
+    positive : ndarray of bool of shape (n_episodes,)
+        Episodes that hold the label.
+
+    Returns
+    -------
+    f1, precision, recall : ndarray of shape (n_candidates,)
+        Hits are detections up to each positive episode's likely count (the
+        fewest detections, at least 1, by which some candidate explains the
+        episode), false alarms the surplus beyond it plus all detections in
+        negative episodes, misses the likely events without a detection.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> positive = np.array([True, True, False, False])
+    >>> counts = np.array([[1, 1, 0, 0],    # once per positive episode
+    ...                    [2, 2, 0, 0],    # fires twice: surplus
+    ...                    [1, 1, 1, 0]])   # a false alarm in a negative
+    >>> f1, precision, recall = weak_detection_scores(counts, positive)
+    >>> np.round(f1, 3).tolist(), precision.tolist()
+    ([1.0, 0.667, 0.8], [1.0, 0.5, 0.6666666666666666])
+    """
+    counts = np.asarray(counts, dtype=np.int64)
+    pos = counts[:, positive]
+    fired = np.where(pos > 0, pos, np.iinfo(np.int64).max)
+    likely = np.maximum(1, fired.min(axis=0))  # per positive episode
+    likely[np.all(pos == 0, axis=0)] = 1
+    hits = np.minimum(pos, likely).sum(axis=1)
+    surplus = np.maximum(pos - likely, 0).sum(axis=1)
+    false = counts[:, ~positive].sum(axis=1) + surplus
+    missed = likely.sum() - hits
+    with np.errstate(invalid="ignore", divide="ignore"):
+        precision = np.where(hits + false > 0, hits / (hits + false), 0.0)
+        recall = hits / max(1, likely.sum())
+        f1 = np.where(hits > 0, 2 * hits / (2 * hits + false + missed), 0.0)
+    return f1, precision, recall
+
+
+def choose_by_detections(found, positive, n_episodes):
+    """Position in the shortlist of the candidate with the best weak detection F1.
+
+    Parameters
+    ----------
+    found : list of (ndarray of int, ndarray of float)
+        :func:`detections_of` of the shortlist, in Alg. 1's order.
+    positive : ndarray of bool of shape (n_episodes,)
+    n_episodes : int
+
+    Returns
+    -------
+    choice : int
+        The first of the best (ties keep Alg. 1's order).
+    scores : ndarray of shape (n_candidates,)
+        Their weak detection F1.
+    """
+    counts = np.array([np.bincount(ep, minlength=n_episodes) for ep, _ in found])
+    f1 = weak_detection_scores(counts, np.asarray(positive, dtype=bool))[0]
+    return int(np.argmax(f1)), f1
