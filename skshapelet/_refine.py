@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._detection import minima_order, relative_minima
+from ._detection import event_minima, minima_order
 from ._distance import channel_distances
 from ._normalize import centred_scale, np_normalize
 
@@ -127,7 +127,7 @@ def detections_of(episodes, candidates, p, sigma_min, metric, window):
                 _, channels, delta = candidates[i]
                 series = np.minimum(total[:, k] / len(channels), delta)
                 padded[position] = series
-                at = relative_minima(padded, order)
+                at = event_minima(padded, delta, length, window)
                 win = np.searchsorted(position, at)
                 win = win[~edge[win]]
                 found[i] = (ep_of[win], series[win])
