@@ -7,6 +7,14 @@ Conventions (SPEC §3.6): a quaternion ``(qx, qy, qz, qw)`` (scipy's scalar-last
 order) rotates sensor-frame vectors into the world frame, ``v_world = R(q) v_S``;
 world z points up; a wrench is ``(fx, fy, fz, tx, ty, tz)`` in the sensor frame,
 the torque taken about the sensor origin.
+
+Row-wise arithmetic: every kernel that maps samples to samples computes each
+output row from its input row with elementwise operations in a fixed order
+(:func:`quaternion_norms`, :func:`rotation_matrices`, :func:`apply_rotations`),
+not with ``einsum``, ``matmul`` or reductions, whose summation order may depend
+on how many rows are processed at once. A sample's result is therefore bitwise
+the same whether it is transformed alone, in a chunk or in a whole episode,
+which is what makes streamed preprocessing equal batch preprocessing exactly.
 """
 
 from __future__ import annotations
@@ -14,22 +22,113 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 __all__ = [
     "PayloadCalibration",
+    "apply_rotations",
     "calibrate_payload",
     "check_quaternions",
     "continuous_quaternions",
     "gravity_in_sensor_frame",
     "gravity_wrench",
     "normalize_quaternions",
+    "quaternion_norms",
+    "quaternion_signs",
     "rotate_wrench",
+    "rotation_matrices",
     "task_frame_rotation",
 ]
 
 #: Quaternions whose norm is below this are rejected (they encode no rotation).
 QUAT_NORM_MIN = 1e-6
+
+
+def quaternion_norms(quat: np.ndarray) -> np.ndarray:
+    """Euclidean norm of every quaternion, row by row.
+
+    Parameters
+    ----------
+    quat : ndarray of shape (n_samples, 4)
+
+    Returns
+    -------
+    norms : ndarray of shape (n_samples,)
+
+    Examples
+    --------
+    >>> quaternion_norms(np.array([[0.0, 0.0, 3.0, 4.0]]))
+    array([5.])
+    """
+    x, y, z, w = quat[:, 0], quat[:, 1], quat[:, 2], quat[:, 3]
+    return np.sqrt(((x * x + y * y) + z * z) + w * w)
+
+
+def rotation_matrices(quat: np.ndarray) -> np.ndarray:
+    """Rotation matrices ``R(q)`` of scalar-last quaternions, row by row.
+
+    The quaternions are scaled to unit norm first (as
+    :meth:`scipy.spatial.transform.Rotation.from_quat` does); the matrix is the
+    standard one of a unit quaternion and equals scipy's ``as_matrix`` to
+    rounding.
+
+    Parameters
+    ----------
+    quat : ndarray of shape (n_samples, 4)
+        ``(qx, qy, qz, qw)`` of non-zero norm.
+
+    Returns
+    -------
+    matrices : ndarray of shape (n_samples, 3, 3)
+        ``R(q)`` rotating sensor-frame vectors into the world frame.
+
+    Examples
+    --------
+    >>> q = np.array([[0.0, 0.0, np.sin(np.pi / 4), np.cos(np.pi / 4)]])
+    >>> np.round(rotation_matrices(q)[0], 12) + 0.0      # 90 degrees about z
+    array([[ 0., -1.,  0.],
+           [ 1.,  0.,  0.],
+           [ 0.,  0.,  1.]])
+    """
+    check_quaternions(quat)
+    norm = quaternion_norms(quat)
+    x, y, z, w = (quat[:, i] / norm for i in range(4))
+    xx, yy, zz = x * x, y * y, z * z
+    xy, xz, yz = x * y, x * z, y * z
+    wx, wy, wz = w * x, w * y, w * z
+    out = np.empty((len(quat), 3, 3))
+    out[:, 0, 0] = 1.0 - 2.0 * (yy + zz)
+    out[:, 0, 1] = 2.0 * (xy - wz)
+    out[:, 0, 2] = 2.0 * (xz + wy)
+    out[:, 1, 0] = 2.0 * (xy + wz)
+    out[:, 1, 1] = 1.0 - 2.0 * (xx + zz)
+    out[:, 1, 2] = 2.0 * (yz - wx)
+    out[:, 2, 0] = 2.0 * (xz - wy)
+    out[:, 2, 1] = 2.0 * (yz + wx)
+    out[:, 2, 2] = 1.0 - 2.0 * (xx + yy)
+    return out
+
+
+def apply_rotations(matrices: np.ndarray, vectors: np.ndarray) -> np.ndarray:
+    """``matrices[k] @ vectors[k]`` for every row, as three fixed-order sums.
+
+    Parameters
+    ----------
+    matrices : ndarray of shape (n_samples, 3, 3) or (3, 3)
+    vectors : ndarray of shape (n_samples, 3)
+
+    Returns
+    -------
+    rotated : ndarray of shape (n_samples, 3)
+
+    Examples
+    --------
+    >>> apply_rotations(np.eye(3)[None], np.array([[1.0, 2.0, 3.0]]))
+    array([[1., 2., 3.]])
+    """
+    m = np.asarray(matrices, dtype=np.float64)
+    v = np.asarray(vectors, dtype=np.float64)
+    return ((m[..., 0] * v[:, 0, None] + m[..., 1] * v[:, 1, None])
+            + m[..., 2] * v[:, 2, None])
 
 
 def check_quaternions(quat: np.ndarray) -> None:
@@ -48,8 +147,8 @@ def check_quaternions(quat: np.ndarray) -> None:
     ...
     ValueError: the orientation quaternion (qx, qy, qz, qw) has zero norm at sample 0
     """
-    norm = np.linalg.norm(quat, axis=1)
-    bad = np.flatnonzero(norm < QUAT_NORM_MIN)
+    norm = quaternion_norms(quat)
+    bad = np.flatnonzero(~(norm >= QUAT_NORM_MIN))
     if bad.size:
         raise ValueError(
             "the orientation quaternion (qx, qy, qz, qw) has zero norm at sample "
@@ -74,16 +173,60 @@ def normalize_quaternions(quat: np.ndarray) -> np.ndarray:
     array([[0., 0., 0., 1.]])
     """
     check_quaternions(quat)
-    return quat / np.linalg.norm(quat, axis=1, keepdims=True)
+    return quat / quaternion_norms(quat)[:, None]
+
+
+def quaternion_signs(quat: np.ndarray, previous: np.ndarray | None = None,
+                     previous_sign: float = 1.0) -> np.ndarray:
+    """Signs that make consecutive quaternions lie in the same hemisphere.
+
+    ``q`` and ``-q`` are the same rotation; recorders (ROS tf among them) may
+    switch between them. A sign flips wherever the dot product of a
+    quaternion with its predecessor is negative.
+
+    Parameters
+    ----------
+    quat : ndarray of shape (n_samples, 4)
+    previous : ndarray of shape (4,), optional
+        The quaternion before the first one (as given, before any sign
+        change), for a stream processed in chunks.
+    previous_sign : float, default=1.0
+        The sign that ``previous`` received.
+
+    Returns
+    -------
+    signs : ndarray of shape (n_samples,)
+        ``+1.0`` or ``-1.0`` per quaternion.
+
+    Examples
+    --------
+    >>> q = np.array([[0.0, 0.0, 0.0, 1.0], [0.0, 0.0, 0.0, -1.0]])
+    >>> quaternion_signs(q)
+    array([ 1., -1.])
+    >>> quaternion_signs(q[1:], previous=q[0])
+    array([-1.])
+    """
+    quat = np.asarray(quat, dtype=np.float64)
+    if previous is not None:
+        ext = np.vstack([np.asarray(previous, dtype=np.float64)[None], quat])
+    else:
+        ext = quat
+        if len(quat) == 0:
+            return np.ones(0)
+    a, b = ext[1:], ext[:-1]
+    dots = ((a[:, 0] * b[:, 0] + a[:, 1] * b[:, 1]) + a[:, 2] * b[:, 2]
+            ) + a[:, 3] * b[:, 3]
+    parity = np.concatenate([[0], np.cumsum(dots < 0) % 2])
+    signs = np.where(parity == 1, -previous_sign, previous_sign)
+    return signs[1:] if previous is not None else signs
 
 
 def continuous_quaternions(quat: np.ndarray) -> np.ndarray:
     """Flip signs so that consecutive quaternions lie in the same hemisphere.
 
-    ``q`` and ``-q`` are the same rotation; recorders (ROS tf among them) may
-    switch between them. Filtering across such a switch would average ``q`` with
-    ``-q`` (a quaternion near zero), so resampling makes the sign continuous
-    first.
+    Filtering across a sign switch would average ``q`` with ``-q`` (a
+    quaternion near zero), so resampling makes the sign continuous first
+    (:func:`quaternion_signs`).
 
     Parameters
     ----------
@@ -102,11 +245,7 @@ def continuous_quaternions(quat: np.ndarray) -> np.ndarray:
            [0., 0., 0., 1.]])
     """
     quat = np.asarray(quat, dtype=np.float64)
-    if len(quat) < 2:
-        return quat.copy()
-    flips = np.einsum("ij,ij->i", quat[1:], quat[:-1]) < 0
-    parity = np.concatenate([[0], np.cumsum(flips) % 2])
-    return quat * np.where(parity == 1, -1.0, 1.0)[:, None] + 0.0
+    return quat * quaternion_signs(quat)[:, None] + 0.0
 
 
 def gravity_in_sensor_frame(quat: np.ndarray, gravity: np.ndarray) -> np.ndarray:
@@ -130,9 +269,10 @@ def gravity_in_sensor_frame(quat: np.ndarray, gravity: np.ndarray) -> np.ndarray
     >>> np.round(gravity_in_sensor_frame(q, np.array([0.0, 0.0, -9.81])), 6)
     array([[ 0.  , -9.81,  0.  ]])
     """
-    check_quaternions(quat)
-    # a copy: a read-only (memory-mapped) gravity vector breaks Rotation.apply
-    return Rotation.from_quat(quat).apply(np.array(gravity, dtype=float), inverse=True)
+    g = np.asarray(gravity, dtype=np.float64)
+    # R^T g: the transposed matrices applied to the same vector on every row
+    transposed = np.swapaxes(rotation_matrices(quat), 1, 2)
+    return apply_rotations(transposed, np.broadcast_to(g, (len(quat), 3)))
 
 
 def gravity_wrench(
@@ -425,8 +565,9 @@ def rotate_wrench(
         Scalar-last quaternions rotating sensor-frame vectors into the world.
     wrench : ndarray of shape (n_samples, 6)
         ``(fx, fy, fz, tx, ty, tz)`` in the sensor frame.
-    world_to_task : ndarray of shape (3, 3)
-        ``T_{A<-0}`` from :func:`task_frame_rotation`.
+    world_to_task : ndarray of shape (3, 3) or (n_samples, 3, 3)
+        ``T_{A<-0}`` from :func:`task_frame_rotation`, one for all samples or
+        one per sample.
 
     Returns
     -------
@@ -439,8 +580,14 @@ def rotate_wrench(
     >>> rotate_wrench(q, np.array([[1.0, 2, 3, 4, 5, 6]]), T)
     array([[ 1., -2., -3.,  4., -5., -6.]])
     """
-    check_quaternions(quat)
-    matrices = np.asarray(world_to_task, float) @ Rotation.from_quat(quat).as_matrix()
-    force = np.einsum("nij,nj->ni", matrices, wrench[:, :3])
-    torque = np.einsum("nij,nj->ni", matrices, wrench[:, 3:])
+    rotation = np.asarray(world_to_task, dtype=np.float64)
+    if rotation.ndim == 2:
+        rotation = rotation[None]
+    sensor = rotation_matrices(quat)
+    # T @ R(q) per row: the three products summed in a fixed order
+    matrices = ((rotation[:, :, 0, None] * sensor[:, None, 0, :]
+                 + rotation[:, :, 1, None] * sensor[:, None, 1, :])
+                + rotation[:, :, 2, None] * sensor[:, None, 2, :])
+    force = apply_rotations(matrices, wrench[:, :3])
+    torque = apply_rotations(matrices, wrench[:, 3:])
     return np.hstack([force, torque])

@@ -95,6 +95,15 @@ def _online_step(name, step):
     from ._preprocessing import Downsampler, GravityCompensator, TaskFrameTransformer
 
     kind = type(step).__name__
+    if isinstance(step, Downsampler) and not step.causal:
+        raise OnlineStepError(
+            f"pipeline step {name!r} ({kind}) cannot run online: its zero-phase "
+            "anti-aliasing filters look at future samples (method='decimate' "
+            "filters forwards and backwards over the whole episode, "
+            "method='poly' centres a symmetric FIR on every output sample). "
+            "Use Downsampler(causal=True), the same causal filter in batch and "
+            "in the stream, and fit the model through it; see docs/online.md"
+        )
     if hasattr(step, "stream_transform"):
         return _ProtocolStep(step)
     if isinstance(step, GravityCompensator):
@@ -114,17 +123,6 @@ def _online_step(name, step):
             "the planned wipe direction instead, e.g. "
             "TaskFrameTransformer(direction=(1.0, 0.0)), or a single start/end "
             "pair"
-        )
-    if isinstance(step, Downsampler):
-        raise OnlineStepError(
-            f"pipeline step {name!r} ({kind}) cannot run online: its zero-phase "
-            "anti-aliasing filters look at future samples (method='decimate' "
-            "filters forwards and backwards over the whole episode, "
-            "method='poly' centres a symmetric FIR on every output sample). "
-            "Stream samples already at the detector's rate (filter causally, "
-            "e.g. scipy.signal.sosfilt with carried state, and decimate before "
-            "update()), and fit the model on data prepared the same way; see "
-            "docs/online.md"
         )
     raise OnlineStepError(
         f"pipeline step {name!r} ({kind}) cannot run online: skshapelet does not "

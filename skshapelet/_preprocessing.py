@@ -40,10 +40,14 @@ from ._kinematics import (
     gravity_in_sensor_frame,
     gravity_wrench,
     normalize_quaternions,
+    quaternion_signs,
     rotate_wrench,
     task_frame_rotation,
 )
+from ._gaps import default_gap_tolerance
 from ._resample import (
+    RATIO_RTOL,
+    CausalDecimator,
     check_regular,
     infer_sampling_rate,
     rational_ratio,
@@ -775,12 +779,15 @@ class TaskFrameTransformer(_CollectionTransformer):
 
 
 class Downsampler(_CollectionTransformer):
-    """Anti-aliased, zero-phase resampling of every episode to one rate.
+    """Anti-aliased resampling of every episode to one rate, zero-phase or causal.
 
     The thesis records at 500 Hz and learns at 25 Hz (§3.3.1). Every channel is
-    low-pass filtered below the new Nyquist frequency and resampled without
-    delay; output sample ``k`` is at ``t0 + k / target_rate``, ``t0`` the
-    episode's first time.
+    low-pass filtered below the new Nyquist frequency and resampled. By
+    default the filter is zero-phase (it looks at future samples, for recorded
+    episodes): output sample ``k`` is at ``t0 + k / target_rate``, ``t0`` the
+    episode's first time. With ``causal=True`` the filter uses past samples
+    only, the same in ``transform`` and in a stream, so a raw-sensor pipeline
+    runs online and streams exactly what ``transform`` gives.
 
     Parameters
     ----------
@@ -788,33 +795,61 @@ class Downsampler(_CollectionTransformer):
         Output sampling rate (Hz).
     source_rate : float, optional
         Input sampling rate (Hz). None: inferred per episode from the median
-        step of the DataFrame's time index; required for numpy input.
+        step of the DataFrame's time index (with ``causal=True``: once in
+        ``fit``, see ``source_rate_``); required for numpy input.
     method : {"decimate", "poly"}, default="decimate"
-        ``"decimate"``: :func:`scipy.signal.decimate` (order-8 Chebyshev I
-        low-pass run forwards and backwards, passband ripple at most 1.2 %) for
-        integer down-sampling factors, else as ``"poly"``; ``"poly"``:
+        Zero-phase filter (``causal=False``). ``"decimate"``:
+        :func:`scipy.signal.decimate` (order-8 Chebyshev I low-pass run
+        forwards and backwards, passband ripple at most 1.2 %) for integer
+        down-sampling factors, else as ``"poly"``; ``"poly"``:
         :func:`scipy.signal.resample_poly` (linear-phase FIR, delay
         compensated) by a rational ratio ``up / down``, flatter in the passband
         (0.2 %) but only 6 dB down at the new Nyquist frequency, where
-        ``"decimate"`` is 23 dB down.
+        ``"decimate"`` is 23 dB down. Ignored with ``causal=True``.
+    causal : bool, default=False
+        Filter causally: a linear-phase FIR of ``6 * factor + 1`` taps
+        (:class:`~skshapelet._resample.CausalDecimator`, cut-off at 0.8 times
+        the new Nyquist frequency, -14 dB at it, below -60 dB from 0.8 times
+        the new rate on) on past samples, then every ``factor``-th sample, for
+        integer factors ``source_rate / target_rate`` only. Output times are
+        the input times minus the filter's group delay ``group_delay_`` (0.12 s
+        for 500 Hz -> 25 Hz), so filtered shapes stay at the time of the raw
+        ones; time gaps restart the filter (``gap_tolerance``). The same object
+        streams (:meth:`stream_transform`).
     tolerance : float, default=0.1
         Largest accepted deviation of a time step from the nominal step
         (``1 / source_rate`` or the median step) as a fraction of it; larger
         deviations (dropped or duplicated messages, merged recordings) raise a
-        ValueError unless ``irregular="interpolate"``.
+        ValueError unless ``irregular="interpolate"``. With ``causal=True``
+        only the median step is checked against it (see Notes).
     irregular : {"raise", "interpolate"}, default="raise"
         What to do with an irregular episode: raise, or interpolate it linearly
-        onto the regular grid ``t0 + k / rate`` before resampling.
+        onto the regular grid ``t0 + k / rate`` before resampling
+        (``causal=False`` only).
     max_denominator : int, default=1000
         Largest denominator of the rational approximation of
         ``target_rate / source_rate``
         (:meth:`fractions.Fraction.limit_denominator`).
+    gap_tolerance : float, optional
+        With ``causal=True``: a time step longer than this (s) is a gap, where
+        the filter restarts as at the start of an episode. None: 3 periods of
+        ``target_rate`` (0.12 s at 25 Hz), the gap rule of
+        :class:`~skshapelet.WeakShapeletEventDetector` at that rate.
     channels : sequence of str, optional
         Names of the columns of numpy episodes; DataFrame episodes must have
         these columns.
 
     Attributes
     ----------
+    source_rate_ : float
+        With ``causal=True``: the input rate (Hz), given or inferred in ``fit``.
+    factor_ : int
+        With ``causal=True``: the decimation factor.
+    group_delay_ : float
+        With ``causal=True``: the causal filter's group delay (s), by which
+        output times precede the input sample they are computed at.
+    gap_tolerance_ : float
+        With ``causal=True``: the gap tolerance used (s).
     n_features_in_ : int
         Number of input channels.
     feature_names_in_ : ndarray of str objects
@@ -823,6 +858,7 @@ class Downsampler(_CollectionTransformer):
     See Also
     --------
     TaskFrameTransformer : The previous step.
+    skshapelet.OnlineEventDetector : Streams pipelines with ``causal=True``.
 
     Notes
     -----
@@ -831,9 +867,17 @@ class Downsampler(_CollectionTransformer):
     other channel (positions too) is filtered like the forces. A boolean
     channel becomes fractional; resample before adding such columns.
 
-    Both methods look at future samples (the filters are non-causal), so this
-    transformer is for recorded episodes; see ``docs/preprocessing.md`` for
-    online use.
+    The zero-phase methods look at future samples, so ``causal=False`` is for
+    recorded episodes only, and a pipeline with it cannot stream
+    (:class:`~skshapelet._online.OnlineStepError`).
+
+    With ``causal=True`` an episode must be regular except for gaps: its
+    median step must match ``source_rate_`` within ``tolerance``; steps up to
+    ``gap_tolerance`` (a dropped message) are filtered as if the samples were
+    consecutive, their timestamps kept, the same in batch and in a stream.
+    The causal filter's output at a sample equals the zero-phase one's only
+    up to the filters' different responses; train and predict through the
+    same setting.
 
     Examples
     --------
@@ -846,6 +890,15 @@ class Downsampler(_CollectionTransformer):
     >>> x = np.ones((2, 400, 6))                       # numpy: give source_rate
     >>> Downsampler(25.0, source_rate=200.0).fit_transform(x).shape
     (2, 50, 6)
+    >>> causal = Downsampler(25.0, causal=True).fit([df])
+    >>> out = causal.transform([df])[0]                # times shifted by the delay
+    >>> causal.factor_, causal.group_delay_, out.index[:2].round(2).tolist()
+    (20, 0.12, [-0.12, -0.08])
+    >>> causal.reset_stream()                          # the same, chunk by chunk
+    >>> parts = [causal.stream_transform(df.to_numpy()[i:i + 64], t[i:i + 64])
+    ...          for i in range(0, 1000, 64)]
+    >>> bool(np.array_equal(np.concatenate([p[0] for p in parts]), out.to_numpy()))
+    True
     """
 
     _parameter_constraints: dict = {
@@ -853,9 +906,11 @@ class Downsampler(_CollectionTransformer):
         "target_rate": [Interval(Real, 0, None, closed="neither")],
         "source_rate": [Interval(Real, 0, None, closed="neither"), None],
         "method": [StrOptions({"decimate", "poly"})],
+        "causal": ["boolean"],
         "tolerance": [Interval(Real, 0, None, closed="left")],
         "irregular": [StrOptions({"raise", "interpolate"})],
         "max_denominator": [Interval(Integral, 1, None, closed="left")],
+        "gap_tolerance": [Interval(Real, 0, None, closed="neither"), None],
     }
 
     def __init__(
@@ -863,18 +918,22 @@ class Downsampler(_CollectionTransformer):
         target_rate=25.0,
         source_rate=None,
         method="decimate",
+        causal=False,
         *,
         tolerance=0.1,
         irregular="raise",
         max_denominator=1000,
+        gap_tolerance=None,
         channels=None,
     ):
         self.target_rate = target_rate
         self.source_rate = source_rate
         self.method = method
+        self.causal = causal
         self.tolerance = tolerance
         self.irregular = irregular
         self.max_denominator = max_denominator
+        self.gap_tolerance = gap_tolerance
         self.channels = channels
 
     def _numpy_rate(self) -> float:
@@ -913,12 +972,84 @@ class Downsampler(_CollectionTransformer):
         return t, v, up, down
 
     def _fit(self, collection: Collection) -> None:
+        if self.causal:
+            self._fit_causal(collection)
+            return
         # Nothing is learned; check every episode's time base early.
         for i, (v, t) in _episodes(collection):
             if self.irregular == "raise":
                 self._regular(i, t, v[:, :0])
 
+    # ------------------------------------------------------------ causal mode
+    def _fit_causal(self, collection: Collection) -> None:
+        if self.irregular != "raise":
+            raise ValueError(
+                "irregular='interpolate' cannot be combined with causal=True: "
+                "the causal filter runs on the samples as they arrive (gaps "
+                "restart it, see gap_tolerance); use irregular='raise'"
+            )
+        if self.source_rate is not None:
+            rate = float(self.source_rate)
+        else:
+            rates = []
+            for i, (_, t) in _episodes(collection):
+                with _episode(i, " "):
+                    rates.append(_median_rate(t))
+            rate = float(np.median(rates))
+        for i, (_, t) in _episodes(collection):
+            with _episode(i, " "):
+                self._check_rate(t, rate)
+        ratio = rate / float(self.target_rate)
+        factor = int(round(ratio))
+        if factor < 1 or abs(ratio - factor) > RATIO_RTOL * ratio:
+            raise ValueError(
+                f"causal=True decimates by an integer factor, but source rate "
+                f"{rate:g} Hz / target_rate {float(self.target_rate):g} Hz = "
+                f"{ratio:.6g}; choose a target rate that divides the source "
+                f"rate (e.g. {rate / max(1, int(np.ceil(ratio))):g} Hz) or "
+                "causal=False"
+            )
+        self.source_rate_ = rate
+        self.factor_ = factor
+        self.gap_tolerance_ = float(
+            default_gap_tolerance(float(self.target_rate))
+            if self.gap_tolerance is None else self.gap_tolerance)
+        self.group_delay_ = self._decimator().group_delay
+
+    def _check_rate(self, t: np.ndarray, rate: float) -> None:
+        """Raise unless the median step of an episode is ``1 / rate``."""
+        if len(t) < 2:
+            return
+        found = _median_rate(t)
+        if abs(found - rate) > float(self.tolerance) * rate:
+            raise ValueError(
+                f"is sampled at {found:.6g} Hz (median step), not at the "
+                f"{rate:g} Hz of the other episodes or of source_rate "
+                f"(tolerance={float(self.tolerance):g}); causal=True needs one "
+                "source rate"
+            )
+
+    def _decimator(self) -> CausalDecimator:
+        return CausalDecimator(self.factor_, self.source_rate_,
+                               gap_tolerance=self.gap_tolerance_)
+
+    def _new_stream(self, channels: Sequence[str]) -> _DownsamplerStream:
+        quat = ([channels.index(c) for c in QUAT_CHANNELS]
+                if all(c in channels for c in QUAT_CHANNELS) else None)
+        return _DownsamplerStream(self._decimator(), quat)
+
     def _transform(self, collection: Collection):
+        if self.causal:
+            values, times = [], []
+            for i, (v, t) in _episodes(collection):
+                with _episode(i, " "):
+                    self._check_rate(t, self.source_rate_)
+                stream = self._new_stream(collection.channels)
+                with _episode(i):
+                    out, out_t = stream.process(v, t)
+                values.append(out)
+                times.append(out_t)
+            return values, times, collection.channels
         channels = collection.channels
         has_quat = all(c in channels for c in QUAT_CHANNELS)
         qi = _indices(channels, QUAT_CHANNELS) if has_quat else []
@@ -937,3 +1068,103 @@ class Downsampler(_CollectionTransformer):
             values.append(out)
             times.append(t[0] + np.arange(len(out)) / float(self.target_rate))
         return values, times, channels
+
+    # -------------------------------------------------------------- streaming
+    def reset_stream(self) -> None:
+        """Start a new stream for :meth:`stream_transform` (``causal=True``).
+
+        Raises
+        ------
+        skshapelet._online.OnlineStepError
+            A TypeError, for ``causal=False``: the zero-phase filters look at
+            future samples.
+        """
+        check_is_fitted(self)
+        if not self.causal:
+            from ._online import OnlineStepError
+
+            raise OnlineStepError(
+                "Downsampler(causal=False) cannot run online: its zero-phase "
+                "anti-aliasing filters look at future samples (method='decimate' "
+                "filters forwards and backwards over the whole episode, "
+                "method='poly' centres a symmetric FIR on every output sample); "
+                "use Downsampler(causal=True), the same causal filter in batch "
+                "and in the stream, and fit the model through it"
+            )
+        self._stream = self._new_stream(list(self.feature_names_in_))
+
+    def stream_transform(self, values, times):
+        """Downsample the next samples of a stream (``causal=True``).
+
+        The filter state, the decimation phase and the gap detection carry
+        over between calls: the outputs of any chunking of an episode are
+        bitwise those of :meth:`transform` on it.
+
+        Parameters
+        ----------
+        values : ndarray of shape (k, n_features_in_)
+            The next samples, finite, channels in the order of
+            ``feature_names_in_``.
+        times : ndarray of shape (k,)
+            Their times (s), increasing.
+
+        Returns
+        -------
+        out_values : ndarray of shape (m, n_features_in_)
+            The output samples these samples complete (``m`` may be 0).
+        out_times : ndarray of shape (m,)
+            Their times (input time minus ``group_delay_``).
+        """
+        if getattr(self, "_stream", None) is None:
+            self.reset_stream()
+        return self._stream.process(np.asarray(values, dtype=np.float64),
+                                    np.asarray(times, dtype=np.float64))
+
+    def stream_outputs_due(self, times) -> np.ndarray:
+        """Positions among the next samples at which outputs will appear.
+
+        Lets a stream run the steps before this one only when an output is
+        due (they are per-sample, so their results do not change by waiting);
+        the state is not changed.
+
+        Parameters
+        ----------
+        times : ndarray of shape (k,)
+            Times of the next samples.
+
+        Returns
+        -------
+        positions : ndarray of int
+        """
+        if getattr(self, "_stream", None) is None:
+            self.reset_stream()
+        return self._stream.decimator.next_outputs(times)
+
+
+class _DownsamplerStream:
+    """Causal downsampling state: the decimator and the quaternion signs."""
+
+    def __init__(self, decimator: CausalDecimator, quat: list[int] | None):
+        self.decimator = decimator
+        self.quat = quat
+        self.last_quat = None   # last unit quaternion (before its sign change)
+        self.last_sign = 1.0
+
+    def process(self, values: np.ndarray, times: np.ndarray):
+        if self.quat is not None and len(values):
+            values = values.copy()
+            unit = normalize_quaternions(values[:, self.quat])
+            signs = quaternion_signs(unit, self.last_quat, self.last_sign)
+            self.last_quat, self.last_sign = unit[-1].copy(), float(signs[-1])
+            values[:, self.quat] = unit * signs[:, None] + 0.0
+        out, out_t = self.decimator.process(values, times)
+        if self.quat is not None and len(out):
+            out[:, self.quat] = normalize_quaternions(out[:, self.quat])
+        return out, out_t
+
+
+def _median_rate(t: np.ndarray) -> float:
+    """Rate (Hz) of an episode's median time step."""
+    if len(t) < 2:
+        raise ValueError("has a single sample: its sampling rate is undefined")
+    return float(np.round(1.0 / float(np.median(np.diff(t))), 9))

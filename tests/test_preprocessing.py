@@ -10,6 +10,7 @@ import pandas as pd
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
+from scipy import signal
 from scipy.spatial.transform import Rotation
 from sklearn import config_context
 from sklearn.base import clone
@@ -31,7 +32,12 @@ from skshapelet._preprocessing import (
     GravityCompensator,
     TaskFrameTransformer,
 )
-from skshapelet._resample import rational_ratio
+from skshapelet._online import OnlineStepError
+from skshapelet._resample import (
+    CausalDecimator,
+    causal_decimation_taps,
+    rational_ratio,
+)
 
 FT = list(FT_CHANNELS)
 QUAT = list(QUAT_CHANNELS)
@@ -514,6 +520,140 @@ def test_downsampler_irregular_index():
     out = Downsampler(irregular="interpolate").fit_transform([good, bad])
     np.testing.assert_allclose(out[1]["fx"].to_numpy()[5:-5],
                                np.sin(2 * np.pi * out[1].index[5:-5]), atol=0.02)
+
+
+# ------------------------------------------------ Downsampler(causal=True)
+
+
+def _chunks(n, rng, max_size):
+    """Random split points of n samples into chunks of 1..max_size."""
+    pos, out = 0, []
+    while pos < n:
+        k = int(rng.integers(1, max_size + 1))
+        out.append(slice(pos, pos + k))
+        pos += k
+    return out
+
+
+def test_causal_taps_are_a_linear_phase_lowpass():
+    taps = causal_decimation_taps(20)
+    assert len(taps) == 121 and np.allclose(taps, taps[::-1])
+    assert taps.sum() == pytest.approx(1.0, abs=1e-12)
+    _, h = signal.freqz(taps, worN=[1.0, 12.5, 20.0, 100.0], fs=500.0)
+    gain = 20 * np.log10(np.abs(h))
+    assert gain[0] > -0.1 and -16 < gain[1] < -12 and gain[2] < -60
+    assert gain[3] < -60
+    np.testing.assert_array_equal(causal_decimation_taps(1), [1.0])
+    with pytest.raises(ValueError, match="at least 1"):
+        causal_decimation_taps(0)
+    with pytest.raises(ValueError, match="odd"):
+        causal_decimation_taps(4, numtaps=10)
+
+
+def test_causal_decimator_output_is_the_fir_at_every_factor_th_sample():
+    rng = np.random.default_rng(3)
+    x = rng.normal(size=(400, 3))
+    t = np.arange(400) / 500.0
+    dec = CausalDecimator(8, 500.0)
+    out, out_t = dec.process(x, t)
+    # naive twin: the FIR on the signal extended backwards by its first sample
+    ext = np.vstack([np.repeat(x[:1], len(dec.taps) - 1, axis=0), x])
+    expected = np.array([[dec.taps @ ext[j:j + len(dec.taps), c][::-1]
+                          for c in range(3)] for j in range(0, 400, 8)])
+    np.testing.assert_allclose(out, expected, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(out_t, t[::8] - (len(dec.taps) - 1) / 2 / 500.0)
+    assert dec.group_delay == pytest.approx(24 / 500.0)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_causal_decimator_any_chunking_is_bitwise_one_call(seed):
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(50, 3000))
+    t = np.cumsum(rng.uniform(0.0019, 0.0021, n))
+    if seed % 2:                               # a gap restarts the filter
+        t[n // 3:] += 0.4
+    x = rng.normal(size=(n, 4)) * 10
+    dec = CausalDecimator(20, 500.0, gap_tolerance=0.12)
+    ref_v, ref_t = dec.process(x, t)
+    dec.reset()
+    parts = []
+    for sl in _chunks(n, rng, 1 if seed == 0 else 150):
+        due = dec.next_outputs(t[sl])
+        parts.append(dec.process(x[sl], t[sl]))
+        assert len(due) == len(parts[-1][1])
+        np.testing.assert_array_equal(parts[-1][1], t[sl][due] - dec.group_delay)
+    np.testing.assert_array_equal(np.concatenate([p[0] for p in parts]), ref_v)
+    np.testing.assert_array_equal(np.concatenate([p[1] for p in parts]), ref_t)
+
+
+def test_causal_decimator_restarts_at_gaps():
+    t = np.concatenate([np.arange(30), 100 + np.arange(30)]) / 500.0
+    x = np.concatenate([np.zeros((30, 1)), np.ones((30, 1))])
+    out, out_t = CausalDecimator(4, 500.0, gap_tolerance=0.1).process(x, t)
+    # the segment after the gap starts at rest at 1, not with a step from 0
+    assert len(out) == 8 + 8 and np.all(out[8:] == pytest.approx(1.0, abs=1e-12))
+    assert out_t[8] == pytest.approx(t[30] - 12 / 500.0)   # 25 taps
+
+
+def test_downsampler_causal_batch_equals_stream_and_keeps_shapes():
+    rng = np.random.default_rng(0)
+    t = np.arange(5000) / 500.0
+    x = np.column_stack([2.0 * np.sin(2 * np.pi * t) + np.sin(2 * np.pi * 60 * t),
+                         rng.normal(size=5000)])
+    df = pd.DataFrame(x, columns=["fx", "fy"], index=t)
+    est = Downsampler(25.0, causal=True).fit([df])
+    assert (est.factor_, est.source_rate_) == (20, 500.0)
+    assert est.group_delay_ == pytest.approx(0.12)
+    out = est.transform([df])[0]
+    assert len(out) == 250
+    np.testing.assert_allclose(out.index, np.arange(250) / 25.0 - 0.12, atol=1e-12)
+    # the output time convention keeps the 1 Hz sine in phase, the 60 Hz is gone
+    inner = slice(25, None)
+    amp, phase, rest = _sine_fit(out.index[inner], out["fx"].to_numpy()[inner], 1.0)
+    assert abs(amp - 2.0) / 2.0 < 0.03 and abs(phase) < 1e-3
+    assert np.sqrt(np.mean(rest**2)) < 0.01
+    for max_size in (1, 37, 5000):
+        est.reset_stream()
+        parts = [est.stream_transform(x[sl], t[sl])
+                 for sl in _chunks(5000, rng, max_size)]
+        np.testing.assert_array_equal(np.concatenate([p[0] for p in parts]),
+                                      out.to_numpy())
+        np.testing.assert_array_equal(np.concatenate([p[1] for p in parts]),
+                                      out.index.to_numpy())
+
+
+def test_downsampler_causal_quaternions_stream_like_batch():
+    t = np.arange(1000) / 500.0
+    rot = Rotation.from_rotvec(np.outer(np.sin(2 * np.pi * 0.5 * t), [0.3, 0.2, 1]))
+    quat = rot.as_quat() * np.where(np.arange(1000) % 7 == 0, -1, 1)[:, None]
+    df = pd.DataFrame(np.hstack([np.zeros((1000, 6)), quat]), columns=FT + QUAT,
+                      index=t)
+    est = Downsampler(causal=True).fit([df])
+    out = est.transform([df])[0]
+    np.testing.assert_allclose(np.linalg.norm(out[QUAT].to_numpy(), axis=1), 1.0)
+    est.reset_stream()
+    parts = [est.stream_transform(df.to_numpy()[i:i + 3], t[i:i + 3])[0]
+             for i in range(0, 1000, 3)]
+    np.testing.assert_array_equal(np.concatenate(parts), out.to_numpy())
+
+
+def test_downsampler_causal_errors():
+    t = np.arange(600) / 200.0
+    df = pd.DataFrame({"fx": np.sin(t)}, index=t)
+    with pytest.raises(ValueError, match="integer factor.*200 Hz / target_rate "
+                                         "30 Hz = 6.66667"):
+        Downsampler(30.0, causal=True).fit([df])
+    with pytest.raises(ValueError, match="interpolate' cannot be combined"):
+        Downsampler(causal=True, irregular="interpolate").fit([df])
+    fast = pd.DataFrame({"fx": np.sin(t)}, index=t / 2.5)
+    with pytest.raises(ValueError, match="episode 2 is sampled at 500 Hz"):
+        Downsampler(25.0, causal=True).fit([df, df, fast])
+    est = Downsampler(25.0, causal=True).fit([df])
+    with pytest.raises(ValueError, match="episode 0 is sampled at 500 Hz .*not "
+                                         "at the 200 Hz"):
+        est.transform([fast])
+    with pytest.raises(OnlineStepError, match="causal=False.*cannot run online"):
+        Downsampler().fit([df]).reset_stream()
 
 
 def test_downsampler_too_short_episode():
