@@ -37,6 +37,7 @@ __all__ = [
     "rotate_wrench",
     "rotation_matrices",
     "task_frame_rotation",
+    "task_frame_rotations",
 ]
 
 #: Quaternions whose norm is below this are rejected (they encode no rotation).
@@ -63,13 +64,26 @@ def quaternion_norms(quat: np.ndarray) -> np.ndarray:
     return np.sqrt(((x * x + y * y) + z * z) + w * w)
 
 
+#: Entry (i, j) of ``R(q)`` for a unit quaternion is
+#: ``_R_BASE + _R_SCALE * (p[_R_FIRST] + _R_SIGN * p[_R_SECOND])`` with ``p``
+#: the 16 products ``q_a q_b`` (index ``4 a + b``, order x, y, z, w): the
+#: standard matrix, e.g. ``R_00 = 1 - 2 (y y + z z)``, ``R_01 = 2 (x y - w z)``.
+_R_FIRST = np.array([5, 1, 2, 1, 0, 6, 2, 6, 0])     # yy xy xz | xy xx yz | xz yz xx
+_R_SECOND = np.array([10, 14, 13, 14, 10, 12, 13, 12, 5])  # zz wz wy | wz zz wx | ..
+_R_SIGN = np.array([1.0, -1.0, 1.0, 1.0, 1.0, -1.0, -1.0, 1.0, 1.0])
+_R_SCALE = np.array([-2.0, 2.0, 2.0, 2.0, -2.0, 2.0, 2.0, 2.0, -2.0])
+_R_BASE = np.array([1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0])
+
+
 def rotation_matrices(quat: np.ndarray) -> np.ndarray:
     """Rotation matrices ``R(q)`` of scalar-last quaternions, row by row.
 
     The quaternions are scaled to unit norm first (as
     :meth:`scipy.spatial.transform.Rotation.from_quat` does); the matrix is the
-    standard one of a unit quaternion and equals scipy's ``as_matrix`` to
-    rounding.
+    standard one of a unit quaternion, e.g. ``R_00 = 1 - 2 (q_y^2 + q_z^2)``,
+    and equals scipy's ``as_matrix`` to rounding. Every entry is computed with
+    elementwise operations from its own row's products, so a row's matrix is
+    bitwise the same in a chunk of any size.
 
     Parameters
     ----------
@@ -89,23 +103,13 @@ def rotation_matrices(quat: np.ndarray) -> np.ndarray:
            [ 1.,  0.,  0.],
            [ 0.,  0.,  1.]])
     """
-    check_quaternions(quat)
     norm = quaternion_norms(quat)
-    x, y, z, w = (quat[:, i] / norm for i in range(4))
-    xx, yy, zz = x * x, y * y, z * z
-    xy, xz, yz = x * y, x * z, y * z
-    wx, wy, wz = w * x, w * y, w * z
-    out = np.empty((len(quat), 3, 3))
-    out[:, 0, 0] = 1.0 - 2.0 * (yy + zz)
-    out[:, 0, 1] = 2.0 * (xy - wz)
-    out[:, 0, 2] = 2.0 * (xz + wy)
-    out[:, 1, 0] = 2.0 * (xy + wz)
-    out[:, 1, 1] = 1.0 - 2.0 * (xx + zz)
-    out[:, 1, 2] = 2.0 * (yz - wx)
-    out[:, 2, 0] = 2.0 * (xz - wy)
-    out[:, 2, 1] = 2.0 * (yz + wx)
-    out[:, 2, 2] = 1.0 - 2.0 * (xx + yy)
-    return out
+    if not np.all(norm >= QUAT_NORM_MIN):
+        check_quaternions(quat)
+    unit = quat / norm[:, None]
+    products = (unit[:, :, None] * unit[:, None, :]).reshape(len(quat), 16)
+    pairs = products[:, _R_FIRST] + _R_SIGN * products[:, _R_SECOND]
+    return (_R_BASE + _R_SCALE * pairs).reshape(len(quat), 3, 3)
 
 
 def apply_rotations(matrices: np.ndarray, vectors: np.ndarray) -> np.ndarray:
@@ -113,12 +117,13 @@ def apply_rotations(matrices: np.ndarray, vectors: np.ndarray) -> np.ndarray:
 
     Parameters
     ----------
-    matrices : ndarray of shape (n_samples, 3, 3) or (3, 3)
-    vectors : ndarray of shape (n_samples, 3)
+    matrices : ndarray of shape (..., 3, 3)
+    vectors : ndarray of shape (..., 3)
+        Broadcast against ``matrices`` without their last axis.
 
     Returns
     -------
-    rotated : ndarray of shape (n_samples, 3)
+    rotated : ndarray of shape (..., 3)
 
     Examples
     --------
@@ -127,8 +132,8 @@ def apply_rotations(matrices: np.ndarray, vectors: np.ndarray) -> np.ndarray:
     """
     m = np.asarray(matrices, dtype=np.float64)
     v = np.asarray(vectors, dtype=np.float64)
-    return ((m[..., 0] * v[:, 0, None] + m[..., 1] * v[:, 1, None])
-            + m[..., 2] * v[:, 2, None])
+    return ((m[..., 0] * v[..., 0, None] + m[..., 1] * v[..., 1, None])
+            + m[..., 2] * v[..., 2, None])
 
 
 def check_quaternions(quat: np.ndarray) -> None:
@@ -269,10 +274,10 @@ def gravity_in_sensor_frame(quat: np.ndarray, gravity: np.ndarray) -> np.ndarray
     >>> np.round(gravity_in_sensor_frame(q, np.array([0.0, 0.0, -9.81])), 6)
     array([[ 0.  , -9.81,  0.  ]])
     """
-    g = np.asarray(gravity, dtype=np.float64)
-    # R^T g: the transposed matrices applied to the same vector on every row
-    transposed = np.swapaxes(rotation_matrices(quat), 1, 2)
-    return apply_rotations(transposed, np.broadcast_to(g, (len(quat), 3)))
+    g0, g1, g2 = (float(c) for c in np.asarray(gravity, dtype=np.float64))
+    # R^T g: row i of the result is column i of R dotted with g, fixed order
+    r = rotation_matrices(quat)
+    return (r[:, 0, :] * g0 + r[:, 1, :] * g1) + r[:, 2, :] * g2
 
 
 def gravity_wrench(
@@ -302,9 +307,15 @@ def gravity_wrench(
     >>> gravity_wrench(g, 1.0, np.array([0.1, 0.0, 0.0]))
     array([[ 0.   ,  0.   , -9.81 ,  0.   ,  0.981,  0.   ]])
     """
-    force = mass * g_sensor
-    torque = np.cross(np.asarray(first_moment, float), g_sensor)
-    return np.hstack([force, torque])
+    a0, a1, a2 = (float(c) for c in np.asarray(first_moment, dtype=np.float64))
+    g0, g1, g2 = g_sensor[:, 0], g_sensor[:, 1], g_sensor[:, 2]
+    out = np.empty((len(g_sensor), 6))
+    out[:, :3] = mass * g_sensor
+    # (m c) x g_S, component by component (row-wise, like np.cross)
+    out[:, 3] = a1 * g2 - a2 * g1
+    out[:, 4] = a2 * g0 - a0 * g2
+    out[:, 5] = a0 * g1 - a1 * g0
+    return out
 
 
 def _skew(v: np.ndarray) -> np.ndarray:
@@ -510,12 +521,56 @@ def calibrate_payload(
     )
 
 
+def task_frame_rotations(directions: np.ndarray) -> np.ndarray:
+    """Rotations ``T_{A<-0}`` of many motion directions, row by row, Eq. 3.12.
+
+    For a direction ``d``: ``x = (d_x, d_y, 0) / |(d_x, d_y)|`` along the
+    motion in the table plane (world z is orthogonal to the table),
+    ``z = (0, 0, -1)`` into the table and ``y = z x x / |z x x|``; the rows of
+    ``T`` are ``x, y, z``.
+
+    Parameters
+    ----------
+    directions : ndarray of shape (n, 2) or (n, 3)
+        Motion directions in the world frame; vertical components are ignored.
+
+    Returns
+    -------
+    rotations : ndarray of shape (n, 3, 3)
+        Proper rotation matrices (determinant 1).
+
+    Raises
+    ------
+    ValueError
+        When a direction has no component in the table plane.
+
+    Examples
+    --------
+    >>> task_frame_rotations(np.array([[0.0, 2.0], [1.0, 0.0]]))[:, 0]
+    array([[0., 1., 0.],
+           [1., 0., 0.]])
+    """
+    d = np.asarray(directions, dtype=np.float64)
+    norm = np.hypot(d[:, 0], d[:, 1])
+    if not np.all(norm > 0):
+        raise ValueError("the motion direction has no component in the table plane")
+    ux, uy = d[:, 0] / norm, d[:, 1] / norm
+    # y = z x x = (ux_y, -ux_x, 0) for z = (0, 0, -1), scaled to unit length
+    ynorm = np.hypot(uy, ux)
+    out = np.zeros((len(d), 3, 3))
+    out[:, 0, 0], out[:, 0, 1] = ux, uy
+    out[:, 1, 0], out[:, 1, 1] = uy / ynorm, -ux / ynorm
+    out[:, 2, 2] = -1.0
+    return out + 0.0  # + 0.0 turns -0.0 into 0.0
+
+
 def task_frame_rotation(direction: np.ndarray) -> np.ndarray:
     """Rotation ``T_{A<-0}`` from the world frame into the task frame, Eq. 3.12.
 
     ``x`` is the motion direction projected onto the table plane (world z is
     orthogonal to the table), ``z = (0, 0, -1)`` points into the table and
-    ``y = z x x / |z x x|``; the rows of ``T`` are ``x, y, z``.
+    ``y = z x x / |z x x|``; the rows of ``T`` are ``x, y, z``
+    (:func:`task_frame_rotations` for one direction).
 
     Parameters
     ----------
@@ -541,15 +596,7 @@ def task_frame_rotation(direction: np.ndarray) -> np.ndarray:
            [ 0.,  0., -1.]])
     """
     d = np.asarray(direction, dtype=np.float64)
-    x = np.array([d[0], d[1], 0.0])
-    norm = np.linalg.norm(x)
-    if not norm > 0:
-        raise ValueError("the motion direction has no component in the table plane")
-    x /= norm
-    z = np.array([0.0, 0.0, -1.0])
-    y = np.cross(z, x)
-    y /= np.linalg.norm(y)
-    return np.vstack([x, y, z]) + 0.0  # + 0.0 turns -0.0 into 0.0
+    return task_frame_rotations(d[None, :2])[0]
 
 
 def rotate_wrench(
@@ -581,13 +628,11 @@ def rotate_wrench(
     array([[ 1., -2., -3.,  4., -5., -6.]])
     """
     rotation = np.asarray(world_to_task, dtype=np.float64)
-    if rotation.ndim == 2:
-        rotation = rotation[None]
-    sensor = rotation_matrices(quat)
-    # T @ R(q) per row: the three products summed in a fixed order
-    matrices = ((rotation[:, :, 0, None] * sensor[:, None, 0, :]
-                 + rotation[:, :, 1, None] * sensor[:, None, 1, :])
-                + rotation[:, :, 2, None] * sensor[:, None, 2, :])
-    force = apply_rotations(matrices, wrench[:, :3])
-    torque = apply_rotations(matrices, wrench[:, 3:])
-    return np.hstack([force, torque])
+    pair = np.asarray(wrench, dtype=np.float64).reshape(len(wrench), 2, 3)
+    # F_A = T (R(q) F_S): the sensor rotation, then the task-frame rotation,
+    # applied to the force and the torque together (row-wise, fixed order)
+    world = apply_rotations(rotation_matrices(quat)[:, None], pair)
+    task = apply_rotations(rotation if rotation.ndim == 2 else rotation[:, None],
+                           world)
+    return task.reshape(len(wrench), 6)
+

@@ -14,6 +14,7 @@ detection does at the end of an episode.
 
 from __future__ import annotations
 
+import copy
 import numbers
 import reprlib
 import warnings
@@ -21,8 +22,8 @@ import warnings
 import numpy as np
 import pandas as pd
 
-from ._data import ARRAYS, Collection
 from ._detection import event_time
+from ._gaps import GAP_PERIODS
 from ._streaming import (
     confirmed_minima,
     make_groups,
@@ -32,8 +33,6 @@ from ._streaming import (
 
 __all__ = ["OnlineEventDetector", "StreamGapWarning", "OnlineStepError"]
 
-#: Default gap tolerance in sample periods of the stream's nominal rate.
-GAP_PERIODS = 3.0
 #: Largest number of samples processed in one block (bounds the temporary
 #: window arrays of a large chunk; the result does not depend on it).
 BLOCK_SIZE = 1024
@@ -50,86 +49,75 @@ class OnlineStepError(TypeError):
 # ---------------------------------------------------------------- pipeline steps
 
 
-class _PerSampleStep:
-    """A transformer whose output at sample k depends on sample k only.
+class _StreamStep:
+    """One pipeline step run on a stream through its streaming protocol.
 
-    ``GravityCompensator`` and ``TaskFrameTransformer`` with a fixed rotation
-    are such transformers: this wrapper calls their validated-collection
-    kernel ``_transform`` on every chunk, which skips the per-call validation
-    and DataFrame construction of ``transform`` (the stream validates once).
+    A transformer streams if it has ``stream_transform(values, times)``
+    returning the transformed chunk (an array with one row per input row) or
+    a pair ``(values, times)`` when it changes the rate, and optionally
+    ``reset_stream()`` (``reset_stream(start=None, end=None)`` for a step that
+    uses the episode's plan). The step is shallow-copied, so two streams of
+    one fitted pipeline do not share stream state.
     """
 
-    def __init__(self, step):
-        self.step = step
+    def __init__(self, name, step):
+        self.name = name
+        self.step = copy.copy(step)
+        self.kind = type(step).__name__
         self.channels = tuple(str(c) for c in step.feature_names_in_)
         self.channels_out = tuple(str(c) for c in step.get_feature_names_out())
+        reset = getattr(self.step, "reset_stream", None)
+        self.takes_plan = reset is not None and "start" in _parameters(reset)
+        #: per-sample step: output row k from input rows <= k, one per row
+        self.per_sample = bool(getattr(step, "_stream_per_sample", False))
+        #: rate-changing step that tells when its outputs are due
+        self.due = getattr(self.step, "stream_outputs_due", None)
+        self.countdown = getattr(self.step, "stream_countdown", None)
+        #: group delay (s) of the step's filter: outputs are stamped this much
+        #: before the input sample they are computed at
+        self.delay = float(getattr(step, "group_delay_", 0.0) or 0.0)
 
     def __call__(self, values, times):
-        collection = Collection((values,), (times,), self.channels, ARRAYS, 1.0)
-        out, _, _ = self.step._transform(collection)
-        return np.asarray(out[0], dtype=np.float64)
+        out = self.step.stream_transform(values, times)
+        if isinstance(out, tuple):
+            out_values, out_times = out
+            return (np.asarray(out_values, dtype=np.float64),
+                    np.asarray(out_times, dtype=np.float64))
+        return np.asarray(out, dtype=np.float64), times
 
-    def reset(self):
-        pass
+    def reset(self, plan):
+        reset = getattr(self.step, "reset_stream", None)
+        if reset is None:
+            return
+        try:
+            if self.takes_plan and plan is not None:
+                reset(start=plan[0], end=plan[1])
+            else:
+                reset()
+        except OnlineStepError as exc:
+            raise OnlineStepError(f"pipeline step {self.name!r} ({self.kind}) "
+                                  f"cannot run online: {exc}") from None
 
 
-class _ProtocolStep:
-    """A user transformer with ``stream_transform(values, times)``."""
+def _parameters(method):
+    import inspect
 
-    def __init__(self, step):
-        self.step = step
-        self.channels = tuple(str(c) for c in step.feature_names_in_)
-        self.channels_out = tuple(str(c) for c in step.get_feature_names_out())
-
-    def __call__(self, values, times):
-        return np.asarray(self.step.stream_transform(values, times),
-                          dtype=np.float64)
-
-    def reset(self):
-        if hasattr(self.step, "reset_stream"):
-            self.step.reset_stream()
+    try:
+        return inspect.signature(method).parameters
+    except (TypeError, ValueError):
+        return {}
 
 
 def _online_step(name, step):
     """Return the streaming path of one pipeline step, or raise OnlineStepError."""
-    from ._preprocessing import Downsampler, GravityCompensator, TaskFrameTransformer
-
-    kind = type(step).__name__
-    if isinstance(step, Downsampler) and not step.causal:
-        raise OnlineStepError(
-            f"pipeline step {name!r} ({kind}) cannot run online: its zero-phase "
-            "anti-aliasing filters look at future samples (method='decimate' "
-            "filters forwards and backwards over the whole episode, "
-            "method='poly' centres a symmetric FIR on every output sample). "
-            "Use Downsampler(causal=True), the same causal filter in batch and "
-            "in the stream, and fit the model through it; see docs/online.md"
-        )
     if hasattr(step, "stream_transform"):
-        return _ProtocolStep(step)
-    if isinstance(step, GravityCompensator):
-        # memoryless: sample k uses sample k's wrench and orientation and the
-        # payload calibrated in fit (Eq. 3.11)
-        return _PerSampleStep(step)
-    if isinstance(step, TaskFrameTransformer):
-        if getattr(step, "_rotation", None) is not None:
-            return _PerSampleStep(step)
-        why = ("its direction='auto' takes the wipe direction from the "
-               "episode's first and LAST tool positions, which a stream does not "
-               "know yet" if getattr(step, "_displacements", None) is None else
-               "it holds one start/end pair per training episode, and a stream "
-               "is not one of those episodes")
-        raise OnlineStepError(
-            f"pipeline step {name!r} ({kind}) cannot run online: {why}; give "
-            "the planned wipe direction instead, e.g. "
-            "TaskFrameTransformer(direction=(1.0, 0.0)), or a single start/end "
-            "pair"
-        )
+        return _StreamStep(name, step)
     raise OnlineStepError(
-        f"pipeline step {name!r} ({kind}) cannot run online: skshapelet does not "
-        "know whether it is causal. GravityCompensator and TaskFrameTransformer "
-        "with a fixed direction run per sample; any other transformer must "
-        "provide stream_transform(values, times) returning the transformed "
-        "chunk (and optionally reset_stream())"
+        f"pipeline step {name!r} ({type(step).__name__}) cannot run online: "
+        "skshapelet does not know whether it is causal. GravityCompensator, "
+        "TaskFrameTransformer and Downsampler(causal=True) stream; any other "
+        "transformer must provide stream_transform(values, times) returning "
+        "the transformed chunk (and optionally reset_stream())"
     )
 
 
@@ -190,13 +178,21 @@ class OnlineEventDetector:
         A fitted detector, or a fitted Pipeline ending in one whose other
         steps can run causally (see Notes).
     gap_tolerance : float, optional
-        Largest time step (seconds) between consecutive samples that is not
-        a gap. None: 3 sample periods of ``sampling_rate``.
+        Largest time step (seconds) between consecutive samples reaching the
+        detector that is not a gap. None: 3 sample periods of the detector's
+        rate (the rate ``predict_events`` gives numpy episodes, or the
+        training data's rate ``sampling_rate_`` when the two differ by more
+        than 0.1 %).
     sampling_rate : float, optional
-        Rate (Hz) of samples given without timestamps. None: the rate
-        ``predict_events`` gives numpy episodes (the detector's
-        ``sampling_rate``), or the training data's rate ``sampling_rate_``
-        when the two differ by more than 0.1 %.
+        Rate (Hz) of samples given without timestamps. None: the detector's
+        rate, or the input rate ``source_rate_`` of a pipeline's
+        ``Downsampler(causal=True)``.
+    start, end : array-like of shape (3,), optional
+        The planned start and end tool positions of the first episode (world
+        frame, m), for a pipeline whose ``TaskFrameTransformer`` has
+        ``direction="auto"``: the task frame batch computes from an episode
+        whose first and last positions these are. :meth:`reset` takes the
+        next episode's.
 
     Attributes
     ----------
@@ -211,6 +207,11 @@ class OnlineEventDetector:
         Rate of samples given without timestamps (Hz).
     gap_tolerance_ : float
         The gap tolerance used (seconds).
+    preprocessing_delay_ : float
+        Group delay (s) of the pipeline's causal filters: a sample reaching
+        the detector carries the time of the raw shape it comes from, this
+        much before the raw sample that completed it; reported delays include
+        it.
     max_delay_samples_ : dict of str to int
         For every label, how many samples after a match's *first* sample its
         event is confirmed: ``len(s) - 1 + len(s) // 2``.
@@ -284,8 +285,20 @@ class OnlineEventDetector:
     True
     """
 
-    def __init__(self, detector, *, gap_tolerance=None, sampling_rate=None):
+    def __init__(self, detector, *, gap_tolerance=None, sampling_rate=None,
+                 start=None, end=None):
         self.steps_, self.detector_ = _unpack(detector)
+        if (start is None) != (end is None):
+            raise ValueError("give both start and end of the episode, or neither")
+        if start is not None and not any(st.takes_plan for st in self.steps_):
+            raise ValueError(
+                "start and end are the planned tool positions for a pipeline's "
+                "TaskFrameTransformer(direction='auto'); this "
+                + ("pipeline has none" if self.steps_ else "detector has no "
+                   "preprocessing steps"))
+        self._plan = None if start is None else (start, end)
+        for st in self.steps_:   # refuses steps that cannot stream, early
+            st.reset(self._plan)
         det = self.detector_
         self.classes_ = det.classes_
         det_channels = tuple(str(c) for c in det.feature_names_in_)
@@ -305,11 +318,14 @@ class OnlineEventDetector:
         self._det_columns = np.array([produced.index(c) for c in det_channels],
                                      dtype=np.intp)
 
+        det_rate = float(det.sampling_rate)
+        fitted = float(getattr(det, "sampling_rate_", det_rate))
+        if abs(fitted - det_rate) > 1e-3 * det_rate:
+            det_rate = fitted
+        source_rates = [float(st.step.source_rate_) for st in self.steps_
+                        if getattr(st.step, "source_rate_", None) is not None]
         if sampling_rate is None:
-            rate = float(det.sampling_rate)
-            fitted = float(getattr(det, "sampling_rate_", rate))
-            if abs(fitted - rate) > 1e-3 * rate:
-                rate = fitted
+            rate = source_rates[0] if source_rates else det_rate
         else:
             if not (isinstance(sampling_rate, numbers.Real) and sampling_rate > 0
                     and np.isfinite(sampling_rate)):
@@ -318,7 +334,7 @@ class OnlineEventDetector:
             rate = float(sampling_rate)
         self.sampling_rate_ = rate
         if gap_tolerance is None:
-            gap_tolerance = GAP_PERIODS / rate
+            gap_tolerance = GAP_PERIODS / det_rate
         if not (isinstance(gap_tolerance, numbers.Real) and gap_tolerance > 0):
             raise ValueError(f"gap_tolerance must be a positive number of seconds, "
                              f"got {gap_tolerance!r}")
@@ -336,16 +352,40 @@ class OnlineEventDetector:
         self._capacity = self._keep + BLOCK_SIZE
         self.max_delay_samples_ = {
             s.label: s.length - 1 + s.length // 2 for s in shapelets}
+        self.preprocessing_delay_ = float(sum(st.delay for st in self.steps_))
+        # Lazy chain: per-sample steps before one rate-changing step run only
+        # when that step has an output due (their results do not change by
+        # waiting), so a 500 Hz sample costs a buffer write most of the time.
+        due = [i for i, st in enumerate(self.steps_) if st.due is not None]
+        self._lazy = (due[0] if len(due) == 1 and all(
+            st.per_sample for st in self.steps_[:due[0]]) else None)
+        self._lazy_gap = (float(self.steps_[self._lazy].step.gap_tolerance_)
+                          if self._lazy is not None else None)
         self.reset()
 
     # ------------------------------------------------------------------ state
-    def reset(self):
+    def reset(self, start=None, end=None):
         """Forget the stream: empty buffers, time restarts at 0.
+
+        Parameters
+        ----------
+        start, end : array-like of shape (3,), optional
+            The next episode's planned start and end tool positions (world
+            frame, m) for a pipeline with ``TaskFrameTransformer(
+            direction="auto")``. None: keep the current plan.
 
         Returns
         -------
         self : OnlineEventDetector
         """
+        if (start is None) != (end is None):
+            raise ValueError("give both start and end of the episode, or neither")
+        if start is not None:
+            if not any(st.takes_plan for st in self.steps_):
+                raise ValueError("start and end are the planned tool positions "
+                                 "for a pipeline's TaskFrameTransformer"
+                                 "(direction='auto'); this stream has none")
+            self._plan = (start, end)
         n_channels = len(self._det_columns)
         self._samples = np.zeros((n_channels, self._capacity))
         self._times = np.zeros(self._capacity)
@@ -360,9 +400,14 @@ class OnlineEventDetector:
         self._last_bad = False  # the last sample was non-finite
         self._origin = None     # first timestamp of a datetime-indexed stream
         self._explicit = False  # some timestamps were given
+        self._det_last = None   # time of the last sample reaching the detector
+        # raw samples of a lazy chain not yet run (values, times, count), and
+        # the queue index at which the rate-changing step's next output is due
+        self._pending = None
+        self._next_due = 0
         self.n_samples_seen_ = 0
         for step in self.steps_:
-            step.reset()
+            step.reset(self._plan)
         return self
 
     def __repr__(self) -> str:
@@ -543,47 +588,92 @@ DataFrame or Series
             Notes of :class:`OnlineEventDetector`).
         """
         if (type(samples) is np.ndarray and samples.ndim == 1
-                and samples.dtype.kind in "fiu" and not self.steps_
+                and samples.dtype.kind in "fiu"
                 and samples.shape[0] == len(self.channels_)
                 and (timestamps is None or isinstance(timestamps, numbers.Real))):
-            return self._update_one(samples, timestamps)
+            if not self.steps_:
+                return self._update_one(samples, timestamps)
+            if self._lazy is not None:
+                events = self._queue_one(samples, timestamps)
+                if events is not None:
+                    return events
         values, times, explicit, origin, steps = self._parse(samples, timestamps)
         k = len(times)
         if k == 0:
             return []
-        finite = np.isfinite(values).all(axis=1)
+        events: list = []
         if self.steps_:
-            values, finite = self._preprocess(values, times, finite)
+            self._update_chain(values, times, events)
+        else:
+            self._detect(values, times, np.isfinite(values).all(axis=1), events,
+                         steps)
         self._explicit |= explicit
         self._origin = origin
-        events: list = []
-        previous = self._last_time
-        gap = np.empty(k, dtype=bool)
+        self._last_time = float(times[-1])
+        self.n_samples_seen_ += k
+        events.sort(key=lambda e: (e[1], e[0]))
+        return events
+
+    def _detect(self, values, times, finite, events, steps=None):
+        """Feed samples at the detector's rate; split at gaps and bad rows."""
+        previous = self._det_last
+        if steps is None:
+            steps = times[1:] - times[:-1]
+        gap = np.empty(len(times), dtype=bool)
         gap[0] = previous is not None and times[0] - previous > self.gap_tolerance_
         np.greater(steps, self.gap_tolerance_, out=gap[1:])
         if finite.all() and not gap.any() and not self._last_bad:
             self._push(values, times, events)
         else:
             self._push_interrupted(values, times, finite, gap, previous, events)
-        self._last_time = float(times[-1])
-        self.n_samples_seen_ += k
-        events.sort(key=lambda e: (e[1], e[0]))
-        return events
+        self._det_last = float(times[-1])
+
+    def _one_time(self, timestamp):
+        """Time of one sample given alone; raise for a bad timestamp."""
+        previous = self._last_time
+        if timestamp is None:
+            if self._explicit and previous is not None:
+                return previous + 1.0 / self.sampling_rate_
+            return float(self.n_samples_seen_) / self.sampling_rate_
+        time = float(timestamp)
+        if not np.isfinite(time):
+            raise ValueError(f"timestamps must be finite, got {time!r}")
+        if previous is not None and not time > previous:
+            raise _order_error(0, previous, time)
+        return time
+
+    def _queue_one(self, sample, timestamp):
+        """Queue one raw sample of a lazy chain when no output is due.
+
+        Returns ``[]`` when it was queued, None when :meth:`update` must run
+        the general path (an output is due, a gap, a bad value, a full queue).
+        """
+        time = self._one_time(timestamp)
+        previous = self._last_time
+        pending = self._pending
+        if pending is None:
+            return None
+        buf_v, buf_t, n = pending
+        if (n >= self._next_due or n >= len(buf_t)
+                or (previous is not None and time - previous > self._lazy_gap)):
+            return None
+        value = sample.astype(np.float64, copy=False)
+        if not np.isfinite(value).all():
+            return None
+        buf_v[n] = value
+        buf_t[n] = time
+        self._pending = (buf_v, buf_t, n + 1)
+        if timestamp is not None:
+            self._explicit = True
+        self._last_time = time
+        self.n_samples_seen_ += 1
+        return []
 
     def _update_one(self, sample, timestamp):
         """:meth:`update` with one numpy sample, with little Python overhead."""
         previous = self._last_time
-        if timestamp is None:
-            if self._explicit and previous is not None:
-                time = previous + 1.0 / self.sampling_rate_
-            else:
-                time = float(self.n_samples_seen_) / self.sampling_rate_
-        else:
-            time = float(timestamp)
-            if not np.isfinite(time):
-                raise ValueError(f"timestamps must be finite, got {time!r}")
-            if previous is not None and not time > previous:
-                raise _order_error(0, previous, time)
+        time = self._one_time(timestamp)
+        if timestamp is not None:
             self._explicit = True
         value = sample.astype(np.float64, copy=False)
         events: list = []
@@ -595,7 +685,7 @@ DataFrame or Series
             self._push_interrupted(value[None], np.array([time]),
                                    np.array([finite]), np.array([gap]),
                                    previous, events)
-        self._last_time = time
+        self._last_time = self._det_last = time
         self.n_samples_seen_ += 1
         if len(events) > 1:
             events.sort(key=lambda e: (e[1], e[0]))
@@ -647,19 +737,88 @@ DataFrame or Series
             "after each interruption, so no event spans it",
             StreamGapWarning, stacklevel=4)
 
-    def _preprocess(self, values, times, finite):
-        out = np.full((len(values), len(self._det_columns)), np.nan)
-        if finite.any():
-            v, t = values[finite], times[finite]
-            for step in self.steps_:
-                try:
-                    v = step(np.ascontiguousarray(v), t)
-                except ValueError as exc:
-                    raise ValueError(
-                        f"pipeline step {type(step.step).__name__} failed on this "
-                        f"update: {exc}; the stream state is unchanged") from None
-            out[finite] = v[:, self._det_columns]
-        return out, finite & np.isfinite(out).all(axis=1)
+    # ------------------------------------------------------------ pipelines
+    def _update_chain(self, values, times, events):
+        """Run the pipeline's steps on raw samples, then detect on their output.
+
+        Non-finite raw samples never reach the steps; each reaches the
+        detector as a non-finite row (stamped like the outputs around it,
+        ``preprocessing_delay_`` early), which ends the detector's segment as
+        a bad sample does without preprocessing.
+        """
+        finite = np.isfinite(values).all(axis=1)
+        if finite.all():
+            out_v, out_t = self._run_chain(values, times)
+        else:
+            parts_v, parts_t = [], []
+            bad = np.flatnonzero(~finite)
+            bounds = [-1, *bad.tolist(), len(times)]
+            marker = np.full((1, len(self._det_columns)), np.nan)
+            for a, b in zip(bounds[:-1], bounds[1:]):
+                if a >= 0:
+                    parts_v.append(marker)
+                    parts_t.append(times[a:a + 1] - self.preprocessing_delay_)
+                if b > a + 1:
+                    v, t = self._run_chain(values[a + 1:b], times[a + 1:b])
+                    parts_v.append(v)
+                    parts_t.append(t)
+            out_v, out_t = np.concatenate(parts_v), np.concatenate(parts_t)
+        if len(out_t):
+            self._detect(out_v, out_t, np.isfinite(out_v).all(axis=1), events)
+
+    def _run_chain(self, values, times):
+        """The steps' output for these raw samples (at the detector's columns)."""
+        if self._lazy is not None:
+            values, times = self._take_due(values, times)
+            if not len(times):
+                return np.empty((0, len(self._det_columns))), times
+        v, t = np.ascontiguousarray(values), times
+        for step in self.steps_:
+            try:
+                v, t = step(v, t)
+            except ValueError as exc:
+                dropped = ("; its samples were dropped" if self._lazy is not None
+                           else "; the stream state is unchanged")
+                raise ValueError(
+                    f"pipeline step {step.kind} failed on samples from "
+                    f"t={float(times[0])!r} to t={float(times[-1])!r} s: "
+                    f"{exc}{dropped}") from None
+            if not len(t):
+                break
+        if self._lazy is not None:
+            # the queued rest (no gap, no output due) follows what the
+            # rate-changing step has now seen: its next output is due at
+            # this queue index (a lower bound is always safe)
+            step = self.steps_[self._lazy]
+            self._next_due = (step.countdown() if step.countdown is not None
+                              else 0)
+        return v[:, self._det_columns], t
+
+    def _take_due(self, values, times):
+        """Queue raw samples; return those up to the last one with an output due."""
+        k = len(times)
+        if self._pending is None:
+            self._pending = (np.empty((max(64, 2 * k), values.shape[1])),
+                             np.empty(max(64, 2 * k)), 0)
+        buf_v, buf_t, n = self._pending
+        if n + k > len(buf_t):
+            size = 2 * (n + k)
+            grown_v, grown_t = np.empty((size, buf_v.shape[1])), np.empty(size)
+            grown_v[:n], grown_t[:n] = buf_v[:n], buf_t[:n]
+            buf_v, buf_t = grown_v, grown_t
+        buf_v[n:n + k], buf_t[n:n + k] = values, times
+        n += k
+        due = self.steps_[self._lazy].due(buf_t[:n])
+        if not len(due):
+            self._pending = (buf_v, buf_t, n)
+            return values[:0], times[:0]
+        m = int(due[-1]) + 1
+        run_v, run_t = buf_v[:m].copy(), buf_t[:m].copy()
+        rest = n - m
+        buf_v[:rest], buf_t[:rest] = buf_v[m:n], buf_t[m:n]
+        self._pending = (buf_v, buf_t, rest)
+        self._next_due = 0  # until the chain has run (see _run_chain)
+        return run_v, run_t
 
     def flush(self) -> list:
         """End the stream: decide the pending matches and return their events.
@@ -815,4 +974,5 @@ DataFrame or Series
         for r, m, t, c in zip(rows, members, when, confirm):
             t = float(t)
             events.append((self._labels[group.members[m]], t,
-                           float(history[r, m]), float(c) - t))
+                           float(history[r, m]),
+                           float(c) - t + self.preprocessing_delay_))

@@ -43,6 +43,7 @@ from ._kinematics import (
     quaternion_signs,
     rotate_wrench,
     task_frame_rotation,
+    task_frame_rotations,
 )
 from ._gaps import default_gap_tolerance
 from ._resample import (
@@ -90,6 +91,33 @@ def _episodes(collection: Collection):
 
 def _indices(channels: Sequence[str], names: Sequence[str]) -> list[int]:
     return [channels.index(c) for c in names]
+
+
+def _index(positions: Sequence[int]):
+    """A slice for consecutive positions (a view when indexing), else a list."""
+    positions = list(positions)
+    if positions and positions == list(range(positions[0], positions[-1] + 1)):
+        return slice(positions[0], positions[-1] + 1)
+    return positions
+
+
+def _columns(channels: Sequence[str], out_channels: Sequence[str]):
+    """Where the F/T, orientation and output columns are, and F/T in the output.
+
+    Returns ``(ft, quat, keep, ft_out)``: indices (slices where consecutive)
+    of the F/T and quaternion columns of the input, of the output columns in
+    the input, and of the F/T columns in the output.
+    """
+    channels, out_channels = list(channels), list(out_channels)
+    return (_index(_indices(channels, FT_CHANNELS)),
+            _index(_indices(channels, QUAT_CHANNELS)),
+            _index(_indices(channels, out_channels)),
+            _index(_indices(out_channels, FT_CHANNELS)))
+
+
+#: Attributes holding a stream's state (set by reset_stream/stream_transform).
+_STREAM_STATE = ("_stream", "_stream_columns", "_stream_rotation", "_stream_first",
+                 "_stream_pos")
 
 
 class _CollectionTransformer(TransformerMixin, BaseEstimator,
@@ -171,6 +199,8 @@ class _CollectionTransformer(TransformerMixin, BaseEstimator,
             The fitted transformer.
         """
         collection = self._check_collection(X, reset=True)
+        for name in _STREAM_STATE:   # a refit forgets any stream
+            self.__dict__.pop(name, None)
         self._fit(collection)
         self.n_features_in_ = collection.n_channels
         self.feature_names_in_ = np.asarray(collection.channels, dtype=object)
@@ -555,22 +585,54 @@ class GravityCompensator(_CollectionTransformer):
             drop.add(self.calibration_column)
         return tuple(c for c in channels if c not in drop)
 
+    def _compensate(self, v: np.ndarray, columns) -> np.ndarray:
+        """Remove payload and bias from one episode's rows (Eq. 3.11)."""
+        ft, qi, keep, ft_out = columns
+        g_sensor = gravity_in_sensor_frame(v[:, qi], self._gravity)
+        out = np.array(v[:, keep], dtype=np.float64, order="C")
+        out[:, ft_out] = (v[:, ft] - gravity_wrench(
+            g_sensor, self.mass_, self.mass_ * self.center_of_mass_)) - self.bias_
+        return out
+
     def _transform(self, collection: Collection):
-        channels = collection.channels
-        ft = _indices(channels, FT_CHANNELS)
-        qi = _indices(channels, QUAT_CHANNELS)
-        out_channels = self._feature_names_out(channels)
-        keep = _indices(channels, out_channels)
-        moment = self.mass_ * self.center_of_mass_
+        columns = _columns(collection.channels,
+                           self._feature_names_out(collection.channels))
         values = []
         for i, v in enumerate(collection.values):
             with _episode(i):
-                g_sensor = gravity_in_sensor_frame(v[:, qi], self._gravity)
-            out = v.copy()
-            out[:, ft] = v[:, ft] - gravity_wrench(g_sensor, self.mass_, moment)
-            out[:, ft] -= self.bias_
-            values.append(np.ascontiguousarray(out[:, keep]))
-        return values, collection.times, out_channels
+                values.append(self._compensate(v, columns))
+        return (values, collection.times,
+                self._feature_names_out(collection.channels))
+
+    # -------------------------------------------------------------- streaming
+    #: Output row k depends on input row k only (see TaskFrameTransformer).
+    _stream_per_sample = True
+
+    def reset_stream(self) -> None:
+        """Start a new stream; the compensation is memoryless (nothing to forget)."""
+        check_is_fitted(self)
+        channels = tuple(self.feature_names_in_)
+        self._stream_columns = _columns(channels, self._feature_names_out(channels))
+
+    def stream_transform(self, values, times=None):
+        """Compensate the next samples of a stream.
+
+        Parameters
+        ----------
+        values : ndarray of shape (k, n_features_in_)
+            Channels in the order of ``feature_names_in_``.
+        times : ndarray of shape (k,), optional
+            Unused (every sample is compensated on its own).
+
+        Returns
+        -------
+        out : ndarray of shape (k, n_features_out)
+            Bitwise the rows ``transform`` gives them, in any chunking.
+        """
+        if getattr(self, "_stream_columns", None) is None:
+            self.reset_stream()
+        return self._compensate(np.asarray(values, dtype=np.float64),
+                                self._stream_columns)
 
 
 class TaskFrameTransformer(_CollectionTransformer):
@@ -584,10 +646,15 @@ class TaskFrameTransformer(_CollectionTransformer):
 
     Parameters
     ----------
-    direction : "auto" or array-like of shape (2,) or (3,), default="auto"
+    direction : "auto", "running" or array-like of shape (2,) or (3,), \
+default="auto"
         ``"auto"``: from each episode's first to its last tool position
-        (``px py pz`` columns) unless ``start`` and ``end`` are given; a vector:
-        one fixed wipe direction in the world frame for every episode (its
+        (``px py pz`` columns) unless ``start`` and ``end`` are given (a stream
+        is told them: ``pipeline.stream(start=p0, end=p1)``); ``"running"``:
+        a causal estimate for streams without a plan, at every sample from the
+        episode's first tool position to the current one, world +x until the
+        tool has moved ``min_displacement`` in the table plane; a vector: one
+        fixed wipe direction in the world frame for every episode (its
         vertical component is ignored).
     start, end : array-like of shape (3,) or (n_episodes, 3), optional
         Explicit start and end positions of the wipe in the world frame (m),
@@ -598,7 +665,8 @@ class TaskFrameTransformer(_CollectionTransformer):
         Keep the orientation and position columns (their values unchanged).
     min_displacement : float, default=1e-3
         Smallest motion in the table plane (m) that defines a direction; an
-        episode whose tool moves less raises a ValueError.
+        episode whose tool moves less raises a ValueError (with
+        ``direction="running"``: the samples before it use world +x).
     channels : sequence of str, optional
         Names of the columns of numpy episodes; DataFrame episodes must have
         these columns.
@@ -623,6 +691,16 @@ class TaskFrameTransformer(_CollectionTransformer):
     The world z axis is assumed orthogonal to the table (thesis §3.3.1.2).
     Torques stay about the sensor origin; only their axes change.
 
+    **Streaming** (:meth:`reset_stream`, :meth:`stream_transform`). Every
+    sample is rotated on its own, so a stream gives bitwise the rows of
+    ``transform``. ``direction="auto"`` needs the episode's last position,
+    which a stream does not have: it is told the planned ``start`` and
+    ``end`` positions instead (the thesis computed the frame from the plan),
+    and with the episode's first and last positions as ``start`` and ``end``
+    it rotates exactly as ``transform`` does. A fixed direction, one
+    ``start``/``end`` pair given at construction, or ``direction="running"``
+    stream without a plan.
+
     References
     ----------
     Thesis §3.3.1.2, Eq. 3.12-3.13.
@@ -646,7 +724,7 @@ class TaskFrameTransformer(_CollectionTransformer):
 
     _parameter_constraints: dict = {
         **_CollectionTransformer._parameter_constraints,
-        "direction": [StrOptions({"auto"}), "array-like"],
+        "direction": [StrOptions({"auto", "running"}), "array-like"],
         "start": ["array-like", None],
         "end": ["array-like", None],
         "keep_pose": ["boolean"],
@@ -683,10 +761,12 @@ class TaskFrameTransformer(_CollectionTransformer):
         fixed = not isinstance(self.direction, str)
         if (self.start is None) != (self.end is None):
             raise ValueError("give both start and end, or neither")
+        running = isinstance(self.direction, str) and self.direction == "running"
         if self.start is not None:
-            if fixed:
+            if fixed or running:
                 raise ValueError(
-                    "give either a fixed direction or start and end, not both"
+                    f"give either direction={self.direction!r} or start and end, "
+                    "not both"
                 )
             try:
                 start = np.asarray(self.start, dtype=np.float64)
@@ -720,6 +800,10 @@ class TaskFrameTransformer(_CollectionTransformer):
                     f"numbers, got {self.direction!r}"
                 )
             self._rotation = self._checked_rotation(direction, "direction", 0.0)
+        elif running:
+            _require(channels, POS_CHANNELS, "position",
+                     "direction='running' takes the wipe direction from the tool "
+                     "positions px py pz (world frame, m)")
         else:
             _require(channels, POS_CHANNELS, "position",
                      "direction='auto' takes the wipe direction from the first "
@@ -746,24 +830,42 @@ class TaskFrameTransformer(_CollectionTransformer):
             return channels
         return tuple(c for c in channels if c not in _POSE_CHANNELS)
 
+    def _running(self) -> bool:
+        return isinstance(self.direction, str) and self.direction == "running"
+
+    def _running_rotations(self, positions: np.ndarray,
+                           first: np.ndarray) -> np.ndarray:
+        """Per-sample rotations of ``direction="running"`` (motion so far)."""
+        motion = positions[:, :2] - first[:2]
+        moved = np.hypot(motion[:, 0], motion[:, 1]) > self.min_displacement
+        motion[~moved] = (1.0, 0.0)
+        return task_frame_rotations(motion)
+
+    def _rotate(self, v: np.ndarray, rotation: np.ndarray, columns) -> np.ndarray:
+        """Rotate the F/T columns of one episode's rows; keep the output columns."""
+        ft, qi, keep, ft_out = columns
+        out = np.array(v[:, keep], dtype=np.float64, order="C")
+        out[:, ft_out] = rotate_wrench(v[:, qi], v[:, ft], rotation)
+        return out
+
     def _transform(self, collection: Collection):
         channels = collection.channels
-        ft = _indices(channels, FT_CHANNELS)
-        qi = _indices(channels, QUAT_CHANNELS)
-        out_channels = self._feature_names_out(channels)
-        keep = _indices(channels, out_channels)
         if self._displacements is not None and len(self._displacements) != len(
                 collection):
             raise ValueError(
                 f"start and end hold {len(self._displacements)} episodes but X "
                 f"has {len(collection)}"
             )
+        columns = _columns(channels, self._feature_names_out(channels))
         values = []
         for i, v in enumerate(collection.values):
             if self._rotation is not None:
                 rotation = self._rotation
             elif self._displacements is not None:
                 rotation = task_frame_rotation(self._displacements[i])
+            elif self._running():
+                pos = v[:, _indices(channels, POS_CHANNELS)]
+                rotation = self._running_rotations(pos, pos[0])
             else:
                 pos = v[:, _indices(channels, POS_CHANNELS)]
                 with _episode(i):
@@ -771,11 +873,105 @@ class TaskFrameTransformer(_CollectionTransformer):
                         pos[-1] - pos[0],
                         "the tool motion from the first to the last sample",
                     )
-            out = v.copy()
             with _episode(i):
-                out[:, ft] = rotate_wrench(v[:, qi], v[:, ft], rotation)
-            values.append(np.ascontiguousarray(out[:, keep]))
-        return values, collection.times, out_channels
+                values.append(self._rotate(v, rotation, columns))
+        return values, collection.times, self._feature_names_out(channels)
+
+    # -------------------------------------------------------------- streaming
+    #: Output row k depends on input rows up to k only, one output per input
+    #: (a stream may delay calling it without changing its results).
+    _stream_per_sample = True
+
+    def reset_stream(self, start=None, end=None) -> None:
+        """Start a new stream (episode) for :meth:`stream_transform`.
+
+        Parameters
+        ----------
+        start, end : array-like of shape (3,), optional
+            The planned start and end tool positions of this episode (world
+            frame, m). Required for ``direction="auto"`` (and for per-episode
+            ``start``/``end`` arrays); the rotation is then the one
+            ``transform`` computes from an episode whose first and last
+            positions are ``start`` and ``end``. Not accepted with a fixed
+            direction or ``direction="running"``.
+
+        Raises
+        ------
+        skshapelet._online.OnlineStepError
+            A TypeError, when the direction needs a plan and none is given.
+        ValueError
+            For a plan of the wrong shape or too short a motion.
+        """
+        from ._online import OnlineStepError
+
+        check_is_fitted(self)
+        channels = list(self.feature_names_in_)
+        self._stream_first = None
+        if start is not None or end is not None:
+            if start is None or end is None:
+                raise ValueError("give both start and end of the episode, or "
+                                 "neither")
+            if not (self._rotation is None and not self._running()):
+                raise ValueError(
+                    "start and end of a stream are for "
+                    "TaskFrameTransformer(direction='auto'); this one has "
+                    + ("direction='running'" if self._running() else
+                       "a fixed direction") + " and needs no plan")
+            p0 = _vector(start, 3, "start")
+            p1 = _vector(end, 3, "end")
+            self._stream_rotation = self._checked_rotation(p1 - p0, "end - start")
+        elif self._rotation is not None:
+            self._stream_rotation = self._rotation
+        elif self._running():
+            self._stream_rotation = None
+        else:
+            self._stream_rotation = None
+            raise OnlineStepError(
+                "TaskFrameTransformer(direction='auto') takes the wipe direction "
+                "from the episode's first and LAST tool positions, which a stream "
+                "does not know yet"
+                + (" (and it holds one start/end pair per training episode)"
+                   if self._displacements is not None else "")
+                + ": give the planned start and end tool positions of the "
+                "episode, pipeline.stream(start=p0, end=p1) and "
+                "online.reset(start=..., end=...) for the next one, or fit "
+                "with direction='running' (a causal estimate from the motion "
+                "so far) or a fixed direction=(x, y)")
+        self._stream_pos = (_index(_indices(channels, POS_CHANNELS))
+                            if self._stream_rotation is None else None)
+        self._stream_columns = _columns(channels, self._feature_names_out(channels))
+
+    def stream_transform(self, values, times=None):
+        """Rotate the next samples of a stream into the task frame.
+
+        Parameters
+        ----------
+        values : ndarray of shape (k, n_features_in_)
+            The next samples, channels in the order of ``feature_names_in_``.
+        times : ndarray of shape (k,), optional
+            Their times (unused: the rotation of a sample depends on it and,
+            for ``direction="running"``, on the stream's first position).
+
+        Returns
+        -------
+        out : ndarray of shape (k, n_features_out)
+            Bitwise the rows ``transform`` gives them.
+        """
+        if getattr(self, "_stream_columns", None) is None:
+            self.reset_stream()
+        v = np.asarray(values, dtype=np.float64)
+        columns = self._stream_columns
+        rotation = self._stream_rotation
+        if rotation is None:
+            pos = v[:, self._stream_pos]
+            if len(pos) == 0:
+                return self._rotate(v, np.eye(3), columns)
+            first = pos[0] if self._stream_first is None else self._stream_first
+            rotation = self._running_rotations(pos, first)
+            out = self._rotate(v, rotation, columns)
+            self._stream_first = first.copy()
+            return out
+        return self._rotate(v, rotation, columns)
 
 
 class Downsampler(_CollectionTransformer):
@@ -1084,7 +1280,7 @@ class Downsampler(_CollectionTransformer):
             from ._online import OnlineStepError
 
             raise OnlineStepError(
-                "Downsampler(causal=False) cannot run online: its zero-phase "
+                "with causal=False its zero-phase "
                 "anti-aliasing filters look at future samples (method='decimate' "
                 "filters forwards and backwards over the whole episode, "
                 "method='poly' centres a symmetric FIR on every output sample); "
@@ -1139,6 +1335,18 @@ class Downsampler(_CollectionTransformer):
         if getattr(self, "_stream", None) is None:
             self.reset_stream()
         return self._stream.decimator.next_outputs(times)
+
+    def stream_countdown(self) -> int:
+        """How many more samples without a gap pass before the next output.
+
+        Returns
+        -------
+        n : int
+            0 when the next sample produces an output.
+        """
+        if getattr(self, "_stream", None) is None:
+            self.reset_stream()
+        return self._stream.decimator.countdown
 
 
 class _DownsamplerStream:

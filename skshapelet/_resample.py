@@ -413,6 +413,11 @@ class CausalDecimator:
         self._last_time = None  # time of the last sample seen
         return self
 
+    @property
+    def countdown(self) -> int:
+        """Samples without a gap before the next output (0: the next one)."""
+        return (-self._count) % self.factor
+
     def _segments(self, times: np.ndarray) -> list[tuple[slice, bool]]:
         """Segments of these times; True for those that start a new segment."""
         if self.gap_tolerance is None or len(times) == 0:

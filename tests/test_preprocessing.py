@@ -652,7 +652,7 @@ def test_downsampler_causal_errors():
     with pytest.raises(ValueError, match="episode 0 is sampled at 500 Hz .*not "
                                          "at the 200 Hz"):
         est.transform([fast])
-    with pytest.raises(OnlineStepError, match="causal=False.*cannot run online"):
+    with pytest.raises(OnlineStepError, match="causal=False its zero-phase"):
         Downsampler().fit([df]).reset_stream()
 
 
