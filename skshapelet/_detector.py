@@ -17,6 +17,12 @@ from ._config import DEFAULT_CLUSTER_RADIUS, DEFAULT_DT_MAX, DEFAULT_SIGMA_MIN
 from ._data import check_collection, check_labels
 from ._detection import detect_events, event_time
 from ._distance import METRIC_P, distance_profile
+from ._gaps import (
+    default_gap_tolerance,
+    detector_rate,
+    merge_segment_events,
+    split_at_gaps,
+)
 from ._learn import candidate_lengths, channel_subsets, learn_shapelets
 from ._normalize import estimate_noise_floor
 from ._normalizer import NpNormalizer
@@ -465,13 +471,20 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         return Parallel(n_jobs=self.n_jobs, verbose=self.verbose)(
             delayed(func)(*item, *args) for item in items)
 
-    def predict_events(self, X):
+    def predict_events(self, X, *, gap_tolerance=None):
         """Detect and classify the events of every episode (Alg. 6).
+
+        An episode with time gaps is split at them (with a
+        ``StreamGapWarning``), exactly as :meth:`stream` does: no window, and
+        so no event, spans a gap.
 
         Parameters
         ----------
         X : list of DataFrame, list of ndarray or ndarray of shape \
 (n_episodes, n_samples, n_channels)
+        gap_tolerance : float, optional
+            Largest time step (s) that is not a gap. None: 3 periods of the
+            sampling rate, the stream's default.
 
         Returns
         -------
@@ -481,7 +494,13 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             index, or ``sample / sampling_rate``) and its distance.
         """
         collection = self._check_X(X)
-        per_episode = self._map_episodes(_episode_events, collection, with_times=True)
+        # split at time gaps as a stream does (StreamGapWarning), see _gaps.py
+        if gap_tolerance is None:
+            gap_tolerance = default_gap_tolerance(detector_rate(self))
+        segments = split_at_gaps(collection.values, collection.times,
+                                 float(gap_tolerance))
+        per_episode = merge_segment_events(
+            self._map_episodes(_episode_events, segments, with_times=True), segments)
         out = np.empty(len(per_episode), dtype=object)
         for i, ev in enumerate(per_episode):
             out[i] = ev

@@ -23,7 +23,7 @@ import numpy as np
 import pandas as pd
 
 from ._detection import event_time
-from ._gaps import GAP_PERIODS
+from ._gaps import GAP_PERIODS, StreamGapWarning, detector_rate
 from ._streaming import (
     confirmed_minima,
     make_groups,
@@ -36,10 +36,6 @@ __all__ = ["OnlineEventDetector", "StreamGapWarning", "OnlineStepError"]
 #: Largest number of samples processed in one block (bounds the temporary
 #: window arrays of a large chunk; the result does not depend on it).
 BLOCK_SIZE = 1024
-
-
-class StreamGapWarning(UserWarning):
-    """A stream had a time gap or non-finite samples; its windows restarted."""
 
 
 class OnlineStepError(TypeError):
@@ -318,10 +314,7 @@ class OnlineEventDetector:
         self._det_columns = np.array([produced.index(c) for c in det_channels],
                                      dtype=np.intp)
 
-        det_rate = float(det.sampling_rate)
-        fitted = float(getattr(det, "sampling_rate_", det_rate))
-        if abs(fitted - det_rate) > 1e-3 * det_rate:
-            det_rate = fitted
+        det_rate = detector_rate(det)
         source_rates = [float(st.step.source_rate_) for st in self.steps_
                         if getattr(st.step, "source_rate_", None) is not None]
         if sampling_rate is None:

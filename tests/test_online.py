@@ -82,12 +82,12 @@ def stream():
     return make_stream(1)
 
 
-def batch(det, stream, times=None):
+def batch(det, stream, times=None, **kwargs):
     if times is None:
-        return det.predict_events([stream])[0]
+        return det.predict_events([stream], **kwargs)[0]
     frame = pd.DataFrame(stream, index=pd.Index(times, name="time"),
                          columns=list(det.feature_names_in_))
-    return det.predict_events([frame])[0]
+    return det.predict_events([frame], **kwargs)[0]
 
 
 def by_time(events):
@@ -355,7 +355,7 @@ def test_gap_tolerance_parameter(detector, stream):
     with warnings.catch_warnings():
         warnings.simplefilter("error", StreamGapWarning)
         got = run(online, stream, [len(stream)], times)
-    assert by_time(got) == batch(detector, stream, times)
+        assert by_time(got) == batch(detector, stream, times, gap_tolerance=1.0)
     with pytest.raises(ValueError, match="gap_tolerance"):
         detector.stream(gap_tolerance=-1.0)
 
@@ -591,3 +591,189 @@ def test_custom_stream_transform_protocol(detector, stream):
     model = make_pipeline(Scale().fit(None), detector)
     assert by_time(run(OnlineEventDetector(model), stream, [50] * 12)) == \
         batch(detector, stream)
+
+
+# ------------------------------------------- the raw chain (issue 18)
+
+
+@pytest.fixture(scope="module")
+def wiping_raw():
+    """Raw 500 Hz simulator episodes (sensor frame, poses) for train and test."""
+    from skshapelet.datasets import make_wiping_episodes
+
+    X, y = make_wiping_episodes(30, raw=True, random_state=0)
+    X_test, _ = make_wiping_episodes(4, raw=True, random_state=5)
+    return X, y, X_test
+
+
+def _raw_chain(direction="auto"):
+    from skshapelet import Downsampler, GravityCompensator, TaskFrameTransformer
+    from skshapelet.pipeline import make_event_pipeline
+
+    return make_event_pipeline(
+        GravityCompensator(), TaskFrameTransformer(direction=direction),
+        Downsampler(25.0, causal=True),
+        WeakShapeletEventDetector(threshold=0.2, max_length=40, n_lengths=2,
+                                  max_dims=2, random_state=0))
+
+
+@pytest.fixture(scope="module")
+def raw_chain(wiping_raw):
+    X, y, _ = wiping_raw
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # calibration outliers
+        return _raw_chain().fit(X, y)
+
+
+def plan(episode):
+    pos = episode[["px", "py", "pz"]].to_numpy()
+    return pos[0], pos[-1]
+
+
+def run_raw(online, episode, sizes):
+    values, times = episode.to_numpy(), episode.index.to_numpy()
+    out, pos = [], 0
+    for k in sizes:
+        if k == 1:
+            out += online.update(values[pos], float(times[pos]))
+        else:
+            out += online.update(values[pos:pos + k], times[pos:pos + k])
+        pos += k
+    assert pos == len(values)
+    return out + online.flush()
+
+
+def test_raw_chain_streams_exactly_its_predict_events(raw_chain, wiping_raw):
+    """500 Hz sensor-frame samples with poses in, the batch events out."""
+    X_test = wiping_raw[2]
+    reference = raw_chain.predict_events(X_test)
+    assert sum(len(r) for r in reference) >= 4
+    for i, episode in enumerate(X_test):
+        n = len(episode)
+        chunkings = [[n], random_sizes(n, i, high=700)]
+        if i == 0:
+            chunkings.append([1] * n)
+        for sizes in chunkings:
+            start, end = plan(episode)
+            got = run_raw(raw_chain.stream(start=start, end=end), episode, sizes)
+            assert by_time(got) == reference[i]
+
+
+def test_raw_chain_next_episode_plan_on_reset(raw_chain, wiping_raw):
+    X_test = wiping_raw[2]
+    reference = raw_chain.predict_events(X_test[:2])
+    online = raw_chain.stream(start=plan(X_test[0])[0], end=plan(X_test[0])[1])
+    first = run_raw(online, X_test[0], [333] * (len(X_test[0]) // 333)
+                    + [len(X_test[0]) % 333])
+    online.reset(*plan(X_test[1]))
+    second = run_raw(online, X_test[1], [len(X_test[1])])
+    assert (by_time(first), by_time(second)) == (reference[0], reference[1])
+
+
+def test_raw_chain_without_plan_is_refused(raw_chain):
+    with pytest.raises(OnlineStepError, match="'taskframetransformer'.*LAST.*"
+                                              r"stream\(start=p0, end=p1\)"):
+        raw_chain.stream()
+    with pytest.raises(ValueError, match="both start and end"):
+        raw_chain.stream(start=(0.0, 0.0, 0.0))
+    with pytest.raises(ValueError, match="table plane"):
+        raw_chain.stream(start=(0.0, 0.0, 0.0), end=(0.0, 0.0, 0.3))
+
+
+def test_plan_refused_where_no_step_uses_it(detector, stream):
+    with pytest.raises(ValueError, match="no preprocessing steps"):
+        detector.stream(start=(0, 0, 0), end=(1, 0, 0))
+    with pytest.raises(ValueError, match="this stream has none"):
+        detector.stream().reset(start=(0, 0, 0), end=(1, 0, 0))
+
+
+def test_raw_chain_gap_is_split_the_same_in_batch_and_stream(raw_chain, wiping_raw):
+    episode = wiping_raw[2][1].copy()
+    n = len(episode)
+    times = episode.index.to_numpy().copy()
+    times[n // 2:] += 0.5                       # the sensor stalled for 0.5 s
+    episode.index = pd.Index(times, name="time")
+    with pytest.warns(StreamGapWarning, match="episode 0 has 1 time gap"):
+        reference = raw_chain.predict_events([episode])[0]
+    for sizes in ([n], random_sizes(n, 1, high=400)):
+        with pytest.warns(StreamGapWarning, match="time gap"):
+            got = run_raw(raw_chain.stream(start=plan(episode)[0],
+                                           end=plan(episode)[1]), episode, sizes)
+        assert by_time(got) == reference
+
+
+def test_raw_chain_delays_include_the_filter(raw_chain, wiping_raw):
+    """One sample at a time: an event's delay is the raw time that confirmed it."""
+    episode = wiping_raw[2][0]
+    online = raw_chain.stream(start=plan(episode)[0], end=plan(episode)[1])
+    down = raw_chain.named_steps["downsampler"]
+    assert online.preprocessing_delay_ == down.group_delay_ == pytest.approx(0.12)
+    assert online.sampling_rate_ == 500.0
+    values, times = episode.to_numpy(), episode.index.to_numpy()
+    seen = 0
+    for k in range(len(values)):
+        for label, t, _, delay in online.update(values[k], float(times[k])):
+            assert delay == pytest.approx(times[k] - t, abs=1e-9)
+            assert delay > online.preprocessing_delay_
+            seen += 1
+    assert seen >= 1
+
+
+def test_two_streams_of_one_pipeline_do_not_share_state(raw_chain, wiping_raw):
+    a, b = wiping_raw[2][0], wiping_raw[2][2]
+    reference = raw_chain.predict_events([a, b])
+    sa = raw_chain.stream(start=plan(a)[0], end=plan(a)[1])
+    sb = raw_chain.stream(start=plan(b)[0], end=plan(b)[1])
+    got_a, got_b = [], []
+    n = min(len(a), len(b))
+    for pos in range(0, n, 250):
+        got_a += sa.update(a.iloc[pos:min(pos + 250, n)])
+        got_b += sb.update(b.iloc[pos:min(pos + 250, n)])
+    got_a += sa.update(a.iloc[n:]) + sa.flush()
+    got_b += sb.update(b.iloc[n:]) + sb.flush()
+    assert (by_time(got_a), by_time(got_b)) == (reference[0], reference[1])
+
+
+def test_running_direction_streams_without_a_plan(wiping_raw):
+    X, y, X_test = wiping_raw
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        model = _raw_chain("running").fit(X[:20], y[:20])
+    reference = model.predict_events(X_test[:2])
+    for i, episode in enumerate(X_test[:2]):
+        got = run_raw(model.stream(), episode,
+                      random_sizes(len(episode), i, high=300))
+        assert by_time(got) == reference[i]
+    with pytest.raises(ValueError, match="direction='running' and needs no plan"):
+        model.stream(start=(0, 0, 0), end=(1, 0, 0))
+
+
+def test_raw_chain_nan_sample_warns_and_restarts(raw_chain, wiping_raw):
+    episode = wiping_raw[2][0]
+    values = episode.to_numpy().copy()
+    values[1000] = np.nan
+    online = raw_chain.stream(start=plan(episode)[0], end=plan(episode)[1])
+    with pytest.warns(StreamGapWarning, match="NaN or infinite"):
+        online.update(values[:2000], episode.index.to_numpy()[:2000])
+    online.update(values[2000:], episode.index.to_numpy()[2000:])
+    assert online.n_samples_seen_ == len(values)
+
+
+def test_per_sample_steps_are_bitwise_in_any_chunking(wiping_raw):
+    """Issue 20: payload removal and task frame give batch's rows exactly."""
+    from skshapelet import GravityCompensator, TaskFrameTransformer
+
+    X, _, X_test = wiping_raw
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        comp = GravityCompensator().fit(X)
+    task = TaskFrameTransformer(direction=(0.6, 0.8)).fit(comp.transform(X[:2]))
+    episode = X_test[0]
+    batch_rows = task.transform(comp.transform([episode]))[0].to_numpy()
+    values, times = episode.to_numpy(), episode.index.to_numpy()
+    for size in (1, 13):
+        rows = [task.stream_transform(comp.stream_transform(values[p:p + size],
+                                                            times[p:p + size]),
+                                      times[p:p + size])
+                for p in range(0, 1300, size)]
+        np.testing.assert_array_equal(np.concatenate(rows), batch_rows[:1300])

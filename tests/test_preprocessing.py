@@ -432,6 +432,52 @@ def test_task_frame_errors():
         est.fit([df, df]).transform([df])
 
 
+def test_task_frame_stream_with_the_plan_equals_transform():
+    df, _ = wiping_episode(2, duration=3.0)
+    est = TaskFrameTransformer().fit([df])
+    expected = est.transform([df])[0].to_numpy()
+    pos = df[POS].to_numpy()
+    est.reset_stream(start=pos[0], end=pos[-1])
+    values, times = df.to_numpy(), df.index.to_numpy()
+    rows = [est.stream_transform(values[k:k + 9], times[k:k + 9])
+            for k in range(0, len(df), 9)]
+    np.testing.assert_array_equal(np.concatenate(rows), expected)
+
+
+def test_task_frame_running_direction():
+    df, _ = wiping_episode(3, duration=3.0)
+    est = TaskFrameTransformer(direction="running").fit([df])
+    out = est.transform([df])[0].to_numpy()
+    # at the end the motion so far is the whole wipe: the 'auto' rotation
+    auto = TaskFrameTransformer().fit_transform([df])[0].to_numpy()
+    np.testing.assert_allclose(out[-1], auto[-1], atol=1e-9)
+    # before the tool has moved min_displacement, world +x is the direction
+    pos = df[POS].to_numpy()
+    still = np.hypot(*(pos[:, :2] - pos[0, :2]).T) <= est.min_displacement
+    fixed = TaskFrameTransformer(direction=(1.0, 0.0)).fit_transform([df])[0]
+    np.testing.assert_allclose(out[still], fixed.to_numpy()[still], atol=1e-12)
+    est.reset_stream()
+    rows = [est.stream_transform(df.to_numpy()[k:k + 1], None)
+            for k in range(len(df))]
+    np.testing.assert_array_equal(np.concatenate(rows), out)
+    with pytest.raises(ValueError, match="not both"):
+        TaskFrameTransformer("running", start=(0, 0, 0), end=(1, 0, 0)).fit([df])
+
+
+def test_task_frame_stream_errors():
+    df, _ = wiping_episode(1, duration=2.0)
+    est = TaskFrameTransformer().fit([df])
+    with pytest.raises(OnlineStepError, match="LAST tool positions"):
+        est.reset_stream()
+    with pytest.raises(ValueError, match="start must be 3 finite numbers"):
+        est.reset_stream(start=(0, 0), end=(1, 0, 0))
+    with pytest.raises(ValueError, match="end - start is 0 m"):
+        est.reset_stream(start=(0, 0, 0), end=(0, 0, 1))
+    fixed = TaskFrameTransformer(direction=(1.0, 0.0)).fit([df])
+    with pytest.raises(ValueError, match="a fixed direction and needs no plan"):
+        fixed.reset_stream(start=(0, 0, 0), end=(1, 0, 0))
+
+
 # --------------------------------------------------------- Downsampler
 
 
