@@ -8,6 +8,7 @@ seconds away (thesis Alg. 7); see :func:`match_events`.
 - :func:`event_precision_recall_fscore`: precision, recall, F1 and support,
   per label or averaged, like :func:`sklearn.metrics.precision_recall_fscore_support`;
 - :func:`event_report`: the per-label table of thesis Table 4.2;
+- :func:`detection_latency`: when a stream confirms its true positives;
 - :func:`make_event_scorer`, :func:`event_scorers`, :data:`EVENT_SCORERS`:
   scorers for ``GridSearchCV`` and ``cross_validate``.
 """
@@ -18,11 +19,13 @@ from ._classification import (
     event_report,
     match_events,
 )
+from ._latency import detection_latency
 from ._scorer import EVENT_SCORERS, event_scorers, make_event_scorer
 
 __all__ = [
     "EVENT_SCORERS",
     "EventReport",
+    "detection_latency",
     "event_precision_recall_fscore",
     "event_report",
     "event_scorers",

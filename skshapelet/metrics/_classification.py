@@ -16,6 +16,7 @@ import pandas as pd
 
 from .._config import DEFAULT_DT_MAX
 from .._data import check_events, check_label_names
+from ._latency import detection_latency
 from ._matching import match_greedy, match_optimal
 
 __all__ = [
@@ -370,7 +371,7 @@ def event_precision_recall_fscore(
 # --------------------------------------------------------------------- report
 
 _RATIO_COLUMNS = ("precision", "recall", "F1")
-_TIME_COLUMNS = ("μtd [s]", "σtd")
+_TIME_COLUMNS = ("μtd [s]", "σtd", "latency [s]", "p95 latency")
 
 
 class EventReport(pd.DataFrame):
@@ -441,6 +442,7 @@ def event_report(
     matching: str = "greedy",
     labels: Iterable[str] | None = None,
     digits: int = 3,
+    latency=None,
 ) -> EventReport:
     """Per-label precision, recall, F1 and time differences, like thesis Table 4.2.
 
@@ -460,6 +462,14 @@ def event_report(
         :func:`match_events`).
     digits : int, default=3
         Decimals of the ratios and significant digits of the times in ``str()``.
+    latency : sequence of list of tuple, optional
+        The events a stream returned for the same episodes,
+        ``(label, time, distance, delay)`` as
+        :meth:`skshapelet.OnlineEventDetector.update` gives them. Adds the
+        columns ``latency [s]`` and ``p95 latency``: median and 95th
+        percentile of confirmation time minus labelled time over the true
+        positives (:func:`skshapelet.metrics.detection_latency`); the macro row
+        holds their means over the labels.
 
     Returns
     -------
@@ -507,5 +517,13 @@ def event_report(
         "μtd [s]": np.append(mean, np.nan),
         "σtd": np.append(std, std_macro),
     })
+    if latency is not None:  # optional latency columns (see _latency.py)
+        lat = detection_latency(y_true, latency, dt_max=dt_max, matching=matching,
+                                labels=counts.labels)
+        for column, values in (("latency [s]", lat["median"]),
+                               ("p95 latency", lat["p95"])):
+            values = values.to_numpy(dtype=float)
+            report[column] = np.append(values, np.nanmean(values)
+                                       if np.isfinite(values).any() else np.nan)
     report.attrs["digits"] = int(digits)
     return report
