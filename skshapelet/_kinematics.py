@@ -7,6 +7,14 @@ Conventions (SPEC §3.6): a quaternion ``(qx, qy, qz, qw)`` (scipy's scalar-last
 order) rotates sensor-frame vectors into the world frame, ``v_world = R(q) v_S``;
 world z points up; a wrench is ``(fx, fy, fz, tx, ty, tz)`` in the sensor frame,
 the torque taken about the sensor origin.
+
+Row-wise arithmetic: every kernel that maps samples to samples computes each
+output row from its input row with elementwise operations in a fixed order
+(:func:`quaternion_norms`, :func:`rotation_matrices`, :func:`apply_rotations`),
+not with ``einsum``, ``matmul`` or reductions, whose summation order may depend
+on how many rows are processed at once. A sample's result is therefore bitwise
+the same whether it is transformed alone, in a chunk or in a whole episode,
+which is what makes streamed preprocessing equal batch preprocessing exactly.
 """
 
 from __future__ import annotations
@@ -14,22 +22,118 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 __all__ = [
     "PayloadCalibration",
+    "apply_rotations",
     "calibrate_payload",
     "check_quaternions",
     "continuous_quaternions",
     "gravity_in_sensor_frame",
     "gravity_wrench",
     "normalize_quaternions",
+    "quaternion_norms",
+    "quaternion_signs",
     "rotate_wrench",
+    "rotation_matrices",
     "task_frame_rotation",
+    "task_frame_rotations",
 ]
 
 #: Quaternions whose norm is below this are rejected (they encode no rotation).
 QUAT_NORM_MIN = 1e-6
+
+
+def quaternion_norms(quat: np.ndarray) -> np.ndarray:
+    """Euclidean norm of every quaternion, row by row.
+
+    Parameters
+    ----------
+    quat : ndarray of shape (n_samples, 4)
+
+    Returns
+    -------
+    norms : ndarray of shape (n_samples,)
+
+    Examples
+    --------
+    >>> quaternion_norms(np.array([[0.0, 0.0, 3.0, 4.0]]))
+    array([5.])
+    """
+    x, y, z, w = quat[:, 0], quat[:, 1], quat[:, 2], quat[:, 3]
+    return np.sqrt(((x * x + y * y) + z * z) + w * w)
+
+
+#: Entry (i, j) of ``R(q)`` for a unit quaternion is
+#: ``_R_BASE + _R_SCALE * (p[_R_FIRST] + _R_SIGN * p[_R_SECOND])`` with ``p``
+#: the 16 products ``q_a q_b`` (index ``4 a + b``, order x, y, z, w): the
+#: standard matrix, e.g. ``R_00 = 1 - 2 (y y + z z)``, ``R_01 = 2 (x y - w z)``.
+_R_FIRST = np.array([5, 1, 2, 1, 0, 6, 2, 6, 0])     # yy xy xz | xy xx yz | xz yz xx
+_R_SECOND = np.array([10, 14, 13, 14, 10, 12, 13, 12, 5])  # zz wz wy | wz zz wx | ..
+_R_SIGN = np.array([1.0, -1.0, 1.0, 1.0, 1.0, -1.0, -1.0, 1.0, 1.0])
+_R_SCALE = np.array([-2.0, 2.0, 2.0, 2.0, -2.0, 2.0, 2.0, 2.0, -2.0])
+_R_BASE = np.array([1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0])
+
+
+def rotation_matrices(quat: np.ndarray) -> np.ndarray:
+    """Rotation matrices ``R(q)`` of scalar-last quaternions, row by row.
+
+    The quaternions are scaled to unit norm first (as
+    :meth:`scipy.spatial.transform.Rotation.from_quat` does); the matrix is the
+    standard one of a unit quaternion, e.g. ``R_00 = 1 - 2 (q_y^2 + q_z^2)``,
+    and equals scipy's ``as_matrix`` to rounding. Every entry is computed with
+    elementwise operations from its own row's products, so a row's matrix is
+    bitwise the same in a chunk of any size.
+
+    Parameters
+    ----------
+    quat : ndarray of shape (n_samples, 4)
+        ``(qx, qy, qz, qw)`` of non-zero norm.
+
+    Returns
+    -------
+    matrices : ndarray of shape (n_samples, 3, 3)
+        ``R(q)`` rotating sensor-frame vectors into the world frame.
+
+    Examples
+    --------
+    >>> q = np.array([[0.0, 0.0, np.sin(np.pi / 4), np.cos(np.pi / 4)]])
+    >>> np.round(rotation_matrices(q)[0], 12) + 0.0      # 90 degrees about z
+    array([[ 0., -1.,  0.],
+           [ 1.,  0.,  0.],
+           [ 0.,  0.,  1.]])
+    """
+    norm = quaternion_norms(quat)
+    if not np.all(norm >= QUAT_NORM_MIN):
+        check_quaternions(quat)
+    unit = quat / norm[:, None]
+    products = (unit[:, :, None] * unit[:, None, :]).reshape(len(quat), 16)
+    pairs = products[:, _R_FIRST] + _R_SIGN * products[:, _R_SECOND]
+    return (_R_BASE + _R_SCALE * pairs).reshape(len(quat), 3, 3)
+
+
+def apply_rotations(matrices: np.ndarray, vectors: np.ndarray) -> np.ndarray:
+    """``matrices[k] @ vectors[k]`` for every row, as three fixed-order sums.
+
+    Parameters
+    ----------
+    matrices : ndarray of shape (..., 3, 3)
+    vectors : ndarray of shape (..., 3)
+        Broadcast against ``matrices`` without their last axis.
+
+    Returns
+    -------
+    rotated : ndarray of shape (..., 3)
+
+    Examples
+    --------
+    >>> apply_rotations(np.eye(3)[None], np.array([[1.0, 2.0, 3.0]]))
+    array([[1., 2., 3.]])
+    """
+    m = np.asarray(matrices, dtype=np.float64)
+    v = np.asarray(vectors, dtype=np.float64)
+    return ((m[..., 0] * v[..., 0, None] + m[..., 1] * v[..., 1, None])
+            + m[..., 2] * v[..., 2, None])
 
 
 def check_quaternions(quat: np.ndarray) -> None:
@@ -48,8 +152,8 @@ def check_quaternions(quat: np.ndarray) -> None:
     ...
     ValueError: the orientation quaternion (qx, qy, qz, qw) has zero norm at sample 0
     """
-    norm = np.linalg.norm(quat, axis=1)
-    bad = np.flatnonzero(norm < QUAT_NORM_MIN)
+    norm = quaternion_norms(quat)
+    bad = np.flatnonzero(~(norm >= QUAT_NORM_MIN))
     if bad.size:
         raise ValueError(
             "the orientation quaternion (qx, qy, qz, qw) has zero norm at sample "
@@ -74,16 +178,60 @@ def normalize_quaternions(quat: np.ndarray) -> np.ndarray:
     array([[0., 0., 0., 1.]])
     """
     check_quaternions(quat)
-    return quat / np.linalg.norm(quat, axis=1, keepdims=True)
+    return quat / quaternion_norms(quat)[:, None]
+
+
+def quaternion_signs(quat: np.ndarray, previous: np.ndarray | None = None,
+                     previous_sign: float = 1.0) -> np.ndarray:
+    """Signs that make consecutive quaternions lie in the same hemisphere.
+
+    ``q`` and ``-q`` are the same rotation; recorders (ROS tf among them) may
+    switch between them. A sign flips wherever the dot product of a
+    quaternion with its predecessor is negative.
+
+    Parameters
+    ----------
+    quat : ndarray of shape (n_samples, 4)
+    previous : ndarray of shape (4,), optional
+        The quaternion before the first one (as given, before any sign
+        change), for a stream processed in chunks.
+    previous_sign : float, default=1.0
+        The sign that ``previous`` received.
+
+    Returns
+    -------
+    signs : ndarray of shape (n_samples,)
+        ``+1.0`` or ``-1.0`` per quaternion.
+
+    Examples
+    --------
+    >>> q = np.array([[0.0, 0.0, 0.0, 1.0], [0.0, 0.0, 0.0, -1.0]])
+    >>> quaternion_signs(q)
+    array([ 1., -1.])
+    >>> quaternion_signs(q[1:], previous=q[0])
+    array([-1.])
+    """
+    quat = np.asarray(quat, dtype=np.float64)
+    if previous is not None:
+        ext = np.vstack([np.asarray(previous, dtype=np.float64)[None], quat])
+    else:
+        ext = quat
+        if len(quat) == 0:
+            return np.ones(0)
+    a, b = ext[1:], ext[:-1]
+    dots = ((a[:, 0] * b[:, 0] + a[:, 1] * b[:, 1]) + a[:, 2] * b[:, 2]
+            ) + a[:, 3] * b[:, 3]
+    parity = np.concatenate([[0], np.cumsum(dots < 0) % 2])
+    signs = np.where(parity == 1, -previous_sign, previous_sign)
+    return signs[1:] if previous is not None else signs
 
 
 def continuous_quaternions(quat: np.ndarray) -> np.ndarray:
     """Flip signs so that consecutive quaternions lie in the same hemisphere.
 
-    ``q`` and ``-q`` are the same rotation; recorders (ROS tf among them) may
-    switch between them. Filtering across such a switch would average ``q`` with
-    ``-q`` (a quaternion near zero), so resampling makes the sign continuous
-    first.
+    Filtering across a sign switch would average ``q`` with ``-q`` (a
+    quaternion near zero), so resampling makes the sign continuous first
+    (:func:`quaternion_signs`).
 
     Parameters
     ----------
@@ -102,11 +250,7 @@ def continuous_quaternions(quat: np.ndarray) -> np.ndarray:
            [0., 0., 0., 1.]])
     """
     quat = np.asarray(quat, dtype=np.float64)
-    if len(quat) < 2:
-        return quat.copy()
-    flips = np.einsum("ij,ij->i", quat[1:], quat[:-1]) < 0
-    parity = np.concatenate([[0], np.cumsum(flips) % 2])
-    return quat * np.where(parity == 1, -1.0, 1.0)[:, None] + 0.0
+    return quat * quaternion_signs(quat)[:, None] + 0.0
 
 
 def gravity_in_sensor_frame(quat: np.ndarray, gravity: np.ndarray) -> np.ndarray:
@@ -130,9 +274,10 @@ def gravity_in_sensor_frame(quat: np.ndarray, gravity: np.ndarray) -> np.ndarray
     >>> np.round(gravity_in_sensor_frame(q, np.array([0.0, 0.0, -9.81])), 6)
     array([[ 0.  , -9.81,  0.  ]])
     """
-    check_quaternions(quat)
-    # a copy: a read-only (memory-mapped) gravity vector breaks Rotation.apply
-    return Rotation.from_quat(quat).apply(np.array(gravity, dtype=float), inverse=True)
+    g0, g1, g2 = (float(c) for c in np.asarray(gravity, dtype=np.float64))
+    # R^T g: row i of the result is column i of R dotted with g, fixed order
+    r = rotation_matrices(quat)
+    return (r[:, 0, :] * g0 + r[:, 1, :] * g1) + r[:, 2, :] * g2
 
 
 def gravity_wrench(
@@ -162,9 +307,15 @@ def gravity_wrench(
     >>> gravity_wrench(g, 1.0, np.array([0.1, 0.0, 0.0]))
     array([[ 0.   ,  0.   , -9.81 ,  0.   ,  0.981,  0.   ]])
     """
-    force = mass * g_sensor
-    torque = np.cross(np.asarray(first_moment, float), g_sensor)
-    return np.hstack([force, torque])
+    a0, a1, a2 = (float(c) for c in np.asarray(first_moment, dtype=np.float64))
+    g0, g1, g2 = g_sensor[:, 0], g_sensor[:, 1], g_sensor[:, 2]
+    out = np.empty((len(g_sensor), 6))
+    out[:, :3] = mass * g_sensor
+    # (m c) x g_S, component by component (row-wise, like np.cross)
+    out[:, 3] = a1 * g2 - a2 * g1
+    out[:, 4] = a2 * g0 - a0 * g2
+    out[:, 5] = a0 * g1 - a1 * g0
+    return out
 
 
 def _skew(v: np.ndarray) -> np.ndarray:
@@ -370,12 +521,56 @@ def calibrate_payload(
     )
 
 
+def task_frame_rotations(directions: np.ndarray) -> np.ndarray:
+    """Rotations ``T_{A<-0}`` of many motion directions, row by row, Eq. 3.12.
+
+    For a direction ``d``: ``x = (d_x, d_y, 0) / |(d_x, d_y)|`` along the
+    motion in the table plane (world z is orthogonal to the table),
+    ``z = (0, 0, -1)`` into the table and ``y = z x x / |z x x|``; the rows of
+    ``T`` are ``x, y, z``.
+
+    Parameters
+    ----------
+    directions : ndarray of shape (n, 2) or (n, 3)
+        Motion directions in the world frame; vertical components are ignored.
+
+    Returns
+    -------
+    rotations : ndarray of shape (n, 3, 3)
+        Proper rotation matrices (determinant 1).
+
+    Raises
+    ------
+    ValueError
+        When a direction has no component in the table plane.
+
+    Examples
+    --------
+    >>> task_frame_rotations(np.array([[0.0, 2.0], [1.0, 0.0]]))[:, 0]
+    array([[0., 1., 0.],
+           [1., 0., 0.]])
+    """
+    d = np.asarray(directions, dtype=np.float64)
+    norm = np.hypot(d[:, 0], d[:, 1])
+    if not np.all(norm > 0):
+        raise ValueError("the motion direction has no component in the table plane")
+    ux, uy = d[:, 0] / norm, d[:, 1] / norm
+    # y = z x x = (ux_y, -ux_x, 0) for z = (0, 0, -1), scaled to unit length
+    ynorm = np.hypot(uy, ux)
+    out = np.zeros((len(d), 3, 3))
+    out[:, 0, 0], out[:, 0, 1] = ux, uy
+    out[:, 1, 0], out[:, 1, 1] = uy / ynorm, -ux / ynorm
+    out[:, 2, 2] = -1.0
+    return out + 0.0  # + 0.0 turns -0.0 into 0.0
+
+
 def task_frame_rotation(direction: np.ndarray) -> np.ndarray:
     """Rotation ``T_{A<-0}`` from the world frame into the task frame, Eq. 3.12.
 
     ``x`` is the motion direction projected onto the table plane (world z is
     orthogonal to the table), ``z = (0, 0, -1)`` points into the table and
-    ``y = z x x / |z x x|``; the rows of ``T`` are ``x, y, z``.
+    ``y = z x x / |z x x|``; the rows of ``T`` are ``x, y, z``
+    (:func:`task_frame_rotations` for one direction).
 
     Parameters
     ----------
@@ -401,15 +596,7 @@ def task_frame_rotation(direction: np.ndarray) -> np.ndarray:
            [ 0.,  0., -1.]])
     """
     d = np.asarray(direction, dtype=np.float64)
-    x = np.array([d[0], d[1], 0.0])
-    norm = np.linalg.norm(x)
-    if not norm > 0:
-        raise ValueError("the motion direction has no component in the table plane")
-    x /= norm
-    z = np.array([0.0, 0.0, -1.0])
-    y = np.cross(z, x)
-    y /= np.linalg.norm(y)
-    return np.vstack([x, y, z]) + 0.0  # + 0.0 turns -0.0 into 0.0
+    return task_frame_rotations(d[None, :2])[0]
 
 
 def rotate_wrench(
@@ -425,8 +612,9 @@ def rotate_wrench(
         Scalar-last quaternions rotating sensor-frame vectors into the world.
     wrench : ndarray of shape (n_samples, 6)
         ``(fx, fy, fz, tx, ty, tz)`` in the sensor frame.
-    world_to_task : ndarray of shape (3, 3)
-        ``T_{A<-0}`` from :func:`task_frame_rotation`.
+    world_to_task : ndarray of shape (3, 3) or (n_samples, 3, 3)
+        ``T_{A<-0}`` from :func:`task_frame_rotation`, one for all samples or
+        one per sample.
 
     Returns
     -------
@@ -439,8 +627,12 @@ def rotate_wrench(
     >>> rotate_wrench(q, np.array([[1.0, 2, 3, 4, 5, 6]]), T)
     array([[ 1., -2., -3.,  4., -5., -6.]])
     """
-    check_quaternions(quat)
-    matrices = np.asarray(world_to_task, float) @ Rotation.from_quat(quat).as_matrix()
-    force = np.einsum("nij,nj->ni", matrices, wrench[:, :3])
-    torque = np.einsum("nij,nj->ni", matrices, wrench[:, 3:])
-    return np.hstack([force, torque])
+    rotation = np.asarray(world_to_task, dtype=np.float64)
+    pair = np.asarray(wrench, dtype=np.float64).reshape(len(wrench), 2, 3)
+    # F_A = T (R(q) F_S): the sensor rotation, then the task-frame rotation,
+    # applied to the force and the torque together (row-wise, fixed order)
+    world = apply_rotations(rotation_matrices(quat)[:, None], pair)
+    task = apply_rotations(rotation if rotation.ndim == 2 else rotation[:, None],
+                           world)
+    return task.reshape(len(wrench), 6)
+

@@ -40,10 +40,15 @@ from ._kinematics import (
     gravity_in_sensor_frame,
     gravity_wrench,
     normalize_quaternions,
+    quaternion_signs,
     rotate_wrench,
     task_frame_rotation,
+    task_frame_rotations,
 )
+from ._gaps import default_gap_tolerance
 from ._resample import (
+    RATIO_RTOL,
+    CausalDecimator,
     check_regular,
     infer_sampling_rate,
     rational_ratio,
@@ -86,6 +91,33 @@ def _episodes(collection: Collection):
 
 def _indices(channels: Sequence[str], names: Sequence[str]) -> list[int]:
     return [channels.index(c) for c in names]
+
+
+def _index(positions: Sequence[int]):
+    """A slice for consecutive positions (a view when indexing), else a list."""
+    positions = list(positions)
+    if positions and positions == list(range(positions[0], positions[-1] + 1)):
+        return slice(positions[0], positions[-1] + 1)
+    return positions
+
+
+def _columns(channels: Sequence[str], out_channels: Sequence[str]):
+    """Where the F/T, orientation and output columns are, and F/T in the output.
+
+    Returns ``(ft, quat, keep, ft_out)``: indices (slices where consecutive)
+    of the F/T and quaternion columns of the input, of the output columns in
+    the input, and of the F/T columns in the output.
+    """
+    channels, out_channels = list(channels), list(out_channels)
+    return (_index(_indices(channels, FT_CHANNELS)),
+            _index(_indices(channels, QUAT_CHANNELS)),
+            _index(_indices(channels, out_channels)),
+            _index(_indices(out_channels, FT_CHANNELS)))
+
+
+#: Attributes holding a stream's state (set by reset_stream/stream_transform).
+_STREAM_STATE = ("_stream", "_stream_columns", "_stream_rotation", "_stream_first",
+                 "_stream_pos")
 
 
 class _CollectionTransformer(TransformerMixin, BaseEstimator,
@@ -167,6 +199,8 @@ class _CollectionTransformer(TransformerMixin, BaseEstimator,
             The fitted transformer.
         """
         collection = self._check_collection(X, reset=True)
+        for name in _STREAM_STATE:   # a refit forgets any stream
+            self.__dict__.pop(name, None)
         self._fit(collection)
         self.n_features_in_ = collection.n_channels
         self.feature_names_in_ = np.asarray(collection.channels, dtype=object)
@@ -551,22 +585,54 @@ class GravityCompensator(_CollectionTransformer):
             drop.add(self.calibration_column)
         return tuple(c for c in channels if c not in drop)
 
+    def _compensate(self, v: np.ndarray, columns) -> np.ndarray:
+        """Remove payload and bias from one episode's rows (Eq. 3.11)."""
+        ft, qi, keep, ft_out = columns
+        g_sensor = gravity_in_sensor_frame(v[:, qi], self._gravity)
+        out = np.array(v[:, keep], dtype=np.float64, order="C")
+        out[:, ft_out] = (v[:, ft] - gravity_wrench(
+            g_sensor, self.mass_, self.mass_ * self.center_of_mass_)) - self.bias_
+        return out
+
     def _transform(self, collection: Collection):
-        channels = collection.channels
-        ft = _indices(channels, FT_CHANNELS)
-        qi = _indices(channels, QUAT_CHANNELS)
-        out_channels = self._feature_names_out(channels)
-        keep = _indices(channels, out_channels)
-        moment = self.mass_ * self.center_of_mass_
+        columns = _columns(collection.channels,
+                           self._feature_names_out(collection.channels))
         values = []
         for i, v in enumerate(collection.values):
             with _episode(i):
-                g_sensor = gravity_in_sensor_frame(v[:, qi], self._gravity)
-            out = v.copy()
-            out[:, ft] = v[:, ft] - gravity_wrench(g_sensor, self.mass_, moment)
-            out[:, ft] -= self.bias_
-            values.append(np.ascontiguousarray(out[:, keep]))
-        return values, collection.times, out_channels
+                values.append(self._compensate(v, columns))
+        return (values, collection.times,
+                self._feature_names_out(collection.channels))
+
+    # -------------------------------------------------------------- streaming
+    #: Output row k depends on input row k only (see TaskFrameTransformer).
+    _stream_per_sample = True
+
+    def reset_stream(self) -> None:
+        """Start a new stream; the compensation is memoryless (nothing to forget)."""
+        check_is_fitted(self)
+        channels = tuple(self.feature_names_in_)
+        self._stream_columns = _columns(channels, self._feature_names_out(channels))
+
+    def stream_transform(self, values, times=None):
+        """Compensate the next samples of a stream.
+
+        Parameters
+        ----------
+        values : ndarray of shape (k, n_features_in_)
+            Channels in the order of ``feature_names_in_``.
+        times : ndarray of shape (k,), optional
+            Unused (every sample is compensated on its own).
+
+        Returns
+        -------
+        out : ndarray of shape (k, n_features_out)
+            Bitwise the rows ``transform`` gives them, in any chunking.
+        """
+        if getattr(self, "_stream_columns", None) is None:
+            self.reset_stream()
+        return self._compensate(np.asarray(values, dtype=np.float64),
+                                self._stream_columns)
 
 
 class TaskFrameTransformer(_CollectionTransformer):
@@ -580,10 +646,15 @@ class TaskFrameTransformer(_CollectionTransformer):
 
     Parameters
     ----------
-    direction : "auto" or array-like of shape (2,) or (3,), default="auto"
+    direction : "auto", "running" or array-like of shape (2,) or (3,), \
+default="auto"
         ``"auto"``: from each episode's first to its last tool position
-        (``px py pz`` columns) unless ``start`` and ``end`` are given; a vector:
-        one fixed wipe direction in the world frame for every episode (its
+        (``px py pz`` columns) unless ``start`` and ``end`` are given (a stream
+        is told them: ``pipeline.stream(start=p0, end=p1)``); ``"running"``:
+        a causal estimate for streams without a plan, at every sample from the
+        episode's first tool position to the current one, world +x until the
+        tool has moved ``min_displacement`` in the table plane; a vector: one
+        fixed wipe direction in the world frame for every episode (its
         vertical component is ignored).
     start, end : array-like of shape (3,) or (n_episodes, 3), optional
         Explicit start and end positions of the wipe in the world frame (m),
@@ -594,7 +665,8 @@ class TaskFrameTransformer(_CollectionTransformer):
         Keep the orientation and position columns (their values unchanged).
     min_displacement : float, default=1e-3
         Smallest motion in the table plane (m) that defines a direction; an
-        episode whose tool moves less raises a ValueError.
+        episode whose tool moves less raises a ValueError (with
+        ``direction="running"``: the samples before it use world +x).
     channels : sequence of str, optional
         Names of the columns of numpy episodes; DataFrame episodes must have
         these columns.
@@ -619,6 +691,16 @@ class TaskFrameTransformer(_CollectionTransformer):
     The world z axis is assumed orthogonal to the table (thesis §3.3.1.2).
     Torques stay about the sensor origin; only their axes change.
 
+    **Streaming** (:meth:`reset_stream`, :meth:`stream_transform`). Every
+    sample is rotated on its own, so a stream gives bitwise the rows of
+    ``transform``. ``direction="auto"`` needs the episode's last position,
+    which a stream does not have: it is told the planned ``start`` and
+    ``end`` positions instead (the thesis computed the frame from the plan),
+    and with the episode's first and last positions as ``start`` and ``end``
+    it rotates exactly as ``transform`` does. A fixed direction, one
+    ``start``/``end`` pair given at construction, or ``direction="running"``
+    stream without a plan.
+
     References
     ----------
     Thesis §3.3.1.2, Eq. 3.12-3.13.
@@ -642,7 +724,7 @@ class TaskFrameTransformer(_CollectionTransformer):
 
     _parameter_constraints: dict = {
         **_CollectionTransformer._parameter_constraints,
-        "direction": [StrOptions({"auto"}), "array-like"],
+        "direction": [StrOptions({"auto", "running"}), "array-like"],
         "start": ["array-like", None],
         "end": ["array-like", None],
         "keep_pose": ["boolean"],
@@ -679,10 +761,12 @@ class TaskFrameTransformer(_CollectionTransformer):
         fixed = not isinstance(self.direction, str)
         if (self.start is None) != (self.end is None):
             raise ValueError("give both start and end, or neither")
+        running = isinstance(self.direction, str) and self.direction == "running"
         if self.start is not None:
-            if fixed:
+            if fixed or running:
                 raise ValueError(
-                    "give either a fixed direction or start and end, not both"
+                    f"give either direction={self.direction!r} or start and end, "
+                    "not both"
                 )
             try:
                 start = np.asarray(self.start, dtype=np.float64)
@@ -716,6 +800,10 @@ class TaskFrameTransformer(_CollectionTransformer):
                     f"numbers, got {self.direction!r}"
                 )
             self._rotation = self._checked_rotation(direction, "direction", 0.0)
+        elif running:
+            _require(channels, POS_CHANNELS, "position",
+                     "direction='running' takes the wipe direction from the tool "
+                     "positions px py pz (world frame, m)")
         else:
             _require(channels, POS_CHANNELS, "position",
                      "direction='auto' takes the wipe direction from the first "
@@ -742,24 +830,42 @@ class TaskFrameTransformer(_CollectionTransformer):
             return channels
         return tuple(c for c in channels if c not in _POSE_CHANNELS)
 
+    def _running(self) -> bool:
+        return isinstance(self.direction, str) and self.direction == "running"
+
+    def _running_rotations(self, positions: np.ndarray,
+                           first: np.ndarray) -> np.ndarray:
+        """Per-sample rotations of ``direction="running"`` (motion so far)."""
+        motion = positions[:, :2] - first[:2]
+        moved = np.hypot(motion[:, 0], motion[:, 1]) > self.min_displacement
+        motion[~moved] = (1.0, 0.0)
+        return task_frame_rotations(motion)
+
+    def _rotate(self, v: np.ndarray, rotation: np.ndarray, columns) -> np.ndarray:
+        """Rotate the F/T columns of one episode's rows; keep the output columns."""
+        ft, qi, keep, ft_out = columns
+        out = np.array(v[:, keep], dtype=np.float64, order="C")
+        out[:, ft_out] = rotate_wrench(v[:, qi], v[:, ft], rotation)
+        return out
+
     def _transform(self, collection: Collection):
         channels = collection.channels
-        ft = _indices(channels, FT_CHANNELS)
-        qi = _indices(channels, QUAT_CHANNELS)
-        out_channels = self._feature_names_out(channels)
-        keep = _indices(channels, out_channels)
         if self._displacements is not None and len(self._displacements) != len(
                 collection):
             raise ValueError(
                 f"start and end hold {len(self._displacements)} episodes but X "
                 f"has {len(collection)}"
             )
+        columns = _columns(channels, self._feature_names_out(channels))
         values = []
         for i, v in enumerate(collection.values):
             if self._rotation is not None:
                 rotation = self._rotation
             elif self._displacements is not None:
                 rotation = task_frame_rotation(self._displacements[i])
+            elif self._running():
+                pos = v[:, _indices(channels, POS_CHANNELS)]
+                rotation = self._running_rotations(pos, pos[0])
             else:
                 pos = v[:, _indices(channels, POS_CHANNELS)]
                 with _episode(i):
@@ -767,20 +873,117 @@ class TaskFrameTransformer(_CollectionTransformer):
                         pos[-1] - pos[0],
                         "the tool motion from the first to the last sample",
                     )
-            out = v.copy()
             with _episode(i):
-                out[:, ft] = rotate_wrench(v[:, qi], v[:, ft], rotation)
-            values.append(np.ascontiguousarray(out[:, keep]))
-        return values, collection.times, out_channels
+                values.append(self._rotate(v, rotation, columns))
+        return values, collection.times, self._feature_names_out(channels)
+
+    # -------------------------------------------------------------- streaming
+    #: Output row k depends on input rows up to k only, one output per input
+    #: (a stream may delay calling it without changing its results).
+    _stream_per_sample = True
+
+    def reset_stream(self, start=None, end=None) -> None:
+        """Start a new stream (episode) for :meth:`stream_transform`.
+
+        Parameters
+        ----------
+        start, end : array-like of shape (3,), optional
+            The planned start and end tool positions of this episode (world
+            frame, m). Required for ``direction="auto"`` (and for per-episode
+            ``start``/``end`` arrays); the rotation is then the one
+            ``transform`` computes from an episode whose first and last
+            positions are ``start`` and ``end``. Not accepted with a fixed
+            direction or ``direction="running"``.
+
+        Raises
+        ------
+        skshapelet._online.OnlineStepError
+            A TypeError, when the direction needs a plan and none is given.
+        ValueError
+            For a plan of the wrong shape or too short a motion.
+        """
+        from ._online import OnlineStepError
+
+        check_is_fitted(self)
+        channels = list(self.feature_names_in_)
+        self._stream_first = None
+        if start is not None or end is not None:
+            if start is None or end is None:
+                raise ValueError("give both start and end of the episode, or "
+                                 "neither")
+            if not (self._rotation is None and not self._running()):
+                raise ValueError(
+                    "start and end of a stream are for "
+                    "TaskFrameTransformer(direction='auto'); this one has "
+                    + ("direction='running'" if self._running() else
+                       "a fixed direction") + " and needs no plan")
+            p0 = _vector(start, 3, "start")
+            p1 = _vector(end, 3, "end")
+            self._stream_rotation = self._checked_rotation(p1 - p0, "end - start")
+        elif self._rotation is not None:
+            self._stream_rotation = self._rotation
+        elif self._running():
+            self._stream_rotation = None
+        else:
+            self._stream_rotation = None
+            raise OnlineStepError(
+                "TaskFrameTransformer(direction='auto') takes the wipe direction "
+                "from the episode's first and LAST tool positions, which a stream "
+                "does not know yet"
+                + (" (and it holds one start/end pair per training episode)"
+                   if self._displacements is not None else "")
+                + ": give the planned start and end tool positions of the "
+                "episode, pipeline.stream(start=p0, end=p1) and "
+                "online.reset(start=..., end=...) for the next one, or fit "
+                "with direction='running' (a causal estimate from the motion "
+                "so far) or a fixed direction=(x, y)")
+        self._stream_pos = (_index(_indices(channels, POS_CHANNELS))
+                            if self._stream_rotation is None else None)
+        self._stream_columns = _columns(channels, self._feature_names_out(channels))
+
+    def stream_transform(self, values, times=None):
+        """Rotate the next samples of a stream into the task frame.
+
+        Parameters
+        ----------
+        values : ndarray of shape (k, n_features_in_)
+            The next samples, channels in the order of ``feature_names_in_``.
+        times : ndarray of shape (k,), optional
+            Their times (unused: the rotation of a sample depends on it and,
+            for ``direction="running"``, on the stream's first position).
+
+        Returns
+        -------
+        out : ndarray of shape (k, n_features_out)
+            Bitwise the rows ``transform`` gives them.
+        """
+        if getattr(self, "_stream_columns", None) is None:
+            self.reset_stream()
+        v = np.asarray(values, dtype=np.float64)
+        columns = self._stream_columns
+        rotation = self._stream_rotation
+        if rotation is None:
+            pos = v[:, self._stream_pos]
+            if len(pos) == 0:
+                return self._rotate(v, np.eye(3), columns)
+            first = pos[0] if self._stream_first is None else self._stream_first
+            rotation = self._running_rotations(pos, first)
+            out = self._rotate(v, rotation, columns)
+            self._stream_first = first.copy()
+            return out
+        return self._rotate(v, rotation, columns)
 
 
 class Downsampler(_CollectionTransformer):
-    """Anti-aliased, zero-phase resampling of every episode to one rate.
+    """Anti-aliased resampling of every episode to one rate, zero-phase or causal.
 
     The thesis records at 500 Hz and learns at 25 Hz (§3.3.1). Every channel is
-    low-pass filtered below the new Nyquist frequency and resampled without
-    delay; output sample ``k`` is at ``t0 + k / target_rate``, ``t0`` the
-    episode's first time.
+    low-pass filtered below the new Nyquist frequency and resampled. By
+    default the filter is zero-phase (it looks at future samples, for recorded
+    episodes): output sample ``k`` is at ``t0 + k / target_rate``, ``t0`` the
+    episode's first time. With ``causal=True`` the filter uses past samples
+    only, the same in ``transform`` and in a stream, so a raw-sensor pipeline
+    runs online and streams exactly what ``transform`` gives.
 
     Parameters
     ----------
@@ -788,33 +991,61 @@ class Downsampler(_CollectionTransformer):
         Output sampling rate (Hz).
     source_rate : float, optional
         Input sampling rate (Hz). None: inferred per episode from the median
-        step of the DataFrame's time index; required for numpy input.
+        step of the DataFrame's time index (with ``causal=True``: once in
+        ``fit``, see ``source_rate_``); required for numpy input.
     method : {"decimate", "poly"}, default="decimate"
-        ``"decimate"``: :func:`scipy.signal.decimate` (order-8 Chebyshev I
-        low-pass run forwards and backwards, passband ripple at most 1.2 %) for
-        integer down-sampling factors, else as ``"poly"``; ``"poly"``:
+        Zero-phase filter (``causal=False``). ``"decimate"``:
+        :func:`scipy.signal.decimate` (order-8 Chebyshev I low-pass run
+        forwards and backwards, passband ripple at most 1.2 %) for integer
+        down-sampling factors, else as ``"poly"``; ``"poly"``:
         :func:`scipy.signal.resample_poly` (linear-phase FIR, delay
         compensated) by a rational ratio ``up / down``, flatter in the passband
         (0.2 %) but only 6 dB down at the new Nyquist frequency, where
-        ``"decimate"`` is 23 dB down.
+        ``"decimate"`` is 23 dB down. Ignored with ``causal=True``.
+    causal : bool, default=False
+        Filter causally: a linear-phase FIR of ``6 * factor + 1`` taps
+        (:class:`~skshapelet._resample.CausalDecimator`, cut-off at 0.8 times
+        the new Nyquist frequency, -14 dB at it, below -60 dB from 0.8 times
+        the new rate on) on past samples, then every ``factor``-th sample, for
+        integer factors ``source_rate / target_rate`` only. Output times are
+        the input times minus the filter's group delay ``group_delay_`` (0.12 s
+        for 500 Hz -> 25 Hz), so filtered shapes stay at the time of the raw
+        ones; time gaps restart the filter (``gap_tolerance``). The same object
+        streams (:meth:`stream_transform`).
     tolerance : float, default=0.1
         Largest accepted deviation of a time step from the nominal step
         (``1 / source_rate`` or the median step) as a fraction of it; larger
         deviations (dropped or duplicated messages, merged recordings) raise a
-        ValueError unless ``irregular="interpolate"``.
+        ValueError unless ``irregular="interpolate"``. With ``causal=True``
+        only the median step is checked against it (see Notes).
     irregular : {"raise", "interpolate"}, default="raise"
         What to do with an irregular episode: raise, or interpolate it linearly
-        onto the regular grid ``t0 + k / rate`` before resampling.
+        onto the regular grid ``t0 + k / rate`` before resampling
+        (``causal=False`` only).
     max_denominator : int, default=1000
         Largest denominator of the rational approximation of
         ``target_rate / source_rate``
         (:meth:`fractions.Fraction.limit_denominator`).
+    gap_tolerance : float, optional
+        With ``causal=True``: a time step longer than this (s) is a gap, where
+        the filter restarts as at the start of an episode. None: 3 periods of
+        ``target_rate`` (0.12 s at 25 Hz), the gap rule of
+        :class:`~skshapelet.WeakShapeletEventDetector` at that rate.
     channels : sequence of str, optional
         Names of the columns of numpy episodes; DataFrame episodes must have
         these columns.
 
     Attributes
     ----------
+    source_rate_ : float
+        With ``causal=True``: the input rate (Hz), given or inferred in ``fit``.
+    factor_ : int
+        With ``causal=True``: the decimation factor.
+    group_delay_ : float
+        With ``causal=True``: the causal filter's group delay (s), by which
+        output times precede the input sample they are computed at.
+    gap_tolerance_ : float
+        With ``causal=True``: the gap tolerance used (s).
     n_features_in_ : int
         Number of input channels.
     feature_names_in_ : ndarray of str objects
@@ -823,6 +1054,7 @@ class Downsampler(_CollectionTransformer):
     See Also
     --------
     TaskFrameTransformer : The previous step.
+    skshapelet.OnlineEventDetector : Streams pipelines with ``causal=True``.
 
     Notes
     -----
@@ -831,9 +1063,17 @@ class Downsampler(_CollectionTransformer):
     other channel (positions too) is filtered like the forces. A boolean
     channel becomes fractional; resample before adding such columns.
 
-    Both methods look at future samples (the filters are non-causal), so this
-    transformer is for recorded episodes; see ``docs/preprocessing.md`` for
-    online use.
+    The zero-phase methods look at future samples, so ``causal=False`` is for
+    recorded episodes only, and a pipeline with it cannot stream
+    (:class:`~skshapelet._online.OnlineStepError`).
+
+    With ``causal=True`` an episode must be regular except for gaps: its
+    median step must match ``source_rate_`` within ``tolerance``; steps up to
+    ``gap_tolerance`` (a dropped message) are filtered as if the samples were
+    consecutive, their timestamps kept, the same in batch and in a stream.
+    The causal filter's output at a sample equals the zero-phase one's only
+    up to the filters' different responses; train and predict through the
+    same setting.
 
     Examples
     --------
@@ -846,6 +1086,15 @@ class Downsampler(_CollectionTransformer):
     >>> x = np.ones((2, 400, 6))                       # numpy: give source_rate
     >>> Downsampler(25.0, source_rate=200.0).fit_transform(x).shape
     (2, 50, 6)
+    >>> causal = Downsampler(25.0, causal=True).fit([df])
+    >>> out = causal.transform([df])[0]                # times shifted by the delay
+    >>> causal.factor_, causal.group_delay_, out.index[:2].round(2).tolist()
+    (20, 0.12, [-0.12, -0.08])
+    >>> causal.reset_stream()                          # the same, chunk by chunk
+    >>> parts = [causal.stream_transform(df.to_numpy()[i:i + 64], t[i:i + 64])
+    ...          for i in range(0, 1000, 64)]
+    >>> bool(np.array_equal(np.concatenate([p[0] for p in parts]), out.to_numpy()))
+    True
     """
 
     _parameter_constraints: dict = {
@@ -853,9 +1102,11 @@ class Downsampler(_CollectionTransformer):
         "target_rate": [Interval(Real, 0, None, closed="neither")],
         "source_rate": [Interval(Real, 0, None, closed="neither"), None],
         "method": [StrOptions({"decimate", "poly"})],
+        "causal": ["boolean"],
         "tolerance": [Interval(Real, 0, None, closed="left")],
         "irregular": [StrOptions({"raise", "interpolate"})],
         "max_denominator": [Interval(Integral, 1, None, closed="left")],
+        "gap_tolerance": [Interval(Real, 0, None, closed="neither"), None],
     }
 
     def __init__(
@@ -863,18 +1114,22 @@ class Downsampler(_CollectionTransformer):
         target_rate=25.0,
         source_rate=None,
         method="decimate",
+        causal=False,
         *,
         tolerance=0.1,
         irregular="raise",
         max_denominator=1000,
+        gap_tolerance=None,
         channels=None,
     ):
         self.target_rate = target_rate
         self.source_rate = source_rate
         self.method = method
+        self.causal = causal
         self.tolerance = tolerance
         self.irregular = irregular
         self.max_denominator = max_denominator
+        self.gap_tolerance = gap_tolerance
         self.channels = channels
 
     def _numpy_rate(self) -> float:
@@ -913,12 +1168,84 @@ class Downsampler(_CollectionTransformer):
         return t, v, up, down
 
     def _fit(self, collection: Collection) -> None:
+        if self.causal:
+            self._fit_causal(collection)
+            return
         # Nothing is learned; check every episode's time base early.
         for i, (v, t) in _episodes(collection):
             if self.irregular == "raise":
                 self._regular(i, t, v[:, :0])
 
+    # ------------------------------------------------------------ causal mode
+    def _fit_causal(self, collection: Collection) -> None:
+        if self.irregular != "raise":
+            raise ValueError(
+                "irregular='interpolate' cannot be combined with causal=True: "
+                "the causal filter runs on the samples as they arrive (gaps "
+                "restart it, see gap_tolerance); use irregular='raise'"
+            )
+        if self.source_rate is not None:
+            rate = float(self.source_rate)
+        else:
+            rates = []
+            for i, (_, t) in _episodes(collection):
+                with _episode(i, " "):
+                    rates.append(_median_rate(t))
+            rate = float(np.median(rates))
+        for i, (_, t) in _episodes(collection):
+            with _episode(i, " "):
+                self._check_rate(t, rate)
+        ratio = rate / float(self.target_rate)
+        factor = int(round(ratio))
+        if factor < 1 or abs(ratio - factor) > RATIO_RTOL * ratio:
+            raise ValueError(
+                f"causal=True decimates by an integer factor, but source rate "
+                f"{rate:g} Hz / target_rate {float(self.target_rate):g} Hz = "
+                f"{ratio:.6g}; choose a target rate that divides the source "
+                f"rate (e.g. {rate / max(1, int(np.ceil(ratio))):g} Hz) or "
+                "causal=False"
+            )
+        self.source_rate_ = rate
+        self.factor_ = factor
+        self.gap_tolerance_ = float(
+            default_gap_tolerance(float(self.target_rate))
+            if self.gap_tolerance is None else self.gap_tolerance)
+        self.group_delay_ = self._decimator().group_delay
+
+    def _check_rate(self, t: np.ndarray, rate: float) -> None:
+        """Raise unless the median step of an episode is ``1 / rate``."""
+        if len(t) < 2:
+            return
+        found = _median_rate(t)
+        if abs(found - rate) > float(self.tolerance) * rate:
+            raise ValueError(
+                f"is sampled at {found:.6g} Hz (median step), not at the "
+                f"{rate:g} Hz of the other episodes or of source_rate "
+                f"(tolerance={float(self.tolerance):g}); causal=True needs one "
+                "source rate"
+            )
+
+    def _decimator(self) -> CausalDecimator:
+        return CausalDecimator(self.factor_, self.source_rate_,
+                               gap_tolerance=self.gap_tolerance_)
+
+    def _new_stream(self, channels: Sequence[str]) -> _DownsamplerStream:
+        quat = ([channels.index(c) for c in QUAT_CHANNELS]
+                if all(c in channels for c in QUAT_CHANNELS) else None)
+        return _DownsamplerStream(self._decimator(), quat)
+
     def _transform(self, collection: Collection):
+        if self.causal:
+            values, times = [], []
+            for i, (v, t) in _episodes(collection):
+                with _episode(i, " "):
+                    self._check_rate(t, self.source_rate_)
+                stream = self._new_stream(collection.channels)
+                with _episode(i):
+                    out, out_t = stream.process(v, t)
+                values.append(out)
+                times.append(out_t)
+            return values, times, collection.channels
         channels = collection.channels
         has_quat = all(c in channels for c in QUAT_CHANNELS)
         qi = _indices(channels, QUAT_CHANNELS) if has_quat else []
@@ -937,3 +1264,115 @@ class Downsampler(_CollectionTransformer):
             values.append(out)
             times.append(t[0] + np.arange(len(out)) / float(self.target_rate))
         return values, times, channels
+
+    # -------------------------------------------------------------- streaming
+    def reset_stream(self) -> None:
+        """Start a new stream for :meth:`stream_transform` (``causal=True``).
+
+        Raises
+        ------
+        skshapelet._online.OnlineStepError
+            A TypeError, for ``causal=False``: the zero-phase filters look at
+            future samples.
+        """
+        check_is_fitted(self)
+        if not self.causal:
+            from ._online import OnlineStepError
+
+            raise OnlineStepError(
+                "with causal=False its zero-phase "
+                "anti-aliasing filters look at future samples (method='decimate' "
+                "filters forwards and backwards over the whole episode, "
+                "method='poly' centres a symmetric FIR on every output sample); "
+                "use Downsampler(causal=True), the same causal filter in batch "
+                "and in the stream, and fit the model through it"
+            )
+        self._stream = self._new_stream(list(self.feature_names_in_))
+
+    def stream_transform(self, values, times):
+        """Downsample the next samples of a stream (``causal=True``).
+
+        The filter state, the decimation phase and the gap detection carry
+        over between calls: the outputs of any chunking of an episode are
+        bitwise those of :meth:`transform` on it.
+
+        Parameters
+        ----------
+        values : ndarray of shape (k, n_features_in_)
+            The next samples, finite, channels in the order of
+            ``feature_names_in_``.
+        times : ndarray of shape (k,)
+            Their times (s), increasing.
+
+        Returns
+        -------
+        out_values : ndarray of shape (m, n_features_in_)
+            The output samples these samples complete (``m`` may be 0).
+        out_times : ndarray of shape (m,)
+            Their times (input time minus ``group_delay_``).
+        """
+        if getattr(self, "_stream", None) is None:
+            self.reset_stream()
+        return self._stream.process(np.asarray(values, dtype=np.float64),
+                                    np.asarray(times, dtype=np.float64))
+
+    def stream_outputs_due(self, times) -> np.ndarray:
+        """Positions among the next samples at which outputs will appear.
+
+        Lets a stream run the steps before this one only when an output is
+        due (they are per-sample, so their results do not change by waiting);
+        the state is not changed.
+
+        Parameters
+        ----------
+        times : ndarray of shape (k,)
+            Times of the next samples.
+
+        Returns
+        -------
+        positions : ndarray of int
+        """
+        if getattr(self, "_stream", None) is None:
+            self.reset_stream()
+        return self._stream.decimator.next_outputs(times)
+
+    def stream_countdown(self) -> int:
+        """How many more samples without a gap pass before the next output.
+
+        Returns
+        -------
+        n : int
+            0 when the next sample produces an output.
+        """
+        if getattr(self, "_stream", None) is None:
+            self.reset_stream()
+        return self._stream.decimator.countdown
+
+
+class _DownsamplerStream:
+    """Causal downsampling state: the decimator and the quaternion signs."""
+
+    def __init__(self, decimator: CausalDecimator, quat: list[int] | None):
+        self.decimator = decimator
+        self.quat = quat
+        self.last_quat = None   # last unit quaternion (before its sign change)
+        self.last_sign = 1.0
+
+    def process(self, values: np.ndarray, times: np.ndarray):
+        if self.quat is not None and len(values):
+            values = values.copy()
+            unit = normalize_quaternions(values[:, self.quat])
+            signs = quaternion_signs(unit, self.last_quat, self.last_sign)
+            self.last_quat, self.last_sign = unit[-1].copy(), float(signs[-1])
+            values[:, self.quat] = unit * signs[:, None] + 0.0
+        out, out_t = self.decimator.process(values, times)
+        if self.quat is not None and len(out):
+            out[:, self.quat] = normalize_quaternions(out[:, self.quat])
+        return out, out_t
+
+
+def _median_rate(t: np.ndarray) -> float:
+    """Rate (Hz) of an episode's median time step."""
+    if len(t) < 2:
+        raise ValueError("has a single sample: its sampling rate is undefined")
+    return float(np.round(1.0 / float(np.median(np.diff(t))), 9))
