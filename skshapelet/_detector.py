@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import copy
 import warnings
 from numbers import Integral, Real
 
 import numpy as np
+import pandas as pd
 from joblib import Parallel, delayed, effective_n_jobs
 from sklearn.base import BaseEstimator, TransformerMixin, _fit_context
 from sklearn.utils import check_random_state
@@ -31,6 +33,15 @@ from ._learn import (
 )
 from ._normalize import estimate_noise_floor
 from ._normalizer import NpNormalizer
+from ._preprocessing import Downsampler
+from ._rate import (
+    MAX_SHAPELET_SECONDS,
+    WORKING_RATE,
+    check_rates,
+    check_time_unit,
+    decimation_factor,
+    episode_rate,
+)
 from ._refine import choose_by_detections, detections_of
 from ._shapelet import Shapelet
 
@@ -155,8 +166,10 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
     threshold : "kde", "max_ig" or float, default="kde"
         How delta is chosen (thesis §3.4.3): KDE-delta (Alg. 3), max-IG-delta
         (Alg. 2) or a fixed delta for every shapelet (§3.4.3.3).
-    max_length : int, default=50
-        Longest shapelet, in samples (``sl_max`` of Eq. 3.14).
+    max_length : int or None, default=None
+        Longest shapelet, in samples at the working rate (``sl_max`` of Eq.
+        3.14). None: 2 s worth (50 samples at the thesis's 25 Hz), at any
+        sampling rate.
     n_lengths : int, default=3
         Number of shapelet lengths (``N_max`` of Eq. 3.14): lengths
         ``floor(max_length * i / n_lengths)``.
@@ -172,6 +185,15 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         clustering off.
     sampling_rate : float, default=25.0
         Sampling rate in Hz of numpy input (DataFrames carry their time index).
+    working_rate : float or None, default=25.0
+        Rate (Hz) at which shapelets are learned and matched. Data faster than
+        twice this rate are first decimated by the largest integer factor that
+        keeps them at or above it, with the causal anti-aliasing filter of
+        ``Downsampler(causal=True)`` (the same in fit, predict and
+        :meth:`stream`; event times stay aligned with the raw data). None
+        works at the data's own rate. Predicting data whose rate does not
+        come down to the fitted rate warns (:class:`SamplingRateWarning`); a
+        time index in ms or ns is an error. See ``docs/precision.md``.
     screen_size : int or None, default=128
         Screening of the cluster centres (not in the thesis; see
         ``docs/scaling.md``): with more training episodes than this, every
@@ -242,6 +264,12 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
     sampling_rate_ : float
         Sampling rate of the training data (Hz), used by :meth:`stream` when a
         stream has no timestamps.
+    working_rate_ : float
+        The rate the shapelets were learned at: ``sampling_rate_`` divided by
+        the decimation factor.
+    resampler_ : Downsampler or None
+        The causal decimation applied to the data before learning and
+        detection (None when the data are used at their own rate).
     n_features_in_ : int
         Number of channels.
     feature_names_in_ : ndarray of str
@@ -292,13 +320,14 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                       StrOptions({"auto"}), None],
         "threshold": [StrOptions({"kde", "max_ig"}),
                       Interval(Real, 0, None, closed="neither")],
-        "max_length": [Interval(Integral, 2, None, closed="left")],
+        "max_length": [Interval(Integral, 2, None, closed="left"), None],
         "n_lengths": [Interval(Integral, 1, None, closed="left")],
         "max_dims": [Interval(Integral, 1, None, closed="left")],
         "extrema_window": [Interval(Real, 1, None, closed="left"), None],
         "cluster_radius": [Interval(Real, 0, None, closed="left"),
                            StrOptions({"auto"})],
         "sampling_rate": [Interval(Real, 0, None, closed="neither")],
+        "working_rate": [Interval(Real, 0, None, closed="neither"), None],
         "screen_size": [Interval(Integral, 2, None, closed="left"), None],
         "screen_top_k": [Interval(Integral, 1, None, closed="left")],
         "max_source_episodes": [Interval(Integral, 1, None, closed="left"), None],
@@ -318,12 +347,13 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         normalizer=None,
         sigma_min=None,
         threshold="kde",
-        max_length=50,
+        max_length=None,
         n_lengths=3,
         max_dims=3,
         extrema_window=None,
         cluster_radius="auto",
         sampling_rate=25.0,
+        working_rate=WORKING_RATE,
         screen_size=128,
         screen_top_k=256,
         max_source_episodes=1000,
@@ -343,6 +373,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         self.extrema_window = extrema_window
         self.cluster_radius = cluster_radius
         self.sampling_rate = sampling_rate
+        self.working_rate = working_rate
         self.screen_size = screen_size
         self.screen_top_k = screen_top_k
         self.max_source_episodes = max_source_episodes
@@ -359,9 +390,34 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         return float(self.normalizer.p)
 
     def _check_X(self, X):
+        """Validate episodes to predict, check their rate, bring them to the model's."""
         check_is_fitted(self, "shapelets_")
-        return check_collection(X, sampling_rate=self.sampling_rate,
-                                channels=list(self.feature_names_in_))
+        collection = check_collection(X, sampling_rate=self.sampling_rate,
+                                      channels=list(self.feature_names_in_))
+        check_rates([episode_rate(t) for t in collection.times],
+                    self.sampling_rate_, self.working_rate, self.working_rate_)
+        return self._to_working_rate(collection)
+
+    def _at_working_rate(self):
+        """This model without its ``resampler_``: it takes data at ``working_rate_``.
+
+        :class:`OnlineEventDetector` streams a resampling model as the
+        resampler followed by this view of it.
+        """
+        core = copy.copy(self)
+        core.resampler_ = None
+        core.sampling_rate = core.sampling_rate_ = self.working_rate_
+        return core
+
+    def _to_working_rate(self, collection):
+        """The collection decimated by ``resampler_`` (itself without one)."""
+        if self.resampler_ is None:
+            return collection
+        frames = [pd.DataFrame(v, index=pd.Index(t, name="time"),
+                               columns=list(collection.channels))
+                  for v, t in zip(collection.values, collection.times)]
+        out = self.resampler_.transform(frames)
+        return check_collection(out, channels=list(collection.channels))
 
     # ---------------------------------------------------------------------- fit
     @_fit_context(prefer_skip_nested_validation=True)
@@ -387,7 +443,21 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             # so that the model does not depend on the column order
             collection = collection.select(sorted(collection.channels))
         labels = check_labels(y, len(collection), collection=collection)
-        lengths = candidate_lengths(self.max_length, self.n_lengths)
+        steps = np.concatenate([np.diff(t) for t in collection.times if t.size > 1]
+                               or [np.array([1.0 / self.sampling_rate])])
+        self.sampling_rate_ = float(1.0 / np.median(steps))
+        check_time_unit(self.sampling_rate_, "the training episodes")
+        factor = decimation_factor(self.sampling_rate_, self.working_rate)
+        self.working_rate_ = self.sampling_rate_ / factor
+        self.resampler_ = None
+        if factor > 1:
+            self.resampler_ = Downsampler(
+                target_rate=self.working_rate_, source_rate=self.sampling_rate_,
+                causal=True).fit([collection.values[0]])
+            collection = self._to_working_rate(collection)
+        max_length = (self.max_length if self.max_length is not None else
+                      max(2, int(round(MAX_SHAPELET_SECONDS * self.working_rate_))))
+        lengths = candidate_lengths(max_length, self.n_lengths)
         channels = collection.channels
         if self.normalizer is not None and not isinstance(self.normalizer,
                                                            NpNormalizer):
@@ -493,9 +563,6 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         self.skipped_labels_ = skipped
         self.n_candidates_ = result["n_candidates"]
         self.lengths_ = lengths
-        steps = np.concatenate([np.diff(t) for t in collection.times if t.size > 1]
-                               or [np.array([1.0 / self.sampling_rate])])
-        self.sampling_rate_ = float(1.0 / np.median(steps))
         self.n_features_in_ = len(channels)
         self.feature_names_in_ = np.array(channels, dtype=object)
         self._skshapelet_version = __version__
@@ -578,7 +645,9 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         collection = self._check_X(X)
         # split at time gaps as a stream does (StreamGapWarning), see _gaps.py
         if gap_tolerance is None:
-            gap_tolerance = default_gap_tolerance(detector_rate(self))
+            gap_tolerance = default_gap_tolerance(
+                self.working_rate_ if self.resampler_ is not None
+                else detector_rate(self))
         segments = split_at_gaps(collection.values, collection.times,
                                  float(gap_tolerance))
         per_episode = merge_segment_events(
@@ -703,6 +772,10 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         # parameters added after 0.1 take the behaviour the model was made with
         state.setdefault("suppression_window", "half_shapelet")
         state.setdefault("selection", "gain")
+        state.setdefault("working_rate", None)
+        state.setdefault("resampler_", None)
+        if "sampling_rate_" in state:
+            state.setdefault("working_rate_", state["sampling_rate_"])
         version = state.get("_skshapelet_version")
         if version is not None and version != __version__:
             warnings.warn(

@@ -152,6 +152,10 @@ def _unpack(detector):
             f"Pipeline ending in one, got {type(detector).__name__}"
         )
     check_is_fitted(detector, "shapelets_")
+    if getattr(detector, "resampler_", None) is not None:
+        # the detector's own causal decimation to its working rate, as in batch
+        steps.append(_online_step("resampler_", detector.resampler_))
+        detector = detector._at_working_rate()
     return steps, detector
 
 
