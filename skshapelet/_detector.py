@@ -399,7 +399,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         return self._to_working_rate(collection)
 
     def _at_working_rate(self):
-        """This model without its ``resampler_``: it takes data at ``working_rate_``.
+        """A view of the model without ``resampler_``, for data at ``working_rate_``.
 
         :class:`OnlineEventDetector` streams a resampling model as the
         resampler followed by this view of it.

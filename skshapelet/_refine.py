@@ -31,7 +31,7 @@ import numpy as np
 
 from ._detection import event_minima, minima_order
 from ._distance import channel_distances
-from ._normalize import centred_scale, np_normalize
+from ._normalize import centred_scale
 
 __all__ = ["detections_of", "weak_detection_scores", "choose_by_detections"]
 
@@ -77,6 +77,7 @@ def detections_of(episodes, candidates, p, sigma_min, metric, window):
     Examples
     --------
     >>> import numpy as np
+    >>> from skshapelet._normalize import np_normalize
     >>> rng = np.random.RandomState(0)
     >>> x = rng.normal(0, 0.05, (60, 1))
     >>> x[20:30, 0] += np.sin(np.linspace(0, np.pi, 10))
