@@ -15,6 +15,12 @@ from sklearn.utils._param_validation import HasMethods, Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted
 
 from . import __version__
+from ._ambiguity import (
+    MAX_CHECKED,
+    AmbiguousLabelWarning,
+    alternatives,
+    match_times,
+)
 from ._config import DEFAULT_CLUSTER_RADIUS, DEFAULT_DT_MAX, DEFAULT_SIGMA_MIN
 from ._data import check_collection, check_labels
 from ._detection import detect_events, event_time
@@ -107,6 +113,42 @@ def _resolve_sigma_min(spec, channels, episodes, min_length):
     if not np.all(np.isfinite(out)) or np.any(out < 0):
         raise ValueError(f"sigma_min must be finite and non-negative, got {out}")
     return out
+
+
+def _shapelet(label, chosen, groups, keep, channels, times):
+    """The :class:`Shapelet` of a candidate ``(group, index, delta, ig, q)``."""
+    g, k, delta, ig, q = chosen
+    group = groups[g]
+    ep = int(keep[group.episodes[k]])
+    start = int(group.starts[k])
+    return Shapelet(
+        label=label,
+        values=np.array(group.values[k]),
+        channels=tuple(channels[c] for c in group.channels),
+        channel_indices=tuple(int(c) for c in group.channels),
+        delta=float(delta),
+        info_gain=float(ig),
+        quality=float(q),
+        source_episode=ep,
+        source_start=start,
+        source_time=float(event_time(times[ep], start, group.length)),
+    )
+
+
+def _ambiguity_message(ambiguous, sets):
+    """One warning text naming every ambiguous label."""
+    parts = []
+    for lab, alts in sorted(ambiguous.items()):
+        a = alts[0]
+        where = f"{abs(a['offset']):.1f} s {'after' if a['offset'] > 0 else 'before'}"
+        parts.append(
+            f"{lab!r}: {len(alts)} distinct shapelet(s) explain it almost as well "
+            f"(information gain {a['info_gain']:.3f}), matching {where} in "
+            f"{a['n_episodes']} of {a['n_positive']} sampled episodes with the label")
+    return ("weak labels do not tell which shape is the event for "
+            + "; ".join(parts) + ". Check detector.alternatives_ (and "
+            "skshapelet.plotting.plot_alternatives), or give the times of a few "
+            "events and fit with use_event_times=True")
 
 
 def _episode_events(values, times, shapelets, p, sigma, metric, window):
@@ -247,6 +289,17 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         The labels a shapelet was learned for, sorted.
     shapelets_ : dict of str to Shapelet
         The learned shapelet of every label in ``classes_``.
+    alternatives_ : dict of str to list of dict
+        For every label in ``classes_``, the distinct alternatives to its
+        shapelet (not in the thesis): candidates whose gain is within 20 % of
+        the best and whose matches in the same positive episodes lie more than
+        2 s away, so that weak labels cannot tell
+        which shape is the event. Each is a dict with ``shapelet``
+        (:class:`Shapelet`; its ``delta`` is the max-IG threshold),
+        ``info_gain``, ``offset`` (median time of its match minus the chosen
+        shapelet's, s), ``n_episodes`` (sampled positive episodes where both
+        fire) and ``n_positive``. Empty lists when none; an
+        :class:`AmbiguousLabelWarning` names every label that has some.
     skipped_labels_ : dict of str to str
         Labels seen in ``y`` that could not be learned, with the reason.
     n_candidates_ : dict of str to int
@@ -530,9 +583,14 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             verbose=self.verbose,
         )
         self.selection_report_ = {}
+        learned = [lab for lab in learnable if lab in result["best"]]
+        membership = np.array([[lab in s for s in sets] for lab in learned],
+                              dtype=bool).reshape(len(learned), len(episodes))
+        sample = stratified_sample(membership, REFINE_EPISODES, rng,
+                                   REFINE_MIN_PER_CLASS)
         if self.selection == "detections":
             self.selection_report_ = self._choose_by_detections(
-                result, episodes, sets, p, rng)
+                result, episodes, sets, p, sample)
         shapelets = {}
         for lab in learnable:
             if lab not in result["best"]:
@@ -541,23 +599,15 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                               "separates its episodes; it is skipped",
                               UserWarning, stacklevel=3)
                 continue
-            g, k, delta, ig, q = result["best"][lab]
-            group = result["groups"][g]
-            ep = int(keep[group.episodes[k]])
-            start = int(group.starts[k])
-            shapelets[lab] = Shapelet(
-                label=lab,
-                values=np.array(group.values[k]),
-                channels=tuple(channels[c] for c in group.channels),
-                channel_indices=tuple(int(c) for c in group.channels),
-                delta=float(delta),
-                info_gain=float(ig),
-                quality=float(q),
-                source_episode=ep,
-                source_start=start,
-                source_time=float(event_time(collection.times[ep], start,
-                                             group.length)),
-            )
+            shapelets[lab] = _shapelet(lab, result["best"][lab], result["groups"],
+                                       keep, channels, collection.times)
+        self.alternatives_ = self._find_alternatives(
+            result, episodes, [collection.times[i] for i in keep], sets, p,
+            sample, keep, channels, collection.times)
+        ambiguous = {lab: alt for lab, alt in self.alternatives_.items() if alt}
+        if ambiguous:
+            warnings.warn(_ambiguity_message(ambiguous, sets),
+                          AmbiguousLabelWarning, stacklevel=3)
         self.shapelets_ = shapelets
         self.classes_ = np.array(sorted(shapelets), dtype=object)
         self.skipped_labels_ = skipped
@@ -568,23 +618,85 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         self._skshapelet_version = __version__
         return self
 
-    def _choose_by_detections(self, result, episodes, sets, p, rng):
+    def _find_alternatives(self, result, episodes, times, sets, p, sample, keep,
+                           channels, all_times):
+        """Distinct near-equal alternatives of every label's shapelet.
+
+        Pool candidates cut within ``DEFAULT_DT_MAX`` of the chosen
+        shapelet's match in their own source episode see the same moment; the best :data:`~skshapelet._ambiguity.MAX_CHECKED`
+        others are compared with it on ``sample`` by
+        :func:`~skshapelet._ambiguity.alternatives`.
+        """
+        out = {}
+        groups = result["groups"]
+        for lab, best in result["best"].items():
+            out[lab] = []
+            g0, k0 = best[:2]
+            chosen = groups[g0]
+            spec = (chosen.values[k0], chosen.channels, best[2])
+            pool = [c for c in result["pools"].get(lab, []) if c[:2] != (g0, k0)]
+            if not pool:
+                continue
+            # the chosen shapelet's match in each pool candidate's source episode
+            src = np.array([groups[g].episodes[k] for g, k, *_ in pool])
+            uniq = np.unique(src)
+            found = detections_of([episodes[i] for i in uniq], [spec], p,
+                                  self.sigma_min_, self.metric,
+                                  self.suppression_window)[0]
+            at = match_times(found, [times[i] for i in uniq], chosen.length,
+                             len(uniq))
+            where = dict(zip(uniq.tolist(), at))
+            distinct = []
+            for c, e in zip(pool, src):
+                g, k = c[:2]
+                t_src = float(event_time(times[e], int(groups[g].starts[k]),
+                                         groups[g].length))
+                if abs(t_src - where[int(e)]) <= DEFAULT_DT_MAX:
+                    continue  # cut at the chosen shapelet's own match
+                distinct.append(c)
+                if len(distinct) == MAX_CHECKED:
+                    break
+            if not distinct:
+                continue
+            specs = [spec] + [(groups[g].values[k], groups[g].channels, d)
+                              for g, k, d, *_ in distinct]
+            found = detections_of([episodes[i] for i in sample], specs, p,
+                                  self.sigma_min_, self.metric,
+                                  self.suppression_window)
+            positive = np.array([lab in sets[i] for i in sample])
+            described = [{"channels": tuple(groups[c[0]].channels),
+                          "length": groups[c[0]].length, "found": f}
+                         for c, f in zip(distinct, found[1:])]
+            picked = alternatives(
+                {"channels": tuple(chosen.channels), "length": chosen.length,
+                 "found": found[0]},
+                described, positive, [times[i] for i in sample], DEFAULT_DT_MAX)
+            for pos, offset, n_shared in picked:
+                c = distinct[pos]
+                out[lab].append({
+                    "shapelet": _shapelet(lab, c, groups, keep, channels, all_times),
+                    "info_gain": float(c[3]),
+                    "offset": offset,
+                    "n_episodes": n_shared,
+                    "n_positive": int(positive.sum()),
+                })
+        return out
+
+    def _choose_by_detections(self, result, episodes, sets, p, sample):
         """Replace Alg. 1's choice by the shortlisted candidate that detects best.
 
-        The detections are counted on a label-stratified sample of at most
-        about ``REFINE_EPISODES`` training episodes (every label keeps at
-        least ``REFINE_MIN_PER_CLASS`` of its positive and negative episodes or
-        all of them). Modifies ``result["best"]`` in place; returns, per label,
-        the size of the shortlist, the rank of the chosen candidate in it and
-        the weak detection F1 of Alg. 1's choice and of the chosen one.
+        The detections are counted on ``sample``, a label-stratified sample of
+        at most about ``REFINE_EPISODES`` training episodes (every label keeps
+        at least ``REFINE_MIN_PER_CLASS`` of its positive and negative episodes
+        or all of them). Modifies ``result["best"]`` in place; returns, per
+        label, the size of the shortlist, the rank of the chosen candidate in
+        it and the weak detection F1 of Alg. 1's choice and of the chosen one.
         """
         labels = [lab for lab, short in result["shortlists"].items()
                   if len(short) > 1]
         if not labels:
             return {}
         membership = np.array([[lab in s for s in sets] for lab in labels])
-        sample = stratified_sample(membership, REFINE_EPISODES, rng,
-                                   REFINE_MIN_PER_CLASS)
         cands, owner = [], []
         for j, lab in enumerate(labels):
             for g, k, delta, _, _ in result["shortlists"][lab]:

@@ -273,6 +273,12 @@ SHORTLIST_SIZE = 8
 #: ... and, for KDE-delta, at most this many KDE thresholds computed beyond
 #: those the exact Alg. 1 choice needs.
 SHORTLIST_EXTRA_KDE = 16
+#: The wider pool searched for distinct alternatives and, with timed labels,
+#: for the candidates that match the given times: gain (the max-IG gain for
+#: KDE-delta) at least ``(1 - POOL_TOLERANCE)`` times the label's best ...
+POOL_TOLERANCE = 0.2
+#: ... at most this many, by decreasing gain.
+POOL_SIZE = 256
 
 
 def _decide(idx, delta, ig, q, rows, y, threshold, shortlist=False):
@@ -387,14 +393,35 @@ class _Scores:
             all_rows = np.concatenate([kept, block[new]])
             self.kept[j] = (all_idx[order], all_bound[order], all_rows[order])
 
+    def pool(self, j):
+        """Candidates of label ``j`` of near-best gain, best first.
+
+        Returns ``(index, delta, gain, quality)`` tuples of the candidates
+        whose gain is at least ``(1 - POOL_TOLERANCE)`` times the best (the
+        method's gains; Alg. 2's max-IG gains and thresholds for KDE-delta).
+        """
+        idx = np.flatnonzero(self.possible[j])
+        if not idx.size:
+            return []
+        delta, ig, q = (s[j, idx] for s in self.scores)
+        order = np.lexsort((idx, -q, -ig))
+        top = ig[order[0]]
+        if not top > 0:
+            return []
+        order = order[ig[order] >= (1.0 - POOL_TOLERANCE) * top][:POOL_SIZE]
+        return [(int(idx[k]), float(delta[k]), float(ig[k]), float(q[k]))
+                for k in order]
+
     def select(self, row_of, shortlist=False):
         best = []
         for j in range(self.membership.shape[0]):
             idx = np.flatnonzero(self.possible[j])
             lookup = dict(zip(self.kept[j][0].tolist(), self.kept[j][2]))
 
-            def rows(i, lookup=lookup):
-                return lookup[i] if i in lookup else row_of(i)
+            def rows(i, kept_only=False, lookup=lookup):
+                if i in lookup:
+                    return lookup[i]
+                return None if kept_only else row_of(i)
 
             best.append(_decide(idx, *(s[j, idx] for s in self.scores), rows,
                                 self.membership[j], self.threshold, shortlist))
@@ -414,10 +441,11 @@ def _select_kde(rows, idx, y, bound, shortlist=False):
     Candidates are evaluated in decreasing order of the bound; once it falls
     below the best gain found no later candidate can win, which gives exactly
     the result of Alg. 1's exhaustive loop. ``rows(i)`` returns candidate
-    ``i``'s best match distances. With ``shortlist``, the evaluation goes on
-    while the bound reaches ``(1 - GAIN_TOLERANCE)`` times the best gain (for
-    at most :data:`SHORTLIST_EXTRA_KDE` more candidates) and the near-equal
-    candidates are returned, best first.
+    ``i``'s best match distances (``rows(i, True)``: None unless they are at
+    hand). With ``shortlist``, the evaluation goes on while the bound reaches
+    ``(1 - GAIN_TOLERANCE)`` times the best gain (for at most
+    :data:`SHORTLIST_EXTRA_KDE` more candidates whose distances are at hand)
+    and the near-equal candidates are returned, best first.
     """
     best = None  # (ig, q, position, delta)
     found = []
@@ -429,7 +457,15 @@ def _select_kde(rows, idx, y, bound, shortlist=False):
             extra += 1
             if extra > SHORTLIST_EXTRA_KDE:
                 break
-        delta, ig, q = kde_threshold(rows(idx[pos]), y)
+        if extra:
+            # beyond Alg. 1's own choice: only candidates whose distances are
+            # kept (no recomputation for the shortlist)
+            row = rows(idx[pos], True)
+            if row is None:
+                continue
+        else:
+            row = rows(idx[pos])
+        delta, ig, q = kde_threshold(row, y)
         if not (ig > 0 or (ig == 0 and q > 0)):
             continue
         found.append((ig, q, pos, delta))
@@ -663,7 +699,8 @@ def learn_shapelets(
         ``best`` maps label to ``(candidate_group, index, delta, ig, q)``;
         ``groups`` is the list of :class:`Candidates`; ``n_candidates`` the
         counts after each pruning stage; with ``shortlist``, ``shortlists``
-        maps label to a list of such tuples, ``best`` first.
+        maps label to a list of such tuples, ``best`` first; ``pools`` maps
+        label to the wider pool of :meth:`_Scores.pool` (same tuples).
     """
     # The kernels call BLAS on many small products, and several processes
     # share the cores: one BLAS thread per worker, parallelism from joblib.
@@ -726,8 +763,10 @@ def _learn(episodes, label_sets, labels, lengths, subsets, p, sigma_min, metric,
         return _candidate_row(episodes, cand_groups[owner[i]], local[i], p,
                               sigma_min, metric)
 
-    best, shortlists = {}, {}
-    for lab, sel in zip(labels, scores.select(row_of, shortlist)):
+    best, shortlists, pools = {}, {}, {}
+    for j, (lab, sel) in enumerate(zip(labels, scores.select(row_of, shortlist))):
+        pools[lab] = [(int(owner[k]), int(local[k]), delta, ig, q)
+                      for k, delta, ig, q in scores.pool(j)]
         if shortlist:
             shortlists[lab] = [(int(owner[k]), int(local[k]), delta, ig, q)
                                for k, delta, ig, q in sel]
@@ -742,7 +781,8 @@ def _learn(episodes, label_sets, labels, lengths, subsets, p, sigma_min, metric,
         "clusters": n_clusters,
         "screened": int(sum(len(c.values) for c in cand_groups)),
     }
-    result = {"best": best, "groups": cand_groups, "n_candidates": n_candidates}
+    result = {"best": best, "groups": cand_groups, "n_candidates": n_candidates,
+              "pools": pools}
     if shortlist:
         result["shortlists"] = shortlists
     return result

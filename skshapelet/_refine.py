@@ -71,8 +71,9 @@ def detections_of(episodes, candidates, p, sigma_min, metric, window):
 
     Returns
     -------
-    found : list of (ndarray of int, ndarray of float)
-        For every candidate, the episode and the distance of each detection.
+    found : list of (ndarray of int, ndarray of float, ndarray of int)
+        For every candidate, the episode, the distance and the window start
+        (within its episode) of each detection.
 
     Examples
     --------
@@ -82,10 +83,10 @@ def detections_of(episodes, candidates, p, sigma_min, metric, window):
     >>> x = rng.normal(0, 0.05, (60, 1))
     >>> x[20:30, 0] += np.sin(np.linspace(0, np.pi, 10))
     >>> s = np_normalize(x[None, 20:30], 2, 0.1)[0]
-    >>> (ep, dist), = detections_of([x, x[::-1]], [(s, (0,), 0.5)], 2,
-    ...                             np.array([0.1]), "euclidean", "shapelet")
-    >>> ep.tolist(), bool(dist[0] < 1e-6)
-    ([0, 1], True)
+    >>> (ep, dist, start), = detections_of([x, x[::-1]], [(s, (0,), 0.5)], 2,
+    ...                                    np.array([0.1]), "euclidean", "shapelet")
+    >>> ep.tolist(), start.tolist(), bool(dist[0] < 1e-6)
+    ([0, 1], [20, 30], True)
     """
     found = [None] * len(candidates)
     by_length: dict = {}
@@ -96,7 +97,7 @@ def detections_of(episodes, candidates, p, sigma_min, metric, window):
         usable = [v for v, n in zip(episodes, n_win) if n > 0]
         if not usable:
             for i in members:
-                found[i] = (np.empty(0, np.intp), np.empty(0))
+                found[i] = (np.empty(0, np.intp), np.empty(0), np.empty(0, np.intp))
             continue
         order = minima_order(length, window)
         # all episodes in one series, separated by +inf runs wider than the
@@ -107,6 +108,7 @@ def detections_of(episodes, candidates, p, sigma_min, metric, window):
         first = np.cumsum(n_win) - n_win
         position = np.arange(ep_of.size) + order * np.searchsorted(
             first, np.arange(ep_of.size), side="right")
+        first_of = np.repeat(first, n_win)  # first window of each one's episode
         edge = np.zeros(ep_of.size, dtype=bool)
         edge[first] = edge[first + n_win - 1] = True
         padded = np.full(int(position[-1]) + 1 + order, np.inf)
@@ -131,7 +133,7 @@ def detections_of(episodes, candidates, p, sigma_min, metric, window):
                 at = event_minima(padded, delta, length, window)
                 win = np.searchsorted(position, at)
                 win = win[~edge[win]]
-                found[i] = (ep_of[win], series[win])
+                found[i] = (ep_of[win], series[win], win - first_of[win])
     return found
 
 
@@ -185,7 +187,7 @@ def choose_by_detections(found, positive, n_episodes):
 
     Parameters
     ----------
-    found : list of (ndarray of int, ndarray of float)
+    found : list of tuples
         :func:`detections_of` of the shortlist, in Alg. 1's order.
     positive : ndarray of bool of shape (n_episodes,)
     n_episodes : int
@@ -197,6 +199,6 @@ def choose_by_detections(found, positive, n_episodes):
     scores : ndarray of shape (n_candidates,)
         Their weak detection F1.
     """
-    counts = np.array([np.bincount(ep, minlength=n_episodes) for ep, _ in found])
+    counts = np.array([np.bincount(f[0], minlength=n_episodes) for f in found])
     f1 = weak_detection_scores(counts, np.asarray(positive, dtype=bool))[0]
     return int(np.argmax(f1)), f1

@@ -6,9 +6,10 @@ the structures that make a shapelet detector report more than one detection
 per event or fire at look-alike moments, so that detection rules can be
 measured on them (``docs/precision.md``):
 
-- ``"oscillating"``: a contact followed by a damped vibration/slip burst that
-  lasts longer than the longest shapelet;
-- ``"double"``: a double contact, two impacts 0.5-0.8 s apart, labelled once;
+- ``"oscillating"``: a vibration/slip burst of 2.5-3.5 s at 2-3 Hz with a
+  smooth envelope, longer than the longest shapelet, whose periods look
+  alike (labelled at its middle);
+- ``"double"``: a double contact, two impacts 0.3-0.5 s apart, labelled once;
 - ``"ramp"``: a slow force ramp of 2.5-4 s to a plateau that is held,
   labelled at the ramp's middle;
 - ``"lookalike"``: an impact that, in the episodes that hold it, is followed
@@ -48,24 +49,23 @@ def _event(kind, t, rng):
 
     ``t`` is time relative to the event's start; the labelled time is the
     contact itself (the first impact, the middle of a ramp, the impact of a
-    look-alike pair).
+    look-alike pair, the middle of a burst).
     """
     x = np.zeros((t.size, len(CHANNELS)))
     amp = rng.uniform(0.8, 1.2)
     if kind == "oscillating":
-        # impact on fz, then a 2.5-3.5 s vibration on fx and fz
-        x[:, 2] += 4.0 * amp * _pulse(t, 0.4)
+        # a vibration/slip burst of 2.5-3.5 s at 2-3 Hz on fx and fz, labelled
+        # at its start: its periods look alike
         dur = rng.uniform(2.5, 3.5)
         f = rng.uniform(2.0, 3.0)
-        burst = np.where((t > 0.3) & (t < 0.3 + dur),
-                         np.sin(2 * np.pi * f * (t - 0.3))
-                         * np.exp(-(t - 0.3) / dur), 0.0)
+        burst = np.where((t >= 0) & (t < dur), np.sin(2 * np.pi * f * t)
+                         * np.sin(np.pi * t / dur) ** 2, 0.0)
         x[:, 0] += 2.5 * amp * burst
         x[:, 2] += 1.5 * amp * burst
         x[:, 4] += 0.3 * amp * burst
-        return x, 0.2
+        return x, dur / 2
     if kind == "double":
-        gap = rng.uniform(0.5, 0.8)
+        gap = rng.uniform(0.3, 0.5)
         for start in (0.0, gap):
             x[:, 0] -= 3.0 * amp * _pulse(t - start, 0.3)
             x[:, 3] -= 0.4 * amp * _pulse(t - start, 0.3)
