@@ -36,6 +36,7 @@ __all__ = [
     "check_events",
     "check_label_names",
     "default_channel_names",
+    "event_timestamps",
 ]
 
 #: Largest accepted sample magnitude: sums of squares of windows stay finite.
@@ -90,6 +91,11 @@ class Collection:
         The kind of the input, used to give output the same kind.
     sampling_rate : float
         The rate used to build times for numpy input (Hz).
+    origins : tuple or None
+        Per episode, the first timestamp (a ``pandas.Timestamp``) of an episode
+        with a ``DatetimeIndex``, whose ``times`` count from it, else None;
+        None when no episode has one. :func:`event_timestamps` maps event
+        times back to absolute timestamps with it.
     """
 
     values: tuple
@@ -97,6 +103,7 @@ class Collection:
     channels: tuple
     kind: str
     sampling_rate: float
+    origins: tuple | None = None
 
     def __len__(self) -> int:
         return len(self.values)
@@ -116,7 +123,7 @@ class Collection:
         idx = [self.channels.index(c) for c in channels]
         values = tuple(np.ascontiguousarray(v[:, idx]) for v in self.values)
         return Collection(values, self.times, tuple(channels), self.kind,
-                          self.sampling_rate)
+                          self.sampling_rate, self.origins)
 
     def subset(self, indices: Sequence[int]) -> Collection:
         """Return the episodes at ``indices``."""
@@ -126,6 +133,8 @@ class Collection:
             self.channels,
             self.kind,
             self.sampling_rate,
+            None if self.origins is None else tuple(self.origins[i]
+                                                    for i in indices),
         )
 
     def wrap(self, values, times=None, channels=None, kind=None):
@@ -180,7 +189,47 @@ def _time_seconds(index: pd.Index, i: int) -> np.ndarray:
             "index; set the time in seconds as index (df.set_index('time')) or "
             "pass numpy arrays with sampling_rate"
         )
+    if pd.api.types.is_bool_dtype(index.dtype) or pd.api.types.is_integer_dtype(
+            index.dtype):
+        raise TypeError(f"episode {i}: {integer_index_problem(index)}")
     return index.to_numpy(dtype=np.float64)
+
+
+def integer_index_problem(index) -> str:
+    """Why an integer time index is refused, and what to do instead.
+
+    An integer index is ambiguous: sample numbers (what remains of a
+    ``RangeIndex`` after rows were dropped), whole seconds, or integer
+    nanoseconds (ROS stamps) all look alike, and reading sample numbers as
+    seconds scales every event time by the sampling rate. The caller names
+    the episode or the stream.
+
+    Parameters
+    ----------
+    index : pandas.Index
+        An index of integer (or boolean) dtype.
+
+    Returns
+    -------
+    message : str
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> integer_index_problem(pd.Index([0, 1, 2, 4]))[:53]
+    'the index holds integers (dtype int64) that look like'
+    """
+    values = pd.Index(index).to_numpy(dtype=np.float64, na_value=np.nan)
+    steps = np.diff(values)
+    looks = ("that look like sample numbers (steps of 1)"
+             if steps.size and np.nanmedian(steps) == 1 else
+             "(sample numbers, seconds or nanoseconds?)")
+    return (
+        f"the index holds integers (dtype {index.dtype}) {looks}, not a time in "
+        "seconds; for sample numbers use df.set_axis(df.index / sampling_rate), "
+        "for whole seconds df.set_axis(df.index.astype(float)), for "
+        "nanoseconds df.set_axis(pd.to_datetime(df.index, unit='ns'))"
+    )
 
 
 def _check_times(t: np.ndarray, i: int) -> None:
@@ -276,6 +325,40 @@ def _array_values(ep, i: int) -> np.ndarray:
                     f"have dtype {raw.dtype}")
 
 
+#: More "channels" than this, and than samples, is taken for a transposed layout.
+LAYOUT_MIN_CHANNELS = 16
+_LAYOUT_FIX = (
+    "skshapelet expects (n_samples, n_channels) per episode, i.e. 3-D arrays "
+    "(n_episodes, n_samples, n_channels); convert with "
+    "skshapelet.io.from_aeon(X, sampling_rate=...) or X.transpose(0, 2, 1) "
+    "(one episode: x.T)"
+)
+
+
+def _check_layout(shape, channels, what, full_shape) -> None:
+    """Refuse the aeon/sktime ``(n_episodes, n_channels, n_timepoints)`` layout.
+
+    ``shape`` is one episode's ``(rows, columns)``. Without known channels,
+    far more columns than rows (and more than :data:`LAYOUT_MIN_CHANNELS`)
+    means channels and time are swapped; with known channels, rows equal to
+    their count and columns that are not do.
+    """
+    rows, cols = shape
+    if channels is None:
+        transposed = cols > rows and cols > LAYOUT_MIN_CHANNELS
+    else:
+        transposed = cols != len(channels) and rows == len(channels) and cols > 1
+    if transposed:
+        raise ValueError(
+            f"{what} has shape {tuple(full_shape)}: {rows} samples of {cols} "
+            "channels"
+            + ("" if channels is None else f" where {len(channels)} are expected")
+            + "; this looks like the aeon/sktime layout (n_episodes, n_channels, "
+            f"n_timepoints) with {rows} channels and {cols} time points. "
+            + _LAYOUT_FIX
+        )
+
+
 def check_collection(
     X,
     *,
@@ -329,6 +412,14 @@ n_samples, n_channels)
         raise TypeError("X is None: pass a list of episodes (DataFrames or 2-D "
                         "arrays) or a 3-D array")
     if isinstance(X, pd.DataFrame):
+        if isinstance(X.index, pd.MultiIndex) and X.index.nlevels >= 2:
+            raise TypeError(
+                "X is a DataFrame with a MultiIndex "
+                f"{[str(n) for n in X.index.names]}: this looks like the sktime "
+                "'pd-multiindex' layout (one row per (episode, time)); convert it "
+                "with skshapelet.io.from_sktime(X), or pass "
+                "[g.droplevel(0) for _, g in X.groupby(level=0)]"
+            )
         raise TypeError(
             "X is a single DataFrame: pass a list of episodes, e.g. [df]"
         )
@@ -350,6 +441,7 @@ n_samples, n_channels)
             )
         if X.ndim == 3:
             kind = ARRAY3D
+            _check_layout(X.shape[1:], channels, "X", X.shape)
             episodes = list(X)
         elif X.ndim == 2:
             raise ValueError(
@@ -372,7 +464,7 @@ n_samples, n_channels)
     if len(episodes) == 0:
         raise ValueError("X is empty: at least one episode is required")
 
-    values, times = [], []
+    values, times, origins = [], [], []
     names = None if channels is None else tuple(str(c) for c in channels)
     for i, ep in enumerate(episodes):
         if isinstance(ep, pd.Series):
@@ -381,6 +473,8 @@ n_samples, n_channels)
             ep_kind = FRAMES
             v, cols = _frame_values(ep, i)
             t = _time_seconds(ep.index, i)
+            origins.append(ep.index[0] if isinstance(ep.index, pd.DatetimeIndex)
+                           and len(ep.index) else None)
             if names is None:
                 names = cols
             if cols != names:
@@ -409,6 +503,8 @@ n_samples, n_channels)
                     + ("; use x.reshape(-1, 1) for one channel" if v.ndim == 1
                        else "")
                 )
+            if kind != ARRAY3D and v.ndim == 2:
+                _check_layout(v.shape, names, f"episode {i}", v.shape)
             if names is None:
                 names = default_channel_names(v.shape[1])
             if v.shape[1] != len(names):
@@ -417,6 +513,7 @@ n_samples, n_channels)
                     f" ({list(names)})"
                 )
             t = np.arange(v.shape[0], dtype=np.float64) / float(sampling_rate)
+            origins.append(None)
         if kind is None:
             kind = ep_kind
         elif kind != ep_kind and not (kind == ARRAY3D and ep_kind == ARRAYS):
@@ -435,7 +532,78 @@ n_samples, n_channels)
         values.append(np.ascontiguousarray(v))
         times.append(t)
     return Collection(tuple(values), tuple(times), tuple(names), kind,
-                      float(sampling_rate))
+                      float(sampling_rate),
+                      tuple(origins) if any(o is not None for o in origins)
+                      else None)
+
+
+def event_timestamps(events, X) -> list[list[tuple]]:
+    """Map predicted event times back onto the episodes' own time axes.
+
+    ``predict_events`` reports times in float seconds (SPEC §2): for an
+    episode with a ``DatetimeIndex`` they count from its first timestamp. This
+    function gives such events their absolute time again, as a
+    ``pandas.Timestamp`` (with the index's time zone); times of episodes with
+    a ``TimedeltaIndex`` become ``pandas.Timedelta``; times of episodes with a
+    numeric index or of numpy episodes are already on their own axis and are
+    kept as they are.
+
+    Parameters
+    ----------
+    events : sequence of lists of tuples
+        Per episode, events whose first two fields are ``(label, seconds)``,
+        e.g. the output of ``predict_events(X)``; further fields are kept.
+        For a stream, pass ``[events]`` of one stream.
+    X : list of DataFrame, list of ndarray or ndarray
+        The episodes the events were predicted on (for a stream, a list
+        holding its first chunk: the stream's times count from its first
+        timestamp).
+
+    Returns
+    -------
+    events : list of list of tuple
+        The same events, with the time replaced.
+
+    Raises
+    ------
+    ValueError
+        When ``events`` and ``X`` have different lengths.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pandas as pd
+    >>> index = pd.date_range("2026-01-01 12:00", periods=100, freq="40ms")
+    >>> episode = pd.DataFrame({"fz": np.zeros(100)}, index=index)
+    >>> event_timestamps([[("touch", 1.64, 0.05)]], [episode])
+    [[('touch', Timestamp('2026-01-01 12:00:01.640000'), 0.05)]]
+    """
+    collection = check_collection(X, allow_nan=True)
+    entries = list(events)
+    if len(entries) != len(collection):
+        raise ValueError(f"events hold {len(entries)} episode(s) but X has "
+                         f"{len(collection)}")
+    out = []
+    for i, ev in enumerate(entries):
+        ep = X[i] if not isinstance(X, np.ndarray) else None
+        if isinstance(ep, pd.Series):
+            ep = ep.to_frame()
+        origin = None if collection.origins is None else collection.origins[i]
+        timedelta = isinstance(ep, pd.DataFrame) and isinstance(
+            ep.index, pd.TimedeltaIndex)
+        mapped = []
+        for e in ev:
+            if not (isinstance(e, (tuple, list)) and len(e) >= 2):
+                raise TypeError(f"events[{i}] holds {e!r}; expected (label, time, "
+                                "...) tuples")
+            t = e[1]
+            if origin is not None:
+                t = origin + pd.to_timedelta(float(t), unit="s")
+            elif timedelta:
+                t = pd.to_timedelta(float(t), unit="s")
+            mapped.append((e[0], t, *e[2:]))
+        out.append(mapped)
+    return out
 
 
 # --------------------------------------------------------------------------- labels
@@ -500,6 +668,13 @@ def _parse_entry(entry, i: int, converted: list):
             f"{where} must be a set of labels or a list of (label, time) "
             f"events, got {entry!r}"
         )
+    if isinstance(entry, str) and "," in entry:
+        parts = {p.strip() for p in entry.split(",") if p.strip()}
+        raise TypeError(
+            f"{where} is the string {entry!r}, which looks like several labels "
+            f"joined by commas; split it into a set of labels: "
+            f"{{l.strip() for l in {entry!r}.split(',')}} gives {sorted(parts)!r}"
+        )
     if isinstance(entry, (str, bytes)):
         raise TypeError(
             f"{where} is a bare string {entry!r}; wrap it in a set: {{{entry!r}}}"
@@ -545,6 +720,29 @@ def _parse_entry(entry, i: int, converted: list):
             f"{where} mixes (label, time) events and bare labels; use one form"
         )
     return frozenset(_as_label(it, where, converted) for it in items), None
+
+
+def _check_label_text(sets) -> None:
+    """Refuse empty labels; warn about labels that look like a mistake."""
+    names = set().union(*sets) if sets else set()
+    empty = [lab for lab in names if not lab.strip()]
+    if empty:
+        i = next(i for i, s in enumerate(sets) if empty[0] in s)
+        raise ValueError(
+            f"y[{i}] (episode {i}) has the empty label {empty[0]!r}; labels must "
+            "be non-empty names (drop empty entries, e.g. from a trailing comma "
+            "or an empty CSV cell)")
+    odd = sorted(lab for lab in names if "," in lab or lab != lab.strip())
+    if odd:
+        i = next(i for i, s in enumerate(sets) if odd[0] in s)
+        why = ("contains a comma: if it holds several labels, split it, e.g. "
+               f"{{l.strip() for l in {odd[0]!r}.split(',')}}" if "," in odd[0]
+               else "has leading or trailing spaces, so it differs from "
+               f"{odd[0].strip()!r}; strip it")
+        warnings.warn(
+            f"label {odd[0]!r} of y[{i}] (episode {i}) {why}"
+            + (f" ({len(odd) - 1} more such label(s))" if len(odd) > 1 else ""),
+            UserWarning, stacklevel=4)
 
 
 def check_labels(
@@ -616,6 +814,7 @@ def check_labels(
             stacklevel=3,
         )
     sets = tuple(p[0] for p in parsed)
+    _check_label_text(sets)
     n_timed = sum(p[1] is not None for p in parsed)
     n_nonempty = sum(bool(p[0]) for p in parsed)
     if n_timed and n_timed < n_nonempty:
@@ -672,6 +871,9 @@ def check_label_names(labels, name: str = "labels") -> list[str]:
         )
     converted: list = []
     out = [_as_label(label, name, converted) for label in labels]
+    if any(not label.strip() for label in out):
+        raise ValueError(f"{name} holds an empty label ''; labels must be "
+                         "non-empty names")
     if converted:
         warnings.warn(
             f"labels must be strings; {len(converted)} non-string label(s) such as "
