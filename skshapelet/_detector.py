@@ -208,8 +208,10 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
     n_features_in_ : int
         Number of channels.
     feature_names_in_ : ndarray of str
-        Channel names; DataFrame columns are matched by name and kept in
-        sorted order.
+        Channel names in the order of the training data's columns; later
+        DataFrames are matched by name (any column order), numpy input must
+        have its columns in this order. The model itself is learned in
+        sorted-name order, so it does not depend on the column order.
 
     See Also
     --------
@@ -338,6 +340,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         """
         rng = check_random_state(self.random_state)
         collection = check_collection(X, sampling_rate=self.sampling_rate)
+        fit_order = collection.channels  # the user's order: feature_names_in_
         if collection.kind == "frames":
             # DataFrame channels are matched by name: learn in a canonical order
             # so that the model does not depend on the column order
@@ -430,7 +433,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                 label=lab,
                 values=np.array(group.values[k]),
                 channels=tuple(channels[c] for c in group.channels),
-                channel_indices=tuple(int(c) for c in group.channels),
+                channel_indices=tuple(fit_order.index(channels[c])
+                                      for c in group.channels),
                 delta=float(delta),
                 info_gain=float(ig),
                 quality=float(q),
@@ -448,7 +452,9 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                                or [np.array([1.0 / self.sampling_rate])])
         self.sampling_rate_ = float(1.0 / np.median(steps))
         self.n_features_in_ = len(channels)
-        self.feature_names_in_ = np.array(channels, dtype=object)
+        # learned in sorted order; attributes follow the user's order (sklearn)
+        self.sigma_min_ = self.sigma_min_[[channels.index(c) for c in fit_order]]
+        self.feature_names_in_ = np.array(fit_order, dtype=object)
         self._skshapelet_version = __version__
         return self
 

@@ -14,6 +14,7 @@ detection does at the end of an episode.
 
 from __future__ import annotations
 
+import datetime
 import numbers
 import reprlib
 import warnings
@@ -21,7 +22,7 @@ import warnings
 import numpy as np
 import pandas as pd
 
-from ._data import ARRAYS, Collection
+from ._data import ARRAYS, MAX_ABS_VALUE, Collection, integer_index_problem
 from ._detection import event_time
 from ._streaming import (
     confirmed_minima,
@@ -133,6 +134,36 @@ def _online_step(name, step):
         "provide stream_transform(values, times) returning the transformed "
         "chunk (and optionally reset_stream())"
     )
+
+
+_CLOCK_SCALARS = (datetime.datetime, datetime.timedelta, np.datetime64,
+                  np.timedelta64)
+
+
+def _as_clock(timestamps):
+    """A DatetimeIndex or TimedeltaIndex of datetime-like timestamps, else None."""
+    if isinstance(timestamps, (pd.DatetimeIndex, pd.TimedeltaIndex)):
+        return timestamps
+    if isinstance(timestamps, _CLOCK_SCALARS):
+        timestamps = [timestamps]
+    if isinstance(timestamps, (str, bytes)) or not hasattr(timestamps, "__len__"):
+        return None
+    kind = getattr(getattr(timestamps, "dtype", None), "kind", None)
+    if kind not in ("M", "m"):
+        if kind not in (None, "O") or not len(timestamps):
+            return None
+        items = list(timestamps)
+        if not all(isinstance(t, _CLOCK_SCALARS) for t in items):
+            return None
+        timestamps = items
+    try:
+        clock = pd.Index(timestamps)
+    except (TypeError, ValueError) as exc:
+        raise TypeError(f"timestamps cannot be read as datetimes: {exc}") from None
+    if not isinstance(clock, (pd.DatetimeIndex, pd.TimedeltaIndex)):
+        raise TypeError("timestamps mix datetimes and timedeltas (or time zones): "
+                        f"{reprlib.repr(list(timestamps))}")
+    return clock
 
 
 def _order_error(where, before, after):
@@ -393,19 +424,16 @@ class OnlineEventDetector:
             if timestamps is None:
                 times, explicit = self._implicit_times(1), False
             else:
-                times, explicit = self._explicit_times(timestamps, 1), True
+                times, origin = self._explicit_times(timestamps, 1, origin)
+                explicit = True
         elif isinstance(samples, pd.DataFrame):
             if timestamps is not None:
                 raise TypeError("a DataFrame chunk carries its times in its index; "
                                 "do not also pass timestamps")
             values = self._frame_values(samples)
             index = samples.index
-            if isinstance(index, pd.DatetimeIndex):
-                if origin is None and len(index):
-                    origin = index[0]
-                times = (index - origin).total_seconds().to_numpy(dtype=np.float64)
-            elif isinstance(index, pd.TimedeltaIndex):
-                times = index.total_seconds().to_numpy(dtype=np.float64)
+            if isinstance(index, (pd.DatetimeIndex, pd.TimedeltaIndex)):
+                times, origin = self._clock_seconds(index, origin)
             elif (isinstance(index, (pd.RangeIndex, pd.MultiIndex))
                   or not pd.api.types.is_numeric_dtype(index.dtype)):
                 raise TypeError(
@@ -413,8 +441,12 @@ class OnlineEventDetector:
                     "numbers, timedeltas or datetimes), got "
                     f"{type(index).__name__} of dtype {index.dtype}; use "
                     "df.set_index('time')")
+            elif pd.api.types.is_bool_dtype(index.dtype) or \
+                    pd.api.types.is_integer_dtype(index.dtype):
+                raise TypeError("a DataFrame chunk's index must be its time: "
+                                + integer_index_problem(index))
             else:
-                times = index.to_numpy(dtype=np.float64)
+                times = self._seconds(index.to_numpy(dtype=np.float64), origin)
             explicit = True
         else:
             if samples is None:
@@ -437,32 +469,105 @@ class OnlineEventDetector:
                     f"{list(channels)}; got "
                     + (f"{values.shape[1]} values" if single else
                        f"an array of shape {np.shape(samples)}, expected "
-                       f"(n_samples, {len(channels)})"))
+                       f"(n_samples, {len(channels)})")
+                    + ("; its rows look like channels: pass chunk.T"
+                       if values.ndim == 2 and values.shape[0] == len(channels)
+                       else ""))
             k = values.shape[0]
             if timestamps is None:
                 times, explicit = self._implicit_times(k), False
             else:
-                times, explicit = self._explicit_times(timestamps, k), True
+                times, origin = self._explicit_times(timestamps, k, origin)
+                explicit = True
         if explicit and not np.all(np.isfinite(times)):
             raise ValueError("timestamps must be finite, got "
                              f"{times[~np.isfinite(times)][:3]}")
+        self._check_magnitude(values)
         steps = self._check_order(times)
         return values, times, explicit, origin, steps
 
-    @staticmethod
-    def _explicit_times(timestamps, k):
-        try:
-            times = np.atleast_1d(np.asarray(timestamps, dtype=np.float64))
-        except (TypeError, ValueError):
-            raise TypeError("timestamps must be numbers (seconds), got "
-                            f"{reprlib.repr(timestamps)}") from None
+    def _check_magnitude(self, values):
+        """Refuse finite values that batch refuses too (their squares overflow)."""
+        with np.errstate(invalid="ignore"):
+            big = np.abs(values) > MAX_ABS_VALUE
+        big &= np.isfinite(values)
+        if big.any():
+            row, col = np.argwhere(big)[0]
+            channels = self.channels_
+            name = channels[col] if col < len(channels) else col
+            raise ValueError(
+                f"sample {row} of this update has a value of magnitude above "
+                f"{MAX_ABS_VALUE:g} in channel {name!r} ({values[row, col]:g}); "
+                "batch detection refuses it too (its square overflows), rescale "
+                "the channel; the stream state is unchanged")
+
+    def _explicit_times(self, timestamps, k, origin):
+        """Seconds of given timestamps (numbers, datetimes or timedeltas)."""
+        clock = _as_clock(timestamps)
+        if clock is not None:
+            times, origin = self._clock_seconds(clock, origin)
+        else:
+            try:
+                times = np.atleast_1d(np.asarray(timestamps, dtype=np.float64))
+            except (TypeError, ValueError):
+                raise TypeError(
+                    "timestamps must be numbers (seconds), datetimes or "
+                    f"timedeltas, got {reprlib.repr(timestamps)}") from None
+            times = self._seconds(times, origin)
         if times.shape != (k,):
             raise ValueError(f"{k} sample(s) need {k} timestamp(s), got shape "
                              f"{np.shape(timestamps)}")
+        return times, origin
+
+    @staticmethod
+    def _seconds(times, origin, what="numbers"):
+        """Numeric timestamps: refused once the stream's clock is datetimes."""
+        if origin is not None:
+            raise TypeError(
+                "this stream's timestamps are datetimes (counted from "
+                f"{origin}), these are {what}; use one kind of timestamps per "
+                "stream (flush() or reset() starts a new one)")
         return times
+
+    def _clock_seconds(self, clock, origin):
+        """Seconds of a DatetimeIndex (from the stream's origin) or TimedeltaIndex.
+
+        Returns ``(times, origin)``; the first datetime of a stream becomes its
+        origin, as the first sample of a DatetimeIndex episode is t=0 in batch.
+        """
+        if isinstance(clock, pd.TimedeltaIndex):
+            self._seconds(None, origin, "timedeltas")
+            return clock.total_seconds().to_numpy(dtype=np.float64), origin
+        if origin is None:
+            if self._last_time is not None:
+                raise TypeError(
+                    "these timestamps are datetimes but the stream's earlier "
+                    "samples had "
+                    + ("numeric timestamps" if self._explicit else
+                       "no timestamps (implicit times at sampling_rate_)")
+                    + "; use one kind of timestamps per stream (flush() or "
+                    "reset() starts a new one)")
+            if not len(clock):
+                return np.empty(0), origin
+            origin = clock[0]
+        if (origin.tz is None) != (clock.tz is None):
+            have, got = (("tz-naive", "tz-aware") if origin.tz is None
+                         else ("tz-aware", "tz-naive"))
+            raise ValueError(
+                f"the stream's timestamps are {have} (origin {origin}) but these "
+                f"are {got} ({clock[0] if len(clock) else clock.dtype}); use one "
+                "kind, e.g. index.tz_localize('UTC') or index.tz_convert(None); "
+                "the stream state is unchanged")
+        return (clock - origin).total_seconds().to_numpy(dtype=np.float64), origin
 
     def _frame_values(self, frame):
         cols = [str(c) for c in frame.columns]
+        if len(set(cols)) != len(cols):
+            dup = sorted({c for c in cols if cols.count(c) > 1})
+            raise ValueError(
+                f"the {'Series sample' if len(frame) == 1 else 'DataFrame chunk'}"
+                f" has duplicated channel names {dup}; batch detection refuses "
+                "them too")
         missing = [c for c in self.channels_ if c not in cols]
         if missing:
             raise ValueError(
@@ -574,6 +679,8 @@ DataFrame or Series
 
     def _update_one(self, sample, timestamp):
         """:meth:`update` with one numpy sample, with little Python overhead."""
+        if not np.abs(sample).max() <= MAX_ABS_VALUE:  # NaN/inf are dropped later
+            self._check_magnitude(sample[None])
         previous = self._last_time
         if timestamp is None:
             if self._explicit and previous is not None:
