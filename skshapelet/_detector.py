@@ -400,6 +400,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             warnings.warn(f"label {lab!r} cannot be learned: {why}; it is skipped",
                           UserWarning, stacklevel=3)
 
+        from ._budget import check_search_budget  # refuse an exploding search
+        check_search_budget(len(channels), self.max_dims, len(lengths))
         result = learn_shapelets(
             episodes, sets, learnable,
             lengths=lengths,

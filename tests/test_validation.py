@@ -1010,9 +1010,17 @@ def test_results_do_not_depend_on_the_column_order(ctx, kde_setup):
     shuffled = [x[order] for x in ctx.X]
     other = WeakShapeletEventDetector(**params).fit(shuffled, ctx.y)
     assert _model(other) == _model(det)
-    assert list(other.feature_names_in_) == sorted(order)
+    # the fit order is kept, as sklearn does; the model learns in sorted order
+    assert list(other.feature_names_in_) == order
     expected = _events(det.predict_events(ctx.X))
     assert _events(other.predict_events(shuffled)) == expected
+    # numpy columns follow the fitted column order (issue 20)
+    assert _events(other.predict_events([x.to_numpy() for x in shuffled])) == \
+        expected
+    assert other.stream().channels_ == tuple(order)
+    online = other.stream()
+    streamed = online.update(shuffled[1].to_numpy()) + online.flush()
+    assert sorted(e[:3] for e in streamed) == sorted(expected[1])
     # a model predicts by name, whatever order the columns come in
     assert _events(det.predict_events(shuffled)) == expected
     online = det.stream()
