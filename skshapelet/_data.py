@@ -19,6 +19,7 @@ from __future__ import annotations
 import math
 import numbers
 import operator
+import re
 import warnings
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -884,6 +885,9 @@ def check_label_names(labels, name: str = "labels") -> list[str]:
     return out
 
 
+_WORD_Y = re.compile(r"(?<![\w'])y(?=[ \[])")
+
+
 def check_events(y, name: str = "y") -> list[list[tuple[str, float]]]:
     """Validate timed events alone (no episodes), e.g. ``y_true`` of a metric.
 
@@ -911,9 +915,7 @@ def check_events(y, name: str = "y") -> list[list[tuple[str, float]]]:
     entries = list(y)
     try:
         labels = check_labels(entries, len(entries), require_times=True)
-    except ValueError as exc:
-        raise ValueError(str(exc).replace("y ", f"{name} ", 1).replace(
-            "y[", f"{name}[")) from None
-    except TypeError as exc:
-        raise TypeError(str(exc).replace("y[", f"{name}[")) from None
+    except (TypeError, ValueError) as exc:
+        # name the argument: "y" and "y[i]" become e.g. "y_true" and "y_true[i]"
+        raise type(exc)(_WORD_Y.sub(name, str(exc))) from None
     return [list(ev) for ev in labels.events]

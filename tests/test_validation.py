@@ -243,6 +243,27 @@ def frame(c, i=0):
     return c.X[i]
 
 
+def fit_wide(c, max_dims):
+    """Fit on 16 channels (the F/T channels repeated)."""
+    X = [np.hstack([x, x, x[:, :4]]) for x in c.Xn]
+    return tiny(max_dims=max_dims).fit(X, c.weak)
+
+
+def sample_numbers(x):
+    """The RangeIndex of ``x`` with row 100 dropped: an int64 index."""
+    d = x.reset_index(drop=True)
+    return d[d.index != 100]
+
+
+def clock(x, tz=None):
+    """``x`` with a DatetimeIndex (25 Hz) from 2026-01-01 12:00."""
+    return x.set_axis(pd.date_range("2026-01-01 12:00", periods=len(x),
+                                    freq="40ms", tz=tz))
+
+
+AEON_FIX = r"aeon/sktime layout.*skshapelet\.io\.from_aeon.*transpose\(0, 2, 1\)"
+
+
 BAD_INPUT = [
     # -------------------------------------------------- the collection X (fit)
     *cases(fit_X, [
@@ -317,6 +338,27 @@ BAD_INPUT = [
          ValueError, "episode 1 has 5 channels, expected 6"),
         ("mixed-kinds", lambda c: [c.X[0], c.Xn[1]], TypeError,
          "episode 1 is a array but earlier episodes are not"),
+        # issue 20: an int64 index of sample numbers was taken as seconds
+        ("integer-sample-number-index", lambda c: [c.X[0], sample_numbers(c.X[1])],
+         TypeError, r"episode 1: the index holds integers \(dtype int64\) that "
+         r"look like sample numbers.*df\.index / sampling_rate"),
+        ("integer-nanosecond-index", lambda c: [c.X[0].set_axis(
+            np.arange(150) * 40_000_000)], TypeError,
+         r"episode 0: the index holds integers .*pd\.to_datetime"),
+        ("boolean-index", lambda c: [c.X[0].iloc[:2].set_axis([False, True])],
+         TypeError, "episode 0: the index holds integers"),
+        # issue 19: aeon/sktime (n, channels, time) arrays and MultiIndex frames
+        ("aeon-3-D-array", lambda c: np.stack(c.Xn).transpose(0, 2, 1),
+         ValueError, r"X has shape \(12, 6, 150\).*" + AEON_FIX),
+        ("aeon-list-of-arrays", lambda c: [x.T for x in c.Xn], ValueError,
+         r"episode 0 has shape \(6, 150\): 6 samples of 150 channels.*"
+         + AEON_FIX),
+        ("aeon-later-episode", lambda c: [c.Xn[0], c.Xn[1].T], ValueError,
+         r"episode 1 has shape \(6, 150\).*where 6 are expected.*" + AEON_FIX),
+        ("sktime-multiindex-frame", lambda c: pd.concat(
+            c.X, keys=range(12), names=["instance", "time"]), TypeError,
+         r"MultiIndex \['instance', 'time'\].*sktime 'pd-multiindex'.*"
+         r"skshapelet\.io\.from_sktime\(X\)"),
     ]),
     # -------------------------------------------------------- the labels y
     *cases(fit_y, [
@@ -365,6 +407,18 @@ BAD_INPUT = [
          r"episode \(0 s to 5.96 s\)"),
         ("event-before-start", lambda c: c.y[:4] + [[("bump", -0.5)]] + c.y[5:],
          ValueError, "episode 4: event 'bump' at t=-0.5 s lies outside"),
+        # issue 20: the API accepted what the CLI rejects
+        ("empty-label", lambda c: c.weak[:2] + [{"", "bump"}] + c.weak[3:],
+         ValueError, r"y\[2\] \(episode 2\) has the empty label ''"),
+        ("blank-label", lambda c: c.weak[:2] + [{"  "}] + c.weak[3:],
+         ValueError, r"y\[2\] \(episode 2\) has the empty label '  '"),
+        ("empty-label-timed", lambda c: [[("", 1.0)]] + c.y[1:], ValueError,
+         r"y\[0\] \(episode 0\) has the empty label"),
+        # issue 19: a comma-joined string is several labels, not one
+        ("comma-joined-labels", lambda c: ["wipe_start,wipe_end"] * 12, TypeError,
+         r"y\[0\] \(episode 0\) is the string 'wipe_start,wipe_end', which looks "
+         r"like several labels joined by commas; split it.*"
+         r"\['wipe_end', 'wipe_start'\]"),
     ]),
     *cases(fit_y_frames, [
         ("event-outside-frame", lambda c: [[("bump", 6.0)]] + c.y[1:], ValueError,
@@ -411,6 +465,16 @@ BAD_INPUT = [
             **TINY, "normalizer": Downsampler()}, TypeError,
          "normalizer must be an NpNormalizer or None, got Downsampler"),
     ]),
+    # issue 20: max_dims equal to 16 channels hung the fit (65,535 subsets)
+    *cases(fit_wide, [
+        ("max_dims-16-of-16-channels", lambda c: 16, ValueError,
+         r"max_dims=16 with 16 channels means 65,535 channel subsets \(196,605|"
+         r"max_dims=16 with 16 channels means 65,535 channel subsets .* lower "
+         r"max_dims \(max_dims=3 gives 696 subsets here\) or give fewer channels"),
+        ("max_dims-9-of-16-channels", lambda c: 9, ValueError,
+         r"max_dims=9 with 16 channels means 50,642 channel subsets.*above the "
+         "limit of 1000x"),
+    ]),
     # ------------------------------------------------ predict and friends
     *[p for entry in (predict_events, predict, predict_labels, transform, score_X)
       for p in cases(entry, [
@@ -425,6 +489,12 @@ BAD_INPUT = [
            r"unexpected \['zz'\]"),
           ("NaN", lambda c: [np.full((50, 6), np.nan)], ValueError,
            "episode 0 has NaN"),
+          ("aeon-layout", lambda c: [c.Xn[0].T], ValueError,
+           r"episode 0 has shape \(6, 150\).*where 6 are expected.*" + AEON_FIX),
+          ("aeon-layout-3-D", lambda c: np.stack(c.Xn[:2]).transpose(0, 2, 1),
+           ValueError, r"X has shape \(2, 6, 150\).*" + AEON_FIX),
+          ("integer-index", lambda c: [sample_numbers(c.X[0])], TypeError,
+           "episode 0: the index holds integers .* sample numbers"),
       ])],
     *cases(score_y, [
         ("weak-labels", lambda c: c.weak[:2], ValueError, "needs the timed form"),
@@ -460,6 +530,30 @@ BAD_INPUT = [
          "complex channels"),
         ("frame-RangeIndex", lambda c: c.X[0].reset_index(drop=True), TypeError,
          "index must be its time"),
+        # issue 20: silently used the first of two columns of one name
+        ("frame-duplicated-column", lambda c: pd.concat([c.X[0], c.X[0][["fx"]]],
+                                                        axis=1), ValueError,
+         r"DataFrame chunk has duplicated channel names \['fx'\]"),
+        ("series-duplicated-name", lambda c: pd.Series(
+            np.zeros(7), index=["fx", "fx", "fy", "fz", "tx", "ty", "tz"]),
+         ValueError, r"Series sample has duplicated channel names \['fx'\]"),
+        # issue 20: sample numbers taken as seconds
+        ("frame-integer-index", lambda c: sample_numbers(c.X[0]), TypeError,
+         r"chunk's index must be its time: the index holds integers .*sample "
+         "numbers"),
+        # issue 20: batch refuses values above 1e150, the stream took them
+        ("huge-sample", lambda c: np.full(6, 1e300), ValueError,
+         r"sample 0 of this update has a value of magnitude above 1e\+150 in "
+         r"channel 'fx'.*batch detection refuses it too"),
+        ("huge-chunk", lambda c: np.r_[np.zeros((2, 6)), [[0, 0, -1e200, 0, 0, 0]]],
+         ValueError, r"sample 2 .* magnitude above 1e\+150 in channel 'fz'"),
+        ("huge-frame", lambda c: c.X[0].assign(ty=1e300), ValueError,
+         "magnitude above 1e\\+150 in channel 'ty'"),
+        ("huge-int-sample", lambda c: np.full(6, 1e160).astype(object), ValueError,
+         "magnitude above"),
+        ("transposed-chunk", lambda c: c.Xn[0].T, ValueError,
+         r"shape \(6, 150\), expected \(n_samples, 6\); its rows look like "
+         r"channels: pass chunk\.T"),
     ]),
     *cases(update_ts, [
         ("timestamp-NaN", lambda c: (np.zeros(6), float("nan")), ValueError,
@@ -472,6 +566,15 @@ BAD_INPUT = [
          ValueError, "strictly increasing.*out of order"),
         ("frame-with-timestamps", lambda c: (c.X[0], np.arange(150.0)),
          TypeError, "do not also pass timestamps"),
+        ("timestamps-datetimes-and-timedeltas", lambda c: (
+            np.zeros((2, 6)), [pd.Timestamp("2026-01-01"), pd.Timedelta(1, "s")]),
+         TypeError, "timestamps mix datetimes and timedeltas"),
+        ("timestamps-NaT", lambda c: (np.zeros((2, 6)), np.array(
+            ["2026-01-01", "NaT"], dtype="datetime64[ns]")), ValueError,
+         "timestamps must be finite"),
+        ("datetime-timestamps-count", lambda c: (np.zeros((3, 6)), np.array(
+            ["2026-01-01", "2026-01-02"], dtype="datetime64[ns]")), ValueError,
+         r"3 sample\(s\) need 3 timestamp\(s\)"),
     ]),
     *cases(update_after, [
         ("duplicated-across-updates", lambda c: ((np.zeros(6), 1.0),
@@ -480,6 +583,29 @@ BAD_INPUT = [
         ("backwards-across-updates", lambda c: ((np.zeros(6), 1.0),
                                                 (np.zeros(6), 0.5)),
          ValueError, "out of order"),
+        # issue 20: pandas' "Cannot subtract tz-naive and tz-aware" message
+        ("tz-aware-then-naive", lambda c: ((clock(c.X[0].iloc[:50], "UTC"),),
+                                           (clock(c.X[0]).iloc[50:],)),
+         ValueError, r"the stream's timestamps are tz-aware \(origin 2026-01-01 "
+         r"12:00:00\+00:00\) but these are tz-naive.*tz_localize"),
+        ("tz-naive-then-aware", lambda c: ((clock(c.X[0].iloc[:50]),),
+                                           (clock(c.X[0], "UTC").iloc[50:],)),
+         ValueError, "timestamps are tz-naive .* but these are tz-aware"),
+        ("datetimes-then-seconds", lambda c: ((clock(c.X[0].iloc[:50]),),
+                                              (c.X[0].iloc[50:],)),
+         TypeError, r"this stream's timestamps are datetimes \(counted from "
+         r"2026-01-01 12:00:00\), these are numbers; use one kind"),
+        ("datetimes-then-timedeltas", lambda c: (
+            (np.zeros(6), pd.Timestamp("2026-01-01")),
+            (np.zeros(6), pd.Timedelta(1, "s"))),
+         TypeError, "timestamps are datetimes .* these are timedeltas"),
+        ("seconds-then-datetimes", lambda c: ((np.zeros(6), 1.0), (
+            np.zeros(6), np.datetime64("2026-01-01T12:00"))),
+         TypeError, "these timestamps are datetimes but the stream's earlier "
+         "samples had numeric timestamps"),
+        ("implicit-then-datetimes", lambda c: ((np.zeros((3, 6)),),
+                                               (clock(c.X[0]),)),
+         TypeError, r"earlier samples had no timestamps \(implicit times"),
     ]),
     *cases(stream_kwargs, [
         ("gap_tolerance", lambda c: {"gap_tolerance": -1.0}, ValueError,
@@ -607,6 +733,10 @@ BAD_INPUT = [
              "labels must be strings, got 1.5"),
             ("labels-duplicated", ([[]], [[]], {"labels": ["a", "a"]}), ValueError,
              "duplicated"),
+            ("labels-empty", ([[]], [[]], {"labels": ["a", ""]}), ValueError,
+             "labels holds an empty label"),
+            ("empty-label", ([[("", 1.0)]], [[]], {}), ValueError,
+             r"y_true\[0\] \(episode 0\) has the empty label"),
         ]
     ]),
     *cases(metric, [
