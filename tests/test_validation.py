@@ -1164,3 +1164,181 @@ def test_numpy_and_dataframe_input_give_the_same_model(ctx, kde_setup):
     assert _model(numpy_det) == _model(det)
     assert _events(numpy_det.predict_events(ctx.Xn)) == \
         _events(det.predict_events(ctx.X))
+
+
+# ------------------------------------------------------ issue 19/20 fixes
+
+
+def _comma_label(c):
+    det = tiny().fit(c.Xn, [s | {"wipe_start,wipe_end"} if i % 2 else s
+                            for i, s in enumerate(c.weak)])
+    assert "wipe_start,wipe_end" in det.classes_  # kept, but the user is told
+
+
+def _spaced_label(c):
+    tiny().fit(c.Xn, [s | {" wipe"} if i % 2 else s for i, s in enumerate(c.weak)])
+
+
+EDGE_CASES_20 = [
+    ("label-with-a-comma", _comma_label,
+     r"label 'wipe_start,wipe_end' of y\[1\] \(episode 1\) contains a comma: if "
+     r"it holds several labels, split it"),
+    ("label-with-spaces", _spaced_label,
+     r"label ' wipe' of y\[1\] .* leading or trailing spaces, so it differs "
+     r"from 'wipe'"),
+]
+
+
+@pytest.mark.parametrize("run, warns", [pytest.param(*row[1:], id=row[0])
+                                        for row in EDGE_CASES_20])
+def test_suspicious_labels_warn(ctx, run, warns):
+    with pytest.warns(UserWarning, match=warns):
+        run(ctx)
+
+
+def test_numpy_columns_follow_the_fitted_column_order(ctx):
+    """Issue 20: fit on fz,fx,fy,tz,tx,ty frames, predict ``to_numpy()``."""
+    order = ["fz", "fx", "fy", "tz", "tx", "ty"]
+    frames = [x[order] for x in ctx.X]
+    det = tiny().fit(frames, ctx.y)
+    assert list(det.feature_names_in_) == order
+    by_name = _events(det.predict_events(frames))
+    assert sum(map(len, by_name)) > 10
+    assert _events(det.predict_events([x.to_numpy() for x in frames])) == by_name
+    assert _events(det.predict_events(np.stack([x.to_numpy() for x in frames]))) \
+        == by_name
+    np.testing.assert_array_equal(det.transform([x.to_numpy() for x in frames]),
+                                  det.transform(frames))
+    assert det.stream().channels_ == tuple(order)
+    for i in (1, 4):
+        online = det.stream()
+        got = [e for row in frames[i].to_numpy() for e in online.update(row)]
+        assert sorted(e[:3] for e in got + online.flush()) == sorted(by_name[i])
+
+
+@pytest.mark.parametrize("metric", ["euclidean", "manhattan", "angular"])
+def test_multichannel_shapelets_in_fit_order_stream_like_batch(metric):
+    """Channel indices in the user's order need not increase (here (3, 0))."""
+    rng = np.random.default_rng(0)
+    bump = np.sin(np.linspace(0, np.pi, 10)) * 3
+    names = ["fx", "fy", "fz", "tx", "ty", "tz"]
+    order = ["fz", "tz", "fx", "fy", "ty", "tx"]
+    X, y = [], []
+    for i in range(16):
+        x = rng.normal(0, 0.3, (120, 6))
+        if i % 2:   # fy up and fz down together: only the pair separates
+            at = rng.integers(10, 90)
+            x[at:at + 10, 1] += bump
+            x[at:at + 10, 2] -= bump
+        else:       # the same two moves, apart
+            x[rng.integers(10, 40):][:10, 1] += bump
+            x[rng.integers(60, 100):][:10, 2] -= bump
+        X.append(pd.DataFrame(x, columns=names, index=np.arange(120) / 25.0)[order])
+        y.append({"a"} if i % 2 else set())
+    det = WeakShapeletEventDetector(metric, max_length=10, n_lengths=1, max_dims=2,
+                                    sigma_min=0.2, random_state=0).fit(X, y)
+    shapelet = det.shapelets_["a"]
+    assert shapelet.channels == ("fy", "fz") and shapelet.channel_indices == (3, 0)
+    for x in X[:6]:
+        batch = det.predict_events([x])[0]
+        assert det.predict_events([x.to_numpy()])[0] == batch
+        for chunk in (1, 7, 200):
+            online, got = det.stream(), []
+            values = x.to_numpy()
+            for start in range(0, len(values), chunk):
+                got += online.update(values[start] if chunk == 1
+                                     else values[start:start + chunk])
+            assert sorted(e[:3] for e in got + online.flush()) == sorted(batch)
+
+
+STAMP0 = np.datetime64("2026-01-01T12:00:00", "ns")
+
+
+@pytest.mark.parametrize("form", [
+    "datetime64-array", "DatetimeIndex", "Timestamp-per-sample",
+    "datetime64-per-sample", "datetime-per-sample", "list-of-Timestamps",
+    "tz-aware-Timestamps", "timedelta64-array", "Timedelta-per-sample"])
+def test_stream_datetime_timestamps_count_from_the_stream_origin(ctx, form):
+    """Issue 20: datetime64 timestamps were read as seconds since 1970."""
+    x = ctx.Xn[1]
+    offsets = (np.arange(len(x)) * 40).astype("timedelta64[ms]")
+    stamps = STAMP0 + offsets
+    tz = "Europe/Berlin" if form.startswith("tz") else None
+    index = (pd.TimedeltaIndex(offsets) if "elta" in form
+             else pd.DatetimeIndex(stamps).tz_localize(tz))
+    names = list(ctx.det.feature_names_in_)
+    batch = ctx.det.predict_events([pd.DataFrame(x, index=index, columns=names)])[0]
+    assert batch  # a stream read in seconds since 1970 finds none of these
+    online = ctx.det.stream()
+    if form.endswith("per-sample"):
+        one = {"Timestamp-per-sample": lambda k: pd.Timestamp(stamps[k]),
+               "datetime64-per-sample": lambda k: stamps[k],
+               "datetime-per-sample": lambda k: pd.Timestamp(stamps[k])
+               .to_pydatetime(),
+               "Timedelta-per-sample": lambda k: pd.Timedelta(offsets[k])}[form]
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # no gap warnings
+            got = [e for k in range(len(x)) for e in online.update(x[k], one(k))]
+    else:
+        timestamps = {"datetime64-array": stamps, "DatetimeIndex": index,
+                      "list-of-Timestamps": list(index),
+                      "tz-aware-Timestamps": list(index),
+                      "timedelta64-array": offsets}[form]
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            got = online.update(x[:70], timestamps[:70])
+            got += online.update(x[70:], timestamps[70:])
+    got += online.flush()
+    assert sorted((e[:3] for e in got), key=lambda e: (e[1], e[0])) == batch
+
+
+def test_search_budget_warns_before_it_refuses():
+    from skshapelet._budget import check_search_budget, search_work
+
+    assert search_work(6, 3, 3) == (41, 123, 288)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_search_budget(6, 3, 3)         # the thesis set-up
+        check_search_budget(13, 3, 3)        # raw channels with pose columns
+        check_search_budget(8, 8, 3)         # 255 subsets
+    with pytest.warns(UserWarning, match=r"max_dims=12 with 12 channels means "
+                      r"4,095 channel subsets \(12,285 .* about 256x .* may take "
+                      r"long; to speed it up, lower max_dims \(max_dims=3 gives "
+                      r"298 subsets here\)"):
+        check_search_budget(12, 12, 3)
+    with pytest.raises(ValueError, match="65,535 channel subsets"):
+        check_search_budget(16, 16, 3)
+    with pytest.raises(ValueError, match="max_dims=20 with 20 channels"):
+        check_search_budget(20, 20, 1)
+
+
+def test_event_timestamps_restore_absolute_times(ctx):
+    from skshapelet._data import check_collection, event_timestamps
+
+    names = list(ctx.det.feature_names_in_)
+    start = pd.Timestamp("2026-03-01 08:30", tz="UTC")
+    dated = [pd.DataFrame(x, columns=names, index=start + pd.to_timedelta(
+        np.arange(len(x)) / 25.0, unit="s")) for x in ctx.Xn[:2]]
+    assert check_collection(dated).origins == (start, start)
+    assert check_collection(ctx.Xn[:2]).origins is None
+    y_pred = ctx.det.predict_events(dated)
+    stamped = event_timestamps(y_pred, dated)
+    assert [len(e) for e in stamped] == [len(e) for e in y_pred]
+    for ev, mapped in zip(y_pred, stamped):
+        for (label, t, d), (label2, when, d2) in zip(ev, mapped):
+            assert (label2, d2) == (label, d) and when.tz is not None
+            assert abs((when - start).total_seconds() - t) < 1e-6
+    # other time axes stay as they are; timedeltas become Timedeltas
+    offset = [x.set_axis(x.index + 1000.0) for x in ctx.X[:2]]
+    events = ctx.det.predict_events(offset)
+    assert event_timestamps(events, offset) == [list(e) for e in events]
+    spans = [x.set_axis(pd.to_timedelta(x.index, unit="s")) for x in ctx.X[:2]]
+    assert all(isinstance(e[1], pd.Timedelta) for ev in
+               event_timestamps(ctx.det.predict_events(spans), spans) for e in ev)
+    events = ctx.det.predict_events(np.stack(ctx.Xn[:2]))
+    assert event_timestamps(events, np.stack(ctx.Xn[:2])) == [list(e)
+                                                              for e in events]
+    with pytest.raises(ValueError, match="events hold 1 episode"):
+        event_timestamps(events[:1], ctx.Xn[:2])
+    with pytest.raises(TypeError, match=r"events\[0\] holds 'bump'"):
+        event_timestamps([["bump"]], ctx.Xn[:1])
