@@ -38,6 +38,7 @@ __all__ = [
     "check_label_names",
     "default_channel_names",
     "event_timestamps",
+    "timedelta_seconds",
 ]
 
 #: Largest accepted sample magnitude: sums of squares of windows stay finite.
@@ -171,12 +172,41 @@ class Collection:
         return [np.asarray(v) for v in values]
 
 
+def timedelta_seconds(delta) -> np.ndarray:
+    """Float seconds of timedeltas, correctly rounded from whole nanoseconds.
+
+    ``TimedeltaIndex.total_seconds`` adds seconds and fractions separately
+    (``2 + 0.28`` gives ``2.2800000000000002``); dividing the nanosecond count
+    once gives the float nearest to the exact time, so a 25 Hz
+    ``DatetimeIndex`` has the same times as ``np.arange(n) / 25``. NaT becomes
+    NaN.
+
+    Parameters
+    ----------
+    delta : TimedeltaIndex or array-like of timedelta64
+
+    Returns
+    -------
+    seconds : ndarray of float64
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> timedelta_seconds(pd.to_timedelta([0, 2280], unit="ms"))
+    array([0.  , 2.28])
+    """
+    ns = np.asarray(delta, dtype="timedelta64[ns]")
+    out = ns.view(np.int64) / 1e9
+    out[np.isnat(ns)] = np.nan
+    return out
+
+
 def _time_seconds(index: pd.Index, i: int) -> np.ndarray:
     """Convert a DataFrame index to float seconds."""
     if isinstance(index, pd.DatetimeIndex):
-        return (index - index[0]).total_seconds().to_numpy(dtype=np.float64)
+        return timedelta_seconds(index - index[0])
     if isinstance(index, pd.TimedeltaIndex):
-        return index.total_seconds().to_numpy(dtype=np.float64)
+        return timedelta_seconds(index)
     if isinstance(index, pd.MultiIndex) or not pd.api.types.is_numeric_dtype(
         index.dtype
     ):
@@ -287,6 +317,16 @@ def _frame_values(df: pd.DataFrame, i: int) -> tuple[np.ndarray, tuple[str, ...]
                 f"episode {i}: channel {c!r} is complex (dtype {dtype}); Complex "
                 "data not supported, channels must be real numbers"
             )
+        if dtype == object:
+            bad = next((x for x in df[c] if not (
+                x is None or x is pd.NA or isinstance(x, (numbers.Real, np.bool_)))),
+                None) if df.columns.is_unique else None
+            if bad is None:
+                continue  # Python numbers (e.g. after a concat): read as floats
+            raise TypeError(
+                f"episode {i}: channel {c!r} is not numeric: it holds {bad!r} "
+                f"({type(bad).__name__})"
+            )
         if not (pd.api.types.is_numeric_dtype(dtype) or pd.api.types.is_bool_dtype(
             dtype
         )):
@@ -301,6 +341,9 @@ def _frame_values(df: pd.DataFrame, i: int) -> tuple[np.ndarray, tuple[str, ...]
 
 def _array_values(ep, i: int) -> np.ndarray:
     """Read one numpy-like episode as a float64 array, refusing non-numbers."""
+    if isinstance(ep, np.ma.MaskedArray) and ep.dtype.kind in "fiub":
+        # masked entries were not measured: NaN, refused (or dropped) like NaN
+        return np.ma.filled(ep.astype(np.float64), np.nan)
     try:
         raw = np.asarray(ep)
     except ValueError:  # nested lists of unequal lengths

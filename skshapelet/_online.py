@@ -22,7 +22,13 @@ import warnings
 import numpy as np
 import pandas as pd
 
-from ._data import ARRAYS, MAX_ABS_VALUE, Collection, integer_index_problem
+from ._data import (
+    ARRAYS,
+    MAX_ABS_VALUE,
+    Collection,
+    integer_index_problem,
+    timedelta_seconds,
+)
 from ._detection import event_time
 from ._streaming import (
     confirmed_minima,
@@ -134,6 +140,11 @@ def _online_step(name, step):
         "provide stream_transform(values, times) returning the transformed "
         "chunk (and optionally reset_stream())"
     )
+
+
+def _is_number(value) -> bool:
+    return value is None or isinstance(value, (numbers.Real, np.bool_)) or \
+        value is pd.NA
 
 
 _CLOCK_SCALARS = (datetime.datetime, datetime.timedelta, np.datetime64,
@@ -452,7 +463,15 @@ class OnlineEventDetector:
             if samples is None:
                 raise TypeError("samples is None: pass one sample (n_channels,), a "
                                 "chunk (k, n_channels) or a DataFrame chunk")
-            if np.iscomplexobj(samples):
+            if isinstance(samples, np.ma.MaskedArray):  # masked: not measured
+                samples = np.ma.filled(samples.astype(np.float64), np.nan)
+            try:
+                complex_input = np.iscomplexobj(samples)
+            except ValueError:   # nested lists of unequal lengths
+                raise ValueError("samples are ragged: rows of different lengths; "
+                                 "pass one sample (n_channels,) or a chunk "
+                                 "(k, n_channels)") from None
+            if complex_input:
                 raise ValueError("samples are complex; Complex data not supported, "
                                  "samples must be real numbers")
             try:
@@ -537,7 +556,7 @@ class OnlineEventDetector:
         """
         if isinstance(clock, pd.TimedeltaIndex):
             self._seconds(None, origin, "timedeltas")
-            return clock.total_seconds().to_numpy(dtype=np.float64), origin
+            return timedelta_seconds(clock), origin
         if origin is None:
             if self._last_time is not None:
                 raise TypeError(
@@ -558,7 +577,7 @@ class OnlineEventDetector:
                 f"are {got} ({clock[0] if len(clock) else clock.dtype}); use one "
                 "kind, e.g. index.tz_localize('UTC') or index.tz_convert(None); "
                 "the stream state is unchanged")
-        return (clock - origin).total_seconds().to_numpy(dtype=np.float64), origin
+        return timedelta_seconds(clock - origin), origin
 
     def _frame_values(self, frame):
         cols = [str(c) for c in frame.columns]
@@ -581,8 +600,18 @@ class OnlineEventDetector:
                              f"{complex_cols}; Complex data not supported")
         try:
             return frame.iloc[:, idx].to_numpy(dtype=np.float64, na_value=np.nan)
-        except (TypeError, ValueError) as exc:
-            raise TypeError(f"the DataFrame chunk is not numeric: {exc}") from None
+        except (TypeError, ValueError):
+            for i in idx:
+                column = frame.iloc[:, i]
+                try:
+                    column.to_numpy(dtype=np.float64, na_value=np.nan)
+                except (TypeError, ValueError):
+                    bad = next((v for v in column if not _is_number(v)), None)
+                    what = "Series sample" if len(frame) == 1 else "DataFrame chunk"
+                    raise TypeError(
+                        f"the {what}'s channel {cols[i]!r} is not numeric: it "
+                        f"holds {bad!r} ({type(bad).__name__})") from None
+            raise
 
     def _implicit_times(self, k):
         if self._explicit and self._last_time is not None:

@@ -355,6 +355,12 @@ BAD_INPUT = [
          + AEON_FIX),
         ("aeon-later-episode", lambda c: [c.Xn[0], c.Xn[1].T], ValueError,
          r"episode 1 has shape \(6, 150\).*where 6 are expected.*" + AEON_FIX),
+        ("masked-values", lambda c: [c.Xn[0], np.ma.masked_greater(c.Xn[1], 0.5)],
+         ValueError, "episode 1 has NaN or infinite values"),
+        ("object-column-with-a-string", lambda c: [c.X[0].astype(object).assign(
+            fy=pd.Series([1.0] * 149 + ["1.0"], index=c.X[0].index, dtype=object))],
+         TypeError,
+         r"episode 0: channel 'fy' is not numeric: it holds '1.0' \(str\)"),
         ("sktime-multiindex-frame", lambda c: pd.concat(
             c.X, keys=range(12), names=["instance", "time"]), TypeError,
          r"MultiIndex \['instance', 'time'\].*sktime 'pd-multiindex'.*"
@@ -551,6 +557,13 @@ BAD_INPUT = [
          "magnitude above 1e\\+150 in channel 'ty'"),
         ("huge-int-sample", lambda c: np.full(6, 1e160).astype(object), ValueError,
          "magnitude above"),
+        ("ragged-chunk", lambda c: [[0.0] * 6, [0.0] * 5], ValueError,
+         "samples are ragged"),
+        ("frame-string-value", lambda c: c.X[0].assign(fx="a"), TypeError,
+         r"DataFrame chunk's channel 'fx' is not numeric: it holds 'a' \(str\)"),
+        ("series-string-value", lambda c: c.X[0].iloc[0].astype(object).where(
+            lambda r: r.index != "tz", "x"), TypeError,
+         r"Series sample's channel 'tz' is not numeric: it holds 'x'"),
         ("transposed-chunk", lambda c: c.Xn[0].T, ValueError,
          r"shape \(6, 150\), expected \(n_samples, 6\); its rows look like "
          r"channels: pass chunk\.T"),
@@ -1342,3 +1355,31 @@ def test_event_timestamps_restore_absolute_times(ctx):
         event_timestamps(events[:1], ctx.Xn[:2])
     with pytest.raises(TypeError, match=r"events\[0\] holds 'bump'"):
         event_timestamps([["bump"]], ctx.Xn[:1])
+
+
+def test_datetime_index_times_equal_numpy_times_exactly(ctx):
+    """Nanoseconds / 1e9 once: a 25 Hz DatetimeIndex gives np.arange(n) / 25."""
+    numpy_events = _events(ctx.det.predict_events(ctx.Xn[:4]))
+    for tz in (None, "UTC", "Europe/Berlin"):
+        dated = [clock(x, tz) for x in ctx.X[:4]]
+        assert _events(ctx.det.predict_events(dated)) == numpy_events
+        spans = [x.set_axis(pd.to_timedelta(np.arange(len(x)) * 40, unit="ms"))
+                 for x in ctx.X[:4]]
+        assert _events(ctx.det.predict_events(spans)) == numpy_events
+
+
+def test_masked_and_object_input(ctx):
+    """Masked samples are missing samples; object columns of numbers are numbers."""
+    as_object = [x.astype(object) for x in ctx.X[:3]]
+    assert _events(ctx.det.predict_events(as_object)) == \
+        _events(ctx.det.predict_events(ctx.X[:3]))
+    x = ctx.Xn[1]
+    masked = np.ma.array(x, mask=np.zeros_like(x, dtype=bool))
+    masked.mask[60, 2] = True
+    online = ctx.det.stream()
+    with pytest.warns(UserWarning, match="1 sample"):
+        got = online.update(masked) + online.flush()
+    online = ctx.det.stream()
+    with pytest.warns(UserWarning, match="1 sample"):
+        expected = online.update(np.where(masked.mask, np.nan, x)) + online.flush()
+    assert got == expected
