@@ -693,6 +693,9 @@ def _as_label(item, where: str, converted: list) -> str:
 
 
 def _is_event(item) -> bool:
+    if isinstance(item, np.ndarray):  # a row of np.array(events, dtype=object)
+        return item.ndim == 1 and len(item) >= 2 and isinstance(
+            item[0], (str, np.str_, numbers.Integral))
     return (
         isinstance(item, (tuple, list))
         and len(item) >= 2
@@ -955,6 +958,12 @@ def check_events(y, name: str = "y") -> list[list[tuple[str, float]]]:
     if y is None or isinstance(y, (str, bytes, numbers.Number)):
         raise TypeError(f"{name} must be a sequence of per-episode event lists, got "
                         f"{y!r}")
+    if isinstance(y, (Mapping, pd.DataFrame)) or (
+            isinstance(y, np.ndarray) and y.dtype != object):
+        what = (f"an array of dtype {y.dtype}" if isinstance(y, np.ndarray)
+                else f"a {type(y).__name__}")
+        raise TypeError(f"{name} is {what}; pass a sequence with one list of "
+                        "(label, time) events per episode")
     entries = list(y)
     try:
         labels = check_labels(entries, len(entries), require_times=True)

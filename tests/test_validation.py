@@ -746,6 +746,10 @@ BAD_INPUT = [
              "labels must be strings, got 1.5"),
             ("labels-duplicated", ([[]], [[]], {"labels": ["a", "a"]}), ValueError,
              "duplicated"),
+            ("y_true-DataFrame", (pd.DataFrame({"a": [1]}), [[]], {}), TypeError,
+             "y_true is a DataFrame; pass a sequence"),
+            ("y_true-float-array", (np.zeros(1), [[]], {}), TypeError,
+             "y_true is an array of dtype float64"),
             ("labels-empty", ([[]], [[]], {"labels": ["a", ""]}), ValueError,
              "labels holds an empty label"),
             ("empty-label", ([[("", 1.0)]], [[]], {}), ValueError,
@@ -1383,3 +1387,13 @@ def test_masked_and_object_input(ctx):
     with pytest.warns(UserWarning, match="1 sample"):
         expected = online.update(np.where(masked.mask, np.nan, x)) + online.flush()
     assert got == expected
+
+
+def test_event_rows_of_object_arrays_are_events(ctx):
+    """``np.array(events, dtype=object)`` per episode is the timed form too."""
+    y_pred = ctx.det.predict_events(ctx.Xn)
+    as_arrays = [np.array(ev, dtype=object) for ev in y_pred]
+    assert event_precision_recall_fscore(ctx.y, as_arrays, average="macro") == \
+        event_precision_recall_fscore(ctx.y, y_pred, average="macro")
+    det = tiny().fit(ctx.Xn, [np.array(ev, dtype=object) for ev in ctx.y])
+    assert _model(det) == _model(ctx.det)
