@@ -30,7 +30,7 @@ from skshapelet import WeakShapeletEventDetector
 from skshapelet._budget import DEFAULT_WORK, MAX_WORK, WARN_WORK, search_work
 from skshapelet.datasets import make_wiping_episodes
 
-CONFIGS = [(6, 1), (6, 3), (6, 6), (8, 4), (8, 8), (10, 4), (10, 10)]
+CONFIGS = [(6, 1), (6, 3), (6, 6), (8, 4), (8, 8), (10, 3), (12, 3), (10, 5)]
 
 
 def widen(X, n_channels, seed=0):

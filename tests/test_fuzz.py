@@ -15,7 +15,10 @@ When fitting works, the results must be well formed (events of learned labels
 inside their episode, in time order, below the shapelet's threshold; finite
 transform features; bag labels equal to the event labels), must not depend
 on the DataFrame column order, and the online detector fed the episode in
-random chunks must return exactly the batch events.
+random chunks (DataFrame chunks, or numpy chunks with the index values as
+timestamps, float seconds or datetimes) must return exactly the batch events.
+A quarter of the DataFrame collections have a tz-naive or tz-aware
+DatetimeIndex.
 
 The seed is fixed (``derandomize=True``) so CI runs the same examples.
 """
@@ -30,6 +33,7 @@ from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 from skshapelet import WeakShapeletEventDetector
+from skshapelet._data import timedelta_seconds
 
 LABELS = ("a", "b", "c")
 NAMES = ("fx", "fy", "fz", "tx", "ty", "tz", "qx", "px", "force", "ch1")
@@ -84,10 +88,16 @@ def collections(draw):
         names = list(draw(st.permutations(NAMES)))[:n_channels]
         rate = draw(st.sampled_from([25.0, 100.0, 500.0]))
         t0 = draw(st.sampled_from([0.0, -3.5, 1000.0]))
-        X = [pd.DataFrame(x, columns=names,
-                          index=pd.Index(t0 + np.arange(len(x)) / rate, name="time"))
-             for x in X]
-        times = [x.index.to_numpy() for x in X]
+        clock = draw(st.sampled_from([None, None, "naive", "UTC"]))
+        if clock is None:
+            X = [pd.DataFrame(x, columns=names, index=pd.Index(
+                t0 + np.arange(len(x)) / rate, name="time")) for x in X]
+        else:  # a DatetimeIndex: times count from each episode's first stamp
+            start = pd.Timestamp("2026-01-01 12:00", tz=None if clock == "naive"
+                                 else clock) + pd.to_timedelta(t0, unit="s")
+            X = [pd.DataFrame(x, columns=names, index=start + pd.to_timedelta(
+                np.arange(len(x)) * int(1e9 / rate), unit="ns")) for x in X]
+        times = [episode_times(X, i, rate) for i in range(len(X))]
     else:
         times = [np.arange(n) / 25.0 for n in lengths]
         if kind == "array3d" and n_episodes:
@@ -122,7 +132,11 @@ def check_warnings(caught):
 
 def episode_times(X, i, sampling_rate):
     if isinstance(X, list) and isinstance(X[i], pd.DataFrame):
-        return X[i].index.to_numpy()
+        index = X[i].index
+        if isinstance(index, pd.DatetimeIndex):
+            return timedelta_seconds(index - index[0]) if len(index) else \
+                np.empty(0)
+        return index.to_numpy()
     return np.arange(len(X[i])) / sampling_rate
 
 
@@ -193,8 +207,13 @@ def test_random_collections_fit_predict_stream(data, det, stream_seed):
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         start = 0
+        as_numpy = bool(rng.integers(2))  # frames: numpy chunks with timestamps
         for size in chunks(lengths[i], rng):
-            if isinstance(episode, pd.DataFrame):
+            if isinstance(episode, pd.DataFrame) and as_numpy:
+                names = list(det.feature_names_in_)
+                got += online.update(episode[names].iloc[start:start + size]
+                                     .to_numpy(), episode.index[start:start + size])
+            elif isinstance(episode, pd.DataFrame):
                 got += online.update(episode.iloc[start:start + size])
             else:
                 got += online.update(np.asarray(episode)[start:start + size])

@@ -1397,3 +1397,64 @@ def test_event_rows_of_object_arrays_are_events(ctx):
         event_precision_recall_fscore(ctx.y, y_pred, average="macro")
     det = tiny().fit(ctx.Xn, [np.array(ev, dtype=object) for ev in ctx.y])
     assert _model(det) == _model(ctx.det)
+
+
+# ------------------------------------------------- the reliability page
+# docs/reliability.md states how many bad-input cases these tables hold; the
+# test below recounts them, and ``python -m tests.test_validation`` prints the
+# table to paste when rows are added.
+
+AREAS = {
+    "the collection X (fit)": ["fit_X"],
+    "the labels y": ["fit_y", "fit_y_frames"],
+    "detector parameters": ["fit_params", "fit_wide"],
+    "predict, transform, score, unfitted models": [
+        "predict_events", "predict", "predict_labels", "transform", "score_X",
+        "score_y", "unfitted"],
+    "streaming (update, timestamps, stream options)": [
+        "update", "update_ts", "update_after", "stream_kwargs"],
+    "transformers (NpNormalizer, GravityCompensator, TaskFrameTransformer, "
+    "Downsampler)": ["normalizer", "compensator_fit", "compensator_transform",
+                     "task_frame", "downsampler"],
+    "metrics and scorers": ["metric", "scorer"],
+    "file readers and data loaders": ["reader", "loader"],
+}
+
+
+def case_counts():
+    """``{area: count}`` of BAD_INPUT rows, plus the CLI rows, and the total."""
+    by_entry = {}
+    for row in BAD_INPUT:
+        name = row.values[0].__name__
+        by_entry[name] = by_entry.get(name, 0) + 1
+    known = {e for entries in AREAS.values() for e in entries}
+    assert set(by_entry) <= known, set(by_entry) - known  # new entry: map it
+    counts = {area: sum(by_entry.get(e, 0) for e in entries)
+              for area, entries in AREAS.items()}
+    counts["command line (exit code and message)"] = len(CLI_CASES)
+    return counts, sum(counts.values())
+
+
+def case_table():
+    counts, total = case_counts()
+    lines = ["| input area | bad-input cases |", "|---|---|"]
+    lines += [f"| {area} | {n} |" for area, n in counts.items()]
+    lines.append(f"| **total** | **{total}** |")
+    return "\n".join(lines)
+
+
+def test_reliability_page_states_the_case_counts():
+    from pathlib import Path
+
+    page = (Path(__file__).resolve().parent.parent / "docs" / "reliability.md"
+            ).read_text()
+    _, total = case_counts()
+    assert case_table() in page, "update the table of docs/reliability.md:\n" + \
+        case_table()
+    assert f"**{total} bad-input cases**" in page
+    assert f"{len(EDGE_CASES) + len(EDGE_CASES_20)} edge cases" in page
+
+
+if __name__ == "__main__":
+    print(case_table())
+    print(f"edge cases: {len(EDGE_CASES) + len(EDGE_CASES_20)}")
