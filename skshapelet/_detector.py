@@ -115,8 +115,12 @@ def _resolve_sigma_min(spec, channels, episodes, min_length):
     return out
 
 
-def _shapelet(label, chosen, groups, keep, channels, times):
-    """The :class:`Shapelet` of a candidate ``(group, index, delta, ig, q)``."""
+def _shapelet(label, chosen, groups, keep, channels, times, fit_order):
+    """The :class:`Shapelet` of a candidate ``(group, index, delta, ig, q)``.
+
+    ``channels`` is the (sorted) order the model learns in, ``fit_order`` the
+    user's column order, which ``channel_indices`` refer to.
+    """
     g, k, delta, ig, q = chosen
     group = groups[g]
     ep = int(keep[group.episodes[k]])
@@ -125,7 +129,7 @@ def _shapelet(label, chosen, groups, keep, channels, times):
         label=label,
         values=np.array(group.values[k]),
         channels=tuple(channels[c] for c in group.channels),
-        channel_indices=tuple(int(c) for c in group.channels),
+        channel_indices=tuple(fit_order.index(channels[c]) for c in group.channels),
         delta=float(delta),
         info_gain=float(ig),
         quality=float(q),
@@ -326,8 +330,10 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
     n_features_in_ : int
         Number of channels.
     feature_names_in_ : ndarray of str
-        Channel names; DataFrame columns are matched by name and kept in
-        sorted order.
+        Channel names in the order of the training data's columns; later
+        DataFrames are matched by name (any column order), numpy input must
+        have its columns in this order. The model itself is learned in
+        sorted-name order, so it does not depend on the column order.
 
     See Also
     --------
@@ -491,6 +497,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         """
         rng = check_random_state(self.random_state)
         collection = check_collection(X, sampling_rate=self.sampling_rate)
+        fit_order = collection.channels  # the user's order: feature_names_in_
         if collection.kind == "frames":
             # DataFrame channels are matched by name: learn in a canonical order
             # so that the model does not depend on the column order
@@ -564,6 +571,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             warnings.warn(f"label {lab!r} cannot be learned: {why}; it is skipped",
                           UserWarning, stacklevel=3)
 
+        from ._budget import check_search_budget  # refuse an exploding search
+        check_search_budget(len(channels), self.max_dims, len(lengths))
         result = learn_shapelets(
             episodes, sets, learnable,
             lengths=lengths,
@@ -600,10 +609,10 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                               UserWarning, stacklevel=3)
                 continue
             shapelets[lab] = _shapelet(lab, result["best"][lab], result["groups"],
-                                       keep, channels, collection.times)
+                                       keep, channels, collection.times, fit_order)
         self.alternatives_ = self._find_alternatives(
             result, episodes, [collection.times[i] for i in keep], sets, p,
-            sample, keep, channels, collection.times)
+            sample, keep, channels, collection.times, fit_order)
         ambiguous = {lab: alt for lab, alt in self.alternatives_.items() if alt}
         if ambiguous:
             warnings.warn(_ambiguity_message(ambiguous, sets),
@@ -614,17 +623,20 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         self.n_candidates_ = result["n_candidates"]
         self.lengths_ = lengths
         self.n_features_in_ = len(channels)
-        self.feature_names_in_ = np.array(channels, dtype=object)
+        # learned in sorted order; attributes follow the user's order (sklearn)
+        self.sigma_min_ = self.sigma_min_[[channels.index(c) for c in fit_order]]
+        self.feature_names_in_ = np.array(fit_order, dtype=object)
         self._skshapelet_version = __version__
         return self
 
     def _find_alternatives(self, result, episodes, times, sets, p, sample, keep,
-                           channels, all_times):
+                           channels, all_times, fit_order):
         """Distinct near-equal alternatives of every label's shapelet.
 
         Pool candidates cut within ``DEFAULT_DT_MAX`` of the chosen
-        shapelet's match in their own source episode see the same moment; the best :data:`~skshapelet._ambiguity.MAX_CHECKED`
-        others are compared with it on ``sample`` by
+        shapelet's match in their own source episode see the same moment;
+        the best :data:`~skshapelet._ambiguity.MAX_CHECKED` others are
+        compared with it on ``sample`` by
         :func:`~skshapelet._ambiguity.alternatives`.
         """
         out = {}
@@ -674,7 +686,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             for pos, offset, n_shared in picked:
                 c = distinct[pos]
                 out[lab].append({
-                    "shapelet": _shapelet(lab, c, groups, keep, channels, all_times),
+                    "shapelet": _shapelet(lab, c, groups, keep, channels, all_times,
+                                          fit_order),
                     "info_gain": float(c[3]),
                     "offset": offset,
                     "n_episodes": n_shared,

@@ -243,6 +243,27 @@ def frame(c, i=0):
     return c.X[i]
 
 
+def fit_wide(c, max_dims):
+    """Fit on 16 channels (the F/T channels repeated)."""
+    X = [np.hstack([x, x, x[:, :4]]) for x in c.Xn]
+    return tiny(max_dims=max_dims).fit(X, c.weak)
+
+
+def sample_numbers(x):
+    """The RangeIndex of ``x`` with row 100 dropped: an int64 index."""
+    d = x.reset_index(drop=True)
+    return d[d.index != 100]
+
+
+def clock(x, tz=None):
+    """``x`` with a DatetimeIndex (25 Hz) from 2026-01-01 12:00."""
+    return x.set_axis(pd.date_range("2026-01-01 12:00", periods=len(x),
+                                    freq="40ms", tz=tz))
+
+
+AEON_FIX = r"aeon/sktime layout.*skshapelet\.io\.from_aeon.*transpose\(0, 2, 1\)"
+
+
 BAD_INPUT = [
     # -------------------------------------------------- the collection X (fit)
     *cases(fit_X, [
@@ -317,6 +338,33 @@ BAD_INPUT = [
          ValueError, "episode 1 has 5 channels, expected 6"),
         ("mixed-kinds", lambda c: [c.X[0], c.Xn[1]], TypeError,
          "episode 1 is a array but earlier episodes are not"),
+        # issue 20: an int64 index of sample numbers was taken as seconds
+        ("integer-sample-number-index", lambda c: [c.X[0], sample_numbers(c.X[1])],
+         TypeError, r"episode 1: the index holds integers \(dtype int64\) that "
+         r"look like sample numbers.*df\.index / sampling_rate"),
+        ("integer-nanosecond-index", lambda c: [c.X[0].set_axis(
+            np.arange(150) * 40_000_000)], TypeError,
+         r"episode 0: the index holds integers .*pd\.to_datetime"),
+        ("boolean-index", lambda c: [c.X[0].iloc[:2].set_axis([False, True])],
+         TypeError, "episode 0: the index holds integers"),
+        # issue 19: aeon/sktime (n, channels, time) arrays and MultiIndex frames
+        ("aeon-3-D-array", lambda c: np.stack(c.Xn).transpose(0, 2, 1),
+         ValueError, r"X has shape \(12, 6, 150\).*" + AEON_FIX),
+        ("aeon-list-of-arrays", lambda c: [x.T for x in c.Xn], ValueError,
+         r"episode 0 has shape \(6, 150\): 6 samples of 150 channels.*"
+         + AEON_FIX),
+        ("aeon-later-episode", lambda c: [c.Xn[0], c.Xn[1].T], ValueError,
+         r"episode 1 has shape \(6, 150\).*where 6 are expected.*" + AEON_FIX),
+        ("masked-values", lambda c: [c.Xn[0], np.ma.masked_greater(c.Xn[1], 0.5)],
+         ValueError, "episode 1 has NaN or infinite values"),
+        ("object-column-with-a-string", lambda c: [c.X[0].astype(object).assign(
+            fy=pd.Series([1.0] * 149 + ["1.0"], index=c.X[0].index, dtype=object))],
+         TypeError,
+         r"episode 0: channel 'fy' is not numeric: it holds '1.0' \(str\)"),
+        ("sktime-multiindex-frame", lambda c: pd.concat(
+            c.X, keys=range(12), names=["instance", "time"]), TypeError,
+         r"MultiIndex \['instance', 'time'\].*sktime 'pd-multiindex'.*"
+         r"skshapelet\.io\.from_sktime\(X\)"),
     ]),
     # -------------------------------------------------------- the labels y
     *cases(fit_y, [
@@ -365,6 +413,18 @@ BAD_INPUT = [
          r"episode \(0 s to 5.96 s\)"),
         ("event-before-start", lambda c: c.y[:4] + [[("bump", -0.5)]] + c.y[5:],
          ValueError, "episode 4: event 'bump' at t=-0.5 s lies outside"),
+        # issue 20: the API accepted what the CLI rejects
+        ("empty-label", lambda c: c.weak[:2] + [{"", "bump"}] + c.weak[3:],
+         ValueError, r"y\[2\] \(episode 2\) has the empty label ''"),
+        ("blank-label", lambda c: c.weak[:2] + [{"  "}] + c.weak[3:],
+         ValueError, r"y\[2\] \(episode 2\) has the empty label '  '"),
+        ("empty-label-timed", lambda c: [[("", 1.0)]] + c.y[1:], ValueError,
+         r"y\[0\] \(episode 0\) has the empty label"),
+        # issue 19: a comma-joined string is several labels, not one
+        ("comma-joined-labels", lambda c: ["wipe_start,wipe_end"] * 12, TypeError,
+         r"y\[0\] \(episode 0\) is the string 'wipe_start,wipe_end', which looks "
+         r"like several labels joined by commas; split it.*"
+         r"\['wipe_end', 'wipe_start'\]"),
     ]),
     *cases(fit_y_frames, [
         ("event-outside-frame", lambda c: [[("bump", 6.0)]] + c.y[1:], ValueError,
@@ -411,6 +471,16 @@ BAD_INPUT = [
             **TINY, "normalizer": Downsampler()}, TypeError,
          "normalizer must be an NpNormalizer or None, got Downsampler"),
     ]),
+    # issue 20: max_dims equal to 16 channels hung the fit (65,535 subsets)
+    *cases(fit_wide, [
+        ("max_dims-16-of-16-channels", lambda c: 16, ValueError,
+         r"max_dims=16 with 16 channels means 65,535 channel subsets \(196,605|"
+         r"max_dims=16 with 16 channels means 65,535 channel subsets .* lower "
+         r"max_dims \(max_dims=3 gives 696 subsets here\) or give fewer channels"),
+        ("max_dims-9-of-16-channels", lambda c: 9, ValueError,
+         r"max_dims=9 with 16 channels means 50,642 channel subsets.*above the "
+         "limit of 1000x"),
+    ]),
     # ------------------------------------------------ predict and friends
     *[p for entry in (predict_events, predict, predict_labels, transform, score_X)
       for p in cases(entry, [
@@ -425,6 +495,12 @@ BAD_INPUT = [
            r"unexpected \['zz'\]"),
           ("NaN", lambda c: [np.full((50, 6), np.nan)], ValueError,
            "episode 0 has NaN"),
+          ("aeon-layout", lambda c: [c.Xn[0].T], ValueError,
+           r"episode 0 has shape \(6, 150\).*where 6 are expected.*" + AEON_FIX),
+          ("aeon-layout-3-D", lambda c: np.stack(c.Xn[:2]).transpose(0, 2, 1),
+           ValueError, r"X has shape \(2, 6, 150\).*" + AEON_FIX),
+          ("integer-index", lambda c: [sample_numbers(c.X[0])], TypeError,
+           "episode 0: the index holds integers .* sample numbers"),
       ])],
     *cases(score_y, [
         ("weak-labels", lambda c: c.weak[:2], ValueError, "needs the timed form"),
@@ -460,6 +536,37 @@ BAD_INPUT = [
          "complex channels"),
         ("frame-RangeIndex", lambda c: c.X[0].reset_index(drop=True), TypeError,
          "index must be its time"),
+        # issue 20: silently used the first of two columns of one name
+        ("frame-duplicated-column", lambda c: pd.concat([c.X[0], c.X[0][["fx"]]],
+                                                        axis=1), ValueError,
+         r"DataFrame chunk has duplicated channel names \['fx'\]"),
+        ("series-duplicated-name", lambda c: pd.Series(
+            np.zeros(7), index=["fx", "fx", "fy", "fz", "tx", "ty", "tz"]),
+         ValueError, r"Series sample has duplicated channel names \['fx'\]"),
+        # issue 20: sample numbers taken as seconds
+        ("frame-integer-index", lambda c: sample_numbers(c.X[0]), TypeError,
+         r"chunk's index must be its time: the index holds integers .*sample "
+         "numbers"),
+        # issue 20: batch refuses values above 1e150, the stream took them
+        ("huge-sample", lambda c: np.full(6, 1e300), ValueError,
+         r"sample 0 of this update has a value of magnitude above 1e\+150 in "
+         r"channel 'fx'.*batch detection refuses it too"),
+        ("huge-chunk", lambda c: np.r_[np.zeros((2, 6)), [[0, 0, -1e200, 0, 0, 0]]],
+         ValueError, r"sample 2 .* magnitude above 1e\+150 in channel 'fz'"),
+        ("huge-frame", lambda c: c.X[0].assign(ty=1e300), ValueError,
+         "magnitude above 1e\\+150 in channel 'ty'"),
+        ("huge-int-sample", lambda c: np.full(6, 1e160).astype(object), ValueError,
+         "magnitude above"),
+        ("ragged-chunk", lambda c: [[0.0] * 6, [0.0] * 5], ValueError,
+         "samples are ragged"),
+        ("frame-string-value", lambda c: c.X[0].assign(fx="a"), TypeError,
+         r"DataFrame chunk's channel 'fx' is not numeric: it holds 'a' \(str\)"),
+        ("series-string-value", lambda c: c.X[0].iloc[0].astype(object).where(
+            lambda r: r.index != "tz", "x"), TypeError,
+         r"Series sample's channel 'tz' is not numeric: it holds 'x'"),
+        ("transposed-chunk", lambda c: c.Xn[0].T, ValueError,
+         r"shape \(6, 150\), expected \(n_samples, 6\); its rows look like "
+         r"channels: pass chunk\.T"),
     ]),
     *cases(update_ts, [
         ("timestamp-NaN", lambda c: (np.zeros(6), float("nan")), ValueError,
@@ -472,6 +579,15 @@ BAD_INPUT = [
          ValueError, "strictly increasing.*out of order"),
         ("frame-with-timestamps", lambda c: (c.X[0], np.arange(150.0)),
          TypeError, "do not also pass timestamps"),
+        ("timestamps-datetimes-and-timedeltas", lambda c: (
+            np.zeros((2, 6)), [pd.Timestamp("2026-01-01"), pd.Timedelta(1, "s")]),
+         TypeError, "timestamps mix datetimes and timedeltas"),
+        ("timestamps-NaT", lambda c: (np.zeros((2, 6)), np.array(
+            ["2026-01-01", "NaT"], dtype="datetime64[ns]")), ValueError,
+         "timestamps must be finite"),
+        ("datetime-timestamps-count", lambda c: (np.zeros((3, 6)), np.array(
+            ["2026-01-01", "2026-01-02"], dtype="datetime64[ns]")), ValueError,
+         r"3 sample\(s\) need 3 timestamp\(s\)"),
     ]),
     *cases(update_after, [
         ("duplicated-across-updates", lambda c: ((np.zeros(6), 1.0),
@@ -480,6 +596,29 @@ BAD_INPUT = [
         ("backwards-across-updates", lambda c: ((np.zeros(6), 1.0),
                                                 (np.zeros(6), 0.5)),
          ValueError, "out of order"),
+        # issue 20: pandas' "Cannot subtract tz-naive and tz-aware" message
+        ("tz-aware-then-naive", lambda c: ((clock(c.X[0].iloc[:50], "UTC"),),
+                                           (clock(c.X[0]).iloc[50:],)),
+         ValueError, r"the stream's timestamps are tz-aware \(origin 2026-01-01 "
+         r"12:00:00\+00:00\) but these are tz-naive.*tz_localize"),
+        ("tz-naive-then-aware", lambda c: ((clock(c.X[0].iloc[:50]),),
+                                           (clock(c.X[0], "UTC").iloc[50:],)),
+         ValueError, "timestamps are tz-naive .* but these are tz-aware"),
+        ("datetimes-then-seconds", lambda c: ((clock(c.X[0].iloc[:50]),),
+                                              (c.X[0].iloc[50:],)),
+         TypeError, r"this stream's timestamps are datetimes \(counted from "
+         r"2026-01-01 12:00:00\), these are numbers; use one kind"),
+        ("datetimes-then-timedeltas", lambda c: (
+            (np.zeros(6), pd.Timestamp("2026-01-01")),
+            (np.zeros(6), pd.Timedelta(1, "s"))),
+         TypeError, "timestamps are datetimes .* these are timedeltas"),
+        ("seconds-then-datetimes", lambda c: ((np.zeros(6), 1.0), (
+            np.zeros(6), np.datetime64("2026-01-01T12:00"))),
+         TypeError, "these timestamps are datetimes but the stream's earlier "
+         "samples had numeric timestamps"),
+        ("implicit-then-datetimes", lambda c: ((np.zeros((3, 6)),),
+                                               (clock(c.X[0]),)),
+         TypeError, r"earlier samples had no timestamps \(implicit times"),
     ]),
     *cases(stream_kwargs, [
         ("gap_tolerance", lambda c: {"gap_tolerance": -1.0}, ValueError,
@@ -607,6 +746,14 @@ BAD_INPUT = [
              "labels must be strings, got 1.5"),
             ("labels-duplicated", ([[]], [[]], {"labels": ["a", "a"]}), ValueError,
              "duplicated"),
+            ("y_true-DataFrame", (pd.DataFrame({"a": [1]}), [[]], {}), TypeError,
+             "y_true is a DataFrame; pass a sequence"),
+            ("y_true-float-array", (np.zeros(1), [[]], {}), TypeError,
+             "y_true is an array of dtype float64"),
+            ("labels-empty", ([[]], [[]], {"labels": ["a", ""]}), ValueError,
+             "labels holds an empty label"),
+            ("empty-label", ([[("", 1.0)]], [[]], {}), ValueError,
+             r"y_true\[0\] \(episode 0\) has the empty label"),
         ]
     ]),
     *cases(metric, [
@@ -1010,9 +1157,17 @@ def test_results_do_not_depend_on_the_column_order(ctx, kde_setup):
     shuffled = [x[order] for x in ctx.X]
     other = WeakShapeletEventDetector(**params).fit(shuffled, ctx.y)
     assert _model(other) == _model(det)
-    assert list(other.feature_names_in_) == sorted(order)
+    # the fit order is kept, as sklearn does; the model learns in sorted order
+    assert list(other.feature_names_in_) == order
     expected = _events(det.predict_events(ctx.X))
     assert _events(other.predict_events(shuffled)) == expected
+    # numpy columns follow the fitted column order (issue 20)
+    assert _events(other.predict_events([x.to_numpy() for x in shuffled])) == \
+        expected
+    assert other.stream().channels_ == tuple(order)
+    online = other.stream()
+    streamed = online.update(shuffled[1].to_numpy()) + online.flush()
+    assert sorted(e[:3] for e in streamed) == sorted(expected[1])
     # a model predicts by name, whatever order the columns come in
     assert _events(det.predict_events(shuffled)) == expected
     online = det.stream()
@@ -1026,3 +1181,280 @@ def test_numpy_and_dataframe_input_give_the_same_model(ctx, kde_setup):
     assert _model(numpy_det) == _model(det)
     assert _events(numpy_det.predict_events(ctx.Xn)) == \
         _events(det.predict_events(ctx.X))
+
+
+# ------------------------------------------------------ issue 19/20 fixes
+
+
+def _comma_label(c):
+    det = tiny().fit(c.Xn, [s | {"wipe_start,wipe_end"} if i % 2 else s
+                            for i, s in enumerate(c.weak)])
+    assert "wipe_start,wipe_end" in det.classes_  # kept, but the user is told
+
+
+def _spaced_label(c):
+    tiny().fit(c.Xn, [s | {" wipe"} if i % 2 else s for i, s in enumerate(c.weak)])
+
+
+EDGE_CASES_20 = [
+    ("label-with-a-comma", _comma_label,
+     r"label 'wipe_start,wipe_end' of y\[1\] \(episode 1\) contains a comma: if "
+     r"it holds several labels, split it"),
+    ("label-with-spaces", _spaced_label,
+     r"label ' wipe' of y\[1\] .* leading or trailing spaces, so it differs "
+     r"from 'wipe'"),
+]
+
+
+@pytest.mark.parametrize("run, warns", [pytest.param(*row[1:], id=row[0])
+                                        for row in EDGE_CASES_20])
+def test_suspicious_labels_warn(ctx, run, warns):
+    with pytest.warns(UserWarning, match=warns):
+        run(ctx)
+
+
+def test_numpy_columns_follow_the_fitted_column_order(ctx):
+    """Issue 20: fit on fz,fx,fy,tz,tx,ty frames, predict ``to_numpy()``."""
+    order = ["fz", "fx", "fy", "tz", "tx", "ty"]
+    frames = [x[order] for x in ctx.X]
+    det = tiny().fit(frames, ctx.y)
+    assert list(det.feature_names_in_) == order
+    by_name = _events(det.predict_events(frames))
+    assert sum(map(len, by_name)) > 10
+    assert _events(det.predict_events([x.to_numpy() for x in frames])) == by_name
+    assert _events(det.predict_events(np.stack([x.to_numpy() for x in frames]))) \
+        == by_name
+    np.testing.assert_array_equal(det.transform([x.to_numpy() for x in frames]),
+                                  det.transform(frames))
+    assert det.stream().channels_ == tuple(order)
+    for i in (1, 4):
+        online = det.stream()
+        got = [e for row in frames[i].to_numpy() for e in online.update(row)]
+        assert sorted(e[:3] for e in got + online.flush()) == sorted(by_name[i])
+
+
+@pytest.mark.parametrize("metric", ["euclidean", "manhattan", "angular"])
+def test_multichannel_shapelets_in_fit_order_stream_like_batch(metric):
+    """Channel indices in the user's order need not increase (here (3, 0))."""
+    rng = np.random.default_rng(0)
+    bump = np.sin(np.linspace(0, np.pi, 10)) * 3
+    names = ["fx", "fy", "fz", "tx", "ty", "tz"]
+    order = ["fz", "tz", "fx", "fy", "ty", "tx"]
+    X, y = [], []
+    for i in range(16):
+        x = rng.normal(0, 0.3, (120, 6))
+        if i % 2:   # fy up and fz down together: only the pair separates
+            at = rng.integers(10, 90)
+            x[at:at + 10, 1] += bump
+            x[at:at + 10, 2] -= bump
+        else:       # the same two moves, apart
+            x[rng.integers(10, 40):][:10, 1] += bump
+            x[rng.integers(60, 100):][:10, 2] -= bump
+        X.append(pd.DataFrame(x, columns=names, index=np.arange(120) / 25.0)[order])
+        y.append({"a"} if i % 2 else set())
+    det = WeakShapeletEventDetector(metric, max_length=10, n_lengths=1, max_dims=2,
+                                    sigma_min=0.2, random_state=0).fit(X, y)
+    shapelet = det.shapelets_["a"]
+    assert shapelet.channels == ("fy", "fz") and shapelet.channel_indices == (3, 0)
+    for x in X[:6]:
+        batch = det.predict_events([x])[0]
+        assert det.predict_events([x.to_numpy()])[0] == batch
+        for chunk in (1, 7, 200):
+            online, got = det.stream(), []
+            values = x.to_numpy()
+            for start in range(0, len(values), chunk):
+                got += online.update(values[start] if chunk == 1
+                                     else values[start:start + chunk])
+            assert sorted(e[:3] for e in got + online.flush()) == sorted(batch)
+
+
+STAMP0 = np.datetime64("2026-01-01T12:00:00", "ns")
+
+
+@pytest.mark.parametrize("form", [
+    "datetime64-array", "DatetimeIndex", "Timestamp-per-sample",
+    "datetime64-per-sample", "datetime-per-sample", "list-of-Timestamps",
+    "tz-aware-Timestamps", "timedelta64-array", "Timedelta-per-sample"])
+def test_stream_datetime_timestamps_count_from_the_stream_origin(ctx, form):
+    """Issue 20: datetime64 timestamps were read as seconds since 1970."""
+    x = ctx.Xn[1]
+    offsets = (np.arange(len(x)) * 40).astype("timedelta64[ms]")
+    stamps = STAMP0 + offsets
+    tz = "Europe/Berlin" if form.startswith("tz") else None
+    index = (pd.TimedeltaIndex(offsets) if "elta" in form
+             else pd.DatetimeIndex(stamps).tz_localize(tz))
+    names = list(ctx.det.feature_names_in_)
+    batch = ctx.det.predict_events([pd.DataFrame(x, index=index, columns=names)])[0]
+    assert batch  # a stream read in seconds since 1970 finds none of these
+    online = ctx.det.stream()
+    if form.endswith("per-sample"):
+        one = {"Timestamp-per-sample": lambda k: pd.Timestamp(stamps[k]),
+               "datetime64-per-sample": lambda k: stamps[k],
+               "datetime-per-sample": lambda k: pd.Timestamp(stamps[k])
+               .to_pydatetime(),
+               "Timedelta-per-sample": lambda k: pd.Timedelta(offsets[k])}[form]
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # no gap warnings
+            got = [e for k in range(len(x)) for e in online.update(x[k], one(k))]
+    else:
+        timestamps = {"datetime64-array": stamps, "DatetimeIndex": index,
+                      "list-of-Timestamps": list(index),
+                      "tz-aware-Timestamps": list(index),
+                      "timedelta64-array": offsets}[form]
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            got = online.update(x[:70], timestamps[:70])
+            got += online.update(x[70:], timestamps[70:])
+    got += online.flush()
+    assert sorted((e[:3] for e in got), key=lambda e: (e[1], e[0])) == batch
+
+
+def test_search_budget_warns_before_it_refuses():
+    from skshapelet._budget import check_search_budget, search_work
+
+    assert search_work(6, 3, 3) == (41, 123, 288)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_search_budget(6, 3, 3)         # the thesis set-up
+        check_search_budget(13, 3, 3)        # raw channels with pose columns
+        check_search_budget(8, 8, 3)         # 255 subsets
+    with pytest.warns(UserWarning, match=r"max_dims=12 with 12 channels means "
+                      r"4,095 channel subsets \(12,285 .* about 256x .* may take "
+                      r"long; to speed it up, lower max_dims \(max_dims=3 gives "
+                      r"298 subsets here\)"):
+        check_search_budget(12, 12, 3)
+    with pytest.raises(ValueError, match="65,535 channel subsets"):
+        check_search_budget(16, 16, 3)
+    with pytest.raises(ValueError, match="max_dims=20 with 20 channels"):
+        check_search_budget(20, 20, 1)
+
+
+def test_event_timestamps_restore_absolute_times(ctx):
+    from skshapelet._data import check_collection, event_timestamps
+
+    names = list(ctx.det.feature_names_in_)
+    start = pd.Timestamp("2026-03-01 08:30", tz="UTC")
+    dated = [pd.DataFrame(x, columns=names, index=start + pd.to_timedelta(
+        np.arange(len(x)) / 25.0, unit="s")) for x in ctx.Xn[:2]]
+    assert check_collection(dated).origins == (start, start)
+    assert check_collection(ctx.Xn[:2]).origins is None
+    y_pred = ctx.det.predict_events(dated)
+    stamped = event_timestamps(y_pred, dated)
+    assert [len(e) for e in stamped] == [len(e) for e in y_pred]
+    for ev, mapped in zip(y_pred, stamped):
+        for (label, t, d), (label2, when, d2) in zip(ev, mapped):
+            assert (label2, d2) == (label, d) and when.tz is not None
+            assert abs((when - start).total_seconds() - t) < 1e-6
+    # other time axes stay as they are; timedeltas become Timedeltas
+    offset = [x.set_axis(x.index + 1000.0) for x in ctx.X[:2]]
+    events = ctx.det.predict_events(offset)
+    assert event_timestamps(events, offset) == [list(e) for e in events]
+    spans = [x.set_axis(pd.to_timedelta(x.index, unit="s")) for x in ctx.X[:2]]
+    assert all(isinstance(e[1], pd.Timedelta) for ev in
+               event_timestamps(ctx.det.predict_events(spans), spans) for e in ev)
+    events = ctx.det.predict_events(np.stack(ctx.Xn[:2]))
+    assert event_timestamps(events, np.stack(ctx.Xn[:2])) == [list(e)
+                                                              for e in events]
+    with pytest.raises(ValueError, match="events hold 1 episode"):
+        event_timestamps(events[:1], ctx.Xn[:2])
+    with pytest.raises(TypeError, match=r"events\[0\] holds 'bump'"):
+        event_timestamps([["bump"]], ctx.Xn[:1])
+
+
+def test_datetime_index_times_equal_numpy_times_exactly(ctx):
+    """Nanoseconds / 1e9 once: a 25 Hz DatetimeIndex gives np.arange(n) / 25."""
+    numpy_events = _events(ctx.det.predict_events(ctx.Xn[:4]))
+    for tz in (None, "UTC", "Europe/Berlin"):
+        dated = [clock(x, tz) for x in ctx.X[:4]]
+        assert _events(ctx.det.predict_events(dated)) == numpy_events
+        spans = [x.set_axis(pd.to_timedelta(np.arange(len(x)) * 40, unit="ms"))
+                 for x in ctx.X[:4]]
+        assert _events(ctx.det.predict_events(spans)) == numpy_events
+
+
+def test_masked_and_object_input(ctx):
+    """Masked samples are missing samples; object columns of numbers are numbers."""
+    as_object = [x.astype(object) for x in ctx.X[:3]]
+    assert _events(ctx.det.predict_events(as_object)) == \
+        _events(ctx.det.predict_events(ctx.X[:3]))
+    x = ctx.Xn[1]
+    masked = np.ma.array(x, mask=np.zeros_like(x, dtype=bool))
+    masked.mask[60, 2] = True
+    online = ctx.det.stream()
+    with pytest.warns(UserWarning, match="1 sample"):
+        got = online.update(masked) + online.flush()
+    online = ctx.det.stream()
+    with pytest.warns(UserWarning, match="1 sample"):
+        expected = online.update(np.where(masked.mask, np.nan, x)) + online.flush()
+    assert got == expected
+
+
+def test_event_rows_of_object_arrays_are_events(ctx):
+    """``np.array(events, dtype=object)`` per episode is the timed form too."""
+    y_pred = ctx.det.predict_events(ctx.Xn)
+    as_arrays = [np.array(ev, dtype=object) for ev in y_pred]
+    assert event_precision_recall_fscore(ctx.y, as_arrays, average="macro") == \
+        event_precision_recall_fscore(ctx.y, y_pred, average="macro")
+    det = tiny().fit(ctx.Xn, [np.array(ev, dtype=object) for ev in ctx.y])
+    assert _model(det) == _model(ctx.det)
+
+
+# ------------------------------------------------- the reliability page
+# docs/reliability.md states how many bad-input cases these tables hold; the
+# test below recounts them, and ``python -m tests.test_validation`` prints the
+# table to paste when rows are added.
+
+AREAS = {
+    "the collection X (fit)": ["fit_X"],
+    "the labels y": ["fit_y", "fit_y_frames"],
+    "detector parameters": ["fit_params", "fit_wide"],
+    "predict, transform, score, unfitted models": [
+        "predict_events", "predict", "predict_labels", "transform", "score_X",
+        "score_y", "unfitted"],
+    "streaming (update, timestamps, stream options)": [
+        "update", "update_ts", "update_after", "stream_kwargs"],
+    "transformers (NpNormalizer, GravityCompensator, TaskFrameTransformer, "
+    "Downsampler)": ["normalizer", "compensator_fit", "compensator_transform",
+                     "task_frame", "downsampler"],
+    "metrics and scorers": ["metric", "scorer"],
+    "file readers and data loaders": ["reader", "loader"],
+}
+
+
+def case_counts():
+    """``{area: count}`` of BAD_INPUT rows, plus the CLI rows, and the total."""
+    by_entry = {}
+    for row in BAD_INPUT:
+        name = row.values[0].__name__
+        by_entry[name] = by_entry.get(name, 0) + 1
+    known = {e for entries in AREAS.values() for e in entries}
+    assert set(by_entry) <= known, set(by_entry) - known  # new entry: map it
+    counts = {area: sum(by_entry.get(e, 0) for e in entries)
+              for area, entries in AREAS.items()}
+    counts["command line (exit code and message)"] = len(CLI_CASES)
+    return counts, sum(counts.values())
+
+
+def case_table():
+    counts, total = case_counts()
+    lines = ["| input area | bad-input cases |", "|---|---|"]
+    lines += [f"| {area} | {n} |" for area, n in counts.items()]
+    lines.append(f"| **total** | **{total}** |")
+    return "\n".join(lines)
+
+
+def test_reliability_page_states_the_case_counts():
+    from pathlib import Path
+
+    page = (Path(__file__).resolve().parent.parent / "docs" / "reliability.md"
+            ).read_text()
+    _, total = case_counts()
+    assert case_table() in page, "update the table of docs/reliability.md:\n" + \
+        case_table()
+    assert f"**{total} bad-input cases**" in page
+    assert f"{len(EDGE_CASES) + len(EDGE_CASES_20)} edge cases" in page
+
+
+if __name__ == "__main__":
+    print(case_table())
+    print(f"edge cases: {len(EDGE_CASES) + len(EDGE_CASES_20)}")
