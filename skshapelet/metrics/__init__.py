@@ -12,6 +12,7 @@ seconds away (thesis Alg. 7); see :func:`match_events`.
   scorers for ``GridSearchCV`` and ``cross_validate``.
 """
 
+from ._bag import bag_precision_recall_fscore, bag_report
 from ._classification import (
     EventReport,
     event_precision_recall_fscore,
@@ -23,6 +24,8 @@ from ._scorer import EVENT_SCORERS, event_scorers, make_event_scorer
 __all__ = [
     "EVENT_SCORERS",
     "EventReport",
+    "bag_precision_recall_fscore",
+    "bag_report",
     "event_precision_recall_fscore",
     "event_report",
     "event_scorers",
