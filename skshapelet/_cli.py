@@ -1,215 +1,609 @@
-"""The ``skshapelet`` command line: demo, fit, detect, evaluate, replay."""
+"""The ``skshapelet`` command line: demo, fit, detect, evaluate, replay.
+
+Exit codes: 0 success, 1 bad input (a file that cannot be read or holds wrong
+data, a model file that is not a safe skshapelet model, labels that do not
+fit), 2 usage (unknown or invalid options and parameters). Errors are one
+line on stderr naming the file; no traceback. ``docs/cli.md`` documents every
+command.
+"""
 
 from __future__ import annotations
 
 import argparse
+import inspect
 import json
+import os
+import re
 import sys
+import warnings
 from pathlib import Path
 
-import numpy as np
+__all__ = ["main", "build_parser", "EXIT_OK", "EXIT_INPUT", "EXIT_USAGE"]
 
-__all__ = ["main"]
+EXIT_OK, EXIT_INPUT, EXIT_USAGE = 0, 1, 2
+
+_PICKLE_HELP = ("accept a joblib/pickle model file. Loading a pickle RUNS ANY CODE "
+                "it contains: only for files you made or trust. Without this flag "
+                "only .skops files load")
 
 
-def _parse_params(items):
+class UsageError(Exception):
+    """A command-line option or parameter is wrong (exit code 2)."""
+
+
+# ------------------------------------------------------------------ helpers
+
+
+class _Names:
+    """Replace ``episode <i>`` in messages by the i-th file's path."""
+
+    def __init__(self, paths=()):
+        self.paths = [str(p) for p in paths]
+
+    def __call__(self, message: str) -> str:
+        def sub(match):
+            i = int(match.group(1))
+            return self.paths[i] if 0 <= i < len(self.paths) else match.group(0)
+
+        message = re.sub(r"\by\[(\d+)\] \(episode \1\)",
+                         lambda m: f"the labels of {sub(m)}", message)
+        return re.sub(r"\bepisode (\d+)\b", sub, message)
+
+
+def _value(text: str):
+    """A --param value: JSON (numbers, lists, true/false/null), None/True/False,
+    else the string itself."""
+    if text in ("None", "True", "False"):
+        return {"None": None, "True": True, "False": False}[text]
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError:
+        return text
+
+
+def _positive(kind):
+    """An argparse type: a positive ``kind`` (float or int)."""
+
+    def parse(text):
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"expected a positive {'number' if kind is float else 'integer'}, "
+                f"got {text!r}") from None
+        if not value > 0 or value != value or value == float("inf"):
+            raise argparse.ArgumentTypeError(f"must be positive and finite, got "
+                                             f"{text!r}")
+        return value
+
+    parse.__name__ = f"positive {kind.__name__}"
+    return parse
+
+
+def _parse_params(items) -> dict:
     params = {}
     for item in items or []:
-        if "=" not in item:
-            raise SystemExit(f"--param expects key=value, got {item!r}")
-        key, value = item.split("=", 1)
-        try:
-            params[key] = json.loads(value)
-        except json.JSONDecodeError:
-            params[key] = value
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise UsageError(f"--param expects NAME=VALUE, got {item!r}")
+        params[key.strip()] = _value(value.strip())
     return params
 
 
-def _read_episode(path):
+def _read_params(args) -> dict:
+    """Keyword arguments of io.read_episode from the reading options."""
+    if args.sampling_rate is not None and args.time_column is not None:
+        raise UsageError("give either --time-column (files with a time column) or "
+                         "--sampling-rate (files without one), not both")
+    time_column = None if args.sampling_rate is not None else (
+        args.time_column or "time")
+    return dict(time_column=time_column, time_unit=args.time_unit,
+                sampling_rate=args.sampling_rate, time_source=args.time_source)
+
+
+def _collect(sources, exclude=None) -> list[Path]:
+    """Episode paths from files and folders (a folder: its episode files)."""
     from . import io
 
-    path = Path(path)
-    if path.suffix in (".parquet", ".pq"):
-        return io.read_parquet(path)
-    if path.suffix == ".csv" or path.name.endswith(".csv.gz"):
-        return io.read_csv(path)
-    raise SystemExit(f"{path}: unsupported episode file (use .csv, .csv.gz or "
-                     ".parquet; ROS bags go through 'skshapelet replay')")
-
-
-def _episode_name(path):
-    name = Path(path).name
-    for suffix in (".csv.gz", ".csv", ".parquet", ".pq"):
-        if name.endswith(suffix):
-            return name[: -len(suffix)]
-    return name
-
-
-def _read_labels(path, names):
-    """Labels file: CSV with columns episode, label and optionally time."""
-    import pandas as pd
-
-    table = pd.read_csv(path, dtype={"episode": str, "label": str})
-    missing = {"episode", "label"} - set(table.columns)
-    if missing:
-        raise SystemExit(f"{path}: the labels file needs columns 'episode' and "
-                         f"'label' (and optionally 'time'); missing {sorted(missing)}")
-    timed = "time" in table.columns
-    unknown = sorted(set(table["episode"].astype(str)) - set(names))
-    if unknown:
-        raise SystemExit(f"{path}: labels for unknown episodes {unknown[:5]}")
-    empty = table["label"].isna() | (table["label"].astype(str).str.strip() == "")
-    if empty.any():
-        row = int(np.flatnonzero(empty.to_numpy())[0])
-        raise ValueError(f"{path}: row {row + 2} has an empty label")
-    if timed:
-        times = pd.to_numeric(table["time"], errors="coerce")
-        bad = times.isna() | ~np.isfinite(times.to_numpy(dtype=float, na_value=np.nan))
-        if bad.any():
-            row = int(np.flatnonzero(bad.to_numpy())[0])
-            raise ValueError(f"{path}: row {row + 2} has a time that is not a "
-                             f"finite number: {table['time'].iloc[row]!r}")
-        table = table.assign(time=times)
-    y = []
-    for name in names:
-        rows = table[table["episode"].astype(str) == name]
-        if timed:
-            y.append([(str(r.label), float(r.time)) for r in rows.itertuples()])
+    skip = None if exclude is None else Path(exclude).resolve()
+    paths = []
+    for source in sources:
+        path = Path(source)
+        if path.is_dir() and not (path / "metadata.yaml").exists():
+            found = [p for p in io.find_episodes(path) if p.resolve() != skip]
+            if not found:
+                raise ValueError(f"{path}: the folder holds no episode files "
+                                 f"({', '.join(io.EPISODE_SUFFIXES)})")
+            paths.extend(found)
         else:
-            y.append({str(v) for v in rows["label"]})
-    return y
+            paths.append(path)
+    return paths
 
 
-def _load_model(path):
-    """Load a joblib model file with a clear error when it holds no model."""
-    import joblib
+def _read_all(paths, args, channels=None):
+    """Read and check every episode before anything is computed or printed."""
+    from . import io
 
+    read = _read_params(args)
+    frames = [io.read_episode(p, topic=args.topic, **read) for p in paths]
+    if channels is not None:
+        for path, frame in zip(paths, frames):
+            missing = [c for c in channels if c not in frame.columns]
+            if missing:
+                raise ValueError(f"{path}: the model needs channels {channels}, the "
+                                 f"file has {[str(c) for c in frame.columns]} "
+                                 f"(missing {missing})")
+        frames = [f[channels] for f in frames]
+    return frames
+
+
+def _load(args):
+    from ._persistence import load_model
+
+    return load_model(args.model, trust_pickle=args.trust_pickle)
+
+
+def _channels(model) -> list[str]:
+    names = getattr(model, "feature_names_in_", None)
+    if names is None:
+        raise ValueError(f"{type(model).__name__} is not a fitted skshapelet model")
+    return [str(c) for c in names]
+
+
+def _validate(estimator) -> None:
+    """Check an estimator's parameters now (sklearn's own validation)."""
+    from sklearn.utils._param_validation import InvalidParameterError
+
+    steps = getattr(estimator, "steps", None)
+    for est in [s for _, s in steps] if steps else [estimator]:
+        if hasattr(est, "_validate_params"):
+            try:
+                est._validate_params()
+            except InvalidParameterError as exc:
+                raise UsageError(str(exc)) from None
+
+
+def _causal_supported() -> bool:
+    from ._preprocessing import Downsampler
+
+    return "causal" in inspect.signature(Downsampler).parameters
+
+
+def _build_model(args):
+    """The detector, or the raw chain ending in it, from the fit options."""
+    from ._detector import WeakShapeletEventDetector
+    from ._preprocessing import Downsampler, GravityCompensator, TaskFrameTransformer
+    from .pipeline import make_event_pipeline
+
+    params = _parse_params(args.param)
+    own = {k: v for k, v in params.items() if "__" not in k}
+    nested = {k: v for k, v in params.items() if "__" in k}
     try:
-        model = joblib.load(path)
-    except FileNotFoundError:
-        raise
-    except Exception as exc:  # unpickling errors of every kind
-        raise ValueError(f"{path} is not a model file saved with joblib.dump "
-                         f"({type(exc).__name__}: {exc})") from None
-    if not hasattr(model, "predict_events") and not hasattr(model, "predict"):
-        raise ValueError(f"{path} holds a {type(model).__name__}, not a model: "
-                         "skshapelet needs a fitted WeakShapeletEventDetector or a "
-                         "Pipeline ending in one")
+        detector = WeakShapeletEventDetector(**own)
+    except TypeError as exc:
+        raise UsageError(f"--param: {exc}") from None
+    steps = []
+    if args.raw:
+        if (args.mass is None) != (args.center_of_mass is None):
+            raise UsageError("give --mass and --center-of-mass together (a known "
+                             "payload), or neither (calibrate it from the data)")
+        steps.append(GravityCompensator(
+            mass=args.mass,
+            center_of_mass=None if args.center_of_mass is None
+            else list(args.center_of_mass),
+            calibration_duration=args.calibration_duration))
+        steps.append(TaskFrameTransformer())
+    elif args.mass is not None or args.center_of_mass is not None:
+        raise UsageError("--mass and --center-of-mass belong to the raw chain: add "
+                         "--raw")
+    rate = args.downsample if args.downsample is not None else (
+        25.0 if args.raw else None)
+    if rate is not None:
+        kwargs = {}
+        if args.causal:
+            if not _causal_supported():
+                raise UsageError("--causal: this skshapelet's Downsampler has no "
+                                 "causal option")
+            kwargs["causal"] = True
+        steps.append(Downsampler(target_rate=rate, **kwargs))
+    elif args.causal:
+        raise UsageError("--causal applies to the Downsampler: add --raw or "
+                         "--downsample HZ")
+    model = make_event_pipeline(*steps, detector) if steps else detector
+    if nested:
+        if not steps:
+            raise UsageError(f"--param {next(iter(nested))}=...: step parameters "
+                             "(STEP__NAME) need a pipeline (--raw or --downsample)")
+        try:
+            model.set_params(**nested)
+        except ValueError as exc:
+            raise UsageError(f"--param: {exc}; the steps are "
+                             f"{[name for name, _ in model.steps]}") from None
+    _validate(model)
     return model
 
 
-def _cmd_demo(args):
+def _summary(model) -> str:
+    det = model.steps[-1][1] if hasattr(model, "steps") else model
+    labels = list(det.classes_)
+    return f"{len(labels)} shapelets ({', '.join(labels)})"
+
+
+# ----------------------------------------------------------------- commands
+
+
+def _cmd_demo(args, names):
     from ._demo import run_demo
 
     run_demo(n_episodes=args.n_episodes, n_splits=args.folds,
              raw_pipeline=not args.no_raw, plots=args.plots, n_jobs=args.n_jobs,
              random_state=args.random_state)
-    return 0
+    return EXIT_OK
 
 
-def _cmd_fit(args):
-    import joblib
+def _cmd_fit(args, names):
+    from . import io
+    from ._persistence import model_format, save_model
 
-    from ._detector import WeakShapeletEventDetector
+    try:
+        fmt = model_format(args.output, args.format)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+    if fmt == "skops":
+        from ._persistence import _skops_io
 
-    X = [_read_episode(p) for p in args.episodes]
-    y = _read_labels(args.labels, [_episode_name(p) for p in args.episodes])
-    det = WeakShapeletEventDetector(**_parse_params(args.param)).fit(X, y)
-    joblib.dump(det, args.output)
-    print(f"learned {len(det.classes_)} shapelets "
-          f"({', '.join(det.classes_)}) from {len(X)} episodes; saved to "
-          f"{args.output}")
-    return 0
+        _skops_io("writing")
+    out_dir = Path(args.output).resolve().parent
+    if not out_dir.is_dir():
+        raise FileNotFoundError(f"cannot write {args.output}: no such folder "
+                                f"{out_dir}")
+    model = _build_model(args)
+    paths = _collect(args.episodes, exclude=args.labels)
+    names.paths = [str(p) for p in paths]
+    episode_names = io._check_names(paths)
+    X = _read_all(paths, args)
+    y = io.read_labels(args.labels, episode_names)
+    model.fit(X, y)
+    save_model(model, args.output, format=fmt)
+    print(f"learned {_summary(model)} from {len(X)} episodes; saved to "
+          f"{args.output} ({fmt})")
+    return EXIT_OK
 
 
-def _cmd_detect(args):
-    model = _load_model(args.model)
-    for path in args.files:
-        events = model.predict([_read_episode(path)])[0]
-        for event in events:
-            print(f"{path}\t{event[0]}\t{event[1]:.3f}")
-    return 0
+def _predict(model, X):
+    return [list(events) for events in model.predict(X)]
 
 
-def _cmd_evaluate(args):
+def _cmd_detect(args, names):
+    from . import io
+
+    model = _load(args)
+    paths = _collect(args.files)
+    names.paths = [str(p) for p in paths]
+    episode_names = io._check_names(paths)
+    X = _read_all(paths, args, _channels(model))
+    events = _predict(model, X)
+    if args.format == "text":
+        from ._replay import format_event
+
+        text = "".join(
+            f"{path}: {len(ev)} event(s)\n"
+            + "".join(f"  {format_event(e)}\n" for e in ev)
+            for path, ev in zip(paths, events))
+    else:
+        text = io.write_detections(events, episodes=episode_names,
+                                   format=args.format)
+    _emit(text, args.output)
+    return EXIT_OK
+
+
+def _emit(text, output):
+    if output is None or output == "-":
+        sys.stdout.write(text)
+        sys.stdout.flush()
+    else:
+        with open(output, "w", encoding="utf-8", newline="") as f:
+            f.write(text)
+
+
+def _cmd_evaluate(args, names):
+    from . import io
     from ._data import check_collection, check_labels
-    from .metrics import event_report
+    from .metrics import bag_report, event_report
 
-    model = _load_model(args.model)
-    X = [_read_episode(p) for p in args.files]
-    y = _read_labels(args.labels, [_episode_name(p) for p in args.files])
+    model = _load(args)
+    paths = _collect(args.files, exclude=args.labels)
+    names.paths = [str(p) for p in paths]
+    episode_names = io._check_names(paths)
+    X = _read_all(paths, args, _channels(model))
+    y = io.read_labels(args.labels, episode_names)
+    if any(isinstance(entry, set) for entry in y):
+        raise ValueError(f"{args.labels}: evaluate needs event times: the labels "
+                         "file needs a 'time' column (seconds)")
     check_labels(y, len(X), require_times=True, collection=check_collection(X))
-    print(event_report(y, list(model.predict(X)), dt_max=args.dt_max))
-    return 0
+    pred = _predict(model, X)
+    events = event_report(y, pred, dt_max=args.dt_max)
+    bags = bag_report(y, pred)
+    if args.format == "text":
+        text = (f"event level (a detection within {args.dt_max:g} s of a labelled "
+                f"event of its label), {len(X)} episodes:\n{events}\n\n"
+                f"bag level (label present in the episode, at any time):\n{bags}\n")
+    else:
+        tables = {"event": events, "bag": bags}
+        if args.format == "json":
+            text = json.dumps({
+                level: [{k: (None if isinstance(v, float) and v != v else v)
+                         for k, v in row.items()}
+                        for row in json.loads(table.to_json(orient="records"))]
+                for level, table in tables.items()}) + "\n"
+        else:
+            import pandas as pd
+
+            frame = pd.concat([t.assign(level=level) for level, t in tables.items()],
+                              ignore_index=True)
+            frame = frame[["level", *[c for c in frame.columns if c != "level"]]]
+            text = frame.to_csv(index=False, lineterminator="\n")
+    _emit(text, args.output)
+    return EXIT_OK
 
 
-def _cmd_replay(args):
+def _cmd_replay(args, names):
     from ._replay import replay
 
-    model = _load_model(args.model)
+    model = _load(args)
+    names.paths = [str(args.recording)]
     replay(model, args.recording, topic=args.topic, realtime=args.realtime,
-           chunk_size=args.chunk_size)
-    return 0
+           chunk_size=args.chunk_size, read_params={
+               k: v for k, v in _read_params(args).items()})
+    return EXIT_OK
+
+
+# ------------------------------------------------------------------- parser
+
+
+class _Formatter(argparse.ArgumentDefaultsHelpFormatter,
+                 argparse.RawDescriptionHelpFormatter):
+    """Show defaults and keep the epilogs' line breaks."""
+
+
+_EXIT_CODES = ("exit codes: 0 success, 1 bad input (unreadable or wrong files, "
+               "labels, model files), 2 usage (wrong options or parameters)")
+
+
+def _reading_options() -> argparse.ArgumentParser:
+    parent = argparse.ArgumentParser(add_help=False)
+    group = parent.add_argument_group("reading episode files")
+    group.add_argument("--time-column", metavar="NAME", default=None,
+                       help="CSV/Parquet column holding the time (numbers in "
+                            "--time-unit, or datetimes); default: 'time'")
+    group.add_argument("--time-unit", choices=["s", "ms", "us", "ns"], default="s",
+                       help="unit of a numeric time column")
+    group.add_argument("--sampling-rate", metavar="HZ", type=_positive(float), default=None,
+                       help="the files have no time column: sample k is at "
+                            "k / HZ seconds")
+    group.add_argument("--topic", default=None,
+                       help="WrenchStamped topic of ROS bags (default: the bag's "
+                            "only one)")
+    group.add_argument("--time-source", choices=["header", "receive"],
+                       default="header",
+                       help="ROS bags: time from the message header stamp or the "
+                            "recorder's receive time")
+    return parent
+
+
+def _model_options() -> argparse.ArgumentParser:
+    parent = argparse.ArgumentParser(add_help=False)
+    parent.add_argument("model", help="model file written by 'skshapelet fit': "
+                        ".skops (loads safely) or, with --trust-pickle, .joblib")
+    parent.add_argument("--trust-pickle", action="store_true", help=_PICKLE_HELP)
+    return parent
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of the ``skshapelet`` command."""
-    parser = argparse.ArgumentParser(
-        prog="skshapelet",
-        description="Learn and detect contact events in force/torque streams.")
-    sub = parser.add_subparsers(dest="command", required=True)
+    """The argument parser of the ``skshapelet`` command.
 
-    demo = sub.add_parser("demo", help="the main job on the embedded simulated "
-                          "wiping data: simulate, 10-fold CV, per-label report")
-    demo.add_argument("--n-episodes", type=int, default=520)
-    demo.add_argument("--folds", type=int, default=10)
+    Returns
+    -------
+    parser : argparse.ArgumentParser
+    """
+    from . import __version__
+
+    parser = argparse.ArgumentParser(
+        prog="skshapelet", formatter_class=_Formatter,
+        description="Learn and detect contact events in force/torque streams "
+                    "from weakly labelled episodes.",
+        epilog=_EXIT_CODES + ". See docs/cli.md.")
+    parser.add_argument("--version", action="version",
+                        version=f"skshapelet {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    reading, modelling = _reading_options(), _model_options()
+
+    demo = sub.add_parser(
+        "demo", formatter_class=_Formatter, epilog=_EXIT_CODES,
+        help="the main job on the embedded simulated wiping data: simulate, "
+             "cross-validate, print the per-label report")
+    demo.add_argument("--n-episodes", type=_positive(int), default=520,
+                      help="number of simulated episodes")
+    demo.add_argument("--folds", type=_positive(int), default=10,
+                      help="number of cross-validation folds")
     demo.add_argument("--no-raw", action="store_true",
                       help="skip the raw-sensor pipeline run")
     demo.add_argument("--plots", metavar="DIR", help="save figures into DIR")
-    demo.add_argument("--n-jobs", type=int, default=None)
-    demo.add_argument("--random-state", type=int, default=0)
+    demo.add_argument("--n-jobs", type=int, default=None,
+                      help="joblib workers of the detector (None: sequential)")
+    demo.add_argument("--random-state", type=int, default=0,
+                      help="seed of the simulator and the detector")
     demo.set_defaults(func=_cmd_demo)
 
-    fit = sub.add_parser("fit", help="learn shapelets from episode files")
-    fit.add_argument("episodes", nargs="+", help="CSV/Parquet episode files")
+    fit = sub.add_parser(
+        "fit", parents=[reading], formatter_class=_Formatter,
+        help="learn shapelets from episode files and a labels file",
+        description="Learn one shapelet per label from episode files (CSV, "
+                    "Parquet, ROS bags, or folders of them) and a labels CSV, and "
+                    "save the fitted model.",
+        epilog="examples:\n"
+               "  skshapelet fit episodes/ --labels labels.csv -o model.skops\n"
+               "  skshapelet fit raw/ --labels labels.csv -o model.skops --raw \\\n"
+               "      --param threshold=0.2 --param max_dims=2\n\n" + _EXIT_CODES)
+    fit.add_argument("episodes", nargs="+", metavar="EPISODES",
+                     help="episode files (.csv[.gz], .parquet, .bag, .db3, .mcap) "
+                          "or folders of them")
     fit.add_argument("--labels", required=True,
-                     help="CSV with columns episode,label[,time]")
-    fit.add_argument("-o", "--output", required=True, help="model file (joblib)")
-    fit.add_argument("--param", action="append", metavar="KEY=VALUE",
-                     help="detector parameter, e.g. threshold=0.2")
+                     help="CSV with columns episode,label[,time]; episodes are "
+                          "named by file name without suffix; it may list more "
+                          "episodes (ignored), an episode it does not list has no "
+                          "events")
+    fit.add_argument("-o", "--output", required=True,
+                     help="model file to write: *.skops (safe to load, needs "
+                          "skops) or *.joblib (a pickle)")
+    fit.add_argument("--format", choices=["skops", "joblib"], default=None,
+                     help="model file format (default: from the output's suffix)")
+    fit.add_argument("--param", action="append", metavar="NAME=VALUE",
+                     help="detector parameter, repeatable, e.g. threshold=0.2 or "
+                          "sigma_min=auto (JSON values); STEP__NAME=VALUE sets a "
+                          "pipeline step's parameter, e.g. "
+                          "downsampler__method=poly")
+    chain = fit.add_argument_group("raw sensor chain")
+    chain.add_argument("--raw", action="store_true",
+                       help="the episodes are raw sensor-frame recordings with "
+                            "orientation (qx qy qz qw) and tool position (px py pz) "
+                            "columns: fit GravityCompensator -> TaskFrameTransformer "
+                            "-> Downsampler -> detector")
+    chain.add_argument("--downsample", metavar="HZ", type=_positive(float), default=None,
+                       help="resample to HZ before the detector (default with "
+                            "--raw: 25)")
+    chain.add_argument("--causal", action="store_true",
+                       help="causal Downsampler filter (same output in batch and "
+                            "stream), where this version supports it")
+    chain.add_argument("--mass", metavar="KG", type=_positive(float), default=None,
+                       help="known payload mass below the sensor; default: "
+                            "calibrate it from the contact-free start of every "
+                            "episode")
+    chain.add_argument("--center-of-mass", metavar=("X", "Y", "Z"), nargs=3,
+                       type=float, default=None,
+                       help="known payload centre of mass in the sensor frame (m)")
+    chain.add_argument("--calibration-duration", metavar="S",
+                       type=_positive(float),
+                       default=0.5,
+                       help="contact-free seconds at the start of every episode "
+                            "used to calibrate the payload")
     fit.set_defaults(func=_cmd_fit)
 
-    detect = sub.add_parser("detect", help="detect events offline")
-    detect.add_argument("model")
-    detect.add_argument("files", nargs="+")
+    detect = sub.add_parser(
+        "detect", parents=[modelling, reading], formatter_class=_Formatter,
+        help="detect events in recordings offline",
+        description="Detect the events of every file with a fitted model. All "
+                    "files are read and checked before anything is printed.",
+        epilog="examples:\n"
+               "  skshapelet detect model.skops run_03.csv run_04.bag\n"
+               "  skshapelet detect model.skops runs/ --format json -o events.json"
+               "\n\n" + _EXIT_CODES)
+    detect.add_argument("files", nargs="+", metavar="FILES",
+                        help="episode files or folders of them")
+    detect.add_argument("--format", choices=["csv", "json", "text"], default="csv",
+                        help="csv: header episode,label,time,distance (usable as a "
+                             "labels file); json: a list of such records; text: "
+                             "for reading")
+    detect.add_argument("-o", "--output", default=None,
+                        help="write there instead of stdout")
     detect.set_defaults(func=_cmd_detect)
 
-    evaluate = sub.add_parser("evaluate", help="event report against labels")
-    evaluate.add_argument("model")
-    evaluate.add_argument("files", nargs="+")
+    evaluate = sub.add_parser(
+        "evaluate", parents=[modelling, reading], formatter_class=_Formatter,
+        help="event-level and bag-level report against timed labels",
+        epilog="example:\n"
+               "  skshapelet evaluate model.skops test/ --labels labels.csv\n\n"
+               + _EXIT_CODES)
+    evaluate.add_argument("files", nargs="+", metavar="FILES",
+                          help="episode files or folders of them")
     evaluate.add_argument("--labels", required=True,
-                          help="CSV with columns episode,label,time")
-    evaluate.add_argument("--dt-max", type=float, default=2.0)
+                          help="CSV with columns episode,label,time (seconds)")
+    evaluate.add_argument("--dt-max", type=_positive(float), default=2.0,
+                          help="tolerance (s) between a detection and a labelled "
+                               "event")
+    evaluate.add_argument("--format", choices=["text", "csv", "json"],
+                          default="text", help="report format")
+    evaluate.add_argument("-o", "--output", default=None,
+                          help="write there instead of stdout")
     evaluate.set_defaults(func=_cmd_evaluate)
 
-    replay = sub.add_parser("replay", help="stream a recording through a model")
-    replay.add_argument("model")
-    replay.add_argument("recording", help="CSV/Parquet episode or ROS bag")
-    replay.add_argument("--topic", default=None)
-    replay.add_argument("--realtime", action="store_true")
-    replay.add_argument("--chunk-size", type=int, default=1)
+    replay = sub.add_parser(
+        "replay", parents=[modelling, reading], formatter_class=_Formatter,
+        help="stream a recording through a model, printing events as confirmed",
+        epilog="example:\n"
+               "  skshapelet replay model.skops run_03.bag --topic /ft/wrench "
+               "--realtime\n\n" + _EXIT_CODES)
+    replay.add_argument("recording", help="episode file or ROS bag")
+    replay.add_argument("--realtime", action="store_true",
+                        help="feed the samples at their recorded times")
+    replay.add_argument("--chunk-size", type=_positive(int), default=1,
+                        help="samples per update of the online detector")
     replay.set_defaults(func=_cmd_replay)
     return parser
 
 
-def main(argv=None) -> int:
-    """Entry point of the ``skshapelet`` console script."""
-    args = build_parser().parse_args(argv)
+# --------------------------------------------------------------------- main
+
+
+def _warning_printer(command, names):
+    def show(message, category, filename, lineno, file=None, line=None):
+        print(f"skshapelet {command}: warning: {names(str(message))}",
+              file=sys.stderr)
+
+    return show
+
+
+def _quiet_stdout():
+    """After a closed pipe: send what is left for stdout to /dev/null."""
     try:
-        return args.func(args)
-    except (ValueError, TypeError, FileNotFoundError, ImportError) as exc:
-        print(f"skshapelet {args.command}: error: {exc}", file=sys.stderr)
-        return 2
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):  # no real file descriptor
+        pass
+
+
+def main(argv=None) -> int:
+    """Entry point of the ``skshapelet`` console script.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    code : int
+        0 success, 1 bad input, 2 usage.
+    """
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # --help, --version and usage errors
+        return exc.code if isinstance(exc.code, int) else EXIT_USAGE
+    names = _Names()
+    prefix = f"skshapelet {args.command}"
+    try:
+        with warnings.catch_warnings():
+            warnings.showwarning = _warning_printer(args.command, names)
+            return args.func(args, names)
+    except UsageError as exc:
+        print(f"{prefix}: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except BrokenPipeError:
+        _quiet_stdout()
+        return EXIT_OK
+    except KeyboardInterrupt:
+        print(f"{prefix}: interrupted", file=sys.stderr)
+        return 130
+    except (ValueError, TypeError, OSError, ImportError, EOFError,
+            UnicodeError) as exc:
+        print(f"{prefix}: error: {names(str(exc)) or type(exc).__name__}",
+              file=sys.stderr)
+        return EXIT_INPUT
+    except Exception as exc:  # never a traceback for a bad file
+        print(f"{prefix}: error: {type(exc).__name__}: {names(str(exc))}",
+              file=sys.stderr)
+        return EXIT_INPUT
 
 
 if __name__ == "__main__":  # pragma: no cover

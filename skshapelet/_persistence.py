@@ -160,7 +160,8 @@ def check_model(model, source="the model"):
         if isinstance(model, Pipeline):
             what = f"Pipeline ending in a {type(final).__name__}"
         hint = ""
-        if hasattr(model, "best_estimator_"):
+        if any(hasattr(model, a) for a in ("best_estimator_", "param_grid",
+                                            "param_distributions")):
             hint = "; save its best_estimator_ instead"
         raise TypeError(f"{source} holds a {what}, not a skshapelet model: "
                         "skshapelet needs a fitted WeakShapeletEventDetector or a "

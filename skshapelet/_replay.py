@@ -3,7 +3,9 @@
 The command line (``skshapelet replay`` / ``skshapelet detect``) calls
 :func:`replay` and :func:`detect`; both take a fitted model (a
 :class:`~skshapelet.WeakShapeletEventDetector` or a Pipeline ending in one) or
-the path of a joblib file holding one.
+the path of a model file holding one: a ``.skops`` file loads safely; a
+joblib/pickle file runs any code it contains when loaded, so it is refused unless
+``trust_pickle=True``.
 """
 
 from __future__ import annotations
@@ -31,37 +33,44 @@ class _Stdout:
 _STDOUT = _Stdout()
 
 
-def load_model(model):
-    """Return ``model``, loading it with joblib when it is a path.
+def load_model(model, *, trust_pickle: bool = False):
+    """Return ``model``, loading it safely when it is a path.
 
     Parameters
     ----------
     model : estimator, str or path-like
+        A fitted detector or pipeline, or a model file: ``.skops`` files load
+        safely; a joblib/pickle file only with ``trust_pickle=True``, because
+        loading a pickle runs any code it contains.
+    trust_pickle : bool, default=False
+        Accept a pickle file (see :func:`skshapelet._persistence.load_model`).
 
     Returns
     -------
     model : estimator
     """
+    from ._persistence import check_model
+    from ._persistence import load_model as _load
+
     if isinstance(model, (str, os.PathLike)):
-        import joblib
-
-        path = Path(model)
-        if not path.exists():
-            raise FileNotFoundError(f"no such model file: {path}")
-        return joblib.load(path)
-    return model
+        return _load(model, trust_pickle=trust_pickle)
+    return check_model(model)
 
 
-def load_recording(recording, *, topic=None) -> pd.DataFrame:
+def load_recording(recording, *, topic=None, **read_params) -> pd.DataFrame:
     """Read a recording as one episode DataFrame.
 
     Parameters
     ----------
     recording : DataFrame, str or path-like
-        A DataFrame (time index), a ``.csv`` or ``.parquet``/``.pq`` file, or
-        a ROS bag (``.bag``, ``.db3``, ``.mcap`` or a ROS2 bag folder).
+        A DataFrame (time index), or a file :func:`skshapelet.io.read_episode`
+        reads: ``.csv`` (also compressed), ``.parquet``/``.pq``, or a ROS bag
+        (``.bag``, ``.db3``, ``.mcap`` or a ROS2 bag folder).
     topic : str, optional
         The WrenchStamped topic of a bag (see :func:`skshapelet.io.read_rosbag`).
+    **read_params
+        Passed to :func:`skshapelet.io.read_episode` (``time_column``,
+        ``time_unit``, ``sampling_rate``, ``time_source``).
 
     Returns
     -------
@@ -75,17 +84,9 @@ def load_recording(recording, *, topic=None) -> pd.DataFrame:
         raise TypeError("recording must be a DataFrame or the path of a CSV, "
                         f"Parquet or ROS bag file, got {type(recording).__name__}")
     path = Path(recording)
-    suffix = path.suffix.lower()
-    if suffix == ".csv":
-        return io.read_csv(path)
-    if suffix in (".parquet", ".pq"):
-        return io.read_parquet(path)
-    if suffix in _BAG_SUFFIXES or path.is_dir():
-        return io.read_rosbag(path, topic)
     if not path.exists():
         raise FileNotFoundError(f"no such recording: {path}")
-    raise ValueError(f"{path}: unknown recording format {suffix!r}; expected .csv, "
-                     ".parquet, .bag, .db3, .mcap or a ROS2 bag folder")
+    return io.read_episode(path, topic=topic, **read_params)
 
 
 def _model_channels(model):
@@ -127,13 +128,15 @@ def format_event(event) -> str:
 
 
 def replay(model, recording, *, topic=None, realtime=False, chunk_size=1,
-           out=_STDOUT, **stream_params) -> list:
+           out=_STDOUT, trust_pickle=False, read_params=None,
+           **stream_params) -> list:
     """Stream a recording through a model and print events as they are confirmed.
 
     Parameters
     ----------
     model : estimator, str or path-like
-        A fitted detector or pipeline, or its joblib file.
+        A fitted detector or pipeline, or its model file (see
+        :func:`load_model`).
     recording : DataFrame, str or path-like
         See :func:`load_recording`.
     topic : str, optional
@@ -145,6 +148,11 @@ def replay(model, recording, *, topic=None, realtime=False, chunk_size=1,
     out : file-like or None, default=sys.stdout
         Where to print events (the current ``sys.stdout`` by default; None:
         do not print).
+    trust_pickle : bool, default=False
+        Accept a joblib/pickle model file; loading a pickle runs any code it
+        contains.
+    read_params : dict, optional
+        Passed to :func:`load_recording` (e.g. ``{"time_unit": "ms"}``).
     **stream_params
         Passed to :class:`~skshapelet.OnlineEventDetector` (e.g.
         ``gap_tolerance``).
@@ -179,11 +187,11 @@ def replay(model, recording, *, topic=None, realtime=False, chunk_size=1,
         raise ValueError(f"chunk_size must be a positive integer, got {chunk_size!r}")
     if out is _STDOUT:
         out = sys.stdout
-    model = load_model(model)
+    model = load_model(model, trust_pickle=trust_pickle)
     online = OnlineEventDetector(model, **stream_params)
     name = str(recording) if not isinstance(recording, pd.DataFrame) else "recording"
-    frame = _select(load_recording(recording, topic=topic), list(online.channels_),
-                    name)
+    frame = _select(load_recording(recording, topic=topic, **(read_params or {})),
+                    list(online.channels_), name)
     values = frame.to_numpy(dtype=np.float64)
     from ._data import _time_seconds
 
@@ -211,31 +219,39 @@ def replay(model, recording, *, topic=None, realtime=False, chunk_size=1,
     return events
 
 
-def detect(model, paths, *, topic=None, out=None) -> list:
+def detect(model, paths, *, topic=None, out=None, trust_pickle=False,
+           read_params=None) -> list:
     """Detect the events of recordings offline (``predict_events``).
 
     Parameters
     ----------
     model : estimator, str or path-like
-        A fitted detector or pipeline, or its joblib file.
+        A fitted detector or pipeline, or its model file (see
+        :func:`load_model`).
     paths : sequence of (str, path-like or DataFrame)
-        Recordings, see :func:`load_recording`.
+        Recordings, see :func:`load_recording`. All are read and checked
+        before any is predicted.
     topic : str, optional
         The WrenchStamped topic of bags.
     out : file-like, optional
         Print the events of every recording there.
+    trust_pickle : bool, default=False
+        Accept a joblib/pickle model file; loading a pickle runs any code it
+        contains.
+    read_params : dict, optional
+        Passed to :func:`load_recording`.
 
     Returns
     -------
     events : list of list of (label, time, distance)
         One list per recording, in time order.
     """
-    model = load_model(model)
+    model = load_model(model, trust_pickle=trust_pickle)
     channels = _model_channels(model)
     if isinstance(paths, (str, os.PathLike, pd.DataFrame)):
         paths = [paths]
     frames = [
-        _select(load_recording(p, topic=topic), channels,
+        _select(load_recording(p, topic=topic, **(read_params or {})), channels,
                 str(p) if not isinstance(p, pd.DataFrame) else f"recording {i}")
         for i, p in enumerate(paths)]
     result = [list(ev) for ev in model.predict(frames)]

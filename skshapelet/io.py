@@ -96,6 +96,10 @@ def _set_time(frame, path, time_column, sampling_rate, time_unit="s"):
             raise ValueError(f"{path}: without a time column give sampling_rate "
                              "(Hz) to build the time index")
         rate = _check_rate(sampling_rate)
+        if "time" in frame.columns:
+            warnings.warn(f"{path} has a 'time' column, but without time_column "
+                          "the time is row / sampling_rate and 'time' is read as "
+                          "a channel", UserWarning, stacklevel=4)
         frame = frame.copy()
         frame.index = pd.Index(np.arange(len(frame)) / rate, name="time")
         return frame
@@ -693,7 +697,12 @@ def read_labels(path, episodes: Sequence[str]) -> list:
         When the file does not exist.
     ValueError
         Naming the file and the row: missing columns, an empty label, a time
-        that is not a finite number, or none of ``episodes`` in the file.
+        that is not a finite number.
+
+    Warns
+    -----
+    UserWarning
+        When none of ``episodes`` is in the file (a misnamed file?).
 
     Examples
     --------
@@ -744,11 +753,13 @@ def read_labels(path, episodes: Sequence[str]) -> list:
     known = set(table["episode"])
     if episodes and table.shape[0] and not known & set(episodes):
         listed = sorted(known)
-        raise ValueError(f"{path}: none of the {len(episodes)} episodes "
-                         f"({', '.join(episodes[:3])}{', ...' if len(episodes) > 3 else ''})"
-                         f" is in the labels file, which lists "
-                         f"{', '.join(listed[:3])}{', ...' if len(listed) > 3 else ''}"
-                         "; episodes are named by their file name without suffix")
+        warnings.warn(
+            f"{path}: none of the {len(episodes)} episodes "
+            f"({', '.join(episodes[:3])}{', ...' if len(episodes) > 3 else ''}) is "
+            f"in the labels file, which lists {', '.join(listed[:3])}"
+            f"{', ...' if len(listed) > 3 else ''}: all are taken as episodes "
+            "without events (episodes are named by their file name without "
+            "suffix)", UserWarning, stacklevel=2)
     groups = {name: rows for name, rows in table.groupby("episode", sort=False)}
     y = []
     for name in episodes:

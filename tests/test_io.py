@@ -14,6 +14,7 @@ import pytest
 
 from skshapelet import WeakShapeletEventDetector
 from skshapelet import io as skio
+from skshapelet._persistence import save_model
 from skshapelet._replay import detect, format_event, load_recording, replay
 
 FT = ["fx", "fy", "fz", "tx", "ty", "tz"]
@@ -273,8 +274,8 @@ def test_missing_rosbags_gives_install_hint(monkeypatch, tmp_path):
 def test_replay_bag_equals_offline_detection(ros, tmp_path, detector, recording):
     values, _ = recording
     path = ros(tmp_path / "rec.bag", values, stamps(len(values)), ros1=True)
-    model = tmp_path / "model.joblib"
-    joblib.dump(detector, model)
+    model = tmp_path / "model.skops"
+    save_model(detector, model)
     ref = detector.predict_events([skio.read_rosbag(path)])[0]
     assert len(ref) >= 2
     out = _io.StringIO()
@@ -286,6 +287,11 @@ def test_replay_bag_equals_offline_detection(ros, tmp_path, detector, recording)
     chunked = replay(detector, path, chunk_size=25, out=None)
     assert sorted(chunked) == sorted(events)
     assert detect(model, [path]) == [ref]
+    pickled = tmp_path / "model.joblib"
+    joblib.dump(detector, pickled)
+    with pytest.raises(ValueError, match="runs any code"):
+        replay(pickled, path, out=None)
+    assert detect(pickled, [path], trust_pickle=True) == [ref]
 
 
 def test_replay_csv_and_dataframe(tmp_path, detector, recording):
@@ -322,7 +328,7 @@ def test_replay_errors(tmp_path, detector, recording):
         replay(detector, frame, out=None)
     with pytest.raises(FileNotFoundError):
         replay(tmp_path / "no_model.joblib", frame, out=None)
-    with pytest.raises(ValueError, match="unknown recording format"):
+    with pytest.raises(ValueError, match="rec.txt: unsupported episode file"):
         (tmp_path / "rec.txt").write_text("x")
         load_recording(tmp_path / "rec.txt")
     with pytest.raises(TypeError, match="recording must be"):

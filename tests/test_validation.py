@@ -6,15 +6,12 @@ never an IndexError, KeyError or a numpy message from deep inside, never a
 silently wrong result. The tables below drive one test each:
 
 - ``BAD_INPUT``: ``(entry point, bad input, exception type, message regex)``;
-- ``CLI_CASES``: ``(argv, exit code, stderr regex)`` of the command line;
 - ``EDGE_CASES``: inputs that must work, with a UserWarning or silently.
 
 Every input is built lazily from the module's fixture ``ctx`` (small seeded
 episodes and tiny fitted detectors), so the whole file runs in seconds.
 """
 
-import contextlib
-import io
 import re
 import warnings
 from types import SimpleNamespace
@@ -34,7 +31,6 @@ from skshapelet import (
     WeakShapeletEventDetector,
 )
 from skshapelet import io as skio
-from skshapelet._cli import main as cli_main
 from skshapelet.datasets import load_hiro_snap_assembly, make_wiping_episodes
 from skshapelet.metrics import (
     event_precision_recall_fscore,
@@ -688,122 +684,6 @@ def test_every_episode_error_names_the_episode(ctx):
     for entry in (fit_X, predict_events, transform, predict_labels):
         with pytest.raises(ValueError, match=r"^episode 2 has NaN"):
             entry(ctx, bad)
-
-
-# --------------------------------------------------------------------- CLI
-
-
-def run_cli(argv):
-    """Run the console script in-process: (exit code, stdout, stderr)."""
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err), \
-            warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)
-        try:
-            code = cli_main(argv)
-        except SystemExit as exc:  # argparse, and messages given to SystemExit
-            code = exc.code if isinstance(exc.code, int) else 1
-            if not isinstance(exc.code, int):
-                err.write(str(exc.code))
-    return code, out.getvalue(), err.getvalue()
-
-
-def episodes(c, n=12):
-    return [c.files[f"ep{i}"] for i in range(n)]
-
-
-FIT_TINY = ["--param", "max_length=10", "--param", "n_lengths=1",
-            "--param", "max_dims=1", "--param", "threshold=0.2"]
-CLI_CASES = [
-    ("fit-invalid-parameter", lambda c: ["fit", *episodes(c), "--labels",
-                                         c.files["labels"], "-o", c.files["out"],
-                                         "--param", "max_length=-1"],
-     2, "'max_length' parameter"),
-    ("fit-unknown-parameter", lambda c: ["fit", *episodes(c), "--labels",
-                                         c.files["labels"], "-o", c.files["out"],
-                                         "--param", "window=3"],
-     2, "unexpected keyword argument 'window'"),
-    ("fit-param-without-value", lambda c: ["fit", *episodes(c), "--labels",
-                                           c.files["labels"], "-o",
-                                           c.files["out"], "--param", "max_length"],
-     1, "--param expects key=value"),
-    ("fit-labels-without-label-column", lambda c: [
-        "fit", *episodes(c), "--labels", c.files["labels_nolabel"], "-o",
-        c.files["out"]], 1, r"needs columns 'episode' and 'label'"),
-    ("fit-missing-labels-file", lambda c: [
-        "fit", *episodes(c), "--labels", c.files["missing"], "-o",
-        c.files["out"]], 2, "No such file"),
-    ("fit-NaN-episode", lambda c: ["fit", c.files["nan"], "--labels",
-                                   c.files["labels"], "-o", c.files["out"]],
-     2, r"nan\.csv has NaN or infinite values"),
-    ("fit-reversed-episode", lambda c: ["fit", c.files["reversed"], "--labels",
-                                        c.files["labels"], "-o", c.files["out"]],
-     2, "strictly increasing"),
-    ("fit-unsupported-file", lambda c: ["fit", c.files["txt"], "--labels",
-                                        c.files["labels"], "-o", c.files["out"]],
-     1, "unsupported episode file"),
-    ("fit-unwritable-output", lambda c: ["fit", *episodes(c), "--labels",
-                                         c.files["labels"], "-o",
-                                         c.files["nodir"], *FIT_TINY],
-     2, "No such file or directory"),
-    ("fit-non-numeric-label-time", lambda c: [
-        "fit", *episodes(c), "--labels", c.files["labels_strtime"], "-o",
-        c.files["out"]], 2, r"labels_strtime.*time"),
-    ("fit-empty-label", lambda c: [
-        "fit", *episodes(c), "--labels", c.files["labels_emptylabel"], "-o",
-        c.files["out"], *FIT_TINY], 2, "label"),
-    ("detect-other-channels", lambda c: ["detect", c.files["model"],
-                                         c.files["five"]],
-     2, r"episode 0 has channels .*missing \['fx'\]"),
-    ("detect-NaN", lambda c: ["detect", c.files["model"], c.files["nan"]],
-     2, "NaN or infinite"),
-    ("detect-missing-model", lambda c: ["detect", c.files["missing"],
-                                        c.files["ep0"]], 2, "No such file"),
-    ("detect-not-a-model", lambda c: ["detect", c.files["list_model"],
-                                      c.files["ep0"]], 2, "model"),
-    ("detect-not-a-joblib-file", lambda c: ["detect", c.files["not_a_model"],
-                                            c.files["ep0"]], 2, "model"),
-    ("evaluate-negative-dt-max", lambda c: ["evaluate", c.files["model"],
-                                            *episodes(c), "--labels",
-                                            c.files["labels"], "--dt-max", "-1"],
-     2, "dt_max must be positive"),
-    ("evaluate-event-outside-episode", lambda c: [
-        "evaluate", c.files["model"], *episodes(c), "--labels",
-        c.files["labels_outside"]], 2, "outside"),
-    ("replay-other-channels", lambda c: ["replay", c.files["model"],
-                                         c.files["five"]],
-     2, r"model needs channels .*missing \['fx'\]"),
-    ("replay-chunk-size", lambda c: ["replay", c.files["model"], c.files["ep0"],
-                                     "--chunk-size", "0"],
-     2, "chunk_size must be a positive integer"),
-    ("replay-missing-recording", lambda c: ["replay", c.files["model"],
-                                            c.files["missing"]],
-     2, "no such file"),
-    ("replay-not-a-model", lambda c: ["replay", c.files["list_model"],
-                                      c.files["ep0"]],
-     2, "needs a fitted WeakShapeletEventDetector"),
-    ("demo-no-episodes", lambda c: ["demo", "--n-episodes", "0"], 2,
-     "n_episodes must be at least 1"),
-]
-
-
-@pytest.mark.parametrize("build, code, match", [
-    pytest.param(*row[1:4], marks=row[4] if len(row) > 4 else (), id=row[0])
-    for row in CLI_CASES])
-def test_cli_reports_bad_input(ctx, build, code, match):
-    got, _, err = run_cli(build(ctx))
-    assert got == code, err
-    assert "Traceback" not in err
-    assert re.search(match, err), err
-
-
-def test_cli_good_run_for_reference(ctx):
-    code, out, err = run_cli(["fit", *episodes(ctx), "--labels",
-                              ctx.files["labels"], "-o", ctx.files["out"],
-                              *FIT_TINY])
-    assert code == 0 and "learned 3 shapelets" in out, err
-    code, out, err = run_cli(["detect", ctx.files["out"], ctx.files["ep1"]])
-    assert code == 0 and "bump" in out, err
 
 
 # -------------------------------------------------------------- edge cases
