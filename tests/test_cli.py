@@ -566,7 +566,7 @@ def test_closed_pipe_is_quiet(ctx):
     os.close(read)            # nobody reads: the first write fails (EPIPE)
     try:
         proc = subprocess.run([sys.executable, "-m", "skshapelet", "detect",
-                               ctx.files["model"], *episodes(ctx)], cwd=ROOT,
+                               ctx.files["model"], ctx.files["ep1"]], cwd=ROOT,
                               stdout=write, stderr=subprocess.PIPE, text=True,
                               timeout=120)
     finally:

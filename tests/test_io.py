@@ -5,7 +5,9 @@ mcap storage) and read back; the ROS tests are skipped when rosbags is absent.
 """
 
 import io as _io
+import json
 import sys
+import warnings
 
 import joblib
 import numpy as np
@@ -335,3 +337,266 @@ def test_replay_errors(tmp_path, detector, recording):
         load_recording(42)
     with pytest.raises(ValueError, match="chunk_size"):
         replay(detector, frame_of(values, times), chunk_size=0)
+
+
+# -------------------------------------------------- reader errors (issue 20)
+
+
+def test_read_csv_of_a_directory_names_it(tmp_path):
+    with pytest.raises(IsADirectoryError, match=rf"{tmp_path} is a directory.*"
+                       "read_episodes"):
+        skio.read_csv(tmp_path)
+
+
+def test_truncated_gzip_names_the_file(tmp_path, recording):
+    values, times = recording
+    path = tmp_path / "ep.csv.gz"
+    frame_of(values, times).to_csv(path)
+    assert skio.read_csv(path).shape == values.shape   # gzip is read
+    data = path.read_bytes()
+    cut = tmp_path / "cut.csv.gz"
+    cut.write_bytes(data[: len(data) // 2])
+    with pytest.raises(ValueError, match=r"cut\.csv\.gz: the gzip file is truncated"):
+        skio.read_csv(cut)
+    bad = tmp_path / "bad.csv.gz"
+    bad.write_bytes(b"not gzip at all")
+    with pytest.raises(ValueError, match=r"bad\.csv\.gz: not a valid gzip file"):
+        skio.read_csv(bad)
+
+
+def test_datetime_column_whose_first_row_has_no_fraction(tmp_path):
+    path = tmp_path / "dt.csv"
+    path.write_text("time,fx\n2024-01-01 10:00:00,1\n2024-01-01 10:00:00.040,2\n"
+                    "2024-01-01 10:00:00.080,3\n")
+    got = skio.read_csv(path)
+    np.testing.assert_allclose(got.index.to_numpy(), [0.0, 0.04, 0.08])
+    path.write_text("time,fx\n2024-01-01 10:00:00,1\nlater,2\n")
+    with pytest.raises(TypeError, match=r"dt\.csv: time column 'time' holds neither "
+                       r"numbers nor datetimes \(cannot read 'later' as a time\)"):
+        skio.read_csv(path)
+
+
+def test_csv_cut_inside_its_last_row(tmp_path):
+    path = tmp_path / "cut.csv"
+    path.write_text("time,fx,fy\n0,1,2\n0.04,2,3\n0.08,3,3.")
+    with pytest.raises(ValueError, match=r"cut\.csv: the file is truncated: its last "
+                       r"value '3\.' is cut short"):
+        skio.read_csv(path)
+    path.write_text("time,fx,fy\n0,1,2\n0.04,2,3\n0.08,3")
+    with pytest.raises(ValueError, match=r"its last row has 2 of the header's 3 "
+                       "fields"):
+        skio.read_csv(path)
+    path.write_text("time,fx,fy\n0,1,2\n0.04,2,3\n0.08,3,31")  # maybe 3.14 cut
+    with pytest.warns(UserWarning, match=r"cut\.csv does not end with a newline"):
+        assert skio.read_csv(path).shape == (3, 2)
+    path.write_text("time,fx,fy\n0,1,2\n0.04,2,3\n")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        skio.read_csv(path)
+
+
+def test_time_unit(tmp_path, recording):
+    values, times = recording
+    frame = frame_of(values, times)
+    frame.set_axis(pd.Index(np.round(times * 1000).astype(np.int64), name="time")
+                   ).to_csv(tmp_path / "ms.csv")
+    got = skio.read_csv(tmp_path / "ms.csv", time_unit="ms")
+    np.testing.assert_allclose(got.index.to_numpy(), times)
+    frame.set_axis(pd.Index(np.round(times * 1e9).astype(np.int64), name="time")
+                   ).to_parquet(tmp_path / "ns.parquet")
+    got = skio.read_parquet(tmp_path / "ns.parquet", time_unit="ns")
+    np.testing.assert_allclose(got.index.to_numpy(), times)
+    with pytest.raises(ValueError, match="time_unit must be one of"):
+        skio.read_csv(tmp_path / "ms.csv", time_unit="min")
+
+
+def test_sampling_rate_with_a_time_column_warns(tmp_path, recording):
+    values, times = recording
+    frame_of(values, times).to_csv(tmp_path / "ep.csv")
+    with pytest.warns(UserWarning, match="has a 'time' column"):
+        got = skio.read_csv(tmp_path / "ep.csv", time_column=None, sampling_rate=25)
+    assert "time" in got.columns
+
+
+# ------------------------------------------------------- folders and labels
+
+
+def write_folder(folder, n, recording):
+    values, times = recording
+    folder.mkdir()
+    for i in range(n):
+        frame_of(values + i, times).to_csv(folder / f"ep{i}.csv")
+
+
+def test_read_episodes_folder_natural_order_and_labels(tmp_path, recording):
+    folder = tmp_path / "run"
+    write_folder(folder, 11, recording)
+    (folder / "notes.txt").write_text("not an episode")
+    labels = folder / "labels.csv"
+    labels.write_text("episode,label,time\nep10,press,1.0\nep2,press, 2.0\n"
+                      "ep2,NA,3.0\nep99,press,1.0\n")
+    data = skio.read_episodes(folder, labels)
+    assert data.names == [f"ep{i}" for i in range(11)]      # ep2 before ep10
+    assert [p.name for p in data.paths] == [f"ep{i}.csv" for i in range(11)]
+    assert data.y[2] == [("press", 2.0), ("NA", 3.0)]        # "NA" is a label
+    assert data.y[10] == [("press", 1.0)] and data.y[0] == []
+    assert data.X[3].iloc[0, 0] == recording[0][0, 0] + 3
+    with pytest.warns(UserWarning, match="none of the 2 episodes"):
+        X, y = skio.read_episodes([folder / "ep1.csv", folder / "ep0.csv"],
+                                  labels, return_X_y=True)
+    assert len(X) == 2 and y == [[], []]
+
+
+def test_read_episodes_errors(tmp_path, recording):
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    with pytest.raises(ValueError, match="the folder holds no episode files"):
+        skio.read_episodes(empty)
+    folder = tmp_path / "a"
+    write_folder(folder, 1, recording)
+    other = tmp_path / "b"
+    write_folder(other, 1, recording)
+    with pytest.raises(ValueError, match="two files give the episode name 'ep0'"):
+        skio.read_episodes([folder, other])
+    with pytest.raises(ValueError, match=r"x\.txt: unsupported episode file"):
+        (tmp_path / "x.txt").write_text("time,fx\n0,1\n")
+        skio.read_episode(tmp_path / "x.txt")
+
+
+def test_read_labels_errors(tmp_path):
+    path = tmp_path / "labels.csv"
+    path.write_text("episode,label\nep0,a\nep1,\n")
+    with pytest.raises(ValueError, match=r"labels\.csv: row 3 \(episode 'ep1'\) has "
+                       "an empty label"):
+        skio.read_labels(path, ["ep0", "ep1"])
+    path.write_text("episode,label\nep0,a\nep1,b\n")
+    assert skio.read_labels(path, ["ep1", "ep2"]) == [{"b"}, set()]
+    with pytest.warns(UserWarning, match="none of the 1 episodes"):
+        assert skio.read_labels(path, ["run1"]) == [set()]
+    with pytest.raises(TypeError, match="episodes must be a list"):
+        skio.read_labels(path, "ep1")
+    path.write_text("episode,label,time\nep0,a,inf\n")
+    with pytest.raises(ValueError, match="row 2 has a time that is not a finite"):
+        skio.read_labels(path, ["ep0"])
+    with pytest.raises(FileNotFoundError, match="no such labels file"):
+        skio.read_labels(tmp_path / "nope.csv", ["ep0"])
+
+
+def test_write_detections_round_trip(tmp_path):
+    events = [[("a", 0.1 + 0.2, 1 / 3), ("b, c", 2.0, float("nan"))], [],
+              [("a", 1e-9, 0.5)]]
+    text = skio.write_detections(events, episodes=["x", "y", "z"])
+    table = pd.read_csv(_io.StringIO(text))
+    assert list(table.columns) == list(skio.DETECTION_COLUMNS)
+    assert table["time"].tolist() == [0.1 + 0.2, 2.0, 1e-9]     # every digit
+    assert table["label"].tolist() == ["a", "b, c", "a"]        # quoted
+    assert np.isnan(table["distance"][1])
+    records = json.loads(skio.write_detections(events, format="json"))
+    assert records[0] == {"episode": "0", "label": "a", "time": 0.1 + 0.2,
+                          "distance": 1 / 3}
+    assert records[1]["distance"] is None
+    path = tmp_path / "d.csv"
+    skio.write_detections(events, path, episodes=["x", "y", "z"])
+    assert skio.read_labels(path, ["x", "y", "z"]) == [
+        [("a", 0.1 + 0.2), ("b, c", 2.0)], [], [("a", 1e-9)]]
+    with pytest.raises(ValueError, match="format must be"):
+        skio.write_detections(events, format="xml")
+    with pytest.raises(ValueError, match="events has 3 episodes"):
+        skio.write_detections(events, episodes=["x"])
+
+
+# ---------------------------------------------------------- aeon and sktime
+
+
+def test_aeon_round_trip_and_fit(detector):
+    X, y = episodes(24, 0)
+    aeon = np.stack([x.T for x in X])                    # (n, channels, time)
+    frames = skio.from_aeon(aeon, sampling_rate=25.0)
+    assert len(frames) == 24 and frames[0].shape == (160, 6)
+    assert list(frames[0].columns) == FT
+    np.testing.assert_array_equal(frames[3].to_numpy(), X[3])
+    np.testing.assert_allclose(frames[0].index.to_numpy(), np.arange(160) / 25.0)
+    np.testing.assert_array_equal(skio.to_aeon(frames), aeon)
+    np.testing.assert_array_equal(skio.to_aeon(np.stack(X)), aeon)
+    assert_same = detector.predict_events(frames)
+    assert [list(e) for e in assert_same] == [list(e) for e in
+                                              detector.predict_events(X)]
+    ragged = [aeon[0][:, :100], aeon[1]]
+    back = skio.to_aeon(skio.from_aeon(ragged, sampling_rate=25.0))
+    assert isinstance(back, list) and [a.shape for a in back] == [(6, 100), (6, 160)]
+    named = skio.from_aeon(aeon[:, :2], sampling_rate=10, channels=["a", "b"])
+    assert list(named[0].columns) == ["a", "b"]
+    assert list(skio.from_aeon(aeon[:, :2], sampling_rate=10)[0].columns) == \
+        ["ch0", "ch1"]
+
+
+def test_aeon_errors_name_the_layout():
+    with pytest.raises(ValueError, match=r"3-D array \(n_episodes, n_channels, "
+                       r"n_timepoints\).*2-D array of shape \(4, 50\).*"
+                       r"X\[:, np\.newaxis, :\]"):
+        skio.from_aeon(np.zeros((4, 50)), sampling_rate=25)
+    with pytest.raises(TypeError, match="got a DataFrame; use from_sktime"):
+        skio.from_aeon(pd.DataFrame({"a": [1.0]}), sampling_rate=25)
+    with pytest.raises(ValueError, match=r"item 1 has shape \(50,\)"):
+        skio.from_aeon([np.zeros((1, 50)), np.zeros(50)], sampling_rate=25)
+    with pytest.raises(ValueError, match="different numbers of channels"):
+        skio.from_aeon([np.zeros((1, 50)), np.zeros((2, 50))], sampling_rate=25)
+    with pytest.raises(ValueError, match="sampling_rate must be a positive"):
+        skio.from_aeon(np.zeros((1, 2, 50)), sampling_rate=0)
+    with pytest.raises(TypeError, match="sampling_rate"):
+        skio.from_aeon(np.zeros((1, 2, 50)))
+    with pytest.raises(ValueError, match="channels names 1 channels but X has 2"):
+        skio.from_aeon(np.zeros((1, 2, 50)), sampling_rate=25, channels=["a"])
+    with pytest.raises(TypeError, match="dtype <U1, not real numbers"):
+        skio.from_aeon(np.full((1, 2, 5), "a"), sampling_rate=25)
+    with pytest.warns(UserWarning, match="is X transposed"):
+        skio.from_aeon(np.zeros((2, 160, 6)), sampling_rate=25)
+
+
+def test_to_aeon_warns_on_irregular_time(recording):
+    values, times = recording
+    irregular = times.copy()
+    irregular[5:] += 0.02
+    with pytest.warns(UserWarning, match="not sampled regularly"):
+        skio.to_aeon([frame_of(values, irregular)])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        skio.to_aeon([frame_of(values, times)])
+
+
+def test_sktime_round_trip(recording):
+    values, times = recording
+    X = [frame_of(values, times), frame_of(values[:50] * 2, times[:50])]
+    df = skio.to_sktime(X)
+    assert df.index.names == ["episode", "time"] and list(df.columns) == FT
+    back = skio.from_sktime(df)
+    for a, b in zip(back, X):
+        pd.testing.assert_frame_equal(a, b)
+    # sktime's usual integer time points need a sampling rate
+    index = pd.MultiIndex.from_product([["a", "b"], range(4)])
+    ints = pd.DataFrame({"fz": np.arange(8.0)}, index=index)
+    with pytest.raises(ValueError, match="integer time points.*give sampling_rate"):
+        skio.from_sktime(ints)
+    got = skio.from_sktime(ints, sampling_rate=2.0)
+    assert got[1].index.tolist() == [0.0, 0.5, 1.0, 1.5]
+    assert got[1]["fz"].tolist() == [4.0, 5.0, 6.0, 7.0]
+    # nested_univ: one row per instance, a Series per cell
+    nested = pd.DataFrame({"fz": [pd.Series([1.0, 2.0], index=[0.0, 0.1]),
+                                  pd.Series([3.0, 4.0, 5.0], index=[0.0, 0.1, 0.2])]})
+    got = skio.from_sktime(nested)
+    assert [g.shape for g in got] == [(2, 1), (3, 1)]
+    got = skio.from_sktime(np.zeros((2, 3, 10)), sampling_rate=5)
+    assert got[0].shape == (10, 3)
+
+
+def test_sktime_errors_name_the_layout():
+    with pytest.raises(ValueError, match=r"pd-multiindex DataFrame.*single-level "
+                       "RangeIndex"):
+        skio.from_sktime(pd.DataFrame({"fz": [1.0, 2.0]}))
+    index = pd.MultiIndex.from_product([[0], [0], range(3)])
+    with pytest.raises(ValueError, match="MultiIndex with 3 levels"):
+        skio.from_sktime(pd.DataFrame({"fz": np.zeros(3)}, index=index))
+    with pytest.raises(TypeError, match="pd-multiindex DataFrame.*got list"):
+        skio.from_sktime([np.zeros((3, 2))])
+    with pytest.raises(ValueError, match="numpy3D array has no time points"):
+        skio.from_sktime(np.zeros((2, 3, 10)))
