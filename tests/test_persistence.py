@@ -274,3 +274,105 @@ def test_skops_secure_persistence(tmp_path, detector, pipeline, task_data,
         "skshapelet._preprocessing.Downsampler",
         "skshapelet.pipeline.EventPipeline",
     }
+
+
+# ------------------------------------------- safe loading (issue 20, security)
+
+
+class _Marker:
+    """Unpickling it creates a file: a harmless stand-in for os.system."""
+
+    def __init__(self, path):
+        self.path = str(path)
+
+    def __reduce__(self):
+        return (open, (self.path, "w"))
+
+
+def test_save_and_load_model_skops(tmp_path, detector, pipeline, task_data,
+                                   raw_data):
+    pytest.importorskip("skops.io")
+    from skshapelet._persistence import file_format, load_model, save_model
+
+    for model, (X, _) in ((detector, task_data), (pipeline, raw_data)):
+        path = tmp_path / "model.skops"
+        assert save_model(model, path) == "skops"
+        assert file_format(path) == "skops"
+        loaded = load_model(path)
+        assert type(loaded) is type(model)
+        assert_same_events(loaded.predict_events(X[:5]), model.predict_events(X[:5]))
+
+
+def test_trusted_types_are_the_packages_own():
+    from skshapelet._persistence import trusted_types
+
+    names = trusted_types()
+    assert all(n.startswith("skshapelet.") for n in names)
+    assert "skshapelet._detector.WeakShapeletEventDetector" in names
+    assert "skshapelet.pipeline.EventPipeline" in names
+
+
+def test_pickle_is_refused_without_trust(tmp_path, detector, task_data):
+    from skshapelet._persistence import load_model, save_model
+
+    path = tmp_path / "model.joblib"
+    save_model(detector, path)
+    with pytest.raises(ValueError, match="not a skops file but a pickle.*runs any "
+                       "code"):
+        load_model(path)
+    X, _ = task_data
+    assert_same_events(load_model(path, trust_pickle=True).predict_events(X[:3]),
+                       detector.predict_events(X[:3]))
+
+
+def test_malicious_pickle_payload_does_not_run(tmp_path):
+    from skshapelet._persistence import load_model
+    from skshapelet._replay import detect, replay
+
+    marker = tmp_path / "marker"
+    evil = tmp_path / "evil.joblib"
+    joblib.dump(_Marker(marker), evil)
+    for attempt in (lambda: load_model(evil), lambda: replay(evil, "x.csv"),
+                    lambda: detect(evil, ["x.csv"])):
+        with pytest.raises(ValueError, match="runs any code"):
+            attempt()
+    assert not marker.exists()
+    with pytest.raises(TypeError, match="not a skshapelet model"):
+        load_model(evil, trust_pickle=True)
+    assert marker.exists()     # the payload is live: trusting it runs it
+
+
+def test_skops_file_with_foreign_types_is_refused(tmp_path):
+    sio = pytest.importorskip("skops.io")
+    from sklearn.linear_model import LogisticRegression
+
+    from skshapelet._persistence import load_model
+
+    path = tmp_path / "foreign.skops"
+    sio.dump(_Marker(tmp_path / "never"), path)
+    with pytest.raises(ValueError, match=r"does not trust: \['tests\.test_persistence"
+                       r"\._Marker'\]"):
+        load_model(path)
+    assert not (tmp_path / "never").exists()
+    sio.dump(LogisticRegression().fit([[0.0], [1.0]], [0, 1]), path)
+    with pytest.raises(TypeError, match="holds a LogisticRegression, not a "
+                       "skshapelet model"):
+        load_model(path)
+    path.write_bytes(b"PK\x03\x04garbage")
+    with pytest.raises(ValueError, match="not a skops file but a pickle"):
+        load_model(path)
+
+
+def test_save_model_checks_model_and_format(tmp_path, detector):
+    from skshapelet._persistence import model_format, save_model
+
+    with pytest.raises(ValueError, match="unfitted WeakShapeletEventDetector"):
+        save_model(WeakShapeletEventDetector(), tmp_path / "m.skops")
+    with pytest.raises(TypeError, match="holds a dict"):
+        save_model({}, tmp_path / "m.skops")
+    with pytest.raises(ValueError, match="cannot tell the model format"):
+        save_model(detector, tmp_path / "m.bin")
+    assert model_format("m.bin", "joblib") == "joblib"
+    assert model_format("M.SKOPS") == "skops"
+    with pytest.raises(ValueError, match="format must be one of"):
+        model_format("m.skops", "pickle")
