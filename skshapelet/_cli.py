@@ -361,13 +361,28 @@ def _cmd_replay(args, names):
 # ------------------------------------------------------------------- parser
 
 
-class _Formatter(argparse.ArgumentDefaultsHelpFormatter,
-                 argparse.RawDescriptionHelpFormatter):
-    """Show defaults and keep the epilogs' line breaks."""
+class _Formatter(argparse.RawDescriptionHelpFormatter):
+    """Keep the epilogs' line breaks; show the defaults that say something."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if "default" in text or not action.option_strings or action.default in (
+                None, False, argparse.SUPPRESS):
+            return text
+        return text + " (default: %(default)s)"
 
 
-_EXIT_CODES = ("exit codes: 0 success, 1 bad input (unreadable or wrong files, "
+def _wrap(text: str) -> str:
+    import textwrap
+
+    return textwrap.fill(text, 79)
+
+
+_EXIT_CODES = ("exit codes: 0 success, 1 bad input (unreadable or wrong files,\n"
                "labels, model files), 2 usage (wrong options or parameters)")
+_PICKLE_NOTE = ("Model files: .skops loads safely; a .joblib file is a pickle, and "
+                "loading a pickle runs any code it contains, so detect, evaluate "
+                "and replay refuse it without --trust-pickle.")
 
 
 def _reading_options() -> argparse.ArgumentParser:
@@ -410,9 +425,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     parser = argparse.ArgumentParser(
         prog="skshapelet", formatter_class=_Formatter,
-        description="Learn and detect contact events in force/torque streams "
-                    "from weakly labelled episodes.",
-        epilog=_EXIT_CODES + ". See docs/cli.md.")
+        description=_wrap("Learn and detect contact events in force/torque "
+                          "streams from weakly labelled episodes."),
+        epilog=_wrap(_EXIT_CODES + ". " + _PICKLE_NOTE + " See docs/cli.md."))
     parser.add_argument("--version", action="version",
                         version=f"skshapelet {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
@@ -438,9 +453,9 @@ def build_parser() -> argparse.ArgumentParser:
     fit = sub.add_parser(
         "fit", parents=[reading], formatter_class=_Formatter,
         help="learn shapelets from episode files and a labels file",
-        description="Learn one shapelet per label from episode files (CSV, "
-                    "Parquet, ROS bags, or folders of them) and a labels CSV, and "
-                    "save the fitted model.",
+        description=_wrap("Learn one shapelet per label from episode files "
+                          "(CSV, Parquet, ROS bags, or folders of them) and a "
+                          "labels CSV, and save the fitted model."),
         epilog="examples:\n"
                "  skshapelet fit episodes/ --labels labels.csv -o model.skops\n"
                "  skshapelet fit raw/ --labels labels.csv -o model.skops --raw \\\n"
@@ -492,8 +507,9 @@ def build_parser() -> argparse.ArgumentParser:
     detect = sub.add_parser(
         "detect", parents=[modelling, reading], formatter_class=_Formatter,
         help="detect events in recordings offline",
-        description="Detect the events of every file with a fitted model. All "
-                    "files are read and checked before anything is printed.",
+        description=_wrap("Detect the events of every file with a fitted model. "
+                          "All files are read and checked before anything is "
+                          "printed."),
         epilog="examples:\n"
                "  skshapelet detect model.skops run_03.csv run_04.bag\n"
                "  skshapelet detect model.skops runs/ --format json -o events.json"

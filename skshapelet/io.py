@@ -16,7 +16,10 @@ input; errors name the file.
 - :func:`write_detections`: detected events as CSV or JSON;
 - :func:`from_aeon`, :func:`to_aeon`, :func:`from_sktime`, :func:`to_sktime`:
   converters from and to aeon/sktime collections (channels-first 3-D arrays,
-  lists of 2-D arrays, MultiIndex DataFrames).
+  lists of 2-D arrays, MultiIndex DataFrames);
+- :func:`save_model`, :func:`load_model`: model files, ``.skops`` (safe to load)
+  or joblib (a pickle: loading it runs any code it contains, so
+  :func:`load_model` needs ``trust_pickle=True`` for it).
 """
 
 from __future__ import annotations
@@ -32,11 +35,13 @@ import pandas as pd
 
 from ._config import FT_CHANNELS
 from ._data import check_collection, default_channel_names
+from ._persistence import load_model, save_model
 
 __all__ = ["read_csv", "read_parquet", "read_rosbag", "iter_rosbag",
            "rosbag_topics", "read_episode", "read_episodes", "find_episodes",
            "episode_name", "read_labels", "write_detections", "from_aeon",
-           "to_aeon", "from_sktime", "to_sktime", "WRENCH_TYPES",
+           "to_aeon", "from_sktime", "to_sktime", "save_model", "load_model",
+           "WRENCH_TYPES",
            "EPISODE_SUFFIXES", "DETECTION_COLUMNS", "TIME_UNITS"]
 
 #: Message types read by :func:`read_rosbag` (ROS2 and ROS1 spellings).
