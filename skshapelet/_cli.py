@@ -51,8 +51,10 @@ class _Names:
 
 
 def _value(text: str):
-    """A --param value: JSON (numbers, lists, true/false/null), None/True/False,
-    else the string itself."""
+    """Read a --param value.
+
+    JSON (numbers, lists, true/false/null), None/True/False, else the string.
+    """
     if text in ("None", "True", "False"):
         return {"None": None, "True": True, "False": False}[text]
     try:
@@ -76,7 +78,6 @@ def _positive(kind):
                                              f"{text!r}")
         return value
 
-    parse.__name__ = f"positive {kind.__name__}"
     return parse
 
 
@@ -393,7 +394,8 @@ def _reading_options() -> argparse.ArgumentParser:
                             "--time-unit, or datetimes); default: 'time'")
     group.add_argument("--time-unit", choices=["s", "ms", "us", "ns"], default="s",
                        help="unit of a numeric time column")
-    group.add_argument("--sampling-rate", metavar="HZ", type=_positive(float), default=None,
+    group.add_argument("--sampling-rate", metavar="HZ", type=_positive(float),
+                       default=None,
                        help="the files have no time column: sample k is at "
                             "k / HZ seconds")
     group.add_argument("--topic", default=None,
@@ -484,7 +486,8 @@ def build_parser() -> argparse.ArgumentParser:
                             "orientation (qx qy qz qw) and tool position (px py pz) "
                             "columns: fit GravityCompensator -> TaskFrameTransformer "
                             "-> Downsampler -> detector")
-    chain.add_argument("--downsample", metavar="HZ", type=_positive(float), default=None,
+    chain.add_argument("--downsample", metavar="HZ", type=_positive(float),
+                       default=None,
                        help="resample to HZ before the detector (default with "
                             "--raw: 25)")
     chain.add_argument("--causal", action="store_true",

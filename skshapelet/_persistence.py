@@ -45,8 +45,14 @@ def trusted_types() -> list[str]:
     >>> "skshapelet._shapelet.Shapelet" in trusted_types()
     True
     """
-    from . import Downsampler, GravityCompensator, NpNormalizer, Shapelet
-    from . import TaskFrameTransformer, WeakShapeletEventDetector
+    from . import (
+        Downsampler,
+        GravityCompensator,
+        NpNormalizer,
+        Shapelet,
+        TaskFrameTransformer,
+        WeakShapeletEventDetector,
+    )
     from .pipeline import EventPipeline
 
     classes = (WeakShapeletEventDetector, Shapelet, NpNormalizer,

@@ -133,8 +133,11 @@ def _check_file(path, what="file") -> Path:
 
 
 def _to_datetime(column, path, name):
-    """Parse a time column of strings: ISO 8601 first (rows may differ in their
-    fractional seconds), then pandas' inference, then element by element."""
+    """Parse a time column of strings.
+
+    ISO 8601 first (rows may differ in their fractional seconds), then pandas'
+    inference, then element by element.
+    """
     for kwargs in ({"format": "ISO8601"}, {}, {"format": "mixed"}):
         try:
             with warnings.catch_warnings():
@@ -154,8 +157,11 @@ def _to_datetime(column, path, name):
 
 
 def _csv_bytes(path):
-    """The CSV's text as bytes when it is compressed (decompressed here so that a
-    truncated archive is reported with the file's name), else None."""
+    """Return the CSV's text as bytes when it is compressed, else None.
+
+    Decompressed here so that a truncated archive is reported with the file's
+    name.
+    """
     suffix = path.suffix.lower()
     if suffix not in _COMPRESSED:
         return None
@@ -174,8 +180,10 @@ def _csv_bytes(path):
 
 
 def _tail_lines(path, data):
-    """The header line, the last non-empty line and whether the text ends with
-    a newline (bytes)."""
+    """Return the header line, the last non-empty line and the final newline.
+
+    All bytes; the third item says whether the text ends with a newline.
+    """
     if data is not None:
         head = data[:65536]
         tail = data[-65536:]
@@ -675,7 +683,7 @@ def _check_names(paths) -> list[str]:
 
 
 def read_labels(path, episodes: Sequence[str]) -> list:
-    """Read the labels of some episodes from a labels CSV.
+    r"""Read the labels of some episodes from a labels CSV.
 
     The file has the columns ``episode`` and ``label``, and optionally
     ``time`` (seconds); one row per event. It may list more episodes than
@@ -783,7 +791,7 @@ def read_episodes(source, labels=None, *, time_column: str | None = "time",
                   time_unit: str = "s", sampling_rate: float | None = None,
                   channels: Sequence[str] | None = None, topic: str | None = None,
                   time_source: str = "header", return_X_y: bool = False):
-    """Read a folder (or list) of episode files and, optionally, their labels.
+    r"""Read a folder (or list) of episode files and, optionally, their labels.
 
     Parameters
     ----------
@@ -856,7 +864,7 @@ DETECTION_COLUMNS = ("episode", "label", "time", "distance")
 
 def write_detections(events, file=None, *, episodes: Sequence[str] | None = None,
                      format: str = "csv") -> str | None:
-    """Write detected events as CSV or JSON, one record per event.
+    r"""Write detected events as CSV or JSON, one record per event.
 
     Parameters
     ----------

@@ -36,7 +36,7 @@ from skshapelet.datasets import make_wiping_episodes
 from skshapelet.pipeline import EventPipeline
 
 from ._synthetic import make_toy_events
-from .test_io import ros  # noqa: F401 (the fixture writing ROS bags)
+from .test_io import ros_writer
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = dict(max_length=10, n_lengths=1, max_dims=1, threshold=0.2, random_state=0)
@@ -403,6 +403,12 @@ def test_reading_options(ctx, tmp_path):
     assert code == EXIT_OK, err
     got = pd.read_csv(io.StringIO(out))
     assert got["episode"].tolist() == ["p"] * len(ref) + ["g"] * len(ref)
+
+
+@pytest.fixture(scope="module")
+def ros():
+    pytest.importorskip("rosbags")
+    return ros_writer()
 
 
 def write_ros1_bag(ros, path, frame):

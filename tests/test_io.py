@@ -136,6 +136,11 @@ def test_parquet_round_trip(tmp_path, recording):
 @pytest.fixture(scope="module")
 def ros():
     pytest.importorskip("rosbags")
+    return ros_writer()
+
+
+def ros_writer():
+    """A function writing WrenchStamped bags with rosbags' own writers."""
     from rosbags.rosbag1 import Writer as Writer1
     from rosbags.rosbag2 import StoragePlugin
     from rosbags.rosbag2 import Writer as Writer2

@@ -1,10 +1,11 @@
-"""Bag-level scores: is each label present in each episode, whenever it happens?
+"""Bag-level scores: is each label present in each episode, at any time.
 
 The event metrics of :mod:`skshapelet.metrics._classification` ask *when*; these
 ask only *whether*: an episode (a bag, thesis §2) is a true positive of a label
 when the label is among its labelled events and among its predicted ones. The
-scores are scikit-learn's multilabel :func:`~sklearn.metrics.precision_recall_fscore_support`
-on the episode-by-label indicator matrices.
+scores are scikit-learn's multilabel
+:func:`~sklearn.metrics.precision_recall_fscore_support` on the episode-by-label
+indicator matrices.
 """
 
 from __future__ import annotations
