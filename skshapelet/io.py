@@ -722,8 +722,8 @@ def read_labels(path, episodes: Sequence[str]) -> list:
     >>> import os, tempfile
     >>> path = os.path.join(tempfile.mkdtemp(), "labels.csv")
     >>> with open(path, "w") as f:
-    ...     _ = f.write("episode,label,time\\nep1,bump,2.5\\nep1,step,1.0\\n"
-    ...                 "ep9,bump,3.0\\n")
+    ...     _ = f.write("episode,label,time\nep1,bump,2.5\nep1,step,1.0\n"
+    ...                 "ep9,bump,3.0\n")
     >>> read_labels(path, ["ep0", "ep1"])
     [[], [('step', 1.0), ('bump', 2.5)]]
     """
@@ -825,9 +825,9 @@ def read_episodes(source, labels=None, *, time_column: str | None = "time",
     >>> folder = tempfile.mkdtemp()
     >>> for i in range(3):
     ...     with open(os.path.join(folder, f"ep{i}.csv"), "w") as f:
-    ...         _ = f.write("time,fz\\n0.0,1.0\\n0.04,2.0\\n")
+    ...         _ = f.write("time,fz\n0.0,1.0\n0.04,2.0\n")
     >>> with open(os.path.join(folder, "labels.txt"), "w") as f:
-    ...     _ = f.write("episode,label\\nep1,touch\\n")
+    ...     _ = f.write("episode,label\nep1,touch\n")
     >>> data = read_episodes(folder, os.path.join(folder, "labels.txt"))
     >>> data.names, data.y
     (['ep0', 'ep1', 'ep2'], [set(), {'touch'}, set()])
@@ -893,7 +893,7 @@ def write_detections(events, file=None, *, episodes: Sequence[str] | None = None
     episode,label,time,distance
     ep1,bump,1.64,0.0427
     >>> write_detections([[("bump", 1.64, 0.0427)]], format="json")
-    '[{"episode": "0", "label": "bump", "time": 1.64, "distance": 0.0427}]\\n'
+    '[{"episode": "0", "label": "bump", "time": 1.64, "distance": 0.0427}]\n'
     """
     import csv
     import json
