@@ -1,7 +1,7 @@
 """Replay a recording through a saved model, as the thesis's ROS tool (§4.6).
 
-The command line (``skshapelet replay`` / ``skshapelet detect``) calls
-:func:`replay` and :func:`detect`; both take a fitted model (a
+``skshapelet replay`` calls :func:`replay`; :func:`detect` is its offline
+counterpart in Python. Both take a fitted model (a
 :class:`~skshapelet.WeakShapeletEventDetector` or a Pipeline ending in one) or
 the path of a model file holding one: a ``.skops`` file loads safely; a
 joblib/pickle file runs any code it contains when loaded, so it is refused unless
