@@ -660,14 +660,30 @@ def find_episodes(folder) -> list[Path]:
     -------
     paths : list of Path
         Files with a suffix of :data:`EPISODE_SUFFIXES` and ROS2 bag folders,
-        sorted so that ``ep2`` comes before ``ep10``.
+        sorted so that ``ep2`` comes before ``ep10``. CSV files whose header has
+        the columns ``episode`` and ``label`` (labels and detections files) are
+        left out.
     """
     folder = Path(os.fspath(folder))
     if not folder.is_dir():
         raise NotADirectoryError(f"{folder} is not a folder")
     found = [p for p in folder.iterdir()
-             if not p.name.startswith(".") and _suffix(p) is not None]
+             if not p.name.startswith(".") and _suffix(p) is not None
+             and not _is_labels_file(p)]
     return sorted(found, key=_natural_key)
+
+
+def _is_labels_file(path: Path) -> bool:
+    """True for a plain CSV whose header has the columns episode and label."""
+    if _suffix(path) != ".csv":
+        return False
+    try:
+        with open(path, encoding="utf-8", errors="replace") as f:
+            header = f.readline()
+    except OSError:
+        return False
+    columns = {c.strip().strip('"') for c in header.strip().split(",")}
+    return {"episode", "label"} <= columns
 
 
 def _check_names(paths) -> list[str]:

@@ -442,6 +442,8 @@ def test_read_episodes_folder_natural_order_and_labels(tmp_path, recording):
                       "ep2,NA,3.0\nep99,press,1.0\n")
     data = skio.read_episodes(folder, labels)
     assert data.names == [f"ep{i}" for i in range(11)]      # ep2 before ep10
+    skio.write_detections([[("press", 1.0, 0.1)]], folder / "detections.csv")
+    assert skio.find_episodes(folder) == data.paths   # labels files left out
     assert [p.name for p in data.paths] == [f"ep{i}.csv" for i in range(11)]
     assert data.y[2] == [("press", 2.0), ("NA", 3.0)]        # "NA" is a label
     assert data.y[10] == [("press", 1.0)] and data.y[0] == []
