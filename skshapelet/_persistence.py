@@ -114,21 +114,36 @@ def file_format(path) -> str:
     Returns
     -------
     format : {"skops", "pickle"}
-        ``"pickle"`` for every file that is not a skops archive (joblib files,
+        ``"pickle"`` for every file that is not a zip archive (joblib files,
         plain pickles and anything else).
+
+    Raises
+    ------
+    ValueError
+        A damaged zip file, a zip file that is not a skops model, or a
+        ``.skops`` file that is not a zip archive.
     """
     path = Path(os.fspath(path))
     if path.is_dir():
         raise IsADirectoryError(f"{path} is a directory, not a model file")
     if not path.exists():
         raise FileNotFoundError(f"no such model file: {path}")
-    if zipfile.is_zipfile(path):
+    with open(path, "rb") as f:
+        magic = f.read(4)
+    if magic == b"PK\x03\x04" or zipfile.is_zipfile(path):
         try:
             with zipfile.ZipFile(path) as archive:
                 if "schema.json" in archive.namelist():
                     return "skops"
-        except zipfile.BadZipFile:
-            pass
+        except (zipfile.BadZipFile, OSError, EOFError):
+            raise ValueError(f"{path} is a damaged zip file (a truncated or "
+                             "corrupt .skops model?)") from None
+        raise ValueError(f"{path} is a zip file without a skops schema, not a "
+                         "skops model file")
+    if path.suffix.lower() == ".skops":
+        raise ValueError(f"{path} is named .skops but is not a skops file (no zip "
+                         "archive); if it is a pickle, rename it and load it only "
+                         "if you trust it (--trust-pickle)")
     return "pickle"
 
 

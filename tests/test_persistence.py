@@ -358,8 +358,18 @@ def test_skops_file_with_foreign_types_is_refused(tmp_path):
     with pytest.raises(TypeError, match="holds a LogisticRegression, not a "
                        "skshapelet model"):
         load_model(path)
-    path.write_bytes(b"PK\x03\x04garbage")
-    with pytest.raises(ValueError, match="not a skops file but a pickle"):
+    data = path.read_bytes()
+    path.write_bytes(data[:300])
+    with pytest.raises(ValueError, match="is a damaged zip file"):
+        load_model(path)
+    import zipfile
+
+    with zipfile.ZipFile(tmp_path / "other.zip", "w") as archive:
+        archive.writestr("readme.txt", "hello")
+    with pytest.raises(ValueError, match="zip file without a skops schema"):
+        load_model(tmp_path / "other.zip")
+    path.write_bytes(b"\x80\x04not a zip")
+    with pytest.raises(ValueError, match="named .skops but is not a skops file"):
         load_model(path)
 
 
