@@ -232,7 +232,8 @@ def save_model(model, path, *, format: str | None = None) -> str:
     check_model(model)
     format = model_format(path, format)
     if format == "skops":
-        _skops_io("writing").dump(model, os.fspath(path))
+        _skops_io("writing").dump(model, os.fspath(path),
+                                  compression=zipfile.ZIP_DEFLATED)
     else:
         import joblib
 
