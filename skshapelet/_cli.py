@@ -332,10 +332,9 @@ def _cmd_evaluate(args, names):
     else:
         tables = {"event": events, "bag": bags}
         if args.format == "json":
-            text = json.dumps({
-                level: [{k: (None if isinstance(v, float) and v != v else v)
-                         for k, v in row.items()}
-                        for row in json.loads(table.to_json(orient="records"))]
+            text = json.dumps({  # to_json writes NaN as null
+                level: json.loads(table.to_json(orient="records",
+                                                double_precision=15))
                 for level, table in tables.items()}) + "\n"
         else:
             import pandas as pd
