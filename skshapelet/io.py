@@ -282,8 +282,11 @@ def read_csv(path, *, time_column: str | None = "time",
     """
     path = _check_file(path)
     _check_unit(time_unit)
-    data = _csv_bytes(path)
-    _check_complete(path, data, kwargs)
+    data = None
+    if "compression" not in kwargs:
+        data = _csv_bytes(path)
+        if data is not None or path.suffix.lower() not in (".zip", ".zst", ".tar"):
+            _check_complete(path, data, kwargs)
     try:
         frame = pd.read_csv(path if data is None else io.BytesIO(data), **kwargs)
     except (pd.errors.ParserError, UnicodeDecodeError, pd.errors.EmptyDataError) \
