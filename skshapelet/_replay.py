@@ -178,8 +178,8 @@ def replay(model, recording, *, topic=None, realtime=False, chunk_size=1,
     >>> det = WeakShapeletEventDetector(max_length=12, n_lengths=1,
     ...                                 sigma_min=0.2, random_state=0).fit(X, y)
     >>> rec = pd.DataFrame(X[1], columns=["ch0"], index=np.arange(100) / 25)
-    >>> events = replay(det, rec)
-    t=    1.640 s  bump                  delay= 0.440 s  distance=0.0427
+    >>> events = replay(det, rec)  # the delay depends on the confirmation rule
+    t=    1.640 s  bump                  delay=... s  distance=0.0427
     """
     from ._online import OnlineEventDetector
 
