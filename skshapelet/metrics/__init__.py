@@ -13,6 +13,7 @@ seconds away (thesis Alg. 7); see :func:`match_events`.
   scorers for ``GridSearchCV`` and ``cross_validate``.
 """
 
+from ._bag import bag_precision_recall_fscore, bag_report
 from ._classification import (
     EventReport,
     event_precision_recall_fscore,
@@ -26,6 +27,8 @@ __all__ = [
     "EVENT_SCORERS",
     "EventReport",
     "detection_latency",
+    "bag_precision_recall_fscore",
+    "bag_report",
     "event_precision_recall_fscore",
     "event_report",
     "event_scorers",
