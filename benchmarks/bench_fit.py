@@ -12,22 +12,34 @@ thesis's per-fold timings). Figures (seconds, median of ``--repeats`` runs):
   of the configurations run, measured in the same run as the defaults;
 - ``cv10``: 10-fold ``cross_validate`` (fit + event-F1 scoring) of the thesis
   best configuration (euclidean, fixed delta 0.2), once with ``n_jobs=1`` and
-  once with the folds in parallel (``--cv-jobs``, default 2).
+  once with the folds in parallel (``--cv-jobs``, default 2);
+- ``n_jobs_comparison`` (``--compare-jobs J``, default 2; 0 skips it): for
+  every size of ``--sizes`` (training episodes, default 468) and the
+  configurations run, the detector's fit sequentially (``n_jobs=None``), with
+  ``n_jobs=J`` as the library runs it (``"auto"``: sequential below
+  ``skshapelet._parallel.MIN_PARALLEL_EPISODES`` episodes or without an idle
+  core) and with ``n_jobs=J`` forced onto the workers (``"forced"``: no size
+  or load rule), the three timed alternately in every repeat, plus
+  ``predict_events`` on all 520 episodes the same three ways. Ratios are
+  sequential / parallel of the same run; the load averages are recorded
+  before and after.
 
 Run ``python benchmarks/bench_fit.py [--repeats N] [--n-jobs J] [--quick]
-[--out NAME]``; it prints the table and writes ``benchmarks/results/NAME``
-(default ``bench_fit.json``).
+[--sizes N ...] [--compare-jobs J] [--out NAME]``; it prints the table and
+writes ``benchmarks/results/NAME`` (default ``bench_fit.json``).
 """
 
 import argparse
+import os
 import time
+from contextlib import contextmanager
 
 import numpy as np
 from _common import machine_meta, timed, write_results
 from sklearn.model_selection import KFold, cross_validate
 
 import skshapelet
-from skshapelet import WeakShapeletEventDetector
+from skshapelet import WeakShapeletEventDetector, _detector, _parallel
 from skshapelet.datasets import make_wiping_episodes
 from skshapelet.metrics import make_event_scorer
 
@@ -46,6 +58,13 @@ def main():
     parser.add_argument("--no-cv", action="store_true")
     parser.add_argument("--exhaustive", action="store_true",
                         help="also time the thesis's exhaustive search")
+    parser.add_argument("--sizes", type=int, nargs="+", default=[468],
+                        help="training sizes of the n_jobs comparison")
+    parser.add_argument("--compare-jobs", type=int, default=2,
+                        help="n_jobs of the sequential/parallel comparison "
+                        "(0: skip it)")
+    parser.add_argument("--no-grid", action="store_true",
+                        help="skip the metric x threshold table")
     parser.add_argument("--out", default="bench_fit.json",
                         help="file name under benchmarks/results/")
     args = parser.parse_args()
@@ -60,7 +79,7 @@ def main():
         results["fit_exhaustive"] = {}
         searches.append(("fit_exhaustive",
                          {"screen_size": None, "max_source_episodes": None}))
-    for metric, threshold in configs:
+    for metric, threshold in ([] if args.no_grid else configs):
         for key, search in searches:
             est = WeakShapeletEventDetector(metric, threshold=threshold,
                                             random_state=0, n_jobs=args.n_jobs,
@@ -76,6 +95,10 @@ def main():
                   f" (runs {', '.join(f'{t:.2f}' for t in times)}) "
                   f"clusters={est.n_candidates_['clusters']} "
                   f"screened={est.n_candidates_['screened']}", flush=True)
+
+    if args.compare_jobs:
+        results["n_jobs_comparison"] = compare_jobs(
+            X, y, configs, args.sizes, args.compare_jobs, args.repeats)
 
     if not args.no_cv:
         scorer = make_event_scorer()
@@ -101,6 +124,74 @@ def main():
         detector_n_jobs=args.n_jobs, repeats=args.repeats,
         data="make_wiping_episodes(520, raw=False, random_state=0), fit on [:468]")
     write_results(args.out, results)
+
+
+@contextmanager
+def forced_workers():
+    """Let n_jobs use the workers at any size and load (no sequential rule)."""
+    saved = (_parallel.MIN_PARALLEL_EPISODES, _detector.MIN_PARALLEL_PREDICT_EPISODES,
+             _parallel.idle_cores)
+    _parallel.MIN_PARALLEL_EPISODES = 0
+    _detector.MIN_PARALLEL_PREDICT_EPISODES = 0
+    _parallel.idle_cores = _parallel.cpu_count
+    try:
+        yield
+    finally:
+        (_parallel.MIN_PARALLEL_EPISODES, _detector.MIN_PARALLEL_PREDICT_EPISODES,
+         _parallel.idle_cores) = saved
+
+
+def compare_jobs(X, y, configs, sizes, jobs, repeats):
+    """Sequential vs auto vs forced n_jobs=jobs, timed alternately."""
+    modes = {"sequential": (None, False), "auto": (jobs, False),
+             "forced": (jobs, True)}
+    out = {"load_before": os.getloadavg()}
+    # start the workers once, outside the timings (a fresh process pays this
+    # on its first parallel call only; loky keeps the workers up afterwards)
+    with forced_workers():
+        WeakShapeletEventDetector(threshold=0.2, n_jobs=jobs).fit(X[:100], y[:100])
+    for metric, threshold in configs:
+        for size in sizes:
+            runs = {m: [] for m in modes}
+            for _ in range(repeats):
+                for mode, (n_jobs, forced) in modes.items():
+                    est = WeakShapeletEventDetector(metric, threshold=threshold,
+                                                    random_state=0, n_jobs=n_jobs)
+                    with forced_workers() if forced else _nothing():
+                        start = time.perf_counter()
+                        est.fit(X[:size], y[:size])
+                        runs[mode].append(time.perf_counter() - start)
+            med = {m: float(np.median(v)) for m, v in runs.items()}
+            key = f"fit {metric} threshold={threshold} n={size}"
+            out[key] = {m: {"median_s": round(med[m], 3),
+                            "runs_s": [round(t, 3) for t in runs[m]]} for m in modes}
+            out[key]["speedup_auto"] = round(med["sequential"] / med["auto"], 3)
+            out[key]["speedup_forced"] = round(med["sequential"] / med["forced"], 3)
+            print(f"{key}: sequential {med['sequential']:.2f} s, n_jobs={jobs} "
+                  f"auto {med['auto']:.2f} s (x{out[key]['speedup_auto']:.2f}), "
+                  f"forced {med['forced']:.2f} s (x{out[key]['speedup_forced']:.2f})"
+                  f"  load {os.getloadavg()[0]:.2f}", flush=True)
+    fitted = WeakShapeletEventDetector(random_state=0).fit(X[:468], y[:468])
+    runs = {m: [] for m in modes}
+    for _ in range(repeats):
+        for mode, (n_jobs, forced) in modes.items():
+            fitted.set_params(n_jobs=n_jobs)
+            with forced_workers() if forced else _nothing():
+                start = time.perf_counter()
+                fitted.predict_events(X)
+                runs[mode].append(time.perf_counter() - start)
+    med = {m: float(np.median(v)) for m, v in runs.items()}
+    key = f"predict_events n={len(X)}"
+    out[key] = {m: {"median_s": round(med[m], 3)} for m in modes}
+    print(f"{key}: sequential {med['sequential']:.2f} s, auto {med['auto']:.2f} s, "
+          f"forced {med['forced']:.2f} s", flush=True)
+    out["load_after"] = os.getloadavg()
+    return out
+
+
+@contextmanager
+def _nothing():
+    yield
 
 
 if __name__ == "__main__":

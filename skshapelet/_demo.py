@@ -1,38 +1,205 @@
-"""The main job: simulate, cross-validate, report (``skshapelet demo``)."""
+"""The main job: simulate, cross-validate, report (``skshapelet demo``).
+
+The demo is a list of named :class:`Configuration` objects (an estimator
+factory, the data it runs on, how its training labels are given) and a list
+of :class:`Comparison` objects (side-by-side tables of some configurations'
+per-label scores). Every configuration is cross-validated on all simulated
+episodes and prints a per-label table like thesis Table 4.2; then every
+comparison whose configurations ran prints its table. To add a table, append
+a configuration to :data:`CONFIGURATIONS` and, for a side-by-side view, a
+comparison to :data:`COMPARISONS`.
+
+The quick default (``skshapelet demo``) runs :data:`QUICK_SPLITS`-fold CV of
+the configurations not marked ``full_only``; ``--full`` runs the thesis
+comparison, 10-fold CV of every configuration (thesis §4.1), and the origins
+of the default configuration's shapelets.
+"""
 
 from __future__ import annotations
 
 import sys
 import time
 import warnings
+from collections.abc import Callable
+from dataclasses import dataclass, field
 
 import numpy as np
-from joblib import Parallel, delayed
+from joblib import delayed
 from sklearn.base import clone
 from sklearn.model_selection import KFold
 
 from ._detector import WeakShapeletEventDetector
+from ._parallel import run_tasks
+from ._progress import Progress, format_seconds
 
-__all__ = ["cross_validate_events", "run_demo", "shapelet_origins",
+__all__ = ["Configuration", "Comparison", "ConfigurationResult", "CONFIGURATIONS",
+           "COMPARISONS", "DATASETS", "QUICK_SPLITS", "FULL_SPLITS",
+           "add_demo_arguments", "cross_validate_events", "run_configuration",
+           "run_demo", "run_demo_from_args", "shapelet_origins", "side_by_side",
            "THESIS_BEST", "DEFAULT"]
 
 #: Thesis Table 4.2: euclidean distance with a fixed delta of 0.2.
 THESIS_BEST = {"metric": "euclidean", "threshold": 0.2}
 #: The library defaults (KDE-delta, thesis §4.3's recommended default).
 DEFAULT: dict = {}
+#: Folds of the quick default run and of ``--full`` (thesis §4.1).
+QUICK_SPLITS = 3
+FULL_SPLITS = 10
 
 
-def _fold(estimator, X, y, train, test):
+@dataclass(frozen=True)
+class DataSet:
+    """A data set of the demo: ``load(n_episodes, random_state) -> (X, y)``."""
+
+    description: str
+    load: Callable
+
+
+def _task_frame(n_episodes, random_state):
+    from .datasets import make_wiping_episodes
+
+    return make_wiping_episodes(n_episodes, raw=False, random_state=random_state)
+
+
+def _raw(n_episodes, random_state):
+    from .datasets import make_wiping_episodes
+
+    return make_wiping_episodes(n_episodes, raw=True, random_state=random_state)
+
+
+#: The data sets configurations refer to by name (loaded once per run).
+DATASETS = {
+    "task": DataSet("simulated wiping episodes (25 Hz, task frame)", _task_frame),
+    "raw": DataSet("the same episodes as raw 500 Hz sensor-frame recordings",
+                   _raw),
+}
+
+
+@dataclass(frozen=True)
+class Configuration:
+    """One cross-validated model of the demo and its per-label table.
+
+    Parameters
+    ----------
+    name : str
+        Short key (used by :class:`Comparison` and in the returned reports).
+    title : str
+        What it is, printed above its table.
+    make_estimator : callable
+        ``make_estimator(random_state)`` returns an unfitted estimator or
+        Pipeline whose ``predict`` returns events.
+    data : str, default="task"
+        Key of :data:`DATASETS`.
+    full_only : bool, default=False
+        Run only with ``full=True`` (``--full``).
+    fit_labels : callable or None, default=None
+        ``fit_labels(y_train, train_indices)`` returns the labels the model is
+        trained with (default: ``y_train`` itself; e.g. keep the event times
+        of a few episodes only). The scores always use the timed labels.
+    ignore_warnings : tuple of str, default=()
+        Message patterns of warnings silenced during its folds (``note``
+        should say what they were).
+    note : str, default=""
+        Printed under the table.
+    """
+
+    name: str
+    title: str
+    make_estimator: Callable
+    data: str = "task"
+    full_only: bool = False
+    fit_labels: Callable | None = None
+    ignore_warnings: tuple = ()
+    note: str = ""
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """A side-by-side table of the per-label scores of some configurations.
+
+    Printed when all its configurations ran. ``columns`` are columns of
+    :func:`skshapelet.metrics.event_report`; ``difference`` adds the second
+    minus the first configuration under every column (two names only).
+    """
+
+    title: str
+    names: tuple
+    columns: tuple = ("precision", "recall", "F1")
+    difference: bool = False
+
+
+def _detector(params):
+    def make(random_state):
+        return WeakShapeletEventDetector(random_state=random_state, **params)
+    return make
+
+
+def _raw_pipeline(random_state):
+    from sklearn.pipeline import make_pipeline
+
+    from ._preprocessing import Downsampler, GravityCompensator, TaskFrameTransformer
+
+    return make_pipeline(GravityCompensator(), TaskFrameTransformer(),
+                         Downsampler(25.0),
+                         WeakShapeletEventDetector(random_state=random_state))
+
+
+#: The configurations of the demo, in the order they run.
+CONFIGURATIONS = [
+    Configuration("thesis", "thesis best configuration (euclidean, fixed delta "
+                  "0.2, Table 4.2)", _detector(THESIS_BEST)),
+    Configuration("default", "default configuration (euclidean, KDE delta)",
+                  _detector(DEFAULT)),
+    Configuration(
+        "raw", "raw pipeline: GravityCompensator -> TaskFrameTransformer -> "
+        "Downsampler -> default detector", _raw_pipeline, data="raw",
+        full_only=True,
+        # cut recordings start in contact; the calibration leaves them out
+        # (and says so once per fold); the note says it once instead
+        ignore_warnings=(".*left out of the calibration",),
+        note="(GravityCompensator calibrates the payload from the first 0.5 s of "
+        "every training episode and leaves out the recordings that start in "
+        "contact, the cut halves)"),
+]
+
+#: Side-by-side tables, printed after the configurations' tables.
+COMPARISONS = [
+    Comparison("per label: thesis best vs default configuration",
+               ("thesis", "default"), ("precision", "recall", "F1")),
+    Comparison("F1 per label: raw pipeline vs task-frame data (default detector)",
+               ("default", "raw"), ("F1",), difference=True),
+]
+
+
+@dataclass
+class ConfigurationResult:
+    """What :func:`run_configuration` returns."""
+
+    configuration: Configuration
+    report: object  # EventReport
+    y_pred: list
+    fit_times: list
+    n_splits: int
+    n_train: int  # training episodes per fold (median)
+    elapsed: float
+    last_estimator: object = field(default=None, repr=False)
+
+
+def _fold(estimator, X, y, train, test, fit_labels):
     est = clone(estimator)
+    y_train = [y[i] for i in train]
+    if fit_labels is not None:
+        y_train = fit_labels(y_train, train)
     t0 = time.perf_counter()
-    est.fit([X[i] for i in train], [y[i] for i in train])
+    est.fit([X[i] for i in train], y_train)
     fit_time = time.perf_counter() - t0
     pred = est.predict([X[i] for i in test])  # events; works for Pipelines too
-    return test, list(pred), fit_time
+    return test, list(pred), fit_time, est
 
 
 def cross_validate_events(estimator, X, y, *, n_splits=10, random_state=0,
-                          n_jobs=None):
+                          n_jobs=None, fit_labels=None, progress=None,
+                          return_estimator=False):
     """K-fold predictions of every episode and the fit time of every fold.
 
     Parameters
@@ -44,7 +211,13 @@ def cross_validate_events(estimator, X, y, *, n_splits=10, random_state=0,
     random_state : int, default=0
         Seeds the shuffled split (thesis §4.1: random 10-fold CV).
     n_jobs : int or None, default=None
-        Folds run in parallel through joblib.
+        Folds run in parallel through :func:`skshapelet._parallel.run_tasks`.
+    fit_labels : callable or None, default=None
+        See :class:`Configuration`.
+    progress : Progress or None, default=None
+        Advanced once per finished fold (with its fit time).
+    return_estimator : bool, default=False
+        Also return the model of the last fold.
 
     Returns
     -------
@@ -52,29 +225,134 @@ def cross_validate_events(estimator, X, y, *, n_splits=10, random_state=0,
         Out-of-fold predicted events of every episode.
     fit_times : list of float
         Seconds per fold.
+    estimator : estimator
+        Only with ``return_estimator``.
+
+    Examples
+    --------
+    >>> from skshapelet.datasets import make_wiping_episodes
+    >>> X, y = make_wiping_episodes(30, raw=False, random_state=0)
+    >>> det = WeakShapeletEventDetector(threshold=0.2, random_state=0)
+    >>> y_pred, fit_times = cross_validate_events(det, X, y, n_splits=2)
+    >>> len(y_pred), len(fit_times)
+    (30, 2)
     """
     folds = KFold(n_splits, shuffle=True, random_state=random_state).split(X)
-    results = Parallel(n_jobs=n_jobs)(
-        delayed(_fold)(estimator, X, y, train, test) for train, test in folds)
+    results = run_tasks(
+        (delayed(_fold)(estimator, X, y, train, test, fit_labels)
+         for train, test in folds), n_jobs=n_jobs, total=n_splits,
+        progress=progress, note=lambda r: f"fit {r[2]:.1f} s")
     y_pred = [None] * len(X)
     fit_times = []
-    for test, pred, fit_time in results:
+    for test, pred, fit_time, _ in results:
         for i, p in zip(test, pred):
             y_pred[i] = p
         fit_times.append(fit_time)
+    if return_estimator:
+        return y_pred, fit_times, results[-1][3]
     return y_pred, fit_times
 
 
-def _report(title, y, y_pred, fit_times, out):
+def run_configuration(configuration, X, y, *, n_splits, random_state=0,
+                      n_jobs=None, progress_out=None, show_progress=True):
+    """Cross-validate one configuration and build its per-label report.
+
+    Parameters
+    ----------
+    configuration : Configuration
+    X, y : episodes and their timed events
+    n_splits : int
+    random_state : int, default=0
+    n_jobs : int or None, default=None
+    progress_out : file-like, default=sys.stderr
+        Where the progress line of every fold goes.
+    show_progress : bool, default=True
+
+    Returns
+    -------
+    result : ConfigurationResult
+
+    Examples
+    --------
+    >>> import io
+    >>> from skshapelet.datasets import make_wiping_episodes
+    >>> X, y = make_wiping_episodes(30, raw=False, random_state=0)
+    >>> res = run_configuration(CONFIGURATIONS[0], X, y, n_splits=2,
+    ...                         progress_out=io.StringIO())
+    >>> res.n_splits, list(res.report.columns[:3])
+    (2, ['label', '#', 'precision'])
+    """
     from .metrics import event_report
 
+    t0 = time.perf_counter()
+    est = configuration.make_estimator(random_state)
+    progress = Progress(n_splits, f"{configuration.name}: {n_splits}-fold CV",
+                        out=progress_out, enabled=show_progress, unit="folds")
+    with warnings.catch_warnings():
+        for pattern in configuration.ignore_warnings:
+            warnings.filterwarnings("ignore", message=pattern)
+        y_pred, fit_times, last = cross_validate_events(
+            est, X, y, n_splits=n_splits, random_state=random_state, n_jobs=n_jobs,
+            fit_labels=configuration.fit_labels, progress=progress,
+            return_estimator=True)
     report = event_report(y, y_pred)
-    print(f"\n== {title}", file=out)
-    print(f"fit time per fold: median {np.median(fit_times):.2f} s "
-          f"(min {np.min(fit_times):.2f}, max {np.max(fit_times):.2f}), "
-          f"{len(fit_times)} folds", file=out)
-    print(report, file=out)
-    return report
+    n_train = int(round(len(X) * (n_splits - 1) / n_splits))
+    return ConfigurationResult(configuration, report, y_pred, fit_times, n_splits,
+                               n_train, time.perf_counter() - t0, last)
+
+
+def side_by_side(reports, columns=("precision", "recall", "F1"), *,
+                 difference=False):
+    """Per-label columns of several event reports next to each other.
+
+    Parameters
+    ----------
+    reports : dict of str to EventReport
+        Name -> report (:func:`skshapelet.metrics.event_report`).
+    columns : sequence of str
+        Columns to take from every report.
+    difference : bool, default=False
+        With two reports, add the second minus the first under every column.
+
+    Returns
+    -------
+    table : pandas.DataFrame
+        Indexed by label (the union, in the first report's order, ``macro
+        avg`` last); columns ``(column, name)`` pairs, the names side by side
+        under every column (and ``difference``).
+
+    Examples
+    --------
+    >>> from skshapelet.metrics import event_report
+    >>> a = event_report([[("A", 1.0)]], [[("A", 1.2)]])
+    >>> b = event_report([[("A", 1.0)]], [[]])
+    >>> side_by_side({"a": a, "b": b}, ["F1"], difference=True)
+                F1
+                  a    b  difference
+    label
+    A           1.0  0.0        -1.0
+    macro avg   1.0  0.0        -1.0
+    """
+    import pandas as pd
+
+    names = list(reports)
+    if difference and len(names) != 2:
+        raise ValueError(f"difference needs two reports, got {len(names)}")
+    frames = {n: pd.DataFrame(r).set_index("label") for n, r in reports.items()}
+    labels = []
+    for f in frames.values():
+        labels += [lab for lab in f.index if lab not in labels and lab != "macro avg"]
+    labels.append("macro avg")
+    parts = {}
+    for col in columns:
+        for n in names:
+            parts[(col, n)] = frames[n][col].reindex(labels)
+        if difference and len(names) == 2:
+            parts[(col, "difference")] = (parts[(col, names[1])]
+                                          - parts[(col, names[0])])
+    table = pd.DataFrame(parts, index=pd.Index(labels, name="label"))
+    table.columns = pd.MultiIndex.from_tuples(table.columns)
+    return table
 
 
 def shapelet_origins(detector, X, y):
@@ -126,100 +404,233 @@ def shapelet_origins(detector, X, y):
     return pd.DataFrame.from_dict(rows, orient="index").rename_axis("label")
 
 
-def run_demo(*, n_episodes=520, n_splits=10, raw_pipeline=True, plots=None,
-             n_jobs=None, random_state=0, out=None):
+def _print_result(result, out):
+    c, times = result.configuration, result.fit_times
+    print(f"\n== {result.n_splits}-fold CV, {c.title} [{c.name}]", file=out)
+    print(f"fit time per fold: median {np.median(times):.2f} s "
+          f"(min {np.min(times):.2f}, max {np.max(times):.2f}), "
+          f"{len(times)} folds of {result.n_train} training episodes; "
+          f"{format_seconds(result.elapsed)} in all", file=out)
+    print(result.report, file=out)
+    if c.note:
+        print(c.note, file=out)
+
+
+def _plan(selected, every, n_episodes, n_splits, full, origins):
+    n_train = int(round(n_episodes * (n_splits - 1) / n_splits))
+    lines = [f"skshapelet demo ({'full' if full else 'quick'} run): {n_splits}-fold "
+             f"CV on all {n_episodes} simulated wiping episodes (every model "
+             f"trained on {n_train}, scored on the episodes it did not see) of:"]
+    lines += [f"  {c.name:8s} {c.title}" for c in selected]
+    if origins:
+        lines.append("  and where the default configuration's shapelets come from")
+    if not full:
+        rest = [c.name for c in every if c not in selected]
+        n_full = int(round(n_episodes * (FULL_SPLITS - 1) / FULL_SPLITS))
+        lines.append(
+            f"`skshapelet demo --full` runs the whole thesis comparison: "
+            f"{FULL_SPLITS}-fold CV (trained on {n_full} episodes, thesis §4.1) of "
+            + ", ".join(c.name for c in every)
+            + (f" (adds {', '.join(rest)})" if rest else "")
+            + ", and the shapelets' origins; its larger training folds give "
+            "somewhat higher recall on the rarer labels.")
+    return "\n".join(lines)
+
+
+def _full_estimate(results, n_episodes):
+    """Seconds a 10-fold run of the configurations in ``results`` would take.
+
+    Fit time is about linear in the training episodes, so every fold of this
+    run is scaled to a 10-fold training set.
+    """
+    n_full = n_episodes * (FULL_SPLITS - 1) / FULL_SPLITS
+    total = 0.0
+    for r in results.values():
+        per_fold = r.elapsed / r.n_splits
+        total += per_fold * n_full / max(r.n_train, 1) * FULL_SPLITS
+    return total
+
+
+def run_demo(*, full=False, n_episodes=520, n_splits=None, raw_pipeline=None,
+             configurations=None, comparisons=None, origins=None, plots=None,
+             n_jobs=None, random_state=0, out=None, progress_out=None,
+             show_progress=True):
     """Run the main job on the embedded simulated wiping data.
 
-    Simulates ``n_episodes`` wiping episodes, runs ``n_splits``-fold
-    cross-validation of the thesis best configuration (euclidean, fixed delta
-    0.2, Table 4.2) and of the default configuration (KDE-delta), and prints a
-    per-label report like thesis Table 4.2 with the fit times. With
-    ``raw_pipeline`` it also cross-validates the full raw-sensor pipeline
-    (500 Hz sensor frame -> GravityCompensator -> TaskFrameTransformer ->
-    Downsampler -> detector) with the default detector.
+    Simulates ``n_episodes`` wiping episodes and cross-validates every
+    configuration (:data:`CONFIGURATIONS`: the thesis best configuration,
+    euclidean with a fixed delta of 0.2, Table 4.2; the default configuration,
+    KDE-delta; with ``full`` also the raw-sensor pipeline, 500 Hz sensor frame
+    -> GravityCompensator -> TaskFrameTransformer -> Downsampler -> default
+    detector), printing a per-label report like thesis Table 4.2 with the fit
+    times after each, then the side-by-side tables of :data:`COMPARISONS`.
+    Every fold prints a progress line with an ETA to ``progress_out``.
 
     Parameters
     ----------
+    full : bool, default=False
+        The whole thesis comparison: :data:`FULL_SPLITS`-fold CV of every
+        configuration and the shapelets' origins. Default: the quick run,
+        :data:`QUICK_SPLITS`-fold CV of the configurations not marked
+        ``full_only`` (still on all episodes).
     n_episodes : int, default=520
-    n_splits : int, default=10
-    raw_pipeline : bool, default=True
+    n_splits : int or None, default=None
+        Folds (None: :data:`QUICK_SPLITS`, or :data:`FULL_SPLITS` with
+        ``full``).
+    raw_pipeline : bool or None, default=None
+        Run (True) or skip (False) the configurations on raw data; None:
+        only with ``full``.
+    configurations : list of Configuration, optional
+        Default :data:`CONFIGURATIONS`.
+    comparisons : list of Comparison, optional
+        Default :data:`COMPARISONS`.
+    origins : bool or None, default=None
+        Print :func:`shapelet_origins` of the default configuration fitted
+        on all episodes (None: only with ``full``).
     plots : str or None, default=None
-        Directory to save figures into (needs matplotlib).
+        Directory to save figures into (needs matplotlib): of the model
+        fitted for the origins, or else of the last fold's model of the
+        first configuration on the task-frame data.
     n_jobs : int or None, default=None
+        Folds in parallel (see :mod:`skshapelet._parallel`).
     random_state : int, default=0
     out : file-like, default=sys.stdout
+        The reports.
+    progress_out : file-like, default=sys.stderr
+        The progress lines.
+    show_progress : bool, default=True
 
     Returns
     -------
     reports : dict of str to EventReport
-        Also ``"origins"``: :func:`shapelet_origins` of the default
-        configuration fitted on all episodes.
+        By configuration name; also ``"origins"`` when computed.
     """
-    from .datasets import make_wiping_episodes
-
     out = sys.stdout if out is None else out
-    t0 = time.perf_counter()
-    X, y = make_wiping_episodes(n_episodes, raw=False, random_state=random_state)
-    n_events = sum(len(e) for e in y)
-    print(f"simulated {len(X)} wiping episodes (25 Hz, task frame) with "
-          f"{n_events} events in {time.perf_counter() - t0:.1f} s", file=out)
-    reports = {}
-    configs = [("thesis best configuration (euclidean, fixed delta 0.2)",
-                THESIS_BEST), ("default configuration (euclidean, KDE delta)",
-                               DEFAULT)]
-    for title, params in configs:
-        det = WeakShapeletEventDetector(random_state=random_state, **params)
-        y_pred, times = cross_validate_events(det, X, y, n_splits=n_splits,
-                                              random_state=random_state,
-                                              n_jobs=n_jobs)
-        reports[title] = _report(f"{n_splits}-fold CV, {title}", y, y_pred,
-                                 times, out)
-    det = WeakShapeletEventDetector(random_state=random_state).fit(X, y)
-    origins = shapelet_origins(det, X, y)
-    print("\n== where the default configuration's shapelets come from (fit on "
-          "all episodes): the nearest true event of the source episode", file=out)
-    print(origins.to_string(float_format=lambda v: f"{v:.2f}"), file=out)
-    if raw_pipeline:
-        from sklearn.pipeline import make_pipeline
+    t_start = time.perf_counter()
+    every = CONFIGURATIONS if configurations is None else list(configurations)
+    comparisons = COMPARISONS if comparisons is None else list(comparisons)
+    selected = [c for c in every if full or not c.full_only]
+    if raw_pipeline is not None:
+        selected = [c for c in every
+                    if (c.data == "raw" and raw_pipeline)
+                    or (c.data != "raw" and c in selected)]
+    n_splits = (FULL_SPLITS if full else QUICK_SPLITS) if n_splits is None \
+        else int(n_splits)
+    origins = full if origins is None else bool(origins)
+    print(_plan(selected, every, n_episodes, n_splits, full, origins), file=out,
+          flush=True)
 
-        from ._preprocessing import (
-            Downsampler,
-            GravityCompensator,
-            TaskFrameTransformer,
-        )
+    data = {}
 
-        t0 = time.perf_counter()
-        X_raw, y_raw = make_wiping_episodes(n_episodes, raw=True,
-                                            random_state=random_state)
-        print(f"\nsimulated the same episodes as raw 500 Hz sensor-frame "
-              f"recordings in {time.perf_counter() - t0:.1f} s", file=out)
-        pipe = make_pipeline(
-            GravityCompensator(), TaskFrameTransformer(), Downsampler(25.0),
-            WeakShapeletEventDetector(random_state=random_state))
-        with warnings.catch_warnings():
-            # cut recordings start in contact; the calibration leaves them out
-            # (and says so once per fold); one line below says it instead
-            warnings.filterwarnings("ignore", message=".*left out of the calibration")
-            y_pred, times = cross_validate_events(pipe, X_raw, y_raw,
-                                                  n_splits=n_splits,
-                                                  random_state=random_state,
-                                                  n_jobs=n_jobs)
-        n_cut = sum(bool(x.attrs.get("cut")) for x in X_raw)
-        print(f"(GravityCompensator calibrates the payload from the first 0.5 s "
-              f"of every training episode and leaves out those that start in "
-              f"contact; {n_cut} recordings are cut halves)", file=out)
-        title = ("raw pipeline: GravityCompensator -> TaskFrameTransformer -> "
-                 "Downsampler -> default detector")
-        reports[title] = _report(f"{n_splits}-fold CV, {title}", y_raw, y_pred,
-                                 times, out)
-        f1_task = reports[configs[1][0]].iloc[-1]["F1"]
-        f1_raw = reports[title].iloc[-1]["F1"]
-        print(f"\nmacro F1: raw pipeline {f1_raw:.3f} vs task-frame data "
-              f"{f1_task:.3f} (difference {f1_raw - f1_task:+.3f})", file=out)
-    reports["origins"] = origins
+    def dataset(key):
+        if key not in data:
+            t0 = time.perf_counter()
+            data[key] = DATASETS[key].load(n_episodes, random_state)
+            n_events = sum(len(e) for e in data[key][1])
+            print(f"\nsimulated {len(data[key][0])} {DATASETS[key].description} "
+                  f"with {n_events} events in {time.perf_counter() - t0:.1f} s",
+                  file=out, flush=True)
+        return data[key]
+
+    results = {}
+    for c in selected:
+        X, y = dataset(c.data)
+        results[c.name] = run_configuration(
+            c, X, y, n_splits=n_splits, random_state=random_state, n_jobs=n_jobs,
+            progress_out=progress_out, show_progress=show_progress)
+        _print_result(results[c.name], out)
+        out.flush()
+    for comp in comparisons:
+        if all(n in results for n in comp.names):
+            table = side_by_side({n: results[n].report for n in comp.names},
+                                 comp.columns, difference=comp.difference)
+            print(f"\n== {comp.title} ({n_splits}-fold CV)", file=out)
+            print(table.to_string(float_format=lambda v: f"{v:.3f}",
+                                  na_rep="-"), file=out)
+    reports = {name: r.report for name, r in results.items()}
+    model = None
+    if origins:
+        X, y = dataset("task")
+        model = WeakShapeletEventDetector(random_state=random_state,
+                                          **DEFAULT).fit(X, y)
+        reports["origins"] = shapelet_origins(model, X, y)
+        print("\n== where the default configuration's shapelets come from (fit on "
+              "all episodes): the nearest true event of the source episode",
+              file=out)
+        print(reports["origins"].to_string(float_format=lambda v: f"{v:.2f}"),
+              file=out)
     if plots:
         from .plotting import save_demo_plots
 
-        paths = save_demo_plots(det, X, y, plots)
-        print(f"\nsaved {len(paths)} figures to {plots}", file=out)
+        if model is None:
+            model = next((r.last_estimator for r in results.values()
+                          if r.configuration.data == "task"), None)
+        if model is None:
+            print("\nno figures: no configuration ran on the task-frame data",
+                  file=out)
+        else:
+            X, y = dataset("task")
+            paths = save_demo_plots(model, X, y, plots)
+            print(f"\nsaved {len(paths)} figures to {plots}", file=out)
+    elapsed = time.perf_counter() - t_start
+    print(f"\ndemo finished in {format_seconds(elapsed)}", file=out, end="")
+    task_results = {n: r for n, r in results.items()
+                    if r.configuration.data == "task"}
+    if not full and task_results:
+        est = _full_estimate(task_results, n_episodes)
+        print(f"; `skshapelet demo --full` takes about {format_seconds(est)} here "
+              f"for {', '.join(task_results)} alone (this run's fold times scaled "
+              f"to {FULL_SPLITS} folds of {FULL_SPLITS - 1}/{FULL_SPLITS} of the "
+              "episodes), plus the rest", file=out, end="")
+    print(file=out, flush=True)
     return reports
+
+
+def add_demo_arguments(parser):
+    """Add the ``skshapelet demo`` options to an argparse (sub)parser."""
+    parser.add_argument(
+        "--full", action="store_true",
+        help=f"the whole thesis comparison: {FULL_SPLITS}-fold CV of every "
+        "configuration, the raw-sensor pipeline and the shapelets' origins "
+        f"(default: a quick {QUICK_SPLITS}-fold CV of the thesis best and the "
+        "default configuration, about a minute on 2 cores)")
+    parser.add_argument("--n-episodes", type=int, default=520,
+                        help="simulated episodes (default: 520, as the thesis)")
+    parser.add_argument("--folds", type=int, default=None,
+                        help=f"CV folds (default: {QUICK_SPLITS}, or "
+                        f"{FULL_SPLITS} with --full)")
+    raw = parser.add_mutually_exclusive_group()
+    raw.add_argument("--raw", dest="raw", action="store_true", default=None,
+                     help="also run the raw-sensor pipeline (on by --full)")
+    raw.add_argument("--no-raw", dest="raw", action="store_false",
+                     help="skip the raw-sensor pipeline")
+    parser.add_argument("--plots", metavar="DIR", help="save figures into DIR")
+    parser.add_argument("--n-jobs", type=int, default=-1,
+                        help="CV folds in parallel, on idle cores only (default: "
+                        "-1, every idle core; 1: one fold after another)")
+    parser.add_argument("--random-state", type=int, default=0,
+                        help="seed of the simulation, the splits and the fits")
+    parser.add_argument("--no-progress", action="store_true",
+                        help="no progress lines on stderr")
+    return parser
+
+
+def run_demo_from_args(args) -> int:
+    """Run :func:`run_demo` with the options of :func:`add_demo_arguments`."""
+    run_demo(full=args.full, n_episodes=args.n_episodes, n_splits=args.folds,
+             raw_pipeline=args.raw, plots=args.plots, n_jobs=args.n_jobs,
+             random_state=args.random_state, show_progress=not args.no_progress)
+    return 0
+
+
+def main(argv=None) -> int:
+    """``python -m skshapelet._demo [options]``: the demo alone."""
+    import argparse
+
+    parser = argparse.ArgumentParser(prog="python -m skshapelet._demo",
+                                     description=__doc__.splitlines()[0])
+    return run_demo_from_args(add_demo_arguments(parser).parse_args(argv))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

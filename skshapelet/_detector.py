@@ -6,7 +6,7 @@ import warnings
 from numbers import Integral, Real
 
 import numpy as np
-from joblib import Parallel, delayed, effective_n_jobs
+from joblib import delayed, effective_n_jobs
 from sklearn.base import BaseEstimator, TransformerMixin, _fit_context
 from sklearn.utils import check_random_state
 from sklearn.utils._param_validation import HasMethods, Interval, StrOptions
@@ -20,6 +20,7 @@ from ._distance import METRIC_P, distance_profile
 from ._learn import candidate_lengths, channel_subsets, learn_shapelets
 from ._normalize import estimate_noise_floor
 from ._normalizer import NpNormalizer
+from ._parallel import MIN_PARALLEL_PREDICT_EPISODES, run_tasks
 from ._shapelet import Shapelet
 
 __all__ = ["WeakShapeletEventDetector"]
@@ -462,8 +463,10 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         # effective_n_jobs follows an active joblib backend (e.g. dask)
         if effective_n_jobs(self.n_jobs) == 1 or len(collection) < 2:
             return [func(*item, *args) for item in items]
-        return Parallel(n_jobs=self.n_jobs, verbose=self.verbose)(
-            delayed(func)(*item, *args) for item in items)
+        return run_tasks((delayed(func)(*item, *args) for item in items),
+                         n_jobs=self.n_jobs, verbose=self.verbose, desc="detection",
+                         total=len(collection), n_episodes=len(collection),
+                         min_episodes=MIN_PARALLEL_PREDICT_EPISODES)
 
     def predict_events(self, X):
         """Detect and classify the events of every episode (Alg. 6).

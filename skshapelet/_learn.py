@@ -31,13 +31,14 @@ from dataclasses import dataclass
 from itertools import combinations
 
 import numpy as np
-from joblib import Parallel, delayed, effective_n_jobs
+from joblib import delayed, effective_n_jobs
 from threadpoolctl import threadpool_limits
 
 from ._clustering import radius_clustering
 from ._distance import BmdPlan, bmd_block
 from ._extrema import episode_extrema
 from ._normalize import np_normalize
+from ._parallel import run_tasks, worker_pool
 from ._threshold import gain_table, kde_threshold, label_scores
 
 __all__ = ["candidate_lengths", "channel_subsets", "learn_shapelets", "Candidates"]
@@ -239,8 +240,9 @@ def _stream_bmd(episodes, cand_groups, p, sigma_min, metric, n_jobs, verbose,
             for a, b in chunks:
                 yield delayed(bmd_block)(episodes[a:b], plan, length, p, sigma_min)
 
-    results = Parallel(n_jobs=n_jobs, verbose=verbose, return_as="generator")(
-        tasks())
+    results = run_tasks(tasks(), n_jobs=n_jobs, verbose=verbose, generator=True,
+                        desc="best match distances", n_episodes=n_ep,
+                        total=len(units) * len(chunks))
     for unit in units:
         start, stop = offsets[unit[0]], offsets[unit[-1] + 1]
         rows = np.empty((stop - start, n_ep), dtype=np.float32)
@@ -627,7 +629,8 @@ def learn_shapelets(
     """
     # The kernels call BLAS on many small products, and several processes
     # share the cores: one BLAS thread per worker, parallelism from joblib.
-    with threadpool_limits(limits=1, user_api="blas"):
+    with threadpool_limits(limits=1, user_api="blas"), \
+            worker_pool(n_jobs, len(episodes)):
         return _learn(episodes, label_sets, labels, lengths, subsets, p,
                       sigma_min, metric, threshold, extrema_window,
                       cluster_radius, random_state, max_sources, screen_size,
@@ -657,11 +660,12 @@ def _learn(episodes, label_sets, labels, lengths, subsets, p, sigma_min, metric,
                  for length in lengths]
     tasks = [(li, np.arange(b, len(subsets), n_blocks))
              for li in range(len(lengths)) for b in range(n_blocks)]
-    results = Parallel(n_jobs=n_jobs, verbose=verbose)(
-        delayed(_length_groups)(
+    results = run_tasks(
+        (delayed(_length_groups)(
             sources, src, lengths[li], [subsets[j] for j in idx],
             seeds[li, idx], p, sigma_min, metric, cluster_radius, n_windows[li])
-        for li, idx in tasks)
+         for li, idx in tasks), n_jobs=n_jobs, verbose=verbose,
+        desc="candidates and clustering", total=len(tasks), n_episodes=len(src))
     slots = {}
     for (li, idx), groups in zip(tasks, results):
         slots.update({(li, int(j)): c for j, c in zip(idx, groups)})

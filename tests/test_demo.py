@@ -1,25 +1,185 @@
+import argparse
 import io
+import re
 
 import numpy as np
 import pandas as pd
+import pytest
 
 from skshapelet import WeakShapeletEventDetector
-from skshapelet._demo import run_demo, shapelet_origins
+from skshapelet import _demo
+from skshapelet._demo import (
+    CONFIGURATIONS,
+    Comparison,
+    Configuration,
+    DataSet,
+    add_demo_arguments,
+    cross_validate_events,
+    run_demo,
+    run_demo_from_args,
+    shapelet_origins,
+    side_by_side,
+)
 from skshapelet.datasets import make_wiping_episodes
+from skshapelet.metrics import event_report
+
+CHEAP = dict(max_length=20, n_lengths=1, max_dims=1, threshold=0.2)
 
 
-def test_run_demo_prints_both_reports_and_the_shapelet_origins():
-    out = io.StringIO()
-    reports = run_demo(n_episodes=40, n_splits=2, raw_pipeline=False, out=out)
+def cheap(**extra):
+    def make(random_state):
+        return WeakShapeletEventDetector(random_state=random_state, **CHEAP, **extra)
+    return make
+
+
+def test_quick_run_prints_its_plan_both_reports_and_the_comparison():
+    out, progress = io.StringIO(), io.StringIO()
+    reports = run_demo(n_episodes=40, n_splits=2, out=out, progress_out=progress)
     text = out.getvalue()
+    # the plan: what this run does and what --full adds
+    assert text.startswith("skshapelet demo (quick run): 2-fold CV on all 40")
+    assert "`skshapelet demo --full`" in text and "(adds raw)" in text
     assert "2-fold CV, thesis best configuration" in text
     assert "2-fold CV, default configuration" in text
-    assert "where the default configuration's shapelets come from" in text
-    origins = reports["origins"]
-    assert set(origins.columns) == {"channels", "length", "source_episode",
-                                    "source_time", "nearest_event", "offset_s"}
-    for title in list(reports)[:2]:
-        assert reports[title].iloc[-1]["F1"] > 0.3
+    assert "per label: thesis best vs default configuration" in text
+    # quick: no raw pipeline, no origins
+    assert "raw pipeline" not in text.split("== ")[-1]
+    assert set(reports) == {"thesis", "default"}
+    assert "where the default configuration's shapelets come from" not in text
+    assert re.search(r"demo finished in .*--full` takes about .* here", text)
+    for name in ("thesis", "default"):
+        assert reports[name].iloc[-1]["F1"] > 0.3
+    # one progress line per fold with an ETA before the last one
+    lines = progress.getvalue().splitlines()
+    assert len(lines) == 4
+    assert re.match(r"thesis: 2-fold CV: 1/2 folds \(50%\) elapsed .*, ETA .*fit ",
+                    lines[0])
+    assert "ETA" not in lines[1] and lines[1].startswith("thesis: 2-fold CV: 2/2")
+
+
+def test_configurations_and_comparisons_are_a_list_to_extend(monkeypatch):
+    X, y = make_wiping_episodes(30, raw=False, random_state=0)
+    monkeypatch.setitem(_demo.DATASETS, "small", DataSet("small data",
+                                                         lambda n, rs: (X, y)))
+    seen = []
+
+    def weak_only(y_train, train):
+        seen.append(np.asarray(train))
+        return [{lab for lab, _ in events} for events in y_train]
+
+    configs = [
+        Configuration("a", "cheap a", cheap(), data="small"),
+        Configuration("b", "cheap b, weak labels", cheap(), data="small",
+                      fit_labels=weak_only, note="a note under b"),
+        Configuration("c", "only in the full run", cheap(), data="small",
+                      full_only=True),
+    ]
+    comps = [Comparison("a vs b", ("a", "b"), ("F1",), difference=True),
+             Comparison("a vs c", ("a", "c"))]
+    out = io.StringIO()
+    reports = run_demo(configurations=configs, comparisons=comps, n_splits=2,
+                       out=out, show_progress=False)
+    text = out.getvalue()
+    assert set(reports) == {"a", "b"}
+    assert "a note under b" in text
+    assert "== a vs b (2-fold CV)" in text and "a vs c" not in text
+    # the training labels of b went through fit_labels, fold by fold
+    assert len(seen) == 2 and sum(len(s) for s in seen) == 30
+    # the times cannot influence a fit (SPEC §2): the same tables
+    pd.testing.assert_frame_equal(reports["a"], reports["b"])
+    # full: every configuration, FULL_SPLITS unless told otherwise
+    out = io.StringIO()
+    reports = run_demo(configurations=configs, comparisons=comps, full=True,
+                       n_splits=2, out=out, show_progress=False, origins=False)
+    assert set(reports) == {"a", "b", "c"}
+    assert "== a vs c (2-fold CV)" in out.getvalue()
+    assert "full run" in out.getvalue().splitlines()[0]
+
+
+def test_raw_pipeline_switch_selects_the_raw_configurations(monkeypatch):
+    X, y = make_wiping_episodes(24, raw=False, random_state=0)
+    monkeypatch.setitem(_demo.DATASETS, "raw", DataSet("fake raw", lambda n, rs: (X, y)))
+    monkeypatch.setitem(_demo.DATASETS, "task", DataSet("task", lambda n, rs: (X, y)))
+    configs = [Configuration("t", "task", cheap()),
+               Configuration("r", "raw", cheap(), data="raw", full_only=True)]
+    kw = dict(configurations=configs, comparisons=[], n_splits=2,
+              show_progress=False, out=io.StringIO())
+    assert set(run_demo(raw_pipeline=True, **kw)) == {"t", "r"}
+    assert set(run_demo(full=True, raw_pipeline=False, origins=False, **kw)) == {"t"}
+    assert set(run_demo(**kw)) == {"t"}
+
+
+def test_origins_and_plots_of_the_quick_run(tmp_path, monkeypatch):
+    pytest.importorskip("matplotlib")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    X, y = make_wiping_episodes(30, raw=False, random_state=0)
+    monkeypatch.setitem(_demo.DATASETS, "task", DataSet("task", lambda n, rs: (X, y)))
+    monkeypatch.setattr(_demo, "DEFAULT", CHEAP)
+    out = io.StringIO()
+    reports = run_demo(configurations=[Configuration("t", "t", cheap())],
+                       comparisons=[], n_splits=2, origins=True,
+                       plots=tmp_path / "figs", out=out, show_progress=False)
+    assert list(reports["origins"].columns) == [
+        "channels", "length", "source_episode", "source_time", "nearest_event",
+        "offset_s"]
+    assert "saved" in out.getvalue()
+    assert (tmp_path / "figs" / "shapelets.png").exists()
+
+
+def test_cross_validate_events_is_out_of_fold_and_reports_progress():
+    from skshapelet._progress import Progress
+
+    X, y = make_wiping_episodes(20, raw=False, random_state=0)
+    det = WeakShapeletEventDetector(random_state=0, **CHEAP)
+    buf = io.StringIO()
+    y_pred, times, last = cross_validate_events(
+        det, X, y, n_splits=2, progress=Progress(2, "cv", out=buf, bar="plain"),
+        return_estimator=True)
+    assert len(y_pred) == 20 and all(p is not None for p in y_pred)
+    assert len(times) == 2 and hasattr(last, "shapelets_")
+    assert buf.getvalue().count("\n") == 2
+    # the same with the folds on two workers
+    y_par, _ = cross_validate_events(det, X, y, n_splits=2, n_jobs=2)
+    assert y_par == y_pred
+
+
+def test_side_by_side_aligns_labels_and_checks_difference():
+    a = event_report([[("A", 1.0), ("B", 5.0)]], [[("A", 1.1)]])
+    b = event_report([[("A", 1.0), ("B", 5.0)]], [[("B", 5.0)]])
+    table = side_by_side({"x": a, "y": b}, ("recall", "F1"), difference=True)
+    assert list(table.index) == ["A", "B", "macro avg"]
+    assert list(table.columns) == [("recall", "x"), ("recall", "y"),
+                                   ("recall", "difference"), ("F1", "x"),
+                                   ("F1", "y"), ("F1", "difference")]
+    assert table.loc["A", ("recall", "difference")] == -1.0
+    assert table.loc["B", ("recall", "difference")] == 1.0
+    with pytest.raises(ValueError, match="difference needs two reports"):
+        side_by_side({"x": a}, ("F1",), difference=True)
+
+
+def test_cli_options(monkeypatch):
+    parser = add_demo_arguments(argparse.ArgumentParser())
+    args = parser.parse_args([])
+    assert (args.full, args.folds, args.raw, args.n_jobs) == (False, None, None, -1)
+    args = parser.parse_args(["--full", "--no-raw", "--folds", "5", "--no-progress"])
+    seen = {}
+    monkeypatch.setattr(_demo, "run_demo", lambda **kw: seen.update(kw))
+    assert run_demo_from_args(args) == 0
+    assert seen["full"] and seen["raw_pipeline"] is False and seen["n_splits"] == 5
+    assert seen["show_progress"] is False
+    with pytest.raises(SystemExit):
+        parser.parse_args(["--raw", "--no-raw"])
+
+
+def test_default_configurations_build_unfitted_estimators():
+    names = [c.name for c in CONFIGURATIONS]
+    assert names == ["thesis", "default", "raw"]
+    for c in CONFIGURATIONS:
+        est = c.make_estimator(3)
+        assert not hasattr(est, "shapelets_")
+    assert CONFIGURATIONS[0].make_estimator(0).threshold == 0.2
 
 
 def test_shapelet_origins_finds_the_source_event():
