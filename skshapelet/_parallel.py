@@ -160,8 +160,8 @@ def run_tasks(tasks, *, n_jobs=None, verbose=0, desc="tasks", total=None,
     if progress is None:
         label = desc if n_episodes is None else f"{desc} ({n_episodes} episodes)"
         progress = fit_progress(verbose, label, total)
-    pool = _ACTIVE_POOL.get()
-    if pool is None or effective_n_jobs(n_jobs) == 1:
+    pool = _ACTIVE_POOL.get()  # inside worker_pool: its decision and workers
+    if pool is None:
         n = worker_count(n_jobs, n_episodes, min_episodes=min_episodes)
         pool = _SEQUENTIAL if n == 1 else Parallel(n_jobs=n, return_as="generator")
     results = _sequential(tasks) if pool is _SEQUENTIAL else pool(tasks)
