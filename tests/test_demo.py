@@ -6,8 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from skshapelet import WeakShapeletEventDetector
-from skshapelet import _demo
+from skshapelet import WeakShapeletEventDetector, _demo
 from skshapelet._demo import (
     CONFIGURATIONS,
     Comparison,
@@ -98,7 +97,8 @@ def test_configurations_and_comparisons_are_a_list_to_extend(monkeypatch):
 
 def test_raw_pipeline_switch_selects_the_raw_configurations(monkeypatch):
     X, y = make_wiping_episodes(24, raw=False, random_state=0)
-    monkeypatch.setitem(_demo.DATASETS, "raw", DataSet("fake raw", lambda n, rs: (X, y)))
+    monkeypatch.setitem(_demo.DATASETS, "raw",
+                        DataSet("fake raw", lambda n, rs: (X, y)))
     monkeypatch.setitem(_demo.DATASETS, "task", DataSet("task", lambda n, rs: (X, y)))
     configs = [Configuration("t", "task", cheap()),
                Configuration("r", "raw", cheap(), data="raw", full_only=True)]
