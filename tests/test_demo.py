@@ -99,7 +99,8 @@ def test_raw_pipeline_switch_selects_the_raw_configurations(monkeypatch):
     X, y = make_wiping_episodes(24, raw=False, random_state=0)
     monkeypatch.setitem(_demo.DATASETS, "raw",
                         DataSet("fake raw", lambda n, rs: (X, y)))
-    monkeypatch.setitem(_demo.DATASETS, "task", DataSet("task", lambda n, rs: (X, y)))
+    monkeypatch.setitem(_demo.DATASETS, "task",
+                        DataSet("task", lambda n, rs: (X, y)))
     configs = [Configuration("t", "task", cheap()),
                Configuration("r", "raw", cheap(), data="raw", full_only=True)]
     kw = dict(configurations=configs, comparisons=[], n_splits=2,
