@@ -488,9 +488,11 @@ def run_demo(*, full=False, n_episodes=520, n_splits=None, raw_pipeline=None,
         Print :func:`shapelet_origins` of the default configuration fitted
         on all episodes (None: only with ``full``).
     plots : str or None, default=None
-        Directory to save figures into (needs matplotlib): of the model
-        fitted for the origins, or else of the last fold's model of the
-        first configuration on the task-frame data.
+        Directory to save figures into (needs matplotlib): the shapelets and
+        detections of the model fitted for the origins, or else of the last
+        fold's model of the first configuration on the task-frame data; the
+        report, time offsets and label confusion of the out-of-fold
+        predictions of the default configuration (else of that first one).
     n_jobs : int or None, default=None
         Folds in parallel (see :mod:`skshapelet._parallel`).
     random_state : int, default=0
@@ -562,15 +564,18 @@ def run_demo(*, full=False, n_episodes=520, n_splits=None, raw_pipeline=None,
     if plots:
         from .plotting import save_demo_plots
 
-        if model is None:
-            model = next((r.last_estimator for r in results.values()
-                          if r.configuration.data == "task"), None)
+        task = [r for r in results.values() if r.configuration.data == "task"]
+        if model is None and task:
+            model = task[0].last_estimator
         if model is None:
             print("\nno figures: no configuration ran on the task-frame data",
                   file=out)
         else:
             X, y = dataset("task")
-            paths = save_demo_plots(model, X, y, plots)
+            # report, offsets and confusion of out-of-fold predictions
+            y_pred = next((r.y_pred for r in task if r.configuration.name ==
+                           "default"), task[0].y_pred if task else None)
+            paths = save_demo_plots(model, X, y, plots, y_pred=y_pred)
             print(f"\nsaved {len(paths)} figures to {plots}", file=out)
     elapsed = time.perf_counter() - t_start
     print(f"\ndemo finished in {format_seconds(elapsed)}", file=out, end="")

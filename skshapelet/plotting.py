@@ -8,8 +8,12 @@ thesis shows for its method:
 - :func:`plot_detection`: an episode's signal, the distance series
   ``min(delta, distance)`` of Alg. 6 with the delta line, and the detected and
   labelled events (thesis Fig. 3.14);
-- :func:`plot_event_report`: per-label precision and recall bars of a
+- :func:`plot_event_report`: per-label precision, recall and F1 bars of a
   :func:`skshapelet.metrics.event_report` table (thesis Table 4.2);
+- :func:`plot_time_offsets`: per label, a histogram of the time offsets
+  (predicted minus labelled time) of the matched events;
+- :func:`plot_label_confusion` (counts from :func:`label_confusion`): which
+  label fires where another one is labelled;
 - :func:`plot_feature_space`: the one-dimensional best-match-distance feature
   space of one shapelet with its delta, episodes with and without the label in
   two colours (thesis Fig. 3.7);
@@ -34,10 +38,13 @@ from ._detection import detect_events, event_time
 from ._distance import METRIC_P, distance_profile
 
 __all__ = [
+    "label_confusion",
     "plot_detection",
     "plot_event_report",
     "plot_feature_space",
+    "plot_label_confusion",
     "plot_shapelets",
+    "plot_time_offsets",
     "save_demo_plots",
 ]
 
@@ -49,6 +56,42 @@ WITHOUT_LABEL_COLOR = "tab:blue"
 #: neither colour is one of the channel colours.
 DETECTED_COLOR = "black"
 TRUE_EVENT_COLOR = "#e6007e"
+#: Shading of the windows a shapelet matched (a detection) on the signal.
+MATCH_COLOR = "gold"
+#: Units of the channels by name prefix (SPEC §2: forces in N, torques in N m).
+CHANNEL_UNITS = {"f": "N", "t": "N m"}
+#: Quantity names of :data:`CHANNEL_UNITS`, for the axis labels.
+UNIT_QUANTITIES = {"N": "force", "N m": "torque"}
+
+
+def channel_unit(name):
+    """The unit of a channel from its name: ``"N"`` for ``f*``, ``"N m"`` for ``t*``.
+
+    Names of other channels (e.g. ``qx``) and numpy-input names (``"0"``)
+    have no unit, ``""``.
+
+    Examples
+    --------
+    >>> channel_unit("fz"), channel_unit("tx"), channel_unit("qw")
+    ('N', 'N m', '')
+    """
+    name = str(name)
+    if len(name) == 2 and name[0] in CHANNEL_UNITS and name[1] in "xyz":
+        return CHANNEL_UNITS[name[0]]
+    return ""
+
+
+def _channel_label(name):
+    unit = channel_unit(name)
+    return f"{name} [{unit}]" if unit else str(name)
+
+
+def _signal_ylabel(channels):
+    """``force [N]``, ``torque [N m]``, both, or ``signal``."""
+    units = list(dict.fromkeys(u for u in map(channel_unit, channels) if u))
+    if not units:
+        return "signal"
+    return " / ".join(f"{UNIT_QUANTITIES[u]} [{u}]" for u in units)
 
 
 def _pyplot():
@@ -261,10 +304,10 @@ def _plot_detection_one(plt, det, s, values, times, events, figsize):
         gridspec_kw={"height_ratios": [3, 1.6, 2]})
     for j, ch in enumerate(s.channels):
         ax_sig.plot(times, values[:, s.channel_indices[j]], color=colors[ch],
-                    lw=1.0, label=ch)
-    ax_sig.set_ylabel("signal")
-    ax_sig.set_title(f"{s.label}: the episode's channels of the shapelet",
-                     loc="left", fontsize=10)
+                    lw=1.0, label=_channel_label(ch))
+    ax_sig.set_ylabel(_signal_ylabel(s.channels))
+    ax_sig.set_title(f"{s.label}: the episode's channels of the shapelet, "
+                     "matched windows shaded", loc="left", fontsize=10)
     rate = float(getattr(det, "sampling_rate_", det.sampling_rate))
     ts = np.arange(s.length) / rate
     for j, ch in enumerate(s.channels):
@@ -288,6 +331,7 @@ def _plot_detection_one(plt, det, s, values, times, events, figsize):
                      ms=8, label="detected")
         for t in mid[found]:
             ax_sig.axvline(t, color=DETECTED_COLOR, lw=1.2)
+        _draw_matches(ax_sig, s, values, times, found, colors)
         ax_dist.set_xlim(times[0], times[-1])
     else:
         ax_dist.text(0.5, 0.5, "episode shorter than the shapelet",
@@ -314,6 +358,17 @@ def _plot_detection_one(plt, det, s, values, times, events, figsize):
     return fig
 
 
+def _draw_matches(ax, s, values, times, starts, colors):
+    """Shade every matched window on the signal and redraw it boldly."""
+    for k, start in enumerate(np.asarray(starts, dtype=int)):
+        stop = min(start + s.length, len(times))
+        ax.axvspan(times[start], times[stop - 1], color=MATCH_COLOR, alpha=0.3,
+                   lw=0, label="matched window" if k == 0 else None)
+        for j, ch in enumerate(s.channels):
+            ax.plot(times[start:stop], values[start:stop, s.channel_indices[j]],
+                    color=colors[ch], lw=2.4)
+
+
 def _plot_detection_all(plt, det, values, times, events, figsize):
     """Signal panel plus one distance panel per label."""
     labels = list(det.classes_)
@@ -324,8 +379,9 @@ def _plot_detection_all(plt, det, values, times, events, figsize):
     colors = _channel_colors(list(det.feature_names_in_))
     ax_sig = axes[0]
     for j, ch in enumerate(det.feature_names_in_):
-        ax_sig.plot(times, values[:, j], color=colors[ch], lw=0.9, label=ch)
-    ax_sig.set_ylabel("signal")
+        ax_sig.plot(times, values[:, j], color=colors[ch], lw=0.9,
+                    label=_channel_label(ch))
+    ax_sig.set_ylabel(_signal_ylabel(det.feature_names_in_))
     ax_sig.legend(fontsize=7, loc="lower right", bbox_to_anchor=(1.0, 1.0),
                   ncol=len(det.feature_names_in_), frameon=False)
     ax_sig.set_title("detected (solid, ▼) and labelled (dotted) events",
@@ -378,7 +434,9 @@ def plot_detection(detector, episode, label=None, events=None, *, figsize=None):
         One episode (SPEC §2), e.g. ``X[i]``.
     label : str, optional
         Draw this label in three panels like Fig. 3.14: the episode's channels
-        of the shapelet, the shapelet, and the distance series with delta.
+        of the shapelet (in N and N m for F/T channels) with every matched
+        window shaded and drawn boldly, the shapelet, and the distance series
+        with delta.
         None draws all channels and one distance panel per learned label.
     events : list of (label, time), optional
         The episode's labelled events (timed form), drawn as dotted lines.
@@ -409,8 +467,15 @@ def plot_detection(detector, episode, label=None, events=None, *, figsize=None):
 # --------------------------------------------------------------------- report
 
 
+def _f1(precision, recall):
+    precision, recall = np.asarray(precision, float), np.asarray(recall, float)
+    den = precision + recall
+    return np.divide(2 * precision * recall, den, out=np.zeros_like(den),
+                     where=den > 0)
+
+
 def _report_columns(report):
-    """Labels, precision, recall, support and macro row of an event report."""
+    """Labels, precision, recall, F1, support and macro rows of a report."""
     import pandas as pd
 
     if not isinstance(report, pd.DataFrame):
@@ -428,24 +493,35 @@ def _report_columns(report):
         labels = report["label"].astype(str).to_numpy()
     else:
         labels = report.index.astype(str).to_numpy()
-    is_avg = np.array([lab.endswith(" avg") for lab in labels])
+    is_avg = np.array([lab.endswith(" avg") for lab in labels], dtype=bool)
     support = (report["#"].to_numpy() if "#" in report.columns
                else np.full(len(labels), -1))
-    return (labels[~is_avg], report["precision"].to_numpy(float)[~is_avg],
-            report["recall"].to_numpy(float)[~is_avg], support[~is_avg],
-            report[is_avg], labels[is_avg])
+    precision = report["precision"].to_numpy(float)
+    recall = report["recall"].to_numpy(float)
+    # a report without F1 (e.g. hand-made): the harmonic mean per row
+    f1 = (report["F1"].to_numpy(float) if "F1" in report.columns
+          else _f1(precision, recall))
+    avg = pd.DataFrame({"precision": precision[is_avg], "recall": recall[is_avg],
+                        "F1": f1[is_avg]})
+    return (labels[~is_avg], precision[~is_avg], recall[~is_avg], f1[~is_avg],
+            support[~is_avg], avg, labels[is_avg])
+
+
+#: Bar colours of plot_event_report.
+REPORT_COLORS = {"precision": "tab:blue", "recall": "tab:orange", "F1": "tab:green"}
 
 
 def plot_event_report(report, *, title=None, figsize=None):
-    """Bar chart of per-label event precision and recall (thesis Table 4.2).
+    """Bar chart of per-label event precision, recall and F1 (thesis Table 4.2).
 
     Parameters
     ----------
     report : DataFrame
         The output of :func:`skshapelet.metrics.event_report`: one row per
-        label with the columns ``label``, ``precision`` and ``recall`` (``#``
-        is shown when present); rows whose label ends in `` avg`` are drawn
-        as horizontal lines instead of bars.
+        label with the columns ``label``, ``precision``, ``recall`` and ``F1``
+        (``F1`` is computed from precision and recall when absent; ``#`` is
+        shown when present); rows whose label ends in `` avg`` are drawn as
+        vertical lines instead of bars.
     title : str, optional
         Figure title.
     figsize : tuple of float, optional
@@ -469,39 +545,241 @@ def plot_event_report(report, *, title=None, figsize=None):
     >>> fig = plot_event_report(report)
     >>> [t.get_text() for t in fig.axes[0].get_yticklabels()]
     ['a (1)', 'b (1)']
+    >>> [t.get_text() for t in fig.axes[0].get_legend().get_texts()][-3:]
+    ['precision', 'recall', 'F1']
     """
     plt = _pyplot()
-    labels, precision, recall, support, avg_rows, avg_labels = \
+    labels, precision, recall, f1, support, avg_rows, avg_labels = \
         _report_columns(report)
     n = len(labels)
-    fig, ax = plt.subplots(figsize=figsize or (7.5, 1.2 + 0.45 * max(n, 1)))
+    fig, ax = plt.subplots(figsize=figsize or (7.5, 1.2 + 0.6 * max(n, 1)))
     pos = np.arange(n)
-    h = 0.38
-    ax.barh(pos - h / 2, precision, height=h, color="tab:blue", label="precision")
-    ax.barh(pos + h / 2, recall, height=h, color="tab:orange", label="recall")
-    for i in range(n):
-        for v, off in ((precision[i], -h / 2), (recall[i], h / 2)):
+    h = 0.27
+    bars = {"precision": precision, "recall": recall, "F1": f1}
+    for k, (name, vals) in enumerate(bars.items()):
+        off = (k - 1) * h
+        ax.barh(pos + off, vals, height=h, color=REPORT_COLORS[name], label=name)
+        for i, v in enumerate(vals):
             ax.text(min(v, 1.0) + 0.01, i + off, f"{v:.2f}", va="center",
-                    fontsize=7)
+                    fontsize=6)
     names = [f"{lab} ({int(k)})" if k >= 0 else lab
              for lab, k in zip(labels, support)]
     ax.set_yticks(pos)
     ax.set_yticklabels(names)
     ax.invert_yaxis()
     ax.set_xlim(0, 1.12)
-    ax.set_xlabel("event precision / recall")
+    ax.set_xlabel("event precision / recall / F1")
     styles = iter(["--", ":", "-."])
     for lab, (_, row) in zip(avg_labels, avg_rows.iterrows()):
         ls = next(styles, "--")
-        ax.axvline(row["precision"], color="tab:blue", ls=ls, lw=1,
-                   label=f"{lab} precision {row['precision']:.3f}")
-        ax.axvline(row["recall"], color="tab:orange", ls=ls, lw=1,
-                   label=f"{lab} recall {row['recall']:.3f}")
-    ax.legend(fontsize=8, loc="lower left", bbox_to_anchor=(0, 1.0), ncol=2,
+        for name in bars:
+            ax.axvline(row[name], color=REPORT_COLORS[name], ls=ls, lw=1,
+                       label=f"{lab} {name} {row[name]:.3f}")
+    ax.legend(fontsize=7, loc="lower left", bbox_to_anchor=(0, 1.0), ncol=3,
               frameon=False)
     ax.grid(axis="x", alpha=0.3)
     if title:
         fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
+# ------------------------------------------------------------- time offsets
+
+
+def plot_time_offsets(y_true, y_pred, *, dt_max=None, matching="greedy",
+                      labels=None, bins=20, n_cols=None, figsize=None):
+    """Per label, a histogram of the time offsets of the matched events.
+
+    The offset of a true positive is its predicted minus its labelled time
+    (seconds), as in :func:`skshapelet.metrics.match_events`: a shapelet that
+    fires consistently early or late shows a narrow peak away from zero, an
+    imprecise one a wide spread.
+
+    Parameters
+    ----------
+    y_true, y_pred : sequence of list of (str, float)
+        Labelled and predicted events of every episode.
+    dt_max : float, optional
+        Matching tolerance in seconds (default 2.0, the scorer's); the x axis
+        spans ``[-dt_max, dt_max]``.
+    matching : {"greedy", "optimal"}, default="greedy"
+    labels : list of str, optional
+        Labels to draw (default: those of ``y_true``).
+    bins : int, default=20
+    n_cols : int, optional
+        Panels per row (default: up to 4).
+    figsize : tuple of float, optional
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+        One panel per label, titled with the label, the number of matched
+        events and their mean and standard deviation.
+
+    See Also
+    --------
+    skshapelet.metrics.match_events : The matching and the offsets.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> y_true = [[("a", 1.0), ("b", 5.0)], [("a", 2.0)]]
+    >>> y_pred = [[("a", 1.2), ("b", 4.9)], [("a", 2.4)]]
+    >>> fig = plot_time_offsets(y_true, y_pred)
+    >>> [ax.get_title().split(":")[0] for ax in fig.axes]
+    ['a', 'b']
+    """
+    from ._config import DEFAULT_DT_MAX
+    from .metrics import match_events
+
+    plt = _pyplot()
+    dt_max = DEFAULT_DT_MAX if dt_max is None else float(dt_max)
+    table = match_events(y_true, y_pred, dt_max=dt_max, matching=matching,
+                         labels=labels)
+    n = len(table)
+    if n == 0:
+        raise ValueError("y_true holds no labelled events: no offsets to draw")
+    n_cols = int(n_cols or min(4, n))
+    n_rows = -(-n // n_cols)
+    fig, axes = plt.subplots(n_rows, n_cols, squeeze=False, sharex=True,
+                             figsize=figsize or (2.6 * n_cols, 2.0 * n_rows + 0.4))
+    edges = np.linspace(-dt_max, dt_max, int(bins) + 1)
+    for ax, (_, row) in zip(axes.flat, table.iterrows()):
+        dts = np.asarray(row["dts"], dtype=float)
+        ax.hist(dts, bins=edges, color="tab:purple", alpha=0.8)
+        ax.axvline(0.0, color="0.3", lw=0.8)
+        stats = (f"μ {dts.mean():+.2f} s, σ {dts.std():.2f} s" if dts.size
+                 else "no match")
+        ax.set_title(f"{row['label']}: {dts.size} matched, {stats}", fontsize=8)
+        ax.tick_params(labelsize=7)
+        ax.grid(alpha=0.3)
+    for ax in list(axes.flat)[n:]:
+        ax.set_visible(False)
+    for ax in axes[-1]:
+        ax.set_xlabel("predicted - labelled time [s]", fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+# ---------------------------------------------------------- label confusion
+
+#: Row of :func:`label_confusion` for predictions with no labelled event near.
+NO_EVENT = "(no labelled event)"
+
+
+def label_confusion(y_true, y_pred, *, dt_max=None):
+    """Which label fires where another is labelled: counts of predictions.
+
+    Every predicted event is assigned to the nearest labelled event of its
+    episode (any label) within ``dt_max`` seconds, or to :data:`NO_EVENT`
+    when there is none. The diagonal counts predictions near an event of
+    their own label; an off-diagonal cell ``(a, b)`` counts predictions of
+    ``b`` near a labelled ``a``: ``b``'s shapelet confuses the two events.
+    Unlike the one-to-one matching of the scores, several predictions can be
+    counted at one labelled event.
+
+    Parameters
+    ----------
+    y_true, y_pred : sequence of list of (str, float)
+    dt_max : float, optional
+        Tolerance in seconds (default 2.0, the scorer's).
+
+    Returns
+    -------
+    counts : pandas.DataFrame
+        Integer counts, rows the labelled labels (sorted) and
+        :data:`NO_EVENT`, columns the predicted labels (sorted; the labelled
+        ones first).
+
+    Examples
+    --------
+    >>> y_true = [[("a", 1.0), ("b", 5.0)]]
+    >>> y_pred = [[("a", 1.1), ("a", 5.2), ("b", 9.0)]]
+    >>> label_confusion(y_true, y_pred)
+                         a  b
+    a                    1  0
+    b                    1  0
+    (no labelled event)  0  1
+    """
+    import pandas as pd
+
+    from ._config import DEFAULT_DT_MAX
+    from ._data import check_events
+
+    dt_max = DEFAULT_DT_MAX if dt_max is None else float(dt_max)
+    true = check_events(y_true, "y_true")
+    pred = check_events(y_pred, "y_pred")
+    if len(true) != len(pred):
+        raise ValueError(f"y_true has {len(true)} episodes but y_pred has "
+                         f"{len(pred)}; pass one event list per episode to both")
+    true_labels = sorted({lab for ev in true for lab, _ in ev})
+    pred_labels = sorted({lab for ev in pred for lab, _ in ev})
+    columns = true_labels + [lab for lab in pred_labels if lab not in true_labels]
+    rows = true_labels + [NO_EVENT]
+    counts = pd.DataFrame(0, index=rows, columns=columns, dtype=np.int64)
+    for t_ev, p_ev in zip(true, pred):
+        if not p_ev:
+            continue
+        t_time = np.array([t for _, t in t_ev], dtype=float)
+        for lab, t in p_ev:
+            if t_time.size:
+                k = int(np.argmin(np.abs(t_time - t)))
+                near = t_ev[k][0] if abs(t_time[k] - t) < dt_max else NO_EVENT
+            else:
+                near = NO_EVENT
+            counts.loc[near, lab] += 1
+    return counts
+
+
+def plot_label_confusion(y_true, y_pred, *, dt_max=None, figsize=None):
+    """Heat map of :func:`label_confusion`: which label fires near which event.
+
+    Rows are the labelled events, columns the predicted labels; cell counts
+    are written in the cells. A clean detector has a diagonal and an empty
+    last row (:data:`NO_EVENT`: false alarms far from any labelled event).
+
+    Parameters
+    ----------
+    y_true, y_pred : sequence of list of (str, float)
+    dt_max : float, optional
+        Tolerance in seconds (default 2.0).
+    figsize : tuple of float, optional
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> fig = plot_label_confusion([[("a", 1.0)]], [[("a", 1.1), ("b", 1.3)]])
+    >>> [t.get_text() for t in fig.axes[0].texts]
+    ['1', '1', '0', '0']
+    """
+    plt = _pyplot()
+    counts = label_confusion(y_true, y_pred, dt_max=dt_max)
+    n_rows, n_cols = counts.shape
+    fig, ax = plt.subplots(figsize=figsize or (1.6 + 0.55 * max(n_cols, 2),
+                                               1.4 + 0.45 * n_rows))
+    values = counts.to_numpy()
+    image = ax.imshow(values, cmap="Blues", aspect="auto")
+    vmax = values.max() if values.size else 0
+    for i in range(n_rows):
+        for j in range(n_cols):
+            v = int(values[i, j])
+            ax.text(j, i, str(v), ha="center", va="center", fontsize=7,
+                    color="white" if vmax and v > vmax / 2 else "black")
+    ax.set_xticks(range(n_cols))
+    ax.set_xticklabels(counts.columns, rotation=45, ha="right", fontsize=8)
+    ax.set_yticks(range(n_rows))
+    ax.set_yticklabels(counts.index, fontsize=8)
+    ax.set_xlabel("predicted label")
+    ax.set_ylabel("labelled event nearby")
+    ax.set_title("which label fires where another is labelled", fontsize=9)
+    fig.colorbar(image, ax=ax, label="predicted events")
     fig.tight_layout()
     return fig
 
@@ -594,7 +872,8 @@ def save_demo_plots(detector, X, y, directory, *, y_pred=None, dpi=110):
     with the most distinct labelled events); ``detection_<label>.png`` (each
     label on the first episode holding it, or an episode where it was
     detected); ``feature_space_<label>.png`` for every label; and, when ``y``
-    has the timed form, ``event_report.png``. ``skshapelet demo --plots DIR``
+    has the timed form, ``event_report.png``, ``time_offsets.png`` and
+    ``label_confusion.png`` (of ``y_pred``). ``skshapelet demo --plots DIR``
     calls this function.
 
     Parameters
@@ -609,7 +888,11 @@ def save_demo_plots(detector, X, y, directory, *, y_pred=None, dpi=110):
     directory : str or path-like
         Output folder; created if needed. Existing files are overwritten.
     y_pred : sequence of event lists, optional
-        ``detector.predict_events(X)`` if already computed (saves time).
+        The events the report, time offsets and label confusion are made of,
+        and that pick the episode of a label never labelled in ``y``:
+        ``detector.predict_events(X)`` by default, or e.g. out-of-fold
+        predictions of a cross-validation. The detection plots always draw
+        ``detector``'s own detections.
     dpi : int, default=110
         Resolution of the PNG files.
 
@@ -660,4 +943,8 @@ def save_demo_plots(detector, X, y, directory, *, y_pred=None, dpi=110):
         report = event_report(list(timed), list(y_pred))
         save(plot_event_report(report, title="Event detection report "
                                "(Δt_max = 2 s)"), "event_report.png")
+        if any(len(ev) for ev in timed):
+            save(plot_time_offsets(list(timed), list(y_pred)), "time_offsets.png")
+        save(plot_label_confusion(list(timed), list(y_pred)),
+             "label_confusion.png")
     return paths

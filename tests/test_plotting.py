@@ -15,12 +15,17 @@ from sklearn.pipeline import make_pipeline  # noqa: E402
 
 from skshapelet import Downsampler, WeakShapeletEventDetector  # noqa: E402
 from skshapelet.datasets import make_wiping_episodes  # noqa: E402
-from skshapelet.metrics import event_report  # noqa: E402
+from skshapelet.metrics import event_report, match_events  # noqa: E402
 from skshapelet.plotting import (  # noqa: E402
+    NO_EVENT,
+    channel_unit,
+    label_confusion,
     plot_detection,
     plot_event_report,
     plot_feature_space,
+    plot_label_confusion,
     plot_shapelets,
+    plot_time_offsets,
     save_demo_plots,
 )
 
@@ -181,13 +186,116 @@ def test_plot_event_report_bars(data, detector):
     rows = report[report["label"] != "macro avg"]
     n = len(rows)
     bars = ax.patches
-    assert len(bars) == 2 * n
+    assert len(bars) == 3 * n
     np.testing.assert_allclose([b.get_width() for b in bars[:n]], rows["precision"])
-    np.testing.assert_allclose([b.get_width() for b in bars[n:]], rows["recall"])
+    np.testing.assert_allclose([b.get_width() for b in bars[n:2 * n]],
+                               rows["recall"])
+    np.testing.assert_allclose([b.get_width() for b in bars[2 * n:]], rows["F1"])
+    macro = report.iloc[-1]
+    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert f"macro avg F1 {macro['F1']:.3f}" in legend
     names = [t.get_text() for t in ax.get_yticklabels()]
     assert names == [f"{lab} ({k})" for lab, k in zip(rows["label"], rows["#"])]
     with pytest.raises(TypeError, match="event_report"):
         plot_event_report({"precision": [1.0]})
+    # a report without F1: the harmonic mean of precision and recall
+    bare = report.drop(columns="F1")
+    fig = plot_event_report(bare)
+    np.testing.assert_allclose([b.get_width() for b in fig.axes[0].patches[2 * n:]],
+                               rows["F1"], atol=1e-12)
+
+
+def test_plot_detection_units_and_matched_windows(data, detector):
+    X, y = data
+    label = "wipe_start"
+    s = detector.shapelets_[label]
+    i = _episode_with(y, label)
+    fig = plot_detection(detector, X[i], label=label, events=y[i])
+    ax_sig = fig.axes[0]
+    units = {channel_unit(c) for c in s.channels}
+    for unit, text in (("N", "force [N]"), ("N m", "torque [N m]")):
+        assert (text in ax_sig.get_ylabel()) == (unit in units)
+    legend = [t.get_text() for t in ax_sig.get_legend().get_texts()]
+    named = [f"{c} [{channel_unit(c)}]" for c in s.channels]
+    assert legend[:len(s.channels)] == named
+    # one shaded span per detection, as long as the shapelet, centred on it
+    detected = [t for lab, t, _ in detector.predict_events([X[i]])[0]
+                if lab == label]
+    spans = list(ax_sig.patches)
+    assert len(spans) == len(detected) > 0
+    step = 1 / detector.sampling_rate_
+    for span, t in zip(spans, detected):
+        lo = float(span.get_x())
+        hi = lo + float(span.get_width())
+        assert hi - lo == pytest.approx((s.length - 1) * step)
+        assert lo <= t <= hi + step
+    # the bold window lines hold exactly the signal's samples
+    bold = [ln for ln in ax_sig.get_lines() if ln.get_linewidth() > 2]
+    assert len(bold) == len(detected) * len(s.channels)
+    times = X[i].index.to_numpy()
+    for ln in bold:
+        assert set(np.round(ln.get_xdata(), 9)) <= set(np.round(times, 9))
+        assert len(ln.get_xdata()) == s.length
+    # a numpy episode takes the detector's channel names and their units
+    fig = plot_detection(detector, X[i].to_numpy(), label=label)
+    assert fig.axes[0].get_ylabel() in {"force [N]", "torque [N m]",
+                                        "force [N] / torque [N m]"}
+
+
+def test_channel_unit():
+    assert [channel_unit(c) for c in ("fx", "fy", "fz", "tx", "ty", "tz")] == \
+        ["N"] * 3 + ["N m"] * 3
+    assert channel_unit("qx") == channel_unit("0") == channel_unit("force") == ""
+
+
+def test_plot_time_offsets_histograms_are_the_matched_offsets(data, detector):
+    X, y = data
+    y_pred = list(detector.predict_events(X))
+    fig = plot_time_offsets(y, y_pred, bins=10)
+    table = match_events(y, y_pred)
+    visible = [ax for ax in fig.axes if ax.get_visible()]
+    assert len(visible) == len(table)
+    for ax, (_, row) in zip(visible, table.iterrows()):
+        assert ax.get_title().startswith(f"{row['label']}: {row['tp']} matched")
+        heights = [p.get_height() for p in ax.patches]
+        assert sum(heights) == row["tp"]
+        assert ax.get_xlim()[0] <= -2.0 and ax.get_xlim()[1] >= 2.0
+    fig = plot_time_offsets(y, y_pred, labels=["wipe_end"], dt_max=0.5)
+    assert len(fig.axes) == 1
+    assert sum(p.get_height() for p in fig.axes[0].patches) == \
+        match_events(y, y_pred, dt_max=0.5, labels=["wipe_end"])["tp"].iloc[0]
+    with pytest.raises(ValueError, match="no labelled events"):
+        plot_time_offsets([[]], [[("a", 1.0)]])
+
+
+def test_label_confusion_counts():
+    y_true = [[("a", 1.0), ("b", 5.0)], [("b", 2.0)], []]
+    y_pred = [[("a", 1.3), ("b", 4.0), ("a", 5.5)], [("a", 2.1), ("b", 9.0)],
+              [("c", 1.0)]]
+    counts = label_confusion(y_true, y_pred)
+    assert list(counts.index) == ["a", "b", NO_EVENT]
+    assert list(counts.columns) == ["a", "b", "c"]
+    assert counts.loc["a", "a"] == 1 and counts.loc["b", "b"] == 1
+    assert counts.loc["b", "a"] == 2  # "a" fires at both labelled "b"
+    assert counts.loc[NO_EVENT, "b"] == 1 and counts.loc[NO_EVENT, "c"] == 1
+    assert counts.to_numpy().sum() == sum(len(p) for p in y_pred)
+    # the nearest labelled event wins; dt_max bounds the distance
+    tight = label_confusion(y_true, y_pred, dt_max=0.2)
+    assert tight.loc["a", "a"] == 0 and tight.loc[NO_EVENT, "a"] == 2
+    with pytest.raises(ValueError, match="episodes"):
+        label_confusion(y_true, y_pred[:2])
+
+
+def test_plot_label_confusion(data, detector):
+    X, y = data
+    y_pred = list(detector.predict_events(X))
+    fig = plot_label_confusion(y, y_pred)
+    ax = fig.axes[0]
+    counts = label_confusion(y, y_pred)
+    np.testing.assert_array_equal(ax.images[0].get_array(), counts.to_numpy())
+    assert [t.get_text() for t in ax.get_yticklabels()] == list(counts.index)
+    assert [t.get_text() for t in ax.get_xticklabels()] == list(counts.columns)
+    assert sum(int(t.get_text()) for t in ax.texts) == sum(map(len, y_pred))
 
 
 def test_save_demo_plots_writes_pngs(tmp_path, data, detector):
@@ -195,7 +303,8 @@ def test_save_demo_plots_writes_pngs(tmp_path, data, detector):
     out = tmp_path / "plots"
     paths = save_demo_plots(detector, X[:12], y[:12], out)
     names = {p.name for p in paths}
-    assert {"shapelets.png", "detection.png", "event_report.png"} <= names
+    assert {"shapelets.png", "detection.png", "event_report.png",
+            "time_offsets.png", "label_confusion.png"} <= names
     for label in detector.classes_:
         assert f"feature_space_{label}.png" in names
         assert f"detection_{label}.png" in names
@@ -208,3 +317,4 @@ def test_save_demo_plots_writes_pngs(tmp_path, data, detector):
     names = {p.name for p in save_demo_plots(detector, X[:12], weak,
                                              tmp_path / "weak")}
     assert "event_report.png" not in names and "shapelets.png" in names
+    assert "label_confusion.png" not in names
