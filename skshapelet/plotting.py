@@ -306,8 +306,8 @@ def _plot_detection_one(plt, det, s, values, times, events, figsize):
         ax_sig.plot(times, values[:, s.channel_indices[j]], color=colors[ch],
                     lw=1.0, label=_channel_label(ch))
     ax_sig.set_ylabel(_signal_ylabel(s.channels))
-    ax_sig.set_title(f"{s.label}: the episode's channels of the shapelet, "
-                     "matched windows shaded", loc="left", fontsize=10)
+    ax_sig.set_title(f"{s.label}: shapelet channels, matches shaded",
+                     loc="left", fontsize=10)
     rate = float(getattr(det, "sampling_rate_", det.sampling_rate))
     ts = np.arange(s.length) / rate
     for j, ch in enumerate(s.channels):
@@ -350,7 +350,7 @@ def _plot_detection_one(plt, det, s, values, times, events, figsize):
     ax_dist.legend(fontsize=8, loc="lower right", bbox_to_anchor=(1.0, 1.0),
                    ncol=5, frameon=False)
     ax_sig.legend(fontsize=8, loc="lower right", bbox_to_anchor=(1.0, 1.0),
-                  ncol=len(s.channels), frameon=False)
+                  ncol=len(s.channels) + 1, frameon=False)
     ax_sig.set_xlim(times[0], times[-1])
     for ax in (ax_sig, ax_dist):
         ax.grid(alpha=0.3)
