@@ -6,15 +6,21 @@ preprocessing transformers) take lists of episodes or 3-D arrays, and
 scikit-learn skips estimators without the ``two_d_array`` tag, so they run the
 checks through :class:`OneChannelEpisodes`, a test-only adapter that reads a
 2-D ``X`` of shape ``(n_episodes, n_samples)`` as one-channel episodes (one row
-per episode), as univariate time-series collections are often stored. Checks
-that do not apply are listed in :func:`expected_failed_checks` with the
-reason. The data-free API checks (params, clone, repr, tags) also run on the
-collection estimators and on :class:`~skshapelet.pipeline.EventPipeline`
+per episode), as univariate time-series collections are often stored. The
+adapter only reshapes and validates nothing, so NaN, inf, object, sparse,
+empty and 1-D inputs reach the wrapped estimator and the checks test its own
+validation. Checks that do not apply or fail for a known reason are listed in
+:data:`EXPECTED_FAILED` with the reason (strict: a listed check that passes
+fails the test, so the list stays true). ``tests/conftest.py`` prints the
+number of checks that passed at the end of the session. The data-free API
+checks (params, clone, repr, tags) also run on the collection estimators and
+on :class:`~skshapelet.pipeline.EventPipeline`
 themselves.
 """
 
 import numpy as np
 import pytest
+import scipy.sparse as sp
 from sklearn.base import BaseEstimator, TransformerMixin, clone
 from sklearn.utils import get_tags
 from sklearn.utils.estimator_checks import (
@@ -29,7 +35,7 @@ from sklearn.utils.estimator_checks import (
     check_valid_tag_types,
     parametrize_with_checks,
 )
-from sklearn.utils.validation import check_is_fitted, validate_data
+from sklearn.utils.validation import check_is_fitted
 
 from skshapelet import (
     Downsampler,
@@ -66,26 +72,41 @@ class OneChannelEpisodes(TransformerMixin, BaseEstimator):
         self.fill = fill
 
     def _episodes(self, X):
+        """Reshape only: X's problems (NaN, inf, objects, sparse) reach the
+        wrapped estimator, whose own validation the checks then test."""
+        if sp.issparse(X) or not hasattr(X, "__array__") and not isinstance(
+                X, (list, tuple)):
+            return X
+        X = np.asarray(X)
+        self._n_columns = X.shape[1] if X.ndim > 1 else 1
+        if X.ndim != 2:
+            return X
         X = np.repeat(X, self.repeat, axis=1)
         fill = np.asarray(self.fill, dtype=np.float64)
-        out = np.empty(X.shape + (1 + fill.size,))
+        dtype = X.dtype if X.dtype.kind in "fc" or X.dtype == object else np.float64
+        out = np.empty(X.shape + (1 + fill.size,), dtype=dtype)
         out[:, :, 0] = X
         out[:, :, 1:] = fill
         return out
 
+    def _labels(self, y):
+        if y is None:
+            return None
+        return [{str(v)} for v in np.asarray(y).ravel()]
+
     def fit(self, X, y=None):
-        X = validate_data(self, X, reset=True)
         self.estimator_ = clone(self.estimator)
+        episodes = self._episodes(X)
         if get_tags(self.estimator_).target_tags.required:
-            labels = None if y is None else [{str(v)} for v in np.asarray(y).ravel()]
-            self.estimator_.fit(self._episodes(X), labels)
+            self.estimator_.fit(episodes, self._labels(y))
         else:
-            self.estimator_.fit(self._episodes(X))
+            self.estimator_.fit(episodes)
+        # the adapter's own view: the samples of a one-channel episode
+        self.n_features_in_ = getattr(self, "_n_columns", 1)
         return self
 
     def transform(self, X):
         check_is_fitted(self)
-        X = validate_data(self, X, reset=False)
         out = np.asarray(self.estimator_.transform(self._episodes(X)))
         return out[:, :, 0] if out.ndim == 3 else out
 
@@ -104,9 +125,11 @@ FT_POSE_FILL = (0.0,) * 5 + (0.0, 0.0, 0.0, 1.0)
 
 def adapted_estimators():
     return [
+        # windows of 4 samples: enough shape to tell the checks' classes apart
+        # (with 2 samples a normalised window has only two possible shapes)
         OneChannelEpisodes(WeakShapeletEventDetector(
-            max_length=2, n_lengths=1, max_dims=1, sigma_min=0.0, threshold=0.5,
-            random_state=0), repeat=2),
+            max_length=4, n_lengths=1, max_dims=1, sigma_min=0.0, random_state=0),
+            repeat=2),
         OneChannelEpisodes(Downsampler(12.5, source_rate=25.0, method="poly"),
                            repeat=4),
         OneChannelEpisodes(Downsampler(12.5, source_rate=25.0), repeat=40),
@@ -145,6 +168,48 @@ EXPECTED_FAILED = {
 }
 
 
+#: Checks that fail for every collection estimator run through the adapter.
+#: The adapter only reshapes (it validates nothing), so every other check
+#: exercises the estimator's own validation and behaviour.
+COLLECTION_EXPECTED_FAILED = {
+    "check_n_features_in_after_fitting": (
+        "by design: a feature of the adapter is a sample of a one-channel "
+        "episode, and episodes of any length are accepted after fit; the "
+        "estimators check the number of channels instead (tests/test_validation)"),
+    "check_transformer_general": (
+        "by design: the same, transform accepts episodes of another length "
+        "than fit's (the check expects an error for a different X.shape[1])"),
+    "check_dtype_object": (
+        "own message: a non-numeric episode gets 'episode i cannot be read as "
+        "a numeric array: it holds ...' naming the episode (SPEC §5), not "
+        "numpy's 'argument must be a string or a number'"),
+    "check_estimators_empty_data_messages": (
+        "own message: 'episode 0 has no samples' names the empty episode, not "
+        "check_array's '0 feature(s) (shape=(n, 0))'"),
+    "check_fit2d_predict1d": (
+        "own message: 'X is a 1-D array of shape (3,); expected a 3-D array "
+        "(n_episodes, n_samples, n_channels) or a list of 2-D episodes', not "
+        "check_array's 'Reshape your data'"),
+    "check_estimator_sparse_array": (
+        "real, to fix in skshapelet/_data.py (check_collection): sparse X is "
+        "read as a list of rows and the error does not say that sparse input "
+        "is unsupported"),
+    "check_estimator_sparse_matrix": (
+        "real, to fix in skshapelet/_data.py: the same; a dok_matrix is even "
+        "reported as 'not a mapping'"),
+}
+for _estimator in ("Downsampler", "GravityCompensator", "TaskFrameTransformer"):
+    EXPECTED_FAILED[_estimator] = COLLECTION_EXPECTED_FAILED
+EXPECTED_FAILED["WeakShapeletEventDetector"] = {
+    **COLLECTION_EXPECTED_FAILED,
+    "check_fit2d_1feature": (
+        "own message: one feature makes 2-sample episodes, shorter than the "
+        "4-sample shapelets; fit says 'every episode is shorter than the "
+        "longest shapelet (4 samples); lower max_length' instead of the check's "
+        "'1 feature(s)' wording"),
+}
+
+
 def expected_failed_checks(estimator):
     """Checks that do not apply or fail for a known reason, per estimator."""
     return EXPECTED_FAILED.get(_name(estimator), {})
@@ -153,7 +218,7 @@ def expected_failed_checks(estimator):
 @parametrize_with_checks([NpNormalizer(), NpNormalizer(p=1, sigma_min=0.1)]
                          + adapted_estimators(),
                          expected_failed_checks=expected_failed_checks,
-                         xfail_strict=False)
+                         xfail_strict=True)
 def test_sklearn_compatible_estimator(estimator, check):
     check(estimator)
 
@@ -182,3 +247,19 @@ DATA_FREE_CHECKS = [
 @pytest.mark.parametrize("check", DATA_FREE_CHECKS, ids=lambda c: c.__name__)
 def test_collection_estimators_api(estimator, check):
     check(type(estimator).__name__, estimator)
+
+
+def test_adapted_detector_learns_on_the_checks_data():
+    # the checks' typical data (blobs, 3 classes): the detector really learns
+    # shapelets there, so the checks compare fitted models, not empty ones
+    from sklearn.datasets import make_blobs
+
+    X, y = make_blobs(n_samples=30, centers=3, n_features=6, random_state=0)
+    adapter = adapted_estimators()[0].fit(X, y)
+    assert len(adapter.estimator_.classes_) >= 2
+    assert adapter.transform(X).shape == (30, len(adapter.estimator_.classes_))
+    # and the adapter hands bad input to the estimator, whose message it is
+    X_nan = X.copy()
+    X_nan[3, 2] = np.nan
+    with pytest.raises(ValueError, match="episode 3"):
+        adapted_estimators()[0].fit(X_nan, y)
