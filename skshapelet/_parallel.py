@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import contextvars
 import os
+import threading
 from contextlib import contextmanager
 
 from joblib import Parallel, cpu_count, delayed, effective_n_jobs
@@ -47,7 +48,8 @@ MIN_PARALLEL_EPISODES = 200
 MIN_PARALLEL_PREDICT_EPISODES = 2000
 
 _SEQUENTIAL = "sequential"
-#: The pool of the enclosing :func:`worker_pool` (a Parallel or _SEQUENTIAL).
+#: The pool of the enclosing :func:`worker_pool` (a Parallel or _SEQUENTIAL)
+#: and its owner (process id, thread id).
 _ACTIVE_POOL: contextvars.ContextVar = contextvars.ContextVar(
     "skshapelet_worker_pool", default=None)
 
@@ -105,6 +107,19 @@ def worker_count(n_jobs, n_episodes=None, *, min_episodes=None) -> int:
     return min(n, idle_cores())
 
 
+def _pool_here():
+    """The enclosing worker_pool's pool, if this thread of this process owns it.
+
+    A context variable can travel with tasks that a backend (e.g. dask) runs
+    elsewhere; only the thread that entered :func:`worker_pool` uses its pool.
+    """
+    active = _ACTIVE_POOL.get()
+    if active is None:
+        return None
+    pool, owner = active
+    return pool if owner == (os.getpid(), threading.get_ident()) else None
+
+
 def _sequential(tasks):
     for func, args, kwargs in tasks:
         yield func(*args, **kwargs)
@@ -160,7 +175,7 @@ def run_tasks(tasks, *, n_jobs=None, verbose=0, desc="tasks", total=None,
     if progress is None:
         label = desc if n_episodes is None else f"{desc} ({n_episodes} episodes)"
         progress = fit_progress(verbose, label, total)
-    pool = _ACTIVE_POOL.get()  # inside worker_pool: its decision and workers
+    pool = _pool_here()  # inside worker_pool: its decision and workers
     if pool is None:
         n = worker_count(n_jobs, n_episodes, min_episodes=min_episodes)
         pool = _SEQUENTIAL if n == 1 else Parallel(n_jobs=n, return_as="generator")
@@ -199,15 +214,16 @@ def worker_pool(n_jobs, n_episodes=None, *, min_episodes=None):
     ([1, 2], [3])
     """
     n = worker_count(n_jobs, n_episodes, min_episodes=min_episodes)
+    owner = (os.getpid(), threading.get_ident())
     if n == 1:
-        token = _ACTIVE_POOL.set(_SEQUENTIAL)
+        token = _ACTIVE_POOL.set((_SEQUENTIAL, owner))
         try:
             yield _SEQUENTIAL
         finally:
             _ACTIVE_POOL.reset(token)
         return
     with Parallel(n_jobs=n, return_as="generator") as parallel:
-        token = _ACTIVE_POOL.set(parallel)
+        token = _ACTIVE_POOL.set((parallel, owner))
         try:
             yield parallel
         finally:

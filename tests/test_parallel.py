@@ -70,13 +70,32 @@ def test_worker_pool_reuses_one_pool_across_calls(forced):
         assert isinstance(pool, joblib.Parallel)
         first = set(run_tasks(delayed(_pid)(k) for k in range(6)))
         second = set(run_tasks(delayed(_pid)(k) for k in range(6)))
-        assert _parallel._ACTIVE_POOL.get() is pool
+        assert _parallel._pool_here() is pool
     assert os.getpid() not in first | second
     assert first & second  # the same worker processes
-    assert _parallel._ACTIVE_POOL.get() is None
+    assert _parallel._pool_here() is None
     # a sequential decision holds for every call inside
     with worker_pool(2, n_episodes=10, min_episodes=100):
         assert set(run_tasks(delayed(_pid)(k) for k in range(3))) == {os.getpid()}
+
+
+def test_a_pool_serves_only_the_thread_that_opened_it(forced):
+    import contextvars
+    import threading
+
+    seen = {}
+    with worker_pool(2, n_episodes=10) as pool:
+        ctx = contextvars.copy_context()  # as a backend may carry it along
+
+        def elsewhere():
+            seen["pool"] = ctx.run(_parallel._pool_here)
+            seen["pids"] = ctx.run(run_tasks, [delayed(_pid)(0)])
+
+        t = threading.Thread(target=elsewhere)
+        t.start()
+        t.join()
+        assert _parallel._pool_here() is pool
+    assert seen["pool"] is None and seen["pids"] == [os.getpid()]
 
 
 def test_verbose_shows_our_progress_and_none_of_joblibs(forced, capfd):
