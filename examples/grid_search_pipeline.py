@@ -39,6 +39,13 @@ from skshapelet.datasets import make_wiping_episodes
 from skshapelet.metrics import event_report, event_scorers
 from skshapelet.pipeline import make_event_pipeline
 
+#: Full-data reference, printed by ``skshapelet demo --full`` (10-fold CV on all
+#: 520 simulated episodes, every model trained on 468 of them; the figures of
+#: docs/getting_started.md): macro event F1 of the thesis best configuration
+#: (fixed delta 0.2), of the default detector (KDE delta) and of the raw-sensor
+#: pipeline with the default detector.
+FULL_DATA_F1 = {"thesis": {F1_THESIS}, "default": {F1_DEFAULT}, "raw": {F1_RAW}}
+
 
 def main(use_dask: bool = False) -> None:
     t_start = time.perf_counter()
@@ -48,7 +55,9 @@ def main(use_dask: bool = False) -> None:
     # -- data: 60 raw episodes, 45 to tune and evaluate, 15 held out -----------
     X, y = make_wiping_episodes(60, raw=True, random_state=0)
     X_train, y_train, X_test, y_test = X[:45], y[:45], X[45:], y[45:]
-    print(f"{len(X)} raw episodes, {X[0].shape[1]} channels at 500 Hz")
+    print(f"{len(X)} of the 520 simulated raw episodes, {X[0].shape[1]} channels "
+          "at 500 Hz; cheap detector settings (one length of 0.8 s, one channel "
+          "per shapelet)")
 
     # -- 1. calibrate the payload once, from recordings that start in free
     #    space (cut recordings start in contact and would bias the fit) ---------
@@ -119,6 +128,9 @@ def main(use_dask: bool = False) -> None:
               f"({len(best[-1].classes_)} shapelets); the loaded pipeline "
               f"predicts {'the same' if same else 'DIFFERENTLY'}")
         assert same
+    print(f"(60 episodes and cheap settings: expect less than on the full data, "
+          f"where `skshapelet demo --full` prints macro F1 {FULL_DATA_F1['raw']:.3f} "
+          "for the raw pipeline with the default detector)")
     print(f"total {time.perf_counter() - t_start:.1f} s")
 
 

@@ -32,6 +32,10 @@ from skshapelet.metrics import event_report
 from skshapelet.pipeline import make_event_pipeline
 
 SMALL = os.environ.get("SKSHAPELET_EXAMPLES_SMALL") == "1"
+#: Full-data reference: macro event F1 (2 s) of ``python benchmarks/bench_hiro.py``
+#: on all 488 crops of the 61 trials, default detector, GroupKFold by trial
+#: (benchmarks/results/bench_hiro.json, docs/hiro.md).
+FULL_DATA_F1 = 0.832
 REPO = Path(__file__).resolve().parents[1]
 
 
@@ -58,8 +62,10 @@ def main():
     X = [data.X[i] for i in keep]
     y = [data.y[i] for i in keep]
     groups = data.groups[keep]
-    print(f"{len(X)} crops of {len(chosen)} trials, 200 Hz, "
-          f"{sum(map(len, y))} events")
+    print(f"{len(X)} crops of {len(chosen)} of the {len(trials)} trials"
+          f"{' (SKSHAPELET_EXAMPLES_SMALL=1)' if SMALL else ''}, 200 Hz, "
+          f"{sum(map(len, y))} events; cheap settings (one length of 1 s, fixed "
+          "delta 0.2)")
 
     y_pred = [None] * len(X)
     for k, (train, test) in enumerate(GroupKFold(n_splits=3).split(X, groups=groups)):
@@ -81,6 +87,9 @@ def main():
     print(event_report(y, y_pred, dt_max=2.0))
     print("\nWithin 0.5 s:")
     print(event_report(y, y_pred, dt_max=0.5))
+    print(f"(a subset and cheap settings: on all crops with the default detector "
+          f"`python benchmarks/bench_hiro.py` prints macro F1 {FULL_DATA_F1:.3f} at "
+          "2 s)")
     return 0
 
 

@@ -29,6 +29,9 @@ SMALL = os.environ.get("SKSHAPELET_EXAMPLES_SMALL") == "1"
 
 def main():
     X, y = make_wiping_episodes(50 if SMALL else 120, raw=False, random_state=0)
+    print(f"data: {len(X)} of the 520 simulated episodes"
+          f"{' (SKSHAPELET_EXAMPLES_SMALL=1)' if SMALL else ''}, cheap settings "
+          "(shapelets of at most 1.2 s, 2 lengths, fixed delta 0.2)")
     detector = WeakShapeletEventDetector(max_length=30, n_lengths=2, threshold=0.2,
                                          random_state=0).fit(X, y)
 

@@ -21,6 +21,12 @@ from skshapelet.datasets import make_wiping_episodes
 from skshapelet.metrics import event_report
 
 SMALL = os.environ.get("SKSHAPELET_EXAMPLES_SMALL") == "1"
+#: Full-data reference, printed by ``skshapelet demo --full`` (10-fold CV on all
+#: 520 simulated episodes, every model trained on 468 of them; the figures of
+#: docs/getting_started.md): macro event F1 of the thesis best configuration
+#: (fixed delta 0.2), of the default detector (KDE delta) and of the raw-sensor
+#: pipeline with the default detector.
+FULL_DATA_F1 = {"thesis": {F1_THESIS}, "default": {F1_DEFAULT}, "raw": {F1_RAW}}
 
 
 def main(plots=None):
@@ -29,6 +35,10 @@ def main(plots=None):
     X, y = make_wiping_episodes(60 if SMALL else 160, raw=False, random_state=0)
     X_train, X_test, y_train, y_test = train_test_split(
         X, y, test_size=0.25, random_state=0)
+    print(f"data: {len(X)} of the 520 simulated episodes"
+          f"{' (SKSHAPELET_EXAMPLES_SMALL=1)' if SMALL else ''}, trained on "
+          f"{len(X_train)}, tested on {len(X_test)}; cheap settings (shapelets of "
+          "at most 1.2 s, 2 lengths, fixed delta 0.2)\n")
 
     # Training needs only the label sets; the times are used for evaluation.
     y_weak = [{label for label, _ in events} for events in y_train]
@@ -54,6 +64,10 @@ def main(plots=None):
           "within 2 s of a labelled event):")
     print(event_report(y_test, y_pred))
     print(f"\nmacro event F1: {detector.score(X_test, y_test):.3f}")
+    print(f"(a subset and cheap settings: expect less than on the full data, "
+          f"where `skshapelet demo --full` prints macro F1 "
+          f"{FULL_DATA_F1['thesis']:.3f} with fixed delta 0.2 and "
+          f"{FULL_DATA_F1['default']:.3f} with the default detector)")
 
     if plots:
         import matplotlib

@@ -33,6 +33,12 @@ from skshapelet.datasets import make_wiping_episodes
 from skshapelet.metrics import event_report
 
 SMALL = os.environ.get("SKSHAPELET_EXAMPLES_SMALL") == "1"
+#: Full-data reference, printed by ``skshapelet demo --full`` (10-fold CV on all
+#: 520 simulated episodes, every model trained on 468 of them; the figures of
+#: docs/getting_started.md): macro event F1 of the thesis best configuration
+#: (fixed delta 0.2), of the default detector (KDE delta) and of the raw-sensor
+#: pipeline with the default detector.
+FULL_DATA_F1 = {"thesis": {F1_THESIS}, "default": {F1_DEFAULT}, "raw": {F1_RAW}}
 
 
 def main():
@@ -42,6 +48,10 @@ def main():
           f"({X_raw[0].index[-1]:.1f} s)")
     X_train, X_test, y_train, y_test = train_test_split(
         X_raw, y, test_size=0.25, random_state=0)
+    print(f"data: {len(X_raw)} of the 520 simulated episodes"
+          f"{' (SKSHAPELET_EXAMPLES_SMALL=1)' if SMALL else ''}, trained on "
+          f"{len(X_train)}, tested on {len(X_test)}; cheap detector settings "
+          "(shapelets of at most 1.2 s, 2 lengths, fixed delta 0.2)")
     y_weak = [{label for label, _ in events} for events in y_train]
 
     # Calibrate the payload once, as on a robot, from recordings that start in
@@ -74,6 +84,9 @@ def main():
     y_pred = model.predict(X_test)  # the events, as predict_events
     print(event_report(y_test, y_pred))
     print(f"macro event F1: {model.score(X_test, y_test):.3f}")
+    print(f"(a subset and cheap settings: expect less than on the full data, "
+          f"where `skshapelet demo --full` prints macro F1 {FULL_DATA_F1['raw']:.3f} "
+          f"for this pipeline with the default detector)")
 
 
 if __name__ == "__main__":

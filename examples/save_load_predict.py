@@ -40,6 +40,9 @@ for events in model.predict_events(X):
 
 def main(path=None):
     X, y = make_wiping_episodes(50 if SMALL else 120, raw=False, random_state=0)
+    print(f"data: {len(X)} of the 520 simulated episodes"
+          f"{' (SKSHAPELET_EXAMPLES_SMALL=1)' if SMALL else ''}, cheap settings "
+          "(shapelets of at most 1.2 s, 2 lengths, fixed delta 0.2)")
     model = WeakShapeletEventDetector(max_length=30, n_lengths=2, threshold=0.2,
                                       random_state=0).fit(X, y)
 

@@ -69,9 +69,8 @@ def _raw(n_episodes, random_state):
 
 #: The data sets configurations refer to by name (loaded once per run).
 DATASETS = {
-    "task": DataSet("simulated wiping episodes (25 Hz, task frame)", _task_frame),
-    "raw": DataSet("the same episodes as raw 500 Hz sensor-frame recordings",
-                   _raw),
+    "task": DataSet("wiping episodes (25 Hz, task frame)", _task_frame),
+    "raw": DataSet("wiping episodes as raw 500 Hz sensor-frame recordings", _raw),
 }
 
 
