@@ -8,7 +8,7 @@ from numbers import Integral, Real
 
 import numpy as np
 import pandas as pd
-from joblib import Parallel, delayed, effective_n_jobs
+from joblib import delayed, effective_n_jobs
 from sklearn.base import BaseEstimator, TransformerMixin, _fit_context
 from sklearn.utils import check_random_state
 from sklearn.utils._param_validation import HasMethods, Interval, StrOptions
@@ -39,6 +39,7 @@ from ._learn import (
 )
 from ._normalize import estimate_noise_floor
 from ._normalizer import NpNormalizer
+from ._parallel import MIN_PARALLEL_PREDICT_EPISODES, run_tasks
 from ._preprocessing import Downsampler
 from ._rate import (
     MAX_SHAPELET_SECONDS,
@@ -742,8 +743,10 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         # effective_n_jobs follows an active joblib backend (e.g. dask)
         if effective_n_jobs(self.n_jobs) == 1 or len(collection) < 2:
             return [func(*item, *args) for item in items]
-        return Parallel(n_jobs=self.n_jobs, verbose=self.verbose)(
-            delayed(func)(*item, *args) for item in items)
+        return run_tasks((delayed(func)(*item, *args) for item in items),
+                         n_jobs=self.n_jobs, verbose=self.verbose, desc="detection",
+                         total=len(collection), n_episodes=len(collection),
+                         min_episodes=MIN_PARALLEL_PREDICT_EPISODES)
 
     def predict_events(self, X, *, gap_tolerance=None):
         """Detect and classify the events of every episode (Alg. 6).
