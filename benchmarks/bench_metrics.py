@@ -6,7 +6,13 @@ Times (median of repeated runs, seconds):
 - ``match_events_*``: the public function end to end, including the validation
   of ``y_true`` and ``y_pred`` with ``skshapelet._data.check_events``;
 - ``validation``: that validation alone (both event lists);
-- ``scores_macro``: ``event_precision_recall_fscore(..., average="macro")``.
+- ``scores_macro``: ``event_precision_recall_fscore(..., average="macro")``;
+- ``kernel_optimal_lsa``: the alternative to the dynamic program that issue 17
+  asked about: ``match_optimal`` with every component of several true and several
+  predicted events solved by ``scipy.optimize.linear_sum_assignment`` (one call
+  per component) instead of the DP (vectorised over components of equal shape).
+  It reports how many matched pairs differ from the DP's (equally good matchings
+  that break ties differently change ``mean_dt``/``std_dt``, not the counts).
 
 Run ``python benchmarks/bench_metrics.py [--repeats N]``; it prints the figures
 and writes ``benchmarks/results/bench_metrics.json``.
@@ -18,10 +24,11 @@ import platform
 
 import numpy as np
 from _common import timed, write_results
+from scipy.optimize import linear_sum_assignment
 
 import skshapelet
 from skshapelet._data import check_events
-from skshapelet.metrics import event_precision_recall_fscore, match_events
+from skshapelet.metrics import _matching, event_precision_recall_fscore, match_events
 from skshapelet.metrics._classification import _flatten
 from skshapelet.metrics._matching import match_greedy, match_optimal
 
@@ -54,6 +61,26 @@ def make_events(n_episodes=10_000, n_events=20, duration=60.0, seed=0):
     return y_true, y_pred
 
 
+def _lsa_component(true_time, pred_time, dt_max):
+    """Most pairs with |dt| < dt_max, then the least total |dt|, by scipy."""
+    d = np.abs(pred_time[None, :] - true_time[:, None])
+    valid = d < dt_max
+    big = (min(d.shape) + 1) * dt_max + 1.0  # one more pair always wins
+    rows, cols = linear_sum_assignment(np.where(valid, d - big, 0.0))
+    ok = valid[rows, cols]
+    return list(zip(rows[ok].tolist(), cols[ok].tolist(), strict=True))
+
+
+def match_optimal_lsa(*args):
+    """``match_optimal`` with linear_sum_assignment for the multi-event components."""
+    saved = _matching._dp_one, _matching._BATCH_MIN
+    _matching._dp_one, _matching._BATCH_MIN = _lsa_component, np.inf
+    try:
+        return match_optimal(*args)
+    finally:
+        _matching._dp_one, _matching._BATCH_MIN = saved
+
+
 def median_time(func, repeats):
     """Median seconds of ``repeats`` runs of ``func`` and all runs."""
     return timed(func, repeats)[:2]
@@ -82,6 +109,8 @@ def main():
         "kernel_greedy": lambda: match_greedy(t_group, t_time, p_group, p_time, 2.0),
         "kernel_optimal": lambda: match_optimal(t_group, t_time, p_group, p_time,
                                                 2.0),
+        "kernel_optimal_lsa": lambda: match_optimal_lsa(t_group, t_time, p_group,
+                                                        p_time, 2.0),
         "validation": lambda: (check_events(y_true, "y_true"),
                                check_events(y_pred, "y_pred")),
         "match_events_greedy": lambda: match_events(y_true, y_pred),
@@ -97,6 +126,14 @@ def main():
         results[name] = {"median_s": median, "runs_s": runs}
         print(f"  {name:<22s} {median * 1e3:9.1f} ms")
 
+    dp = match_optimal(t_group, t_time, p_group, p_time, 2.0)
+    lsa = match_optimal_lsa(t_group, t_time, p_group, p_time, 2.0)
+    pairs_dp, pairs_lsa = set(zip(*map(list, dp))), set(zip(*map(list, lsa)))
+    ratio = (results["kernel_optimal_lsa"]["median_s"]
+             / results["kernel_optimal"]["median_s"])
+    print(f"  optimal: DP {len(pairs_dp)} pairs, linear_sum_assignment "
+          f"{len(pairs_lsa)}, {len(pairs_dp - pairs_lsa)} pairs differ; "
+          f"the DP is {ratio:.1f}x faster")
     greedy = match_events(y_true, y_pred)
     optimal = match_events(y_true, y_pred, matching="optimal")
     summary = {
@@ -104,6 +141,10 @@ def main():
         "tp_optimal": int(optimal["tp"].sum()),
         "macro_f1_greedy": event_precision_recall_fscore(
             y_true, y_pred, average="macro")[2],
+        "pairs_optimal_dp": len(pairs_dp),
+        "pairs_optimal_lsa": len(pairs_lsa),
+        "pairs_differing_dp_lsa": len(pairs_dp - pairs_lsa),
+        "lsa_over_dp_time": ratio,
     }
     print("  " + ", ".join(f"{k}={v:.4g}" for k, v in summary.items()))
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._distance import group_distances
+from ._distance import get_metric, group_distances
 
 __all__ = ["radius_clustering", "NN_TIE_TOL"]
 
@@ -23,53 +23,21 @@ _SLACK = 1e-6
 class _Direct:
     """Row-wise distances of one vector to many candidates, without BLAS.
 
-    Every distance is computed from its own row only (differences, then a
-    reduction along the contiguous sample axis), so its value does not depend
-    on which other candidates are in the batch; ties to the cluster mean are
-    then resolved the same way however the search is pruned.
+    Every distance is the metric's row-wise form (:attr:`Metric.pair`) of its
+    own row only, so its value does not depend on which other candidates are in
+    the batch; ties to the cluster mean are then resolved the same way however
+    the search is pruned.
     """
 
     def __init__(self, candidates, metric):
-        self.metric = metric
+        self.pair = get_metric(metric).pair
         # (n, n_dims, length): reductions along the contiguous last axis
         self.c = np.ascontiguousarray(np.moveaxis(candidates, 1, 2), dtype=np.float64)
         self.n_dims = self.c.shape[1]
-        if metric == "angular":
-            self.norm = np.sqrt(np.einsum("ndl,ndl->nd", self.c, self.c))
 
     def __call__(self, vec, idx):
         v = np.ascontiguousarray(vec.T, dtype=np.float64)  # (n_dims, length)
-        c = self.c[idx]
-        if self.metric == "angular":
-            nv = np.sqrt(np.einsum("dl,dl->d", v, v))
-            nc = self.norm[idx]
-            denom = nc * nv
-            cos = np.divide(np.einsum("ndl,dl->nd", c, v), denom,
-                            out=np.zeros_like(denom), where=denom > 0)
-            per = np.where(denom > 0, 1.0 - cos, np.where((nc == 0) & (nv == 0),
-                                                          0.0, 1.0))
-            per = np.clip(per, 0.0, 2.0)
-        elif self.metric == "euclidean":
-            c -= v
-            per = np.sqrt(np.einsum("ndl,ndl->nd", c, c))
-        else:
-            c -= v
-            per = np.abs(c, out=c).sum(axis=-1)
-        return per.sum(axis=1) / self.n_dims
-
-
-def _to_metric(d, metric, n_dims):
-    """A monotone map of the distance onto a true metric (triangle inequality).
-
-    Euclidean and manhattan group distances are means of per-channel norms of
-    differences, hence metrics. The angular distance of unit (or zero)
-    channels is ``|a - b|^2 / 2`` per channel (zero to unit: 1, that is a
-    metric distance of sqrt(2)), so ``sqrt(2 * n_dims * d)`` is the euclidean
-    product metric of the per-channel direction distances.
-    """
-    if metric == "angular":
-        return np.sqrt(2.0 * n_dims * np.maximum(d, 0.0))
-    return d
+        return self.pair(self.c[idx], v).sum(axis=1) / self.n_dims
 
 
 def radius_clustering(candidates, radius, metric, rng, block_size=32):
@@ -86,8 +54,9 @@ def radius_clustering(candidates, radius, metric, rng, block_size=32):
     Exact shortcuts keep this fast without changing the result: distances
     from the seeds are computed for blocks of upcoming seeds with one matrix
     product over the remaining candidates only, and the triangle inequality
-    (on a metric that is a monotone function of the distance, see
-    ``_to_metric``) bounds the distances to the mean and to the centre from
+    (on a metric that is a monotone function of the distance,
+    :attr:`~skshapelet._distance.Metric.to_metric`) bounds the distances to the
+    mean and to the centre from
     the seed's row, so that only candidates that can be nearest to the mean or
     lie within ``radius`` of the centre are evaluated.
 
@@ -126,7 +95,8 @@ def radius_clustering(candidates, radius, metric, rng, block_size=32):
     order = rng.permutation(n)
     alive = np.ones(n, dtype=bool)
     direct = _Direct(candidates, metric)
-    m_radius = float(_to_metric(np.float64(radius), metric, n_dims))
+    to_metric = get_metric(metric).to_metric
+    m_radius = float(to_metric(np.float64(radius), n_dims))
     centers = []
     pos = 0
     while True:
@@ -139,7 +109,7 @@ def radius_clustering(candidates, radius, metric, rng, block_size=32):
         # candidate that dies later gets an infinite distance in every row
         idx = np.flatnonzero(alive)
         rows = group_distances(candidates[block], candidates[idx], metric)
-        m_rows = rows if metric != "angular" else _to_metric(rows, metric, n_dims)
+        m_rows = to_metric(rows, n_dims)
         for b, seed in enumerate(block):
             row, m_row = rows[b], m_rows[b]
             # Alg. 5 keeps taking the first remaining candidate as seed, so a
@@ -161,8 +131,8 @@ def radius_clustering(candidates, radius, metric, rng, block_size=32):
                 # then only those whose bound |m(seed, t) - m(seed, mean)|
                 # does not exceed the best distance found among the members
                 d_ins = direct(mean, ins)
-                to_mean = float(_to_metric(d_ins[ins == seed][0], metric, n_dims))
-                best = float(_to_metric(d_ins.min() + NN_TIE_TOL, metric, n_dims))
+                to_mean = float(to_metric(d_ins[ins == seed][0], n_dims))
+                best = float(to_metric(d_ins.min() + NN_TIE_TOL, n_dims))
                 hood = np.flatnonzero(np.abs(m_row - to_mean) <= best + _SLACK)
                 d_hood = direct(mean, idx[hood])
                 first = hood[np.flatnonzero(d_hood <= d_hood.min() + NN_TIE_TOL)[0]]

@@ -13,8 +13,5 @@ DEFAULT_SIGMA_MIN = {"f": 0.4, "t": 0.08}
 #: Default cluster radius d_max of Alg. 5 per metric, thesis §3.4.4.2 / §4.2.
 DEFAULT_CLUSTER_RADIUS = {"euclidean": 0.5, "manhattan": 0.5, "angular": 0.15}
 
-#: Tolerance on the best-match distances when comparing them to a threshold.
-DIST_EPS = 1e-12
-
 #: Default tolerance between event times for the event-aware scorer (seconds).
 DEFAULT_DT_MAX = 2.0

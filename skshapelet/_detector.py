@@ -7,12 +7,13 @@ from numbers import Integral, Real
 
 import numpy as np
 from joblib import Parallel, delayed, effective_n_jobs
-from sklearn.base import BaseEstimator, TransformerMixin, _fit_context
+from sklearn.base import BaseEstimator, TransformerMixin
 from sklearn.utils import check_random_state
-from sklearn.utils._param_validation import HasMethods, Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted
 
 from . import __version__
+from ._compat import HasMethods, Interval, StrOptions
+from ._compat import fit_context as _fit_context
 from ._config import DEFAULT_CLUSTER_RADIUS, DEFAULT_DT_MAX, DEFAULT_SIGMA_MIN
 from ._data import check_collection, check_labels
 from ._detection import detect_events, event_time
@@ -198,6 +199,9 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         screening (``"screened"``, equal to ``"clusters"`` without screening).
     sigma_min_ : ndarray of shape ``(n_features_in_,)``
         The noise floor used for every channel.
+    normalizer_ : NpNormalizer
+        The n_p normalisation (Eq. 3.6) that detection applies to every window:
+        ``p`` of the metric (or of ``normalizer``) and ``sigma_min_``.
     cluster_radius_ : float
         The cluster radius used.
     lengths_ : list of int
@@ -378,6 +382,10 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                       else self.normalizer.sigma_min)
         self.sigma_min_ = _resolve_sigma_min(sigma_spec, channels, episodes,
                                              min(lengths))
+        # the Eq. 3.6 normaliser that detection applies to every window (fit
+        # checks sigma_min_ against the channels; nothing is learned)
+        self.normalizer_ = NpNormalizer(p=p, sigma_min=self.sigma_min_).fit(
+            np.zeros((1, min(lengths), len(channels))))
         self.cluster_radius_ = float(
             DEFAULT_CLUSTER_RADIUS[self.metric] if self.cluster_radius == "auto"
             else self.cluster_radius)
@@ -455,8 +463,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
     # ------------------------------------------------------------------ predict
     def _map_episodes(self, func, collection, with_times=False):
         """Apply a per-episode kernel to every episode, in parallel if asked."""
-        args = ([self.shapelets_[c] for c in self.classes_], self._norm_p(),
-                self.sigma_min_, self.metric)
+        args = ([self.shapelets_[c] for c in self.classes_], self.normalizer_.p,
+                self.normalizer_.sigma_min, self.metric)
         items = (zip(collection.values, collection.times) if with_times
                  else ((v,) for v in collection.values))
         # effective_n_jobs follows an active joblib backend (e.g. dask)
@@ -600,6 +608,9 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                 f"with {__version__}; it may predict differently",
                 UserWarning, stacklevel=3)
         super().__setstate__(state)
+        if "sigma_min_" in state and "normalizer_" not in state:  # before 0.2
+            self.normalizer_ = NpNormalizer(p=self._norm_p(),
+                                            sigma_min=self.sigma_min_)
 
     def __sklearn_tags__(self):
         tags = super().__sklearn_tags__()

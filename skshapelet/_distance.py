@@ -1,4 +1,4 @@
-"""Distance kernels on n_p-normalised subsequences (thesis §3.4.2, Def. 15-16).
+"""Distances between n_p-normalised subsequences (thesis §3.4.2, Def. 15-16, Eq. 3.8).
 
 Three metric / normalisation pairs of thesis §3.4.2.2:
 
@@ -12,67 +12,239 @@ per-channel distances over the shapelet's channels (Eq. 3.8). With matching
 normalisation every per-channel distance is at most 2 (Theorem 1), hence so is
 the mean.
 
-Two families of kernels live here:
+Everything metric-specific is one :class:`Metric` entry of :data:`METRIC_TABLE`:
+the per-channel distance in its row-wise form (:attr:`Metric.pair`, also the
+zero-vector rules) and in its matrix-product form for learning
+(:attr:`Metric.window_rows`, :attr:`Metric.shapelet_rows`, :attr:`Metric.tile`).
+On top of the table:
 
-- batch kernels for learning (:func:`channel_distances`, :func:`group_distances`,
-  :func:`best_match_distances`) that reduce euclidean and angular distances to
-  dot products computed as matrix products (BLAS) over all windows and
-  candidates of one length at once;
-- the detection kernel :func:`distance_profile`, which computes every window's
-  distance row by row (no BLAS), so that a window's distance is bitwise the same
-  whether it is computed in a batch over a whole recording or alone in a stream.
+- the window-distance kernel :func:`window_distances` on a
+  :class:`WindowKernel`: raw windows ``(n, channels, length)`` in, distances to
+  every shapelet of one length out. Batch detection (:func:`distance_profile`,
+  :func:`distance_profiles`, in blocks), online detection
+  (:mod:`skshapelet._streaming`, on the newest windows) and plotting all call it,
+  and every step reduces along the window axis of one window only, so a window's
+  distance is the same bits in a batch of any size (stream == batch);
+- the learning kernels (:func:`channel_distances`, :func:`group_distances`,
+  :func:`best_match_distances`, :func:`bmd_block`), which reduce euclidean and
+  angular distances to matrix products (BLAS) over all windows and candidates of
+  one length at once, in float32 by default.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from dataclasses import dataclass
+
 import numpy as np
+from numpy.lib.stride_tricks import sliding_window_view
 from scipy.spatial.distance import cdist
 
-from ._normalize import centred_scale, np_normalize
+from ._normalize import centred_scale, normalize_rows
 
 __all__ = [
+    "Metric",
+    "METRIC_TABLE",
     "METRICS",
     "METRIC_P",
+    "get_metric",
     "channel_distances",
     "group_distances",
     "best_match_distances",
     "BmdPlan",
     "bmd_block",
+    "WindowKernel",
+    "window_distances",
+    "channel_windows",
     "distance_profile",
-    "normalized_channel_windows",
+    "distance_profiles",
 ]
 
-METRICS = ("euclidean", "manhattan", "angular")
+
+# --------------------------------------------------------------- the metrics
+def _sumsq(v):
+    """Sum of squares along the last axis of one contiguous array."""
+    return np.einsum("...l,...l->...", v, v)
+
+
+def _euclidean_pair(a, b):
+    diff = a - b
+    return np.sqrt(_sumsq(diff))
+
+
+def _manhattan_pair(a, b):
+    diff = a - b
+    return np.add.reduce(np.abs(diff, out=diff), axis=-1)
+
+
+def _angular_pair(a, b):
+    # Eq. 3.24 with the zero-vector cases of Eq. 3.26
+    dot = np.add.reduce(a * b, axis=-1)
+    norm_a, norm_b = np.sqrt(_sumsq(a)), np.sqrt(_sumsq(b))
+    denom = norm_a * norm_b
+    positive = denom > 0
+    d = np.where(positive, 1.0 - dot / np.where(positive, denom, 1.0), 1.0)
+    both_zero = (norm_a == 0) & (norm_b == 0)
+    if np.any(both_zero):
+        d = np.where(both_zero, 0.0, d)
+    return np.clip(d, 0.0, 2.0, out=d)
+
+
+def _euclidean_rows(v, sq, unit_norm, dtype, window):
+    """``[w, |w|^2, 1] . [-2 s, 1, |s|^2] = |w - s|^2``."""
+    out = np.empty((v.shape[0], v.shape[1] + 2), dtype=dtype)
+    if window:
+        out[:, :-2], out[:, -2], out[:, -1] = v, sq, 1.0
+    else:
+        out[:, :-2], out[:, -2], out[:, -1] = -2.0 * v, 1.0, sq
+    return out
+
+
+def _angular_rows(v, sq, unit_norm, dtype, window):
+    """Eq. 3.24/3.26 on unit directions ``u``, ``z = [u != 0]``.
+
+    ``[u_w, z_w, 1] . [-u_s, 1 - z_s, z_s] = z_w + z_s - z_w z_s - u_w . u_s``.
+    """
+    nonzero = sq > 0
+    if unit_norm:  # rows of norm 1 or 0 already
+        unit = v
+    else:
+        norm = np.sqrt(sq)
+        unit = np.divide(v, norm[:, None], out=np.zeros_like(v),
+                         where=nonzero[:, None])
+    z = nonzero.astype(np.float64)
+    out = np.empty((v.shape[0], v.shape[1] + 2), dtype=dtype)
+    if window:
+        out[:, :-2], out[:, -2], out[:, -1] = unit, z, 1.0
+    else:
+        out[:, :-2], out[:, -2], out[:, -1] = -unit, 1.0 - z, z
+    return out
+
+
+def _plain_rows(v, sq, unit_norm, dtype, window):
+    return np.asarray(v, dtype=dtype)
+
+
+def _euclidean_tile(stack, windows):
+    out = stack @ windows.T
+    np.maximum(out, 0.0, out=out)
+    return np.sqrt(out, out=out)
+
+
+def _angular_tile(stack, windows):
+    return stack @ windows.T
+
+
+def _manhattan_tile(stack, windows):
+    return cdist(stack, windows, "cityblock").astype(stack.dtype, copy=False)
+
+
+def _identity(d, n_dims):
+    return d
+
+
+def _angular_to_metric(d, n_dims):
+    # unit (or zero) channels: |a - b|^2 / 2 per channel, so sqrt(2 n_dims d) is
+    # the euclidean product metric of the per-channel direction distances
+    return np.sqrt(2.0 * n_dims * np.maximum(d, 0.0))
+
+
+@dataclass(frozen=True)
+class Metric:
+    """Everything that is specific to one distance measure.
+
+    Attributes
+    ----------
+    name : str
+    p : float
+        Order of the matching n_p normalisation (Theorem 1).
+    cluster_radius : float
+        Default ``d_max`` of Alg. 5 (thesis §3.4.4.2 / §4.2).
+    pair : callable ``(a, b) -> d``
+        Per-channel distance of normalised vectors along the last axis
+        (broadcasting), including the zero-vector rules. Row-wise: every value
+        depends on its own two vectors only.
+    window_rows, shapelet_rows : callable ``(v, sq, unit_norm, dtype) -> rows``
+        The two sides of the matrix-product form: ``tile(shapelet_rows(s),
+        window_rows(w))`` is ``pair(s, w)`` up to rounding. ``sq`` holds the
+        squared norms of the rows of ``v``; ``unit_norm`` says that every row
+        has norm 1 or 0 (then ``sq`` is its 0/1 indicator).
+    tile : callable ``(stack, windows) -> (n_stack, n_windows)``
+        Per-channel distances from the prepared rows.
+    clip_mean : bool
+        The mean over channels of the product form is clipped to [0, 2]
+        (rounding can push it outside).
+    additive : bool
+        The distance is a sum over samples (L1), so a multi-channel sum is one
+        ``tile`` over the flattened rows.
+    to_metric : callable ``(d, n_dims) -> m``
+        A monotone map of the mean distance onto a true metric (triangle
+        inequality), used to prune Alg. 5.
+    """
+
+    name: str
+    p: float
+    cluster_radius: float
+    pair: Callable
+    window_rows: Callable
+    shapelet_rows: Callable
+    tile: Callable
+    clip_mean: bool = False
+    additive: bool = False
+    to_metric: Callable = _identity
+
+
+def _sides(rows):
+    return (lambda v, sq, unit_norm, dtype: rows(v, sq, unit_norm, dtype, True),
+            lambda v, sq, unit_norm, dtype: rows(v, sq, unit_norm, dtype, False))
+
+
+#: The metric table: adding a metric is adding one entry (docs/architecture.md).
+METRIC_TABLE = {
+    "euclidean": Metric("euclidean", 2, 0.5, _euclidean_pair,
+                        *_sides(_euclidean_rows), _euclidean_tile),
+    "manhattan": Metric("manhattan", 1, 0.5, _manhattan_pair,
+                        *_sides(_plain_rows), _manhattan_tile, additive=True),
+    "angular": Metric("angular", 2, 0.15, _angular_pair,
+                      *_sides(_angular_rows), _angular_tile, clip_mean=True,
+                      to_metric=_angular_to_metric),
+}
+
+METRICS = tuple(METRIC_TABLE)
 
 #: The norm order of the normalisation that matches each metric (Theorem 1).
-METRIC_P = {"euclidean": 2, "manhattan": 1, "angular": 2}
+METRIC_P = {name: m.p for name, m in METRIC_TABLE.items()}
 
 
-def _from_dots(dot, sq_a, sq_b, metric):
-    """Per-channel distance from dot products and squared norms, in place."""
-    out = dot
-    if metric == "euclidean":
-        out *= -2.0
-        out += sq_a[:, None]
-        out += sq_b[None, :]
-        np.maximum(out, 0.0, out=out)
-        return np.sqrt(out, out=out)
-    # angular, Eq. 3.24 with the zero-vector cases of Eq. 3.26
-    inv_a = np.divide(1.0, np.sqrt(sq_a), out=np.zeros_like(sq_a), where=sq_a > 0)
-    inv_b = np.divide(1.0, np.sqrt(sq_b), out=np.zeros_like(sq_b), where=sq_b > 0)
-    out *= inv_a[:, None]
-    out *= inv_b[None, :]
-    np.subtract(1.0, out, out=out)
-    zero_a = sq_a == 0
-    zero_b = sq_b == 0
-    if zero_a.any() and zero_b.any():
-        out[np.ix_(zero_a, zero_b)] = 0.0
-    return np.clip(out, 0.0, 2.0, out=out)
+def get_metric(metric) -> Metric:
+    """The :class:`Metric` entry of a name (or the entry itself).
+
+    Examples
+    --------
+    >>> get_metric("angular").p
+    2
+    """
+    if isinstance(metric, Metric):
+        return metric
+    try:
+        return METRIC_TABLE[metric]
+    except (KeyError, TypeError):
+        raise ValueError(f"unknown metric {metric!r}; expected one of "
+                         f"{', '.join(METRICS)}") from None
 
 
+def zero_window_distance(stack, metric) -> np.ndarray:
+    """Distance of the zero vector to each row of ``stack`` (a quiet window)."""
+    stack = np.asarray(stack, dtype=np.float64)
+    return get_metric(metric).pair(np.zeros_like(stack), stack)
+
+
+# --------------------------------------------------------- learning kernels
 def channel_distances(a: np.ndarray, b: np.ndarray, metric: str,
                       dtype=np.float64) -> np.ndarray:
     """Distances between two sets of normalised one-channel subsequences.
+
+    The matrix-product form of the metric (:attr:`Metric.tile`).
 
     Parameters
     ----------
@@ -93,17 +265,18 @@ def channel_distances(a: np.ndarray, b: np.ndarray, metric: str,
     >>> np.round(channel_distances(a, a, "euclidean"), 6)
     array([[0., 1.],
            [1., 0.]])
-    >>> channel_distances(a, a, "angular")
+    >>> np.round(channel_distances(a, a, "angular"), 6)
     array([[0., 1.],
            [1., 0.]])
     """
-    a = np.ascontiguousarray(a, dtype=dtype)
-    b = np.ascontiguousarray(b, dtype=dtype)
-    if metric == "manhattan":
-        return cdist(a, b, "cityblock").astype(dtype, copy=False)
-    dot = a @ b.T
-    return _from_dots(dot, np.einsum("ij,ij->i", a, a), np.einsum("ij,ij->i", b, b),
-                      metric)
+    m = get_metric(metric)
+    a = np.asarray(a, dtype=np.float64)
+    b = np.asarray(b, dtype=np.float64)
+    out = m.tile(m.shapelet_rows(a, _sumsq(a), False, dtype),
+                 m.window_rows(b, _sumsq(b), False, dtype))
+    if m.clip_mean:
+        np.clip(out, 0.0, 2.0, out=out)
+    return out
 
 
 def group_distances(a: np.ndarray, b: np.ndarray, metric: str) -> np.ndarray:
@@ -121,11 +294,11 @@ def group_distances(a: np.ndarray, b: np.ndarray, metric: str) -> np.ndarray:
         ``mean_x dist(a[:, :, x], b[:, :, x])`` (Eq. 3.8 without the minimum).
     """
     n_dims = a.shape[2]
-    if metric == "manhattan":
-        # L1 is additive over channels: one cityblock call on the flattened rows.
+    if get_metric(metric).additive:
+        # additive over channels: one call on the flattened rows
         flat_a = np.ascontiguousarray(a.reshape(a.shape[0], -1))
         flat_b = np.ascontiguousarray(b.reshape(b.shape[0], -1))
-        return cdist(flat_a, flat_b, "cityblock") / n_dims
+        return channel_distances(flat_a, flat_b, metric) / n_dims
     total = np.zeros((a.shape[0], b.shape[0]))
     for x in range(n_dims):
         total += channel_distances(a[:, :, x], b[:, :, x], metric)
@@ -133,43 +306,10 @@ def group_distances(a: np.ndarray, b: np.ndarray, metric: str) -> np.ndarray:
     return total
 
 
-def normalized_channel_windows(episodes, channel, length, p, sigma_min):
-    """Normalised windows of one channel of several episodes, stacked.
-
-    Parameters
-    ----------
-    episodes : sequence of ndarray of shape (n_samples_i, n_channels)
-    channel : int
-    length : int
-    p : float
-    sigma_min : float
-
-    Returns
-    -------
-    windows : ndarray of shape (sum_i (n_samples_i - length + 1), length)
-    """
-    return np_normalize(_raw_channel_windows(episodes, channel, length), p,
-                        sigma_min)
-
-
 def _raw_channel_windows(episodes, channel, length):
     """All windows of one channel of every episode, stacked ``(n, length)``."""
-    from numpy.lib.stride_tricks import sliding_window_view
-
     parts = [sliding_window_view(v[:, channel], length) for v in episodes]
     return np.concatenate(parts, axis=0) if len(parts) > 1 else parts[0]
-
-
-def _zero_window_distance(stack, metric):
-    """Distance of the zero vector to each shapelet channel.
-
-    Its norm, or for the angular metric 1 (0 when the shapelet channel is zero
-    too).
-    """
-    if metric == "manhattan":
-        return np.abs(stack).sum(axis=1)
-    norms = np.sqrt(np.einsum("ij,ij->i", stack, stack))
-    return norms if metric == "euclidean" else (norms > 0).astype(np.float64)
 
 
 #: Windows per tile of the BMD kernel (bounds the per-channel distance tiles).
@@ -178,34 +318,6 @@ BMD_TILE_WINDOWS = 1024
 BMD_CHUNK_WINDOWS = 16384
 #: Activity patterns with fewer windows share one tile (fewer, larger products).
 BMD_MIN_PATTERN = 128
-
-
-def _augment(v, metric, is_window, dtype):
-    """Rows extended so that one matrix product yields the per-channel distance.
-
-    euclidean: ``[w, |w|^2, 1] . [-2 s, 1, |s|^2] = |w - s|^2``;
-    angular (Eq. 3.24/3.26 on unit directions ``u``, ``z = [u != 0]``):
-    ``[u_w, z_w, 1] . [-u_s, 1 - z_s, z_s] = z_w + z_s - z_w z_s - u_w . u_s``.
-    """
-    v = np.asarray(v, dtype=np.float64)
-    sq = np.einsum("ij,ij->i", v, v)
-    out = np.empty((v.shape[0], v.shape[1] + 2), dtype=np.float64)
-    if metric == "euclidean":
-        if is_window:
-            out[:, :-2], out[:, -2], out[:, -1] = v, sq, 1.0
-        else:
-            out[:, :-2], out[:, -2], out[:, -1] = -2.0 * v, 1.0, sq
-    else:
-        norm = np.sqrt(sq)
-        nonzero = norm > 0
-        unit = np.divide(v, norm[:, None], out=np.zeros_like(v),
-                         where=nonzero[:, None])
-        z = nonzero.astype(np.float64)
-        if is_window:
-            out[:, :-2], out[:, -2], out[:, -1] = unit, z, 1.0
-        else:
-            out[:, :-2], out[:, -2], out[:, -1] = -unit, 1.0 - z, z
-    return out.astype(dtype)
 
 
 class BmdPlan:
@@ -226,7 +338,7 @@ class BmdPlan:
     """
 
     def __init__(self, groups, metric, dtype=np.float32):
-        self.metric = metric
+        self.metric = get_metric(metric)
         self.dtype = np.dtype(dtype)
         self.sizes = [len(c) for _, c in groups]
         self.n_dims = [len(ch) for ch, _ in groups]
@@ -246,11 +358,9 @@ class BmdPlan:
             stack = np.concatenate(parts, axis=0)
             uniq, inverse = np.unique(stack, axis=0, return_inverse=True)
             inverse = inverse.reshape(-1)
-            zero = _zero_window_distance(uniq, metric)
-            if metric == "manhattan":
-                self.stacks[x] = uniq.astype(dtype)
-            else:
-                self.stacks[x] = _augment(uniq, metric, False, dtype)
+            zero = zero_window_distance(uniq, self.metric)
+            self.stacks[x] = self.metric.shapelet_rows(uniq, _sumsq(uniq), False,
+                                                       dtype)
             start = 0
             for (g, j), part in zip(members[x], parts):
                 rows = inverse[start:start + len(part)]
@@ -263,52 +373,28 @@ class BmdPlan:
 
 
 def _prepared_windows(raw, p, sigma_min, metric, dtype):
-    """n_p-normalised windows of one channel, ready for :func:`_channel_tile`.
+    """n_p-normalised windows of one channel, ready for :attr:`Metric.tile`.
 
-    The arithmetic of :func:`~skshapelet._normalize.np_normalize`
-    (:func:`~skshapelet._normalize.centred_scale`) on rows that are already
-    contiguous (no transposed copies), followed for the
-    euclidean and angular metrics by the window side of :func:`_augment`,
-    written straight into one ``dtype`` array: ``[w, |w|^2, 1]`` or
-    ``[w, z, 1]``, where a normalised window has ``|w|^2 = z = 1`` unless it is
-    the zero vector. Learning only; detection uses ``np_normalize`` itself.
+    Eq. 3.6 (:func:`~skshapelet._normalize.centred_scale`) on rows that are
+    already contiguous, then the window side of the metric's product form
+    (:attr:`Metric.window_rows`); for ``p=2`` the rows have norm 1 or 0, so
+    their indicator stands for the squared norm.
 
     Returns
     -------
-    windows : ndarray of shape (n, length) (manhattan, float64) or
-        (n, length + 2) (``dtype``)
+    windows : ndarray of shape (n, length) or (n, length + 2), ``dtype``
+        (manhattan keeps float64)
     active : ndarray of bool of shape (n,)
         Windows that are not the zero vector.
     """
     raw = np.asarray(raw, dtype=np.float64)
-    length = raw.shape[1]
     centred, scale, active = centred_scale(raw, p, sigma_min)
-    if metric == "manhattan":
-        centred *= scale[:, None]
+    centred *= scale[:, None]
+    if metric.additive:
         return centred, active
-    if p != 2:  # unit-norm rows only for n2: keep the general augmentation
-        return _augment(centred * scale[:, None], metric, True, dtype), active
-    out = np.empty((raw.shape[0], length + 2), dtype=dtype)
-    np.multiply(centred, scale[:, None], out=out[:, :length], casting="unsafe")
-    out[:, length] = active
-    out[:, length + 1] = 1.0
-    return out, active
-
-
-def _channel_tile(plan, x, windows):
-    """Per-channel distances of the distinct shapelet channels to some windows.
-
-    ``windows`` come from :func:`_prepared_windows`. Returns an array
-    ``(n_distinct, n_windows)``.
-    """
-    stack = plan.stacks[x]
-    if plan.metric == "manhattan":
-        return cdist(stack, windows, "cityblock").astype(plan.dtype)
-    out = stack @ windows.T
-    if plan.metric == "euclidean":
-        np.maximum(out, 0.0, out=out)
-        np.sqrt(out, out=out)
-    return out
+    if p == 2:
+        return metric.window_rows(centred, active, True, dtype), active
+    return metric.window_rows(centred, _sumsq(centred), False, dtype), active
 
 
 def bmd_block(episodes, plan, length, p, sigma_min):
@@ -347,7 +433,7 @@ def bmd_block(episodes, plan, length, p, sigma_min):
         a = b
     for o, d in zip(out, plan.n_dims):
         o /= d
-        if plan.metric == "angular":
+        if plan.metric.clip_mean:
             np.clip(o, 0.0, 2.0, out=o)
     return out
 
@@ -413,7 +499,7 @@ def _bmd_tile(plan, tile_wins, seg, seg_eps, outs):
     def reduce(m):
         return np.minimum.reduceat(m, seg, axis=1)
 
-    dist = {x: _channel_tile(plan, x, w) for x, w in tile_wins.items()}
+    dist = {x: plan.metric.tile(plan.stacks[x], w) for x, w in tile_wins.items()}
     single = {}
     for g, o in enumerate(outs):
         if not o.shape[0]:
@@ -474,11 +560,189 @@ def best_match_distances(episodes, groups, length, p, sigma_min, metric,
     return [b.T for b in bmd_block(episodes, plan, length, p, sigma_min)]
 
 
+
+
+# ----------------------------------------------------- window-distance kernel
+class WindowKernel:
+    """Shapelets of one length, prepared for :func:`window_distances`.
+
+    Parameters
+    ----------
+    shapelets : sequence of ndarray of shape (length, n_dims_i)
+        Normalised shapelets, all of the same length.
+    channels : sequence of tuple of int
+        Their channel indices (into the recording's channels).
+    sigma_min : ndarray of shape (n_channels,)
+        Noise floor of every channel of the recording.
+    p : float
+        Normalisation order.
+    metric : {"euclidean", "manhattan", "angular"} or Metric
+
+    Attributes
+    ----------
+    length : int
+        Window length.
+    used : ndarray of int
+        The channels any shapelet uses, sorted: the rows of the windows that
+        :func:`window_distances` takes.
+    sigma : ndarray of shape (len(used),)
+        Their noise floors.
+    """
+
+    def __init__(self, shapelets, channels, sigma_min, p, metric):
+        self.metric = get_metric(metric)
+        self.p = float(p)
+        self.length = int(shapelets[0].shape[0])
+        self.used = np.array(sorted({int(c) for ch in channels for c in ch}),
+                             dtype=np.intp)
+        self.sigma = np.asarray(sigma_min, dtype=np.float64)[self.used]
+        position = {int(c): k for k, c in enumerate(self.used)}
+        n_dims = [len(ch) for ch in channels]
+        # one (shapelet, channel) pair per row of ``vectors``; ``columns`` maps
+        # every member's j-th channel to its pair (the last, all-zero column of
+        # the distance matrix pads members with fewer channels)
+        pair_rows, vectors = [], []
+        columns = np.full((len(channels), max(n_dims)), -1, dtype=np.intp)
+        for g, (s, ch) in enumerate(zip(shapelets, channels)):
+            s = np.asarray(s, dtype=np.float64)
+            if s.shape != (self.length, len(ch)):
+                raise ValueError(f"shapelet {g} has shape {s.shape}, expected "
+                                 f"({self.length}, {len(ch)})")
+            for j, c in enumerate(ch):
+                columns[g, j] = len(vectors)
+                pair_rows.append(position[int(c)])
+                vectors.append(s[:, j])
+        self.n_pairs = len(vectors)
+        columns[columns < 0] = self.n_pairs
+        self.vectors = np.ascontiguousarray(np.stack(vectors))  # (n_pairs, length)
+        pair_rows = np.asarray(pair_rows, dtype=np.intp)
+        #: rows of the normalised windows per pair; None: every used channel once
+        self.pair_rows = (None if np.array_equal(pair_rows, np.arange(len(self.used)))
+                          else pair_rows)
+        self.columns = np.ascontiguousarray(columns.T)  # (max_dims, n_members)
+        self.n_dims = np.asarray(n_dims, dtype=np.float64)
+        #: every member has one channel and its pair is its position
+        self.one_channel = bool(max(n_dims) == 1 and np.array_equal(
+            columns[:, 0], np.arange(len(channels))))
+
+
+def window_distances(windows: np.ndarray, kernel: WindowKernel) -> np.ndarray:
+    """Distances of raw windows to every shapelet of a kernel (Eq. 3.6, 3.8).
+
+    The one window-distance kernel of the package: each window is normalised
+    (:func:`~skshapelet._normalize.normalize_rows`), compared per channel with
+    every shapelet channel (:attr:`Metric.pair`), and the per-channel distances
+    of a shapelet are added in its channel order and divided by their number.
+    Every reduction runs along the window axis of one window, so a window's
+    distance does not depend on how many windows are passed at once: a stream
+    that passes its newest windows gets the bits of a batch over the recording.
+
+    Parameters
+    ----------
+    windows : ndarray of shape (n_windows, len(kernel.used), length)
+        Raw windows of the kernel's channels (``kernel.used``), the window axis
+        last (see :func:`channel_windows`).
+    kernel : WindowKernel
+
+    Returns
+    -------
+    distances : ndarray of shape (n_windows, n_shapelets)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from skshapelet._normalize import np_normalize
+    >>> rng = np.random.RandomState(0)
+    >>> x = rng.normal(size=(30, 3))
+    >>> s = np_normalize(x[None, 5:15, [0, 2]], 2, 0.0)[0]
+    >>> k = WindowKernel([s], [(0, 2)], np.zeros(3), 2, "euclidean")
+    >>> d = window_distances(channel_windows(x.T[k.used], 10), k)[:, 0]
+    >>> int(np.argmin(d)), bool(d[5] < 1e-7)
+    (5, True)
+    """
+    normalized = normalize_rows(windows, kernel.p, kernel.sigma)
+    if kernel.pair_rows is not None:
+        normalized = normalized[:, kernel.pair_rows]
+    n = normalized.shape[0]
+    per_pair = np.zeros((n, kernel.n_pairs + 1))
+    per_pair[:, :kernel.n_pairs] = kernel.metric.pair(normalized, kernel.vectors)
+    if kernel.one_channel:
+        return per_pair[:, :-1]
+    # sum over each shapelet's channels in channel order, then the mean (Eq. 3.8)
+    per_member = per_pair[:, kernel.columns]  # (n, max_dims, n_members)
+    total = per_member[:, 0]
+    for j in range(1, per_member.shape[1]):
+        total = total + per_member[:, j]
+    total /= kernel.n_dims
+    return total
+
+
+def channel_windows(samples: np.ndarray, length: int) -> np.ndarray:
+    """All windows of a channel-major block of samples, the window axis last.
+
+    Parameters
+    ----------
+    samples : ndarray of shape (n_channels, n_samples)
+        Consecutive samples, one row per channel.
+    length : int
+
+    Returns
+    -------
+    windows : ndarray of shape (n_samples - length + 1, n_channels, length)
+        C-contiguous (a view of ``samples`` itself when it holds one window).
+
+    Examples
+    --------
+    >>> channel_windows(np.arange(8.0).reshape(2, 4), 3)[1]
+    array([[1., 2., 3.],
+           [5., 6., 7.]])
+    """
+    samples = np.asarray(samples, dtype=np.float64)
+    if samples.shape[1] == length:
+        return samples[None]
+    view = sliding_window_view(samples, length, axis=1)  # (c, n, length)
+    return np.ascontiguousarray(view.transpose(1, 0, 2))
+
+
+#: Windows per call of the kernel in batch detection (bounds its temporaries).
+DETECT_BLOCK_WINDOWS = 4096
+
+
+def distance_profiles(values: np.ndarray, kernel: WindowKernel) -> np.ndarray:
+    """Distances of every shapelet of a kernel to every window of one recording.
+
+    :func:`window_distances` over the windows of ``values`` in blocks of
+    :data:`DETECT_BLOCK_WINDOWS`.
+
+    Parameters
+    ----------
+    values : ndarray of shape (n_samples, n_channels)
+        Raw samples.
+    kernel : WindowKernel
+
+    Returns
+    -------
+    distances : ndarray of shape (n_samples - length + 1, n_shapelets)
+        No rows when the recording is shorter than the shapelets.
+    """
+    length = kernel.length
+    n = values.shape[0] - length + 1
+    n_members = len(kernel.n_dims)
+    if n <= 0:
+        return np.empty((0, n_members))
+    rows = np.ascontiguousarray(np.asarray(values, dtype=np.float64)[:, kernel.used].T)
+    out = np.empty((n, n_members))
+    for a in range(0, n, DETECT_BLOCK_WINDOWS):
+        b = min(n, a + DETECT_BLOCK_WINDOWS)
+        out[a:b] = window_distances(channel_windows(rows[:, a:b + length - 1],
+                                                    length), kernel)
+    return out
+
+
 def distance_profile(values, channels, shapelet, p, sigma_min, metric):
     """Distance of a shapelet to every window of one recording (Alg. 6, line 3).
 
-    Row-by-row arithmetic without BLAS, so that each window's value is the same
-    bitwise in a batch and in a one-window stream update.
+    :func:`distance_profiles` for one shapelet.
 
     Parameters
     ----------
@@ -509,34 +773,9 @@ def distance_profile(values, channels, shapelet, p, sigma_min, metric):
     >>> int(np.argmin(d)), bool(d[10] < 1e-7)
     (10, True)
     """
-    from numpy.lib.stride_tricks import sliding_window_view
-
-    length, n_dims = shapelet.shape
-    n = values.shape[0] - length + 1
-    if n <= 0:
-        return np.empty(0)
-    total = np.zeros(n)
-    for j, x in enumerate(channels):
-        w = np_normalize(sliding_window_view(values[:, x], length), p, sigma_min[j])
-        s = shapelet[:, j]
-        if metric == "manhattan":
-            d = np.abs(w - s).sum(axis=1)
-        elif metric == "euclidean":
-            diff = w - s
-            d = np.sqrt(np.einsum("ij,ij->i", diff, diff))
-        else:
-            # elementwise product, then a sum along the contiguous window axis:
-            # the same bits whatever the layout of s (the stream relies on it)
-            dot = np.add.reduce(w * s, axis=1)
-            nw = np.sqrt(np.einsum("ij,ij->i", w, w))
-            ns = float(np.sqrt(s @ s))
-            denom = nw * ns
-            d = np.ones(n)
-            np.subtract(1.0, np.divide(dot, denom, out=np.zeros(n), where=denom > 0),
-                        out=d, where=denom > 0)
-            if ns == 0:
-                d[nw == 0] = 0.0
-            np.clip(d, 0.0, 2.0, out=d)
-        total += d
-    total /= n_dims
-    return total
+    channels = [int(c) for c in channels]
+    # the kernel sees the shapelet's channels only, in its order
+    values = np.asarray(values, dtype=np.float64)[:, channels]
+    kernel = WindowKernel([shapelet], [tuple(range(len(channels)))],
+                          np.asarray(sigma_min, dtype=np.float64), p, metric)
+    return distance_profiles(values, kernel)[:, 0]

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.ndimage import maximum_filter1d, minimum_filter1d
 
-__all__ = ["relative_extrema", "episode_extrema", "candidate_starts"]
+__all__ = ["relative_extrema", "episode_extrema"]
 
 
 def relative_extrema(x: np.ndarray, window: int | None) -> np.ndarray:
@@ -73,33 +73,3 @@ def episode_extrema(values: np.ndarray, window: int | None) -> list[np.ndarray]:
             pos = np.union1d(pos, relative_extrema(np.gradient(sig), window))
         out.append(pos)
     return out
-
-
-def candidate_starts(extrema, channels, length: int, n_samples: int) -> np.ndarray:
-    """Start indices of the candidate windows centred on a subset's extrema.
-
-    Parameters
-    ----------
-    extrema : list of ndarray
-        Output of :func:`episode_extrema`.
-    channels : sequence of int
-        The channel subset.
-    length : int
-        Window length.
-    n_samples : int
-        Episode length.
-
-    Returns
-    -------
-    starts : ndarray of int
-        Unique window starts ``clip(e - length // 2, 0, n_samples - length)``.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> candidate_starts([np.array([0, 5]), np.array([9])], (0, 1), 4, 10)
-    array([0, 3, 6])
-    """
-    pos = np.concatenate([extrema[x] for x in channels])
-    starts = np.clip(pos - length // 2, 0, n_samples - length)
-    return np.unique(starts)

@@ -1,6 +1,12 @@
-"""n_p normalisation of subsequences (thesis Def. 14, Eq. 3.6) and window views.
+"""n_p normalisation of subsequences (thesis Def. 14, Eq. 3.6): the one copy.
 
-Pure numpy kernels; the public wrapper is :class:`skshapelet.NpNormalizer`.
+:func:`centred_scale` is the only implementation of Eq. 3.6 in the package.
+:func:`normalize_rows` applies it to windows stored channel-major (the layout of
+the window-distance kernel, :mod:`skshapelet._distance`), :func:`np_normalize` to
+windows stored sample-major (the layout of candidates and of the public
+transformer :class:`skshapelet.NpNormalizer`), and the learning kernels call it on
+the rows of one channel. Every reduction runs along the window axis only, so a
+window's result does not depend on which other windows are in the batch.
 """
 
 from __future__ import annotations
@@ -10,8 +16,8 @@ from numpy.lib.stride_tricks import sliding_window_view
 
 __all__ = [
     "np_normalize",
-    "window_view",
-    "sliding_normalized_windows",
+    "normalize_rows",
+    "centred_scale",
     "estimate_noise_floor",
 ]
 
@@ -57,11 +63,38 @@ def np_normalize(windows: np.ndarray, p: float, sigma_min) -> np.ndarray:
         w = w[:, :, None]
     # (n_windows, n_channels, length): reduce along the contiguous last axis.
     w = np.ascontiguousarray(np.moveaxis(w, 1, 2))
-    centred, scale, _ = centred_scale(w, p, sigma_min)
-    out = centred * scale[..., None]
+    out = normalize_rows(w, p, sigma_min)
     out += 0.0  # zero vectors as +0.0, not -0.0
     out = np.moveaxis(out, 2, 1)
     return np.ascontiguousarray(out[:, :, 0] if squeeze else out)
+
+
+def normalize_rows(windows: np.ndarray, p: float, sigma_min) -> np.ndarray:
+    """n_p-normalise windows stored channel-major, along their last axis.
+
+    Parameters
+    ----------
+    windows : ndarray of shape (n_windows, n_channels, length) or (n_windows, length)
+        Raw windows, float64; only the last axis needs to be contiguous.
+    p : float
+    sigma_min : float or ndarray of shape (n_channels,)
+
+    Returns
+    -------
+    normalized : ndarray of the same shape, C-contiguous
+        May hold ``-0.0`` where :func:`np_normalize` holds ``+0.0``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> w = np.array([[[1.0, 2.0, 3.0], [5.0, 5.0, 5.1]]])
+    >>> np.round(normalize_rows(w, 2, 0.2), 3) + 0.0
+    array([[[-0.707,  0.   ,  0.707],
+            [ 0.   ,  0.   ,  0.   ]]])
+    """
+    centred, scale, _ = centred_scale(windows, p, sigma_min)
+    centred *= scale[..., None]
+    return centred
 
 
 def centred_scale(w: np.ndarray, p: float, sigma_min):
@@ -71,7 +104,8 @@ def centred_scale(w: np.ndarray, p: float, sigma_min):
     normalises them (0 for a window that becomes the zero vector) and the mask
     of the windows that do not (standard deviation at least ``sigma_min`` of
     their channel, the last-but-one axis of a 3-D ``w``, and a non-zero norm).
-    :func:`np_normalize` and the learning kernels share this arithmetic.
+    :func:`np_normalize`, :func:`normalize_rows` and the learning kernels share
+    this arithmetic: it is the only copy of Eq. 3.6.
 
     Examples
     --------
@@ -80,7 +114,8 @@ def centred_scale(w: np.ndarray, p: float, sigma_min):
     >>> centred, np.round(scale, 4), keep
     (array([[-1.,  0.,  1.]]), array([0.7071]), array([ True]))
     """
-    centred = w - w.mean(axis=-1, keepdims=True)
+    # the mean as ndarray.mean computes it (pairwise sum, then one division)
+    centred = w - np.add.reduce(w, axis=-1, keepdims=True) / w.shape[-1]
     sumsq = np.einsum("ijk,ijk->ij" if w.ndim == 3 else "ij,ij->i", centred, centred)
     std = np.sqrt(sumsq / w.shape[-1])
     if p == 2:
@@ -93,43 +128,6 @@ def centred_scale(w: np.ndarray, p: float, sigma_min):
     keep = (std >= sigma) & (norm > 0)
     scale = np.divide(1.0, norm, out=np.zeros_like(norm), where=keep)
     return centred, scale, keep
-
-
-def window_view(values: np.ndarray, length: int) -> np.ndarray:
-    """All windows of ``length`` samples of one episode, as a read-only view.
-
-    Parameters
-    ----------
-    values : ndarray of shape (n_samples, n_channels)
-    length : int
-
-    Returns
-    -------
-    windows : ndarray of shape (n_samples - length + 1, length, n_channels)
-
-    Examples
-    --------
-    >>> window_view(np.arange(8.0).reshape(4, 2), 3).shape
-    (2, 3, 2)
-    """
-    return np.moveaxis(sliding_window_view(values, length, axis=0), 2, 1)
-
-
-def sliding_normalized_windows(values, length, p, sigma_min):
-    """n_p-normalised windows of one episode (all channels).
-
-    Parameters
-    ----------
-    values : ndarray of shape (n_samples, n_channels)
-    length : int
-    p : float
-    sigma_min : ndarray of shape (n_channels,)
-
-    Returns
-    -------
-    normalized : ndarray of shape (n_samples - length + 1, length, n_channels)
-    """
-    return np_normalize(window_view(values, length), p, sigma_min)
 
 
 #: ``sigma_min="auto"``: multiple of the quiet-window standard deviation.

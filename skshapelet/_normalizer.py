@@ -5,9 +5,10 @@ from __future__ import annotations
 from numbers import Real
 
 import numpy as np
-from sklearn.base import BaseEstimator, TransformerMixin, _fit_context
-from sklearn.utils._param_validation import Interval
+from sklearn.base import BaseEstimator, TransformerMixin
 
+from ._compat import Interval
+from ._compat import fit_context as _fit_context
 from ._data import MAX_ABS_VALUE
 from ._normalize import np_normalize
 

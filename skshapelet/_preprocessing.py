@@ -28,10 +28,11 @@ from numbers import Integral, Real
 
 import numpy as np
 from sklearn import get_config
-from sklearn.base import BaseEstimator, TransformerMixin, _fit_context
-from sklearn.utils._param_validation import Interval, StrOptions
+from sklearn.base import BaseEstimator, TransformerMixin
 from sklearn.utils.validation import check_is_fitted
 
+from ._compat import Interval, StrOptions
+from ._compat import fit_context as _fit_context
 from ._config import FT_CHANNELS, POS_CHANNELS, QUAT_CHANNELS
 from ._data import FRAMES, Collection, check_collection
 from ._kinematics import (

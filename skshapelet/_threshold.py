@@ -20,8 +20,6 @@ __all__ = [
     "binary_entropy",
     "information_gain",
     "separation_quality",
-    "fixed_thresholds",
-    "max_ig_thresholds",
     "sorted_splits",
     "kde_threshold",
     "scott_bandwidth",
@@ -131,25 +129,6 @@ def separation_quality(d, y):
     return float(q) if np.ndim(q) == 0 else q
 
 
-def fixed_thresholds(d, y, delta):
-    """Fixed-delta method (thesis §3.4.3.3) for one or many candidates.
-
-    Parameters
-    ----------
-    d : ndarray of shape (n_candidates, n)
-    y : ndarray of bool of shape (n,)
-    delta : float
-
-    Returns
-    -------
-    delta, ig, q : ndarray of shape (n_candidates,)
-        The fixed threshold, its information gain and the quality of Alg. 2.
-    """
-    d = np.atleast_2d(np.asarray(d, dtype=np.float64))
-    deltas = np.full(d.shape[0], float(delta))
-    return deltas, information_gain(d, y, deltas), separation_quality(d, y)
-
-
 def sorted_splits(d):
     """The label-independent part of Alg. 2 for many candidates.
 
@@ -177,55 +156,6 @@ def sorted_splits(d):
     run_start = np.maximum.accumulate(np.where(new_run, idx, 0), axis=1)
     n_left = np.where(ds[:, :-1] < mids, idx[:-1] + 1, run_start[:, :-1])
     return order, mids, n_left
-
-
-def max_ig_thresholds(d, y, splits=None):
-    """Max-IG method, Alg. 2, for many candidates at once.
-
-    Tests the midpoint between every pair of consecutive sorted distances and
-    keeps the first (smallest) one with the highest information gain; the
-    secondary measure ``q`` does not depend on delta. Exactly Alg. 2's
-    bookkeeping: with no positive gain and ``q <= 0`` it returns
-    ``(0, 0, 0)``.
-
-    Parameters
-    ----------
-    d : ndarray of shape (n_candidates, n)
-    y : ndarray of bool of shape (n,)
-    splits : tuple, optional
-        :func:`sorted_splits` of ``d``, to share the sort between labels.
-
-    Returns
-    -------
-    delta, ig, q : ndarray of shape (n_candidates,)
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> d = np.array([[0.1, 0.3, 0.7, 0.9]])
-    >>> delta, ig, q = max_ig_thresholds(d, np.array([1, 1, 0, 0], bool))
-    >>> float(delta[0]), float(ig[0])
-    (0.5, 1.0)
-    """
-    d = np.atleast_2d(np.asarray(d, dtype=np.float64))
-    y = np.asarray(y, dtype=bool)
-    k, n = d.shape
-    q = np.atleast_1d(separation_quality(d, y))
-    if n < 2:
-        zeros = np.zeros(k)
-        return zeros, zeros.copy(), np.where(q > 0, q, 0.0)
-    order, mids, n_left = sorted_splits(d) if splits is None else splits
-    cum_pos = np.zeros((k, n + 1), dtype=np.intp)
-    np.cumsum(y[order], axis=1, out=cum_pos[:, 1:])
-    n_left_pos = np.take_along_axis(cum_pos, n_left, axis=1)
-    ig = _gain(n_left_pos, n_left, int(y.sum()), n)
-    best = np.argmax(ig, axis=1)
-    rows = np.arange(k)
-    best_ig = ig[rows, best]
-    best_delta = mids[rows, best]
-    none = (best_ig <= 0) & (q <= 0)
-    return (np.where(none, 0.0, best_delta), np.where(none, 0.0, best_ig),
-            np.where(none, 0.0, q))
 
 
 #: Largest gain table (entries) that :func:`gain_table` builds; above it the
@@ -312,9 +242,14 @@ def separation_quality_many(d, labels):
 def label_scores(d, labels, threshold, tables=None):
     """Alg. 2 (``"max_ig"``) or the fixed-delta method for many labels.
 
-    Same results as :func:`max_ig_thresholds` / :func:`fixed_thresholds` per
-    label (``q`` from :func:`separation_quality_many`), with the sort shared
-    by the labels and the gains looked up in :func:`gain_table`.
+    Alg. 2 tests the midpoint between every pair of consecutive sorted
+    distances and keeps the first (smallest) one with the highest information
+    gain; the secondary measure ``q`` (:func:`separation_quality_many`) does not
+    depend on delta, and with no positive gain and ``q <= 0`` the result is
+    ``(0, 0, 0)``, exactly Alg. 2's bookkeeping. The fixed-delta method
+    (§3.4.3.3) scores the given threshold. The sort is shared by the labels
+    and the gains are looked up in :func:`gain_table`; ``tests/_naive.py``
+    holds the loop twins.
 
     Parameters
     ----------
@@ -327,6 +262,14 @@ def label_scores(d, labels, threshold, tables=None):
     Returns
     -------
     delta, ig, q : ndarray of shape (n_labels, n_candidates)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> d = np.array([[0.1, 0.3, 0.7, 0.9]])
+    >>> delta, ig, q = label_scores(d, np.array([[1, 1, 0, 0]], bool), "max_ig")
+    >>> float(delta[0, 0]), float(ig[0, 0])
+    (0.5, 1.0)
     """
     d = np.atleast_2d(np.asarray(d, dtype=np.float64))
     labels = np.atleast_2d(np.asarray(labels, dtype=bool))

@@ -31,7 +31,7 @@ import numpy as np
 
 from ._data import check_collection, check_labels
 from ._detection import detect_events, event_time
-from ._distance import METRIC_P, distance_profile
+from ._distance import distance_profile
 
 __all__ = [
     "plot_detection",
@@ -129,17 +129,12 @@ def _episode_for_detector(pre, detector, episode):
     return collection.values[0], collection.times[0]
 
 
-def _norm_p(detector):
-    if detector.normalizer is None:
-        return METRIC_P[detector.metric]
-    return float(detector.normalizer.p)
-
-
 def _distance_series(detector, shapelet, values):
     """The distances of Alg. 6, computed exactly as ``predict_events`` does."""
     idx = list(shapelet.channel_indices)
-    return distance_profile(values, idx, shapelet.values, _norm_p(detector),
-                            detector.sigma_min_[idx], detector.metric)
+    norm = detector.normalizer_
+    return distance_profile(values, idx, shapelet.values, norm.p,
+                            np.asarray(norm.sigma_min)[idx], detector.metric)
 
 
 def _true_events(events, label=None):

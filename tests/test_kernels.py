@@ -17,11 +17,11 @@ from skshapelet._distance import (
     METRICS,
     best_match_distances,
     channel_distances,
+    channel_windows,
     distance_profile,
     group_distances,
-    normalized_channel_windows,
 )
-from skshapelet._extrema import candidate_starts, episode_extrema, relative_extrema
+from skshapelet._extrema import episode_extrema, relative_extrema
 from skshapelet._learn import (
     _length_candidates,
     _select,
@@ -33,19 +33,17 @@ from skshapelet._learn import (
 )
 from skshapelet._normalize import (
     estimate_noise_floor,
+    normalize_rows,
     np_normalize,
-    sliding_normalized_windows,
-    window_view,
 )
 from skshapelet._threshold import (
     KDE_DEGENERATE_STD,
     KDE_GRID_SIZE,
     _log_density,
     binary_entropy,
-    fixed_thresholds,
     information_gain,
     kde_threshold,
-    max_ig_thresholds,
+    label_scores,
     scott_bandwidth,
     separation_quality,
     sorted_splits,
@@ -97,19 +95,23 @@ def test_np_normalize_is_per_window(seed):
         assert np.array_equal(np_normalize(w[i:i + 1], 2, 0.3)[0], full[i])
 
 
-def test_window_views():
+def test_channel_windows_and_normalize_rows():
     rng = np.random.RandomState(0)
     v = rng.normal(size=(40, 3))
-    win = window_view(v, 7)
+    win = channel_windows(v.T, 7)
+    assert win.shape == (34, 3, 7) and win.flags.c_contiguous
     for s in (0, 13, 33):
-        np.testing.assert_array_equal(win[s], v[s:s + 7])
+        np.testing.assert_array_equal(win[s], v[s:s + 7].T)
+    assert channel_windows(v[:7].T, 7).shape == (1, 3, 7)
     sig = np.array([0.1, 0.5, 2.0])
-    np.testing.assert_array_equal(sliding_normalized_windows(v, 7, 2, sig),
-                                  np_normalize(win, 2, sig))
-    stacked = normalized_channel_windows([v, v[:20]], 1, 7, 1, 0.5)
-    assert stacked.shape == (34 + 14, 7)
-    np.testing.assert_allclose(stacked[34 + 3], naive.np_normalize_1d(v[3:10, 1], 1,
-                                                                       0.5))
+    # channel-major and sample-major layouts: the same bits (one copy of Eq. 3.6)
+    np.testing.assert_array_equal(
+        normalize_rows(win, 2, sig) + 0.0,
+        np_normalize(np.ascontiguousarray(win.transpose(0, 2, 1)), 2, sig)
+        .transpose(0, 2, 1))
+    for s in (0, 20):
+        np.testing.assert_allclose(normalize_rows(win, 1, sig)[s, 1],
+                                   naive.np_normalize_1d(v[s:s + 7, 1], 1, 0.5))
 
 
 def test_estimate_noise_floor_is_quantile_of_window_std():
@@ -273,9 +275,10 @@ def test_information_gain_and_quality_match_naive(seed):
                       naive.information_gain(d, y, delta), atol=1e-12)
     assert np.isclose(separation_quality(d, y), naive.quality(d, y))
     assert np.isclose(float(binary_entropy(int(y.sum()), y.size)), naive.entropy(y))
-    dd, ig, q = fixed_thresholds(d[None], y, 0.4)
+    dd, ig, q = label_scores(d[None], y[None], 0.4)
     nd, nig, nq = naive.fixed_threshold(d, y, 0.4)
-    assert dd[0] == nd and np.isclose(ig[0], nig, atol=1e-12) and np.isclose(q[0], nq)
+    assert dd[0, 0] == nd and np.isclose(ig[0, 0], nig, atol=1e-12)
+    assert np.isclose(q[0, 0], nq)
 
 
 @pytest.mark.parametrize("seed", range(40))
@@ -288,15 +291,16 @@ def test_max_ig_matches_alg2_loop(seed):
     d[1] = np.round(d[1], 1)  # heavy ties
     if seed % 5 == 0:
         d[2] = d[2][::-1]
-    delta, ig, q = max_ig_thresholds(d, y)
-    delta2, ig2, q2 = max_ig_thresholds(d, y, splits=sorted_splits(d))
+    (delta,), (ig,), (q,) = label_scores(d, y[None], "max_ig")
     for k in range(len(d)):
         nd, nig, nq = naive.max_ig_threshold(d[k], y)
         assert ig[k] == pytest.approx(nig, abs=1e-12)
         assert delta[k] == pytest.approx(nd, abs=1e-12), (k, delta[k], nd)
         assert q[k] == pytest.approx(nq, abs=1e-12)
-    np.testing.assert_array_equal(delta, delta2)
-    np.testing.assert_array_equal(ig, ig2)
+    order, mids, n_left = sorted_splits(d)
+    np.testing.assert_array_equal(np.take_along_axis(d, order, axis=1), np.sort(d))
+    for k in range(len(d)):  # n_left counts the distances strictly below
+        assert n_left[k].tolist() == [int((d[k] < m).sum()) for m in mids[k]]
 
 
 @pytest.mark.parametrize("threshold", ["max_ig", 0.4])
@@ -371,7 +375,7 @@ def test_relative_extrema_match_naive(seed, window):
     assert relative_extrema(x, window).tolist() == naive.relative_extrema(x, window)
 
 
-def test_episode_extrema_and_candidate_starts():
+def test_episode_extrema():
     rng = np.random.RandomState(1)
     v = _walk(rng, 50, 2)
     ext = episode_extrema(v, 4)
@@ -379,9 +383,6 @@ def test_episode_extrema_and_candidate_starts():
         want = sorted(set(naive.relative_extrema(v[:, x], 4))
                       | set(naive.relative_extrema(np.gradient(v[:, x]), 4)))
         assert ext[x].tolist() == want
-    starts = candidate_starts(ext, (0, 1), 10, 50)
-    pos = np.concatenate(ext)
-    assert starts.tolist() == sorted(set(np.clip(pos - 5, 0, 40).tolist()))
 
 
 # ---------------------------------------------------------------- detection
