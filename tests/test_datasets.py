@@ -217,6 +217,29 @@ def test_raw_and_task_forms_agree(raw, task):
         assert x_axis @ np.array(attrs["wipe_direction"]) > 0.99
 
 
+def test_public_transformers_reproduce_task_form(raw, task):
+    """The simulator's own Eq. 3.11-3.13 (kept independent on purpose) agrees
+    with GravityCompensator + TaskFrameTransformer given the known payload, and
+    its resampling with the Downsampler away from the episode edges."""
+    from skshapelet import Downsampler, GravityCompensator, TaskFrameTransformer
+
+    for frame, frame_t in zip(raw[0][:13], task[0][:13]):
+        attrs = frame.attrs
+        gravity_free = GravityCompensator(
+            attrs["mass"], attrs["center_of_mass"], bias=attrs["sensor_bias"],
+            sampling_rate=500.0).fit_transform([frame])
+        public = TaskFrameTransformer(sampling_rate=500.0).fit_transform(gravity_free)
+        public = public[0].loc[:, list(FT_CHANNELS)].to_numpy()
+        # the simulator's task form is exactly this, resampled with edge padding
+        expected = resample_poly(public, 1, 20, axis=0, padtype="edge")
+        np.testing.assert_allclose(frame_t.to_numpy(), expected, rtol=0, atol=1e-9)
+        down = Downsampler(25.0, method="poly", source_rate=500.0).fit_transform(
+            [public])[0]
+        # the padding differs (edge vs line): compare the interior
+        np.testing.assert_allclose(np.asarray(down)[10:-10],
+                                   frame_t.to_numpy()[10:-10], rtol=0, atol=2e-3)
+
+
 def test_task_form_is_gravity_free_without_contact(task):
     n_free = 0
     for frame in task[0]:

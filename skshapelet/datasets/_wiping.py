@@ -15,6 +15,18 @@ mass (sensor frame), ``b`` a constant sensor bias and ``tau_contact`` the sum of
 ``r x f`` over the contacts, ``r`` pointing from the sensor origin to the contact
 point. The task-frame form (``raw=False``) is computed from the raw form by the
 private pipeline of this module (:func:`_raw_to_task`).
+
+That pipeline, and the quaternion and rotation helpers of the simulation, are an
+independent implementation of thesis Eq. 3.11-3.13 *on purpose*: the simulator is
+the ground truth against which the public transformers
+(:class:`~skshapelet.GravityCompensator`, :class:`~skshapelet.TaskFrameTransformer`,
+:class:`~skshapelet.Downsampler`) are tested, so it must not be computed with them
+(a bug in a transformer would then be invisible), and it must keep producing the
+same episodes for a seed whatever the transformers' numerics. Its resampling
+(zero-phase ``resample_poly`` with edge padding) also differs from the
+Downsampler's defaults by design. ``tests/test_datasets.py`` asserts that the
+public transformers, given the episode's known payload and bias, reproduce the
+simulator's task-frame steps (``test_public_transformers_reproduce_task_form``).
 """
 
 from __future__ import annotations
@@ -215,7 +227,8 @@ default=0
 
 
 # --------------------------------------------------------------------------
-# The shared pipeline raw (sensor frame, 500 Hz) -> task frame, 25 Hz
+# The pipeline raw (sensor frame, 500 Hz) -> task frame, 25 Hz: independent of
+# skshapelet's transformers on purpose (see the module docstring)
 # --------------------------------------------------------------------------
 
 
@@ -488,142 +501,183 @@ def _ringing(tau: np.ndarray, freq: float, decay: float) -> np.ndarray:
 
 
 # --------------------------------------------------------------------------
-# One episode
+# One episode, in named physical steps. Each step draws its random numbers in a
+# fixed order, and the steps run in a fixed order, so a seed gives one episode.
 # --------------------------------------------------------------------------
 
 
-def _simulate_episode(
-    kind: str, cut: str | None, payload: dict, rng: np.random.Generator
-) -> tuple[pd.DataFrame, list[tuple[str, float]]]:
-    """Simulate one raw episode of ``kind`` and return it with its timed labels."""
-    fs = RAW_RATE
-    dt = 1.0 / fs
-    has_box = kind in ("moveable_box", "screw_and_moveable_box")
-    side = {"fixed_box_left": 1.0, "fixed_box_right": -1.0}.get(kind)
+class _Episode:
+    """The state the steps of :func:`_simulate_episode` share.
 
-    # ---- what the wipe must make room for (seconds of motion) -------------------
-    n_screws = 0
-    if kind == "screws":
-        n_screws = int(rng.choice([1, 2, 3], p=[0.3, 0.45, 0.25]))
-    elif kind == "screw_and_moveable_box":
-        n_screws = 1
-    slide_length = ramp_time = 0.0
-    if side is not None:
-        slide_length = rng.uniform(3.0, 6.0) if cut else rng.uniform(1.5, 5.0)
-        need = 2 * _GAP + slide_length + 0.3
-    elif has_box:
-        need = 2 * _GAP + 0.8 + (2.0 if n_screws else 0.0) + 0.5
-    elif kind in ("force_inc", "force_dec"):
-        # force_inc recordings are longer on average (thesis §4.6)
-        ramp_time = (
-            rng.uniform(3.0, 7.0) if kind == "force_inc" else rng.uniform(2.0, 7.0)
-        )
-        need = ramp_time + 1.1
-    else:
-        need = 2 * _GAP + max(n_screws - 1, 0) * 1.3 + 0.5
+    ``t`` the raw time grid (s), ``force_w``/``moment_w`` the contact forces on
+    the tool and their moments about the table point below the tool centre point
+    (world frame, ``(3, n)``), ``events``/``unlabelled``/``contacts`` what the
+    steps record, and the quantities named in the steps below.
+    """
 
-    # ---- timeline -------------------------------------------------------------
-    hold = rng.uniform(0.2, 0.8)
-    approach = rng.uniform(1.5, 3.0)
-    start_height = rng.uniform(0.04, 0.10)
-    dwell_start = rng.uniform(0.2, 0.7)
-    accel_time = rng.uniform(0.4, 0.8)
-    speed = rng.uniform(0.025, 0.08)
-    wipe_time = max(rng.uniform(3.5, 9.0), need + rng.uniform(0.0, 1.5))
-    dwell_end = rng.uniform(0.1, 0.5)
-    lift = rng.uniform(1.5, 2.5)
-    box_height = rng.uniform(0.03, 0.06)
-    end_height = max(rng.uniform(0.05, 0.10), box_height + 0.03)
-    tail = rng.uniform(0.5, 1.5)
+    def __init__(self, kind: str, cut: str | None, payload: dict):
+        self.kind, self.cut, self.payload = kind, cut, payload
+        self.has_box = kind in ("moveable_box", "screw_and_moveable_box")
+        self.side = {"fixed_box_left": 1.0, "fixed_box_right": -1.0}.get(kind)
+        self.events: list[tuple[str, float]] = []
+        self.unlabelled: list[tuple[str, float]] = []
+        self.contacts: list[tuple[float, float]] = []
 
-    t_app0 = hold
-    t_app1 = t_app0 + approach
-    t_move0 = t_app1 + dwell_start
-    t_move1 = t_move0 + wipe_time
-    t_lift0 = t_move1 + dwell_end
-    duration = t_lift0 + lift + tail
-    n = int(np.ceil(duration * fs))
-    t = np.arange(n) / fs
-
-    def span(start: float, stop: float = np.inf) -> slice:
+    def span(self, start: float, stop: float = np.inf) -> slice:
         """Samples with ``start <= t < stop``."""
+        t = self.t
         return slice(
             int(np.searchsorted(t, start)),
-            int(np.searchsorted(t, stop)) if np.isfinite(stop) else n,
+            int(np.searchsorted(t, stop)) if np.isfinite(stop) else self.n,
         )
 
-    approach_s, wipe_s, lift_s = span(0.0, t_app1), span(t_app1, t_lift0), span(t_lift0)
-    move_s = span(t_move0, t_move1)
+    def add_contact(self, where: slice, arm: np.ndarray, force: np.ndarray) -> None:
+        """A contact force on the tool at ``arm`` from the table point."""
+        self.force_w[:, where] += force
+        self.moment_w[:, where] += _cross(arm[:, None], force)
 
-    # ---- commanded normal force -> sponge penetration (position into a spring) ----
-    stiffness = rng.uniform(2500.0, 4500.0)  # N/m, sponge
-    damping = rng.uniform(60.0, 150.0)  # N s/m, sponge
-    t_wipe = t[wipe_s]
-    ramp_mid = None
+
+def _plan_events(ep: _Episode, rng: np.random.Generator) -> float:
+    """How many screws, how long a slide or ramp: the wipe time they need (s)."""
+    ep.n_screws = 0
+    if ep.kind == "screws":
+        ep.n_screws = int(rng.choice([1, 2, 3], p=[0.3, 0.45, 0.25]))
+    elif ep.kind == "screw_and_moveable_box":
+        ep.n_screws = 1
+    ep.slide_length = ep.ramp_time = 0.0
+    if ep.side is not None:
+        ep.slide_length = rng.uniform(3.0, 6.0) if ep.cut else rng.uniform(1.5, 5.0)
+        return 2 * _GAP + ep.slide_length + 0.3
+    if ep.has_box:
+        return 2 * _GAP + 0.8 + (2.0 if ep.n_screws else 0.0) + 0.5
+    if ep.kind in ("force_inc", "force_dec"):
+        # force_inc recordings are longer on average (thesis §4.6)
+        ep.ramp_time = (
+            rng.uniform(3.0, 7.0) if ep.kind == "force_inc" else rng.uniform(2.0, 7.0)
+        )
+        return ep.ramp_time + 1.1
+    return 2 * _GAP + max(ep.n_screws - 1, 0) * 1.3 + 0.5
+
+
+def _timeline(ep: _Episode, need: float, rng: np.random.Generator) -> None:
+    """Hold, approach, dwell, wipe, dwell, lift, tail: the phases and time grid."""
+    ep.hold = rng.uniform(0.2, 0.8)
+    ep.approach = rng.uniform(1.5, 3.0)
+    ep.start_height = rng.uniform(0.04, 0.10)
+    dwell_start = rng.uniform(0.2, 0.7)
+    ep.accel_time = rng.uniform(0.4, 0.8)
+    ep.speed = rng.uniform(0.025, 0.08)
+    ep.wipe_time = max(rng.uniform(3.5, 9.0), need + rng.uniform(0.0, 1.5))
+    dwell_end = rng.uniform(0.1, 0.5)
+    ep.lift = rng.uniform(1.5, 2.5)
+    ep.box_height = rng.uniform(0.03, 0.06)
+    ep.end_height = max(rng.uniform(0.05, 0.10), ep.box_height + 0.03)
+    tail = rng.uniform(0.5, 1.5)
+
+    ep.t_app0 = ep.hold
+    ep.t_app1 = ep.t_app0 + ep.approach
+    ep.t_move0 = ep.t_app1 + dwell_start
+    ep.t_move1 = ep.t_move0 + ep.wipe_time
+    ep.t_lift0 = ep.t_move1 + dwell_end
+    ep.duration = ep.t_lift0 + ep.lift + tail
+    ep.n = int(np.ceil(ep.duration * RAW_RATE))
+    ep.t = np.arange(ep.n) / RAW_RATE
+    ep.approach_s = ep.span(0.0, ep.t_app1)
+    ep.wipe_s = ep.span(ep.t_app1, ep.t_lift0)
+    ep.lift_s = ep.span(ep.t_lift0)
+    ep.move_s = ep.span(ep.t_move0, ep.t_move1)
+
+
+def _vertical_motion(ep: _Episode, rng: np.random.Generator) -> None:
+    """Commanded normal force -> sponge penetration: the tool height ``z``.
+
+    Force control presses the sponge (a spring with damping) into the table,
+    with table unevenness and control ripple; a force ramp changes the command
+    during the wipe; a contact-free episode hovers above the table.
+    """
+    t, kind = ep.t, ep.kind
+    ep.stiffness = rng.uniform(2500.0, 4500.0)  # N/m, sponge
+    ep.damping = rng.uniform(60.0, 150.0)  # N s/m, sponge
+    t_wipe = t[ep.wipe_s]
+    ep.ramp_mid = None
     if kind == "contact_free":  # the same motion, hovering above the table
-        level_app = level_lift = -stiffness * rng.uniform(0.005, 0.03)
+        level_app = level_lift = -ep.stiffness * rng.uniform(0.005, 0.03)
         force_nom = np.full(len(t_wipe), level_app)
-        force_level = 0.0
+        ep.force_level = 0.0
     elif kind in ("force_inc", "force_dec"):
         low, high = rng.uniform(0.1, 0.3), rng.uniform(12.0, 25.0)
         if kind == "force_dec":
             low, high = high, low
-        ramp_start = t_move0 + 0.3 + rng.uniform(0.0, wipe_time - ramp_time - 0.6)
-        ramp_mid = ramp_start + 0.5 * ramp_time
-        force_nom = low + (high - low) * _min_jerk((t_wipe - ramp_start) / ramp_time)
+        ramp_start = ep.t_move0 + 0.3 + rng.uniform(
+            0.0, ep.wipe_time - ep.ramp_time - 0.6)
+        ep.ramp_mid = ramp_start + 0.5 * ep.ramp_time
+        force_nom = low + (high - low) * _min_jerk(
+            (t_wipe - ramp_start) / ep.ramp_time)
         level_app, level_lift = low, high
-        force_level = max(low, high)
+        ep.force_level = max(low, high)
     else:
-        force_level = level_app = level_lift = rng.uniform(5.0, 20.0)
-        force_nom = np.full(len(t_wipe), force_level)
-    window = _min_jerk((t_wipe - t_app1) / 0.4) * _min_jerk((t_lift0 - t_wipe) / 0.4)
+        ep.force_level = level_app = level_lift = rng.uniform(5.0, 20.0)
+        force_nom = np.full(len(t_wipe), ep.force_level)
+    window = _min_jerk((t_wipe - ep.t_app1) / 0.4) * _min_jerk(
+        (ep.t_lift0 - t_wipe) / 0.4)
     # table unevenness and force-control ripple (none while hovering in the air)
     unevenness = 0.04 * _smooth_noise(t_wipe, rng, 0.3, 3.0) * window
     if kind == "contact_free":
         unevenness[:] = 0.0
-    depth_app, depth_lift = level_app / stiffness, level_lift / stiffness
-    z = np.empty(n)
-    z[approach_s] = start_height - (depth_app + start_height) * _min_jerk(
-        (t[approach_s] - t_app0) / approach
+    depth_app, depth_lift = level_app / ep.stiffness, level_lift / ep.stiffness
+    z = np.empty(ep.n)
+    z[ep.approach_s] = ep.start_height - (depth_app + ep.start_height) * _min_jerk(
+        (t[ep.approach_s] - ep.t_app0) / ep.approach
     )
-    z[wipe_s] = -force_nom / stiffness * (1.0 + unevenness)
-    z[lift_s] = -depth_lift + (end_height + depth_lift) * _min_jerk(
-        (t[lift_s] - t_lift0) / lift
+    z[ep.wipe_s] = -force_nom / ep.stiffness * (1.0 + unevenness)
+    z[ep.lift_s] = -depth_lift + (ep.end_height + depth_lift) * _min_jerk(
+        (t[ep.lift_s] - ep.t_lift0) / ep.lift
     )
+    ep.z = z
 
-    # ---- horizontal motion: straight wipe of varying speed ---------------------------
+
+def _horizontal_motion(ep: _Episode, rng: np.random.Generator) -> None:
+    """Straight wipe of varying speed: direction, speed, position, acceleration."""
+    t, n, move_s = ep.t, ep.n, ep.move_s
     heading = rng.uniform(0.0, 2.0 * np.pi)
-    u = np.array([np.cos(heading), np.sin(heading), 0.0])  # wipe direction (world)
-    y_task = np.cross(-_E_Z, u)  # task-frame y axis in the world frame
+    ep.u = u = np.array([np.cos(heading), np.sin(heading), 0.0])  # world frame
+    ep.y_task = np.cross(-_E_Z, u)  # task-frame y axis in the world frame
     t_move = t[move_s]
     v = np.zeros(n)
     v[move_s] = (
-        speed
+        ep.speed
         * (
             1.0
             + rng.uniform(0.0, 0.15)
             * np.sin(2 * np.pi * rng.uniform(0.05, 0.3) * t_move + rng.uniform(0, 6.3))
         )
-        * _min_jerk((t_move - t_move0) / accel_time)
-        * _min_jerk((t_move1 - t_move) / accel_time)
+        * _min_jerk((t_move - ep.t_move0) / ep.accel_time)
+        * _min_jerk((ep.t_move1 - t_move) / ep.accel_time)
     )
-    s = np.cumsum(v) * dt
+    ep.v = v
+    s = np.cumsum(v) * (1.0 / RAW_RATE)
     start_xy = np.array([rng.uniform(0.35, 0.55), rng.uniform(-0.2, 0.2), 0.0])
     offset_app = rng.uniform(-0.003, 0.003, 2)
     offset_ret = rng.uniform(-0.003, 0.003, 2)
     position = np.empty((3, n))
     position[:2] = start_xy[:2, None] + u[:2, None] * s
-    position[:2, approach_s] += offset_app[:, None] * (
-        1.0 - _min_jerk((t[approach_s] - t_app0) / approach)
+    position[:2, ep.approach_s] += offset_app[:, None] * (
+        1.0 - _min_jerk((t[ep.approach_s] - ep.t_app0) / ep.approach)
     )
-    position[:2, lift_s] += offset_ret[:, None] * _min_jerk(
-        (t[lift_s] - t_lift0) / lift
+    position[:2, ep.lift_s] += offset_ret[:, None] * _min_jerk(
+        (t[ep.lift_s] - ep.t_lift0) / ep.lift
     )
-    position[2] = z
-    accel = np.gradient(np.gradient(position, dt, axis=1), dt, axis=1)
+    position[2] = ep.z
+    ep.position = position
+    dt = 1.0 / RAW_RATE
+    ep.accel = np.gradient(np.gradient(position, dt, axis=1), dt, axis=1)
 
-    # ---- sensor orientation: gripper yaw, tilt and their slow drift ------------------
-    yaw = rng.uniform(0.0, 2.0 * np.pi) + np.deg2rad(rng.uniform(-5, 5)) * t / duration
+
+def _sensor_orientation(ep: _Episode, rng: np.random.Generator) -> None:
+    """Gripper yaw, tilt and their slow drift: quaternions and matrices."""
+    t = ep.t
+    yaw = (rng.uniform(0.0, 2.0 * np.pi)
+           + np.deg2rad(rng.uniform(-5, 5)) * t / ep.duration)
     tilt_dir = rng.uniform(0.0, 2.0 * np.pi)
     tilt_mag = np.deg2rad(rng.uniform(0.0, 15.0))
     drift_dir = rng.uniform(0.0, 2.0 * np.pi)
@@ -642,252 +696,293 @@ def _simulate_episode(
     tx, ty, tw = tilt_x * tilt_sin, tilt_y * tilt_sin, np.cos(0.5 * tilt_angle)
     yz, yw = np.sin(0.5 * yaw), np.cos(0.5 * yaw)
     qx, qy, qz, qw = yw * tx - yz * ty, yw * ty + yz * tx, yz * tw, yw * tw
-    quat = np.array([qw, qz, -qy, -qx])  # q * (1, 0, 0, 0)
-    matrix = _quat_to_matrix(quat)  # sensor -> world, (3, 3, n)
+    ep.quat = np.array([qw, qz, -qy, -qx])  # q * (1, 0, 0, 0)
+    ep.matrix = _quat_to_matrix(ep.quat)  # sensor -> world, (3, 3, n)
     # arm from the sensor origin to the table point below the tool centre point
-    to_table = _rotate(matrix, payload["tool_center_point"])
-    to_table[2] -= z
+    ep.to_table = _rotate(ep.matrix, ep.payload["tool_center_point"])
+    ep.to_table[2] -= ep.z
 
-    # Contact forces on the tool (world frame) and their moments about the table
-    # point below the tool centre point; the moment about the sensor follows.
-    force_w = np.zeros((3, n))
-    moment_w = np.zeros((3, n))
 
-    def add_contact(where: slice, arm: np.ndarray, force: np.ndarray) -> None:
-        force_w[:, where] += force
-        moment_w[:, where] += _cross(arm[:, None], force)
-
-    # ---- table contact: sponge normal force and friction ------------------------
+def _table_contact(ep: _Episode, rng: np.random.Generator) -> None:
+    """Sponge normal force and Stribeck friction; touch-down and release events."""
+    t, z, move_s = ep.t, ep.z, ep.move_s
+    ep.force_w = np.zeros((3, ep.n))
+    ep.moment_w = np.zeros((3, ep.n))
     penetration = -z
-    normal_raw = stiffness * penetration + damping * -np.gradient(z, dt)
+    normal_raw = ep.stiffness * penetration + ep.damping * -np.gradient(
+        z, 1.0 / RAW_RATE)
     normal = np.where(penetration > 0, np.maximum(normal_raw, 0.0), 0.0)
     mu_dyn = rng.uniform(0.3, 0.7)
     mu_static = mu_dyn * rng.uniform(1.1, 1.4)
-    v_move = v[move_s]
+    v_move = ep.v[move_s]
     mu = (
         (mu_dyn + (mu_static - mu_dyn) * np.exp(-((v_move / _V_STRIBECK) ** 2)))
         * np.tanh(v_move / _V_COULOMB)
-        * (1.0 + 0.05 * _smooth_noise(t_move, rng, 0.5, 5.0))
+        * (1.0 + 0.05 * _smooth_noise(t[move_s], rng, 0.5, 5.0))
     )
-    force_w[2] = normal
-    force_w[:, move_s] -= u[:, None] * (mu * normal[move_s])
+    ep.force_w[2] = normal
+    ep.force_w[:, move_s] -= ep.u[:, None] * (mu * normal[move_s])
 
-    events: list[tuple[str, float]] = []
-    unlabelled: list[tuple[str, float]] = []
-    contacts: list[tuple[float, float]] = []
-    t_touch = t_release = None
-    if kind != "contact_free":
+    ep.t_touch = ep.t_release = None
+    if ep.kind != "contact_free":
         i_touch = int(np.argmax(penetration > 0))
-        t_touch = _crossing(t, penetration, i_touch, upward=True)
+        ep.t_touch = _crossing(t, penetration, i_touch, upward=True)
         i_release = i_touch + int(np.argmax(normal[i_touch:] <= 0))
-        t_release = _crossing(t, normal_raw, i_release, upward=False)
-        contacts.append((t_touch, t_release))
+        ep.t_release = _crossing(t, normal_raw, i_release, upward=False)
+        ep.contacts.append((ep.t_touch, ep.t_release))
         # A force ramp from (almost) zero has no touch-down or release shape, so
         # it is not labelled (thesis Fig. A.1, row 7: force_inc with wipe_end).
-        if kind == "force_inc":
-            unlabelled.append(("touch_down", t_touch))
+        if ep.kind == "force_inc":
+            ep.unlabelled.append(("touch_down", ep.t_touch))
         else:
-            events.append(("wipe_start", t_touch))
-        if kind == "force_dec":
-            unlabelled.append(("lift_off", t_release))
+            ep.events.append(("wipe_start", ep.t_touch))
+        if ep.kind == "force_dec":
+            ep.unlabelled.append(("lift_off", ep.t_release))
         else:
-            events.append(("wipe_end", t_release))
+            ep.events.append(("wipe_end", ep.t_release))
     # cruise window for the environment's events
-    low = max(t_move0 + accel_time, (t_touch or 0.0) + _GAP)
-    high = t_move1 - _GAP
-    half_length = payload["sponge_half_length"]
+    ep.low = max(ep.t_move0 + ep.accel_time, (ep.t_touch or 0.0) + _GAP)
+    ep.high = ep.t_move1 - _GAP
+    if ep.ramp_mid is not None:
+        ep.events.append((ep.kind, ep.ramp_mid))
 
-    # ---- force ramps ---------------------------------------------------------------
-    if ramp_mid is not None:
-        events.append((kind, ramp_mid))
 
-    # ---- screws: short snag while the sponge's front edge slides over the head -----
-    box_time = None
-    if n_screws:
-        if has_box:  # the box lies directly behind the screw (thesis Fig. A.1, row 8)
-            gap = rng.uniform(1.3, 2.0)
-            box_time = rng.uniform(low + gap, high - 0.8)
-            screw_times = [box_time - gap]
-        else:
-            screw_times = list(_spaced_times(rng, low, high, n_screws, 1.3))
-        for t_k in screw_times:
-            where = span(t_k, t_k + 1.5)
-            tau = t[where] - t_k
-            decay = rng.uniform(0.06, 0.15)
-            snag = rng.uniform(2.0, 6.0) + 0.2 * force_level
-            drag = snag * (
-                _decaying_pulse(tau, rng.uniform(0.01, 0.03), decay)
-                + rng.uniform(0.1, 0.3) * _ringing(tau, rng.uniform(4.0, 9.0), decay)
-            )
-            bump = rng.uniform(0.5, 2.5) * _decaying_pulse(
-                tau, rng.uniform(0.01, 0.03), 1.5 * decay
-            )
-            arm = half_length * u + rng.uniform(-0.02, 0.02) * y_task
-            add_contact(where, arm, _E_Z[:, None] * bump - u[:, None] * drag)
-            events.append(("fixed_screw", float(t_k)))
-
-    # ---- movable box in the path: impact, push, optional push_end -----------------
-    if has_box:
-        if box_time is None:
-            box_time = rng.uniform(low, high - 0.8)
-        where = span(box_time)
-        tw = t[where]
-        tau = tw - box_time
-        box_mass = rng.uniform(0.3, 1.5)
-        f_static = rng.uniform(0.45, 0.7) * box_mass * 9.81
-        f_dynamic = f_static * rng.uniform(0.55, 0.8)
-        contact_stiffness = rng.uniform(400.0, 1200.0)  # N/m, sponge against box
-        v_hit = max(float(np.interp(box_time, t, v)), 0.5 * speed)
-        compress = min(f_static / (contact_stiffness * v_hit), 0.4)
-        sliding = f_dynamic * (1.0 + 0.1 * _smooth_noise(tw, rng, 2.0, 8.0)) + (
-            f_static - f_dynamic
-        ) * np.exp(-np.maximum(tau - compress, 0.0) / rng.uniform(0.02, 0.06))
-        moving = np.tanh(v[where] / (3.0 * _V_COULOMB))
-        confound = rng.random() < _PUSH_END_SHARE
-        residual = rng.uniform(1.0, 3.0) if confound else 0.0
-        push = np.where(
-            tau < compress,
-            f_static * (tau / compress) ** 1.3,
-            sliding * moving + residual * (1.0 - moving),
+def _screws(ep: _Episode, rng: np.random.Generator) -> None:
+    """Short snag while the sponge's front edge slides over a screw head."""
+    ep.box_time = None
+    if not ep.n_screws:
+        return
+    t, u = ep.t, ep.u
+    if ep.has_box:  # the box lies directly behind the screw (thesis Fig. A.1, row 8)
+        gap = rng.uniform(1.3, 2.0)
+        ep.box_time = rng.uniform(ep.low + gap, ep.high - 0.8)
+        screw_times = [ep.box_time - gap]
+    else:
+        screw_times = list(_spaced_times(rng, ep.low, ep.high, ep.n_screws, 1.3))
+    for t_k in screw_times:
+        where = ep.span(t_k, t_k + 1.5)
+        tau = t[where] - t_k
+        decay = rng.uniform(0.06, 0.15)
+        snag = rng.uniform(2.0, 6.0) + 0.2 * ep.force_level
+        drag = snag * (
+            _decaying_pulse(tau, rng.uniform(0.01, 0.03), decay)
+            + rng.uniform(0.1, 0.3) * _ringing(tau, rng.uniform(4.0, 9.0), decay)
         )
-        # collision: the sponge (stiffness k) brings the box's mass up to the
-        # wiping speed, a half-sine force pulse of duration pi sqrt(m / k) and
-        # peak v sqrt(k m) on top of the friction it then has to overcome
-        pulse_time = np.pi * np.sqrt(box_mass / contact_stiffness)
-        pulse_peak = v_hit * np.sqrt(contact_stiffness * box_mass) * rng.uniform(
-            3.0, 6.0)  # the box is hit by the rigid gripper edge through the sponge
-        in_pulse = (tau >= 0) & (tau < pulse_time)
-        push = push + np.where(in_pulse, pulse_peak * np.sin(
-            np.pi * np.clip(tau, 0.0, None) / pulse_time), 0.0)
-        vertical = np.zeros(len(tw))
-        if confound:
-            # the compressed sponge keeps pressing on the box while it lifts and
-            # the box pushes back until the sponge clears its top (thesis §4.3)
-            i_lift = int(np.searchsorted(t, t_lift0))
-            t_clear = _crossing(t, z - box_height, i_lift, upward=True)
-            drop = rng.uniform(0.03, 0.08)
-            releasing = _release(tw, t_clear, drop)
-            push = np.where(tw > t_release, residual, push) * releasing
-            push += (
-                residual
-                * rng.uniform(0.1, 0.3)
-                * _ringing(tw - t_clear, rng.uniform(3.0, 6.0), rng.uniform(0.08, 0.2))
-            )
-            climbing = (tw > t_release) & (tw < t_clear)
-            vertical = np.where(climbing, -rng.uniform(0.2, 0.5) * residual, 0.0)
-            vertical *= releasing
-            unlabelled.append(("push_end", t_clear))
-            contacts.append((t_release, t_clear))
-        angle = rng.uniform(-0.25, 0.25)
-        direction = -(np.cos(angle) * u + np.sin(angle) * y_task)
-        arm = (half_length + rng.uniform(0.0, 0.01)) * u + rng.uniform(
-            0.01, 0.04
-        ) * _E_Z
-        add_contact(where, arm, direction[:, None] * push + _E_Z[:, None] * vertical)
-        events.append(("moveable_box", float(box_time)))
+        bump = rng.uniform(0.5, 2.5) * _decaying_pulse(
+            tau, rng.uniform(0.01, 0.03), 1.5 * decay
+        )
+        arm = (ep.payload["sponge_half_length"] * u
+               + rng.uniform(-0.02, 0.02) * ep.y_task)
+        ep.add_contact(where, arm, _E_Z[:, None] * bump - u[:, None] * drag)
+        ep.events.append(("fixed_screw", float(t_k)))
 
-    # ---- box fixed beside the path: lateral slide -----------------------------------
-    t_cut = None
-    if side is not None:
-        slide_start = rng.uniform(low, high - slide_length)
-        slide_end = slide_start + slide_length
-        where = span(slide_start, slide_end + 1.5)
-        tw = t[where]
-        tau = tw - slide_start
-        level = rng.uniform(3.0, 10.0)
-        rise_time = rng.uniform(0.03, 0.12)
-        overshoot_time = rng.uniform(0.03, 0.08)
-        rise = (1.0 - np.exp(-tau / rise_time)) + rng.uniform(0.1, 0.4) * (
-            tau / overshoot_time
-        ) * np.exp(1.0 - tau / overshoot_time)
-        modulation = (
-            1.0
-            + rng.uniform(-0.3, 0.3) * np.minimum(tau / slide_length, 1.0)
-            + 0.08 * _smooth_noise(tw, rng, 0.5, 4.0)
-        )
-        lateral = (
-            level * rise * modulation * _release(tw, slide_end, rng.uniform(0.02, 0.06))
-        )
-        ring = (
-            level
+
+def _moveable_box(ep: _Episode, rng: np.random.Generator) -> None:
+    """A movable box in the path: impact, push and the optional push_end."""
+    if not ep.has_box:
+        return
+    t, v, u = ep.t, ep.v, ep.u
+    if ep.box_time is None:
+        ep.box_time = rng.uniform(ep.low, ep.high - 0.8)
+    box_time = ep.box_time
+    where = ep.span(box_time)
+    tw = t[where]
+    tau = tw - box_time
+    box_mass = rng.uniform(0.3, 1.5)
+    f_static = rng.uniform(0.45, 0.7) * box_mass * 9.81
+    f_dynamic = f_static * rng.uniform(0.55, 0.8)
+    contact_stiffness = rng.uniform(400.0, 1200.0)  # N/m, sponge against box
+    v_hit = max(float(np.interp(box_time, t, v)), 0.5 * ep.speed)
+    compress = min(f_static / (contact_stiffness * v_hit), 0.4)
+    sliding = f_dynamic * (1.0 + 0.1 * _smooth_noise(tw, rng, 2.0, 8.0)) + (
+        f_static - f_dynamic
+    ) * np.exp(-np.maximum(tau - compress, 0.0) / rng.uniform(0.02, 0.06))
+    moving = np.tanh(v[where] / (3.0 * _V_COULOMB))
+    confound = rng.random() < _PUSH_END_SHARE
+    residual = rng.uniform(1.0, 3.0) if confound else 0.0
+    push = np.where(
+        tau < compress,
+        f_static * (tau / compress) ** 1.3,
+        sliding * moving + residual * (1.0 - moving),
+    )
+    # collision: the sponge (stiffness k) brings the box's mass up to the
+    # wiping speed, a half-sine force pulse of duration pi sqrt(m / k) and
+    # peak v sqrt(k m) on top of the friction it then has to overcome
+    pulse_time = np.pi * np.sqrt(box_mass / contact_stiffness)
+    pulse_peak = v_hit * np.sqrt(contact_stiffness * box_mass) * rng.uniform(
+        3.0, 6.0)  # the box is hit by the rigid gripper edge through the sponge
+    in_pulse = (tau >= 0) & (tau < pulse_time)
+    push = push + np.where(in_pulse, pulse_peak * np.sin(
+        np.pi * np.clip(tau, 0.0, None) / pulse_time), 0.0)
+    vertical = np.zeros(len(tw))
+    if confound:
+        # the compressed sponge keeps pressing on the box while it lifts and
+        # the box pushes back until the sponge clears its top (thesis §4.3)
+        i_lift = int(np.searchsorted(t, ep.t_lift0))
+        t_clear = _crossing(t, ep.z - ep.box_height, i_lift, upward=True)
+        drop = rng.uniform(0.03, 0.08)
+        releasing = _release(tw, t_clear, drop)
+        push = np.where(tw > ep.t_release, residual, push) * releasing
+        push += (
+            residual
             * rng.uniform(0.1, 0.3)
-            * _ringing(tw - slide_end, rng.uniform(3.0, 7.0), rng.uniform(0.08, 0.2))
+            * _ringing(tw - t_clear, rng.uniform(3.0, 6.0), rng.uniform(0.08, 0.2))
         )
-        wall_friction = (
-            rng.uniform(0.15, 0.45) * lateral * np.tanh(v[where] / _V_COULOMB)
-        )
-        arm = (
-            -side * payload["gripper_half_width"] * y_task
-            + rng.uniform(0.02, 0.05) * _E_Z
-        )
-        add_contact(
-            where,
-            arm,
-            y_task[:, None] * (side * (lateral + ring)) - u[:, None] * wall_friction,
-        )
-        name = "slide_left" if side > 0 else "slide_right"
-        events.append((f"{name}_start", float(slide_start)))
-        events.append((f"{name}_end", float(slide_end)))
-        if cut:
-            t_cut = rng.uniform(slide_start + _GAP, slide_end - _GAP)
+        climbing = (tw > ep.t_release) & (tw < t_clear)
+        vertical = np.where(climbing, -rng.uniform(0.2, 0.5) * residual, 0.0)
+        vertical *= releasing
+        ep.unlabelled.append(("push_end", t_clear))
+        ep.contacts.append((ep.t_release, t_clear))
+    angle = rng.uniform(-0.25, 0.25)
+    direction = -(np.cos(angle) * u + np.sin(angle) * ep.y_task)
+    arm = (ep.payload["sponge_half_length"] + rng.uniform(0.0, 0.01)) * u + rng.uniform(
+        0.01, 0.04
+    ) * _E_Z
+    ep.add_contact(where, arm, direction[:, None] * push + _E_Z[:, None] * vertical)
+    ep.events.append(("moveable_box", float(box_time)))
 
-    # ---- sensor reading: contacts, weight, inertia, bias, noise ----------------------
+
+def _fixed_box(ep: _Episode, rng: np.random.Generator) -> None:
+    """A box fixed beside the path: the lateral slide along its wall."""
+    ep.t_cut = None
+    side = ep.side
+    if side is None:
+        return
+    t, u, y_task = ep.t, ep.u, ep.y_task
+    slide_start = rng.uniform(ep.low, ep.high - ep.slide_length)
+    slide_end = slide_start + ep.slide_length
+    where = ep.span(slide_start, slide_end + 1.5)
+    tw = t[where]
+    tau = tw - slide_start
+    level = rng.uniform(3.0, 10.0)
+    rise_time = rng.uniform(0.03, 0.12)
+    overshoot_time = rng.uniform(0.03, 0.08)
+    rise = (1.0 - np.exp(-tau / rise_time)) + rng.uniform(0.1, 0.4) * (
+        tau / overshoot_time
+    ) * np.exp(1.0 - tau / overshoot_time)
+    modulation = (
+        1.0
+        + rng.uniform(-0.3, 0.3) * np.minimum(tau / ep.slide_length, 1.0)
+        + 0.08 * _smooth_noise(tw, rng, 0.5, 4.0)
+    )
+    lateral = (
+        level * rise * modulation * _release(tw, slide_end, rng.uniform(0.02, 0.06))
+    )
+    ring = (
+        level
+        * rng.uniform(0.1, 0.3)
+        * _ringing(tw - slide_end, rng.uniform(3.0, 7.0), rng.uniform(0.08, 0.2))
+    )
+    wall_friction = (
+        rng.uniform(0.15, 0.45) * lateral * np.tanh(ep.v[where] / _V_COULOMB)
+    )
+    arm = (
+        -side * ep.payload["gripper_half_width"] * y_task
+        + rng.uniform(0.02, 0.05) * _E_Z
+    )
+    ep.add_contact(
+        where,
+        arm,
+        y_task[:, None] * (side * (lateral + ring)) - u[:, None] * wall_friction,
+    )
+    name = "slide_left" if side > 0 else "slide_right"
+    ep.events.append((f"{name}_start", float(slide_start)))
+    ep.events.append((f"{name}_end", float(slide_end)))
+    if ep.cut:
+        ep.t_cut = rng.uniform(slide_start + _GAP, slide_end - _GAP)
+
+
+def _sensor_reading(ep: _Episode, rng: np.random.Generator) -> np.ndarray:
+    """What the sensor reads: contacts, weight, inertia, bias, noise; and the pose.
+
+    Returns the ``(13, n)`` rows of :data:`RAW_COLUMNS`.
+    """
+    n, matrix, payload = ep.n, ep.matrix, ep.payload
     mass = payload["mass"]
     com = payload["center_of_mass"]
-    torque_w = moment_w + _cross(to_table, force_w)
-    weight_s = _rotate(matrix, mass * (GRAVITY[:, None] - accel), inverse=True)
+    torque_w = ep.moment_w + _cross(ep.to_table, ep.force_w)
+    weight_s = _rotate(matrix, mass * (GRAVITY[:, None] - ep.accel), inverse=True)
     values = np.empty((13, n))
-    values[:3] = _rotate(matrix, force_w, inverse=True) + weight_s
+    values[:3] = _rotate(matrix, ep.force_w, inverse=True) + weight_s
     values[3:6] = _rotate(matrix, torque_w, inverse=True) + _cross(com, weight_s)
     values[:6] += payload["sensor_bias"][:, None]
     values[:6] += rng.standard_normal((6, n)) * _NOISE[:, None]
-    values[6:10] = quat
-    values[10:] = position
+    values[6:10] = ep.quat
+    values[10:] = ep.position
+    return values
 
-    # ---- cut slide recordings (thesis §3.3.1) ---------------------------------------
+
+def _cut_recording(ep: _Episode, values: np.ndarray) -> np.ndarray:
+    """Keep the first or second part of a cut slide recording (thesis §3.3.1)."""
+    if ep.t_cut is None:
+        return values
+    dt = 1.0 / RAW_RATE
+    i_cut = int(round(ep.t_cut * RAW_RATE))
     offset = 0.0
-    if t_cut is not None:
-        i_cut = int(round(t_cut * fs))
-        if cut == "first":
-            values = values[:, :i_cut]
-            kept = (0.0, i_cut * dt)
-        else:
-            values = values[:, i_cut:]
-            offset = i_cut * dt
-            kept = (offset, duration + 1.0)
-        length = (values.shape[1] - 1) * dt
-        events = [
-            (lab, time - offset) for lab, time in events if kept[0] < time < kept[1]
-        ]
-        unlabelled = [
-            (lab, time - offset) for lab, time in unlabelled if kept[0] < time < kept[1]
-        ]
-        contacts = [
-            (max(a - offset, 0.0), min(b - offset, length))
-            for a, b in contacts
-            if b - offset > 0 and a - offset < length
-        ]
+    if ep.cut == "first":
+        values = values[:, :i_cut]
+        kept = (0.0, i_cut * dt)
+    else:
+        values = values[:, i_cut:]
+        offset = i_cut * dt
+        kept = (offset, ep.duration + 1.0)
+    length = (values.shape[1] - 1) * dt
+    ep.events = [
+        (lab, time - offset) for lab, time in ep.events if kept[0] < time < kept[1]
+    ]
+    ep.unlabelled = [
+        (lab, time - offset) for lab, time in ep.unlabelled if kept[0] < time < kept[1]
+    ]
+    ep.contacts = [
+        (max(a - offset, 0.0), min(b - offset, length))
+        for a, b in ep.contacts
+        if b - offset > 0 and a - offset < length
+    ]
+    return values
 
-    events.sort(key=lambda event: (event[1], event[0]))
-    unlabelled.sort(key=lambda event: (event[1], event[0]))
-    time_index = pd.Index(np.arange(values.shape[1]) / fs, name="time")
+
+def _episode_frame(ep: _Episode, values: np.ndarray) -> pd.DataFrame:
+    """The raw episode as a DataFrame, with its ground truth in ``attrs``."""
+    payload = ep.payload
+    time_index = pd.Index(np.arange(values.shape[1]) / RAW_RATE, name="time")
     frame = pd.DataFrame(
         values.T, index=time_index, columns=list(RAW_COLUMNS), copy=False
     )
     frame.attrs = {
-        "mass": mass,
-        "center_of_mass": tuple(float(c) for c in com),
+        "mass": payload["mass"],
+        "center_of_mass": tuple(float(c) for c in payload["center_of_mass"]),
         "sensor_bias": tuple(float(b) for b in payload["sensor_bias"]),
         "tool_center_point": tuple(float(c) for c in payload["tool_center_point"]),
         "gravity": tuple(float(g) for g in GRAVITY),
-        "environment": kind,
-        "cut": cut,
-        "wipe_direction": tuple(float(c) for c in u),
-        "normal_force": float(force_level),
-        "speed": float(speed),
-        "contact_intervals": [(float(a), float(b)) for a, b in contacts],
-        "unlabelled_events": [(lab, float(time)) for lab, time in unlabelled],
+        "environment": ep.kind,
+        "cut": ep.cut,
+        "wipe_direction": tuple(float(c) for c in ep.u),
+        "normal_force": float(ep.force_level),
+        "speed": float(ep.speed),
+        "contact_intervals": [(float(a), float(b)) for a, b in ep.contacts],
+        "unlabelled_events": [(lab, float(time)) for lab, time in ep.unlabelled],
         "frame": "sensor",
-        "sampling_rate": fs,
+        "sampling_rate": RAW_RATE,
     }
-    return frame, [(lab, float(time)) for lab, time in events]
+    return frame
+
+
+def _simulate_episode(
+    kind: str, cut: str | None, payload: dict, rng: np.random.Generator
+) -> tuple[pd.DataFrame, list[tuple[str, float]]]:
+    """Simulate one raw episode of ``kind`` and return it with its timed labels."""
+    ep = _Episode(kind, cut, payload)
+    need = _plan_events(ep, rng)
+    _timeline(ep, need, rng)
+    _vertical_motion(ep, rng)
+    _horizontal_motion(ep, rng)
+    _sensor_orientation(ep, rng)
+    _table_contact(ep, rng)
+    _screws(ep, rng)
+    _moveable_box(ep, rng)
+    _fixed_box(ep, rng)
+    values = _cut_recording(ep, _sensor_reading(ep, rng))
+    ep.events.sort(key=lambda event: (event[1], event[0]))
+    ep.unlabelled.sort(key=lambda event: (event[1], event[0]))
+    frame = _episode_frame(ep, values)
+    return frame, [(lab, float(time)) for lab, time in ep.events]
