@@ -637,3 +637,32 @@ def test_learn_shapelets_streaming_settings_do_not_matter(threshold, monkeypatch
         # a recomputed row (KDE_KEEP_ROWS=1) differs by float32 rounding
         np.testing.assert_allclose(got["best"][lab][2:], ref["best"][lab][2:],
                                    rtol=1e-5, atol=1e-6)
+
+
+# ------------------------------------------------- the detector's normaliser
+def test_detector_detects_with_its_fitted_normalizer():
+    """``normalizer_`` (Eq. 3.6 with sigma_min_) is what detection applies."""
+    from skshapelet import NpNormalizer, WeakShapeletEventDetector
+    from tests._synthetic import make_toy_events
+
+    X, y = make_toy_events(30, seed=4)
+    det = WeakShapeletEventDetector(max_length=16, n_lengths=1, max_dims=1,
+                                    threshold=0.3, sigma_min=0.1,
+                                    random_state=0).fit(X, y)
+    norm = det.normalizer_
+    assert isinstance(norm, NpNormalizer) and norm.p == METRIC_P[det.metric]
+    np.testing.assert_array_equal(norm.sigma_min, det.sigma_min_)
+    events = det.predict_events(X)
+    assert sum(map(len, events)) > 0
+    # a normaliser whose noise floor silences every window detects nothing
+    det.normalizer_ = NpNormalizer(p=norm.p, sigma_min=np.full(6, 1e6))
+    assert sum(map(len, det.predict_events(X))) == 0
+    det.normalizer_ = norm
+    # a model pickled before normalizer_ existed gets it back on loading
+    state = det.__getstate__()
+    del state["normalizer_"]
+    old = WeakShapeletEventDetector.__new__(WeakShapeletEventDetector)
+    old.__setstate__(state)
+    np.testing.assert_array_equal(old.normalizer_.sigma_min, det.sigma_min_)
+    for a, b in zip(old.predict_events(X), events):
+        assert a == b

@@ -269,6 +269,7 @@ def test_skops_secure_persistence(tmp_path, detector, pipeline, task_data,
     assert set(untrusted) == {
         "skshapelet._detector.WeakShapeletEventDetector",
         "skshapelet._shapelet.Shapelet",
+        "skshapelet._normalizer.NpNormalizer",
         "skshapelet._preprocessing.GravityCompensator",
         "skshapelet._preprocessing.TaskFrameTransformer",
         "skshapelet._preprocessing.Downsampler",
