@@ -41,6 +41,7 @@ from numpy.lib.stride_tricks import sliding_window_view
 from scipy.spatial.distance import cdist
 
 from ._normalize import centred_scale, normalize_rows
+from ._normalize import sum_of_squares as _sumsq
 
 __all__ = [
     "Metric",
@@ -62,11 +63,6 @@ __all__ = [
 
 
 # --------------------------------------------------------------- the metrics
-def _sumsq(v):
-    """Sum of squares along the last axis of one contiguous array."""
-    return np.einsum("...l,...l->...", v, v)
-
-
 def _euclidean_pair(a, b):
     diff = a - b
     return np.sqrt(_sumsq(diff))
@@ -82,12 +78,13 @@ def _angular_pair(a, b):
     dot = np.add.reduce(a * b, axis=-1)
     norm_a, norm_b = np.sqrt(_sumsq(a)), np.sqrt(_sumsq(b))
     denom = norm_a * norm_b
-    positive = denom > 0
-    d = np.where(positive, 1.0 - dot / np.where(positive, denom, 1.0), 1.0)
-    both_zero = (norm_a == 0) & (norm_b == 0)
-    if np.any(both_zero):
-        d = np.where(both_zero, 0.0, d)
-    return np.clip(d, 0.0, 2.0, out=d)
+    # one zero vector: the dot product is zero too, so the distance is 1 ...
+    d = 1.0 - dot / np.where(denom > 0, denom, 1.0)
+    zero_b = norm_b == 0
+    if zero_b.any():  # ... and both zero vectors: 0
+        d[np.broadcast_to((norm_a == 0) & zero_b, d.shape)] = 0.0
+    np.maximum(d, 0.0, out=d)
+    return np.minimum(d, 2.0, out=d)
 
 
 def _euclidean_rows(v, sq, unit_norm, dtype, window):
@@ -596,6 +593,7 @@ class WindowKernel:
         self.used = np.array(sorted({int(c) for ch in channels for c in ch}),
                              dtype=np.intp)
         self.sigma = np.asarray(sigma_min, dtype=np.float64)[self.used]
+        self.floor_positive = bool(np.all(self.sigma > 0))
         position = {int(c): k for k, c in enumerate(self.used)}
         n_dims = [len(ch) for ch in channels]
         # one (shapelet, channel) pair per row of ``vectors``; ``columns`` maps
@@ -613,6 +611,8 @@ class WindowKernel:
                 pair_rows.append(position[int(c)])
                 vectors.append(s[:, j])
         self.n_pairs = len(vectors)
+        #: some member has fewer channels than another (its sums pad with 0)
+        self.padded = bool(np.any(columns < 0))
         columns[columns < 0] = self.n_pairs
         self.vectors = np.ascontiguousarray(np.stack(vectors))  # (n_pairs, length)
         pair_rows = np.asarray(pair_rows, dtype=np.intp)
@@ -660,14 +660,15 @@ def window_distances(windows: np.ndarray, kernel: WindowKernel) -> np.ndarray:
     >>> int(np.argmin(d)), bool(d[5] < 1e-7)
     (5, True)
     """
-    normalized = normalize_rows(windows, kernel.p, kernel.sigma)
+    normalized = normalize_rows(windows, kernel.p, kernel.sigma,
+                                floor_positive=kernel.floor_positive)
     if kernel.pair_rows is not None:
         normalized = normalized[:, kernel.pair_rows]
-    n = normalized.shape[0]
-    per_pair = np.zeros((n, kernel.n_pairs + 1))
-    per_pair[:, :kernel.n_pairs] = kernel.metric.pair(normalized, kernel.vectors)
+    per_pair = kernel.metric.pair(normalized, kernel.vectors)  # (n, n_pairs)
     if kernel.one_channel:
-        return per_pair[:, :-1]
+        return per_pair
+    if kernel.padded:  # a zero column for members with fewer channels
+        per_pair = np.concatenate([per_pair, np.zeros((len(per_pair), 1))], axis=1)
     # sum over each shapelet's channels in channel order, then the mean (Eq. 3.8)
     per_member = per_pair[:, kernel.columns]  # (n, max_dims, n_members)
     total = per_member[:, 0]

@@ -18,6 +18,7 @@ __all__ = [
     "np_normalize",
     "normalize_rows",
     "centred_scale",
+    "sum_of_squares",
     "estimate_noise_floor",
 ]
 
@@ -69,7 +70,22 @@ def np_normalize(windows: np.ndarray, p: float, sigma_min) -> np.ndarray:
     return np.ascontiguousarray(out[:, :, 0] if squeeze else out)
 
 
-def normalize_rows(windows: np.ndarray, p: float, sigma_min) -> np.ndarray:
+_SUMSQ = {1: "i,i->", 2: "ij,ij->i", 3: "ijk,ijk->ij", 4: "hijk,hijk->hij"}
+
+
+def sum_of_squares(v: np.ndarray) -> np.ndarray:
+    """Sum of squares along the last axis (einsum's loop, as Eq. 3.6 uses it).
+
+    Examples
+    --------
+    >>> sum_of_squares(np.array([[3.0, 4.0]]))
+    array([25.])
+    """
+    return np.einsum(_SUMSQ[v.ndim], v, v)
+
+
+def normalize_rows(windows: np.ndarray, p: float, sigma_min, *,
+                   floor_positive=False) -> np.ndarray:
     """n_p-normalise windows stored channel-major, along their last axis.
 
     Parameters
@@ -78,6 +94,8 @@ def normalize_rows(windows: np.ndarray, p: float, sigma_min) -> np.ndarray:
         Raw windows, float64; only the last axis needs to be contiguous.
     p : float
     sigma_min : float or ndarray of shape (n_channels,)
+    floor_positive : bool, default=False
+        Every ``sigma_min`` is positive (see :func:`centred_scale`).
 
     Returns
     -------
@@ -92,12 +110,13 @@ def normalize_rows(windows: np.ndarray, p: float, sigma_min) -> np.ndarray:
     array([[[-0.707,  0.   ,  0.707],
             [ 0.   ,  0.   ,  0.   ]]])
     """
-    centred, scale, _ = centred_scale(windows, p, sigma_min)
+    centred, scale, _ = centred_scale(windows, p, sigma_min,
+                                      floor_positive=floor_positive)
     centred *= scale[..., None]
     return centred
 
 
-def centred_scale(w: np.ndarray, p: float, sigma_min):
+def centred_scale(w: np.ndarray, p: float, sigma_min, *, floor_positive=False):
     """The parts of Eq. 3.6 along the last axis of ``w`` (2-D or 3-D, float64).
 
     Returns the centred windows ``w - mean(w)``, the factor ``1 / ||.||_p`` that
@@ -107,6 +126,11 @@ def centred_scale(w: np.ndarray, p: float, sigma_min):
     :func:`np_normalize`, :func:`normalize_rows` and the learning kernels share
     this arithmetic: it is the only copy of Eq. 3.6.
 
+    ``floor_positive=True`` tells that every ``sigma_min`` is positive: then, for
+    ``p`` of 1 or 2, a standard deviation of at least ``sigma_min`` implies a
+    non-zero norm and that test is skipped (the same result, one step less for
+    the one-window updates of the online detector).
+
     Examples
     --------
     >>> import numpy as np
@@ -115,18 +139,20 @@ def centred_scale(w: np.ndarray, p: float, sigma_min):
     (array([[-1.,  0.,  1.]]), array([0.7071]), array([ True]))
     """
     # the mean as ndarray.mean computes it (pairwise sum, then one division)
-    centred = w - np.add.reduce(w, axis=-1, keepdims=True) / w.shape[-1]
-    sumsq = np.einsum("ijk,ijk->ij" if w.ndim == 3 else "ij,ij->i", centred, centred)
-    std = np.sqrt(sumsq / w.shape[-1])
+    n = w.shape[-1]
+    centred = w - np.add.reduce(w, axis=-1, keepdims=True) / n
+    sumsq = sum_of_squares(centred)
+    std = np.sqrt(sumsq / n)
     if p == 2:
         norm = np.sqrt(sumsq)
     elif p == 1:
-        norm = np.abs(centred).sum(axis=-1)
+        norm = np.add.reduce(np.abs(centred), axis=-1)
     else:
-        norm = (np.abs(centred) ** p).sum(axis=-1) ** (1.0 / p)
-    sigma = np.broadcast_to(np.asarray(sigma_min, dtype=np.float64), std.shape[-1:])
-    keep = (std >= sigma) & (norm > 0)
-    scale = np.divide(1.0, norm, out=np.zeros_like(norm), where=keep)
+        norm = np.add.reduce(np.abs(centred) ** p, axis=-1) ** (1.0 / p)
+    keep = std >= np.asarray(sigma_min, dtype=np.float64)
+    if not (floor_positive and p in (1, 2)):
+        keep &= norm > 0
+    scale = keep / np.where(keep, norm, 1.0)  # 1 / norm, 0 where not kept
     return centred, scale, keep
 
 
