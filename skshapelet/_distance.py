@@ -41,6 +41,7 @@ from numpy.lib.stride_tricks import sliding_window_view
 from scipy.spatial.distance import cdist
 
 from ._normalize import centred_scale, normalize_rows
+from ._normalize import SUMSQ_SUBSCRIPTS as _SUMSQ
 from ._normalize import sum_of_squares as _sumsq
 
 __all__ = [
@@ -63,17 +64,17 @@ __all__ = [
 
 
 # --------------------------------------------------------------- the metrics
-def _euclidean_pair(a, b):
+def _euclidean_pair(a, b, out=None):
     diff = a - b
-    return np.sqrt(_sumsq(diff))
+    return np.sqrt(np.einsum(_SUMSQ[diff.ndim], diff, diff), out=out)
 
 
-def _manhattan_pair(a, b):
+def _manhattan_pair(a, b, out=None):
     diff = a - b
-    return np.add.reduce(np.abs(diff, out=diff), axis=-1)
+    return np.add.reduce(np.abs(diff, out=diff), axis=-1, out=out)
 
 
-def _angular_pair(a, b):
+def _angular_pair(a, b, out=None):
     # Eq. 3.24 with the zero-vector cases of Eq. 3.26
     dot = np.add.reduce(a * b, axis=-1)
     norm_a, norm_b = np.sqrt(_sumsq(a)), np.sqrt(_sumsq(b))
@@ -84,7 +85,7 @@ def _angular_pair(a, b):
     if zero_b.any():  # ... and both zero vectors: 0
         d[np.broadcast_to((norm_a == 0) & zero_b, d.shape)] = 0.0
     np.maximum(d, 0.0, out=d)
-    return np.minimum(d, 2.0, out=d)
+    return np.minimum(d, 2.0, out=d if out is None else out)
 
 
 def _euclidean_rows(v, sq, unit_norm, dtype, window):
@@ -157,7 +158,7 @@ class Metric:
         Order of the matching n_p normalisation (Theorem 1).
     cluster_radius : float
         Default ``d_max`` of Alg. 5 (thesis §3.4.4.2 / §4.2).
-    pair : callable ``(a, b) -> d``
+    pair : callable ``(a, b, out=None) -> d``
         Per-channel distance of normalised vectors along the last axis
         (broadcasting), including the zero-vector rules. Row-wise: every value
         depends on its own two vectors only.
@@ -611,8 +612,6 @@ class WindowKernel:
                 pair_rows.append(position[int(c)])
                 vectors.append(s[:, j])
         self.n_pairs = len(vectors)
-        #: some member has fewer channels than another (its sums pad with 0)
-        self.padded = bool(np.any(columns < 0))
         columns[columns < 0] = self.n_pairs
         self.vectors = np.ascontiguousarray(np.stack(vectors))  # (n_pairs, length)
         pair_rows = np.asarray(pair_rows, dtype=np.intp)
@@ -641,7 +640,7 @@ def window_distances(windows: np.ndarray, kernel: WindowKernel) -> np.ndarray:
     ----------
     windows : ndarray of shape (n_windows, len(kernel.used), length)
         Raw windows of the kernel's channels (``kernel.used``), the window axis
-        last (see :func:`channel_windows`).
+        last (see :func:`channel_windows`); copied to C order if they are not.
     kernel : WindowKernel
 
     Returns
@@ -660,15 +659,20 @@ def window_distances(windows: np.ndarray, kernel: WindowKernel) -> np.ndarray:
     >>> int(np.argmin(d)), bool(d[5] < 1e-7)
     (5, True)
     """
+    # one memory layout for every caller: the reductions below then run the
+    # same loops on each window whatever the batch
+    windows = np.ascontiguousarray(windows, dtype=np.float64)
     normalized = normalize_rows(windows, kernel.p, kernel.sigma,
                                 floor_positive=kernel.floor_positive)
     if kernel.pair_rows is not None:
         normalized = normalized[:, kernel.pair_rows]
-    per_pair = kernel.metric.pair(normalized, kernel.vectors)  # (n, n_pairs)
     if kernel.one_channel:
-        return per_pair
-    if kernel.padded:  # a zero column for members with fewer channels
-        per_pair = np.concatenate([per_pair, np.zeros((len(per_pair), 1))], axis=1)
+        return kernel.metric.pair(normalized, kernel.vectors)
+    # (n, n_pairs) per-channel distances, and a zero column for the members
+    # with fewer channels
+    per_pair = np.empty((normalized.shape[0], kernel.n_pairs + 1))
+    per_pair[:, -1] = 0.0
+    kernel.metric.pair(normalized, kernel.vectors, out=per_pair[:, :-1])
     # sum over each shapelet's channels in channel order, then the mean (Eq. 3.8)
     per_member = per_pair[:, kernel.columns]  # (n, max_dims, n_members)
     total = per_member[:, 0]
@@ -698,11 +702,17 @@ def channel_windows(samples: np.ndarray, length: int) -> np.ndarray:
     array([[1., 2., 3.],
            [5., 6., 7.]])
     """
-    samples = np.asarray(samples, dtype=np.float64)
-    if samples.shape[1] == length:
+    samples = np.ascontiguousarray(samples, dtype=np.float64)
+    n_channels, n = samples.shape
+    if n == length:
         return samples[None]
-    view = sliding_window_view(samples, length, axis=1)  # (c, n, length)
-    return np.ascontiguousarray(view.transpose(1, 0, 2))
+    # the sliding-window view of sliding_window_view, built by the ndarray
+    # constructor (sliding_window_view's argument checks cost more than the
+    # rest of a 25-sample update), then copied
+    step = samples.itemsize
+    view = np.ndarray((n - length + 1, n_channels, length), np.float64,
+                      buffer=samples, strides=(step, n * step, step))
+    return view.copy()
 
 
 #: Windows per call of the kernel in batch detection (bounds its temporaries).

@@ -19,6 +19,7 @@ __all__ = [
     "normalize_rows",
     "centred_scale",
     "sum_of_squares",
+    "SUMSQ_SUBSCRIPTS",
     "estimate_noise_floor",
 ]
 
@@ -70,7 +71,10 @@ def np_normalize(windows: np.ndarray, p: float, sigma_min) -> np.ndarray:
     return np.ascontiguousarray(out[:, :, 0] if squeeze else out)
 
 
-_SUMSQ = {1: "i,i->", 2: "ij,ij->i", 3: "ijk,ijk->ij", 4: "hijk,hijk->hij"}
+#: einsum subscripts of the sum of squares along the last axis, by ndim
+SUMSQ_SUBSCRIPTS = {1: "i,i->", 2: "ij,ij->i", 3: "ijk,ijk->ij",
+                    4: "hijk,hijk->hij"}
+_SUMSQ = SUMSQ_SUBSCRIPTS
 
 
 def sum_of_squares(v: np.ndarray) -> np.ndarray:
@@ -139,9 +143,9 @@ def centred_scale(w: np.ndarray, p: float, sigma_min, *, floor_positive=False):
     (array([[-1.,  0.,  1.]]), array([0.7071]), array([ True]))
     """
     # the mean as ndarray.mean computes it (pairwise sum, then one division)
-    n = w.shape[-1]
+    n = float(w.shape[-1])
     centred = w - np.add.reduce(w, axis=-1, keepdims=True) / n
-    sumsq = sum_of_squares(centred)
+    sumsq = np.einsum(_SUMSQ[w.ndim], centred, centred)
     std = np.sqrt(sumsq / n)
     if p == 2:
         norm = np.sqrt(sumsq)
@@ -149,7 +153,9 @@ def centred_scale(w: np.ndarray, p: float, sigma_min, *, floor_positive=False):
         norm = np.add.reduce(np.abs(centred), axis=-1)
     else:
         norm = np.add.reduce(np.abs(centred) ** p, axis=-1) ** (1.0 / p)
-    keep = std >= np.asarray(sigma_min, dtype=np.float64)
+    if not isinstance(sigma_min, np.ndarray):
+        sigma_min = np.asarray(sigma_min, dtype=np.float64)
+    keep = std >= sigma_min
     if not (floor_positive and p in (1, 2)):
         keep &= norm > 0
     scale = keep / np.where(keep, norm, 1.0)  # 1 / norm, 0 where not kept
