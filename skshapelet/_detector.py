@@ -9,9 +9,8 @@ from numbers import Integral, Real
 import numpy as np
 import pandas as pd
 from joblib import delayed, effective_n_jobs
-from sklearn.base import BaseEstimator, TransformerMixin, _fit_context
+from sklearn.base import BaseEstimator, TransformerMixin
 from sklearn.utils import check_random_state
-from sklearn.utils._param_validation import HasMethods, Interval, StrOptions
 from sklearn.utils.validation import check_is_fitted
 
 from . import __version__
@@ -21,6 +20,8 @@ from ._ambiguity import (
     alternatives,
     match_times,
 )
+from ._compat import HasMethods, Interval, StrOptions
+from ._compat import fit_context as _fit_context
 from ._config import DEFAULT_CLUSTER_RADIUS, DEFAULT_DT_MAX, DEFAULT_SIGMA_MIN
 from ._data import check_collection, check_labels
 from ._detection import detect_events, event_time
@@ -315,6 +316,9 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         screening (``"screened"``, equal to ``"clusters"`` without screening).
     sigma_min_ : ndarray of shape ``(n_features_in_,)``
         The noise floor used for every channel.
+    normalizer_ : NpNormalizer
+        The n_p normalisation (Eq. 3.6) that detection applies to every window:
+        ``p`` of the metric (or of ``normalizer``) and ``sigma_min_``.
     cluster_radius_ : float
         The cluster radius used.
     lengths_ : list of int
@@ -626,6 +630,10 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         self.n_features_in_ = len(channels)
         # learned in sorted order; attributes follow the user's order (sklearn)
         self.sigma_min_ = self.sigma_min_[[channels.index(c) for c in fit_order]]
+        # the Eq. 3.6 normaliser that detection applies to every window, in
+        # the fitted column order (fit checks sigma_min_; nothing is learned)
+        self.normalizer_ = NpNormalizer(p=p, sigma_min=self.sigma_min_).fit(
+            np.zeros((1, min(lengths), len(channels))))
         self.feature_names_in_ = np.array(fit_order, dtype=object)
         self._skshapelet_version = __version__
         return self
@@ -736,8 +744,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
     # ------------------------------------------------------------------ predict
     def _map_episodes(self, func, collection, with_times=False):
         """Apply a per-episode kernel to every episode, in parallel if asked."""
-        args = ([self.shapelets_[c] for c in self.classes_], self._norm_p(),
-                self.sigma_min_, self.metric, self.suppression_window)
+        args = ([self.shapelets_[c] for c in self.classes_], self.normalizer_.p,
+                self.normalizer_.sigma_min, self.metric, self.suppression_window)
         items = (zip(collection.values, collection.times) if with_times
                  else ((v,) for v in collection.values))
         # effective_n_jobs follows an active joblib backend (e.g. dask)
@@ -911,6 +919,9 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                 f"with {__version__}; it may predict differently",
                 UserWarning, stacklevel=3)
         super().__setstate__(state)
+        if "sigma_min_" in state and "normalizer_" not in state:  # before 0.2
+            self.normalizer_ = NpNormalizer(p=self._norm_p(),
+                                            sigma_min=self.sigma_min_)
 
     def __sklearn_tags__(self):
         tags = super().__sklearn_tags__()
