@@ -663,7 +663,8 @@ class Labels:
         The weak label set of every episode.
     events : tuple of list of (str, float), or None
         The timed events of every episode, sorted by time, when ``y`` was given
-        in the timed form; None for weak labels.
+        in the timed form; None for weak labels. With ``partial=True`` the
+        entries of episodes given as label sets are None.
     """
 
     sets: tuple
@@ -797,6 +798,7 @@ def check_labels(
     n_episodes: int,
     *,
     require_times: bool = False,
+    partial: bool = False,
     collection: Collection | None = None,
 ) -> Labels:
     """Validate ``y``: weak label sets or timed ``(label, time)`` events.
@@ -810,6 +812,10 @@ def check_labels(
         Number of episodes of ``X``.
     require_times : bool, default=False
         Raise unless ``y`` has the timed form (scorers need it).
+    partial : bool, default=False
+        Allow ``y`` to mix timed event lists with bare label sets (partial
+        supervision, ``use_event_times=True``); ``events`` then holds None for
+        every episode given as a label set.
     collection : Collection, optional
         When given, timed events must lie inside their episode's time range.
 
@@ -864,6 +870,10 @@ def check_labels(
     _check_label_text(sets)
     n_timed = sum(p[1] is not None for p in parsed)
     n_nonempty = sum(bool(p[0]) for p in parsed)
+    if partial and n_timed:
+        events = tuple(p[1] for p in parsed)
+        _check_event_ranges(events, collection)
+        return Labels(sets, events)
     if n_timed and n_timed < n_nonempty:
         first = next(i for i, p in enumerate(parsed) if p[0] and p[1] is None)
         raise TypeError(
@@ -877,15 +887,21 @@ def check_labels(
             "y holds label sets only; event-aware scoring needs the timed form, "
             "a list of (label, time_seconds) pairs per episode"
         )
-    if events is not None and collection is not None:
-        for i, (ev, t) in enumerate(zip(events, collection.times)):
-            for label, time in ev:
-                if time < t[0] or time > t[-1]:
-                    raise ValueError(
-                        f"episode {i}: event {label!r} at t={time:g} s lies outside "
-                        f"the episode ({t[0]:g} s to {t[-1]:g} s)"
-                    )
+    _check_event_ranges(events, collection)
     return Labels(sets, events)
+
+
+def _check_event_ranges(events, collection) -> None:
+    """Every timed event must lie inside its episode's time range."""
+    if events is None or collection is None:
+        return
+    for i, (ev, t) in enumerate(zip(events, collection.times)):
+        for label, time in ev or ():
+            if time < t[0] or time > t[-1]:
+                raise ValueError(
+                    f"episode {i}: event {label!r} at t={time:g} s lies outside "
+                    f"the episode ({t[0]:g} s to {t[-1]:g} s)"
+                )
 
 
 def check_label_names(labels, name: str = "labels") -> list[str]:

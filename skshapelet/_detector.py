@@ -50,8 +50,14 @@ from ._rate import (
     decimation_factor,
     episode_rate,
 )
-from ._refine import choose_by_detections, detections_of
+from ._refine import (
+    best_match_of,
+    choose_by_detections,
+    detections_of,
+    timed_detection_scores,
+)
 from ._shapelet import Shapelet
+from ._threshold import kde_threshold, label_scores
 
 __all__ = ["WeakShapeletEventDetector"]
 
@@ -60,6 +66,12 @@ __all__ = ["WeakShapeletEventDetector"]
 REFINE_EPISODES = 128
 #: ... that keeps at least this many positive and negative episodes per label.
 REFINE_MIN_PER_CLASS = 16
+
+#: use_event_times: candidates whose event F1 on the timed episodes is within
+#: this of the best are compared by their weak detection F1.
+TIMED_F1_TOLERANCE = 0.1
+#: ... at most this many, by gain.
+SHORTLIST_SIZE = 8
 
 #: transform() value for an episode shorter than a shapelet: the largest
 #: distance two normalised subsequences can have (Theorem 1).
@@ -271,6 +283,15 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         detection in an episode without the label is a false positive, and
         detections beyond an episode's likely number of events are surplus
         (see ``docs/precision.md``); ties keep the thesis's order.
+    use_event_times : bool, default=False
+        Partial supervision (not in the thesis). False: ``fit`` uses only the
+        label set of every episode, whatever form ``y`` has. True: the times of
+        the episodes whose ``y`` entry is a list of ``(label, time)`` events
+        steer the choice (``y`` may mix such lists with label sets): candidates
+        are also cut at the given events, and among the candidates of near-best
+        gain those whose detections fall near the given times of their label
+        win (see ``docs/precision.md``). Episodes given as label sets stay
+        weakly supervised.
     suppression_window : {"shapelet", "half_shapelet"}, default="shapelet"
         Neighbourhood in which a detection must be the smallest value of
         ``min(delta, BMD)`` (thesis Alg. 6, "a relative minimum in an area the
@@ -398,6 +419,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         "suppression_window": [StrOptions({"shapelet", "half_shapelet",
                                            "excursion"})],
         "selection": [StrOptions({"detections", "gain"})],
+        "use_event_times": ["boolean"],
         "n_jobs": [Interval(Integral, None, -1, closed="right"),
                    Interval(Integral, 1, None, closed="left"), None],
         "random_state": ["random_state"],
@@ -423,6 +445,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         max_source_episodes=1000,
         suppression_window="shapelet",
         selection="detections",
+        use_event_times=False,
         n_jobs=None,
         random_state=None,
         verbose=0,
@@ -443,6 +466,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         self.max_source_episodes = max_source_episodes
         self.suppression_window = suppression_window
         self.selection = selection
+        self.use_event_times = use_event_times
         self.n_jobs = n_jobs
         self.random_state = random_state
         self.verbose = verbose
@@ -507,7 +531,10 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             # DataFrame channels are matched by name: learn in a canonical order
             # so that the model does not depend on the column order
             collection = collection.select(sorted(collection.channels))
-        labels = check_labels(y, len(collection), collection=collection)
+        # timed entries may be mixed with label sets; their times are only
+        # used with use_event_times=True
+        labels = check_labels(y, len(collection), collection=collection,
+                              partial=True)
         steps = np.concatenate([np.diff(t) for t in collection.times if t.size > 1]
                                or [np.array([1.0 / self.sampling_rate])])
         self.sampling_rate_ = float(1.0 / np.median(steps))
@@ -551,7 +578,12 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                 + ", episode ".join(map(str, short[:10]))
                 + (" ..." if len(short) > 10 else ""), UserWarning, stacklevel=3)
         episodes = [collection.values[i] for i in keep]
+        episode_times = [collection.times[i] for i in keep]
         sets = [labels.sets[i] for i in keep]
+        # partial supervision: the given events of the timed episodes
+        given = [None] * len(keep)
+        if self.use_event_times and labels.events is not None:
+            given = [labels.events[i] for i in keep]
 
         sigma_spec = (self.sigma_min if self.normalizer is None
                       else self.normalizer.sigma_min)
@@ -593,6 +625,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             screen_size=self.screen_size,
             screen_top_k=self.screen_top_k,
             shortlist=self.selection == "detections",
+            extra_positions=self._event_positions(given, episode_times),
             n_jobs=self.n_jobs,
             verbose=self.verbose,
         )
@@ -605,6 +638,9 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         if self.selection == "detections":
             self.selection_report_ = self._choose_by_detections(
                 result, episodes, sets, p, sample)
+        if any(g is not None for g in given):
+            self._choose_with_times(result, episodes, episode_times, sets, given,
+                                    p, sample, learned)
         shapelets = {}
         for lab in learnable:
             if lab not in result["best"]:
@@ -637,6 +673,73 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         self.feature_names_in_ = np.array(fit_order, dtype=object)
         self._skshapelet_version = __version__
         return self
+
+    @staticmethod
+    def _event_positions(given, times):
+        """Sample positions of the given event times, per timed episode."""
+        out = {}
+        for i, (ev, t) in enumerate(zip(given, times)):
+            if ev:
+                at = np.searchsorted(t, [time for _, time in ev])
+                out[i] = np.clip(at, 0, len(t) - 1).astype(np.intp)
+        return out or None
+
+    def _choose_with_times(self, result, episodes, times, sets, given, p, sample,
+                           learned):
+        """Partial supervision: prefer the candidates that match the given times.
+
+        For every label with given times, the candidates of the wider pool
+        (gain within 20 % of the best) and the shortlist are scored on the
+        timed episodes (:func:`timed_detection_scores`: a detection far from
+        every given time of its label is a false alarm); among those within
+        ``TIMED_F1_TOLERANCE`` of the best, at most ``SHORTLIST_SIZE`` by gain
+        go on to the weak detection F1 on ``sample`` (as for
+        ``selection="detections"``). The chosen candidate's threshold comes
+        from the threshold method on its best match distances to all
+        training episodes. Episodes without times stay weakly supervised.
+        """
+        groups = result["groups"]
+        timed = np.array([i for i, g in enumerate(given) if g is not None])
+        for lab in learned:
+            want = [np.array([t for label, t in given[i] if label == lab])
+                    for i in timed]
+            if not any(w.size for w in want):
+                continue
+            seen, cands = set(), []
+            for c in (result.get("shortlists", {}).get(lab, [])
+                      + [result["best"][lab]] + result["pools"].get(lab, [])):
+                if c[:2] not in seen:
+                    seen.add(c[:2])
+                    cands.append(c)
+            specs = [(groups[g].values[k], groups[g].channels, d)
+                     for g, k, d, *_ in cands]
+            found = detections_of([episodes[i] for i in timed], specs, p,
+                                  self.sigma_min_, self.metric,
+                                  self.suppression_window)
+            f1 = timed_detection_scores(found, [times[i] for i in timed],
+                                        [groups[g].length for g, *_ in cands],
+                                        want, DEFAULT_DT_MAX)
+            good = np.flatnonzero(f1 >= f1.max() - TIMED_F1_TOLERANCE)
+            good = good[np.argsort(-np.array([cands[i][3] for i in good]),
+                                   kind="stable")][:SHORTLIST_SIZE]
+            found = detections_of([episodes[i] for i in sample],
+                                  [specs[i] for i in good], p, self.sigma_min_,
+                                  self.metric, self.suppression_window)
+            positive = np.array([lab in sets[i] for i in sample])
+            choice = good[choose_by_detections(found, positive, len(sample))[0]]
+            g, k, delta, ig, q = cands[choice]
+            y_lab = np.array([lab in s for s in sets])
+            bmd = best_match_of(episodes, specs[choice], p, self.sigma_min_,
+                                self.metric)
+            if self.threshold == "kde":
+                delta, ig, q = kde_threshold(bmd, y_lab)
+            elif self.threshold == "max_ig":
+                delta, ig, q = (float(a[0][0]) for a in label_scores(
+                    bmd[None], y_lab[None], "max_ig"))
+            if np.isfinite(delta):
+                result["best"][lab] = (g, k, float(delta), float(ig), float(q))
+            self.selection_report_.setdefault(lab, {})["timed_f1"] = float(
+                f1[choice])
 
     def _find_alternatives(self, result, episodes, times, sets, p, sample, keep,
                            channels, all_times, fit_order):
@@ -908,6 +1011,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         # parameters added after 0.1 take the behaviour the model was made with
         state.setdefault("suppression_window", "half_shapelet")
         state.setdefault("selection", "gain")
+        state.setdefault("use_event_times", False)
         state.setdefault("working_rate", None)
         state.setdefault("resampler_", None)
         if "sampling_rate_" in state:

@@ -659,6 +659,7 @@ def learn_shapelets(
     screen_size=None,
     screen_top_k=256,
     shortlist=False,
+    extra_positions=None,
     n_jobs=None,
     verbose=0,
 ):
@@ -692,6 +693,9 @@ def learn_shapelets(
     shortlist : bool
         Also return, per label, the candidates of near-equal gain (see
         :data:`GAIN_TOLERANCE`), Alg. 1's choice first.
+    extra_positions : dict of int to ndarray, optional
+        Sample positions of given event times per episode (partial
+        supervision): candidates are also centred there, on every channel.
     n_jobs : int or None
     verbose : int
 
@@ -711,12 +715,19 @@ def learn_shapelets(
         return _learn(episodes, label_sets, labels, lengths, subsets, p,
                       sigma_min, metric, threshold, extrema_window,
                       cluster_radius, random_state, max_sources, screen_size,
-                      screen_top_k, shortlist, n_jobs, verbose)
+                      screen_top_k, shortlist, extra_positions, n_jobs, verbose)
+
+
+def _with_extra(extrema, extra):
+    """Extrema of every channel plus the given positions."""
+    if extra is None or not len(extra):
+        return extrema
+    return [np.union1d(pos, extra).astype(np.intp) for pos in extrema]
 
 
 def _learn(episodes, label_sets, labels, lengths, subsets, p, sigma_min, metric,
            threshold, extrema_window, cluster_radius, random_state, max_sources,
-           screen_size, screen_top_k, shortlist, n_jobs, verbose):
+           screen_size, screen_top_k, shortlist, extra_positions, n_jobs, verbose):
     membership = np.array([[lab in s for s in label_sets] for lab in labels],
                           dtype=bool).reshape(len(labels), len(episodes))
     # Alg. 4 step 3 / Alg. 5, one seed per group drawn up front so that the
@@ -724,9 +735,13 @@ def _learn(episodes, label_sets, labels, lengths, subsets, p, sigma_min, metric,
     seeds = random_state.randint(np.iinfo(np.int32).max,
                                  size=(len(lengths), len(subsets)))
     src = stratified_sample(membership, max_sources, random_state)
+    if extra_positions:  # episodes with given event times are always sources
+        src = np.union1d(src, list(extra_positions)).astype(np.intp)
+    extra_positions = extra_positions or {}
     src_episodes = [episodes[i] for i in src]
-    sources = _Sources.pack(src_episodes, [episode_extrema(v, extrema_window)
-                                           for v in src_episodes])
+    sources = _Sources.pack(src_episodes, [
+        _with_extra(episode_extrema(episodes[i], extrema_window),
+                    extra_positions.get(int(i))) for i in src])
     # one task per length and block of channel subsets; each task cuts its own
     # candidates, so only the source episodes travel to the workers and only
     # the centres come back

@@ -33,7 +33,8 @@ from ._detection import event_minima, minima_order
 from ._distance import channel_distances
 from ._normalize import centred_scale
 
-__all__ = ["detections_of", "weak_detection_scores", "choose_by_detections"]
+__all__ = ["detections_of", "weak_detection_scores", "choose_by_detections",
+           "timed_detection_scores", "best_match_of"]
 
 #: Candidates whose distance rows are computed at once (bounds the memory of
 #: the (windows x candidates) block).
@@ -202,3 +203,83 @@ def choose_by_detections(found, positive, n_episodes):
     counts = np.array([np.bincount(f[0], minlength=n_episodes) for f in found])
     f1 = weak_detection_scores(counts, np.asarray(positive, dtype=bool))[0]
     return int(np.argmax(f1)), f1
+
+
+def timed_detection_scores(found, times, length, given, dt_max):
+    """Event F1 of candidates on the episodes whose event times are given.
+
+    Parameters
+    ----------
+    found : list of tuples
+        :func:`detections_of` of the candidates on some episodes.
+    times : sequence of ndarray
+        Those episodes' time indexes.
+    length : sequence of int
+        Each candidate's length (its detection time is the window's middle).
+    given : sequence of ndarray or None
+        Per episode, the given times of the label (an empty array: the episode
+        was timed and holds none); None for episodes without times, which are
+        skipped.
+    dt_max : float
+        A detection within ``dt_max`` of a given time is a hit (one per given
+        time); every other detection is a false alarm.
+
+    Returns
+    -------
+    f1 : ndarray of shape (n_candidates,)
+        1.0 for every candidate when no episode has times.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = [np.arange(100) * 0.1]
+    >>> near = (np.array([0]), np.array([0.1]), np.array([48]))   # at 5.0 s
+    >>> far = (np.array([0]), np.array([0.1]), np.array([8]))     # at 1.0 s
+    >>> timed_detection_scores([near, far], t, [4, 4], [np.array([5.1])], 0.5)
+    array([1., 0.])
+    """
+    from ._detection import event_time
+
+    timed = [i for i, g in enumerate(given) if g is not None]
+    if not timed:
+        return np.ones(len(found))
+    f1 = np.zeros(len(found))
+    for c, (ep, _, start) in enumerate(found):
+        hits = false = 0
+        n_given = 0
+        for i in timed:
+            at = np.sort([float(event_time(times[i], int(s), length[c]))
+                          for s in start[ep == i]])
+            want = np.asarray(given[i], dtype=np.float64)
+            n_given += want.size
+            used = np.zeros(at.size, dtype=bool)
+            for t in want:  # each given time takes its nearest free detection
+                free = np.flatnonzero(~used & (np.abs(at - t) < dt_max))
+                if free.size:
+                    used[free[np.argmin(np.abs(at[free] - t))]] = True
+            hits += int(used.sum())
+            false += int((~used).sum())
+        missed = n_given - hits
+        f1[c] = 2 * hits / (2 * hits + false + missed) if hits else 0.0
+    return f1
+
+
+def best_match_of(episodes, candidate, p, sigma_min, metric):
+    """Best match distance (Def. 16) of one candidate to every episode.
+
+    The same arithmetic as :func:`detections_of` (n_p-normalised windows,
+    per-channel distances averaged over the channels); 2.0, the largest
+    distance, for an episode shorter than the candidate.
+    """
+    values, channels, _ = candidate
+    length = values.shape[0]
+    out = np.full(len(episodes), 2.0)
+    for i, v in enumerate(episodes):
+        if len(v) < length:
+            continue
+        total = np.zeros(len(v) - length + 1)
+        for j, c in enumerate(channels):
+            w = _normalized(_windows([v], c, length), p, sigma_min[c])
+            total += channel_distances(w, values[None, :, j], metric)[:, 0]
+        out[i] = total.min() / len(channels)
+    return out
