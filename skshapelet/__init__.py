@@ -8,6 +8,7 @@ preprocessing transformers for robot force/torque data.
 
 __version__ = "0.1.0"
 
+from ._ambiguity import AmbiguousLabelWarning  # noqa: E402
 from ._detector import WeakShapeletEventDetector  # noqa: E402
 from ._normalizer import NpNormalizer  # noqa: E402
 from ._online import OnlineEventDetector, OnlineStepError, StreamGapWarning  # noqa: E402
@@ -16,6 +17,7 @@ from ._preprocessing import (  # noqa: E402
     GravityCompensator,
     TaskFrameTransformer,
 )
+from ._rate import SamplingRateWarning  # noqa: E402
 from ._shapelet import Shapelet  # noqa: E402
 
 __all__ = [
@@ -28,5 +30,7 @@ __all__ = [
     "Downsampler",
     "NpNormalizer",
     "Shapelet",
+    "AmbiguousLabelWarning",
+    "SamplingRateWarning",
     "__version__",
 ]

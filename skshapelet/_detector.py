@@ -44,6 +44,7 @@ from ._parallel import MIN_PARALLEL_PREDICT_EPISODES, run_tasks
 from ._preprocessing import Downsampler
 from ._rate import (
     MAX_SHAPELET_SECONDS,
+    RATE_TOLERANCE,
     WORKING_RATE,
     check_rates,
     check_time_unit,
@@ -498,13 +499,32 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         return core
 
     def _to_working_rate(self, collection):
-        """The collection decimated by ``resampler_`` (itself without one)."""
+        """The collection decimated to the working rate (itself without ``resampler_``).
+
+        Episodes at the training rate go through ``resampler_``; an episode
+        at another rate gets the causal decimation its own rate needs
+        (:func:`~skshapelet._rate.decimation_factor`), so that a 500 Hz
+        recording reaches a model fitted on 200 Hz data at 25 Hz as well.
+        """
         if self.resampler_ is None:
             return collection
-        frames = [pd.DataFrame(v, index=pd.Index(t, name="time"),
-                               columns=list(collection.channels))
-                  for v, t in zip(collection.values, collection.times)]
-        out = self.resampler_.transform(frames)
+        rates = [episode_rate(t) for t in collection.times]
+        fitted = self.resampler_.factor_
+        out = []
+        for v, t, rate in zip(collection.values, collection.times, rates):
+            frame = pd.DataFrame(v, index=pd.Index(t, name="time"),
+                                 columns=list(collection.channels))
+            factor = (fitted if np.isnan(rate)
+                      else decimation_factor(rate, self.working_rate))
+            if factor == fitted and (np.isnan(rate) or abs(
+                    rate / self.resampler_.source_rate_ - 1) <= RATE_TOLERANCE):
+                out.append(self.resampler_.transform([frame])[0])
+            elif factor > 1:
+                resampler = Downsampler(target_rate=rate / factor, source_rate=rate,
+                                        causal=True).fit([v[:1]])
+                out.append(resampler.transform([frame])[0])
+            else:
+                out.append(frame)
         return check_collection(out, channels=list(collection.channels))
 
     # ---------------------------------------------------------------------- fit
