@@ -57,9 +57,9 @@ REPO = Path(__file__).resolve().parents[1]
 VARIANTS = {
     "thesis": ({"selection": "gain"}, {"suppression_window": "half_shapelet"}),
     "window": ({"selection": "gain"}, {"suppression_window": "shapelet"}),
-    "excursion": ({"selection": "gain"}, {"suppression_window": "excursion"}),
     "new": ({}, {}),
-    "new_excursion": ({"suppression_window": "excursion"}, {}),
+    "selection": ({"selection": "detections",
+                   "suppression_window": "half_shapelet"}, {}),
 }
 
 

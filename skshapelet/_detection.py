@@ -9,7 +9,6 @@ __all__ = [
     "SUPPRESSION_WINDOWS",
     "minima_order",
     "relative_minima",
-    "excursion_minima",
     "event_minima",
     "event_time",
     "detect_events",
@@ -24,8 +23,6 @@ __all__ = [
 SUPPRESSION_WINDOWS = {
     "shapelet": lambda length: max(1, int(length)),
     "half_shapelet": lambda length: max(1, int(length) // 2),
-    # one detection per run below delta (and a +-L/2 minimum within it)
-    "excursion": lambda length: max(1, int(length) // 2),
 }
 
 
@@ -112,45 +109,17 @@ def relative_minima(series: np.ndarray, order: int) -> np.ndarray:
     return at[strict].astype(np.intp)
 
 
-def excursion_minima(series: np.ndarray, delta: float) -> np.ndarray:
-    """The lowest point of every run of values below ``delta``.
-
-    A run is a maximal stretch of consecutive values strictly below
-    ``delta``; its lowest point (the first of equal ones) is kept unless it
-    is the first or last value of the series.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> excursion_minima(np.array([1.0, 0.4, 0.2, 0.3, 1.0, 0.1, 1.0]), 0.5)
-    array([2, 5])
-    """
-    series = np.asarray(series, dtype=np.float64)
-    n = series.size
-    below = series < delta
-    if n < 3 or not below.any():
-        return np.empty(0, dtype=np.intp)
-    edges = np.diff(np.r_[0, below.view(np.int8), 0])
-    starts, stops = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
-    order = np.lexsort((np.arange(n)[below], series[below],
-                        np.repeat(np.arange(starts.size), stops - starts)))
-    first = np.r_[0, np.cumsum(stops - starts)[:-1]]
-    at = np.flatnonzero(below)[order[first]]
-    return at[(at > 0) & (at < n - 1)].astype(np.intp)
-
-
 def event_minima(clipped: np.ndarray, delta: float, length: int,
                  window: str = "shapelet") -> np.ndarray:
     """Positions of the detections in a clipped distance series ``min(delta, d)``.
 
-    The one place where the neighbourhood rule of Alg. 6 is applied; batch
-    detection, the learner's detection-aware choice and (incrementally) the
-    online detector follow it.
+    The one place where the neighbourhood rule of Alg. 6 is applied to a
+    whole series; batch detection and the learner's detection-aware choice
+    call it, the online detector applies the same rule incrementally
+    (:func:`skshapelet._streaming.confirmed_minima` with the same order).
+    ``delta`` is not needed by the current rules (a strict minimum of the
+    clipped series is below it).
     """
-    if window == "excursion":
-        found = relative_minima(clipped, minima_order(length, window))
-        runs = excursion_minima(clipped, delta)
-        return np.intersect1d(found, runs).astype(np.intp)
     return relative_minima(clipped, minima_order(length, window))
 
 
