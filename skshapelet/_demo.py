@@ -39,9 +39,15 @@ __all__ = ["Configuration", "Comparison", "ConfigurationResult", "CONFIGURATIONS
            "THESIS_BEST", "DEFAULT"]
 
 #: Thesis Table 4.2: euclidean distance with a fixed delta of 0.2.
-THESIS_BEST = {"metric": "euclidean", "threshold": 0.2}
+#: The thesis's rules: Alg. 1 by information gain, the +-len/2 neighbourhood
+#: of Alg. 6 as skshapelet 0.1 read it.
+THESIS_RULES = {"selection": "gain", "suppression_window": "half_shapelet"}
+THESIS_BEST = {"metric": "euclidean", "threshold": 0.2, **THESIS_RULES}
 #: The library defaults (KDE-delta, thesis §4.3's recommended default).
 DEFAULT: dict = {}
+#: Training episodes per label whose event times the "timed" configuration
+#: gives the detector (use_event_times=True); the others keep label sets.
+TIMED_PER_LABEL = 5
 #: Folds of the quick default run and of ``--full`` (thesis §4.1).
 QUICK_SPLITS = 3
 FULL_SPLITS = 10
@@ -133,6 +139,29 @@ def _detector(params):
     return make
 
 
+def timed_labels(y_train, train, per_label=TIMED_PER_LABEL):
+    """Label sets for every training episode, except event times for a few.
+
+    The first ``per_label`` training episodes (in fold order) that hold each
+    label keep their timed events; an episode may serve several labels.
+
+    Examples
+    --------
+    >>> y = [[("a", 1.0)], [("a", 2.0), ("b", 3.0)], [], [("b", 1.5)]]
+    >>> timed_labels(y, range(4), per_label=1)
+    [[('a', 1.0)], [('a', 2.0), ('b', 3.0)], set(), {'b'}]
+    """
+    out = [{label for label, *_ in ev} for ev in y_train]
+    need = {}
+    for i, ev in enumerate(y_train):
+        labels = {label for label, *_ in ev}
+        if any(need.get(lab, 0) < per_label for lab in labels):
+            out[i] = list(ev)
+            for lab in labels:
+                need[lab] = need.get(lab, 0) + 1
+    return out
+
+
 def _raw_pipeline(random_state):
     from sklearn.pipeline import make_pipeline
 
@@ -149,6 +178,14 @@ CONFIGURATIONS = [
                   "0.2, Table 4.2)", _detector(THESIS_BEST)),
     Configuration("default", "default configuration (euclidean, KDE delta)",
                   _detector(DEFAULT)),
+    Configuration("thesis_rules", "default configuration with the thesis's rules "
+                  "(Alg. 1 by information gain, +-len/2 neighbourhood: skshapelet "
+                  "0.1)", _detector({**DEFAULT, **THESIS_RULES})),
+    Configuration("timed", f"default configuration with event times for "
+                  f"{TIMED_PER_LABEL} training episodes per label "
+                  "(use_event_times=True)", _detector({"use_event_times": True}),
+                  fit_labels=timed_labels,
+                  ignore_warnings=(".*weak labels do not tell",)),
     Configuration(
         "raw", "raw pipeline: GravityCompensator -> TaskFrameTransformer -> "
         "Downsampler -> default detector", _raw_pipeline, data="raw",
@@ -165,6 +202,12 @@ CONFIGURATIONS = [
 COMPARISONS = [
     Comparison("per label: thesis best vs default configuration",
                ("thesis", "default"), ("precision", "recall", "F1")),
+    Comparison("per label: the thesis's rules vs skshapelet's (default "
+               "configuration)", ("thesis_rules", "default"),
+               ("precision", "recall", "F1")),
+    Comparison("per label: weak labels only vs event times for "
+               f"{TIMED_PER_LABEL} training episodes per label",
+               ("default", "timed"), ("precision", "recall", "F1")),
     Comparison("F1 per label: raw pipeline vs task-frame data (default detector)",
                ("default", "raw"), ("F1",), difference=True),
 ]
