@@ -33,12 +33,13 @@ from pathlib import Path
 
 import numpy as np
 
-from ._data import check_collection, check_labels
+from ._data import check_labels
 from ._detection import detect_events, event_time
 from ._distance import distance_profile
 
 __all__ = [
     "label_confusion",
+    "plot_alternatives",
     "plot_detection",
     "plot_event_report",
     "plot_feature_space",
@@ -167,8 +168,8 @@ def _episode_for_detector(pre, detector, episode):
         X = episode
     if pre is not None:
         X = pre.transform(X)
-    collection = check_collection(X, sampling_rate=detector.sampling_rate,
-                                  channels=list(detector.feature_names_in_))
+    # as predict_events sees it: validated, rate-checked, at the working rate
+    collection = detector._check_X(X)
     return collection.values[0], collection.times[0]
 
 
@@ -321,7 +322,7 @@ def _plot_detection_one(plt, det, s, values, times, events, figsize):
         ax_dist.plot(mid, profile, color="0.75", lw=0.8, label="distance")
         ax_dist.plot(mid, clipped, color="tab:blue", lw=1.2,
                      label="min(δ, distance)")
-        found = detect_events(profile, s.delta, s.length)
+        found = detect_events(profile, s.delta, s.length, det.suppression_window)
         ax_dist.plot(mid[found], profile[found], "v", color=DETECTED_COLOR,
                      ms=8, label="detected")
         for t in mid[found]:
@@ -389,7 +390,8 @@ def _plot_detection_all(plt, det, values, times, events, figsize):
             mid = np.atleast_1d(event_time(times, np.arange(profile.size),
                                            s.length))
             ax.plot(mid, np.minimum(profile, s.delta), color="tab:blue", lw=1.0)
-            found = detect_events(profile, s.delta, s.length)
+            found = detect_events(profile, s.delta, s.length,
+                                  det.suppression_window)
             ax.plot(mid[found], profile[found], "v", color=DETECTED_COLOR, ms=6)
             for t in mid[found]:
                 ax_sig.axvline(t, color=DETECTED_COLOR, lw=1.0, alpha=0.8)
@@ -457,6 +459,75 @@ def plot_detection(detector, episode, label=None, events=None, *, figsize=None):
         return _plot_detection_all(plt, det, values, times, events, figsize)
     s = _check_label(det, label)
     return _plot_detection_one(plt, det, s, values, times, events, figsize)
+
+
+def plot_alternatives(detector, episode, label, events=None, *, figsize=None):
+    """The chosen shapelet of a label and its distinct alternatives on one episode.
+
+    One panel with the episode's channels that the shapelet or any of its
+    alternatives (``detector.alternatives_[label]``) use, and one distance
+    panel per shapelet: ``min(delta, distance)`` at every window's middle
+    time with its detections, so a reader sees where each candidate would
+    fire (e.g. at the impact or at the push that follows it).
+
+    Parameters
+    ----------
+    detector : WeakShapeletEventDetector or Pipeline
+        A fitted detector, or a fitted Pipeline ending in one.
+    episode : DataFrame or ndarray of shape (n_samples, n_channels)
+        One episode, best one with the label.
+    label : str
+    events : list of (label, time), optional
+        The episode's labelled events, drawn as dotted lines.
+    figsize : tuple of float, optional
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+
+    See Also
+    --------
+    skshapelet.AmbiguousLabelWarning : Names the labels that have alternatives.
+    """
+    plt = _pyplot()
+    pre, det = _split_model(detector)
+    chosen = _check_label(det, label)
+    alternatives = [a["shapelet"] for a in det.alternatives_.get(label, [])]
+    values, times = _episode_for_detector(pre, det, episode)
+    shapelets = [chosen, *alternatives]
+    channels = sorted({c for s in shapelets for c in s.channel_indices})
+    names = list(det.feature_names_in_)
+    fig, axes = plt.subplots(1 + len(shapelets), 1, sharex=True, squeeze=False,
+                             figsize=figsize or (9, 2.2 * (1 + len(shapelets))))
+    axes = axes[:, 0]
+    colors = _channel_colors([names[c] for c in channels])
+    for c in channels:
+        axes[0].plot(times, values[:, c], lw=0.9, color=colors[names[c]],
+                     label=_channel_label(names[c]))
+    axes[0].set_ylabel(_signal_ylabel([names[c] for c in channels]))
+    axes[0].legend(loc="upper right", fontsize="small")
+    axes[0].set_title(f"{label!r}: chosen shapelet and {len(alternatives)} "
+                      "alternative(s)")
+    for ax, s, title in zip(axes[1:], shapelets,
+                            ["chosen"] + [f"alternative {i + 1}"
+                                          for i in range(len(alternatives))]):
+        profile = _distance_series(det, s, values)
+        if profile.size:
+            mid = np.atleast_1d(event_time(times, np.arange(profile.size),
+                                           s.length))
+            ax.plot(mid, np.minimum(profile, s.delta), lw=1.0, color="tab:blue")
+            found = detect_events(profile, s.delta, s.length, det.suppression_window)
+            ax.plot(mid[found], profile[found], "v", color=DETECTED_COLOR, ms=6)
+            ax.axhline(s.delta, color="0.5", ls="--", lw=0.8)
+        ax.set_ylabel("distance")
+        ax.set_title(f"{title}: {', '.join(s.channels)}, {s.length} samples, "
+                     f"IG {s.info_gain:.3f}", fontsize="small")
+    for _, t in _true_events(events, label):
+        for ax in axes:
+            ax.axvline(t, color="0.3", ls=":", lw=1.0)
+    axes[-1].set_xlabel("time [s]")
+    fig.tight_layout()
+    return fig
 
 
 # --------------------------------------------------------------------- report
@@ -633,6 +704,8 @@ def plot_time_offsets(y_true, y_pred, *, dt_max=None, matching="greedy",
     dt_max = DEFAULT_DT_MAX if dt_max is None else float(dt_max)
     table = match_events(y_true, y_pred, dt_max=dt_max, matching=matching,
                          labels=labels)
+    if labels is None:  # offsets exist only for labels with labelled events
+        table = table[table["n_true"] > 0].reset_index(drop=True)
     n = len(table)
     if n == 0:
         raise ValueError("y_true holds no labelled events: no offsets to draw")

@@ -93,3 +93,22 @@ def test_alternatives_survive_pickling(confound):
     assert again.alternatives_.keys() == det.alternatives_.keys()
     assert np.array_equal(again.alternatives_["confound"][0]["shapelet"].values,
                           det.alternatives_["confound"][0]["shapelet"].values)
+
+
+def test_plot_alternatives(confound):
+    pytest.importorskip("matplotlib")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from skshapelet.plotting import plot_alternatives
+
+    X, y = confound
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", AmbiguousLabelWarning)
+        det = fit(X[:40], weak(y[:40]))
+    i = next(i for i in range(40, 60) if y[i])
+    fig = plot_alternatives(det, X[i], "confound", events=y[i])
+    assert len(fig.axes) == 2 + len(det.alternatives_["confound"]) - 1 + 1
+    assert "alternative 1" in fig.axes[2].get_title()
+    with pytest.raises(ValueError):
+        plot_alternatives(det, X[i], "nope")
