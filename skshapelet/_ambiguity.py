@@ -25,8 +25,10 @@ MAX_CHECKED = 12
 #: Alternatives kept per label, by decreasing gain.
 MAX_ALTERNATIVES = 3
 #: An alternative must fire in at least this share of the positive episodes in
-#: which the chosen shapelet fires.
+#: which the chosen shapelet fires ...
 MIN_SHARED = 0.5
+#: ... and in at least this many of them (fewer say nothing about a confound).
+MIN_EPISODES = 5
 
 
 class AmbiguousLabelWarning(UserWarning):
@@ -110,7 +112,7 @@ def alternatives(chosen, pool, positive, times, dt_max):
     for pos, cand in enumerate(pool):
         at = match_times(cand["found"], times, cand["length"], n)
         both = fires & ~np.isnan(at)
-        if both.sum() < MIN_SHARED * fires.sum():
+        if both.sum() < max(MIN_EPISODES, MIN_SHARED * fires.sum()):
             continue
         offset = float(np.median(at[both] - base[both]))
         if abs(offset) <= dt_max:

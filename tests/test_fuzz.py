@@ -46,7 +46,8 @@ ALLOWED_ERRORS = re.compile(
 ALLOWED_WARNINGS = re.compile(
     r"shorter than the longest shapelet .* are skipped: episode \d+|"
     r"label .* cannot be learned|"
-    r"non-string label\(s\) .* converted with str\(\)"
+    r"non-string label\(s\) .* converted with str\(\)|"
+    r"weak labels do not tell which shape is the event"
 )
 
 
