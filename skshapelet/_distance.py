@@ -40,8 +40,8 @@ import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 from scipy.spatial.distance import cdist
 
-from ._normalize import centred_scale, normalize_rows
 from ._normalize import SUMSQ_SUBSCRIPTS as _SUMSQ
+from ._normalize import centred_scale, normalize_rows
 from ._normalize import sum_of_squares as _sumsq
 
 __all__ = [
