@@ -17,6 +17,7 @@ from ._preprocessing import (  # noqa: E402
     TaskFrameTransformer,
 )
 from ._shapelet import Shapelet  # noqa: E402
+from ._sources import stream_events  # noqa: E402
 
 __all__ = [
     "WeakShapeletEventDetector",
@@ -28,5 +29,6 @@ __all__ = [
     "Downsampler",
     "NpNormalizer",
     "Shapelet",
+    "stream_events",
     "__version__",
 ]
