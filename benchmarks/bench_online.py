@@ -14,8 +14,18 @@ configuration). The stream is a concatenation of unseen episodes. Every figure i
 the median over repeated runs; the streamed events are checked to equal
 ``predict_events`` on the whole stream.
 
+The raw chain (issue 18): ``GravityCompensator -> TaskFrameTransformer ->
+Downsampler(causal=True) -> WeakShapeletEventDetector`` fitted on raw 500 Hz
+simulator episodes (sensor frame, poses, ten labels), streamed from raw samples
+with each episode's planned start and end. Three figures: stream == batch on
+150 (episode x chunking) runs (same labels, times within 1e-9 s), the cost per
+raw sample at several chunk sizes (target: 20 us median), and memory over a
+simulated hour at 500 Hz (1.8 million samples fed in 1 s chunks, sampled with
+tracemalloc every 5 minutes of stream; target: flat).
+
 Run: ``python benchmarks/bench_online.py [--repeats 5] [--episodes 60]``; prints a
-table and writes ``benchmarks/results/bench_online.json``. Wall-clock and process
+table and writes ``benchmarks/results/bench_online.json``. ``--quick`` shortens
+every part (a smoke run, not the benchmark). Wall-clock and process
 CPU time are both reported: on a shared machine the wall clock includes other
 processes' load (the load average is recorded).
 """
@@ -113,13 +123,220 @@ def pipeline_model(det):
     return make_pipeline(comp, task, det), raw
 
 
+# ---------------------------------------------------------------- raw chain
+
+RAW_RATE = 500.0
+
+
+def fit_raw_chain(n_episodes: int):
+    """The whole raw chain with the thesis's lengths and fixed delta."""
+    import warnings
+
+    from skshapelet import Downsampler, GravityCompensator, TaskFrameTransformer
+    from skshapelet.pipeline import make_event_pipeline
+
+    X, y = make_wiping_episodes(n_episodes, raw=True, random_state=0)
+    pipe = make_event_pipeline(
+        GravityCompensator(), TaskFrameTransformer(), Downsampler(25.0, causal=True),
+        WeakShapeletEventDetector(threshold=0.2, max_length=50, n_lengths=3,
+                                  max_dims=2, random_state=0))
+    start = time.perf_counter()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # calibration outliers
+        pipe.fit(X, y)
+    return pipe, time.perf_counter() - start
+
+
+def _plan(episode):
+    pos = episode[["px", "py", "pz"]].to_numpy()
+    return pos[0], pos[-1]
+
+
+def _feed_raw(online, values, times, sizes):
+    events, pos = [], 0
+    for k in sizes:
+        if k == 1:
+            events += online.update(values[pos], float(times[pos]))
+        else:
+            events += online.update(values[pos:pos + k], times[pos:pos + k])
+        pos += k
+    return events + online.flush()
+
+
+def _random_sizes(n, rng, high):
+    sizes = []
+    while sum(sizes) < n:
+        sizes.append(int(min(rng.randint(1, high + 1), n - sum(sizes))))
+    return sizes
+
+
+def raw_equality(pipe, n_runs):
+    """Stream == batch on (episode x chunking) runs: labels, times within 1e-9 s."""
+    n_episodes = -(-n_runs // 3)
+    X, _ = make_wiping_episodes(n_episodes, raw=True, random_state=1)
+    reference = pipe.predict_events(X)
+    rng = np.random.RandomState(0)
+    runs = equal = bitwise = n_events = 0
+    worst = 0.0
+    for i, ep in enumerate(X):
+        values, times = ep.to_numpy(), ep.index.to_numpy()
+        chunkings = [[1] * len(values), _random_sizes(len(values), rng, 1000),
+                     [len(values)]]
+        for sizes in chunkings:
+            if runs == n_runs:
+                break
+            start, end = _plan(ep)
+            got = _feed_raw(pipe.stream(start=start, end=end), values, times, sizes)
+            got = sorted((e[:3] for e in got), key=lambda e: (e[1], e[0]))
+            ref = list(reference[i])
+            same = ([e[0] for e in got] == [e[0] for e in ref]
+                    and all(abs(a[1] - b[1]) <= 1e-9 for a, b in zip(got, ref)))
+            if same and got:
+                worst = max(worst, max(abs(a[1] - b[1]) for a, b in zip(got, ref)))
+            equal += same
+            bitwise += got == ref
+            n_events += len(ref)
+            runs += 1
+    return {"runs": runs, "equal_within_1e-9_s": equal, "bitwise_equal": bitwise,
+            "events_compared": n_events, "max_time_difference_s": worst,
+            "chunkings": "single samples, random chunks of 1-1000, whole episode"}
+
+
+def raw_cost(pipe, n_episodes, chunks, repeats):
+    """Median wall and CPU time per raw sample for every chunk size."""
+    X, _ = make_wiping_episodes(n_episodes, raw=True, random_state=2)
+    data = [(ep.to_numpy(), ep.index.to_numpy(), _plan(ep)) for ep in X]
+    n = sum(len(v) for v, _, _ in data)
+    out = {}
+    for chunk in chunks:
+        walls, cpus, p99 = [], [], []
+        for _ in range(repeats):
+            online = pipe.stream(start=data[0][2][0], end=data[0][2][1])
+            lat = []
+            cpu, wall = time.process_time(), time.perf_counter()
+            for values, times, (start, end) in data:
+                online.reset(start=start, end=end)
+                for pos in range(0, len(values), chunk):
+                    t0 = time.perf_counter()
+                    if chunk == 1:
+                        online.update(values[pos], float(times[pos]))
+                    else:
+                        online.update(values[pos:pos + chunk], times[pos:pos + chunk])
+                    lat.append(time.perf_counter() - t0)
+                online.flush()
+            walls.append(time.perf_counter() - wall)
+            cpus.append(time.process_time() - cpu)
+            p99.append(np.percentile(lat, 99))
+        out[f"chunk{chunk}"] = {
+            "chunk_size": chunk,
+            "chunk_ms_at_500hz": 1e3 * chunk / RAW_RATE,
+            "us_per_raw_sample": 1e6 * float(np.median(walls)) / n,
+            "cpu_us_per_raw_sample": 1e6 * float(np.median(cpus)) / n,
+            "us_per_update_p99": 1e6 * float(np.median(p99)),
+            "runs_s": [round(w, 3) for w in walls],
+        }
+    return out, n
+
+
+def raw_memory(pipe, seconds, chunk_seconds=1.0, every_s=300.0):
+    """Feed ``seconds`` of 500 Hz raw stream in chunks; sample the memory held."""
+    import tracemalloc
+
+    X, _ = make_wiping_episodes(40, raw=True, random_state=3)
+    data = [(ep.to_numpy(), ep.index.to_numpy(), _plan(ep)) for ep in X]
+    chunk = int(chunk_seconds * RAW_RATE)
+    online = pipe.stream(start=data[0][2][0], end=data[0][2][1])
+    tracemalloc.start()
+    fed, offset, k, next_mark = 0, 0.0, 0, 0.0
+    samples = []
+    wall = time.perf_counter()
+    while fed < seconds * RAW_RATE:
+        values, times, (start, end) = data[k % len(data)]
+        online.reset(start=start, end=end)
+        for pos in range(0, len(values), chunk):
+            online.update(values[pos:pos + chunk], offset + times[pos:pos + chunk])
+            fed += len(values[pos:pos + chunk])
+            if fed / RAW_RATE >= next_mark:
+                current, _ = tracemalloc.get_traced_memory()
+                samples.append({"stream_s": round(fed / RAW_RATE, 1),
+                                "traced_bytes": current, "nbytes": online.nbytes})
+                next_mark += every_s
+        online.flush()
+        offset += times[-1] + 1.0
+        k += 1
+    wall = time.perf_counter() - wall
+    tracemalloc.stop()
+    traced = [m["traced_bytes"] for m in samples[1:]] or [0]
+    return {"stream_seconds": fed / RAW_RATE, "samples_fed": fed,
+            "chunk_samples": chunk, "episodes_streamed": k,
+            "wall_s_with_tracemalloc": round(wall, 1), "marks": samples,
+            "traced_bytes_min_max_after_first_mark": [min(traced), max(traced)],
+            "nbytes_constant": len({m["nbytes"] for m in samples}) == 1}
+
+
+def raw_main(args, report):
+    pipe, fit_s = fit_raw_chain(args.raw_episodes)
+    det = pipe.steps[-1][1]
+    lengths = sorted(s.length for s in det.shapelets_.values())
+    print(f"raw chain: {len(det.classes_)} labels, lengths {lengths}, fitted in "
+          f"{fit_s:.1f} s on {args.raw_episodes} raw episodes")
+    equality = raw_equality(pipe, args.equality_runs)
+    print(f"stream == batch: {equality['equal_within_1e-9_s']}/{equality['runs']} "
+          f"runs (bitwise {equality['bitwise_equal']}), "
+          f"{equality['events_compared']} events")
+    cost, n = raw_cost(pipe, args.cost_episodes, [1, 10, 50, 500], args.repeats)
+    print(f"{'raw chunk':<12}{'ms':>6}{'us/sample':>11}{'cpu us/sample':>15}"
+          f"{'p99 us/update':>15}")
+    for r in cost.values():
+        print(f"{r['chunk_size']:<12}{r['chunk_ms_at_500hz']:>6.0f}"
+              f"{r['us_per_raw_sample']:>11.1f}{r['cpu_us_per_raw_sample']:>15.1f}"
+              f"{r['us_per_update_p99']:>15.0f}")
+    memory = raw_memory(pipe, args.hour_seconds)
+    lo, hi = memory["traced_bytes_min_max_after_first_mark"]
+    print(f"memory over {memory['stream_seconds']:.0f} s of stream "
+          f"({memory['samples_fed']} samples): traced {lo}-{hi} bytes after the "
+          f"first mark, online.nbytes constant: {memory['nbytes_constant']}")
+    report["raw_chain"] = {
+        "pipeline": "GravityCompensator -> TaskFrameTransformer(start/end plan) -> "
+                    "Downsampler(25.0, causal=True) -> WeakShapeletEventDetector("
+                    "threshold=0.2, max_length=50, n_lengths=3, max_dims=2)",
+        "targets": {"equality_runs": 150, "us_per_raw_sample_median": 20,
+                    "memory": "flat over 1 h at 500 Hz"},
+        "n_labels": len(det.classes_), "shapelet_lengths": lengths,
+        "fit_seconds": round(fit_s, 1),
+        "group_delay_s": pipe.steps[2][1].group_delay_,
+        "equality": equality, "cost": cost, "cost_samples": n, "memory": memory,
+    }
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--episodes", type=int, default=60,
                         help="training episodes (the fit takes a while)")
     parser.add_argument("--stream-episodes", type=int, default=40)
+    parser.add_argument("--raw-episodes", type=int, default=120,
+                        help="raw training episodes of the raw chain")
+    parser.add_argument("--equality-runs", type=int, default=150)
+    parser.add_argument("--cost-episodes", type=int, default=10)
+    parser.add_argument("--hour-seconds", type=float, default=3600.0)
+    parser.add_argument("--raw-only", action="store_true",
+                        help="skip the 25 Hz detector part")
+    parser.add_argument("--quick", action="store_true",
+                        help="a smoke run: small everything, results not written "
+                             "over the benchmark's")
     args = parser.parse_args()
+    if args.quick:
+        args.repeats, args.episodes, args.stream_episodes = 1, 30, 5
+        args.raw_episodes, args.equality_runs = 40, 9
+        args.cost_episodes, args.hour_seconds = 2, 120.0
+    if args.raw_only:
+        report = {"benchmark": "bench_online", "repeats": args.repeats}
+        raw_main(args, report)
+        _machine(report)
+        write_results(RESULTS.with_name("bench_online_raw_quick.json" if args.quick
+                                        else "bench_online_raw.json"), report)
+        return
 
     det, fit_seconds = fit_detector(args.episodes)
     lengths = sorted(s.length for s in det.shapelets_.values())
@@ -176,7 +393,15 @@ def main():
               f"{r['us_per_update_p99']:>15.1f}")
     print(f"single-sample: {single_us / n_labels:.1f} us per label per update vs "
           f"the thesis's {THESIS_MS_PER_LABEL} ms ({thesis_us / single_us:.0f}x)")
-    write_results(RESULTS, report)
+    raw_main(args, report)
+    _machine(report)
+    write_results(RESULTS.with_name("bench_online_quick.json") if args.quick
+                  else RESULTS, report)
+
+
+def _machine(report):
+    report["machine_end"] = {"load_average": (list(os.getloadavg()) if
+                                              hasattr(os, "getloadavg") else None)}
 
 
 if __name__ == "__main__":

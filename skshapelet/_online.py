@@ -15,6 +15,7 @@ detection does at the end of an episode.
 from __future__ import annotations
 
 import copy
+import math
 import numbers
 import reprlib
 import warnings
@@ -651,7 +652,7 @@ DataFrame or Series
                 or (previous is not None and time - previous > self._lazy_gap)):
             return None
         value = sample.astype(np.float64, copy=False)
-        if not np.isfinite(value).all():
+        if not math.isfinite(value.sum()):  # NaN, inf (or overflow): general path
             return None
         buf_v[n] = value
         buf_t[n] = time

@@ -422,12 +422,13 @@ class CausalDecimator:
         """Segments of these times; True for those that start a new segment."""
         if self.gap_tolerance is None or len(times) == 0:
             return [(slice(0, len(times)), False)]
-        steps = np.diff(times, prepend=times[0] if self._last_time is None
-                        else self._last_time)
-        starts = np.flatnonzero(steps > self.gap_tolerance)
-        bounds = [0, *[int(s) for s in starts if s > 0], len(times)]
-        restart_first = bool(len(starts)) and starts[0] == 0
-        return [(slice(a, b), a > 0 or restart_first)
+        restart_first = (self._last_time is not None
+                         and times[0] - self._last_time > self.gap_tolerance)
+        inner = np.flatnonzero(times[1:] - times[:-1] > self.gap_tolerance) + 1
+        if not inner.size:
+            return [(slice(0, len(times)), bool(restart_first))]
+        bounds = [0, *inner.tolist(), len(times)]
+        return [(slice(a, b), a > 0 or bool(restart_first))
                 for a, b in zip(bounds[:-1], bounds[1:])]
 
     def next_outputs(self, times: np.ndarray) -> np.ndarray:
