@@ -1075,6 +1075,12 @@ class Downsampler(_CollectionTransformer):
     up to the filters' different responses; train and predict through the
     same setting.
 
+    Numpy episodes carry no time index: the output times of ``causal=True``
+    (input times minus ``group_delay_``) are then lost and a following step
+    numbers the samples from 0. Use DataFrame episodes (or
+    ``set_output(transform="pandas")``) to keep them, e.g. for a pipeline
+    that streams exactly its batch events.
+
     Examples
     --------
     >>> import numpy as np, pandas as pd

@@ -129,10 +129,22 @@ class EventPipeline(Pipeline):
     [('bump', 1.64)]
     >>> pipe.predict_labels(X[:2]).tolist()
     [frozenset(), frozenset({'bump'})]
-    >>> online = pipe.stream()       # Downsampler cannot run sample by sample
+    >>> online = pipe.stream()       # zero-phase filters cannot run sample by sample
     Traceback (most recent call last):
     ...
     skshapelet._online.OnlineStepError: pipeline step 'downsampler' ...
+    >>> import pandas as pd                   # episodes with a time index
+    >>> frames = [pd.DataFrame(x, columns=["fz"], index=np.arange(200) / 50.0)
+    ...           for x in X]
+    >>> causal = make_event_pipeline(
+    ...     Downsampler(25.0, causal=True),
+    ...     WeakShapeletEventDetector(max_length=12, n_lengths=1, sigma_min=0.2,
+    ...                               random_state=0),
+    ... ).fit(frames, y)
+    >>> online = causal.stream()     # 50 Hz samples in, one at a time
+    >>> events = [e for x in X[1] for e in online.update(x)] + online.flush()
+    >>> [e[:3] for e in events] == causal.predict_events(frames[1:2])[0]
+    True
     """
 
     def _transform_all_but_last(self, X):
@@ -194,7 +206,9 @@ class EventPipeline(Pipeline):
         Parameters
         ----------
         **kwargs
-            Passed to :class:`~skshapelet.OnlineEventDetector`.
+            Passed to :class:`~skshapelet.OnlineEventDetector`, e.g.
+            ``start=`` and ``end=``, the planned tool positions of the episode
+            for a ``TaskFrameTransformer(direction="auto")``.
 
         Returns
         -------
@@ -204,7 +218,8 @@ class EventPipeline(Pipeline):
         ------
         skshapelet._online.OnlineStepError
             A TypeError, when a step cannot run sample by sample (e.g.
-            ``Downsampler`` or ``TaskFrameTransformer(direction="auto")``).
+            ``Downsampler(causal=False)``, or ``TaskFrameTransformer()``
+            without ``start``/``end``).
         """
         from ._online import OnlineEventDetector
 
