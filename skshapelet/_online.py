@@ -243,15 +243,22 @@ class OnlineEventDetector:
     equal ``predict_events`` on each segment. Out-of-order or duplicated
     timestamps raise a ValueError and leave the state unchanged.
 
-    **Pipelines.** Steps before the detector must be causal.
-    ``GravityCompensator`` and ``TaskFrameTransformer`` with a fixed
-    ``direction`` (or one start/end pair) are applied per sample; a
-    transformer of your own runs online if it has a method
-    ``stream_transform(values, times)`` returning the transformed chunk
-    (and, optionally, ``reset_stream()``). ``Downsampler`` (zero-phase
-    filters) and ``TaskFrameTransformer(direction="auto")`` (needs the last
-    position of the episode) cannot run online and raise
-    :class:`OnlineStepError`, a TypeError.
+    **Pipelines.** Steps before the detector must be causal; each runs
+    through its streaming protocol ``stream_transform(values, times)`` (and
+    ``reset_stream()``), on a shallow copy so that streams do not share
+    state. ``GravityCompensator``, ``TaskFrameTransformer`` and
+    ``Downsampler(causal=True)`` stream, so a raw 500 Hz chain gives exactly
+    its ``predict_events`` in any chunking. ``TaskFrameTransformer()``
+    (``direction="auto"``) needs the episode's planned ``start`` and ``end``
+    positions (here or on :meth:`reset`); ``Downsampler(causal=False)``
+    (zero-phase filters) cannot run online. Both raise
+    :class:`OnlineStepError`, a TypeError. Gaps are judged on the samples
+    reaching the detector (after a Downsampler); a non-finite raw sample is
+    dropped before the steps and ends the detector's segment. Per-sample
+    steps before a Downsampler run only when it has an output due (results
+    unchanged, a raw sample in between costs a queue write); a step that
+    fails on queued samples raises a ValueError and those samples are
+    dropped.
 
     Memory is ``O(max(len(s)) + BLOCK_SIZE)`` samples whatever the stream's
     length.

@@ -6,7 +6,11 @@ Three scikit-learn transformers on collections of episodes (SPEC §2, §3.2):
   sensor bias, and calibrates both from contact-free samples;
 - :class:`TaskFrameTransformer` rotates forces and torques from the sensor frame
   into the task frame (Eq. 3.12-3.13);
-- :class:`Downsampler` resamples anti-aliased and without delay (500 Hz -> 25 Hz).
+- :class:`Downsampler` resamples anti-aliased (500 Hz -> 25 Hz), zero-phase for
+  recorded episodes or causal (``causal=True``) for streams.
+
+Every transformer also streams (``reset_stream``, ``stream_transform``),
+giving bitwise the rows of ``transform`` in any chunking.
 
 They compose in a :class:`~sklearn.pipeline.Pipeline` before the detector. The
 numerical kernels live in :mod:`skshapelet._kinematics` and
