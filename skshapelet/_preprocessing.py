@@ -38,6 +38,7 @@ from sklearn.utils.validation import check_is_fitted
 
 from ._config import FT_CHANNELS, POS_CHANNELS, QUAT_CHANNELS
 from ._data import FRAMES, Collection, check_collection
+from ._gaps import default_gap_tolerance
 from ._kinematics import (
     calibrate_payload,
     continuous_quaternions,
@@ -49,7 +50,6 @@ from ._kinematics import (
     task_frame_rotation,
     task_frame_rotations,
 )
-from ._gaps import default_gap_tolerance
 from ._resample import (
     RATIO_RTOL,
     CausalDecimator,

@@ -712,7 +712,7 @@ def test_raw_chain_delays_include_the_filter(raw_chain, wiping_raw):
     values, times = episode.to_numpy(), episode.index.to_numpy()
     seen = 0
     for k in range(len(values)):
-        for label, t, _, delay in online.update(values[k], float(times[k])):
+        for _label, t, _, delay in online.update(values[k], float(times[k])):
             assert delay == pytest.approx(times[k] - t, abs=1e-9)
             assert delay > online.preprocessing_delay_
             seen += 1

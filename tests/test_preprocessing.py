@@ -27,12 +27,12 @@ from skshapelet._kinematics import (
     rotate_wrench,
     task_frame_rotation,
 )
+from skshapelet._online import OnlineStepError
 from skshapelet._preprocessing import (
     Downsampler,
     GravityCompensator,
     TaskFrameTransformer,
 )
-from skshapelet._online import OnlineStepError
 from skshapelet._resample import (
     CausalDecimator,
     causal_decimation_taps,
