@@ -19,6 +19,7 @@ from ._preprocessing import (  # noqa: E402
 )
 from ._rate import SamplingRateWarning  # noqa: E402
 from ._shapelet import Shapelet  # noqa: E402
+from ._sources import stream_events  # noqa: E402
 
 __all__ = [
     "WeakShapeletEventDetector",
@@ -32,5 +33,6 @@ __all__ = [
     "Shapelet",
     "AmbiguousLabelWarning",
     "SamplingRateWarning",
+    "stream_events",
     "__version__",
 ]

@@ -6,7 +6,11 @@ Three scikit-learn transformers on collections of episodes (SPEC §2, §3.2):
   sensor bias, and calibrates both from contact-free samples;
 - :class:`TaskFrameTransformer` rotates forces and torques from the sensor frame
   into the task frame (Eq. 3.12-3.13);
-- :class:`Downsampler` resamples anti-aliased and without delay (500 Hz -> 25 Hz).
+- :class:`Downsampler` resamples anti-aliased (500 Hz -> 25 Hz), zero-phase for
+  recorded episodes or causal (``causal=True``) for streams.
+
+Every transformer also streams (``reset_stream``, ``stream_transform``),
+giving bitwise the rows of ``transform`` in any chunking.
 
 They compose in a :class:`~sklearn.pipeline.Pipeline` before the detector. The
 numerical kernels live in :mod:`skshapelet._kinematics` and
@@ -1075,6 +1079,12 @@ class Downsampler(_CollectionTransformer):
     The causal filter's output at a sample equals the zero-phase one's only
     up to the filters' different responses; train and predict through the
     same setting.
+
+    Numpy episodes carry no time index: the output times of ``causal=True``
+    (input times minus ``group_delay_``) are then lost and a following step
+    numbers the samples from 0. Use DataFrame episodes (or
+    ``set_output(transform="pandas")``) to keep them, e.g. for a pipeline
+    that streams exactly its batch events.
 
     Examples
     --------
