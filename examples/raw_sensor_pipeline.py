@@ -38,7 +38,7 @@ SMALL = os.environ.get("SKSHAPELET_EXAMPLES_SMALL") == "1"
 #: docs/getting_started.md): macro event F1 of the thesis best configuration
 #: (fixed delta 0.2), of the default detector (KDE delta) and of the raw-sensor
 #: pipeline with the default detector.
-FULL_DATA_F1 = {"thesis": {F1_THESIS}, "default": {F1_DEFAULT}, "raw": {F1_RAW}}
+FULL_DATA_F1 = {"thesis": 0.747, "default": 0.849, "raw": 0.849}
 
 
 def main():

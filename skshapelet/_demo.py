@@ -426,28 +426,32 @@ def _plan(selected, every, n_episodes, n_splits, full, origins):
     if not full:
         rest = [c.name for c in every if c not in selected]
         n_full = int(round(n_episodes * (FULL_SPLITS - 1) / FULL_SPLITS))
+        names = [c.name for c in every]
+        listed = (", ".join(names[:-1]) + " and " + names[-1] if len(names) > 1
+                  else names[0])
         lines.append(
             f"`skshapelet demo --full` runs the whole thesis comparison: "
-            f"{FULL_SPLITS}-fold CV (trained on {n_full} episodes, thesis §4.1) of "
-            + ", ".join(c.name for c in every)
-            + (f" (adds {', '.join(rest)})" if rest else "")
-            + ", and the shapelets' origins; its larger training folds give "
-            "somewhat higher recall on the rarer labels.")
+            f"{FULL_SPLITS}-fold CV (every model trained on {n_full} episodes, "
+            f"thesis §4.1) of {listed}, and where the shapelets come from"
+            + (f" (this run skips {', '.join(rest)})" if rest else "") + ".")
     return "\n".join(lines)
 
 
 def _full_estimate(results, n_episodes):
     """Seconds a 10-fold run of the configurations in ``results`` would take.
 
-    Fit time is about linear in the training episodes, so every fold of this
-    run is scaled to a 10-fold training set.
+    Every fold of this run is scaled to a 10-fold training set, once linearly
+    and once quadratically in the training episodes (fit time grows between
+    the two), which gives a range.
     """
     n_full = n_episodes * (FULL_SPLITS - 1) / FULL_SPLITS
-    total = 0.0
+    low = high = 0.0
     for r in results.values():
         per_fold = r.elapsed / r.n_splits
-        total += per_fold * n_full / max(r.n_train, 1) * FULL_SPLITS
-    return total
+        ratio = n_full / max(r.n_train, 1)
+        low += per_fold * ratio * FULL_SPLITS
+        high += per_fold * ratio ** 2 * FULL_SPLITS
+    return low, high
 
 
 def run_demo(*, full=False, n_episodes=520, n_splits=None, raw_pipeline=None,
@@ -581,11 +585,12 @@ def run_demo(*, full=False, n_episodes=520, n_splits=None, raw_pipeline=None,
     task_results = {n: r for n, r in results.items()
                     if r.configuration.data == "task"}
     if not full and task_results:
-        est = _full_estimate(task_results, n_episodes)
-        print(f"; `skshapelet demo --full` takes about {format_seconds(est)} here "
-              f"for {', '.join(task_results)} alone (this run's fold times scaled "
-              f"to {FULL_SPLITS} folds of {FULL_SPLITS - 1}/{FULL_SPLITS} of the "
-              "episodes), plus the rest", file=out, end="")
+        low, high = _full_estimate(task_results, n_episodes)
+        print(f"; `skshapelet demo --full` takes {format_seconds(low)} to "
+              f"{format_seconds(high)} here for {', '.join(task_results)} alone "
+              f"(this run's fold times scaled to {FULL_SPLITS} folds of "
+              f"{FULL_SPLITS - 1}/{FULL_SPLITS} of the episodes, linearly and "
+              "quadratically), plus the rest", file=out, end="")
     print(file=out, flush=True)
     return reports
 

@@ -37,7 +37,7 @@ def test_quick_run_prints_its_plan_both_reports_and_the_comparison():
     text = out.getvalue()
     # the plan: what this run does and what --full adds
     assert text.startswith("skshapelet demo (quick run): 2-fold CV on all 40")
-    assert "`skshapelet demo --full`" in text and "(adds raw)" in text
+    assert "`skshapelet demo --full`" in text and "(this run skips raw)" in text
     assert "2-fold CV, thesis best configuration" in text
     assert "2-fold CV, default configuration" in text
     assert "per label: thesis best vs default configuration" in text
@@ -45,7 +45,7 @@ def test_quick_run_prints_its_plan_both_reports_and_the_comparison():
     assert "raw pipeline" not in text.split("== ")[-1]
     assert set(reports) == {"thesis", "default"}
     assert "where the default configuration's shapelets come from" not in text
-    assert re.search(r"demo finished in .*--full` takes about .* here", text)
+    assert re.search(r"demo finished in .*--full` takes .* to .* here", text)
     for name in ("thesis", "default"):
         assert reports[name].iloc[-1]["F1"] > 0.3
     # one progress line per fold with an ETA before the last one
