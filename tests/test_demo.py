@@ -127,6 +127,13 @@ def test_origins_and_plots_of_the_quick_run(tmp_path, monkeypatch):
         "offset_s"]
     assert "saved" in out.getvalue()
     assert (tmp_path / "figs" / "shapelets.png").exists()
+    # the quick run has no all-data model: the last fold's model is drawn,
+    # the report of the out-of-fold predictions
+    out = io.StringIO()
+    run_demo(configurations=[Configuration("t", "t", cheap())], comparisons=[],
+             n_splits=2, plots=tmp_path / "quick", out=out, show_progress=False)
+    assert "shapelets come from (fit on all" not in out.getvalue()
+    assert (tmp_path / "quick" / "label_confusion.png").exists()
 
 
 def test_cross_validate_events_is_out_of_fold_and_reports_progress():
