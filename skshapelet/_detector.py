@@ -1032,9 +1032,12 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         state.setdefault("selection", "gain")
         state.setdefault("use_event_times", False)
         state.setdefault("working_rate", None)
-        state.setdefault("resampler_", None)
-        if "sampling_rate_" in state:
-            state.setdefault("working_rate_", state["sampling_rate_"])
+        if "shapelets_" in state:  # a fitted model of an earlier version
+            state.setdefault("resampler_", None)
+            state.setdefault("alternatives_", {})
+            state.setdefault("selection_report_", {})
+            if "sampling_rate_" in state:
+                state.setdefault("working_rate_", state["sampling_rate_"])
         version = state.get("_skshapelet_version")
         if version is not None and version != __version__:
             warnings.warn(

@@ -138,6 +138,24 @@ def detections_of(episodes, candidates, p, sigma_min, metric, window):
     return found
 
 
+#: How the likely number of events of a positive episode is estimated from the
+#: shortlisted candidates' detection counts there: "min" (the fewest, at
+#: least 1) or "median" (of the candidates that fire there).
+LIKELY_COUNT = "min"
+
+
+def _likely_counts(pos):
+    """Likely number of events of every positive episode (columns of ``pos``)."""
+    fired = np.where(pos > 0, pos, np.nan).astype(np.float64)
+    none = np.all(pos == 0, axis=0)
+    fired[:, none] = 1.0
+    if LIKELY_COUNT == "median":
+        likely = np.floor(np.nanmedian(fired, axis=0))
+    else:
+        likely = np.nanmin(fired, axis=0)
+    return np.maximum(1, likely).astype(np.int64)
+
+
 def weak_detection_scores(counts, positive):
     """Weak detection F1 of candidates from their detection counts.
 
@@ -169,9 +187,7 @@ def weak_detection_scores(counts, positive):
     """
     counts = np.asarray(counts, dtype=np.int64)
     pos = counts[:, positive]
-    fired = np.where(pos > 0, pos, np.iinfo(np.int64).max)
-    likely = np.maximum(1, fired.min(axis=0))  # per positive episode
-    likely[np.all(pos == 0, axis=0)] = 1
+    likely = _likely_counts(pos)
     hits = np.minimum(pos, likely).sum(axis=1)
     surplus = np.maximum(pos - likely, 0).sum(axis=1)
     false = counts[:, ~positive].sum(axis=1) + surplus
