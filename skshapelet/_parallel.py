@@ -22,8 +22,9 @@ results: callers draw their seeds up front and cut their work into tasks by
 ``effective_n_jobs`` alone.
 
 The sizes below were measured with ``python benchmarks/bench_fit.py --quick
---n-jobs 2 --sizes 100 200 468`` (sequential and ``n_jobs=2`` fits timed
-alternately in the same run); see ``docs/tuning.md``.
+--no-grid --no-cv --sizes 200 468 --repeats 3`` (sequential and ``n_jobs=2``
+fits timed alternately in the same run, load average 1.4-1.6); see
+``docs/tuning.md``.
 """
 
 from __future__ import annotations
@@ -41,11 +42,13 @@ from ._progress import fit_progress
 __all__ = ["MIN_PARALLEL_EPISODES", "MIN_PARALLEL_PREDICT_EPISODES", "idle_cores",
            "parallel_map", "run_tasks", "worker_count", "worker_pool"]
 
-#: A fit's phases use workers from this many training episodes on.
-MIN_PARALLEL_EPISODES = 200
+#: A fit's phases use workers from this many training episodes on (measured on
+#: 2 cores: at 200 episodes two workers lost with a fixed delta, 0.77x, and
+#: won little with KDE-delta, 1.18x; at 468 they won 1.44x with both).
+MIN_PARALLEL_EPISODES = 300
 #: Prediction (a few milliseconds per episode) uses workers from this many
-#: episodes on.
-MIN_PARALLEL_PREDICT_EPISODES = 2000
+#: episodes on (measured: 520 episodes 1.51 s sequential, 0.86 s on two).
+MIN_PARALLEL_PREDICT_EPISODES = 500
 
 _SEQUENTIAL = "sequential"
 #: The pool of the enclosing :func:`worker_pool` (a Parallel or _SEQUENTIAL)
