@@ -234,12 +234,9 @@ def _summary(model) -> str:
 
 
 def _cmd_demo(args, names):
-    from ._demo import run_demo
+    from ._demo import run_demo_from_args
 
-    run_demo(n_episodes=args.n_episodes, n_splits=args.folds,
-             raw_pipeline=not args.no_raw, plots=args.plots, n_jobs=args.n_jobs,
-             random_state=args.random_state)
-    return EXIT_OK
+    return run_demo_from_args(args)
 
 
 def _cmd_fit(args, names):
@@ -438,17 +435,9 @@ def build_parser() -> argparse.ArgumentParser:
         "demo", formatter_class=_Formatter, epilog=_EXIT_CODES,
         help="the main job on the embedded simulated wiping data: simulate, "
              "cross-validate, print the per-label report")
-    demo.add_argument("--n-episodes", type=_positive(int), default=520,
-                      help="number of simulated episodes")
-    demo.add_argument("--folds", type=_positive(int), default=10,
-                      help="number of cross-validation folds")
-    demo.add_argument("--no-raw", action="store_true",
-                      help="skip the raw-sensor pipeline run")
-    demo.add_argument("--plots", metavar="DIR", help="save figures into DIR")
-    demo.add_argument("--n-jobs", type=int, default=None,
-                      help="joblib workers of the detector (None: sequential)")
-    demo.add_argument("--random-state", type=int, default=0,
-                      help="seed of the simulator and the detector")
+    from ._demo import add_demo_arguments
+
+    add_demo_arguments(demo)
     demo.set_defaults(func=_cmd_demo)
 
     fit = sub.add_parser(
