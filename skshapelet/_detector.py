@@ -520,7 +520,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                 out.append(self.resampler_.transform([frame])[0])
             elif factor > 1:
                 resampler = Downsampler(target_rate=rate / factor, source_rate=rate,
-                                        causal=True).fit([v[:1]])
+                                        causal=True).fit([frame.iloc[:2]])
                 out.append(resampler.transform([frame])[0])
             else:
                 out.append(frame)
@@ -564,7 +564,9 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         if factor > 1:
             self.resampler_ = Downsampler(
                 target_rate=self.working_rate_, source_rate=self.sampling_rate_,
-                causal=True).fit([collection.values[0]])
+                causal=True).fit([pd.DataFrame(
+                    collection.values[0][:2], columns=list(collection.channels),
+                    index=pd.Index(collection.times[0][:2], name="time"))])
             collection = self._to_working_rate(collection)
         max_length = (self.max_length if self.max_length is not None else
                       max(2, int(round(MAX_SHAPELET_SECONDS * self.working_rate_))))

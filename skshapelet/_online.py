@@ -329,7 +329,7 @@ class OnlineEventDetector:
     ...     events += online.update(sample)
     >>> events += online.flush()
     >>> [(label, round(t, 2), round(delay, 2)) for label, t, _, delay in events]
-    [('bump', 1.64, 0.44)]
+    [('bump', 1.64, 0.68)]
     >>> [e[:3] for e in events] == det.predict_events(X[1:2])[0]
     True
     """

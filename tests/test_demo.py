@@ -43,14 +43,17 @@ def test_quick_run_prints_its_plan_both_reports_and_the_comparison():
     assert "per label: thesis best vs default configuration" in text
     # quick: no raw pipeline, no origins
     assert "raw pipeline" not in text.split("== ")[-1]
-    assert set(reports) == {"thesis", "default"}
+    assert set(reports) == {"thesis", "default", "thesis_rules", "timed"}
+    assert "per label: the thesis's rules vs skshapelet's" in text
+    assert "per label: weak labels only vs event times for 5" in text
     assert "where the default configuration's shapelets come from" not in text
     assert re.search(r"demo finished in .*--full` takes .* to .* here", text)
     for name in ("thesis", "default"):
         assert reports[name].iloc[-1]["F1"] > 0.3
     # one progress line per fold with an ETA before the last one
-    lines = progress.getvalue().splitlines()
-    assert len(lines) == 4
+    lines = [line for line in progress.getvalue().splitlines()
+             if "folds" in line]
+    assert len(lines) == 8  # 4 configurations x 2 folds
     assert re.match(r"thesis: 2-fold CV: 1/2 folds \(50%\) elapsed .*, ETA .*fit ",
                     lines[0])
     assert "ETA" not in lines[1] and lines[1].startswith("thesis: 2-fold CV: 2/2")
@@ -183,11 +186,14 @@ def test_cli_options(monkeypatch):
 
 def test_default_configurations_build_unfitted_estimators():
     names = [c.name for c in CONFIGURATIONS]
-    assert names == ["thesis", "default", "raw"]
+    assert names == ["thesis", "default", "thesis_rules", "timed", "raw"]
     for c in CONFIGURATIONS:
         est = c.make_estimator(3)
         assert not hasattr(est, "shapelets_")
-    assert CONFIGURATIONS[0].make_estimator(0).threshold == 0.2
+    thesis = CONFIGURATIONS[0].make_estimator(0)
+    assert thesis.threshold == 0.2 and thesis.selection == "gain"
+    assert thesis.suppression_window == "half_shapelet"
+    assert CONFIGURATIONS[3].make_estimator(0).use_event_times
 
 
 def test_shapelet_origins_finds_the_source_event():

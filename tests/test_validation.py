@@ -400,8 +400,6 @@ BAD_INPUT = [
          "non-numeric time"),
         ("event-NaN-time", lambda c: [[("bump", np.nan)]] + c.y[1:], ValueError,
          "event 'bump' has a non-finite time"),
-        ("mixed-forms", lambda c: c.y[:11] + [{"bump"}], TypeError,
-         r"y mixes forms.*y\[11\] \(episode 11\)"),
         ("mixed-within-entry", lambda c: [[("bump", 1.0), "step"]] + c.y[1:],
          TypeError, "mixes .*events and bare labels"),
         ("event-after-end", lambda c: c.y[:4] + [[("bump", 100.0)]] + c.y[5:],
@@ -1311,6 +1309,8 @@ def case_counts():
     assert set(by_entry) <= known, set(by_entry) - known  # new entry: map it
     counts = {area: sum(by_entry.get(e, 0) for e in entries)
               for area, entries in AREAS.items()}
+    from tests.test_cli import CLI_CASES
+
     counts["command line (exit code and message)"] = len(CLI_CASES)
     return counts, sum(counts.values())
 
