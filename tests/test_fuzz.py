@@ -121,6 +121,10 @@ def detectors(draw):
         max_dims=draw(st.integers(1, 2)),
         sigma_min=draw(st.sampled_from([None, "auto", 0.0])),
         extrema_window=draw(st.sampled_from([None, 5])),
+        # the collections are drawn at any rate up to 100 Hz: detect at the
+        # data's own rate (the decimation to 25 Hz has tests of its own, in
+        # tests/test_rate.py)
+        working_rate=None,
         random_state=0,
     )
 
