@@ -774,6 +774,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         """
         out = {}
         groups = result["groups"]
+        todo = []  # (label, chosen group, its spec, distinct pool candidates)
         for lab, best in result["best"].items():
             out[lab] = []
             g0, k0 = best[:2]
@@ -801,13 +802,22 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                 distinct.append(c)
                 if len(distinct) == MAX_CHECKED:
                     break
-            if not distinct:
-                continue
-            specs = [spec] + [(groups[g].values[k], groups[g].channels, d)
-                              for g, k, d, *_ in distinct]
-            found = detections_of([episodes[i] for i in sample], specs, p,
+            if distinct:
+                todo.append((lab, chosen, spec, distinct))
+        # one pass over the sample for every label's candidates (the windows
+        # of each length and channel are normalised once)
+        specs, owner = [], []
+        for j, (_, _, spec, distinct) in enumerate(todo):
+            specs += [spec] + [(groups[g].values[k], groups[g].channels, d)
+                               for g, k, d, *_ in distinct]
+            owner += [j] * (1 + len(distinct))
+        found_all = detections_of([episodes[i] for i in sample], specs, p,
                                   self.sigma_min_, self.metric,
-                                  self.suppression_window)
+                                  self.suppression_window) if specs else []
+        owner = np.array(owner, dtype=np.intp)
+        sample_times = [times[i] for i in sample]
+        for j, (lab, chosen, _, distinct) in enumerate(todo):
+            found = [found_all[i] for i in np.flatnonzero(owner == j)]
             positive = np.array([lab in sets[i] for i in sample])
             described = [{"channels": tuple(groups[c[0]].channels),
                           "length": groups[c[0]].length, "found": f}
@@ -815,7 +825,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             picked = alternatives(
                 {"channels": tuple(chosen.channels), "length": chosen.length,
                  "found": found[0]},
-                described, positive, [times[i] for i in sample], DEFAULT_DT_MAX)
+                described, positive, sample_times, DEFAULT_DT_MAX)
             for pos, offset, n_shared in picked:
                 c = distinct[pos]
                 out[lab].append({
