@@ -638,6 +638,20 @@ def run_demo(*, full=False, n_episodes=520, n_splits=None, raw_pipeline=None,
     return reports
 
 
+def _positive_int(text):
+    """An argparse type: a positive integer (a usage error otherwise)."""
+    import argparse
+
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected a positive integer, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be positive, got {text!r}")
+    return value
+
+
 def add_demo_arguments(parser):
     """Add the ``skshapelet demo`` options to an argparse (sub)parser."""
     parser.add_argument(
@@ -646,9 +660,9 @@ def add_demo_arguments(parser):
         "configuration, the raw-sensor pipeline and the shapelets' origins "
         f"(default: a quick {QUICK_SPLITS}-fold CV of the thesis best and the "
         "default configuration, about a minute on 2 cores)")
-    parser.add_argument("--n-episodes", type=int, default=520,
+    parser.add_argument("--n-episodes", type=_positive_int, default=520,
                         help="simulated episodes (default: 520, as the thesis)")
-    parser.add_argument("--folds", type=int, default=None,
+    parser.add_argument("--folds", type=_positive_int, default=None,
                         help=f"CV folds (default: {QUICK_SPLITS}, or "
                         f"{FULL_SPLITS} with --full)")
     raw = parser.add_mutually_exclusive_group()
