@@ -34,13 +34,14 @@ import numpy as np
 import pandas as pd
 
 from ._config import FT_CHANNELS
-from ._data import check_collection, default_channel_names
+from ._data import check_collection, default_channel_names, event_timestamps
 from ._persistence import load_model, save_model
 
 __all__ = ["read_csv", "read_parquet", "read_rosbag", "iter_rosbag",
            "rosbag_topics", "read_episode", "read_episodes", "find_episodes",
            "episode_name", "read_labels", "write_detections", "from_aeon",
            "to_aeon", "from_sktime", "to_sktime", "save_model", "load_model",
+           "event_timestamps",
            "WRENCH_TYPES",
            "EPISODE_SUFFIXES", "DETECTION_COLUMNS", "TIME_UNITS"]
 
