@@ -33,6 +33,7 @@ from ._gaps import (
     split_at_gaps,
 )
 from ._learn import (
+    SHORTLIST_SIZE,
     candidate_lengths,
     channel_subsets,
     learn_shapelets,
@@ -69,10 +70,9 @@ REFINE_EPISODES = 128
 REFINE_MIN_PER_CLASS = 16
 
 #: use_event_times: candidates whose event F1 on the timed episodes is within
-#: this of the best are compared by their weak detection F1.
+#: this of the best (at most ``SHORTLIST_SIZE``, by gain) are compared by
+#: their weak detection F1.
 TIMED_F1_TOLERANCE = 0.1
-#: ... at most this many, by gain.
-SHORTLIST_SIZE = 8
 
 #: transform() value for an episode shorter than a shapelet: the largest
 #: distance two normalised subsequences can have (Theorem 1).
@@ -915,9 +915,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         collection = self._check_X(X)
         # split at time gaps as a stream does (StreamGapWarning), see _gaps.py
         if gap_tolerance is None:
-            gap_tolerance = default_gap_tolerance(
-                self.working_rate_ if self.resampler_ is not None
-                else detector_rate(self))
+            gap_tolerance = default_gap_tolerance(detector_rate(self))
         segments = split_at_gaps(collection.values, collection.times,
                                  float(gap_tolerance))
         per_episode = merge_segment_events(

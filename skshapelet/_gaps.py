@@ -40,8 +40,12 @@ def detector_rate(detector) -> float:
 
     The detector's ``sampling_rate`` (the rate of numpy episodes), or the
     training data's rate ``sampling_rate_`` when the two differ by more than
-    0.1 %: batch detection and the stream use the same one.
+    0.1 %; for a detector that decimates its input (``resampler_``), its
+    ``working_rate_``. Batch detection and the stream use the same one.
     """
+    if getattr(detector, "resampler_", None) is not None:
+        # detection runs on the decimated data: gaps are judged there
+        return float(detector.working_rate_)
     rate = float(detector.sampling_rate)
     fitted = float(getattr(detector, "sampling_rate_", rate))
     if abs(fitted - rate) > 1e-3 * rate:

@@ -31,7 +31,7 @@ import numpy as np
 
 from ._detection import event_minima, minima_order
 from ._distance import channel_distances
-from ._normalize import centred_scale
+from ._normalize import normalize_rows
 
 __all__ = ["detections_of", "weak_detection_scores", "choose_by_detections",
            "timed_detection_scores", "best_match_of"]
@@ -46,13 +46,6 @@ def _windows(episodes, channel, length):
 
     return np.concatenate([sliding_window_view(v[:, channel], length)
                            for v in episodes], axis=0)
-
-
-def _normalized(windows, p, sigma_min):
-    """Eq. 3.6 on rows of one channel (the arithmetic of ``np_normalize``)."""
-    centred, scale, _ = centred_scale(windows, p, sigma_min)
-    centred *= scale[:, None]
-    return centred
 
 
 def detections_of(episodes, candidates, p, sigma_min, metric, window):
@@ -114,7 +107,7 @@ def detections_of(episodes, candidates, p, sigma_min, metric, window):
         edge[first] = edge[first + n_win - 1] = True
         padded = np.full(int(position[-1]) + 1 + order, np.inf)
         used = sorted({int(c) for i in members for c in candidates[i][1]})
-        normalized = {c: _normalized(_windows(usable, c, length), p, sigma_min[c])
+        normalized = {c: normalize_rows(_windows(usable, c, length), p, sigma_min[c])
                       for c in used}
         for a in range(0, len(members), PROFILE_BLOCK):
             block = members[a:a + PROFILE_BLOCK]
@@ -295,7 +288,7 @@ def best_match_of(episodes, candidate, p, sigma_min, metric):
             continue
         total = np.zeros(len(v) - length + 1)
         for j, c in enumerate(channels):
-            w = _normalized(_windows([v], c, length), p, sigma_min[c])
+            w = normalize_rows(_windows([v], c, length), p, sigma_min[c])
             total += channel_distances(w, values[None, :, j], metric)[:, 0]
         out[i] = total.min() / len(channels)
     return out
