@@ -9,6 +9,8 @@ __all__ = [
     "SUPPRESSION_WINDOWS",
     "minima_order",
     "relative_minima",
+    "AUTO_WINDOWS",
+    "shapelet_window",
     "event_minima",
     "event_time",
     "detect_events",
@@ -24,6 +26,30 @@ SUPPRESSION_WINDOWS = {
     "shapelet": lambda length: max(1, int(length)),
     "half_shapelet": lambda length: max(1, int(length) // 2),
 }
+
+
+#: The rules ``suppression_window="auto"`` chooses from, per label, in order
+#: of preference; the last is the most permissive (it splits the most).
+AUTO_WINDOWS = ("shapelet", "half_shapelet")
+
+
+def shapelet_window(rule: str, shapelet) -> str:
+    """The neighbourhood rule that detection applies to one shapelet.
+
+    A fixed rule (``"shapelet"``, ``"half_shapelet"``) applies to every
+    shapelet; ``"auto"`` applies the rule chosen for the shapelet at fit time
+    (its ``window``), ``"shapelet"`` if it has none.
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace
+    >>> s = SimpleNamespace(window="half_shapelet")
+    >>> shapelet_window("auto", s), shapelet_window("shapelet", s)
+    ('half_shapelet', 'shapelet')
+    """
+    if rule == "auto":
+        return getattr(shapelet, "window", None) or AUTO_WINDOWS[0]
+    return rule
 
 
 def minima_order(length: int, window: str = "shapelet") -> int:

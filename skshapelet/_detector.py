@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import warnings
+from dataclasses import replace
 from numbers import Integral, Real
 
 import numpy as np
@@ -24,7 +25,7 @@ from ._compat import HasMethods, Interval, StrOptions
 from ._compat import fit_context as _fit_context
 from ._config import DEFAULT_CLUSTER_RADIUS, DEFAULT_DT_MAX, DEFAULT_SIGMA_MIN
 from ._data import check_collection, check_labels
-from ._detection import detect_events, event_time
+from ._detection import AUTO_WINDOWS, detect_events, event_time, shapelet_window
 from ._distance import METRIC_P, distance_profile
 from ._gaps import (
     default_gap_tolerance,
@@ -55,6 +56,8 @@ from ._rate import (
 from ._refine import (
     best_match_of,
     choose_by_detections,
+    choose_rule_and_candidate,
+    detections_by_rule,
     detections_of,
     timed_detection_scores,
 )
@@ -178,7 +181,8 @@ def _episode_events(values, times, shapelets, p, sigma, metric, window):
         profile = distance_profile(values, idx, s.values, p, sigma[idx], metric)
         if profile.size == 0:
             continue
-        starts = detect_events(profile, s.delta, s.length, window)
+        starts = detect_events(profile, s.delta, s.length,
+                               shapelet_window(window, s))
         for start, t in zip(starts, np.atleast_1d(event_time(times, starts,
                                                              s.length))):
             events.append((s.label, float(t), float(profile[start])))
@@ -293,14 +297,21 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         gain those whose detections fall near the given times of their label
         win (see ``docs/precision.md``). Episodes given as label sets stay
         weakly supervised.
-    suppression_window : {"shapelet", "half_shapelet"}, default="shapelet"
+    suppression_window : {"shapelet", "half_shapelet", "auto"}, default="shapelet"
         Neighbourhood in which a detection must be the smallest value of
         ``min(delta, BMD)`` (thesis Alg. 6, "a relative minimum in an area the
         length of the shapelet"): ``"shapelet"`` is ``±len(s)`` windows, Alg.
         6's ``relative_minima(d, len(s))`` read literally, so an event longer
         than its shapelet, or with inner structure, gives one detection;
         ``"half_shapelet"`` is ``±len(s) // 2`` (skshapelet 0.1, the window of
-        total width ``len(s)``). Batch and online detection use the same rule;
+        total width ``len(s)``). ``"auto"`` chooses one of the two per label at
+        fit time, with the shapelet (``selection="detections"``): the pair
+        with the best weak detection F1, where the likely number of events of
+        a positive episode is counted under ``"half_shapelet"``, so events that
+        repeat within a shapelet length (several screws in a second) keep
+        ``"half_shapelet"`` and events that give two minima keep
+        ``"shapelet"``; the rule is stored in each shapelet's ``window``.
+        Batch and online detection use the same rule;
         the online confirmation delay is ``len(s) - 1`` samples plus this
         half-width. See ``docs/precision.md`` for the measured effect.
     n_jobs : int or None, default=None
@@ -417,7 +428,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         "screen_size": [Interval(Integral, 2, None, closed="left"), None],
         "screen_top_k": [Interval(Integral, 1, None, closed="left")],
         "max_source_episodes": [Interval(Integral, 1, None, closed="left"), None],
-        "suppression_window": [StrOptions({"shapelet", "half_shapelet"})],
+        "suppression_window": [StrOptions({"shapelet", "half_shapelet", "auto"})],
         "selection": [StrOptions({"detections", "gain"})],
         "use_event_times": ["boolean"],
         "n_jobs": [Interval(Integral, None, -1, closed="right"),
@@ -672,6 +683,9 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                 continue
             shapelets[lab] = _shapelet(lab, result["best"][lab], result["groups"],
                                        keep, channels, collection.times, fit_order)
+            if self.suppression_window == "auto":
+                shapelets[lab] = replace(shapelets[lab],
+                                         window=self._window_of(lab))
         self.alternatives_ = self._find_alternatives(
             result, episodes, [collection.times[i] for i in keep], sets, p,
             sample, keep, channels, collection.times, fit_order)
@@ -694,6 +708,12 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         self.feature_names_in_ = np.array(fit_order, dtype=object)
         self._skshapelet_version = __version__
         return self
+
+    def _window_of(self, label):
+        """Alg. 6's rule for a label during fit (the "auto" choice, if any)."""
+        if self.suppression_window != "auto":
+            return self.suppression_window
+        return self.selection_report_.get(label, {}).get("window", AUTO_WINDOWS[0])
 
     @staticmethod
     def _event_positions(given, times):
@@ -736,7 +756,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                      for g, k, d, *_ in cands]
             found = detections_of([episodes[i] for i in timed], specs, p,
                                   self.sigma_min_, self.metric,
-                                  self.suppression_window)
+                                  self._window_of(lab))
             f1 = timed_detection_scores(found, [times[i] for i in timed],
                                         [groups[g].length for g, *_ in cands],
                                         want, DEFAULT_DT_MAX)
@@ -745,7 +765,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                                    kind="stable")][:SHORTLIST_SIZE]
             found = detections_of([episodes[i] for i in sample],
                                   [specs[i] for i in good], p, self.sigma_min_,
-                                  self.metric, self.suppression_window)
+                                  self.metric, self._window_of(lab))
             positive = np.array([lab in sets[i] for i in sample])
             choice = good[choose_by_detections(found, positive, len(sample))[0]]
             g, k, delta, ig, q = cands[choice]
@@ -788,7 +808,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             uniq = np.unique(src)
             found = detections_of([episodes[i] for i in uniq], [spec], p,
                                   self.sigma_min_, self.metric,
-                                  self.suppression_window)[0]
+                                  self._window_of(lab))[0]
             at = match_times(found, [times[i] for i in uniq], chosen.length,
                              len(uniq))
             where = dict(zip(uniq.tolist(), at))
@@ -811,13 +831,15 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             specs += [spec] + [(groups[g].values[k], groups[g].channels, d)
                                for g, k, d, *_ in distinct]
             owner += [j] * (1 + len(distinct))
-        found_all = detections_of([episodes[i] for i in sample], specs, p,
-                                  self.sigma_min_, self.metric,
-                                  self.suppression_window) if specs else []
+        rules = sorted({self._window_of(lab) for lab, *_ in todo})
+        found_all = detections_by_rule([episodes[i] for i in sample], specs, p,
+                                       self.sigma_min_, self.metric,
+                                       rules) if specs else {}
         owner = np.array(owner, dtype=np.intp)
         sample_times = [times[i] for i in sample]
         for j, (lab, chosen, _, distinct) in enumerate(todo):
-            found = [found_all[i] for i in np.flatnonzero(owner == j)]
+            found = [found_all[self._window_of(lab)][i]
+                     for i in np.flatnonzero(owner == j)]
             positive = np.array([lab in sets[i] for i in sample])
             described = [{"channels": tuple(groups[c[0]].channels),
                           "length": groups[c[0]].length, "found": f}
@@ -859,20 +881,29 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                 group = result["groups"][g]
                 cands.append((group.values[k], group.channels, delta))
                 owner.append(j)
-        found = detections_of([episodes[i] for i in sample], cands, p,
-                              self.sigma_min_, self.metric,
-                              self.suppression_window)
+        auto = self.suppression_window == "auto"
+        rules = AUTO_WINDOWS if auto else (self.suppression_window,)
+        found = detections_by_rule([episodes[i] for i in sample], cands, p,
+                                   self.sigma_min_, self.metric, rules)
         owner = np.array(owner)
         report = {}
         for j, lab in enumerate(labels):
             short = result["shortlists"][lab]
-            mine = [found[i] for i in np.flatnonzero(owner == j)]
-            choice, f1 = choose_by_detections(mine, membership[j, sample],
-                                              len(sample))
+            mine = {w: [found[w][i] for i in np.flatnonzero(owner == j)]
+                    for w in rules}
+            if auto:
+                rule, choice, f1 = choose_rule_and_candidate(
+                    mine, membership[j, sample], len(sample))
+                f1 = f1[rule]
+            else:
+                choice, f1 = choose_by_detections(
+                    mine[rules[0]], membership[j, sample], len(sample))
             result["best"][lab] = short[choice]
             report[lab] = {"shortlisted": len(short), "chosen_rank": choice,
                            "weak_f1_gain_choice": float(f1[0]),
                            "weak_f1": float(f1[choice])}
+            if auto:
+                report[lab]["window"] = rule
         return report
 
     # ------------------------------------------------------------------ predict

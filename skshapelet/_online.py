@@ -29,7 +29,7 @@ from ._data import (
     integer_index_problem,
     timedelta_seconds,
 )
-from ._detection import event_time, minima_order
+from ._detection import event_time, minima_order, shapelet_window
 from ._gaps import GAP_PERIODS, StreamGapWarning, detector_rate
 from ._streaming import (
     confirmed_minima,
@@ -388,13 +388,15 @@ class OnlineEventDetector:
 
         shapelets = [det.shapelets_[c] for c in det.classes_]
         self._labels = [s.label for s in shapelets]
+        # Alg. 6's neighbourhood of every shapelet, as in batch
+        orders = {s.label: minima_order(
+            s.length, shapelet_window(det.suppression_window, s)) for s in shapelets}
         self._groups = make_groups(
             [s.values for s in shapelets],
             [tuple(s.channel_indices) for s in shapelets],
             [s.delta for s in shapelets],
-            np.asarray(det.sigma_min_, dtype=np.float64), det._norm_p(), det.metric)
-        for group in self._groups:  # Alg. 6's neighbourhood, as in batch
-            group.order = minima_order(group.length, det.suppression_window)
+            np.asarray(det.sigma_min_, dtype=np.float64), det._norm_p(), det.metric,
+            orders=[orders[s.label] for s in shapelets])
         self._max_length = max((g.length for g in self._groups), default=1)
         # samples kept across updates: a window is confirmed ``order`` windows
         # after it starts, and its event time needs its samples' times
@@ -402,8 +404,7 @@ class OnlineEventDetector:
                          default=0)
         self._capacity = self._keep + BLOCK_SIZE
         self.max_delay_samples_ = {
-            s.label: s.length - 1 + minima_order(s.length, det.suppression_window)
-            for s in shapelets}
+            s.label: s.length - 1 + orders[s.label] for s in shapelets}
         self.preprocessing_delay_ = float(sum(st.delay for st in self.steps_))
         # Lazy chain: per-sample steps before one rate-changing step run only
         # when that step has an output due (their results do not change by

@@ -33,8 +33,9 @@ from ._detection import event_minima, minima_order
 from ._distance import channel_distances
 from ._normalize import normalize_rows
 
-__all__ = ["detections_of", "weak_detection_scores", "choose_by_detections",
-           "timed_detection_scores", "best_match_of"]
+__all__ = ["detections_of", "detections_by_rule", "likely_counts",
+           "weak_detection_scores", "choose_by_detections",
+           "choose_rule_and_candidate", "timed_detection_scores", "best_match_of"]
 
 #: Candidates whose distance rows are computed at once (bounds the memory of
 #: the (windows x candidates) block).
@@ -82,7 +83,23 @@ def detections_of(episodes, candidates, p, sigma_min, metric, window):
     >>> ep.tolist(), start.tolist(), bool(dist[0] < 1e-6)
     ([0, 1], [20, 30], True)
     """
-    found = [None] * len(candidates)
+    return detections_by_rule(episodes, candidates, p, sigma_min, metric,
+                              (window,))[window]
+
+
+def detections_by_rule(episodes, candidates, p, sigma_min, metric, windows):
+    """:func:`detections_of` under several neighbourhood rules at once.
+
+    The distances are computed once; only Alg. 6's relative minima are
+    searched once per rule.
+
+    Returns
+    -------
+    found : dict
+        ``window -> list`` as returned by :func:`detections_of`.
+    """
+    windows = tuple(windows)
+    found = {w: [None] * len(candidates) for w in windows}
     by_length: dict = {}
     for i, (values, _, _) in enumerate(candidates):
         by_length.setdefault(int(values.shape[0]), []).append(i)
@@ -90,12 +107,14 @@ def detections_of(episodes, candidates, p, sigma_min, metric, window):
         n_win = np.array([max(0, len(v) - length + 1) for v in episodes])
         usable = [v for v, n in zip(episodes, n_win) if n > 0]
         if not usable:
-            for i in members:
-                found[i] = (np.empty(0, np.intp), np.empty(0), np.empty(0, np.intp))
+            for w in windows:
+                for i in members:
+                    found[w][i] = (np.empty(0, np.intp), np.empty(0),
+                                   np.empty(0, np.intp))
             continue
-        order = minima_order(length, window)
         # all episodes in one series, separated by +inf runs wider than the
-        # neighbourhood, whose first and last windows are never minima
+        # widest neighbourhood, whose first and last windows are never minima
+        order = max(minima_order(length, w) for w in windows)
         n_win = n_win[n_win > 0]
         ep_of = np.repeat(np.flatnonzero([len(v) >= length for v in episodes]),
                           n_win)
@@ -124,10 +143,11 @@ def detections_of(episodes, candidates, p, sigma_min, metric, window):
                 _, channels, delta = candidates[i]
                 series = np.minimum(total[:, k] / len(channels), delta)
                 padded[position] = series
-                at = event_minima(padded, delta, length, window)
-                win = np.searchsorted(position, at)
-                win = win[~edge[win]]
-                found[i] = (ep_of[win], series[win], win - first_of[win])
+                for w in windows:
+                    at = event_minima(padded, delta, length, w)
+                    win = np.searchsorted(position, at)
+                    win = win[~edge[win]]
+                    found[w][i] = (ep_of[win], series[win], win - first_of[win])
     return found
 
 
@@ -137,8 +157,13 @@ def detections_of(episodes, candidates, p, sigma_min, metric, window):
 LIKELY_COUNT = "min"
 
 
-def _likely_counts(pos):
-    """Likely number of events of every positive episode (columns of ``pos``)."""
+def likely_counts(pos):
+    """Likely number of events of every positive episode (columns of ``pos``).
+
+    ``pos`` holds the detection counts of the shortlisted candidates (rows) in
+    the positive episodes (columns): the fewest detections, at least 1, by
+    which some candidate explains the episode (:data:`LIKELY_COUNT`).
+    """
     fired = np.where(pos > 0, pos, np.nan).astype(np.float64)
     none = np.all(pos == 0, axis=0)
     fired[:, none] = 1.0
@@ -149,7 +174,7 @@ def _likely_counts(pos):
     return np.maximum(1, likely).astype(np.int64)
 
 
-def weak_detection_scores(counts, positive):
+def weak_detection_scores(counts, positive, likely=None):
     """Weak detection F1 of candidates from their detection counts.
 
     Parameters
@@ -158,6 +183,9 @@ def weak_detection_scores(counts, positive):
         Detections of every candidate in every training episode.
     positive : ndarray of bool of shape (n_episodes,)
         Episodes that hold the label.
+    likely : ndarray of int of shape (n_positive,), optional
+        The likely number of events of every positive episode; by default
+        estimated from ``counts`` (:func:`likely_counts`).
 
     Returns
     -------
@@ -180,7 +208,7 @@ def weak_detection_scores(counts, positive):
     """
     counts = np.asarray(counts, dtype=np.int64)
     pos = counts[:, positive]
-    likely = _likely_counts(pos)
+    likely = likely_counts(pos) if likely is None else np.asarray(likely)
     hits = np.minimum(pos, likely).sum(axis=1)
     surplus = np.maximum(pos - likely, 0).sum(axis=1)
     false = counts[:, ~positive].sum(axis=1) + surplus
@@ -212,6 +240,59 @@ def choose_by_detections(found, positive, n_episodes):
     counts = np.array([np.bincount(f[0], minlength=n_episodes) for f in found])
     f1 = weak_detection_scores(counts, np.asarray(positive, dtype=bool))[0]
     return int(np.argmax(f1)), f1
+
+
+def choose_rule_and_candidate(found, positive, n_episodes):
+    """The best (neighbourhood rule, candidate) pair by weak detection F1.
+
+    Used by ``suppression_window="auto"``: every label gets the rule of Alg.
+    6's neighbourhood under which one of its shortlisted candidates detects
+    best. The likely counts come from the *last* (the most permissive, e.g.
+    ``"half_shapelet"``) rule, under which repeated events close together
+    (several screws in a second) are still told apart; a rule that merges
+    them then misses events, while a rule that splits one event in two pays
+    a surplus detection.
+
+    Parameters
+    ----------
+    found : dict
+        ``rule -> list`` of :func:`detections_of` results of the shortlist, in
+        Alg. 1's order; rules in order of preference (ties keep the first).
+    positive : ndarray of bool of shape (n_episodes,)
+    n_episodes : int
+
+    Returns
+    -------
+    rule : str
+    choice : int
+        Position of the chosen candidate in the shortlist.
+    scores : dict
+        ``rule -> ndarray`` of the candidates' weak detection F1.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> positive = np.array([True, True, False])
+    >>> one = (np.array([0, 1]), np.zeros(2), np.array([5, 5]))
+    >>> two = (np.array([0, 0, 1, 1]), np.zeros(4), np.array([5, 9, 5, 9]))
+    >>> found = {"shapelet": [one, one], "half_shapelet": [two, one]}
+    >>> rule, choice, _ = choose_rule_and_candidate(found, positive, 3)
+    >>> rule, choice   # a candidate fires once: one event per episode
+    ('shapelet', 0)
+    >>> found = {"shapelet": [one, one], "half_shapelet": [two, two]}
+    >>> choose_rule_and_candidate(found, positive, 3)[:2]   # two events
+    ('half_shapelet', 0)
+    """
+    positive = np.asarray(positive, dtype=bool)
+    rules = list(found)
+    counts = {w: np.array([np.bincount(f[0], minlength=n_episodes)
+                           for f in found[w]]) for w in rules}
+    likely = likely_counts(counts[rules[-1]][:, positive])
+    scores = {w: weak_detection_scores(counts[w], positive, likely)[0]
+              for w in rules}
+    best = max(float(scores[w].max()) for w in rules)
+    rule = next(w for w in rules if scores[w].max() == best)
+    return rule, int(np.argmax(scores[rule])), scores
 
 
 def timed_detection_scores(found, times, length, given, dt_max):

@@ -37,6 +37,10 @@ class Shapelet:
         Sample offset of its first sample in that episode.
     source_time : float
         Time (seconds) of its middle in that episode, as detection reports it.
+    window : str or None
+        The neighbourhood rule of Alg. 6 chosen for it at fit time by
+        ``suppression_window="auto"`` (``"shapelet"`` or ``"half_shapelet"``);
+        None when the detector's fixed rule applies.
     """
 
     label: str
@@ -49,6 +53,7 @@ class Shapelet:
     source_episode: int
     source_start: int
     source_time: float
+    window: str | None = None
 
     @property
     def length(self) -> int:

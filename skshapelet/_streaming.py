@@ -53,6 +53,9 @@ class ShapeletGroup(WindowKernel):
     p : float
         Normalisation order.
     metric : {"euclidean", "manhattan", "angular"}
+    order : int, optional
+        Half-width of the relative-minimum neighbourhood; by default
+        ``minima_order(length)``.
 
     Attributes
     ----------
@@ -68,10 +71,11 @@ class ShapeletGroup(WindowKernel):
         the stream's buffer), else None.
     """
 
-    def __init__(self, members, shapelets, channels, deltas, sigma_min, p, metric):
+    def __init__(self, members, shapelets, channels, deltas, sigma_min, p, metric,
+                 order=None):
         super().__init__(shapelets, channels, sigma_min, p, metric)
         self.members = np.asarray(members, dtype=np.intp)
-        self.order = minima_order(self.length)
+        self.order = minima_order(self.length) if order is None else int(order)
         self.deltas = np.asarray(deltas, dtype=np.float64)
         first = int(self.used[0])
         consecutive = np.array_equal(self.used,
@@ -79,8 +83,8 @@ class ShapeletGroup(WindowKernel):
         self.rows = slice(first, first + len(self.used)) if consecutive else None
 
 
-def make_groups(shapelets, channels, deltas, sigma_min, p, metric):
-    """Group shapelets by length.
+def make_groups(shapelets, channels, deltas, sigma_min, p, metric, orders=None):
+    """Group shapelets by length and neighbourhood.
 
     Parameters
     ----------
@@ -90,11 +94,14 @@ def make_groups(shapelets, channels, deltas, sigma_min, p, metric):
     sigma_min : ndarray of shape (n_channels,)
     p : float
     metric : str
+    orders : sequence of int, optional
+        Each shapelet's neighbourhood half-width (Alg. 6); by default
+        ``minima_order(length)``.
 
     Returns
     -------
     groups : list of ShapeletGroup
-        One group per distinct length, longest first.
+        One group per distinct (length, order), longest first.
 
     Examples
     --------
@@ -110,15 +117,17 @@ def make_groups(shapelets, channels, deltas, sigma_min, p, metric):
     ...                                   "euclidean")))
     True
     """
-    by_length: dict = {}
+    if orders is None:
+        orders = [minima_order(int(s.shape[0])) for s in shapelets]
+    by_key: dict = {}
     for i, s in enumerate(shapelets):
-        by_length.setdefault(int(s.shape[0]), []).append(i)
+        by_key.setdefault((int(s.shape[0]), int(orders[i])), []).append(i)
     groups = []
-    for length in sorted(by_length, reverse=True):
-        idx = by_length[length]
+    for key in sorted(by_key, reverse=True):
+        idx = by_key[key]
         groups.append(ShapeletGroup(
             idx, [shapelets[i] for i in idx], [tuple(channels[i]) for i in idx],
-            [deltas[i] for i in idx], sigma_min, p, metric))
+            [deltas[i] for i in idx], sigma_min, p, metric, order=key[1]))
     return groups
 
 

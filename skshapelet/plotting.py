@@ -34,7 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from ._data import check_labels
-from ._detection import detect_events, event_time
+from ._detection import detect_events, event_time, shapelet_window
 from ._distance import distance_profile
 
 __all__ = [
@@ -322,7 +322,8 @@ def _plot_detection_one(plt, det, s, values, times, events, figsize):
         ax_dist.plot(mid, profile, color="0.75", lw=0.8, label="distance")
         ax_dist.plot(mid, clipped, color="tab:blue", lw=1.2,
                      label="min(δ, distance)")
-        found = detect_events(profile, s.delta, s.length, det.suppression_window)
+        found = detect_events(profile, s.delta, s.length,
+                              shapelet_window(det.suppression_window, s))
         ax_dist.plot(mid[found], profile[found], "v", color=DETECTED_COLOR,
                      ms=8, label="detected")
         for t in mid[found]:
@@ -391,7 +392,7 @@ def _plot_detection_all(plt, det, values, times, events, figsize):
                                            s.length))
             ax.plot(mid, np.minimum(profile, s.delta), color="tab:blue", lw=1.0)
             found = detect_events(profile, s.delta, s.length,
-                                  det.suppression_window)
+                                  shapelet_window(det.suppression_window, s))
             ax.plot(mid[found], profile[found], "v", color=DETECTED_COLOR, ms=6)
             for t in mid[found]:
                 ax_sig.axvline(t, color=DETECTED_COLOR, lw=1.0, alpha=0.8)
@@ -516,7 +517,8 @@ def plot_alternatives(detector, episode, label, events=None, *, figsize=None):
             mid = np.atleast_1d(event_time(times, np.arange(profile.size),
                                            s.length))
             ax.plot(mid, np.minimum(profile, s.delta), lw=1.0, color="tab:blue")
-            found = detect_events(profile, s.delta, s.length, det.suppression_window)
+            found = detect_events(profile, s.delta, s.length,
+                              shapelet_window(det.suppression_window, s))
             ax.plot(mid[found], profile[found], "v", color=DETECTED_COLOR, ms=6)
             ax.axhline(s.delta, color="0.5", ls="--", lw=0.8)
         ax.set_ylabel("distance")
