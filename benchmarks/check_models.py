@@ -69,7 +69,8 @@ def shapelet_record(s) -> dict:
 def model_record(det) -> dict:
     return {
         "shapelets": {lab: shapelet_record(s) for lab, s in det.shapelets_.items()},
-        "alternatives": {lab: [shapelet_record(s) for s in alts]
+        "alternatives": {lab: [shapelet_record(a["shapelet"] if isinstance(a, dict)
+                                               else a) for a in alts]
                          for lab, alts in getattr(det, "alternatives_", {}).items()},
         "n_candidates": {k: int(v) for k, v in det.n_candidates_.items()},
         "sigma_min": [_hex(v) for v in det.sigma_min_],

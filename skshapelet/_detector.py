@@ -56,6 +56,7 @@ from ._rate import (
 from ._refine import (
     best_match_of,
     choose_by_detections,
+    SampleWindows,
     choose_rule_and_candidate,
     detections_by_rule,
     detections_of,
@@ -667,12 +668,15 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                               dtype=bool).reshape(len(learned), len(episodes))
         sample = stratified_sample(membership, REFINE_EPISODES, rng,
                                    REFINE_MIN_PER_CLASS)
+        # the sample's windows, prepared once for every detection-aware step
+        prepared = SampleWindows([episodes[i] for i in sample], p, self.sigma_min_,
+                                 self.metric)
         if self.selection == "detections":
             self.selection_report_ = self._choose_by_detections(
-                result, episodes, sets, p, sample)
+                result, sets, sample, prepared)
         if any(g is not None for g in given):
             self._choose_with_times(result, episodes, episode_times, sets, given,
-                                    p, sample, learned)
+                                    p, sample, learned, prepared)
         shapelets = {}
         for lab in learnable:
             if lab not in result["best"]:
@@ -688,7 +692,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                                          window=self._window_of(lab))
         self.alternatives_ = self._find_alternatives(
             result, episodes, [collection.times[i] for i in keep], sets, p,
-            sample, keep, channels, collection.times, fit_order)
+            sample, keep, channels, collection.times, fit_order, prepared)
         ambiguous = {lab: alt for lab, alt in self.alternatives_.items() if alt}
         if ambiguous:
             warnings.warn(_ambiguity_message(ambiguous, sets),
@@ -726,7 +730,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         return out or None
 
     def _choose_with_times(self, result, episodes, times, sets, given, p, sample,
-                           learned):
+                           learned, prepared):
         """Partial supervision: prefer the candidates that match the given times.
 
         For every label with given times, the candidates of the wider pool
@@ -763,9 +767,9 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             good = np.flatnonzero(f1 >= f1.max() - TIMED_F1_TOLERANCE)
             good = good[np.argsort(-np.array([cands[i][3] for i in good]),
                                    kind="stable")][:SHORTLIST_SIZE]
-            found = detections_of([episodes[i] for i in sample],
-                                  [specs[i] for i in good], p, self.sigma_min_,
-                                  self.metric, self._window_of(lab))
+            rule = self._window_of(lab)
+            found = detections_by_rule(prepared, [specs[i] for i in good],
+                                       (rule,))[rule]
             positive = np.array([lab in sets[i] for i in sample])
             choice = good[choose_by_detections(found, positive, len(sample))[0]]
             g, k, delta, ig, q = cands[choice]
@@ -783,7 +787,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                 f1[choice])
 
     def _find_alternatives(self, result, episodes, times, sets, p, sample, keep,
-                           channels, all_times, fit_order):
+                           channels, all_times, fit_order, prepared):
         """Distinct near-equal alternatives of every label's shapelet.
 
         Pool candidates cut within ``DEFAULT_DT_MAX`` of the chosen
@@ -832,9 +836,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                                for g, k, d, *_ in distinct]
             owner += [j] * (1 + len(distinct))
         rules = sorted({self._window_of(lab) for lab, *_ in todo})
-        found_all = detections_by_rule([episodes[i] for i in sample], specs, p,
-                                       self.sigma_min_, self.metric,
-                                       rules) if specs else {}
+        found_all = detections_by_rule(prepared, specs, rules) if specs else {}
         owner = np.array(owner, dtype=np.intp)
         sample_times = [times[i] for i in sample]
         for j, (lab, chosen, _, distinct) in enumerate(todo):
@@ -860,7 +862,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                 })
         return out
 
-    def _choose_by_detections(self, result, episodes, sets, p, sample):
+    def _choose_by_detections(self, result, sets, sample, prepared):
         """Replace Alg. 1's choice by the shortlisted candidate that detects best.
 
         The detections are counted on ``sample``, a label-stratified sample of
@@ -870,8 +872,10 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         label, the size of the shortlist, the rank of the chosen candidate in
         it and the weak detection F1 of Alg. 1's choice and of the chosen one.
         """
+        auto = self.suppression_window == "auto"
+        # with one candidate there is nothing to choose, unless the rule is
         labels = [lab for lab, short in result["shortlists"].items()
-                  if len(short) > 1]
+                  if len(short) > 1 or (auto and short)]
         if not labels:
             return {}
         membership = np.array([[lab in s for s in sets] for lab in labels])
@@ -881,10 +885,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                 group = result["groups"][g]
                 cands.append((group.values[k], group.channels, delta))
                 owner.append(j)
-        auto = self.suppression_window == "auto"
         rules = AUTO_WINDOWS if auto else (self.suppression_window,)
-        found = detections_by_rule([episodes[i] for i in sample], cands, p,
-                                   self.sigma_min_, self.metric, rules)
+        found = detections_by_rule(prepared, cands, rules)
         owner = np.array(owner)
         report = {}
         for j, lab in enumerate(labels):

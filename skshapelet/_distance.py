@@ -58,6 +58,8 @@ __all__ = [
     "WindowKernel",
     "window_distances",
     "channel_windows",
+    "prepare_rows",
+    "prepared_distances",
     "distance_profile",
     "distance_profiles",
 ]
@@ -267,11 +269,27 @@ def channel_distances(a: np.ndarray, b: np.ndarray, metric: str,
     array([[0., 1.],
            [1., 0.]])
     """
+    return prepared_distances(prepare_rows(a, metric, dtype), b, metric, dtype)
+
+
+def prepare_rows(a: np.ndarray, metric: str, dtype=np.float64) -> np.ndarray:
+    """The left side of :func:`channel_distances`, to reuse for many ``b``.
+
+    ``prepared_distances(prepare_rows(a, metric), b, metric)`` equals
+    ``channel_distances(a, b, metric)`` bit for bit; preparing the rows of a
+    large ``a`` once saves their copy for every further ``b``.
+    """
     m = get_metric(metric)
     a = np.asarray(a, dtype=np.float64)
+    return m.shapelet_rows(a, _sumsq(a), False, dtype)
+
+
+def prepared_distances(rows: np.ndarray, b: np.ndarray, metric: str,
+                       dtype=np.float64) -> np.ndarray:
+    """:func:`channel_distances` from the rows of :func:`prepare_rows`."""
+    m = get_metric(metric)
     b = np.asarray(b, dtype=np.float64)
-    out = m.tile(m.shapelet_rows(a, _sumsq(a), False, dtype),
-                 m.window_rows(b, _sumsq(b), False, dtype))
+    out = m.tile(rows, m.window_rows(b, _sumsq(b), False, dtype))
     if m.clip_mean:
         np.clip(out, 0.0, 2.0, out=out)
     return out

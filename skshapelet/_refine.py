@@ -29,11 +29,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._detection import event_minima, minima_order
-from ._distance import channel_distances
+from ._detection import SUPPRESSION_WINDOWS, event_minima, minima_order
+from ._distance import channel_distances, prepare_rows, prepared_distances
 from ._normalize import normalize_rows
 
-__all__ = ["detections_of", "detections_by_rule", "likely_counts",
+__all__ = ["SampleWindows", "detections_of", "detections_by_rule", "likely_counts",
            "weak_detection_scores", "choose_by_detections",
            "choose_rule_and_candidate", "timed_detection_scores", "best_match_of"]
 
@@ -83,15 +83,95 @@ def detections_of(episodes, candidates, p, sigma_min, metric, window):
     >>> ep.tolist(), start.tolist(), bool(dist[0] < 1e-6)
     ([0, 1], [20, 30], True)
     """
-    return detections_by_rule(episodes, candidates, p, sigma_min, metric,
-                              (window,))[window]
+    return detections_by_rule(SampleWindows(episodes, p, sigma_min, metric),
+                              candidates, (window,))[window]
 
 
-def detections_by_rule(episodes, candidates, p, sigma_min, metric, windows):
+#: Bytes of prepared window rows :class:`SampleWindows` keeps between calls
+#: (the oldest (length, channel) entries go first beyond it).
+CACHE_BYTES = 2 ** 28
+
+
+class SampleWindows:
+    """The windows of a fixed set of episodes, prepared once for many calls.
+
+    :func:`detections_by_rule` needs, for every (length, channel), the
+    n_p-normalised windows of all episodes (Eq. 3.6) in the matrix-product form
+    of the metric, and the layout of all episodes in one series. The
+    detection-aware choice, the timed choice and the search for alternatives
+    of one fit all look at the same sample of episodes; this object computes
+    each of those arrays once and keeps the recent ones (``CACHE_BYTES``).
+
+    Parameters
+    ----------
+    episodes : sequence of ndarray of shape (n_samples_i, n_channels)
+    p : float
+    sigma_min : ndarray of shape (n_channels,)
+    metric : {"euclidean", "manhattan", "angular"}
+    """
+
+    def __init__(self, episodes, p, sigma_min, metric):
+        self.episodes = list(episodes)
+        self.p, self.sigma_min, self.metric = p, sigma_min, metric
+        self._layouts: dict = {}
+        self._rows: dict = {}
+
+    def layout(self, length):
+        """All episodes' windows in one series, or None if none is long enough.
+
+        Returns ``(ep_of, first_of, edge, position, size)``: the episode and
+        the episode's first window of every window, the first and last window
+        of every episode (never minima), every window's place in a series of
+        ``size`` where episodes are separated by ``+inf`` runs wider than the
+        widest neighbourhood of Alg. 6.
+        """
+        if length not in self._layouts:
+            n_win = np.array([max(0, len(v) - length + 1) for v in self.episodes])
+            if not (n_win > 0).any():
+                self._layouts[length] = None
+                return None
+            order = max(minima_order(length, w) for w in SUPPRESSION_WINDOWS)
+            n_win = n_win[n_win > 0]
+            ep_of = np.repeat(np.flatnonzero(
+                [len(v) >= length for v in self.episodes]), n_win)
+            first = np.cumsum(n_win) - n_win
+            position = np.arange(ep_of.size) + order * np.searchsorted(
+                first, np.arange(ep_of.size), side="right")
+            edge = np.zeros(ep_of.size, dtype=bool)
+            edge[first] = edge[first + n_win - 1] = True
+            self._layouts[length] = (ep_of, np.repeat(first, n_win), edge,
+                                     position, int(position[-1]) + 1 + order)
+        return self._layouts[length]
+
+    def rows(self, length, channel):
+        """Prepared rows (:func:`prepare_rows`) of one channel's windows."""
+        key = (length, channel)
+        if key in self._rows:
+            return self._rows[key]
+        usable = [v for v in self.episodes if len(v) >= length]
+        rows = prepare_rows(normalize_rows(_windows(usable, channel, length), self.p,
+                                           self.sigma_min[channel]), self.metric)
+        self._rows[key] = rows
+        total = sum(r.nbytes for r in self._rows.values())
+        while total > CACHE_BYTES and len(self._rows) > 1:
+            oldest = next(iter(self._rows))
+            total -= self._rows.pop(oldest).nbytes
+        return rows
+
+
+def detections_by_rule(sample, candidates, windows):
     """:func:`detections_of` under several neighbourhood rules at once.
 
     The distances are computed once; only Alg. 6's relative minima are
     searched once per rule.
+
+    Parameters
+    ----------
+    sample : SampleWindows
+        The episodes (and their prepared windows).
+    candidates : sequence of (values, channels, delta)
+    windows : sequence of str
+        Rules of :func:`minima_order`.
 
     Returns
     -------
@@ -104,30 +184,16 @@ def detections_by_rule(episodes, candidates, p, sigma_min, metric, windows):
     for i, (values, _, _) in enumerate(candidates):
         by_length.setdefault(int(values.shape[0]), []).append(i)
     for length, members in by_length.items():
-        n_win = np.array([max(0, len(v) - length + 1) for v in episodes])
-        usable = [v for v, n in zip(episodes, n_win) if n > 0]
-        if not usable:
+        layout = sample.layout(length)
+        if layout is None:
             for w in windows:
                 for i in members:
                     found[w][i] = (np.empty(0, np.intp), np.empty(0),
                                    np.empty(0, np.intp))
             continue
-        # all episodes in one series, separated by +inf runs wider than the
-        # widest neighbourhood, whose first and last windows are never minima
-        order = max(minima_order(length, w) for w in windows)
-        n_win = n_win[n_win > 0]
-        ep_of = np.repeat(np.flatnonzero([len(v) >= length for v in episodes]),
-                          n_win)
-        first = np.cumsum(n_win) - n_win
-        position = np.arange(ep_of.size) + order * np.searchsorted(
-            first, np.arange(ep_of.size), side="right")
-        first_of = np.repeat(first, n_win)  # first window of each one's episode
-        edge = np.zeros(ep_of.size, dtype=bool)
-        edge[first] = edge[first + n_win - 1] = True
-        padded = np.full(int(position[-1]) + 1 + order, np.inf)
+        ep_of, first_of, edge, position, size = layout
+        padded = np.full(size, np.inf)
         used = sorted({int(c) for i in members for c in candidates[i][1]})
-        normalized = {c: normalize_rows(_windows(usable, c, length), p, sigma_min[c])
-                      for c in used}
         for a in range(0, len(members), PROFILE_BLOCK):
             block = members[a:a + PROFILE_BLOCK]
             total = np.zeros((ep_of.size, len(block)))
@@ -138,7 +204,8 @@ def detections_by_rule(episodes, candidates, p, sigma_min, metric, windows):
                 shapes = np.stack([
                     candidates[block[k]][0][:, list(candidates[block[k]][1]).index(c)]
                     for k in cols])
-                total[:, cols] += channel_distances(normalized[c], shapes, metric)
+                total[:, cols] += prepared_distances(sample.rows(length, c), shapes,
+                                                     sample.metric)
             for k, i in enumerate(block):
                 _, channels, delta = candidates[i]
                 series = np.minimum(total[:, k] / len(channels), delta)

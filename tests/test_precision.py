@@ -16,6 +16,8 @@ from skshapelet._refine import weak_detection_scores
 from skshapelet.datasets import make_contact_episodes
 from skshapelet.metrics import event_precision_recall_fscore
 
+from ._synthetic import make_toy_events
+
 THESIS = {"selection": "gain", "suppression_window": "half_shapelet"}
 
 
@@ -79,3 +81,78 @@ def test_weak_detection_scores_keep_repeated_events():
     f1, precision, _ = weak_detection_scores(np.array([[2, 2, 0], [2, 2, 1]]),
                                              positive)
     assert f1[0] == 1.0 and precision[1] == pytest.approx(4 / 5)
+
+
+def repeated_bumps(n, seed=0, length=200, rate=25.0):
+    """Episodes where a "screw" bump repeats 2-3 times, 12-14 samples apart."""
+    rng = np.random.RandomState(seed)
+    bump = 2.0 * np.sin(np.linspace(0, np.pi, 10))
+    X, y = [], []
+    for i in range(n):
+        x = rng.normal(0.0, 0.05, (length, 2))
+        events = []
+        if i % 2 == 0:
+            start = int(rng.randint(20, 80))
+            for _ in range(int(rng.randint(2, 4))):
+                x[start:start + 10, 0] += bump * rng.uniform(0.9, 1.1)
+                events.append(("screw", (start + 5) / rate))
+                start += int(rng.randint(12, 15))
+        X.append(x)
+        y.append(events)
+    return X, y
+
+
+def auto_fit(X, y, **params):
+    det = WeakShapeletEventDetector(max_length=16, n_lengths=1, max_dims=1,
+                                    sampling_rate=25.0, random_state=0, **params)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return det.fit(X, [{lab for lab, _ in ev} for ev in y])
+
+
+def test_auto_window_merges_the_two_minima_of_a_double_contact():
+    p_auto, r_auto = scores("double", {"suppression_window": "auto"})
+    assert p_auto >= 0.95 and r_auto >= 0.95, (p_auto, r_auto)
+
+
+def test_auto_window_streams_as_batch_with_mixed_rules():
+    # two shapelets of one length with different rules share no stream group
+    from dataclasses import replace
+
+    from skshapelet import OnlineEventDetector
+
+    X, y = make_toy_events(40, seed=3, frames=False)
+    det = WeakShapeletEventDetector(max_length=12, n_lengths=1, sampling_rate=25.0,
+                                    suppression_window="auto", random_state=0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        det.fit(X[:30], [{lab for lab, _ in ev} for ev in y[:30]])
+    labels = list(det.classes_)
+    assert len(labels) >= 2
+    for k, lab in enumerate(labels):  # alternate the rules
+        det.shapelets_[lab] = replace(det.shapelets_[lab],
+                                      window=("shapelet", "half_shapelet")[k % 2])
+    orders = {g.order for g in OnlineEventDetector(det)._groups}
+    assert orders == {12, 6}
+    for x in X[30:]:
+        batch = det.predict_events([x])[0]
+        for chunk in (1, 7, len(x)):
+            online = det.stream()
+            streamed = [e for k in range(0, len(x), chunk)
+                        for e in online.update(x[k:k + chunk])] + online.flush()
+            assert [e[:3] for e in streamed] == [e[:3] for e in batch]
+
+
+def test_fixed_rules_ignore_the_window_learned_by_auto():
+    from dataclasses import replace
+
+    X, y = repeated_bumps(40)
+    det = auto_fit(X, y, suppression_window="auto")
+    det.shapelets_["screw"] = replace(det.shapelets_["screw"], window="half_shapelet")
+    auto = det.predict_events(X)
+    # a fixed rule set after fit applies to every shapelet
+    det.set_params(suppression_window="shapelet")
+    assert sum(map(len, det.predict_events(X))) < sum(map(len, auto))
+    det.set_params(suppression_window="half_shapelet")
+    assert [list(map(tuple, e)) for e in det.predict_events(X)] == [
+        list(map(tuple, e)) for e in auto]
