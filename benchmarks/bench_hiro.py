@@ -15,11 +15,13 @@ The protocol of ``hiro_snap_assembly/README.md`` (also in ``docs/hiro.md``), as 
 
 The detector has its default parameters (``random_state=0`` for a reproducible
 clustering). Scores are computed on the pooled out-of-fold predictions of all 488
-crops; the per-fold macro F1 at 2 s is reported as well.
+crops; the per-fold macro F1 at 2 s is reported as well. The thesis's rules
+(``selection="gain"``, ``suppression_window="half_shapelet"``) are run too and
+printed beside the defaults, per label (``--rules default`` skips them).
 
 Run from the repository root::
 
-    python benchmarks/bench_hiro.py [--data DIR] [--n-jobs N]
+    python benchmarks/bench_hiro.py [--data DIR] [--n-jobs N] [--rules default,thesis]
 
 ``DIR`` defaults to ``$SKSHAPELET_HIRO_DIR`` or ``../shared/data/hiro_snap_assembly``
 relative to the repository. It prints the tables and writes
@@ -65,11 +67,19 @@ def default_folder() -> Path:
     return REPO.parent / "shared" / "data" / "hiro_snap_assembly"
 
 
-def make_model(n_jobs=None):
+#: Detector parameters of the rule sets compared: the defaults, and the
+#: thesis's rules (Alg. 1 by information gain, 0.1's ±len/2 neighbourhood).
+RULES = {
+    "default": {},
+    "thesis": {"selection": "gain", "suppression_window": "half_shapelet"},
+}
+
+
+def make_model(n_jobs=None, **params):
     """The benchmark's model: the protocol's resampling and a default detector."""
     return make_event_pipeline(
         Downsampler(target_rate=TARGET_RATE),
-        WeakShapeletEventDetector(random_state=0, n_jobs=n_jobs),
+        WeakShapeletEventDetector(random_state=0, n_jobs=n_jobs, **params),
     )
 
 
@@ -78,14 +88,14 @@ def weak(events):
     return {label for label, *_ in events}
 
 
-def run_folds(X, y, groups, n_jobs=None, verbose=True):
+def run_folds(X, y, groups, n_jobs=None, verbose=True, params=None):
     """Fit and predict every GroupKFold fold; return pooled predictions and logs."""
     y_pred = [None] * len(X)
     bags = [None] * len(X)
     folds = []
     for k, (train, test) in enumerate(GroupKFold(n_splits=N_SPLITS).split(
             X, groups=groups)):
-        model = make_model(n_jobs)
+        model = make_model(n_jobs, **(params or {}))
         X_train = [X[i] for i in train]
         y_train = [weak(y[i]) for i in train]  # weak labels only
         start = time.perf_counter()
@@ -163,6 +173,9 @@ def main(argv=None):
                         help="HIRO data folder (default: $SKSHAPELET_HIRO_DIR or "
                              "../shared/data/hiro_snap_assembly)")
     parser.add_argument("--n-jobs", type=int, default=None)
+    parser.add_argument("--rules", default="default,thesis",
+                        help="rule sets to run, of " + ", ".join(RULES)
+                             + " (the first gets the full report)")
     parser.add_argument("--trials", type=int, default=None,
                         help="keep only this many trials (smoke run, not the "
                              "benchmark)")
@@ -191,13 +204,32 @@ def main(argv=None):
           f"from {folder}")
     print(data.licence)
 
+    rules = args.rules.split(",")
+    unknown = sorted(set(rules) - set(RULES))
+    if unknown:
+        parser.error(f"unknown rule set(s) {unknown}; choose from {sorted(RULES)}")
+    labels = sorted({lab for ev in y for lab, *_ in ev})
+    compared = {}
+    for name in rules[1:]:
+        print(f"\nRule set {name!r}: {RULES[name]}")
+        pred_other, bags_other, folds_other = run_folds(
+            X, y, groups, n_jobs=args.n_jobs, params=RULES[name])
+        compared[name] = {"params": RULES[name], "scores": {
+            f"dt_max_{dt:g}s": report_dict(event_report(y, pred_other, dt_max=dt,
+                                                        labels=labels))
+            for dt in DT_MAX}, "bag_macro_f1": round(bag_scores(
+                y, bags_other, labels)[0], 4),
+            "median_fit_seconds": float(np.median(
+                [f["fit_seconds"] for f in folds_other]))}
+
+    print(f"\nRule set {rules[0]!r}: {RULES[rules[0]]}")
     wall = time.perf_counter()
     cpu = time.process_time()
-    y_pred, bags, folds = run_folds(X, y, groups, n_jobs=args.n_jobs)
+    y_pred, bags, folds = run_folds(X, y, groups, n_jobs=args.n_jobs,
+                                    params=RULES[rules[0]])
     wall = time.perf_counter() - wall
     cpu = time.process_time() - cpu
 
-    labels = sorted({lab for ev in y for lab, *_ in ev})
     results = {}
     for dt in DT_MAX:
         report = event_report(y, y_pred, dt_max=dt, labels=labels)
@@ -209,6 +241,15 @@ def main(argv=None):
     print("\nBag level (label detected anywhere in the crop): macro F1 "
           f"{bag_macro:.3f}; " + ", ".join(f"{k} {v:.3f}"
                                             for k, v in bag_per_label.items()))
+    for name, other in compared.items():
+        print(f"\n{rules[0]} beside {name} (P / R / F1 per label):")
+        for dt in DT_MAX:
+            key = f"dt_max_{dt:g}s"
+            for a, b in zip(results[key], other["scores"][key]):
+                print(f"  {dt:g} s {a['label']:16s} "
+                      f"{a['precision']:.3f} / {a['recall']:.3f} / {a['f1']:.3f}   "
+                      f"{b['precision']:.3f} / {b['recall']:.3f} / {b['f1']:.3f}")
+        print(f"  bag macro F1 {bag_macro:.3f}   {other['bag_macro_f1']:.3f}")
     fold_f1 = [f["macro_f1_2s"] for f in folds]
     print(f"Per-fold macro event F1 (2 s): {np.mean(fold_f1):.3f} "
           f"± {np.std(fold_f1):.3f}; total {wall:.0f} s wall, {cpu:.0f} s CPU "
@@ -230,7 +271,9 @@ def main(argv=None):
         "subset_trials": args.trials,
         "n_crops": len(X),
         "n_trials": int(len(set(groups))),
+        "rules": {"reported": rules[0], "params": RULES[rules[0]]},
         "scores_pooled_out_of_fold": results,
+        "compared_rules": compared,
         "bag_macro_f1": round(bag_macro, 4),
         "bag_f1_per_label": {k: round(v, 4) for k, v in bag_per_label.items()},
         "fold_macro_f1_2s_mean": round(float(np.mean(fold_f1)), 4),

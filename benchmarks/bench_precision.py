@@ -60,6 +60,8 @@ VARIANTS = {
     "new": ({}, {}),
     "selection": ({"selection": "detections",
                    "suppression_window": "half_shapelet"}, {}),
+    # the neighbourhood chosen per label at fit time
+    "auto": ({"suppression_window": "auto"}, {}),
 }
 
 

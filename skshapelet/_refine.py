@@ -196,7 +196,7 @@ def detections_by_rule(sample, candidates, windows):
         used = sorted({int(c) for i in members for c in candidates[i][1]})
         for a in range(0, len(members), PROFILE_BLOCK):
             block = members[a:a + PROFILE_BLOCK]
-            total = np.zeros((ep_of.size, len(block)))
+            total = np.zeros((len(block), ep_of.size))  # a row per candidate
             for c in used:
                 cols = [k for k, i in enumerate(block) if c in candidates[i][1]]
                 if not cols:
@@ -204,11 +204,14 @@ def detections_by_rule(sample, candidates, windows):
                 shapes = np.stack([
                     candidates[block[k]][0][:, list(candidates[block[k]][1]).index(c)]
                     for k in cols])
-                total[:, cols] += prepared_distances(sample.rows(length, c), shapes,
-                                                     sample.metric)
+                total[cols] += prepared_distances(sample.rows(length, c), shapes,
+                                                  sample.metric).T
+            n_dims = np.array([len(candidates[i][1]) for i in block], dtype=np.float64)
+            deltas = np.array([candidates[i][2] for i in block], dtype=np.float64)
+            clipped = np.minimum(total / n_dims[:, None], deltas[:, None])
             for k, i in enumerate(block):
-                _, channels, delta = candidates[i]
-                series = np.minimum(total[:, k] / len(channels), delta)
+                delta = candidates[i][2]
+                series = clipped[k]
                 padded[position] = series
                 for w in windows:
                     at = event_minima(padded, delta, length, w)
