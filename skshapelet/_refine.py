@@ -290,7 +290,16 @@ def weak_detection_scores(counts, positive, likely=None):
     return f1, precision, recall
 
 
-def choose_by_detections(found, positive, n_episodes):
+def _likely(counts, positive, known):
+    """Likely counts of the positive episodes; ``known`` ones (>= 1) win."""
+    likely = likely_counts(counts[:, positive])
+    if known is not None:
+        given = np.asarray(known)[positive]
+        likely = np.where(given >= 1, given, likely)
+    return likely
+
+
+def choose_by_detections(found, positive, n_episodes, known=None):
     """Position in the shortlist of the candidate with the best weak detection F1.
 
     Parameters
@@ -299,6 +308,10 @@ def choose_by_detections(found, positive, n_episodes):
         :func:`detections_of` of the shortlist, in Alg. 1's order.
     positive : ndarray of bool of shape (n_episodes,)
     n_episodes : int
+    known : ndarray of int of shape (n_episodes,), optional
+        The number of events of the label where it is known (episodes with
+        given event times), -1 elsewhere; a known count replaces the likely
+        count of its episode.
 
     Returns
     -------
@@ -308,11 +321,13 @@ def choose_by_detections(found, positive, n_episodes):
         Their weak detection F1.
     """
     counts = np.array([np.bincount(f[0], minlength=n_episodes) for f in found])
-    f1 = weak_detection_scores(counts, np.asarray(positive, dtype=bool))[0]
+    positive = np.asarray(positive, dtype=bool)
+    f1 = weak_detection_scores(counts, positive,
+                               _likely(counts, positive, known))[0]
     return int(np.argmax(f1)), f1
 
 
-def choose_rule_and_candidate(found, positive, n_episodes):
+def choose_rule_and_candidate(found, positive, n_episodes, known=None):
     """The best (neighbourhood rule, candidate) pair by weak detection F1.
 
     Used by ``suppression_window="auto"``: every label gets the rule of Alg.
@@ -330,6 +345,10 @@ def choose_rule_and_candidate(found, positive, n_episodes):
         Alg. 1's order; rules in order of preference (ties keep the first).
     positive : ndarray of bool of shape (n_episodes,)
     n_episodes : int
+    known : ndarray of int of shape (n_episodes,), optional
+        Known numbers of events (given event times), -1 elsewhere; they replace
+        the likely counts, so a few timed episodes tell repeated events from
+        an event with two minima.
 
     Returns
     -------
@@ -352,12 +371,15 @@ def choose_rule_and_candidate(found, positive, n_episodes):
     >>> found = {"shapelet": [one, one], "half_shapelet": [two, two]}
     >>> choose_rule_and_candidate(found, positive, 3)[:2]   # two events
     ('half_shapelet', 0)
+    >>> known = np.array([1, 1, -1])    # timed episodes: one event each
+    >>> choose_rule_and_candidate(found, positive, 3, known)[:2]
+    ('shapelet', 0)
     """
     positive = np.asarray(positive, dtype=bool)
     rules = list(found)
     counts = {w: np.array([np.bincount(f[0], minlength=n_episodes)
                            for f in found[w]]) for w in rules}
-    likely = likely_counts(counts[rules[-1]][:, positive])
+    likely = _likely(counts[rules[-1]], positive, known)
     scores = {w: weak_detection_scores(counts[w], positive, likely)[0]
               for w in rules}
     best = max(float(scores[w].max()) for w in rules)
