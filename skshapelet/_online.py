@@ -398,8 +398,8 @@ class OnlineEventDetector:
         self._max_length = max((g.length for g in self._groups), default=1)
         # samples kept across updates: a window is confirmed ``order`` windows
         # after it starts, and its event time needs its samples' times
-        self._keep = max((g.length - 1 + g.order for g in self._groups),
-                         default=0)
+        # (one more: the oldest window still waiting starts that early)
+        self._keep = max((g.length + g.order for g in self._groups), default=0)
         self._capacity = self._keep + BLOCK_SIZE
         self.max_delay_samples_ = {
             s.label: s.length - 1 + minima_order(s.length, det.suppression_window)
@@ -448,6 +448,9 @@ class OnlineEventDetector:
         self._rings = [np.full((2 * g.order + 1, len(g.members)), np.inf)
                        for g in self._groups]
         self._heads = [0] * len(self._groups)
+        # per group: windows of the segment whose distances are in the ring
+        # (the newest ones wait until a test needs them, see _push_one)
+        self._done = [0] * len(self._groups)
         self._last_time = None  # time of the last sample (any)
         self._last_bad = False  # the last sample was non-finite
         self._origin = None     # first timestamp of a datetime-indexed stream
@@ -1008,43 +1011,74 @@ DataFrame or Series
             self._end = keep
 
     def _push_one(self, value, time, events):
-        """Append one good sample (the single-sample fast path)."""
+        """Append one good sample (the single-sample fast path).
+
+        A window's distance is computed only when it is needed: when it is
+        the candidate of the relative-minimum test (``order`` windows before
+        the newest) or when a candidate below its threshold is tested. The
+        windows in between wait and are computed together (the kernel gives
+        every window the same bits in a batch of any size), so a quiet
+        stream pays one kernel call per ``order + 1`` samples and shapelet
+        length instead of one per sample.
+        """
         self._make_room(1)
         end = self._end
         self._samples[:, end] = value
         self._times[end] = time
-        self._end = end = end + 1
+        self._end = end + 1
         self._segment = new = self._segment + 1
-        base = new - end
-        samples, rings, heads = self._samples, self._rings, self._heads
+        rings, heads, done = self._rings, self._heads, self._done
         for gi, group in enumerate(self._groups):
-            length = group.length
-            if new < length:
-                continue
-            col = end - length   # start column of the new window
-            rows = group.rows
-            windows = (samples[rows, col:end] if rows is not None
-                       else samples[group.used, col:end])[None]
-            ring, head = rings[gi], heads[gi]
-            ring[head] = window_distances(windows, group)[0]
-            head += 1
-            size = ring.shape[0]
-            if head == size:
-                head = 0
-            heads[gi] = head
-            # candidate: the window ``order`` before the new one, the middle row
+            # the candidate window: ``order`` windows before the newest
             order = group.order
-            middle = head + order
-            if middle >= size:
-                middle -= size
-            if np.logical_or.reduce(ring[middle] < group.deltas):
+            candidate = new - group.length - order
+            if candidate < 0:
+                continue
+            n_windows = new - group.length + 1
+            if candidate >= done[gi]:
+                self._catch_up(gi, group, n_windows)
+            ring = rings[gi]
+            row = heads[gi] + candidate - done[gi]   # its row in the ring
+            if row < 0:
+                row += ring.shape[0]
+            if np.logical_or.reduce(ring[row] < group.deltas):
+                if done[gi] < n_windows:
+                    self._catch_up(gi, group, n_windows)
                 history = self._ordered(gi)
                 rows, members = confirmed_minima(history, group.deltas, order,
                                                  order, 1)
                 if rows.size:
-                    # row r of the ring is window (new - length) - 2 * order + r
+                    # row r of the ring is window candidate - order + r
                     self._emit(group, rows, members, history,
-                               new - length - 2 * order, base, None, events)
+                               candidate - order, new - self._end, None, events)
+
+    def _catch_up(self, gi, group, n_windows):
+        """Compute the waiting windows of group ``gi`` up to ``n_windows - 1``."""
+        first = self._done[gi]
+        count = n_windows - first
+        if count <= 0:
+            return
+        length = group.length
+        col = first - (self._segment - self._end)   # buffer column of window first
+        rows = group.rows if group.rows is not None else group.used
+        block = self._samples[rows, col:col + length + count - 1]
+        windows = block[None] if count == 1 else stream_windows(block, length)
+        distances = window_distances(windows, group)
+        ring, head = self._rings[gi], self._heads[gi]
+        size = ring.shape[0]
+        if count >= size:
+            ring[:] = distances[-size:]
+            head = 0
+        else:
+            stop = head + count
+            if stop <= size:
+                ring[head:stop] = distances
+            else:
+                ring[head:] = distances[:size - head]
+                ring[:stop - size] = distances[size - head:]
+            head = stop % size
+        self._heads[gi] = head
+        self._done[gi] = n_windows
 
     def _push_block(self, values, times, events):
         k = len(values)
@@ -1063,23 +1097,28 @@ DataFrame or Series
             count = n_new - first
             if count <= 0:
                 continue
-            col = first - base
-            if count == 1:
+            done = self._done[gi]              # windows computed before
+            col = done - base
+            n_calc = n_new - done
+            if n_calc == 1:
                 windows = self._samples[group.used, col:col + length][None]
             else:
                 windows = stream_windows(
-                    self._samples[group.used, col:col + length + count - 1], length)
+                    self._samples[group.used, col:col + length + n_calc - 1],
+                    length)
             distances = window_distances(windows, group)
             order = group.order
-            # the last 2 * order windows before this block, then the new ones
+            # the last 2 * order computed windows, then the others
             history = np.concatenate([self._ordered(gi)[1:], distances])
             self._rings[gi] = history[-(2 * order + 1):].copy()
             self._heads[gi] = 0
-            rows, members = confirmed_minima(history, group.deltas, order, order,
-                                             count)
+            self._done[gi] = n_new
+            # candidates: windows first - order .. n_new - 1 - order
+            rows, members = confirmed_minima(history, group.deltas, order,
+                                             order + first - done, count)
             if rows.size:
-                # row r of history is window first - 2 * order + r
-                self._emit(group, rows, members, history, first - 2 * order,
+                # row r of history is window done - 2 * order + r
+                self._emit(group, rows, members, history, done - 2 * order,
                            base, None, events)
 
     def _end_segment(self, reveal_time, events):
@@ -1087,6 +1126,7 @@ DataFrame or Series
         for gi, group in enumerate(self._groups):
             n = self._segment - group.length + 1
             order = group.order
+            self._catch_up(gi, group, n)
             if n >= 3:
                 history = np.concatenate([
                     self._ordered(gi)[1:],
@@ -1100,6 +1140,7 @@ DataFrame or Series
                                self._segment - self._end, reveal_time, events)
             self._rings[gi][:] = np.inf
             self._heads[gi] = 0
+            self._done[gi] = 0
         self._segment = 0
         self._end = 0
 
