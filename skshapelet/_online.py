@@ -124,6 +124,16 @@ def _online_step(name, step):
     )
 
 
+#: ``value @ value`` of a sample at most this: finite, every |value| at most
+#: MAX_ABS_VALUE (a sufficient test; other samples take the general path).
+_MAX_SUMSQ = MAX_ABS_VALUE * MAX_ABS_VALUE
+
+
+def _takes_skip(countdown) -> bool:
+    """Whether a step's ``stream_countdown`` takes the number of outputs to skip."""
+    return len(_parameters(countdown)) >= 1
+
+
 def _is_number(value) -> bool:
     return value is None or isinstance(value, (numbers.Real, np.bool_)) or \
         value is pd.NA
@@ -413,6 +423,18 @@ class OnlineEventDetector:
             st.per_sample for st in self.steps_[:due[0]]) else None)
         self._lazy_gap = (float(self.steps_[self._lazy].step.gap_tolerance_)
                           if self._lazy is not None else None)
+        # Deferred chain: while the detector's next tests cannot fire (see
+        # _slack), the chain waits for several outputs of the rate-changing
+        # step. Only while every raw step is short enough that its outputs
+        # cannot hold a detector gap (``factor`` raw steps per output), so
+        # that a gap still ends the detector's segment when it arrives.
+        factor = (getattr(self.steps_[self._lazy].step, "factor_", None)
+                  if self._lazy is not None else None)
+        self._defer = (isinstance(factor, numbers.Integral) and factor >= 1
+                       and self.steps_[self._lazy].countdown is not None
+                       and _takes_skip(self.steps_[self._lazy].countdown))
+        self._defer_step = (min(self._lazy_gap, self.gap_tolerance_ / factor)
+                            if self._defer else None)
         self.reset()
 
     # ------------------------------------------------------------------ state
@@ -460,6 +482,11 @@ class OnlineEventDetector:
         # the queue index at which the rate-changing step's next output is due
         self._pending = None
         self._next_due = 0
+        # the queue index of the step's next output (``_next_due`` is later
+        # while the detector can wait), and the time of the last raw sample
+        # the chain has processed
+        self._due_now = 0
+        self._chain_last = None
         self.n_samples_seen_ = 0
         for step in self.steps_:
             step.reset(self._plan)
@@ -790,22 +817,39 @@ DataFrame or Series
         return time
 
     def _queue_one(self, sample, timestamp):
-        """Queue one raw sample of a lazy chain when no output is due.
+        """Queue one raw sample of a lazy chain when nothing is due.
 
         Returns ``[]`` when it was queued, None when :meth:`update` must run
-        the general path (an output is due, a gap, a bad value, a full queue).
+        the general path (an output is due, the first sample, a long time
+        step, a bad timestamp or value, a full queue); the general path then
+        validates the sample as for any update.
         """
-        time = self._one_time(timestamp)
-        previous = self._last_time
         pending = self._pending
         if pending is None:
             return None
         buf_v, buf_t, n = pending
-        if (n >= self._next_due or n >= len(buf_t)
-                or (previous is not None and time - previous > self._lazy_gap)):
+        if n >= self._next_due or n >= len(buf_t):
             return None
+        previous = self._last_time
+        if previous is None:
+            return None
+        if timestamp is None:
+            time = (previous + 1.0 / self.sampling_rate_ if self._explicit
+                    else float(self.n_samples_seen_) / self.sampling_rate_)
+        else:
+            time = float(timestamp)
+        step = time - previous
+        if not (0.0 < step <= self._lazy_gap):   # also NaN: general path
+            return None
+        if self._defer and step > self._defer_step:
+            # outputs from here on may hold a detector gap: stop deferring
+            self._next_due = self._due_now
+            if n >= self._next_due:
+                return None
         value = sample.astype(np.float64, copy=False)
-        if not math.isfinite(value.sum()):  # NaN, inf (or overflow): general path
+        # finite and every |value| <= MAX_ABS_VALUE (else the general path
+        # drops or refuses it)
+        if not value @ value <= _MAX_SUMSQ:
             return None
         buf_v[n] = value
         buf_t[n] = time
@@ -914,6 +958,8 @@ DataFrame or Series
             out_v, out_t = np.concatenate(parts_v), np.concatenate(parts_t)
         if len(out_t):
             self._detect(out_v, out_t, np.isfinite(out_v).all(axis=1), events)
+        if self._defer:
+            self._wait_for_detector()
 
     def _run_chain(self, values, times):
         """The steps' output for these raw samples (at the detector's columns)."""
@@ -939,8 +985,8 @@ DataFrame or Series
             # rate-changing step has now seen: its next output is due at
             # this queue index (a lower bound is always safe)
             step = self.steps_[self._lazy]
-            self._next_due = (step.countdown() if step.countdown is not None
-                              else 0)
+            self._next_due = self._due_now = (
+                step.countdown() if step.countdown is not None else 0)
         return v[:, self._det_columns], t
 
     def _take_due(self, values, times):
@@ -963,11 +1009,56 @@ DataFrame or Series
             return values[:0], times[:0]
         m = int(due[-1]) + 1
         run_v, run_t = buf_v[:m].copy(), buf_t[:m].copy()
+        self._chain_last = float(run_t[-1])
         rest = n - m
         buf_v[:rest], buf_t[:rest] = buf_v[m:n], buf_t[m:n]
         self._pending = (buf_v, buf_t, rest)
-        self._next_due = 0  # until the chain has run (see _run_chain)
+        self._next_due = self._due_now = 0  # until the chain has run
         return run_v, run_t
+
+    def _wait_for_detector(self):
+        """Let the queue defer the chain while the detector's tests cannot fire.
+
+        The chain then runs at the raw sample that completes the first
+        detector sample whose test may fire (:meth:`_slack`), so every event
+        is returned by the same update as without deferring.
+        """
+        slack = self._slack()
+        if not slack or self._pending is None:
+            return
+        buf_v, buf_t, n = self._pending
+        if n:
+            before = buf_t[0] - self._chain_last if self._chain_last is not None \
+                else 0.0
+            if before > self._defer_step or (
+                    n > 1 and (buf_t[1:n] - buf_t[:n - 1]).max() > self._defer_step):
+                return
+        self._next_due = self.steps_[self._lazy].countdown(slack)
+
+    def _slack(self):
+        """How many more detector samples may arrive before one must be tested.
+
+        At a new sample, the relative-minimum test of a shapelet length looks
+        at the candidate window ``order`` windows before the newest; it needs
+        the detector's state only if that window's distance is not computed
+        yet or below a threshold. Returns the number of upcoming samples (of
+        one segment) at which no length needs it.
+        """
+        first = None
+        segment = self._segment
+        for gi, group in enumerate(self._groups):
+            length, order = group.length, group.order
+            done = self._done[gi]
+            # the candidate tested at the next sample (or the first one)
+            c = max(segment + 1 - length - order, 0)
+            if c < done:
+                size = self._rings[gi].shape[0]
+                known = self._ordered(gi)[c - done + size:]
+                hit = np.flatnonzero((known < group.deltas).any(axis=1))
+                c = c + int(hit[0]) if hit.size else done
+            at = c + length + order - segment   # the sample that tests window c
+            first = at if first is None else min(first, at)
+        return 0 if first is None else first - 1
 
     def flush(self) -> list:
         """End the stream: decide the pending matches and return their events.
@@ -982,6 +1073,11 @@ DataFrame or Series
         events : list of (label, time, distance, delay)
         """
         events: list = []
+        if self._pending is not None and self._pending[2]:
+            # outputs the chain deferred (see _wait_for_detector)
+            self._next_due = self._due_now
+            self._update_chain(np.empty((0, len(self.channels_))), np.empty(0),
+                               events)
         if self._end:
             self._end_segment(float(self._times[self._end - 1]), events)
         self.reset()
