@@ -473,6 +473,8 @@ class OnlineEventDetector:
         # per group: windows of the segment whose distances are in the ring
         # (the newest ones wait until a test needs them, see _push_one)
         self._done = [0] * len(self._groups)
+        # per group and ring row: some member's distance is below its delta
+        self._below = [[False] * (2 * g.order + 1) for g in self._groups]
         self._last_time = None  # time of the last sample (any)
         self._last_bad = False  # the last sample was non-finite
         self._origin = None     # first timestamp of a datetime-indexed stream
@@ -762,15 +764,17 @@ DataFrame or Series
             Notes of :class:`OnlineEventDetector`).
         """
         if (type(samples) is np.ndarray and samples.ndim == 1
-                and samples.dtype.kind in "fiu"
+                and (timestamps is None or type(timestamps) is float
+                     or isinstance(timestamps, numbers.Real))
                 and samples.shape[0] == len(self.channels_)
-                and (timestamps is None or isinstance(timestamps, numbers.Real))):
-            if not self.steps_:
-                return self._update_one(samples, timestamps)
+                and samples.dtype.kind in "fiu"):
+            # one numpy sample: the fast paths
             if self._lazy is not None:
                 events = self._queue_one(samples, timestamps)
                 if events is not None:
                     return events
+            elif not self.steps_:
+                return self._update_one(samples, timestamps)
         values, times, explicit, origin, steps = self._parse(samples, timestamps)
         k = len(times)
         if k == 0:
@@ -862,15 +866,17 @@ DataFrame or Series
 
     def _update_one(self, sample, timestamp):
         """:meth:`update` with one numpy sample, with little Python overhead."""
-        if not np.abs(sample).max() <= MAX_ABS_VALUE:  # NaN/inf are dropped later
-            self._check_magnitude(sample[None])
+        value = sample.astype(np.float64, copy=False)
+        # finite, every |value| <= MAX_ABS_VALUE: one test (else the exact ones)
+        finite = bool(value @ value <= _MAX_SUMSQ)
+        if not finite:
+            self._check_magnitude(value[None])   # NaN/inf are dropped later
+            finite = bool(np.isfinite(value).all())
         previous = self._last_time
         time = self._one_time(timestamp)
         if timestamp is not None:
             self._explicit = True
-        value = sample.astype(np.float64, copy=False)
         events: list = []
-        finite = bool(np.isfinite(value).all())
         gap = previous is not None and time - previous > self.gap_tolerance_
         if finite and not gap and not self._last_bad:
             self._push_one(value, time, events)
@@ -1052,10 +1058,14 @@ DataFrame or Series
             # the candidate tested at the next sample (or the first one)
             c = max(segment + 1 - length - order, 0)
             if c < done:
-                size = self._rings[gi].shape[0]
-                known = self._ordered(gi)[c - done + size:]
-                hit = np.flatnonzero((known < group.deltas).any(axis=1))
-                c = c + int(hit[0]) if hit.size else done
+                below, head = self._below[gi], self._heads[gi]
+                size = len(below)
+                for window in range(c, done):   # rows of the known candidates
+                    if below[(head + window - done) % size]:
+                        break
+                else:
+                    window = done
+                c = window
             at = c + length + order - segment   # the sample that tests window c
             first = at if first is None else min(first, at)
         return 0 if first is None else first - 1
@@ -1123,7 +1133,7 @@ DataFrame or Series
         self._times[end] = time
         self._end = end + 1
         self._segment = new = self._segment + 1
-        rings, heads, done = self._rings, self._heads, self._done
+        heads, done, belows = self._heads, self._done, self._below
         for gi, group in enumerate(self._groups):
             # the candidate window: ``order`` windows before the newest
             order = group.order
@@ -1133,11 +1143,11 @@ DataFrame or Series
             n_windows = new - group.length + 1
             if candidate >= done[gi]:
                 self._catch_up(gi, group, n_windows)
-            ring = rings[gi]
+            below = belows[gi]
             row = heads[gi] + candidate - done[gi]   # its row in the ring
             if row < 0:
-                row += ring.shape[0]
-            if np.logical_or.reduce(ring[row] < group.deltas):
+                row += len(below)
+            if below[row]:
                 if done[gi] < n_windows:
                     self._catch_up(gi, group, n_windows)
                 history = self._ordered(gi)
@@ -1160,18 +1170,23 @@ DataFrame or Series
         block = self._samples[rows, col:col + length + count - 1]
         windows = block[None] if count == 1 else stream_windows(block, length)
         distances = window_distances(windows, group)
-        ring, head = self._rings[gi], self._heads[gi]
+        below = (distances < group.deltas).any(axis=1).tolist()
+        ring, head, flags = self._rings[gi], self._heads[gi], self._below[gi]
         size = ring.shape[0]
         if count >= size:
             ring[:] = distances[-size:]
+            flags[:] = below[-size:]
             head = 0
         else:
             stop = head + count
             if stop <= size:
                 ring[head:stop] = distances
+                flags[head:stop] = below
             else:
                 ring[head:] = distances[:size - head]
                 ring[:stop - size] = distances[size - head:]
+                flags[head:] = below[:size - head]
+                flags[:stop - size] = below[size - head:]
             head = stop % size
         self._heads[gi] = head
         self._done[gi] = n_windows
@@ -1206,7 +1221,8 @@ DataFrame or Series
             order = group.order
             # the last 2 * order computed windows, then the others
             history = np.concatenate([self._ordered(gi)[1:], distances])
-            self._rings[gi] = history[-(2 * order + 1):].copy()
+            self._rings[gi] = ring = history[-(2 * order + 1):].copy()
+            self._below[gi] = (ring < group.deltas).any(axis=1).tolist()
             self._heads[gi] = 0
             self._done[gi] = n_new
             # candidates: windows first - order .. n_new - 1 - order
@@ -1235,6 +1251,7 @@ DataFrame or Series
                     self._emit(group, rows[ok], members[ok], history, window0,
                                self._segment - self._end, reveal_time, events)
             self._rings[gi][:] = np.inf
+            self._below[gi] = [False] * len(self._below[gi])
             self._heads[gi] = 0
             self._done[gi] = 0
         self._segment = 0
