@@ -733,6 +733,37 @@ def test_raw_chain_delays_include_the_filter(raw_chain, wiping_raw):
     assert seen >= 1
 
 
+def test_raw_chain_events_come_with_the_sample_that_confirms_them(raw_chain,
+                                                                  wiping_raw):
+    """The chain may wait while no test can fire, never past a confirmation.
+
+    One raw sample at a time through a gap and a NaN sample: every event is
+    returned by the update of the raw sample that confirms (or, at the gap
+    and the NaN, reveals) it, and the events are those of one whole-episode
+    update.
+    """
+    episode = wiping_raw[2][2]
+    values = episode.to_numpy().copy()
+    times = episode.index.to_numpy().copy()
+    n = len(values)
+    times[n // 2:] += 0.5
+    values[n // 4] = np.nan
+    start, end = plan(episode)
+    with pytest.warns(StreamGapWarning):
+        whole = raw_chain.stream(start=start, end=end)
+        reference = whole.update(values, times) + whole.flush()
+    online = raw_chain.stream(start=start, end=end)
+    got = []
+    with pytest.warns(StreamGapWarning):
+        for k in range(n):
+            for event in online.update(values[k], float(times[k])):
+                assert event[3] == pytest.approx(times[k] - event[1], abs=1e-9)
+                got.append(event)
+    got += online.flush()
+    assert len(reference) >= 2
+    assert by_time(got) == by_time(reference)
+
+
 def test_two_streams_of_one_pipeline_do_not_share_state(raw_chain, wiping_raw):
     a, b = wiping_raw[2][0], wiping_raw[2][2]
     reference = raw_chain.predict_events([a, b])
