@@ -28,22 +28,36 @@ table and writes ``benchmarks/results/bench_online.json``. ``--quick`` shortens
 every part (a smoke run, not the benchmark). Wall-clock and process
 CPU time are both reported: on a shared machine the wall clock includes other
 processes' load (the load average is recorded).
+
+Against an earlier commit (issue 17: online timings within 10 %):
+``--other /path/to/checkout`` also fits the 25 Hz detector with that checkout's
+code and feeds it one sample at a time, alternating the two checkouts in child
+processes so that both see the same load (medians; the JSON records the ratio
+and whether both give the same events). ``--versions-only`` runs just that and
+writes ``benchmarks/results/bench_online_versions.json``.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import platform
+import subprocess
+import sys
 import time
 from pathlib import Path
 
 import numpy as np
-from _common import write_results
+from _common import REPO, write_results
 
-from skshapelet import WeakShapeletEventDetector
-from skshapelet._online import OnlineEventDetector
-from skshapelet.datasets import make_wiping_episodes
+# this checkout's package, not an installed copy (the script's folder, not
+# the repository, is first on sys.path)
+sys.path.insert(0, str(REPO))
+
+from skshapelet import WeakShapeletEventDetector  # noqa: E402
+from skshapelet._online import OnlineEventDetector  # noqa: E402
+from skshapelet.datasets import make_wiping_episodes  # noqa: E402
 
 THESIS_MS_PER_LABEL = 2.3
 RESULTS = Path(__file__).parent / "results" / "bench_online.json"
@@ -309,6 +323,80 @@ def raw_main(args, report):
     }
 
 
+# ------------------------------------------------- against another checkout
+
+#: One measurement in a child process of either checkout (its cwd, so that
+#: ``-c`` imports that checkout's package): the 25 Hz detector of
+#: :func:`fit_detector` fed one sample at a time, CPU and wall medians.
+VERSION_CHILD = r"""
+import json, sys, time
+import numpy as np
+from skshapelet import WeakShapeletEventDetector
+from skshapelet.datasets import make_wiping_episodes
+n_fit, n_stream, inner = (int(a) for a in sys.argv[1:4])
+X, y = make_wiping_episodes(n_fit, raw=False, random_state=0)
+det = WeakShapeletEventDetector(threshold=0.2, max_length=50, n_lengths=3,
+                                max_dims=2, random_state=0).fit(X, y)
+Xs, _ = make_wiping_episodes(n_stream, raw=False, random_state=1)
+stream = np.concatenate([x.to_numpy() for x in Xs])
+ref = det.predict_events([stream])[0]
+cpus, walls = [], []
+for _ in range(inner):
+    online = det.stream()
+    events = []
+    cpu, wall = time.process_time(), time.perf_counter()
+    for sample in stream:
+        events += online.update(sample)
+    events += online.flush()
+    walls.append(time.perf_counter() - wall)
+    cpus.append(time.process_time() - cpu)
+    got = sorted((e[:3] for e in events), key=lambda e: (e[1], e[0]))
+    assert got == ref, "streamed events differ from predict_events"
+print(json.dumps({"cpu_us": 1e6 * float(np.median(cpus)) / len(stream),
+                  "wall_us": 1e6 * float(np.median(walls)) / len(stream),
+                  "samples": len(stream),
+                  "events": [[e[0], e[1], e[2]] for e in ref]}))
+"""
+
+
+def _version_run(root, n_fit, n_stream, inner):
+    out = subprocess.run([sys.executable, "-c", VERSION_CHILD, str(n_fit),
+                          str(n_stream), str(inner)], cwd=root,
+                         capture_output=True, text=True, check=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def versions(other, repeats, n_fit, n_stream, inner=3):
+    """Single-sample detector cost of this checkout and ``other``, alternated."""
+    other = Path(other).resolve()
+    runs = {"this": [], "other": []}
+    events = {}
+    for _ in range(repeats):
+        for name, root in (("other", other), ("this", REPO)):
+            r = _version_run(root, n_fit, n_stream, inner)
+            runs[name].append(r)
+            events[name] = r["events"]
+    out = {"other": str(other), "repeats": repeats, "inner_repeats": inner,
+           "fit_episodes": n_fit, "stream_samples": runs["this"][0]["samples"],
+           "same_events": events["this"] == events["other"]}
+    for name, rs in runs.items():
+        out[name] = {"cpu_us_per_sample": float(np.median([r["cpu_us"] for r in rs])),
+                     "wall_us_per_sample": float(np.median([r["wall_us"]
+                                                            for r in rs])),
+                     "cpu_runs": [round(r["cpu_us"], 2) for r in rs]}
+    out["cpu_ratio_this_over_other"] = (out["this"]["cpu_us_per_sample"]
+                                        / out["other"]["cpu_us_per_sample"])
+    out["wall_ratio_this_over_other"] = (out["this"]["wall_us_per_sample"]
+                                         / out["other"]["wall_us_per_sample"])
+    print(f"single-sample detector vs {other}: this "
+          f"{out['this']['cpu_us_per_sample']:.1f} us CPU, other "
+          f"{out['other']['cpu_us_per_sample']:.1f} us CPU per sample (ratio "
+          f"{out['cpu_ratio_this_over_other']:.2f}; wall ratio "
+          f"{out['wall_ratio_this_over_other']:.2f}); same events: "
+          f"{out['same_events']}")
+    return out
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
@@ -322,6 +410,12 @@ def main():
     parser.add_argument("--hour-seconds", type=float, default=3600.0)
     parser.add_argument("--raw-only", action="store_true",
                         help="skip the 25 Hz detector part")
+    parser.add_argument("--other", default=None,
+                        help="a checkout of an earlier commit: also measure its "
+                             "single-sample detector, alternating with this one")
+    parser.add_argument("--versions-only", action="store_true",
+                        help="with --other: only that comparison, written to "
+                             "bench_online_versions.json")
     parser.add_argument("--quick", action="store_true",
                         help="a smoke run: small everything, results not written "
                              "over the benchmark's")
@@ -330,6 +424,17 @@ def main():
         args.repeats, args.episodes, args.stream_episodes = 1, 30, 5
         args.raw_episodes, args.equality_runs = 40, 9
         args.cost_episodes, args.hour_seconds = 2, 120.0
+    if args.versions_only:
+        if not args.other:
+            parser.error("--versions-only needs --other")
+        report = {"benchmark": "bench_online (versions)",
+                  "versions": versions(args.other, args.repeats, args.episodes,
+                                       args.stream_episodes)}
+        _machine(report)
+        write_results(RESULTS.with_name("bench_online_versions_quick.json"
+                                        if args.quick else
+                                        "bench_online_versions.json"), report)
+        return
     if args.raw_only:
         report = {"benchmark": "bench_online", "repeats": args.repeats}
         raw_main(args, report)
@@ -394,6 +499,9 @@ def main():
     print(f"single-sample: {single_us / n_labels:.1f} us per label per update vs "
           f"the thesis's {THESIS_MS_PER_LABEL} ms ({thesis_us / single_us:.0f}x)")
     raw_main(args, report)
+    if args.other:
+        report["versions"] = versions(args.other, args.repeats, args.episodes,
+                                      args.stream_episodes)
     _machine(report)
     write_results(RESULTS.with_name("bench_online_quick.json") if args.quick
                   else RESULTS, report)

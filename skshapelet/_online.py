@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import copy
 import datetime
-import math
 import numbers
 import reprlib
 import warnings
@@ -32,6 +31,7 @@ from ._data import (
 from ._detection import event_time, minima_order
 from ._gaps import GAP_PERIODS, StreamGapWarning, detector_rate
 from ._streaming import (
+    OnlineStepError,
     confirmed_minima,
     make_groups,
     stream_windows,
@@ -43,10 +43,6 @@ __all__ = ["OnlineEventDetector", "StreamGapWarning", "OnlineStepError"]
 #: Largest number of samples processed in one block (bounds the temporary
 #: window arrays of a large chunk; the result does not depend on it).
 BLOCK_SIZE = 1024
-
-
-class OnlineStepError(TypeError):
-    """A pipeline step cannot run causally, sample by sample."""
 
 
 # ---------------------------------------------------------------- pipeline steps
@@ -72,7 +68,7 @@ class _StreamStep:
         reset = getattr(self.step, "reset_stream", None)
         self.takes_plan = reset is not None and "start" in _parameters(reset)
         #: per-sample step: output row k from input rows <= k, one per row
-        self.per_sample = bool(getattr(step, "_stream_per_sample", False))
+        self.per_sample = bool(getattr(step, "stream_per_sample", False))
         #: rate-changing step that tells when its outputs are due
         self.due = getattr(self.step, "stream_outputs_due", None)
         self.countdown = getattr(self.step, "stream_countdown", None)
@@ -177,17 +173,33 @@ def _order_error(where, before, after):
         "unchanged")
 
 
+#: What a stream reads from the final estimator, all public: the fitted
+#: ``shapelets_``, ``classes_``, ``normalizer_``, ``feature_names_in_``,
+#: ``resampler_``, ``working_rate_``/``sampling_rate_`` and these parameters.
+#: (Duck-typed, so that this module does not import the detector's: the
+#: detector's ``stream()`` imports this one.)
+_DETECTOR_PARAMETERS = ("metric", "suppression_window", "sampling_rate")
+
+
+def _is_detector(estimator) -> bool:
+    return (callable(getattr(estimator, "predict_events", None))
+            and all(hasattr(estimator, a) for a in _DETECTOR_PARAMETERS))
+
+
 def _unpack(detector):
-    """Split a fitted detector or Pipeline into (steps, detector)."""
+    """Split a fitted detector or Pipeline into (steps, detector).
+
+    A detector that decimates its input to its working rate (``resampler_``)
+    streams as that causal Downsampler followed by the detector, as batch
+    detection runs it.
+    """
     from sklearn.pipeline import Pipeline
     from sklearn.utils.validation import check_is_fitted
-
-    from ._detector import WeakShapeletEventDetector
 
     steps = []
     if isinstance(detector, Pipeline):
         final = detector.steps[-1][1]
-        if not isinstance(final, WeakShapeletEventDetector):
+        if not _is_detector(final):
             raise TypeError(
                 "the Pipeline must end in a WeakShapeletEventDetector, got "
                 f"{type(final).__name__}"
@@ -198,7 +210,7 @@ def _unpack(detector):
             check_is_fitted(step)
             steps.append(_online_step(name, step))
         detector = final
-    elif not isinstance(detector, WeakShapeletEventDetector):
+    elif not _is_detector(detector):
         raise TypeError(
             "OnlineEventDetector needs a fitted WeakShapeletEventDetector or a "
             f"Pipeline ending in one, got {type(detector).__name__}"
@@ -207,7 +219,6 @@ def _unpack(detector):
     if getattr(detector, "resampler_", None) is not None:
         # the detector's own causal decimation to its working rate, as in batch
         steps.append(_online_step("resampler_", detector.resampler_))
-        detector = detector._at_working_rate()
     return steps, detector
 
 
@@ -402,7 +413,8 @@ class OnlineEventDetector:
             [s.values for s in shapelets],
             [tuple(s.channel_indices) for s in shapelets],
             [s.delta for s in shapelets],
-            np.asarray(det.sigma_min_, dtype=np.float64), det._norm_p(), det.metric)
+            np.asarray(det.normalizer_.sigma_min, dtype=np.float64),
+            det.normalizer_.p, det.metric)
         for group in self._groups:  # Alg. 6's neighbourhood, as in batch
             group.order = minima_order(group.length, det.suppression_window)
         self._max_length = max((g.length for g in self._groups), default=1)

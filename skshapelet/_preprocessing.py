@@ -60,6 +60,7 @@ from ._resample import (
     resample,
     uniform_grid,
 )
+from ._streaming import OnlineStepError
 
 __all__ = ["GravityCompensator", "TaskFrameTransformer", "Downsampler"]
 
@@ -611,7 +612,7 @@ class GravityCompensator(_CollectionTransformer):
 
     # -------------------------------------------------------------- streaming
     #: Output row k depends on input row k only (see TaskFrameTransformer).
-    _stream_per_sample = True
+    stream_per_sample = True
 
     def reset_stream(self) -> None:
         """Start a new stream; the compensation is memoryless (nothing to forget)."""
@@ -885,7 +886,7 @@ default="auto"
     # -------------------------------------------------------------- streaming
     #: Output row k depends on input rows up to k only, one output per input
     #: (a stream may delay calling it without changing its results).
-    _stream_per_sample = True
+    stream_per_sample = True
 
     def reset_stream(self, start=None, end=None) -> None:
         """Start a new stream (episode) for :meth:`stream_transform`.
@@ -902,13 +903,11 @@ default="auto"
 
         Raises
         ------
-        skshapelet._online.OnlineStepError
+        skshapelet.OnlineStepError
             A TypeError, when the direction needs a plan and none is given.
         ValueError
             For a plan of the wrong shape or too short a motion.
         """
-        from ._online import OnlineStepError
-
         check_is_fitted(self)
         channels = list(self.feature_names_in_)
         self._stream_first = None
@@ -1070,7 +1069,7 @@ class Downsampler(_CollectionTransformer):
 
     The zero-phase methods look at future samples, so ``causal=False`` is for
     recorded episodes only, and a pipeline with it cannot stream
-    (:class:`~skshapelet._online.OnlineStepError`).
+    (:class:`~skshapelet.OnlineStepError`).
 
     With ``causal=True`` an episode must be regular except for gaps: its
     median step must match ``source_rate_`` within ``tolerance``; steps up to
@@ -1282,15 +1281,13 @@ class Downsampler(_CollectionTransformer):
 
         Raises
         ------
-        skshapelet._online.OnlineStepError
+        skshapelet.OnlineStepError
             A TypeError, for ``causal=False``: the zero-phase filters look at
             future samples.
         """
         check_is_fitted(self)
         if not self.causal:
-            from ._online import OnlineStepError
-
-            raise OnlineStepError(
+                raise OnlineStepError(
                 "with causal=False its zero-phase "
                 "anti-aliasing filters look at future samples (method='decimate' "
                 "filters forwards and backwards over the whole episode, "

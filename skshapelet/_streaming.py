@@ -27,12 +27,22 @@ from ._distance import WindowKernel, window_distances
 from ._distance import channel_windows as stream_windows
 
 __all__ = [
+    "OnlineStepError",
     "ShapeletGroup",
     "make_groups",
     "window_distances",
     "stream_windows",
     "confirmed_minima",
 ]
+
+
+class OnlineStepError(TypeError):
+    """A pipeline step cannot run causally, sample by sample.
+
+    Raised by a transformer's ``reset_stream`` (it lives here, beside the
+    streaming kernels, so that transformers raise it without importing the
+    online detector) and re-exported as ``skshapelet.OnlineStepError``.
+    """
 
 
 class ShapeletGroup(WindowKernel):
