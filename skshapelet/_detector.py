@@ -1018,6 +1018,24 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             list(labels.events), y_pred, dt_max=DEFAULT_DT_MAX, labels=names,
             average="macro")[2])
 
+    def detection_input(self, X) -> list:
+        """The episodes as detection sees them: validated, at ``working_rate_``.
+
+        Parameters
+        ----------
+        X : list of DataFrame or ndarray
+            Episodes, as for :meth:`predict_events`.
+
+        Returns
+        -------
+        episodes : list of (values, times)
+            Per episode the samples ``(n_samples, n_features_in_)`` in the
+            order of ``feature_names_in_`` and their times (s), after
+            ``resampler_``.
+        """
+        collection = self._check_X(X)
+        return list(zip(collection.values, collection.times))
+
     def stream(self, **kwargs):
         """An :class:`OnlineEventDetector` that runs this detector sample by sample.
 

@@ -169,8 +169,7 @@ def _episode_for_detector(pre, detector, episode):
     if pre is not None:
         X = pre.transform(X)
     # as predict_events sees it: validated, rate-checked, at the working rate
-    collection = detector._check_X(X)
-    return collection.values[0], collection.times[0]
+    return detector.detection_input(X)[0]
 
 
 def _distance_series(detector, shapelet, values):
