@@ -193,10 +193,12 @@ def _build_model(args):
             center_of_mass=None if args.center_of_mass is None
             else list(args.center_of_mass),
             calibration_duration=args.calibration_duration))
-        steps.append(TaskFrameTransformer())
+        steps.append(TaskFrameTransformer(direction=args.direction))
     elif args.mass is not None or args.center_of_mass is not None:
         raise UsageError("--mass and --center-of-mass belong to the raw chain: add "
                          "--raw")
+    elif args.direction != "auto":
+        raise UsageError("--direction belongs to the raw chain: add --raw")
     rate = args.downsample if args.downsample is not None else (
         25.0 if args.raw else None)
     if rate is not None:
@@ -345,13 +347,35 @@ def _cmd_evaluate(args, names):
 
 
 def _cmd_replay(args, names):
-    from ._replay import replay
+    from ._replay import needs_plan, replay
 
+    if (args.start is None) != (args.end is None):
+        raise UsageError("give --start and --end together (the episode's planned "
+                         "tool positions)")
+    planned = args.start is not None or args.plan_from_recording
+    if args.start is not None and args.plan_from_recording:
+        raise UsageError("give --start/--end or --plan-from-recording, not both")
     model = _load(args)
     names.paths = [str(args.recording)]
+    plan_needed = needs_plan(model)
+    if planned and not plan_needed:
+        raise UsageError(
+            "--start/--end and --plan-from-recording are the planned tool "
+            "positions for a raw chain's TaskFrameTransformer (direction 'auto'); "
+            "this model has none")
+    if not planned and plan_needed:
+        raise UsageError(
+            "the model's TaskFrameTransformer (direction 'auto') takes the wipe "
+            "direction from the episode's first and last tool positions, which a "
+            "stream does not know: pass the planned ones, --start X Y Z --end X Y "
+            "Z (world frame, m), or --plan-from-recording to take them from the "
+            "recording (what 'detect' does); or fit with --direction running")
+    plan = ({"start": args.start, "end": args.end} if args.start is not None
+            else {})
     replay(model, args.recording, topic=args.topic, realtime=args.realtime,
            chunk_size=args.chunk_size, read_params={
-               k: v for k, v in _read_params(args).items()})
+               k: v for k, v in _read_params(args).items()},
+           plan_from_recording=args.plan_from_recording, **plan)
     return EXIT_OK
 
 
@@ -481,6 +505,11 @@ def build_parser() -> argparse.ArgumentParser:
     chain.add_argument("--causal", action="store_true",
                        help="causal Downsampler filter (same output in batch and "
                             "stream), where this version supports it")
+    chain.add_argument("--direction", choices=["auto", "running"], default="auto",
+                       help="task frame of the raw chain: 'auto' from each "
+                            "episode's first and last tool positions (a replay "
+                            "then needs the planned ones, --start/--end), "
+                            "'running' a causal estimate from the motion so far")
     chain.add_argument("--mass", metavar="KG", type=_positive(float), default=None,
                        help="known payload mass below the sensor; default: "
                             "calibrate it from the contact-free start of every "
@@ -537,14 +566,30 @@ def build_parser() -> argparse.ArgumentParser:
     replay = sub.add_parser(
         "replay", parents=[modelling, reading], formatter_class=_Formatter,
         help="stream a recording through a model, printing events as confirmed",
-        epilog="example:\n"
+        epilog="examples:\n"
                "  skshapelet replay model.skops run_03.bag --topic /ft/wrench "
-               "--realtime\n\n" + _EXIT_CODES)
+               "--realtime\n"
+               "  skshapelet replay raw_model.skops raw_03.parquet \\\n"
+               "      --start 0.40 -0.10 0.02 --end 0.40 0.25 0.02\n\n"
+               + _EXIT_CODES)
     replay.add_argument("recording", help="episode file or ROS bag")
     replay.add_argument("--realtime", action="store_true",
                         help="feed the samples at their recorded times")
     replay.add_argument("--chunk-size", type=_positive(int), default=1,
                         help="samples per update of the online detector")
+    plan = replay.add_argument_group(
+        "planned task frame (raw chain with TaskFrameTransformer direction 'auto')")
+    plan.add_argument("--start", metavar=("X", "Y", "Z"), nargs=3, type=float,
+                      default=None,
+                      help="planned start tool position of the episode (world "
+                           "frame, m)")
+    plan.add_argument("--end", metavar=("X", "Y", "Z"), nargs=3, type=float,
+                      default=None,
+                      help="planned end tool position of the episode (world "
+                           "frame, m)")
+    plan.add_argument("--plan-from-recording", action="store_true",
+                      help="take start and end from the recording's first and "
+                           "last tool positions: the events of 'detect' exactly")
     replay.set_defaults(func=_cmd_replay)
     return parser
 

@@ -18,7 +18,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-__all__ = ["load_model", "load_recording", "replay", "detect", "format_event"]
+from ._config import POS_CHANNELS, QUAT_CHANNELS
+
+__all__ = ["load_model", "load_recording", "replay", "detect", "format_event",
+           "needs_plan", "recording_plan"]
 
 _BAG_SUFFIXES = (".bag", ".db3", ".mcap")
 
@@ -99,10 +102,105 @@ def _model_channels(model):
 def _select(frame, channels, name):
     missing = [c for c in channels if c not in frame.columns]
     if missing:
+        have = [str(c) for c in frame.columns]
+        pose = [c for c in missing if c in QUAT_CHANNELS + POS_CHANNELS]
+        if pose:
+            what = (f"{name}: the model's raw chain needs the tool pose of every "
+                    f"sample (orientation {list(QUAT_CHANNELS)}, position "
+                    f"{list(POS_CHANNELS)}); the recording has no columns "
+                    f"{missing} (it has {have})")
+            if _is_bag(name):
+                what += ("; a ROS bag gives only its WrenchStamped topic: export "
+                         "the wrench with the tool pose to CSV or Parquet")
+            raise ValueError(what)
         raise ValueError(f"{name}: the model needs channels {channels}, the "
-                         f"recording has {[str(c) for c in frame.columns]} "
-                         f"(missing {missing})")
+                         f"recording has {have} (missing {missing})")
     return frame[channels]
+
+
+def _is_bag(name) -> bool:
+    path = Path(str(name))
+    return path.suffix in _BAG_SUFFIXES or (path.is_dir()
+                                             and (path / "metadata.yaml").exists())
+
+
+def _plan_steps(model):
+    """The steps of a pipeline whose ``reset_stream`` takes a plan."""
+    import inspect
+
+    out = []
+    for _, step in getattr(model, "steps", [])[:-1]:
+        reset = getattr(step, "reset_stream", None)
+        if reset is None:
+            continue
+        try:
+            params = inspect.signature(reset).parameters
+        except (TypeError, ValueError):
+            continue
+        if "start" in params:
+            out.append(step)
+    return out
+
+
+def needs_plan(model) -> bool:
+    """Whether a model can stream only when told the planned start and end.
+
+    Parameters
+    ----------
+    model : WeakShapeletEventDetector or Pipeline
+
+    Returns
+    -------
+    bool
+        True when a step refuses to start a stream without them
+        (``TaskFrameTransformer(direction="auto")``).
+    """
+    import copy
+
+    from ._streaming import OnlineStepError
+
+    for step in _plan_steps(model):
+        try:
+            copy.copy(step).reset_stream()
+        except OnlineStepError:
+            return True
+    return False
+
+
+def recording_plan(frame, name="recording"):
+    """The first and last tool positions of a recording (what batch uses).
+
+    Parameters
+    ----------
+    frame : DataFrame
+        With columns ``px``, ``py``, ``pz``.
+    name : str
+        Named in the error.
+
+    Returns
+    -------
+    start, end : ndarray of shape (3,)
+    """
+    missing = [c for c in POS_CHANNELS if c not in frame.columns]
+    if missing or not len(frame):
+        raise ValueError(
+            f"{name}: the plan from the recording is its first and last tool "
+            f"positions {list(POS_CHANNELS)}; "
+            + (f"it has no columns {missing}" if missing else "it is empty"))
+    pos = frame[list(POS_CHANNELS)].to_numpy(dtype=np.float64)
+    return pos[0], pos[-1]
+
+
+def _recording_arrays(frame, channels, name):
+    """Values and times (s from the first sample) of a recording, validated."""
+    from ._data import check_collection
+
+    try:
+        collection = check_collection([frame], channels=channels, allow_nan=True)
+    except (TypeError, ValueError) as exc:
+        text = str(exc).replace("episode 0: ", "").replace("episode 0 ", "")
+        raise type(exc)(f"{name}: {text}") from None
+    return collection.values[0], collection.times[0]
 
 
 def format_event(event) -> str:
@@ -129,7 +227,7 @@ def format_event(event) -> str:
 
 def replay(model, recording, *, topic=None, realtime=False, chunk_size=1,
            out=_STDOUT, trust_pickle=False, read_params=None,
-           **stream_params) -> list:
+           plan_from_recording=False, **stream_params) -> list:
     """Stream a recording through a model and print events as they are confirmed.
 
     Parameters
@@ -153,9 +251,15 @@ def replay(model, recording, *, topic=None, realtime=False, chunk_size=1,
         contains.
     read_params : dict, optional
         Passed to :func:`load_recording` (e.g. ``{"time_unit": "ms"}``).
+    plan_from_recording : bool, default=False
+        For a raw chain with ``TaskFrameTransformer()`` (``direction="auto"``):
+        take the planned start and end tool positions from the recording's
+        first and last samples, as ``predict_events`` does, so that the
+        replay gives exactly its events. Otherwise pass ``start`` and ``end``.
     **stream_params
         Passed to :class:`~skshapelet.OnlineEventDetector` (e.g.
-        ``gap_tolerance``).
+        ``gap_tolerance``, or ``start`` and ``end``: the planned tool
+        positions of a raw chain's episode).
 
     Returns
     -------
@@ -188,14 +292,21 @@ def replay(model, recording, *, topic=None, realtime=False, chunk_size=1,
     if out is _STDOUT:
         out = sys.stdout
     model = load_model(model, trust_pickle=trust_pickle)
-    online = OnlineEventDetector(model, **stream_params)
     name = str(recording) if not isinstance(recording, pd.DataFrame) else "recording"
+    channels = _model_channels(model)
     frame = _select(load_recording(recording, topic=topic, **(read_params or {})),
-                    list(online.channels_), name)
-    values = frame.to_numpy(dtype=np.float64)
-    from ._data import _time_seconds
-
-    times = _time_seconds(frame.index, 0)
+                    channels, name)
+    if plan_from_recording:
+        if "start" in stream_params or "end" in stream_params:
+            raise ValueError("give start and end, or plan_from_recording=True, "
+                             "not both")
+        if not needs_plan(model):
+            raise ValueError("plan_from_recording: the model has no step that "
+                             "takes a plan (a raw chain's "
+                             "TaskFrameTransformer(direction='auto'))")
+        stream_params["start"], stream_params["end"] = recording_plan(frame, name)
+    online = OnlineEventDetector(model, **stream_params)
+    values, times = _recording_arrays(frame, list(online.channels_), name)
     events: list = []
     start = _time.monotonic()
 

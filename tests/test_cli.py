@@ -509,6 +509,118 @@ def test_fit_raw_chain_with_known_payload_and_causal(raw):
     assert down.target_rate == 20.0 and down.causal is True
 
 
+@pytest.fixture(scope="module")
+def raw_causal(raw):
+    """Causal raw chains fitted by the CLI: planned ('auto') and running frame."""
+    models = {}
+    for direction in ("auto", "running"):
+        out = raw.tmp / f"causal_{direction}.skops"
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)
+            code, _, err = run_cli(["fit", raw.tmp, "--labels",
+                                    raw.tmp / "labels.csv", "-o", out, "--raw",
+                                    "--causal", "--direction", direction,
+                                    *RAW_TINY])
+        assert code == EXIT_OK, err
+        models[direction] = out
+    return models
+
+
+_EVENT_LINE = re.compile(r"t=\s*(\S+) s\s+(\S+)\s+delay=\s*(\S+) s\s+"
+                         r"distance=(\S+)")
+
+
+def replayed(stdout):
+    """(label, time) of the printed events, sorted as predict_events sorts."""
+    found = [(m.group(2), float(m.group(1))) for m in map(_EVENT_LINE.match,
+                                                          stdout.splitlines())]
+    return sorted(found, key=lambda e: (e[1], e[0]))
+
+
+def rounded(events):
+    return [(label, round(t, 3)) for label, t, *_ in events]
+
+
+def test_replay_raw_chain_with_a_plan_gives_detect_events(raw, raw_causal):
+    """A raw 500 Hz recording with poses through the saved causal raw chain."""
+    model = load_model(raw_causal["auto"])
+    episode = raw.X[1]
+    episode.to_csv(raw.tmp / "rec1.csv")
+    reference = model.predict_events([episode])[0]
+    assert reference
+    pos = episode[["px", "py", "pz"]].to_numpy()
+    plan = ["--start", *(repr(float(v)) for v in pos[0]), "--end",
+            *(repr(float(v)) for v in pos[-1])]
+    for recording, extra in [(raw.tmp / "r1.parquet", plan),
+                             (raw.tmp / "rec1.csv", plan),
+                             (raw.tmp / "r1.parquet", ["--plan-from-recording",
+                                                       "--chunk-size", "97"])]:
+        code, out, err = run_cli(["replay", raw_causal["auto"], recording, *extra])
+        assert code == EXIT_OK, err
+        assert replayed(out) == rounded(reference), (recording, extra)
+    # the Python function returns the events themselves: exactly predict_events
+    from skshapelet._replay import replay
+
+    got = replay(model, raw.tmp / "r1.parquet", out=None, start=pos[0],
+                 end=pos[-1])
+    assert sorted((e[:3] for e in got), key=lambda e: (e[1], e[0])) == reference
+
+
+def test_replay_raw_chain_running_direction_needs_no_plan(raw, raw_causal):
+    model = load_model(raw_causal["running"])
+    reference = model.predict_events([raw.X[2]])[0]
+    code, out, err = run_cli(["replay", raw_causal["running"],
+                              raw.tmp / "r2.parquet"])
+    assert code == EXIT_OK, err
+    assert replayed(out) == rounded(reference)
+    code, _, err = run_cli(["replay", raw_causal["running"], raw.tmp / "r2.parquet",
+                            "--plan-from-recording"])
+    assert code == EXIT_USAGE and "this model has none" in err
+
+
+def test_replay_raw_chain_without_a_plan_is_a_usage_error(raw, raw_causal):
+    code, out, err = run_cli(["replay", raw_causal["auto"], raw.tmp / "r1.parquet"])
+    assert code == EXIT_USAGE and not out
+    assert "--start X Y Z --end X Y Z" in err and "--plan-from-recording" in err
+    code, _, err = run_cli(["replay", raw_causal["auto"], raw.tmp / "r1.parquet",
+                            "--start", "0", "0", "0"])
+    assert code == EXIT_USAGE and "--start and --end together" in err
+    code, _, err = run_cli(["replay", raw_causal["auto"], raw.tmp / "r1.parquet",
+                            "--start", "0", "0", "0", "--end", "1", "0", "0",
+                            "--plan-from-recording"])
+    assert code == EXIT_USAGE and "not both" in err
+    code, _, err = run_cli(["fit", raw.tmp, "--labels", raw.tmp / "labels.csv",
+                            "-o", raw.tmp / "x.skops", "--direction", "running"])
+    assert code == EXIT_USAGE and "--direction belongs to the raw chain" in err
+
+
+def test_replay_raw_chain_on_a_file_without_poses_names_file_and_columns(
+        raw, raw_causal):
+    wrench_only = raw.tmp / "wrench_only.csv"
+    raw.X[1][["fx", "fy", "fz", "tx", "ty", "tz"]].to_csv(wrench_only)
+    code, out, err = run_cli(["replay", raw_causal["auto"], wrench_only,
+                              "--plan-from-recording"])
+    assert code == EXIT_INPUT and not out
+    assert str(wrench_only) in err
+    assert "['qx', 'qy', 'qz', 'qw', 'px', 'py', 'pz']" in err
+    assert "tool pose" in err
+
+
+def test_replay_raw_chain_from_a_rosbag_names_the_missing_pose(ros, raw,
+                                                               raw_causal):
+    """A bag holds the WrenchStamped topic only: the raw chain says what is missing.
+
+    Skipped without rosbags (the ``ros`` fixture).
+    """
+    bag = raw.tmp / "raw1.bag"
+    write_ros1_bag(ros, bag, raw.X[1][["fx", "fy", "fz", "tx", "ty", "tz"]])
+    code, out, err = run_cli(["replay", raw_causal["auto"], bag,
+                              "--start", "0", "0", "0", "--end", "0.3", "0", "0"])
+    assert code == EXIT_INPUT and not out
+    assert str(bag) in err and "'qx'" in err and "'px'" in err
+    assert "ROS bag gives only its WrenchStamped topic" in err
+
+
 # ----------------------------------------------------------------- security
 
 
