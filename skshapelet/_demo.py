@@ -48,6 +48,11 @@ DEFAULT: dict = {}
 #: Training episodes per label whose event times the "timed" configuration
 #: gives the detector (use_event_times=True); the others keep label sets.
 TIMED_PER_LABEL = 5
+#: Printed under a table with the latency columns.
+LATENCY_NOTE = ("(latency [s], p95 latency: the latency a user feels, confirmation "
+                "time minus labelled time of the true positives, median and 95th "
+                "percentile, from the test episodes streamed through their fold's "
+                "model; the stream gives exactly the events scored above)")
 #: Folds of the quick default run and of ``--full`` (thesis §4.1).
 QUICK_SPLITS = 3
 FULL_SPLITS = 10
@@ -106,6 +111,12 @@ class Configuration:
         should say what they were).
     note : str, default=""
         Printed under the table.
+    latency : bool, default=False
+        Also stream every test episode through its fold's model
+        (``model.stream()``, the whole episode in one update) and add the
+        latency a user feels to the table (confirmation time minus labelled
+        time of the true positives, median and 95th percentile per label,
+        :func:`skshapelet.metrics.detection_latency`). The model must stream.
     """
 
     name: str
@@ -116,6 +127,7 @@ class Configuration:
     fit_labels: Callable | None = None
     ignore_warnings: tuple = ()
     note: str = ""
+    latency: bool = False
 
 
 @dataclass(frozen=True)
@@ -177,7 +189,8 @@ CONFIGURATIONS = [
     Configuration("thesis", "thesis best configuration (euclidean, fixed delta "
                   "0.2, Table 4.2)", _detector(THESIS_BEST)),
     Configuration("default", "default configuration (euclidean, KDE delta)",
-                  _detector(DEFAULT)),
+                  _detector(DEFAULT), latency=True,
+                  note=LATENCY_NOTE),
     Configuration("thesis_rules", "default configuration with the thesis's rules "
                   "(Alg. 1 by information gain, +-len/2 neighbourhood: skshapelet "
                   "0.1)", _detector({**DEFAULT, **THESIS_RULES})),
@@ -225,9 +238,21 @@ class ConfigurationResult:
     n_train: int  # training episodes per fold (median)
     elapsed: float
     last_estimator: object = field(default=None, repr=False)
+    #: streamed events ``(label, time, distance, delay)`` of every episode
+    #: (``Configuration.latency``), else None
+    y_stream: list | None = field(default=None, repr=False)
 
 
-def _fold(estimator, X, y, train, test, fit_labels):
+def _streamed(model, episodes):
+    """The events of every episode streamed through ``model``, with delays."""
+    online = model.stream()
+    out = []
+    for episode in episodes:
+        out.append(online.update(episode) + online.flush())
+    return out
+
+
+def _fold(estimator, X, y, train, test, fit_labels, stream=False):
     est = clone(estimator)
     y_train = [y[i] for i in train]
     if fit_labels is not None:
@@ -236,12 +261,13 @@ def _fold(estimator, X, y, train, test, fit_labels):
     est.fit([X[i] for i in train], y_train)
     fit_time = time.perf_counter() - t0
     pred = est.predict([X[i] for i in test])  # events; works for Pipelines too
-    return test, list(pred), fit_time, est
+    streamed = _streamed(est, [X[i] for i in test]) if stream else None
+    return test, list(pred), fit_time, est, streamed
 
 
 def cross_validate_events(estimator, X, y, *, n_splits=10, random_state=0,
                           n_jobs=None, fit_labels=None, progress=None,
-                          return_estimator=False):
+                          return_estimator=False, return_stream=False):
     """K-fold predictions of every episode and the fit time of every fold.
 
     Parameters
@@ -260,6 +286,9 @@ def cross_validate_events(estimator, X, y, *, n_splits=10, random_state=0,
         Advanced once per finished fold (with its fit time).
     return_estimator : bool, default=False
         Also return the model of the last fold.
+    return_stream : bool, default=False
+        Also stream every test episode through its fold's model and return
+        the streamed events (with their delays).
 
     Returns
     -------
@@ -269,6 +298,9 @@ def cross_validate_events(estimator, X, y, *, n_splits=10, random_state=0,
         Seconds per fold.
     estimator : estimator
         Only with ``return_estimator``.
+    y_stream : list of list of tuple
+        Only with ``return_stream``: out-of-fold streamed events
+        ``(label, time, distance, delay)`` of every episode.
 
     Examples
     --------
@@ -281,18 +313,24 @@ def cross_validate_events(estimator, X, y, *, n_splits=10, random_state=0,
     """
     folds = KFold(n_splits, shuffle=True, random_state=random_state).split(X)
     results = run_tasks(
-        (delayed(_fold)(estimator, X, y, train, test, fit_labels)
+        (delayed(_fold)(estimator, X, y, train, test, fit_labels, return_stream)
          for train, test in folds), n_jobs=n_jobs, total=n_splits,
         progress=progress, note=lambda r: f"fit {r[2]:.1f} s")
     y_pred = [None] * len(X)
+    y_stream = [None] * len(X) if return_stream else None
     fit_times = []
-    for test, pred, fit_time, _ in results:
-        for i, p in zip(test, pred):
+    for test, pred, fit_time, _, streamed in results:
+        for k, (i, p) in enumerate(zip(test, pred)):
             y_pred[i] = p
+            if return_stream:
+                y_stream[i] = streamed[k]
         fit_times.append(fit_time)
+    out = (y_pred, fit_times)
     if return_estimator:
-        return y_pred, fit_times, results[-1][3]
-    return y_pred, fit_times
+        out += (results[-1][3],)
+    if return_stream:
+        out += (y_stream,)
+    return out
 
 
 def run_configuration(configuration, X, y, *, n_splits, random_state=0,
@@ -333,14 +371,15 @@ def run_configuration(configuration, X, y, *, n_splits, random_state=0,
     with warnings.catch_warnings():
         for pattern in configuration.ignore_warnings:
             warnings.filterwarnings("ignore", message=pattern)
-        y_pred, fit_times, last = cross_validate_events(
+        y_pred, fit_times, last, *streamed = cross_validate_events(
             est, X, y, n_splits=n_splits, random_state=random_state, n_jobs=n_jobs,
             fit_labels=configuration.fit_labels, progress=progress,
-            return_estimator=True)
-    report = event_report(y, y_pred)
+            return_estimator=True, return_stream=configuration.latency)
+    y_stream = streamed[0] if streamed else None
+    report = event_report(y, y_pred, latency=y_stream)
     n_train = int(round(len(X) * (n_splits - 1) / n_splits))
     return ConfigurationResult(configuration, report, y_pred, fit_times, n_splits,
-                               n_train, time.perf_counter() - t0, last)
+                               n_train, time.perf_counter() - t0, last, y_stream)
 
 
 def side_by_side(reports, columns=("precision", "recall", "F1"), *,

@@ -156,6 +156,52 @@ def test_cross_validate_events_is_out_of_fold_and_reports_progress():
     assert y_par == y_pred
 
 
+def test_latency_columns_come_from_streaming_the_test_folds(monkeypatch):
+    """Issue 18: the latency a user feels, beside F1, from the streaming path."""
+    from skshapelet.metrics import detection_latency
+
+    X, y = make_wiping_episodes(30, raw=False, random_state=0)
+    monkeypatch.setitem(_demo.DATASETS, "task", DataSet("task", lambda n, rs: (X, y)))
+    configs = [Configuration("s", "streamed", cheap(), latency=True,
+                             note=_demo.LATENCY_NOTE),
+               Configuration("b", "batch only", cheap())]
+    out = io.StringIO()
+    reports = run_demo(configurations=configs, comparisons=[], n_splits=2,
+                       out=out, show_progress=False)
+    text = out.getvalue()
+    streamed = text.split("== 2-fold CV, streamed")[1].split("== ")[0]
+    header = next(line for line in streamed.splitlines()
+                  if line.startswith("label"))
+    # beside F1: the median and the 95th percentile, last in the table
+    assert header.split()[4] == "F1"
+    assert header.endswith("latency [s]  p95 latency")
+    assert "the latency a user feels" in text
+    assert "latency [s]" in reports["s"].columns
+    assert "latency [s]" not in reports["b"].columns
+    # the columns are detection_latency of the out-of-fold streams, whose
+    # events are the predicted ones (with a delay each)
+    result = _demo.run_configuration(configs[0], X, y, n_splits=2,
+                                     show_progress=False)
+    assert len(result.y_stream) == len(X)
+    assert [sorted((e[:3] for e in ev), key=lambda e: (e[1], e[0]))
+            for ev in result.y_stream] == result.y_pred
+    assert all(e[3] > 0 for ev in result.y_stream for e in ev)
+    latency = detection_latency(y, result.y_stream).set_index("label")
+    report = pd.DataFrame(result.report).set_index("label")
+    assert latency["n"].sum() > 10
+    for label, row in latency.iterrows():
+        if row["n"]:
+            assert report.loc[label, "latency [s]"] == pytest.approx(row["median"])
+            assert report.loc[label, "p95 latency"] == pytest.approx(row["p95"])
+    pd.testing.assert_frame_equal(reports["s"], result.report)
+
+
+def test_the_default_configuration_reports_latency():
+    default = next(c for c in CONFIGURATIONS if c.name == "default")
+    assert default.latency and not default.full_only
+    assert default.make_estimator(0).stream  # it streams
+
+
 def test_side_by_side_aligns_labels_and_checks_difference():
     a = event_report([[("A", 1.0), ("B", 5.0)]], [[("A", 1.1)]])
     b = event_report([[("A", 1.0), ("B", 5.0)]], [[("B", 5.0)]])
