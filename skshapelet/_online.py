@@ -430,21 +430,27 @@ class OnlineEventDetector:
         # Lazy chain: per-sample steps before one rate-changing step run only
         # when that step has an output due (their results do not change by
         # waiting), so a 500 Hz sample costs a buffer write most of the time.
+        # A chain of per-sample steps only is lazy too (every sample is due).
         due = [i for i, st in enumerate(self.steps_) if st.due is not None]
-        self._lazy = (due[0] if len(due) == 1 and all(
-            st.per_sample for st in self.steps_[:due[0]]) else None)
-        self._lazy_gap = (float(self.steps_[self._lazy].step.gap_tolerance_)
-                          if self._lazy is not None else None)
+        if len(due) == 1 and all(st.per_sample for st in self.steps_[:due[0]]):
+            self._lazy, self._rate_step = True, self.steps_[due[0]]
+        else:
+            self._lazy = (not due and bool(self.steps_)
+                          and all(st.per_sample for st in self.steps_))
+            self._rate_step = None
+        rate_step = self._rate_step
+        self._lazy_gap = (float(rate_step.step.gap_tolerance_) if rate_step
+                          else self.gap_tolerance_)
         # Deferred chain: while the detector's next tests cannot fire (see
         # _slack), the chain waits for several outputs of the rate-changing
         # step. Only while every raw step is short enough that its outputs
         # cannot hold a detector gap (``factor`` raw steps per output), so
         # that a gap still ends the detector's segment when it arrives.
-        factor = (getattr(self.steps_[self._lazy].step, "factor_", None)
-                  if self._lazy is not None else None)
-        self._defer = (isinstance(factor, numbers.Integral) and factor >= 1
-                       and self.steps_[self._lazy].countdown is not None
-                       and _takes_skip(self.steps_[self._lazy].countdown))
+        factor = (getattr(rate_step.step, "factor_", None) if rate_step else 1)
+        self._defer = self._lazy and (rate_step is None or (
+            isinstance(factor, numbers.Integral) and factor >= 1
+            and rate_step.countdown is not None
+            and _takes_skip(rate_step.countdown)))
         self._defer_step = (min(self._lazy_gap, self.gap_tolerance_ / factor)
                             if self._defer else None)
         self.reset()
@@ -781,7 +787,7 @@ DataFrame or Series
                 and samples.shape[0] == len(self.channels_)
                 and samples.dtype.kind in "fiu"):
             # one numpy sample: the fast paths
-            if self._lazy is not None:
+            if self._lazy:
                 events = self._queue_one(samples, timestamps)
                 if events is not None:
                     return events
@@ -961,7 +967,10 @@ DataFrame or Series
         if finite.all():
             out_v, out_t = self._run_chain(values, times)
         else:
-            parts_v, parts_t = [], []
+            # first the outputs a lazy chain deferred: they come before the
+            # bad sample's marker
+            v, t = self._run_chain(values[:0], times[:0])
+            parts_v, parts_t = [v], [t]
             bad = np.flatnonzero(~finite)
             bounds = [-1, *bad.tolist(), len(times)]
             marker = np.full((1, len(self._det_columns)), np.nan)
@@ -981,7 +990,7 @@ DataFrame or Series
 
     def _run_chain(self, values, times):
         """The steps' output for these raw samples (at the detector's columns)."""
-        if self._lazy is not None:
+        if self._lazy:
             values, times = self._take_due(values, times)
             if not len(times):
                 return np.empty((0, len(self._det_columns))), times
@@ -990,7 +999,7 @@ DataFrame or Series
             try:
                 v, t = step(v, t)
             except ValueError as exc:
-                dropped = ("; its samples were dropped" if self._lazy is not None
+                dropped = ("; its samples were dropped" if self._lazy
                            else "; the stream state is unchanged")
                 raise ValueError(
                     f"pipeline step {step.kind} failed on samples from "
@@ -998,13 +1007,11 @@ DataFrame or Series
                     f"{exc}{dropped}") from None
             if not len(t):
                 break
-        if self._lazy is not None:
+        if self._lazy:
             # the queued rest (no gap, no output due) follows what the
             # rate-changing step has now seen: its next output is due at
             # this queue index (a lower bound is always safe)
-            step = self.steps_[self._lazy]
-            self._next_due = self._due_now = (
-                step.countdown() if step.countdown is not None else 0)
+            self._next_due = self._due_now = self._countdown()
         return v[:, self._det_columns], t
 
     def _take_due(self, values, times):
@@ -1021,7 +1028,8 @@ DataFrame or Series
             buf_v, buf_t = grown_v, grown_t
         buf_v[n:n + k], buf_t[n:n + k] = values, times
         n += k
-        due = self.steps_[self._lazy].due(buf_t[:n])
+        due = (self._rate_step.due(buf_t[:n]) if self._rate_step is not None
+               else np.arange(n))   # per-sample steps only: every sample
         if not len(due):
             self._pending = (buf_v, buf_t, n)
             return values[:0], times[:0]
@@ -1051,7 +1059,16 @@ DataFrame or Series
             if before > self._defer_step or (
                     n > 1 and (buf_t[1:n] - buf_t[:n - 1]).max() > self._defer_step):
                 return
-        self._next_due = self.steps_[self._lazy].countdown(slack)
+        self._next_due = self._countdown(slack)
+
+    def _countdown(self, skip=0):
+        """Queue index of the lazy chain's next output, or of ``skip`` more."""
+        step = self._rate_step
+        if step is None:
+            return skip           # per-sample steps only: every sample
+        if step.countdown is None:
+            return 0
+        return step.countdown(skip) if skip else step.countdown()
 
     def _slack(self):
         """How many more detector samples may arrive before one must be tested.

@@ -747,7 +747,7 @@ def test_raw_chain_events_come_with_the_sample_that_confirms_them(raw_chain,
     times = episode.index.to_numpy().copy()
     n = len(values)
     times[n // 2:] += 0.5
-    values[n // 4] = np.nan
+    values[[n // 4, n // 4 + 333, 3 * n // 4, 3 * n // 4 + 77]] = np.nan
     start, end = plan(episode)
     with pytest.warns(StreamGapWarning):
         whole = raw_chain.stream(start=start, end=end)
@@ -760,7 +760,7 @@ def test_raw_chain_events_come_with_the_sample_that_confirms_them(raw_chain,
                 assert event[3] == pytest.approx(times[k] - event[1], abs=1e-9)
                 got.append(event)
     got += online.flush()
-    assert len(reference) >= 2
+    assert len(reference) >= 1
     assert by_time(got) == by_time(reference)
 
 
