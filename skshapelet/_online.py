@@ -965,7 +965,7 @@ DataFrame or Series
         """
         finite = np.isfinite(values).all(axis=1)
         if finite.all():
-            out_v, out_t = self._run_chain(values, times)
+            out_v, out_t = self._run_chain(values, times, defer=True)
         else:
             # first the outputs a lazy chain deferred: they come before the
             # bad sample's marker
@@ -988,10 +988,14 @@ DataFrame or Series
         if self._defer:
             self._wait_for_detector()
 
-    def _run_chain(self, values, times):
-        """The steps' output for these raw samples (at the detector's columns)."""
+    def _run_chain(self, values, times, defer=False):
+        """The steps' output for these raw samples (at the detector's columns).
+
+        ``defer``: the samples may wait in the queue while the detector's
+        tests cannot fire (see :meth:`_wait_for_detector`).
+        """
         if self._lazy:
-            values, times = self._take_due(values, times)
+            values, times = self._take_due(values, times, defer)
             if not len(times):
                 return np.empty((0, len(self._det_columns))), times
         v, t = np.ascontiguousarray(values), times
@@ -1014,8 +1018,13 @@ DataFrame or Series
             self._next_due = self._due_now = self._countdown()
         return v[:, self._det_columns], t
 
-    def _take_due(self, values, times):
-        """Queue raw samples; return those up to the last one with an output due."""
+    def _take_due(self, values, times, defer=False):
+        """Queue raw samples; return those up to the last one with an output due.
+
+        With ``defer``, nothing while every queued sample comes before the
+        one the detector may need (``_next_due``) and their time steps are
+        short (see :meth:`_wait_for_detector`).
+        """
         k = len(times)
         if self._pending is None:
             self._pending = (np.empty((max(64, 2 * k), values.shape[1])),
@@ -1028,6 +1037,13 @@ DataFrame or Series
             buf_v, buf_t = grown_v, grown_t
         buf_v[n:n + k], buf_t[n:n + k] = values, times
         n += k
+        if defer and self._defer and k and n <= self._next_due \
+                and self._last_time is not None:
+            steps = np.diff(buf_t[n - k - 1:n]) if n > k else np.diff(
+                np.concatenate([[self._last_time], times]))
+            if steps.max() <= self._defer_step:
+                self._pending = (buf_v, buf_t, n)
+                return values[:0], times[:0]
         due = (self._rate_step.due(buf_t[:n]) if self._rate_step is not None
                else np.arange(n))   # per-sample steps only: every sample
         if not len(due):

@@ -520,6 +520,39 @@ def test_pipeline_with_per_sample_transformers(raw_training):
     assert by_time(out + online.flush()) == ref
 
 
+def test_per_sample_chain_events_come_with_the_sample_that_confirms_them(
+        raw_training):
+    """A chain without a rate change defers its steps too, never past an event."""
+    from skshapelet._preprocessing import GravityCompensator, TaskFrameTransformer
+
+    frames, y = raw_training
+    model = make_pipeline(
+        GravityCompensator(1.0, (0.0, 0.0, 0.05)),
+        TaskFrameTransformer(direction=(1.0, 0.0)),
+        WeakShapeletEventDetector(max_length=20, n_lengths=2, max_dims=2,
+                                  random_state=0),
+    ).fit(frames, y)
+    test = pd.concat([f.set_axis(f.index + 8.0 * i) for i, f in
+                      enumerate(frames[:6])])
+    values, times = test.to_numpy().copy(), test.index.to_numpy().copy()
+    n = len(values)
+    values[[n // 5, n // 5 + 31, 3 * n // 5]] = np.nan
+    times[n // 2:] += 1.0
+    with pytest.warns(StreamGapWarning):
+        whole = OnlineEventDetector(model)
+        reference = whole.update(values, times) + whole.flush()
+    online = OnlineEventDetector(model)
+    got = []
+    with pytest.warns(StreamGapWarning):
+        for k in range(n):
+            for event in online.update(values[k], float(times[k])):
+                assert event[3] == pytest.approx(times[k] - event[1], abs=1e-9)
+                got.append(event)
+    got += online.flush()
+    assert len(reference) >= 2
+    assert by_time(got) == by_time(reference)
+
+
 def test_pipeline_with_downsampler_is_refused(raw_training):
     from skshapelet._preprocessing import Downsampler
 
@@ -761,6 +794,18 @@ def test_raw_chain_events_come_with_the_sample_that_confirms_them(raw_chain,
                 got.append(event)
     got += online.flush()
     assert len(reference) >= 1
+    assert by_time(got) == by_time(reference)
+    # in chunks: the update holding the confirming sample returns the event
+    online = raw_chain.stream(start=start, end=end)
+    got = []
+    with pytest.warns(StreamGapWarning):
+        for pos in range(0, n, 7):
+            chunk_times = times[pos:pos + 7]
+            for event in online.update(values[pos:pos + 7], chunk_times):
+                confirmed = event[1] + event[3]
+                assert chunk_times[0] - 1e-9 <= confirmed <= chunk_times[-1] + 1e-9
+                got.append(event)
+    got += online.flush()
     assert by_time(got) == by_time(reference)
 
 
