@@ -272,8 +272,13 @@ def raw_memory(pipe, seconds, chunk_seconds=1.0, every_s=300.0):
             fed += len(values[pos:pos + chunk])
             if fed / RAW_RATE >= next_mark:
                 current, _ = tracemalloc.get_traced_memory()
+                # allocated blocks too: small blocks that numpy and scipy keep
+                # for reuse fill up over the first hour (they level off) and
+                # count in the traced bytes; the stream's own buffers do not
+                # change (nbytes)
                 samples.append({"stream_s": round(fed / RAW_RATE, 1),
-                                "traced_bytes": current, "nbytes": online.nbytes})
+                                "traced_bytes": current, "nbytes": online.nbytes,
+                                "allocated_blocks": sys.getallocatedblocks()})
                 next_mark += every_s
         online.flush()
         offset += times[-1] + 1.0
