@@ -320,11 +320,16 @@ class OnlineEventDetector:
     (zero-phase filters) cannot run online. Both raise
     :class:`OnlineStepError`, a TypeError. Gaps are judged on the samples
     reaching the detector (after a Downsampler); a non-finite raw sample is
-    dropped before the steps and ends the detector's segment. Per-sample
-    steps before a Downsampler run only when it has an output due (results
-    unchanged, a raw sample in between costs a queue write); a step that
-    fails on queued samples raises a ValueError and those samples are
-    dropped.
+    dropped before the steps and ends the detector's segment.
+
+    **Cost.** Work is done when a result may change: a window's distance is
+    computed when the relative-minimum test needs it (a quiet stream
+    computes ``order + 1`` windows per kernel call), and per-sample steps
+    (``stream_per_sample``) before a Downsampler run only when the detector
+    may confirm an event or needs new distances, so most raw samples cost a
+    queue write; the events and the update that returns each are the same as
+    when every step ran at every sample. A step that fails on queued samples
+    raises a ValueError and those samples are dropped.
 
     Memory is ``O(max(len(s)) + BLOCK_SIZE)`` samples whatever the stream's
     length.
