@@ -41,8 +41,11 @@ class OnlineStepError(TypeError):
 
     Raised by a transformer's ``reset_stream`` (it lives here, beside the
     streaming kernels, so that transformers raise it without importing the
-    online detector) and re-exported as ``skshapelet.OnlineStepError``.
+    online detector) and re-exported as ``skshapelet.OnlineStepError``, the
+    name tracebacks show.
     """
+
+    __module__ = "skshapelet"
 
 
 class ShapeletGroup(WindowKernel):

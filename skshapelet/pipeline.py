@@ -132,7 +132,7 @@ class EventPipeline(Pipeline):
     >>> online = pipe.stream()       # zero-phase filters cannot run sample by sample
     Traceback (most recent call last):
     ...
-    skshapelet._online.OnlineStepError: pipeline step 'downsampler' ...
+    skshapelet.OnlineStepError: pipeline step 'downsampler' ...
     >>> import pandas as pd                   # episodes with a time index
     >>> frames = [pd.DataFrame(x, columns=["fz"], index=np.arange(200) / 50.0)
     ...           for x in X]
@@ -216,7 +216,7 @@ class EventPipeline(Pipeline):
 
         Raises
         ------
-        skshapelet._online.OnlineStepError
+        skshapelet.OnlineStepError
             A TypeError, when a step cannot run sample by sample (e.g.
             ``Downsampler(causal=False)``, or ``TaskFrameTransformer()``
             without ``start``/``end``).
