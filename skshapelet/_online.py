@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import copy
 import datetime
-import math
 import numbers
 import reprlib
 import warnings
@@ -32,6 +31,7 @@ from ._data import (
 from ._detection import event_time, minima_order, shapelet_window
 from ._gaps import GAP_PERIODS, StreamGapWarning, detector_rate
 from ._streaming import (
+    OnlineStepError,
     confirmed_minima,
     make_groups,
     stream_windows,
@@ -43,10 +43,6 @@ __all__ = ["OnlineEventDetector", "StreamGapWarning", "OnlineStepError"]
 #: Largest number of samples processed in one block (bounds the temporary
 #: window arrays of a large chunk; the result does not depend on it).
 BLOCK_SIZE = 1024
-
-
-class OnlineStepError(TypeError):
-    """A pipeline step cannot run causally, sample by sample."""
 
 
 # ---------------------------------------------------------------- pipeline steps
@@ -72,7 +68,7 @@ class _StreamStep:
         reset = getattr(self.step, "reset_stream", None)
         self.takes_plan = reset is not None and "start" in _parameters(reset)
         #: per-sample step: output row k from input rows <= k, one per row
-        self.per_sample = bool(getattr(step, "_stream_per_sample", False))
+        self.per_sample = bool(getattr(step, "stream_per_sample", False))
         #: rate-changing step that tells when its outputs are due
         self.due = getattr(self.step, "stream_outputs_due", None)
         self.countdown = getattr(self.step, "stream_countdown", None)
@@ -124,6 +120,16 @@ def _online_step(name, step):
     )
 
 
+#: ``value @ value`` of a sample at most this: finite, every |value| at most
+#: MAX_ABS_VALUE (a sufficient test; other samples take the general path).
+_MAX_SUMSQ = MAX_ABS_VALUE * MAX_ABS_VALUE
+
+
+def _takes_skip(countdown) -> bool:
+    """Whether a step's ``stream_countdown`` takes the number of outputs to skip."""
+    return len(_parameters(countdown)) >= 1
+
+
 def _is_number(value) -> bool:
     return value is None or isinstance(value, (numbers.Real, np.bool_)) or \
         value is pd.NA
@@ -167,17 +173,33 @@ def _order_error(where, before, after):
         "unchanged")
 
 
+#: What a stream reads from the final estimator, all public: the fitted
+#: ``shapelets_``, ``classes_``, ``normalizer_``, ``feature_names_in_``,
+#: ``resampler_``, ``working_rate_``/``sampling_rate_`` and these parameters.
+#: (Duck-typed, so that this module does not import the detector's: the
+#: detector's ``stream()`` imports this one.)
+_DETECTOR_PARAMETERS = ("metric", "suppression_window", "sampling_rate")
+
+
+def _is_detector(estimator) -> bool:
+    return (callable(getattr(estimator, "predict_events", None))
+            and all(hasattr(estimator, a) for a in _DETECTOR_PARAMETERS))
+
+
 def _unpack(detector):
-    """Split a fitted detector or Pipeline into (steps, detector)."""
+    """Split a fitted detector or Pipeline into (steps, detector).
+
+    A detector that decimates its input to its working rate (``resampler_``)
+    streams as that causal Downsampler followed by the detector, as batch
+    detection runs it.
+    """
     from sklearn.pipeline import Pipeline
     from sklearn.utils.validation import check_is_fitted
-
-    from ._detector import WeakShapeletEventDetector
 
     steps = []
     if isinstance(detector, Pipeline):
         final = detector.steps[-1][1]
-        if not isinstance(final, WeakShapeletEventDetector):
+        if not _is_detector(final):
             raise TypeError(
                 "the Pipeline must end in a WeakShapeletEventDetector, got "
                 f"{type(final).__name__}"
@@ -188,7 +210,7 @@ def _unpack(detector):
             check_is_fitted(step)
             steps.append(_online_step(name, step))
         detector = final
-    elif not isinstance(detector, WeakShapeletEventDetector):
+    elif not _is_detector(detector):
         raise TypeError(
             "OnlineEventDetector needs a fitted WeakShapeletEventDetector or a "
             f"Pipeline ending in one, got {type(detector).__name__}"
@@ -197,7 +219,6 @@ def _unpack(detector):
     if getattr(detector, "resampler_", None) is not None:
         # the detector's own causal decimation to its working rate, as in batch
         steps.append(_online_step("resampler_", detector.resampler_))
-        detector = detector._at_working_rate()
     return steps, detector
 
 
@@ -299,11 +320,16 @@ class OnlineEventDetector:
     (zero-phase filters) cannot run online. Both raise
     :class:`OnlineStepError`, a TypeError. Gaps are judged on the samples
     reaching the detector (after a Downsampler); a non-finite raw sample is
-    dropped before the steps and ends the detector's segment. Per-sample
-    steps before a Downsampler run only when it has an output due (results
-    unchanged, a raw sample in between costs a queue write); a step that
-    fails on queued samples raises a ValueError and those samples are
-    dropped.
+    dropped before the steps and ends the detector's segment.
+
+    **Cost.** Work is done when a result may change: a window's distance is
+    computed when the relative-minimum test needs it (a quiet stream
+    computes ``order + 1`` windows per kernel call), and per-sample steps
+    (``stream_per_sample``) before a Downsampler run only when the detector
+    may confirm an event or needs new distances, so most raw samples cost a
+    queue write; the events and the update that returns each are the same as
+    when every step ran at every sample. A step that fails on queued samples
+    raises a ValueError and those samples are dropped.
 
     Memory is ``O(max(len(s)) + BLOCK_SIZE)`` samples whatever the stream's
     length.
@@ -395,13 +421,14 @@ class OnlineEventDetector:
             [s.values for s in shapelets],
             [tuple(s.channel_indices) for s in shapelets],
             [s.delta for s in shapelets],
-            np.asarray(det.sigma_min_, dtype=np.float64), det._norm_p(), det.metric,
+            np.asarray(det.normalizer_.sigma_min, dtype=np.float64),
+            det.normalizer_.p, det.metric,
             orders=[orders[s.label] for s in shapelets])
         self._max_length = max((g.length for g in self._groups), default=1)
         # samples kept across updates: a window is confirmed ``order`` windows
         # after it starts, and its event time needs its samples' times
-        self._keep = max((g.length - 1 + g.order for g in self._groups),
-                         default=0)
+        # (one more: the oldest window still waiting starts that early)
+        self._keep = max((g.length + g.order for g in self._groups), default=0)
         self._capacity = self._keep + BLOCK_SIZE
         self.max_delay_samples_ = {
             s.label: s.length - 1 + orders[s.label] for s in shapelets}
@@ -409,11 +436,29 @@ class OnlineEventDetector:
         # Lazy chain: per-sample steps before one rate-changing step run only
         # when that step has an output due (their results do not change by
         # waiting), so a 500 Hz sample costs a buffer write most of the time.
+        # A chain of per-sample steps only is lazy too (every sample is due).
         due = [i for i, st in enumerate(self.steps_) if st.due is not None]
-        self._lazy = (due[0] if len(due) == 1 and all(
-            st.per_sample for st in self.steps_[:due[0]]) else None)
-        self._lazy_gap = (float(self.steps_[self._lazy].step.gap_tolerance_)
-                          if self._lazy is not None else None)
+        if len(due) == 1 and all(st.per_sample for st in self.steps_[:due[0]]):
+            self._lazy, self._rate_step = True, self.steps_[due[0]]
+        else:
+            self._lazy = (not due and bool(self.steps_)
+                          and all(st.per_sample for st in self.steps_))
+            self._rate_step = None
+        rate_step = self._rate_step
+        self._lazy_gap = (float(rate_step.step.gap_tolerance_) if rate_step
+                          else self.gap_tolerance_)
+        # Deferred chain: while the detector's next tests cannot fire (see
+        # _slack), the chain waits for several outputs of the rate-changing
+        # step. Only while every raw step is short enough that its outputs
+        # cannot hold a detector gap (``factor`` raw steps per output), so
+        # that a gap still ends the detector's segment when it arrives.
+        factor = (getattr(rate_step.step, "factor_", None) if rate_step else 1)
+        self._defer = self._lazy and (rate_step is None or (
+            isinstance(factor, numbers.Integral) and factor >= 1
+            and rate_step.countdown is not None
+            and _takes_skip(rate_step.countdown)))
+        self._defer_step = (min(self._lazy_gap, self.gap_tolerance_ / factor)
+                            if self._defer else None)
         self.reset()
 
     # ------------------------------------------------------------------ state
@@ -449,6 +494,11 @@ class OnlineEventDetector:
         self._rings = [np.full((2 * g.order + 1, len(g.members)), np.inf)
                        for g in self._groups]
         self._heads = [0] * len(self._groups)
+        # per group: windows of the segment whose distances are in the ring
+        # (the newest ones wait until a test needs them, see _push_one)
+        self._done = [0] * len(self._groups)
+        # per group and ring row: some member's distance is below its delta
+        self._below = [[False] * (2 * g.order + 1) for g in self._groups]
         self._last_time = None  # time of the last sample (any)
         self._last_bad = False  # the last sample was non-finite
         self._origin = None     # first timestamp of a datetime-indexed stream
@@ -458,6 +508,11 @@ class OnlineEventDetector:
         # the queue index at which the rate-changing step's next output is due
         self._pending = None
         self._next_due = 0
+        # the queue index of the step's next output (``_next_due`` is later
+        # while the detector can wait), and the time of the last raw sample
+        # the chain has processed
+        self._due_now = 0
+        self._chain_last = None
         self.n_samples_seen_ = 0
         for step in self.steps_:
             step.reset(self._plan)
@@ -733,15 +788,17 @@ DataFrame or Series
             Notes of :class:`OnlineEventDetector`).
         """
         if (type(samples) is np.ndarray and samples.ndim == 1
-                and samples.dtype.kind in "fiu"
+                and (timestamps is None or type(timestamps) is float
+                     or isinstance(timestamps, numbers.Real))
                 and samples.shape[0] == len(self.channels_)
-                and (timestamps is None or isinstance(timestamps, numbers.Real))):
-            if not self.steps_:
-                return self._update_one(samples, timestamps)
-            if self._lazy is not None:
+                and samples.dtype.kind in "fiu"):
+            # one numpy sample: the fast paths
+            if self._lazy:
                 events = self._queue_one(samples, timestamps)
                 if events is not None:
                     return events
+            elif not self.steps_:
+                return self._update_one(samples, timestamps)
         values, times, explicit, origin, steps = self._parse(samples, timestamps)
         k = len(times)
         if k == 0:
@@ -788,22 +845,39 @@ DataFrame or Series
         return time
 
     def _queue_one(self, sample, timestamp):
-        """Queue one raw sample of a lazy chain when no output is due.
+        """Queue one raw sample of a lazy chain when nothing is due.
 
         Returns ``[]`` when it was queued, None when :meth:`update` must run
-        the general path (an output is due, a gap, a bad value, a full queue).
+        the general path (an output is due, the first sample, a long time
+        step, a bad timestamp or value, a full queue); the general path then
+        validates the sample as for any update.
         """
-        time = self._one_time(timestamp)
-        previous = self._last_time
         pending = self._pending
         if pending is None:
             return None
         buf_v, buf_t, n = pending
-        if (n >= self._next_due or n >= len(buf_t)
-                or (previous is not None and time - previous > self._lazy_gap)):
+        if n >= self._next_due or n >= len(buf_t):
             return None
+        previous = self._last_time
+        if previous is None:
+            return None
+        if timestamp is None:
+            time = (previous + 1.0 / self.sampling_rate_ if self._explicit
+                    else float(self.n_samples_seen_) / self.sampling_rate_)
+        else:
+            time = float(timestamp)
+        step = time - previous
+        if not (0.0 < step <= self._lazy_gap):   # also NaN: general path
+            return None
+        if self._defer and step > self._defer_step:
+            # outputs from here on may hold a detector gap: stop deferring
+            self._next_due = self._due_now
+            if n >= self._next_due:
+                return None
         value = sample.astype(np.float64, copy=False)
-        if not math.isfinite(value.sum()):  # NaN, inf (or overflow): general path
+        # finite and every |value| <= MAX_ABS_VALUE (else the general path
+        # drops or refuses it)
+        if not value @ value <= _MAX_SUMSQ:
             return None
         buf_v[n] = value
         buf_t[n] = time
@@ -816,15 +890,17 @@ DataFrame or Series
 
     def _update_one(self, sample, timestamp):
         """:meth:`update` with one numpy sample, with little Python overhead."""
-        if not np.abs(sample).max() <= MAX_ABS_VALUE:  # NaN/inf are dropped later
-            self._check_magnitude(sample[None])
+        value = sample.astype(np.float64, copy=False)
+        # finite, every |value| <= MAX_ABS_VALUE: one test (else the exact ones)
+        finite = bool(value @ value <= _MAX_SUMSQ)
+        if not finite:
+            self._check_magnitude(value[None])   # NaN/inf are dropped later
+            finite = bool(np.isfinite(value).all())
         previous = self._last_time
         time = self._one_time(timestamp)
         if timestamp is not None:
             self._explicit = True
-        value = sample.astype(np.float64, copy=False)
         events: list = []
-        finite = bool(np.isfinite(value).all())
         gap = previous is not None and time - previous > self.gap_tolerance_
         if finite and not gap and not self._last_bad:
             self._push_one(value, time, events)
@@ -895,9 +971,12 @@ DataFrame or Series
         """
         finite = np.isfinite(values).all(axis=1)
         if finite.all():
-            out_v, out_t = self._run_chain(values, times)
+            out_v, out_t = self._run_chain(values, times, defer=True)
         else:
-            parts_v, parts_t = [], []
+            # first the outputs a lazy chain deferred: they come before the
+            # bad sample's marker
+            v, t = self._run_chain(values[:0], times[:0])
+            parts_v, parts_t = [v], [t]
             bad = np.flatnonzero(~finite)
             bounds = [-1, *bad.tolist(), len(times)]
             marker = np.full((1, len(self._det_columns)), np.nan)
@@ -912,11 +991,17 @@ DataFrame or Series
             out_v, out_t = np.concatenate(parts_v), np.concatenate(parts_t)
         if len(out_t):
             self._detect(out_v, out_t, np.isfinite(out_v).all(axis=1), events)
+        if self._defer:
+            self._wait_for_detector()
 
-    def _run_chain(self, values, times):
-        """The steps' output for these raw samples (at the detector's columns)."""
-        if self._lazy is not None:
-            values, times = self._take_due(values, times)
+    def _run_chain(self, values, times, defer=False):
+        """The steps' output for these raw samples (at the detector's columns).
+
+        ``defer``: the samples may wait in the queue while the detector's
+        tests cannot fire (see :meth:`_wait_for_detector`).
+        """
+        if self._lazy:
+            values, times = self._take_due(values, times, defer)
             if not len(times):
                 return np.empty((0, len(self._det_columns))), times
         v, t = np.ascontiguousarray(values), times
@@ -924,7 +1009,7 @@ DataFrame or Series
             try:
                 v, t = step(v, t)
             except ValueError as exc:
-                dropped = ("; its samples were dropped" if self._lazy is not None
+                dropped = ("; its samples were dropped" if self._lazy
                            else "; the stream state is unchanged")
                 raise ValueError(
                     f"pipeline step {step.kind} failed on samples from "
@@ -932,17 +1017,20 @@ DataFrame or Series
                     f"{exc}{dropped}") from None
             if not len(t):
                 break
-        if self._lazy is not None:
+        if self._lazy:
             # the queued rest (no gap, no output due) follows what the
             # rate-changing step has now seen: its next output is due at
             # this queue index (a lower bound is always safe)
-            step = self.steps_[self._lazy]
-            self._next_due = (step.countdown() if step.countdown is not None
-                              else 0)
+            self._next_due = self._due_now = self._countdown()
         return v[:, self._det_columns], t
 
-    def _take_due(self, values, times):
-        """Queue raw samples; return those up to the last one with an output due."""
+    def _take_due(self, values, times, defer=False):
+        """Queue raw samples; return those up to the last one with an output due.
+
+        With ``defer``, nothing while every queued sample comes before the
+        one the detector may need (``_next_due``) and their time steps are
+        short (see :meth:`_wait_for_detector`).
+        """
         k = len(times)
         if self._pending is None:
             self._pending = (np.empty((max(64, 2 * k), values.shape[1])),
@@ -955,17 +1043,83 @@ DataFrame or Series
             buf_v, buf_t = grown_v, grown_t
         buf_v[n:n + k], buf_t[n:n + k] = values, times
         n += k
-        due = self.steps_[self._lazy].due(buf_t[:n])
+        if defer and self._defer and k and n <= self._next_due \
+                and self._last_time is not None:
+            steps = np.diff(buf_t[n - k - 1:n]) if n > k else np.diff(
+                np.concatenate([[self._last_time], times]))
+            if steps.max() <= self._defer_step:
+                self._pending = (buf_v, buf_t, n)
+                return values[:0], times[:0]
+        due = (self._rate_step.due(buf_t[:n]) if self._rate_step is not None
+               else np.arange(n))   # per-sample steps only: every sample
         if not len(due):
             self._pending = (buf_v, buf_t, n)
             return values[:0], times[:0]
         m = int(due[-1]) + 1
         run_v, run_t = buf_v[:m].copy(), buf_t[:m].copy()
+        self._chain_last = float(run_t[-1])
         rest = n - m
         buf_v[:rest], buf_t[:rest] = buf_v[m:n], buf_t[m:n]
         self._pending = (buf_v, buf_t, rest)
-        self._next_due = 0  # until the chain has run (see _run_chain)
+        self._next_due = self._due_now = 0  # until the chain has run
         return run_v, run_t
+
+    def _wait_for_detector(self):
+        """Let the queue defer the chain while the detector's tests cannot fire.
+
+        The chain then runs at the raw sample that completes the first
+        detector sample whose test may fire (:meth:`_slack`), so every event
+        is returned by the same update as without deferring.
+        """
+        slack = self._slack()
+        if not slack or self._pending is None:
+            return
+        buf_v, buf_t, n = self._pending
+        if n:
+            before = buf_t[0] - self._chain_last if self._chain_last is not None \
+                else 0.0
+            if before > self._defer_step or (
+                    n > 1 and (buf_t[1:n] - buf_t[:n - 1]).max() > self._defer_step):
+                return
+        self._next_due = self._countdown(slack)
+
+    def _countdown(self, skip=0):
+        """Queue index of the lazy chain's next output, or of ``skip`` more."""
+        step = self._rate_step
+        if step is None:
+            return skip           # per-sample steps only: every sample
+        if step.countdown is None:
+            return 0
+        return step.countdown(skip) if skip else step.countdown()
+
+    def _slack(self):
+        """How many more detector samples may arrive before one must be tested.
+
+        At a new sample, the relative-minimum test of a shapelet length looks
+        at the candidate window ``order`` windows before the newest; it needs
+        the detector's state only if that window's distance is not computed
+        yet or below a threshold. Returns the number of upcoming samples (of
+        one segment) at which no length needs it.
+        """
+        first = None
+        segment = self._segment
+        for gi, group in enumerate(self._groups):
+            length, order = group.length, group.order
+            done = self._done[gi]
+            # the candidate tested at the next sample (or the first one)
+            c = max(segment + 1 - length - order, 0)
+            if c < done:
+                below, head = self._below[gi], self._heads[gi]
+                size = len(below)
+                for window in range(c, done):   # rows of the known candidates
+                    if below[(head + window - done) % size]:
+                        break
+                else:
+                    window = done
+                c = window
+            at = c + length + order - segment   # the sample that tests window c
+            first = at if first is None else min(first, at)
+        return 0 if first is None else first - 1
 
     def flush(self) -> list:
         """End the stream: decide the pending matches and return their events.
@@ -980,6 +1134,11 @@ DataFrame or Series
         events : list of (label, time, distance, delay)
         """
         events: list = []
+        if self._pending is not None and self._pending[2]:
+            # outputs the chain deferred (see _wait_for_detector)
+            self._next_due = self._due_now
+            self._update_chain(np.empty((0, len(self.channels_))), np.empty(0),
+                               events)
         if self._end:
             self._end_segment(float(self._times[self._end - 1]), events)
         self.reset()
@@ -1009,43 +1168,79 @@ DataFrame or Series
             self._end = keep
 
     def _push_one(self, value, time, events):
-        """Append one good sample (the single-sample fast path)."""
+        """Append one good sample (the single-sample fast path).
+
+        A window's distance is computed only when it is needed: when it is
+        the candidate of the relative-minimum test (``order`` windows before
+        the newest) or when a candidate below its threshold is tested. The
+        windows in between wait and are computed together (the kernel gives
+        every window the same bits in a batch of any size), so a quiet
+        stream pays one kernel call per ``order + 1`` samples and shapelet
+        length instead of one per sample.
+        """
         self._make_room(1)
         end = self._end
         self._samples[:, end] = value
         self._times[end] = time
-        self._end = end = end + 1
+        self._end = end + 1
         self._segment = new = self._segment + 1
-        base = new - end
-        samples, rings, heads = self._samples, self._rings, self._heads
+        heads, done, belows = self._heads, self._done, self._below
         for gi, group in enumerate(self._groups):
-            length = group.length
-            if new < length:
-                continue
-            col = end - length   # start column of the new window
-            rows = group.rows
-            windows = (samples[rows, col:end] if rows is not None
-                       else samples[group.used, col:end])[None]
-            ring, head = rings[gi], heads[gi]
-            ring[head] = window_distances(windows, group)[0]
-            head += 1
-            size = ring.shape[0]
-            if head == size:
-                head = 0
-            heads[gi] = head
-            # candidate: the window ``order`` before the new one, the middle row
+            # the candidate window: ``order`` windows before the newest
             order = group.order
-            middle = head + order
-            if middle >= size:
-                middle -= size
-            if np.logical_or.reduce(ring[middle] < group.deltas):
+            candidate = new - group.length - order
+            if candidate < 0:
+                continue
+            n_windows = new - group.length + 1
+            if candidate >= done[gi]:
+                self._catch_up(gi, group, n_windows)
+            below = belows[gi]
+            row = heads[gi] + candidate - done[gi]   # its row in the ring
+            if row < 0:
+                row += len(below)
+            if below[row]:
+                if done[gi] < n_windows:
+                    self._catch_up(gi, group, n_windows)
                 history = self._ordered(gi)
                 rows, members = confirmed_minima(history, group.deltas, order,
                                                  order, 1)
                 if rows.size:
-                    # row r of the ring is window (new - length) - 2 * order + r
+                    # row r of the ring is window candidate - order + r
                     self._emit(group, rows, members, history,
-                               new - length - 2 * order, base, None, events)
+                               candidate - order, new - self._end, None, events)
+
+    def _catch_up(self, gi, group, n_windows):
+        """Compute the waiting windows of group ``gi`` up to ``n_windows - 1``."""
+        first = self._done[gi]
+        count = n_windows - first
+        if count <= 0:
+            return
+        length = group.length
+        col = first - (self._segment - self._end)   # buffer column of window first
+        rows = group.rows if group.rows is not None else group.used
+        block = self._samples[rows, col:col + length + count - 1]
+        windows = block[None] if count == 1 else stream_windows(block, length)
+        distances = window_distances(windows, group)
+        below = (distances < group.deltas).any(axis=1).tolist()
+        ring, head, flags = self._rings[gi], self._heads[gi], self._below[gi]
+        size = ring.shape[0]
+        if count >= size:
+            ring[:] = distances[-size:]
+            flags[:] = below[-size:]
+            head = 0
+        else:
+            stop = head + count
+            if stop <= size:
+                ring[head:stop] = distances
+                flags[head:stop] = below
+            else:
+                ring[head:] = distances[:size - head]
+                ring[:stop - size] = distances[size - head:]
+                flags[head:] = below[:size - head]
+                flags[:stop - size] = below[size - head:]
+            head = stop % size
+        self._heads[gi] = head
+        self._done[gi] = n_windows
 
     def _push_block(self, values, times, events):
         k = len(values)
@@ -1064,23 +1259,29 @@ DataFrame or Series
             count = n_new - first
             if count <= 0:
                 continue
-            col = first - base
-            if count == 1:
+            done = self._done[gi]              # windows computed before
+            col = done - base
+            n_calc = n_new - done
+            if n_calc == 1:
                 windows = self._samples[group.used, col:col + length][None]
             else:
                 windows = stream_windows(
-                    self._samples[group.used, col:col + length + count - 1], length)
+                    self._samples[group.used, col:col + length + n_calc - 1],
+                    length)
             distances = window_distances(windows, group)
             order = group.order
-            # the last 2 * order windows before this block, then the new ones
+            # the last 2 * order computed windows, then the others
             history = np.concatenate([self._ordered(gi)[1:], distances])
-            self._rings[gi] = history[-(2 * order + 1):].copy()
+            self._rings[gi] = ring = history[-(2 * order + 1):].copy()
+            self._below[gi] = (ring < group.deltas).any(axis=1).tolist()
             self._heads[gi] = 0
-            rows, members = confirmed_minima(history, group.deltas, order, order,
-                                             count)
+            self._done[gi] = n_new
+            # candidates: windows first - order .. n_new - 1 - order
+            rows, members = confirmed_minima(history, group.deltas, order,
+                                             order + first - done, count)
             if rows.size:
-                # row r of history is window first - 2 * order + r
-                self._emit(group, rows, members, history, first - 2 * order,
+                # row r of history is window done - 2 * order + r
+                self._emit(group, rows, members, history, done - 2 * order,
                            base, None, events)
 
     def _end_segment(self, reveal_time, events):
@@ -1088,6 +1289,7 @@ DataFrame or Series
         for gi, group in enumerate(self._groups):
             n = self._segment - group.length + 1
             order = group.order
+            self._catch_up(gi, group, n)
             if n >= 3:
                 history = np.concatenate([
                     self._ordered(gi)[1:],
@@ -1100,7 +1302,9 @@ DataFrame or Series
                     self._emit(group, rows[ok], members[ok], history, window0,
                                self._segment - self._end, reveal_time, events)
             self._rings[gi][:] = np.inf
+            self._below[gi] = [False] * len(self._below[gi])
             self._heads[gi] = 0
+            self._done[gi] = 0
         self._segment = 0
         self._end = 0
 
