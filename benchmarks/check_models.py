@@ -66,10 +66,18 @@ def shapelet_record(s) -> dict:
     }
 
 
+def alternative_record(a) -> dict:
+    """An entry of ``alternatives_``: the shapelet and how it was compared."""
+    out = {"shapelet": shapelet_record(a["shapelet"])}
+    out.update({k: (_hex(v) if isinstance(v, float) else v)
+                for k, v in a.items() if k != "shapelet"})
+    return out
+
+
 def model_record(det) -> dict:
     return {
         "shapelets": {lab: shapelet_record(s) for lab, s in det.shapelets_.items()},
-        "alternatives": {lab: [shapelet_record(s) for s in alts]
+        "alternatives": {lab: [alternative_record(a) for a in alts]
                          for lab, alts in getattr(det, "alternatives_", {}).items()},
         "n_candidates": {k: int(v) for k, v in det.n_candidates_.items()},
         "sigma_min": [_hex(v) for v in det.sigma_min_],

@@ -34,6 +34,8 @@ from ._gaps import (
 )
 from ._learn import (
     SHORTLIST_SIZE,
+    Choice,
+    SearchSettings,
     candidate_lengths,
     channel_subsets,
     learn_shapelets,
@@ -631,8 +633,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
 
         from ._budget import check_search_budget  # refuse an exploding search
         check_search_budget(len(channels), self.max_dims, len(lengths))
-        result = learn_shapelets(
-            episodes, sets, learnable,
+        settings = SearchSettings(
             lengths=lengths,
             subsets=channel_subsets(len(channels), self.max_dims),
             p=p,
@@ -641,17 +642,18 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             threshold=self.threshold,
             extrema_window=window,
             cluster_radius=self.cluster_radius_,
-            random_state=rng,
             max_sources=self.max_source_episodes,
             screen_size=self.screen_size,
             screen_top_k=self.screen_top_k,
             shortlist=self.selection == "detections",
-            extra_positions=self._event_positions(given, episode_times),
             n_jobs=self.n_jobs,
             verbose=self.verbose,
         )
+        result = learn_shapelets(
+            episodes, sets, learnable, settings, random_state=rng,
+            extra_positions=self._event_positions(given, episode_times))
         self.selection_report_ = {}
-        learned = [lab for lab in learnable if lab in result["best"]]
+        learned = [lab for lab in learnable if lab in result.best]
         membership = np.array([[lab in s for s in sets] for lab in learned],
                               dtype=bool).reshape(len(learned), len(episodes))
         sample = stratified_sample(membership, REFINE_EPISODES, rng,
@@ -664,13 +666,13 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                                     p, sample, learned)
         shapelets = {}
         for lab in learnable:
-            if lab not in result["best"]:
+            if lab not in result.best:
                 skipped[lab] = "no candidate separates its episodes"
                 warnings.warn(f"label {lab!r} cannot be learned: no candidate "
                               "separates its episodes; it is skipped",
                               UserWarning, stacklevel=3)
                 continue
-            shapelets[lab] = _shapelet(lab, result["best"][lab], result["groups"],
+            shapelets[lab] = _shapelet(lab, result.best[lab], result.groups,
                                        keep, channels, collection.times, fit_order)
         self.alternatives_ = self._find_alternatives(
             result, episodes, [collection.times[i] for i in keep], sets, p,
@@ -682,7 +684,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         self.shapelets_ = shapelets
         self.classes_ = np.array(sorted(shapelets), dtype=object)
         self.skipped_labels_ = skipped
-        self.n_candidates_ = result["n_candidates"]
+        self.n_candidates_ = result.n_candidates
         self.lengths_ = lengths
         self.n_features_in_ = len(channels)
         # learned in sorted order; attributes follow the user's order (sklearn)
@@ -719,7 +721,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         from the threshold method on its best match distances to all
         training episodes. Episodes without times stay weakly supervised.
         """
-        groups = result["groups"]
+        groups = result.groups
         timed = np.array([i for i, g in enumerate(given) if g is not None])
         for lab in learned:
             want = [np.array([t for label, t in given[i] if label == lab])
@@ -727,8 +729,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             if not any(w.size for w in want):
                 continue
             seen, cands = set(), []
-            for c in (result.get("shortlists", {}).get(lab, [])
-                      + [result["best"][lab]] + result["pools"].get(lab, [])):
+            for c in (result.shortlists.get(lab, [])
+                      + [result.best[lab]] + result.pools.get(lab, [])):
                 if c[:2] not in seen:
                     seen.add(c[:2])
                     cands.append(c)
@@ -758,7 +760,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                 delta, ig, q = (float(a[0][0]) for a in label_scores(
                     bmd[None], y_lab[None], "max_ig"))
             if np.isfinite(delta):
-                result["best"][lab] = (g, k, float(delta), float(ig), float(q))
+                result.best[lab] = Choice(g, k, float(delta), float(ig), float(q))
             self.selection_report_.setdefault(lab, {})["timed_f1"] = float(
                 f1[choice])
 
@@ -773,14 +775,14 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         :func:`~skshapelet._ambiguity.alternatives`.
         """
         out = {}
-        groups = result["groups"]
+        groups = result.groups
         todo = []  # (label, chosen group, its spec, distinct pool candidates)
-        for lab, best in result["best"].items():
+        for lab, best in result.best.items():
             out[lab] = []
             g0, k0 = best[:2]
             chosen = groups[g0]
             spec = (chosen.values[k0], chosen.channels, best[2])
-            pool = [c for c in result["pools"].get(lab, []) if c[:2] != (g0, k0)]
+            pool = [c for c in result.pools.get(lab, []) if c[:2] != (g0, k0)]
             if not pool:
                 continue
             # the chosen shapelet's match in each pool candidate's source episode
@@ -844,19 +846,19 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         The detections are counted on ``sample``, a label-stratified sample of
         at most about ``REFINE_EPISODES`` training episodes (every label keeps
         at least ``REFINE_MIN_PER_CLASS`` of its positive and negative episodes
-        or all of them). Modifies ``result["best"]`` in place; returns, per
+        or all of them). Modifies ``result.best`` in place; returns, per
         label, the size of the shortlist, the rank of the chosen candidate in
         it and the weak detection F1 of Alg. 1's choice and of the chosen one.
         """
-        labels = [lab for lab, short in result["shortlists"].items()
+        labels = [lab for lab, short in result.shortlists.items()
                   if len(short) > 1]
         if not labels:
             return {}
         membership = np.array([[lab in s for s in sets] for lab in labels])
         cands, owner = [], []
         for j, lab in enumerate(labels):
-            for g, k, delta, _, _ in result["shortlists"][lab]:
-                group = result["groups"][g]
+            for g, k, delta, _, _ in result.shortlists[lab]:
+                group = result.groups[g]
                 cands.append((group.values[k], group.channels, delta))
                 owner.append(j)
         found = detections_of([episodes[i] for i in sample], cands, p,
@@ -865,11 +867,11 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         owner = np.array(owner)
         report = {}
         for j, lab in enumerate(labels):
-            short = result["shortlists"][lab]
+            short = result.shortlists[lab]
             mine = [found[i] for i in np.flatnonzero(owner == j)]
             choice, f1 = choose_by_detections(mine, membership[j, sample],
                                               len(sample))
-            result["best"][lab] = short[choice]
+            result.best[lab] = short[choice]
             report[lab] = {"shortlisted": len(short), "chosen_rank": choice,
                            "weak_f1_gain_choice": float(f1[0]),
                            "weak_f1": float(f1[choice])}

@@ -27,8 +27,9 @@ Work is organised so that the expensive parts are matrix products:
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from itertools import combinations
+from typing import NamedTuple
 
 import numpy as np
 from joblib import delayed, effective_n_jobs
@@ -41,7 +42,8 @@ from ._normalize import np_normalize
 from ._parallel import run_tasks, worker_pool
 from ._threshold import gain_table, kde_threshold, label_scores
 
-__all__ = ["candidate_lengths", "channel_subsets", "learn_shapelets", "Candidates"]
+__all__ = ["candidate_lengths", "channel_subsets", "learn_shapelets", "Candidates",
+           "Choice", "SearchResult", "SearchSettings"]
 
 def candidate_lengths(max_length: int, n_lengths: int) -> list[int]:
     """Shapelet lengths of Eq. 3.14: ``floor(max_length * i / n_lengths)``.
@@ -67,6 +69,122 @@ def channel_subsets(n_channels: int, max_dims: int) -> list[tuple[int, ...]]:
     """
     return [c for k in range(1, min(max_dims, n_channels) + 1)
             for c in combinations(range(n_channels), k)]
+
+
+@dataclass(frozen=True, eq=False)
+class SearchSettings:
+    """The resolved parameters of one shapelet search (Alg. 1 and its aids).
+
+    Built by the estimator from its (validated) parameters; every stage of
+    the search reads what it needs from here instead of a long argument list.
+
+    Attributes
+    ----------
+    lengths : tuple of int
+        Candidate lengths (Eq. 3.14).
+    subsets : tuple of tuple of int
+        Channel subsets (Alg. 1, l. 5).
+    p : float
+        Normalisation order of Eq. 3.6 (the metric's, ``Metric.p``).
+    sigma_min : ndarray of shape (n_channels,)
+        Noise floor of Eq. 3.6 per channel.
+    metric : str
+        A key of :data:`skshapelet._distance.METRIC_TABLE`.
+    threshold : "kde", "max_ig" or float
+        The threshold method (Alg. 3, Alg. 2 or a fixed delta).
+    extrema_window : int or None
+        Neighbourhood of the extrema of Alg. 4 step 1 (None: every extremum).
+    cluster_radius : float
+        Radius of Alg. 5 (0: no clustering).
+    max_sources : int or None
+        Candidates come from a :func:`stratified_sample` of at most about
+        this many episodes (None: from every episode, as in the thesis).
+    screen_size : int or None
+        Score every centre on a :func:`stratified_sample` of about this many
+        episodes first and only the ``screen_top_k`` best per label on all
+        episodes (None: every centre on every episode, as in the thesis).
+    screen_top_k : int
+        Centres per label kept by the screening.
+    shortlist : bool
+        Also return, per label, the candidates of near-equal gain (see
+        :data:`GAIN_TOLERANCE`), Alg. 1's choice first.
+    n_jobs : int or None
+        joblib workers.
+    verbose : int
+        Progress output (see :mod:`skshapelet._progress`).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> s = SearchSettings(lengths=[8, 16], subsets=[(0,), (1,), (0, 1)], p=2,
+    ...                    sigma_min=np.array([0.1, 0.1]), metric="euclidean",
+    ...                    threshold="kde", extrema_window=None,
+    ...                    cluster_radius=0.5)
+    >>> s.lengths, s.screen_size is None, s.shortlist
+    ((8, 16), True, False)
+    """
+
+    lengths: tuple
+    subsets: tuple
+    p: float
+    sigma_min: np.ndarray
+    metric: str
+    threshold: str | float
+    extrema_window: int | None
+    cluster_radius: float
+    max_sources: int | None = None
+    screen_size: int | None = None
+    screen_top_k: int = 256
+    shortlist: bool = False
+    n_jobs: int | None = None
+    verbose: int = 0
+
+    def __post_init__(self):
+        object.__setattr__(self, "lengths", tuple(int(v) for v in self.lengths))
+        object.__setattr__(self, "subsets",
+                           tuple(tuple(int(c) for c in s) for s in self.subsets))
+
+
+class Choice(NamedTuple):
+    """A scored candidate: centre ``index`` of candidate group ``group``.
+
+    A tuple, so ``g, k, delta, ig, q = choice`` works as well.
+    """
+
+    group: int
+    index: int
+    delta: float
+    info_gain: float
+    quality: float
+
+
+@dataclass(frozen=True, eq=False)
+class SearchResult:
+    """What :func:`learn_shapelets` found.
+
+    Attributes
+    ----------
+    best : dict of str to Choice
+        Alg. 1's choice per label (labels without a separating candidate are
+        missing). The estimator's detection-aware and timed selections
+        replace entries of this dictionary.
+    groups : list of Candidates
+        The candidate groups a :class:`Choice` refers to.
+    n_candidates : dict of str to int
+        Candidates after each pruning stage.
+    pools : dict of str to list of Choice
+        Per label, the wider pool of near-best candidates
+        (:meth:`_Scores.pool`), best first.
+    shortlists : dict of str to list of Choice
+        Per label, the candidates of near-equal gain, ``best`` first (empty
+        unless :attr:`SearchSettings.shortlist`).
+    """
+
+    best: dict
+    groups: list
+    n_candidates: dict
+    pools: dict
+    shortlists: dict = field(default_factory=dict)
 
 
 @dataclass
@@ -160,16 +278,16 @@ def _cluster_group(values, radius, metric, seed):
 MAX_SUBSET_BLOCKS = 4
 
 
-def _length_groups(sources, source_index, length, subsets, seeds, p, sigma_min,
-                   metric, cluster_radius, n_windows):
+def _length_groups(sources, source_index, length, subsets, seeds, settings,
+                   n_windows):
     """Alg. 4 for one length and some channel subsets: the cluster centres.
 
     Candidates at the extrema (step 1), without the zero vector (step 2),
     clustered by Alg. 5 with one seed per subset (step 3). ``sources`` are the
     packed source episodes (:class:`_Sources`), ``source_index`` their
-    indices among all episodes.
+    indices among all episodes; ``settings`` a :class:`SearchSettings`.
     """
-    lc = _length_candidates(sources, length, p, sigma_min)
+    lc = _length_candidates(sources, length, settings.p, settings.sigma_min)
     planes = np.moveaxis(lc.values, 2, 0).copy()  # (n_channels, n, length)
     active = np.any(lc.values != 0, axis=1)  # (n, n_channels)
     groups = []
@@ -182,7 +300,8 @@ def _length_groups(sources, source_index, length, subsets, seeds, p, sigma_min,
         c = Candidates(length, tuple(subset), values,
                        source_index[lc.episodes[keep]], lc.starts[keep],
                        n_windows, int(mask.sum()), int(keep.size))
-        c.keep_only(_cluster_group(c.values, cluster_radius, metric, seed))
+        c.keep_only(_cluster_group(c.values, settings.cluster_radius,
+                                   settings.metric, seed))
         groups.append(c)
     return groups
 
@@ -217,8 +336,7 @@ def _units(cand_groups):
     return units
 
 
-def _stream_bmd(episodes, cand_groups, p, sigma_min, metric, n_jobs, verbose,
-                consume):
+def _stream_bmd(episodes, cand_groups, settings, consume):
     """Best match distances of every centre to every episode, unit by unit.
 
     ``consume(start, rows)`` receives the float32 rows ``(n_centres_unit,
@@ -227,6 +345,7 @@ def _stream_bmd(episodes, cand_groups, p, sigma_min, metric, n_jobs, verbose,
     episodes are split into a few chunks per worker.
     """
     n_ep = len(episodes)
+    p, sigma_min, n_jobs = settings.p, settings.sigma_min, settings.n_jobs
     n_workers = effective_n_jobs(n_jobs)
     offsets = np.concatenate([[0], np.cumsum([len(c.values) for c in cand_groups])])
     chunks = _chunks(n_ep, 1 if n_workers == 1 else 4 * n_workers)
@@ -235,12 +354,13 @@ def _stream_bmd(episodes, cand_groups, p, sigma_min, metric, n_jobs, verbose,
     def tasks():
         for unit in units:
             plan = BmdPlan([(cand_groups[g].channels, cand_groups[g].values)
-                            for g in unit], metric, np.float32)
+                            for g in unit], settings.metric, np.float32)
             length = cand_groups[unit[0]].length
             for a, b in chunks:
                 yield delayed(bmd_block)(episodes[a:b], plan, length, p, sigma_min)
 
-    results = run_tasks(tasks(), n_jobs=n_jobs, verbose=verbose, generator=True,
+    results = run_tasks(tasks(), n_jobs=n_jobs, verbose=settings.verbose,
+                        generator=True,
                         desc="best match distances", n_episodes=n_ep,
                         total=len(units) * len(chunks))
     for unit in units:
@@ -253,10 +373,12 @@ def _stream_bmd(episodes, cand_groups, p, sigma_min, metric, n_jobs, verbose,
         consume(int(start), rows)
 
 
-def _candidate_row(episodes, group, k, p, sigma_min, metric):
+def _candidate_row(episodes, group, k, settings):
     """Best match distances of one centre to every episode (float32)."""
-    plan = BmdPlan([(group.channels, group.values[k:k + 1])], metric, np.float32)
-    return bmd_block(episodes, plan, group.length, p, sigma_min)[0][0]
+    plan = BmdPlan([(group.channels, group.values[k:k + 1])], settings.metric,
+                   np.float32)
+    return bmd_block(episodes, plan, group.length, settings.p,
+                     settings.sigma_min)[0][0]
 
 
 #: Candidates whose scores are computed at once (bounds the temporaries) ...
@@ -310,17 +432,6 @@ def _decide(idx, delta, ig, q, rows, y, threshold, shortlist=False):
     near = order[ig[order] >= (1.0 - GAIN_TOLERANCE) * ig[order[0]]]
     return [(int(idx[k]), float(delta[k]), float(ig[k]), float(q[k]))
             for k in near[:SHORTLIST_SIZE]]
-
-
-def _select(bmd, possible, y, threshold):
-    """Best candidate for one label (Alg. 1), see :func:`_decide`."""
-    idx = np.flatnonzero(possible)
-    if idx.size == 0:
-        return None
-    d = np.asarray(bmd[idx], dtype=np.float64)
-    delta, ig, q = (a[0] for a in label_scores(d, np.asarray(y, bool)[None],
-                                               _scoring_method(threshold)))
-    return _decide(idx, delta, ig, q, lambda rows: bmd[rows], y, threshold)
 
 
 def _scoring_method(threshold):
@@ -430,13 +541,6 @@ class _Scores:
         return best
 
 
-def _select_all(bmd, membership, cluster_radius, threshold):
-    """:func:`_select` for every label, scoring candidates in chunks."""
-    scores = _Scores(len(bmd), membership, cluster_radius, threshold)
-    scores.add(0, bmd)
-    return scores.select(lambda i: bmd[i])
-
-
 def _select_kde(rows, idx, y, bound, shortlist=False):
     """KDE-delta selection; ``bound`` (the max-IG gain) bounds any delta's gain.
 
@@ -534,10 +638,12 @@ SCREEN_FIRST_ROUND = 4
 SCREEN_FIRST_MIN_PER_CLASS = 8
 
 
-def _stream_scores(episodes, cand_groups, membership, cols, known, p, sigma_min,
-                   metric, cluster_radius, threshold, n_jobs, verbose,
+def _stream_scores(episodes, cand_groups, membership, cols, known, settings,
                    keep_rows=False):
     """Alg. 1's scores of every centre on the episodes ``cols`` (sorted).
+
+    The centres are scored by ``settings.threshold`` (a threshold method, or
+    :func:`_scoring_method`'s for the screening).
 
     ``known`` is None or ``(known_cols, known_rows)``: best match distances
     already computed for the episodes ``known_cols`` (a sorted subset of
@@ -550,7 +656,8 @@ def _stream_scores(episodes, cand_groups, membership, cols, known, p, sigma_min,
         np.empty(0, np.intp), np.empty((n, 0), np.float32))
     new = np.setdiff1d(cols, known_cols)
     at_new, at_known = np.searchsorted(cols, new), np.searchsorted(cols, known_cols)
-    scores = _Scores(n, membership[:, cols], cluster_radius, threshold)
+    scores = _Scores(n, membership[:, cols], settings.cluster_radius,
+                     settings.threshold)
     saved = np.empty((n, len(cols)), dtype=np.float32) if keep_rows else None
 
     def consume(start, rows):
@@ -565,8 +672,7 @@ def _stream_scores(episodes, cand_groups, membership, cols, known, p, sigma_min,
             saved[start:stop] = full
         scores.add(start, full)
 
-    _stream_bmd([episodes[i] for i in new], cand_groups, p, sigma_min, metric,
-                n_jobs, verbose, consume)
+    _stream_bmd([episodes[i] for i in new], cand_groups, settings, consume)
     return scores, saved
 
 
@@ -577,14 +683,14 @@ def _keep_centres(cand_groups, kept):
         c.keep_only(kept[(kept >= a) & (kept < b)] - a)
 
 
-def _screen(episodes, cand_groups, membership, p, sigma_min, metric, threshold,
-            cluster_radius, sample, top_k, random_state, n_jobs, verbose):
+def _screen(episodes, cand_groups, membership, settings, sample, random_state):
     """Keep the centres worth scoring on every episode: the screening pass.
 
     Every centre is scored on the episodes ``sample`` only (best match
     distances to those episodes, Alg. 2 gains for the KDE method, the
-    method's own gains otherwise); per label the ``top_k`` best by (gain,
-    quality) among the centres that can explain it are kept. A centre can
+    method's own gains otherwise); per label the ``top_k =
+    settings.screen_top_k`` best by (gain, quality) among the centres that
+    can explain it are kept. A centre can
     always explain the labels of its own source episode. With
     :data:`SCREEN_FIRST_ROUND`, a first round scores every centre on a
     stratified half of the sample and passes the ``SCREEN_FIRST_ROUND *
@@ -594,20 +700,19 @@ def _screen(episodes, cand_groups, membership, p, sigma_min, metric, threshold,
     match distances of the kept centres to the sample, reused by the final
     pass.
     """
+    top_k = settings.screen_top_k
     rounds = [(sample, top_k)]
     if SCREEN_FIRST_ROUND is not None:
         half = sample[stratified_sample(membership[:, sample], len(sample) // 2,
                                         random_state, SCREEN_FIRST_MIN_PER_CLASS)]
         if half.size < sample.size:
             rounds.insert(0, (half, SCREEN_FIRST_ROUND * top_k))
-    method = _scoring_method(threshold)
+    scoring = replace(settings, threshold=_scoring_method(settings.threshold))
     known = None
     for cols, k in rounds:
         source_of = np.concatenate([c.episodes for c in cand_groups])
         scores, rows = _stream_scores(episodes, cand_groups, membership, cols,
-                                      known, p, sigma_min, metric,
-                                      cluster_radius, method, n_jobs, verbose,
-                                      keep_rows=True)
+                                      known, scoring, keep_rows=True)
         possible = scores.possible | membership[:, source_of]
         keep = np.zeros(len(source_of), dtype=bool)
         for ranking in screen_rankings(scores.scores, possible):
@@ -641,81 +746,39 @@ def screen_rankings(scores, possible):
     return rankings
 
 
-def learn_shapelets(
-    episodes,
-    label_sets,
-    labels,
-    *,
-    lengths,
-    subsets,
-    p,
-    sigma_min,
-    metric,
-    threshold,
-    extrema_window,
-    cluster_radius,
-    random_state,
-    max_sources=None,
-    screen_size=None,
-    screen_top_k=256,
-    shortlist=False,
-    extra_positions=None,
-    n_jobs=None,
-    verbose=0,
-):
+def learn_shapelets(episodes, label_sets, labels, settings, *, random_state,
+                    extra_positions=None):
     """Alg. 1: the best shapelet and its threshold for every label.
 
     Parameters
     ----------
     episodes : list of ndarray of shape (n_samples_i, n_channels)
-        Training episodes, each at least ``max(lengths)`` samples long.
+        Training episodes, each at least ``max(settings.lengths)`` samples long.
     label_sets : list of frozenset
         Weak labels of every episode.
     labels : list of str
         Labels to learn (each in some but not all episodes).
-    lengths : list of int
-    subsets : list of tuple of int
-    p : float
-    sigma_min : ndarray of shape (n_channels,)
-    metric : str
-    threshold : "kde", "max_ig" or float
-    extrema_window : int or None
-    cluster_radius : float
+    settings : SearchSettings
+        The search's parameters.
     random_state : numpy.random.RandomState
-    max_sources : int or None
-        Candidates come from a :func:`stratified_sample` of at most about
-        this many episodes (None: from every episode, as in the thesis).
-    screen_size : int or None
-        Score every centre on a :func:`stratified_sample` of about this many
-        episodes first and only the ``screen_top_k`` best per label on all
-        episodes (None: every centre on every episode, as in the thesis).
-    screen_top_k : int
-    shortlist : bool
-        Also return, per label, the candidates of near-equal gain (see
-        :data:`GAIN_TOLERANCE`), Alg. 1's choice first.
+        Seeds of the clustering and the samples, drawn in a fixed order (the
+        result does not depend on ``settings.n_jobs``).
     extra_positions : dict of int to ndarray, optional
         Sample positions of given event times per episode (partial
         supervision): candidates are also centred there, on every channel.
-    n_jobs : int or None
-    verbose : int
 
     Returns
     -------
-    result : dict
-        ``best`` maps label to ``(candidate_group, index, delta, ig, q)``;
-        ``groups`` is the list of :class:`Candidates`; ``n_candidates`` the
-        counts after each pruning stage; with ``shortlist``, ``shortlists``
-        maps label to a list of such tuples, ``best`` first; ``pools`` maps
-        label to the wider pool of :meth:`_Scores.pool` (same tuples).
+    result : SearchResult
+        The choice per label, the candidate groups it refers to, the pools,
+        the shortlists (with ``settings.shortlist``) and the candidate counts.
     """
     # The kernels call BLAS on many small products, and several processes
     # share the cores: one BLAS thread per worker, parallelism from joblib.
     with threadpool_limits(limits=1, user_api="blas"), \
-            worker_pool(n_jobs, len(episodes)):
-        return _learn(episodes, label_sets, labels, lengths, subsets, p,
-                      sigma_min, metric, threshold, extrema_window,
-                      cluster_radius, random_state, max_sources, screen_size,
-                      screen_top_k, shortlist, extra_positions, n_jobs, verbose)
+            worker_pool(settings.n_jobs, len(episodes)):
+        return _learn(episodes, label_sets, labels, settings, random_state,
+                      extra_positions or {})
 
 
 def _with_extra(extrema, extra):
@@ -725,29 +788,29 @@ def _with_extra(extrema, extra):
     return [np.union1d(pos, extra).astype(np.intp) for pos in extrema]
 
 
-def _learn(episodes, label_sets, labels, lengths, subsets, p, sigma_min, metric,
-           threshold, extrema_window, cluster_radius, random_state, max_sources,
-           screen_size, screen_top_k, shortlist, extra_positions, n_jobs, verbose):
-    membership = np.array([[lab in s for s in label_sets] for lab in labels],
-                          dtype=bool).reshape(len(labels), len(episodes))
+def _candidate_groups(episodes, membership, settings, random_state,
+                      extra_positions):
+    """Alg. 4 and 5 on every (length, channel subset): the candidate groups.
+
+    One task per length and block of channel subsets; each task cuts its own
+    candidates, so only the source episodes travel to the workers and only
+    the centres come back (interleaved blocks: the subsets grow in size along
+    the list; at most :data:`MAX_SUBSET_BLOCKS` per length, as every task
+    holds its length's windows).
+    """
+    lengths, subsets = settings.lengths, settings.subsets
     # Alg. 4 step 3 / Alg. 5, one seed per group drawn up front so that the
     # result does not depend on n_jobs
     seeds = random_state.randint(np.iinfo(np.int32).max,
                                  size=(len(lengths), len(subsets)))
-    src = stratified_sample(membership, max_sources, random_state)
+    src = stratified_sample(membership, settings.max_sources, random_state)
     if extra_positions:  # episodes with given event times are always sources
         src = np.union1d(src, list(extra_positions)).astype(np.intp)
-    extra_positions = extra_positions or {}
-    src_episodes = [episodes[i] for i in src]
-    sources = _Sources.pack(src_episodes, [
-        _with_extra(episode_extrema(episodes[i], extrema_window),
+    sources = _Sources.pack([episodes[i] for i in src], [
+        _with_extra(episode_extrema(episodes[i], settings.extrema_window),
                     extra_positions.get(int(i))) for i in src])
-    # one task per length and block of channel subsets; each task cuts its own
-    # candidates, so only the source episodes travel to the workers and only
-    # the centres come back
-    # (interleaved blocks: the subsets grow in size along the list; at most
-    # MAX_SUBSET_BLOCKS per length, as every task holds its length's windows)
-    n_blocks = min(effective_n_jobs(n_jobs), MAX_SUBSET_BLOCKS, len(subsets))
+    n_blocks = min(effective_n_jobs(settings.n_jobs), MAX_SUBSET_BLOCKS,
+                   len(subsets))
     n_windows = [int(sum(len(v) - length + 1 for v in episodes))
                  for length in lengths]
     tasks = [(li, np.arange(b, len(subsets), n_blocks))
@@ -755,44 +818,30 @@ def _learn(episodes, label_sets, labels, lengths, subsets, p, sigma_min, metric,
     results = run_tasks(
         (delayed(_length_groups)(
             sources, src, lengths[li], [subsets[j] for j in idx],
-            seeds[li, idx], p, sigma_min, metric, cluster_radius, n_windows[li])
-         for li, idx in tasks), n_jobs=n_jobs, verbose=verbose,
+            seeds[li, idx], settings, n_windows[li])
+         for li, idx in tasks), n_jobs=settings.n_jobs, verbose=settings.verbose,
         desc="candidates and clustering", total=len(tasks), n_episodes=len(src))
     slots = {}
     for (li, idx), groups in zip(tasks, results):
         slots.update({(li, int(j)): c for j, c in zip(idx, groups)})
-    cand_groups = [slots[key] for key in sorted(slots)]
+    return [slots[key] for key in sorted(slots)]
+
+
+def _learn(episodes, label_sets, labels, settings, random_state, extra_positions):
+    membership = np.array([[lab in s for s in label_sets] for lab in labels],
+                          dtype=bool).reshape(len(labels), len(episodes))
+    cand_groups = _candidate_groups(episodes, membership, settings, random_state,
+                                    extra_positions)
     n_clusters = int(sum(len(c.values) for c in cand_groups))
     known = None
+    screen_size = settings.screen_size
     if screen_size is not None and len(episodes) > screen_size and n_clusters:
         sample = stratified_sample(membership, screen_size, random_state)
-        known = _screen(episodes, cand_groups, membership, p, sigma_min, metric,
-                        threshold, cluster_radius, sample, screen_top_k,
-                        random_state, n_jobs, verbose)
-    owner = np.concatenate([np.full(len(c.values), g)
-                            for g, c in enumerate(cand_groups)]).astype(np.intp)
-    local = np.concatenate([np.arange(len(c.values)) for c in cand_groups]
-                           ).astype(np.intp)
+        known = _screen(episodes, cand_groups, membership, settings, sample,
+                        random_state)
     # the screening sample's distances are known: only the rest is computed
     scores, _ = _stream_scores(episodes, cand_groups, membership,
-                               np.arange(len(episodes)), known, p, sigma_min,
-                               metric, cluster_radius, threshold, n_jobs, verbose)
-
-    def row_of(i):
-        return _candidate_row(episodes, cand_groups[owner[i]], local[i], p,
-                              sigma_min, metric)
-
-    best, shortlists, pools = {}, {}, {}
-    for j, (lab, sel) in enumerate(zip(labels, scores.select(row_of, shortlist))):
-        pools[lab] = [(int(owner[k]), int(local[k]), delta, ig, q)
-                      for k, delta, ig, q in scores.pool(j)]
-        if shortlist:
-            shortlists[lab] = [(int(owner[k]), int(local[k]), delta, ig, q)
-                               for k, delta, ig, q in sel]
-            sel = sel[0][:4] if sel else None
-        if sel is not None:
-            k, delta, ig, q = sel
-            best[lab] = (int(owner[k]), int(local[k]), delta, ig, q)
+                               np.arange(len(episodes)), known, settings)
     n_candidates = {
         "windows": int(sum(c.n_windows for c in cand_groups)),
         "extrema": int(sum(c.n_extrema for c in cand_groups)),
@@ -800,8 +849,30 @@ def _learn(episodes, label_sets, labels, lengths, subsets, p, sigma_min, metric,
         "clusters": n_clusters,
         "screened": int(sum(len(c.values) for c in cand_groups)),
     }
-    result = {"best": best, "groups": cand_groups, "n_candidates": n_candidates,
-              "pools": pools}
-    if shortlist:
-        result["shortlists"] = shortlists
-    return result
+    return _choices(scores, episodes, cand_groups, labels, settings, n_candidates)
+
+
+def _choices(scores, episodes, cand_groups, labels, settings, n_candidates):
+    """Alg. 1's rule on the scores, as a :class:`SearchResult`."""
+    owner = np.concatenate([np.full(len(c.values), g)
+                            for g, c in enumerate(cand_groups)]).astype(np.intp)
+    local = np.concatenate([np.arange(len(c.values)) for c in cand_groups]
+                           ).astype(np.intp)
+
+    def row_of(i):
+        return _candidate_row(episodes, cand_groups[owner[i]], local[i], settings)
+
+    def choice(k, delta, ig, q):
+        return Choice(int(owner[k]), int(local[k]), delta, ig, q)
+
+    best, shortlists, pools = {}, {}, {}
+    for j, (lab, sel) in enumerate(zip(labels, scores.select(row_of,
+                                                              settings.shortlist))):
+        pools[lab] = [choice(*c) for c in scores.pool(j)]
+        if settings.shortlist:
+            shortlists[lab] = [choice(*c) for c in sel]
+            sel = sel[0][:4] if sel else None
+        if sel is not None:
+            best[lab] = choice(*sel)
+    return SearchResult(best=best, groups=cand_groups, n_candidates=n_candidates,
+                        pools=pools, shortlists=shortlists)

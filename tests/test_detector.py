@@ -401,7 +401,7 @@ def test_screening_sample_of_every_episode():
 
 def test_stream_scores_reuse_known_rows(toy):
     """Scores from rows computed in two parts equal those computed at once."""
-    from skshapelet._learn import _stream_scores, learn_shapelets
+    from skshapelet._learn import SearchSettings, _stream_scores, learn_shapelets
 
     X, y = toy
     det = WeakShapeletEventDetector(**FAST).fit(X, y)  # resolved parameters
@@ -410,22 +410,22 @@ def test_stream_scores_reuse_known_rows(toy):
     sets = [frozenset(lab for lab, _ in ev) for ev in y]
     membership = np.array([[lab in s for s in sets] for lab in labels])
     subsets = [(0,), (1,), (0, 1)]
-    groups = learn_shapelets(
-        episodes, sets, labels, lengths=list(det.lengths_), subsets=subsets, p=2,
-        sigma_min=det.sigma_min_, metric="euclidean", threshold=0.5,
-        extrema_window=det.extrema_window, cluster_radius=det.cluster_radius_,
-        random_state=np.random.RandomState(0))["groups"]
-    args = (det.sigma_min_, "euclidean", det.cluster_radius_, 0.5, None, 0)
+    settings = SearchSettings(
+        lengths=det.lengths_, subsets=subsets, p=2, sigma_min=det.sigma_min_,
+        metric="euclidean", threshold=0.5, extrema_window=det.extrema_window,
+        cluster_radius=det.cluster_radius_)
+    groups = learn_shapelets(episodes, sets, labels, settings,
+                             random_state=np.random.RandomState(0)).groups
     every = np.arange(len(episodes))
-    whole, rows = _stream_scores(episodes, groups, membership, every, None, 2,
-                                 *args, keep_rows=True)
+    whole, rows = _stream_scores(episodes, groups, membership, every, None,
+                                 settings, keep_rows=True)
     part = np.array([1, 4, 5, 9])
-    _, part_rows = _stream_scores(episodes, groups, membership, part, None, 2,
-                                  *args, keep_rows=True)
+    _, part_rows = _stream_scores(episodes, groups, membership, part, None,
+                                  settings, keep_rows=True)
     # (float32 products over other tiles of windows: equal up to rounding)
     np.testing.assert_allclose(part_rows, rows[:, part], rtol=1e-5, atol=1e-6)
     again, rows2 = _stream_scores(episodes, groups, membership, every,
-                                  (part, part_rows), 2, *args, keep_rows=True)
+                                  (part, part_rows), settings, keep_rows=True)
     np.testing.assert_array_equal(rows2[:, part], part_rows)
     np.testing.assert_allclose(rows2, rows, rtol=1e-5, atol=1e-6)
     np.testing.assert_allclose(again.scores, whole.scores, atol=1e-5)

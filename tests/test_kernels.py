@@ -1,5 +1,7 @@
 """Every fast learning/detection kernel against its loop twin in ``tests/_naive.py``."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from scipy.stats import gaussian_kde
@@ -23,9 +25,11 @@ from skshapelet._distance import (
 )
 from skshapelet._extrema import episode_extrema, relative_extrema
 from skshapelet._learn import (
+    SearchSettings,
+    _decide,
     _length_candidates,
-    _select,
-    _select_all,
+    _Scores,
+    _scoring_method,
     _Sources,
     candidate_lengths,
     channel_subsets,
@@ -458,6 +462,24 @@ def test_length_candidates_match_naive(seed):
     assert lc.n_windows == sum(len(v) - 7 for v in episodes)
 
 
+def _select(bmd, possible, y, threshold):
+    """Alg. 1's choice for one label among the rows ``possible`` of ``bmd``."""
+    idx = np.flatnonzero(possible)
+    if idx.size == 0:
+        return None
+    d = np.asarray(bmd[idx], dtype=np.float64)
+    delta, ig, q = (a[0] for a in label_scores(d, np.asarray(y, bool)[None],
+                                               _scoring_method(threshold)))
+    return _decide(idx, delta, ig, q, lambda rows: bmd[rows], y, threshold)
+
+
+def _select_all(bmd, membership, cluster_radius, threshold):
+    """:func:`_select` for every label, through the learner's ``_Scores``."""
+    scores = _Scores(len(bmd), membership, cluster_radius, threshold)
+    scores.add(0, bmd)
+    return scores.select(lambda i: bmd[i])
+
+
 @pytest.mark.parametrize("seed", range(25))
 @pytest.mark.parametrize("threshold", [0.3, "max_ig", "kde"])
 def test_select_matches_alg1_loop(seed, threshold):
@@ -566,16 +588,17 @@ def test_learn_shapelets_matches_naive_pipeline(seed, metric, threshold):
     sigma = np.array([0.2, 0.3])
     p = METRIC_P[metric]
     radius = 0.15 if metric == "angular" else 0.5
-    kw = dict(lengths=[4, 7], subsets=channel_subsets(c, 2), p=p, sigma_min=sigma,
-              metric=metric, threshold=threshold, extrema_window=3,
-              cluster_radius=radius)
-    res = learn_shapelets(episodes, sets, ["a", "b"],
-                          random_state=np.random.RandomState(seed), **kw)
-    want = _naive_learn(episodes, sets, ["a", "b"], kw["lengths"], kw["subsets"], p,
+    settings = SearchSettings(lengths=[4, 7], subsets=channel_subsets(c, 2), p=p,
+                              sigma_min=sigma, metric=metric, threshold=threshold,
+                              extrema_window=3, cluster_radius=radius)
+    res = learn_shapelets(episodes, sets, ["a", "b"], settings,
+                          random_state=np.random.RandomState(seed))
+    want = _naive_learn(episodes, sets, ["a", "b"], [4, 7], settings.subsets, p,
                         sigma, metric, threshold, 3, radius, seed)
     got = {}
-    for lab, (g, k, delta, ig, q) in res["best"].items():
-        grp = res["groups"][g]
+    for lab, choice in res.best.items():
+        grp = res.groups[choice.group]
+        k, delta, ig, q = choice.index, choice.delta, choice.info_gain, choice.quality
         got[lab] = (grp.length, grp.channels,
                     (int(grp.episodes[k]), int(grp.starts[k])), delta, ig, q)
     assert got.keys() == want.keys()
@@ -584,10 +607,10 @@ def test_learn_shapelets_matches_naive_pipeline(seed, metric, threshold):
         # float32 best match distances: ~1e-4 near zero (sqrt of rounding)
         np.testing.assert_allclose(got[lab][3:], want[lab][3:], atol=1e-3)
     # n_jobs does not change the result
-    res2 = learn_shapelets(episodes, sets, ["a", "b"],
-                           random_state=np.random.RandomState(seed), n_jobs=2, **kw)
-    assert res2["best"] == res["best"]
-    assert res2["n_candidates"] == res["n_candidates"]
+    res2 = learn_shapelets(episodes, sets, ["a", "b"], replace(settings, n_jobs=2),
+                           random_state=np.random.RandomState(seed))
+    assert res2.best == res.best
+    assert res2.n_candidates == res.n_candidates
 
 
 @pytest.mark.parametrize("metric", METRICS)
@@ -636,21 +659,22 @@ def test_learn_shapelets_streaming_settings_do_not_matter(threshold, monkeypatch
         episodes.append(v)
         sets.append(frozenset({"a"} if i % 2 == 0 else set())
                     | ({"b"} if i % 3 == 0 else set()))
-    kw = dict(lengths=[4, 7], subsets=channel_subsets(2, 2), p=2,
-              sigma_min=np.array([0.2, 0.3]), metric="euclidean",
-              threshold=threshold, extrema_window=3, cluster_radius=0.5)
-    ref = learn_shapelets(episodes, sets, ["a", "b"],
-                          random_state=np.random.RandomState(0), **kw)
+    settings = SearchSettings(lengths=[4, 7], subsets=channel_subsets(2, 2), p=2,
+                              sigma_min=np.array([0.2, 0.3]), metric="euclidean",
+                              threshold=threshold, extrema_window=3,
+                              cluster_radius=0.5)
+    ref = learn_shapelets(episodes, sets, ["a", "b"], settings,
+                          random_state=np.random.RandomState(0))
     monkeypatch.setattr(learn_mod, "UNIT_CENTRES", 3)
     monkeypatch.setattr(learn_mod, "SELECT_CHUNK", 2)
     monkeypatch.setattr(learn_mod, "KDE_KEEP_ROWS", 1)
-    got = learn_shapelets(episodes, sets, ["a", "b"],
-                          random_state=np.random.RandomState(0), **kw)
-    assert got["best"].keys() == ref["best"].keys()
-    for lab in ref["best"]:
-        assert got["best"][lab][:2] == ref["best"][lab][:2]
+    got = learn_shapelets(episodes, sets, ["a", "b"], settings,
+                          random_state=np.random.RandomState(0))
+    assert got.best.keys() == ref.best.keys()
+    for lab in ref.best:
+        assert got.best[lab][:2] == ref.best[lab][:2]
         # a recomputed row (KDE_KEEP_ROWS=1) differs by float32 rounding
-        np.testing.assert_allclose(got["best"][lab][2:], ref["best"][lab][2:],
+        np.testing.assert_allclose(got.best[lab][2:], ref.best[lab][2:],
                                    rtol=1e-5, atol=1e-6)
 
 
