@@ -1143,6 +1143,12 @@ class Downsampler(_CollectionTransformer):
         self.gap_tolerance = gap_tolerance
         self.channels = channels
 
+    def __setstate__(self, state):
+        # parameters added after 0.1 take the behaviour the model was made with
+        state.setdefault("causal", False)
+        state.setdefault("gap_tolerance", None)
+        super().__setstate__(state)
+
     def _numpy_rate(self) -> float:
         # numpy input without source_rate is rejected in _check_collection.
         return 1.0 if self.source_rate is None else float(self.source_rate)
