@@ -90,64 +90,98 @@ def radius_clustering(candidates, radius, metric, rng, block_size=32):
     n = len(candidates)
     if n == 0:
         return np.empty(0, dtype=np.intp)
-    candidates = np.asarray(candidates, dtype=np.float64)
-    n_dims = candidates.shape[2]
+    run = _Alg5(np.asarray(candidates, dtype=np.float64), radius, metric)
     order = rng.permutation(n)
-    alive = np.ones(n, dtype=bool)
-    direct = _Direct(candidates, metric)
-    to_metric = get_metric(metric).to_metric
-    m_radius = float(to_metric(np.float64(radius), n_dims))
-    centers = []
     pos = 0
     while True:
-        upcoming = np.flatnonzero(alive[order[pos:]])
+        upcoming = np.flatnonzero(run.alive[order[pos:]])
         if upcoming.size == 0:
             break
         pos += int(upcoming[0])
-        block = order[pos + upcoming[:block_size] - upcoming[0]]
+        run.cluster_block(order[pos + upcoming[:block_size] - upcoming[0]])
+    return np.asarray(run.centers, dtype=np.intp)
+
+
+class _Alg5:
+    """One run of Alg. 5: the candidates still outside every cluster, the centres.
+
+    ``cluster_block`` computes the distance rows of a block of upcoming seeds
+    over the remaining candidates at once and forms their clusters in order;
+    each cluster is one :meth:`_cluster` step (:meth:`_nearest_to_mean` finds
+    its centre, :meth:`_within_radius` what the centre absorbs).
+    """
+
+    def __init__(self, candidates, radius, metric):
+        self.candidates = candidates
+        self.radius = radius
+        self.metric = metric
+        self.n_dims = candidates.shape[2]
+        self.alive = np.ones(len(candidates), dtype=bool)
+        self.direct = _Direct(candidates, metric)
+        self.to_metric = get_metric(metric).to_metric
+        self.m_radius = float(self.to_metric(np.float64(radius), self.n_dims))
+        self.centers = []
+
+    def cluster_block(self, block):
+        """The clusters seeded by the candidates ``block``, in order."""
         # rows over the candidates still alive when the block starts; a
         # candidate that dies later gets an infinite distance in every row
-        idx = np.flatnonzero(alive)
-        rows = group_distances(candidates[block], candidates[idx], metric)
-        m_rows = to_metric(rows, n_dims)
+        idx = np.flatnonzero(self.alive)
+        rows = group_distances(self.candidates[block], self.candidates[idx],
+                               self.metric)
+        m_rows = self.to_metric(rows, self.n_dims)
         for b, seed in enumerate(block):
-            row, m_row = rows[b], m_rows[b]
             # Alg. 5 keeps taking the first remaining candidate as seed, so a
             # seed that its own centre does not absorb seeds the next cluster.
-            while alive[seed]:
-                if np.count_nonzero(row <= radius + _SLACK) == 1:
-                    # isolated seed (nothing else within radius, even allowing
-                    # for rounding): its cluster is itself, so is its centre
-                    first = int(np.searchsorted(idx, seed))
-                    centers.append(int(seed))
-                    alive[seed] = False
-                    rows[:, first] = np.inf
-                    if m_rows is not rows:
-                        m_rows[:, first] = np.inf
-                    break
-                ins = idx[row <= radius]
-                mean = candidates[ins].mean(axis=0)  # Eq. 3.28
-                # nearest remaining candidate to the mean: first the members,
-                # then only those whose bound |m(seed, t) - m(seed, mean)|
-                # does not exceed the best distance found among the members
-                d_ins = direct(mean, ins)
-                to_mean = float(to_metric(d_ins[ins == seed][0], n_dims))
-                best = float(to_metric(d_ins.min() + NN_TIE_TOL, n_dims))
-                hood = np.flatnonzero(np.abs(m_row - to_mean) <= best + _SLACK)
-                d_hood = direct(mean, idx[hood])
-                first = hood[np.flatnonzero(d_hood <= d_hood.min() + NN_TIE_TOL)[0]]
-                center = int(idx[first])
-                centers.append(center)
-                # drop every remaining candidate within radius of the centre;
-                # only those with |m(seed, t) - m(seed, centre)| <= radius can be
-                reach = np.flatnonzero(np.abs(m_row - m_row[first])
-                                       <= m_radius + _SLACK)
-                d_center = direct(candidates[center], idx[reach])
-                dead = reach[d_center <= radius]  # holds the centre itself
-                alive[idx[dead]] = False
-                alive[center] = False
-                rows[b, first] = np.inf
-                rows[:, dead] = np.inf
-                if m_rows is not rows:
-                    m_rows[:, dead] = np.inf
-    return np.asarray(centers, dtype=np.intp)
+            while self.alive[seed]:
+                self._cluster(seed, idx, rows, m_rows, b)
+
+    def _cluster(self, seed, idx, rows, m_rows, b):
+        """One cluster around ``seed`` (row ``b``): its centre and what it drops."""
+        row, m_row = rows[b], m_rows[b]
+        if np.count_nonzero(row <= self.radius + _SLACK) == 1:
+            # isolated seed (nothing else within radius, even allowing for
+            # rounding): its cluster is itself, so is its centre
+            first = int(np.searchsorted(idx, seed))
+            self.centers.append(int(seed))
+            self.alive[seed] = False
+            rows[:, first] = np.inf
+            if m_rows is not rows:
+                m_rows[:, first] = np.inf
+            return
+        first = self._nearest_to_mean(seed, idx, row, m_row)
+        center = int(idx[first])
+        self.centers.append(center)
+        dead = self._within_radius(center, first, idx, m_row)  # holds the centre
+        self.alive[idx[dead]] = False
+        self.alive[center] = False
+        rows[b, first] = np.inf
+        rows[:, dead] = np.inf
+        if m_rows is not rows:
+            m_rows[:, dead] = np.inf
+
+    def _nearest_to_mean(self, seed, idx, row, m_row):
+        """Position in ``idx`` of the remaining candidate nearest the cluster mean.
+
+        First the members, then only the candidates whose bound ``|m(seed, t)
+        - m(seed, mean)|`` does not exceed the best distance found among the
+        members; ties within :data:`NN_TIE_TOL`: the first by index.
+        """
+        ins = idx[row <= self.radius]
+        mean = self.candidates[ins].mean(axis=0)  # Eq. 3.28
+        d_ins = self.direct(mean, ins)
+        to_mean = float(self.to_metric(d_ins[ins == seed][0], self.n_dims))
+        best = float(self.to_metric(d_ins.min() + NN_TIE_TOL, self.n_dims))
+        hood = np.flatnonzero(np.abs(m_row - to_mean) <= best + _SLACK)
+        d_hood = self.direct(mean, idx[hood])
+        return hood[np.flatnonzero(d_hood <= d_hood.min() + NN_TIE_TOL)[0]]
+
+    def _within_radius(self, center, first, idx, m_row):
+        """Positions in ``idx`` of the remaining candidates within radius of the centre.
+
+        Only those with ``|m(seed, t) - m(seed, centre)| <= radius`` can be.
+        """
+        reach = np.flatnonzero(np.abs(m_row - m_row[first])
+                               <= self.m_radius + _SLACK)
+        d_center = self.direct(self.candidates[center], idx[reach])
+        return reach[d_center <= self.radius]

@@ -23,6 +23,8 @@ decided on the exact ``dt``.
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
 __all__ = ["match_greedy", "match_optimal", "nearest_in_group"]
@@ -367,72 +369,118 @@ def match_optimal(
     n_true, n_pred = len(true_time), len(pred_time)
     if n_true == 0 or n_pred == 0:
         return _EMPTY, _EMPTY
-    tkey, pkey = _sort_keys((true_group, pred_group), (true_time, pred_time))
-    order = np.argsort(np.concatenate([tkey, pkey]), kind="stable")
-    g = np.concatenate([true_group, pred_group])[order]
-    t = np.concatenate([true_time, pred_time])[order]
-    gap, gap_error = _abs_diff(t[1:], t[:-1])
-    starts = np.ones(order.size, dtype=bool)
-    starts[1:] = (g[1:] != g[:-1]) | ~_within(gap, gap_error, dt_max)
-    sorted_comp = np.cumsum(starts) - 1
-    n_components = int(sorted_comp[-1]) + 1
-    component = np.empty(order.size, dtype=np.intp)
-    component[order] = sorted_comp
-    comp_true, comp_pred = component[:n_true], component[n_true:]
-    true_count = np.bincount(comp_true, minlength=n_components)
-    pred_count = np.bincount(comp_pred, minlength=n_components)
-
-    true_parts, pred_parts = [_EMPTY], [_EMPTY]
+    true, pred = (true_group, true_time), (pred_group, pred_time)
+    keys = _sort_keys((true_group, pred_group), (true_time, pred_time))
+    comps = _Components.of(true, pred, keys, dt_max)
+    parts = [(_EMPTY, _EMPTY)]
     # Components with one true event: its nearest prediction, if close enough.
-    single = np.flatnonzero(((true_count == 1) & (pred_count >= 1))[comp_true])
-    if single.size:
-        nearest, dist, err = _nearest(tkey[single], true_group[single],
-                                      true_time[single], pkey, pred_group,
-                                      pred_time)
-        ok = _within(dist, err, dt_max)
-        true_parts.append(single[ok])
-        pred_parts.append(nearest[ok])
+    single = np.flatnonzero(((comps.true_count == 1) & (comps.pred_count >= 1))
+                            [comps.of_true])
+    parts.append(_nearest_within(single, keys[0], true, keys[1], pred, dt_max))
     # Components with one prediction and several true events: likewise.
-    single = np.flatnonzero(((pred_count == 1) & (true_count >= 2))[comp_pred])
-    if single.size:
-        nearest, dist, err = _nearest(pkey[single], pred_group[single],
-                                      pred_time[single], tkey, true_group,
-                                      true_time)
-        ok = _within(dist, err, dt_max)
-        true_parts.append(nearest[ok])
-        pred_parts.append(single[ok])
+    single = np.flatnonzero(((comps.pred_count == 1) & (comps.true_count >= 2))
+                            [comps.of_pred])
+    parts.append(_nearest_within(single, keys[1], pred, keys[0], true,
+                                 dt_max)[::-1])
     # The rest, several of both: a dynamic program per shape (a, b).
-    several = (true_count >= 2) & (pred_count >= 2)
-    if several.any():
-        members = several[sorted_comp]
-        comp, index = sorted_comp[members], order[members]
-        is_true = index < n_true
-        t_comp, t_index = comp[is_true], index[is_true]
-        p_comp, p_index = comp[~is_true], index[~is_true] - n_true
-        t_rank, p_rank = _ranks_in_runs(t_comp), _ranks_in_runs(p_comp)
-        shape = true_count * (int(pred_count.max()) + 1) + pred_count
-        row_of = np.full(n_components, -1, dtype=np.intp)
-        for value in np.unique(shape[several]):
-            comps = np.flatnonzero(several & (shape == value))
-            n_a, n_b = int(true_count[comps[0]]), int(pred_count[comps[0]])
-            row_of[comps] = np.arange(comps.size)
-            tm, pm = shape[t_comp] == value, shape[p_comp] == value
-            ti = np.empty((comps.size, n_a), dtype=np.intp)
-            ti[row_of[t_comp[tm]], t_rank[tm]] = t_index[tm]
-            pi = np.empty((comps.size, n_b), dtype=np.intp)
-            pi[row_of[p_comp[pm]], p_rank[pm]] = p_index[pm]
-            if comps.size >= _BATCH_MIN:
-                row, i, j = _dp_batch(true_time[ti], pred_time[pi], dt_max)
-                true_parts.append(ti[row, i])
-                pred_parts.append(pi[row, j])
-            else:
-                for r in range(comps.size):
-                    pairs = _dp_one(true_time[ti[r]], pred_time[pi[r]], dt_max)
-                    if pairs:
-                        i, j = np.array(pairs, dtype=np.intp).T
-                        true_parts.append(ti[r, i])
-                        pred_parts.append(pi[r, j])
-    true_index = np.concatenate(true_parts).astype(np.intp)
-    pred_index = np.concatenate(pred_parts).astype(np.intp)
+    parts += _match_several(comps, true_time, pred_time, dt_max)
+    true_index = np.concatenate([p[0] for p in parts]).astype(np.intp)
+    pred_index = np.concatenate([p[1] for p in parts]).astype(np.intp)
     by_true = np.argsort(true_index, kind="stable")
     return true_index[by_true], pred_index[by_true]
+
+
+class _Components(NamedTuple):
+    """The connected components of the true and predicted events.
+
+    Sorted by (group, time), the events (true ones first, then predictions)
+    are ``order``; ``sorted_comp`` is the component of each sorted event,
+    ``of_true`` / ``of_pred`` the component of each true / predicted event,
+    and ``true_count`` / ``pred_count`` the events of each component.
+    """
+
+    order: np.ndarray
+    sorted_comp: np.ndarray
+    of_true: np.ndarray
+    of_pred: np.ndarray
+    true_count: np.ndarray
+    pred_count: np.ndarray
+
+    @classmethod
+    def of(cls, true, pred, keys, dt_max):
+        """Split where the group changes or neighbours are ``dt_max`` apart."""
+        (true_group, true_time), (pred_group, pred_time) = true, pred
+        n_true = len(true_time)
+        tkey, pkey = keys
+        order = np.argsort(np.concatenate([tkey, pkey]), kind="stable")
+        g = np.concatenate([true_group, pred_group])[order]
+        t = np.concatenate([true_time, pred_time])[order]
+        gap, gap_error = _abs_diff(t[1:], t[:-1])
+        starts = np.ones(order.size, dtype=bool)
+        starts[1:] = (g[1:] != g[:-1]) | ~_within(gap, gap_error, dt_max)
+        sorted_comp = np.cumsum(starts) - 1
+        n_components = int(sorted_comp[-1]) + 1
+        component = np.empty(order.size, dtype=np.intp)
+        component[order] = sorted_comp
+        of_true, of_pred = component[:n_true], component[n_true:]
+        return cls(order, sorted_comp, of_true, of_pred,
+                   np.bincount(of_true, minlength=n_components),
+                   np.bincount(of_pred, minlength=n_components))
+
+
+def _nearest_within(single, qkey, query, rkey, ref, dt_max):
+    """The events ``single`` of ``query`` matched to their nearest ``ref`` events.
+
+    Returns the pairs ``(query_index, ref_index)`` closer than ``dt_max``.
+    """
+    if not single.size:
+        return _EMPTY, _EMPTY
+    (qgroup, qtime), (rgroup, rtime) = query, ref
+    nearest, dist, err = _nearest(qkey[single], qgroup[single], qtime[single],
+                                  rkey, rgroup, rtime)
+    ok = _within(dist, err, dt_max)
+    return single[ok], nearest[ok]
+
+
+def _match_several(comps, true_time, pred_time, dt_max):
+    """The dynamic program on the components with several events of both kinds.
+
+    Components of the same shape (a true, b predicted events) are solved
+    together: by :func:`_dp_batch` when there are at least ``_BATCH_MIN`` of
+    them, one by one by :func:`_dp_one` otherwise. Returns a list of
+    ``(true_index, pred_index)`` parts.
+    """
+    true_count, pred_count, sorted_comp = (comps.true_count, comps.pred_count,
+                                           comps.sorted_comp)
+    several = (true_count >= 2) & (pred_count >= 2)
+    if not several.any():
+        return []
+    n_true = len(true_time)
+    members = several[sorted_comp]
+    comp, index = sorted_comp[members], comps.order[members]
+    is_true = index < n_true
+    t_comp, t_index = comp[is_true], index[is_true]
+    p_comp, p_index = comp[~is_true], index[~is_true] - n_true
+    t_rank, p_rank = _ranks_in_runs(t_comp), _ranks_in_runs(p_comp)
+    shape = true_count * (int(pred_count.max()) + 1) + pred_count
+    row_of = np.full(len(true_count), -1, dtype=np.intp)
+    parts = []
+    for value in np.unique(shape[several]):
+        same = np.flatnonzero(several & (shape == value))
+        n_a, n_b = int(true_count[same[0]]), int(pred_count[same[0]])
+        row_of[same] = np.arange(same.size)
+        tm, pm = shape[t_comp] == value, shape[p_comp] == value
+        ti = np.empty((same.size, n_a), dtype=np.intp)
+        ti[row_of[t_comp[tm]], t_rank[tm]] = t_index[tm]
+        pi = np.empty((same.size, n_b), dtype=np.intp)
+        pi[row_of[p_comp[pm]], p_rank[pm]] = p_index[pm]
+        if same.size >= _BATCH_MIN:
+            row, i, j = _dp_batch(true_time[ti], pred_time[pi], dt_max)
+            parts.append((ti[row, i], pi[row, j]))
+            continue
+        for r in range(same.size):
+            pairs = _dp_one(true_time[ti[r]], pred_time[pi[r]], dt_max)
+            if pairs:
+                i, j = np.array(pairs, dtype=np.intp).T
+                parts.append((ti[r, i], pi[r, j]))
+    return parts
