@@ -8,6 +8,10 @@ preprocessing transformers for robot force/torque data.
 
 __version__ = "0.1.0"
 
+from . import _legacy  # noqa: E402
+
+_legacy.install()  # model files saved before the relayout name old module paths
+
 from ._ambiguity import AmbiguousLabelWarning  # noqa: E402
 from ._detector import WeakShapeletEventDetector  # noqa: E402
 from ._normalizer import NpNormalizer  # noqa: E402

@@ -37,7 +37,9 @@ def trusted_types() -> list[str]:
     Returns
     -------
     names : list of str
-        E.g. ``"skshapelet._detector.WeakShapeletEventDetector"``; passed to
+        E.g. ``"skshapelet._detector.WeakShapeletEventDetector"``, and the
+        old names of these classes from before a module moved (files saved
+        then name them so, see :mod:`skshapelet._legacy`); passed to
         :func:`skops.io.load` as its ``trusted`` list.
 
     Examples
@@ -53,11 +55,14 @@ def trusted_types() -> list[str]:
         TaskFrameTransformer,
         WeakShapeletEventDetector,
     )
+    from ._legacy import legacy_type_names
     from .pipeline import EventPipeline
 
     classes = (WeakShapeletEventDetector, Shapelet, NpNormalizer,
                GravityCompensator, TaskFrameTransformer, Downsampler, EventPipeline)
-    return sorted(f"{c.__module__}.{c.__qualname__}" for c in classes)
+    names = [f"{c.__module__}.{c.__qualname__}" for c in classes]
+    # files saved before a module moved name the classes by their old paths
+    return sorted(names + legacy_type_names(names))
 
 
 def _skops_io(action: str):
