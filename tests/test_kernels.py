@@ -7,6 +7,7 @@ import pytest
 from scipy.stats import gaussian_kde
 
 import tests._naive as naive
+from skshapelet._candidates import _length_candidates, _Sources
 from skshapelet._clustering import radius_clustering
 from skshapelet._detection import (
     detect_events,
@@ -27,10 +28,8 @@ from skshapelet._extrema import episode_extrema, relative_extrema
 from skshapelet._learn import (
     SearchSettings,
     _decide,
-    _length_candidates,
     _Scores,
     _scoring_method,
-    _Sources,
     candidate_lengths,
     channel_subsets,
     learn_shapelets,

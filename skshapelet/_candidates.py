@@ -1,0 +1,147 @@
+"""Candidate shapelets (Alg. 4): windows at the extrema, clustered by Alg. 5.
+
+For one candidate length, step 1 cuts the normalised windows centred on the
+extrema of every channel (:func:`skshapelet._extrema.episode_extrema`) of the
+source episodes; step 2 drops the windows that are the zero vector on every
+channel of a subset; step 3 clusters the rest with Alg. 5
+(:func:`skshapelet._clustering.radius_clustering`). The last line of Alg. 4
+(the labels a centre can explain) needs the best match distances and is
+scored by the search (``skshapelet._learn._Scores.add``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._clustering import radius_clustering
+from ._normalize import np_normalize
+
+__all__ = ["Candidates", "MAX_SUBSET_BLOCKS"]
+
+
+@dataclass
+class Candidates:
+    """Cluster centres of one (length, channel subset) group."""
+
+    length: int
+    channels: tuple
+    values: np.ndarray  # (n, length, n_dims)
+    episodes: np.ndarray  # source episode of each centre
+    starts: np.ndarray  # source offset of each centre
+    n_windows: int
+    n_extrema: int
+    n_nonzero: int
+
+    def keep_only(self, idx):
+        """Keep the centres ``idx`` (indices or a boolean mask), in place."""
+        self.values, self.episodes, self.starts = (
+            self.values[idx], self.episodes[idx], self.starts[idx])
+
+
+@dataclass
+class _LengthCandidates:
+    """Normalised windows at the extrema of every channel, for one length."""
+
+    episodes: np.ndarray  # (n,) source episode
+    starts: np.ndarray  # (n,) window start
+    values: np.ndarray  # (n, length, n_channels) normalised windows
+    found_by: np.ndarray  # (n, n_channels) bool: extremum of that channel
+    n_windows: int  # windows of this length in the episodes given
+
+
+@dataclass
+class _Sources:
+    """The source episodes and their extrema in a few flat arrays.
+
+    ``values`` holds the episodes one after another (``offsets`` their starts,
+    with the total at the end); every extremum of Alg. 4 step 1 is an
+    (``ext_episode``, ``ext_channel``, ``ext_position``) triple, episode by
+    episode and channel by channel. Flat arrays cost little to send to a
+    joblib worker, unlike thousands of small ones.
+    """
+
+    values: np.ndarray
+    offsets: np.ndarray
+    ext_episode: np.ndarray
+    ext_channel: np.ndarray
+    ext_position: np.ndarray
+
+    @classmethod
+    def pack(cls, episodes, extrema):
+        eps, chans, pos = [np.empty(0, np.intp)], [np.empty(0, np.intp)], [
+            np.empty(0, np.intp)]
+        for i, ext in enumerate(extrema):
+            for x, at in enumerate(ext):
+                eps.append(np.full(at.size, i))
+                chans.append(np.full(at.size, x))
+                pos.append(at)
+        return cls(np.concatenate(episodes, axis=0),
+                   np.concatenate([[0], np.cumsum([len(v) for v in episodes])]
+                                  ).astype(np.intp),
+                   *(np.concatenate(a).astype(np.intp) for a in (eps, chans, pos)))
+
+
+def _length_candidates(sources, length, p, sigma_min):
+    """Alg. 4 step 1 for every channel at once: windows centred on extrema."""
+    eps, chans = sources.ext_episode, sources.ext_channel
+    lengths = np.diff(sources.offsets)
+    starts = np.clip(sources.ext_position - length // 2, 0, lengths[eps] - length)
+    key = sources.offsets[eps] + starts  # position in the concatenated episodes
+    uniq, inverse = np.unique(key, return_inverse=True)
+    found_by = np.zeros((uniq.size, sources.values.shape[1]), dtype=bool)
+    found_by[inverse, chans] = True
+    first = np.zeros(uniq.size, dtype=np.intp)
+    first[inverse[::-1]] = np.arange(key.size)[::-1]
+    windows = sources.values[uniq[:, None] + np.arange(length)]
+    return _LengthCandidates(
+        episodes=eps[first], starts=starts[first],
+        values=np_normalize(windows, p, sigma_min), found_by=found_by,
+        n_windows=int((lengths - length + 1).sum()))
+
+
+def _cluster_group(values, radius, metric, seed):
+    if radius > 0 and len(values):
+        return radius_clustering(values, radius, metric, np.random.RandomState(seed))
+    return np.arange(len(values))
+
+
+#: Tasks per candidate length in the clustering phase (each cuts and
+#: normalises the windows at the extrema of its length once).
+MAX_SUBSET_BLOCKS = 4
+
+
+def _length_groups(sources, source_index, length, subsets, seeds, settings,
+                   n_windows):
+    """Alg. 4 for one length and some channel subsets: the cluster centres.
+
+    Candidates at the extrema (step 1), without the zero vector (step 2),
+    clustered by Alg. 5 with one seed per subset (step 3). ``sources`` are the
+    packed source episodes (:class:`_Sources`), ``source_index`` their
+    indices among all episodes; ``settings`` a :class:`SearchSettings`.
+    """
+    lc = _length_candidates(sources, length, settings.p, settings.sigma_min)
+    planes = np.moveaxis(lc.values, 2, 0).copy()  # (n_channels, n, length)
+    active = np.any(lc.values != 0, axis=1)  # (n, n_channels)
+    groups = []
+    for subset, seed in zip(subsets, seeds):
+        chans = list(subset)
+        mask = lc.found_by[:, chans].any(axis=1)
+        # without the candidates that are the zero vector on every channel
+        keep = np.flatnonzero(mask & active[:, chans].any(axis=1))
+        values = np.stack([planes[x][keep] for x in chans], axis=2)
+        c = Candidates(length, tuple(subset), values,
+                       source_index[lc.episodes[keep]], lc.starts[keep],
+                       n_windows, int(mask.sum()), int(keep.size))
+        c.keep_only(_cluster_group(c.values, settings.cluster_radius,
+                                   settings.metric, seed))
+        groups.append(c)
+    return groups
+
+
+def _with_extra(extrema, extra):
+    """Extrema of every channel plus the given positions."""
+    if extra is None or not len(extra):
+        return extrema
+    return [np.union1d(pos, extra).astype(np.intp) for pos in extrema]
