@@ -90,7 +90,7 @@ def test_skops_file_of_the_old_module_paths_loads_and_predicts_the_same():
     import skops.io as sio
 
     names = sio.get_untrusted_types(file=DATA / "v0_2dev_pipeline.skops")
-    assert "skshapelet._detector.WeakShapeletEventDetector" in names
+    assert "skshapelet._detector.WeakShapeletEventDetector" in names  # relayout: keep
     pipe = load_model(DATA / "v0_2dev_pipeline.skops")
     assert isinstance(pipe, EventPipeline)
     X = _inputs("raw")
