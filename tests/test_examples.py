@@ -31,7 +31,10 @@ def test_example_has_a_docstring(script):
 
 @pytest.mark.parametrize("script", SCRIPTS, ids=[p.name for p in SCRIPTS])
 def test_example_runs(script, tmp_path):
-    env = dict(os.environ, SKSHAPELET_EXAMPLES_SMALL="1", MPLBACKEND="Agg")
+    # the checkout under test first on the path, not an installed copy
+    path = os.pathsep.join([str(EXAMPLES.parent), os.environ.get("PYTHONPATH", "")])
+    env = dict(os.environ, SKSHAPELET_EXAMPLES_SMALL="1", MPLBACKEND="Agg",
+               PYTHONPATH=path)
     proc = subprocess.run([sys.executable, str(script)], cwd=tmp_path, env=env,
                           capture_output=True, text=True, timeout=900)
     assert proc.returncode == 0, (
@@ -41,7 +44,8 @@ def test_example_runs(script, tmp_path):
 
 
 def test_hiro_example_without_data(tmp_path):
-    env = dict(os.environ, SKSHAPELET_EXAMPLES_SMALL="1",
+    path = os.pathsep.join([str(EXAMPLES.parent), os.environ.get("PYTHONPATH", "")])
+    env = dict(os.environ, SKSHAPELET_EXAMPLES_SMALL="1", PYTHONPATH=path,
                SKSHAPELET_HIRO_DIR=str(tmp_path / "missing"))
     proc = subprocess.run([sys.executable, str(EXAMPLES / "hiro_real_data.py")],
                           cwd=tmp_path, env=env, capture_output=True, text=True,

@@ -9,11 +9,13 @@
 
 import dataclasses
 import io
+import os
 import pickle
 import subprocess
 import sys
 import textwrap
 import warnings
+from pathlib import Path
 
 import joblib
 import numpy as np
@@ -131,8 +133,11 @@ def test_fresh_process_predicts_identically(tmp_path, detector, pipeline,
         }, "out.joblib")
     """)
     # a fresh interpreter, started elsewhere: nothing but the files is shared
+    # (the checkout under test first on the path, not an installed copy)
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(
+        [str(Path(__file__).resolve().parents[1]), os.environ.get("PYTHONPATH", "")]))
     subprocess.run([sys.executable, "-c", script], cwd=tmp_path, check=True,
-                   timeout=120)
+                   timeout=120, env=env)
     out = joblib.load(tmp_path / "out.joblib")
     assert_same_events(out["detector_events"], detector.predict_events(X))
     np.testing.assert_array_equal(out["detector_transform"], detector.transform(X))
