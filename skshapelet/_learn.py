@@ -1,7 +1,8 @@
-"""Shapelet discovery from weakly labelled episodes (thesis Alg. 1 and 4).
+"""Shapelet search from weakly labelled episodes (thesis Alg. 1).
 
 Numpy/joblib only: the estimator in ``_detector.py`` validates input, resolves
-parameters and calls :func:`learn_shapelets` on clean arrays.
+parameters into a :class:`SearchSettings` and calls :func:`learn_shapelets` on
+clean arrays; the candidates of Alg. 4 come from ``_candidates.py``.
 
 Work is organised so that the expensive parts are matrix products:
 
