@@ -431,6 +431,16 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     reading, modelling = _reading_options(), _model_options()
 
+    _add_demo(sub)
+    _add_fit(sub, reading)
+    _add_detect(sub, [modelling, reading])
+    _add_evaluate(sub, [modelling, reading])
+    _add_replay(sub, [modelling, reading])
+    return parser
+
+
+def _add_demo(sub) -> None:
+    """``skshapelet demo``: its options are the demo's own."""
     demo = sub.add_parser(
         "demo", formatter_class=_Formatter, epilog=_EXIT_CODES,
         help="the main job on the embedded simulated wiping data: simulate, "
@@ -440,6 +450,9 @@ def build_parser() -> argparse.ArgumentParser:
     add_demo_arguments(demo)
     demo.set_defaults(func=_cmd_demo)
 
+
+def _add_fit(sub, reading) -> None:
+    """``skshapelet fit``: episode files and labels in, a model file out."""
     fit = sub.add_parser(
         "fit", parents=[reading], formatter_class=_Formatter,
         help="learn shapelets from episode files and a labels file",
@@ -495,8 +508,11 @@ def build_parser() -> argparse.ArgumentParser:
                             "used to calibrate the payload")
     fit.set_defaults(func=_cmd_fit)
 
+
+def _add_detect(sub, parents) -> None:
+    """``skshapelet detect``: events of every file, offline."""
     detect = sub.add_parser(
-        "detect", parents=[modelling, reading], formatter_class=_Formatter,
+        "detect", parents=parents, formatter_class=_Formatter,
         help="detect events in recordings offline",
         description=_wrap("Detect the events of every file with a fitted model. "
                           "All files are read and checked before anything is "
@@ -515,8 +531,11 @@ def build_parser() -> argparse.ArgumentParser:
                         help="write there instead of stdout")
     detect.set_defaults(func=_cmd_detect)
 
+
+def _add_evaluate(sub, parents) -> None:
+    """``skshapelet evaluate``: event- and bag-level report against timed labels."""
     evaluate = sub.add_parser(
-        "evaluate", parents=[modelling, reading], formatter_class=_Formatter,
+        "evaluate", parents=parents, formatter_class=_Formatter,
         help="event-level and bag-level report against timed labels",
         epilog="example:\n"
                "  skshapelet evaluate model.skops test/ --labels labels.csv\n\n"
@@ -534,8 +553,11 @@ def build_parser() -> argparse.ArgumentParser:
                           help="write there instead of stdout")
     evaluate.set_defaults(func=_cmd_evaluate)
 
+
+def _add_replay(sub, parents) -> None:
+    """``skshapelet replay``: a recording streamed through a model."""
     replay = sub.add_parser(
-        "replay", parents=[modelling, reading], formatter_class=_Formatter,
+        "replay", parents=parents, formatter_class=_Formatter,
         help="stream a recording through a model, printing events as confirmed",
         epilog="example:\n"
                "  skshapelet replay model.skops run_03.bag --topic /ft/wrench "
@@ -546,7 +568,6 @@ def build_parser() -> argparse.ArgumentParser:
     replay.add_argument("--chunk-size", type=_positive(int), default=1,
                         help="samples per update of the online detector")
     replay.set_defaults(func=_cmd_replay)
-    return parser
 
 
 # --------------------------------------------------------------------- main
