@@ -144,6 +144,37 @@ def load_hiro_snap_assembly(
         tables["trials.csv"],
     )
     crop_trials = list(dict.fromkeys(crops["trial"]))
+    _check_trial_files(folder, crop_trials)
+    source = ("time",) + FT_CHANNELS + (_POSE_SOURCE if pose else ())
+    channels = FT_CHANNELS + (_POSE_CHANNELS if pose else ())
+    X, y, offsets, lengths = _cut_crops(folder, crops, events, crop_trials, source,
+                                        channels)
+    crops = crops.loc[:, list(_TABLES["crops.csv"])].copy()
+    outcome = trials.set_index("trial")["outcome"]
+    crops.insert(2, "outcome", crops["trial"].map(outcome))
+    crops["offset"] = offsets
+    crops["n_samples"] = lengths
+    crops["n_events"] = [len(events_) for events_ in y]
+    if return_X_y:
+        return X, y
+    description = (folder / "README.md").read_text(encoding="utf-8")
+    return Bunch(
+        X=X,
+        y=y,
+        groups=crops["trial"].to_numpy(dtype=object),
+        crops=crops,
+        trials=trials,
+        events=events,
+        feature_names=list(channels),
+        sampling_rate=HIRO_RATE,
+        DESCR=description,
+        description=description,
+        licence=LICENCE_NOTICE,
+    )
+
+
+def _check_trial_files(folder: Path, crop_trials: list) -> None:
+    """Raise unless every trial that crops.csv names has its recording."""
     missing = [
         f"trials/{trial}.csv.gz"
         for trial in crop_trials
@@ -156,8 +187,13 @@ def load_hiro_snap_assembly(
             f"trial file(s) named in crops.csv are missing ({shown})."
         )
 
-    source = ("time",) + FT_CHANNELS + (_POSE_SOURCE if pose else ())
-    channels = FT_CHANNELS + (_POSE_CHANNELS if pose else ())
+
+def _cut_crops(folder, crops, events, crop_trials, source, channels):
+    """Every crop as an episode with its timed labels, reading each trial once.
+
+    Returns ``X``, ``y`` (in the order of crops.csv), the time offset and the
+    sample count of every crop; warns about trials without pose columns.
+    """
     events_by_trial = {
         trial: group.sort_values(["time", "label"], kind="stable")
         for trial, group in events.groupby("trial", sort=False)
@@ -187,36 +223,14 @@ def load_hiro_snap_assembly(
             X[row] = _crop_frame(recording[first:stop], offset, channels)
             y[row] = _crop_events(trial_events, start, end, offset)
             offsets[row], lengths[row] = offset, stop - first
-
     if without_pose:
         warnings.warn(
             f"{len(without_pose)} trial(s) have no pose columns; their crops hold "
             f"NaN in {', '.join(_POSE_CHANNELS)}: {', '.join(without_pose)}.",
             UserWarning,
-            stacklevel=2,
+            stacklevel=3,
         )
-    crops = crops.loc[:, list(_TABLES["crops.csv"])].copy()
-    outcome = trials.set_index("trial")["outcome"]
-    crops.insert(2, "outcome", crops["trial"].map(outcome))
-    crops["offset"] = offsets
-    crops["n_samples"] = lengths
-    crops["n_events"] = [len(events_) for events_ in y]
-    if return_X_y:
-        return X, y
-    description = (folder / "README.md").read_text(encoding="utf-8")
-    return Bunch(
-        X=X,
-        y=y,
-        groups=crops["trial"].to_numpy(dtype=object),
-        crops=crops,
-        trials=trials,
-        events=events,
-        feature_names=list(channels),
-        sampling_rate=HIRO_RATE,
-        DESCR=description,
-        description=description,
-        licence=LICENCE_NOTICE,
-    )
+    return X, y, offsets, lengths
 
 
 def _resolve_folder(path) -> Path:
