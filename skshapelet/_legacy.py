@@ -25,16 +25,24 @@ OLD_MODULES: dict[str, str] = {}
 
 
 class _AliasLoader(importlib.abc.Loader):
-    """Loads an old module path as the module that replaced it."""
+    """Loads an old module path as the module that replaced it.
+
+    The import system sets the module's ``__spec__`` to the alias's spec after
+    :meth:`create_module`; :meth:`exec_module` puts the module's own spec back,
+    so that the module keeps its name, package and relative imports.
+    """
 
     def __init__(self, target: str):
         self.target = target
+        self.spec = None
 
     def create_module(self, spec):
-        return importlib.import_module(self.target)
+        module = importlib.import_module(self.target)
+        self.spec = module.__spec__
+        return module
 
     def exec_module(self, module):
-        pass  # the target module is already executed
+        module.__spec__ = self.spec  # already executed under its own name
 
 
 class _AliasFinder(importlib.abc.MetaPathFinder):

@@ -97,3 +97,29 @@ def test_skops_file_of_the_old_module_paths_loads_and_predicts_the_same():
     got = _as_hex(pipe.predict_events(X))
     assert sum(map(len, got)) > 0
     assert got == _as_hex(_load("v0_1_pipeline.joblib").predict_events(X))
+
+
+def test_an_old_module_path_is_the_new_module(monkeypatch):
+    """What ``_legacy`` makes of an old path: the same module object, with its
+    own name, spec and package (relative imports inside it keep working)."""
+    import importlib
+    import sys
+
+    from skshapelet import _legacy
+
+    old = "skshapelet._a_path_that_moved"
+    monkeypatch.setitem(_legacy.OLD_MODULES, old, "skshapelet.pipeline")
+    monkeypatch.delitem(sys.modules, old, raising=False)
+    monkeypatch.setattr(sys, "meta_path", list(sys.meta_path))
+    _legacy.install()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        module = importlib.import_module(old)
+        from skshapelet import pipeline
+    assert module is pipeline and sys.modules[old] is pipeline
+    assert module.__name__ == module.__spec__.name == "skshapelet.pipeline"
+    assert module.__package__ == module.__spec__.parent == "skshapelet"
+    assert importlib.import_module(old).EventPipeline is EventPipeline
+    monkeypatch.delitem(sys.modules, old)
+    assert _legacy.legacy_type_names(["skshapelet.pipeline.EventPipeline"]) == [
+        f"{old}.EventPipeline"]
