@@ -95,3 +95,33 @@ def test_every_algorithm_and_equation_of_the_thesis_has_a_row():
     for a, b in re.findall(r"3\.(\d+)(?:-3\.(\d+))?", rows):
         covered.update(range(int(a), int(b or a) + 1))
     assert covered >= set(range(6, 29)), sorted(set(range(6, 29)) - covered)
+
+
+#: Pages that may name private modules.
+PAGES = sorted((ROOT / "docs").glob("*.md")) + [ROOT / "README.md",
+                                                ROOT / "benchmarks" / "README.md"]
+#: Folders of private modules (the layout of docs/architecture.md).
+PRIVATE_FOLDERS = ("core", "learn", "detect", "preprocessing", "cli")
+
+
+@pytest.mark.parametrize("page", PAGES, ids=[p.name for p in PAGES])
+def test_private_names_in_the_docs_exist(page):
+    text = page.read_text(encoding="utf-8")
+    if page == PAGE:
+        text = _text()
+    for code in CODE.findall(text):
+        for path in re.findall(r"skshapelet/[\w/]+\.py", code):
+            assert (ROOT / path).is_file(), f"{page.name}: `{code}`: no such file"
+        match = DOTTED.match(code)
+        if match is None or re.fullmatch(r"[\w/]+\.py(::\w+)?", code):
+            continue
+        ref = match.group(0).removeprefix("skshapelet.")
+        first = ref.split(".")[0]
+        if not (first.startswith("_") or first in PRIVATE_FOLDERS):
+            continue  # public names are checked by the API pages' build
+        module, _ = _module(ref.split("."))
+        assert module is not None, f"{page.name}: `{code}`: no such module"
+        try:
+            _resolve(ref)
+        except AttributeError as exc:
+            pytest.fail(f"{page.name}: `{code}`: {exc}")
