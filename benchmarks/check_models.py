@@ -69,8 +69,14 @@ def shapelet_record(s) -> dict:
 def model_record(det) -> dict:
     return {
         "shapelets": {lab: shapelet_record(s) for lab, s in det.shapelets_.items()},
-        "alternatives": {lab: [shapelet_record(s) for s in alts]
+        "alternatives": {lab: [shapelet_record(a["shapelet"] if isinstance(a, dict)
+                                               else a) for a in alts]
                          for lab, alts in getattr(det, "alternatives_", {}).items()},
+        # further shapelets of a label (max_shapelets_per_label > 1), if any
+        "extra_shapelets": {lab: [shapelet_record(s) for s in extra[1:]]
+                            for lab, extra in getattr(
+                                det, "shapelets_per_label_", {}).items()
+                            if len(extra) > 1},
         "n_candidates": {k: int(v) for k, v in det.n_candidates_.items()},
         "sigma_min": [_hex(v) for v in det.sigma_min_],
     }
