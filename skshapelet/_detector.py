@@ -24,7 +24,7 @@ from ._compat import HasMethods, Interval, StrOptions
 from ._compat import fit_context as _fit_context
 from ._config import DEFAULT_CLUSTER_RADIUS, DEFAULT_DT_MAX, DEFAULT_SIGMA_MIN
 from ._data import check_collection, check_labels
-from ._detection import detect_events, event_time
+from ._detection import detect_events, event_time, minima_order
 from ._distance import METRIC_P, distance_profile
 from ._gaps import (
     default_gap_tolerance,
@@ -39,6 +39,7 @@ from ._learn import (
     learn_shapelets,
     stratified_sample,
 )
+from ._multi import cross_suppress, merge_found, timed_f1
 from ._normalize import estimate_noise_floor
 from ._normalizer import NpNormalizer
 from ._parallel import MIN_PARALLEL_PREDICT_EPISODES, run_tasks
@@ -57,6 +58,7 @@ from ._refine import (
     choose_by_detections,
     detections_of,
     timed_detection_scores,
+    weak_detection_scores,
 )
 from ._shapelet import Shapelet
 from ._threshold import kde_threshold, label_scores
@@ -73,6 +75,19 @@ REFINE_MIN_PER_CLASS = 16
 #: this of the best (at most ``SHORTLIST_SIZE``, by gain) are compared by
 #: their weak detection F1.
 TIMED_F1_TOLERANCE = 0.1
+
+#: max_shapelets_per_label > 1: a further shapelet is searched for when at
+#: least this many positive training episodes (and this share of them) have
+#: no detection of the label's shapelets ...
+MIN_UNCOVERED = 5
+MIN_UNCOVERED_SHARE = 0.05
+#: ... its search cuts candidates from those episodes and from a
+#: label-stratified sample of about this many others ...
+COVER_SOURCES = 64
+#: ... and it is kept only when the weak detection F1 of the label's merged
+#: detections on the training episodes rises by at least this much (and the
+#: event F1 on the timed episodes, if any, does not fall).
+MIN_COVER_GAIN = 0.02
 
 #: transform() value for an episode shorter than a shapelet: the largest
 #: distance two normalised subsequences can have (Theorem 1).
@@ -171,9 +186,20 @@ def _ambiguity_message(ambiguous, sets):
 
 
 def _episode_events(values, times, shapelets, p, sigma, metric, window):
-    """Alg. 6 for every shapelet on one episode, events sorted by time."""
+    """Alg. 6 for every shapelet on one episode, events sorted by time.
+
+    The detections of a label with several shapelets are merged by the
+    cross-shapelet suppression of :func:`skshapelet._multi.cross_suppress`
+    (the online detector applies the same rule).
+    """
     events = []
+    n_of: dict = {}
     for s in shapelets:
+        n_of[s.label] = n_of.get(s.label, 0) + 1
+    multi: dict = {}  # label -> detections (c2, score, rank, order, event)
+    rank_of: dict = {}
+    for s in shapelets:
+        rank = rank_of[s.label] = rank_of.get(s.label, -1) + 1
         idx = list(s.channel_indices)
         profile = distance_profile(values, idx, s.values, p, sigma[idx], metric)
         if profile.size == 0:
@@ -181,7 +207,16 @@ def _episode_events(values, times, shapelets, p, sigma, metric, window):
         starts = detect_events(profile, s.delta, s.length, window)
         for start, t in zip(starts, np.atleast_1d(event_time(times, starts,
                                                              s.length))):
-            events.append((s.label, float(t), float(profile[start])))
+            event = (s.label, float(t), float(profile[start]))
+            if n_of[s.label] == 1:
+                events.append(event)
+            else:
+                multi.setdefault(s.label, []).append(
+                    (2 * int(start) + s.length, event[2] / s.delta, rank,
+                     minima_order(s.length, window), event))
+    for found in multi.values():
+        keep = cross_suppress(*zip(*[f[:4] for f in found]))
+        events += [f[4] for f, k in zip(found, keep) if k]
     events.sort(key=lambda e: (e[1], e[0]))
     return events
 
@@ -293,6 +328,20 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         gain those whose detections fall near the given times of their label
         win (see ``docs/precision.md``). Episodes given as label sets stay
         weakly supervised.
+    max_shapelets_per_label : int, default=1
+        Up to this many shapelets per label (not in the thesis, whose Def. 18
+        gives one): for an event whose positive episodes fall into families
+        that no single shapelet covers. After a label's first shapelet is
+        chosen, the search runs again on the positive episodes where none of
+        its shapelets fires against the episodes without the label; the
+        shapelet it finds is kept only if it raises the label's weak
+        detection F1 on the training episodes by at least 0.02 (and, with
+        ``use_event_times``, does not lower the event F1 on the timed
+        episodes), so a label may keep fewer. The detections of a label's
+        shapelets are merged: two within the suppression neighbourhood of
+        either are one event, the one deeper below its own threshold is kept
+        (see ``docs/multimodal.md``, which also gives the measurements behind
+        the default). 1 is the thesis's model.
     suppression_window : {"shapelet", "half_shapelet"}, default="shapelet"
         Neighbourhood in which a detection must be the smallest value of
         ``min(delta, BMD)`` (thesis Alg. 6, "a relative minimum in an area the
@@ -316,7 +365,11 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
     classes_ : ndarray of str
         The labels a shapelet was learned for, sorted.
     shapelets_ : dict of str to Shapelet
-        The learned shapelet of every label in ``classes_``.
+        The learned shapelet of every label in ``classes_`` (its first one
+        when it has several).
+    shapelets_per_label_ : dict of str to list of Shapelet
+        Every shapelet of every label, the first being ``shapelets_[label]``;
+        one each with ``max_shapelets_per_label=1``.
     alternatives_ : dict of str to list of dict
         For every label in ``classes_``, the distinct alternatives to its
         shapelet (not in the thesis): candidates whose gain is within 20 % of
@@ -420,6 +473,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         "suppression_window": [StrOptions({"shapelet", "half_shapelet"})],
         "selection": [StrOptions({"detections", "gain"})],
         "use_event_times": ["boolean"],
+        "max_shapelets_per_label": [Interval(Integral, 1, None, closed="left")],
         "n_jobs": [Interval(Integral, None, -1, closed="right"),
                    Interval(Integral, 1, None, closed="left"), None],
         "random_state": ["random_state"],
@@ -446,6 +500,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         suppression_window="shapelet",
         selection="detections",
         use_event_times=False,
+        max_shapelets_per_label=1,
         n_jobs=None,
         random_state=None,
         verbose=0,
@@ -467,11 +522,20 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         self.suppression_window = suppression_window
         self.selection = selection
         self.use_event_times = use_event_times
+        self.max_shapelets_per_label = max_shapelets_per_label
         self.n_jobs = n_jobs
         self.random_state = random_state
         self.verbose = verbose
 
     # ------------------------------------------------------------------ helpers
+    def _all_shapelets(self):
+        """Every shapelet, label by label (``classes_`` order), first ones first."""
+        per_label = getattr(self, "shapelets_per_label_", None) or {}
+        out = []
+        for c in self.classes_:
+            out += per_label.get(c) or [self.shapelets_[c]]
+        return out
+
     def _norm_p(self):
         if self.normalizer is None:
             return METRIC_P[self.metric]
@@ -631,25 +695,10 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
 
         from ._budget import check_search_budget  # refuse an exploding search
         check_search_budget(len(channels), self.max_dims, len(lengths))
-        result = learn_shapelets(
-            episodes, sets, learnable,
-            lengths=lengths,
-            subsets=channel_subsets(len(channels), self.max_dims),
-            p=p,
-            sigma_min=self.sigma_min_,
-            metric=self.metric,
-            threshold=self.threshold,
-            extrema_window=window,
-            cluster_radius=self.cluster_radius_,
-            random_state=rng,
-            max_sources=self.max_source_episodes,
-            screen_size=self.screen_size,
-            screen_top_k=self.screen_top_k,
-            shortlist=self.selection == "detections",
-            extra_positions=self._event_positions(given, episode_times),
-            n_jobs=self.n_jobs,
-            verbose=self.verbose,
-        )
+        search = dict(lengths=lengths, n_channels=len(channels), p=p, window=window)
+        result = self._search(episodes, sets, learnable, rng, search,
+                              self._event_positions(given, episode_times),
+                              self.max_source_episodes)
         self.selection_report_ = {}
         learned = [lab for lab in learnable if lab in result["best"]]
         membership = np.array([[lab in s for s in sets] for lab in learned],
@@ -679,7 +728,15 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         if ambiguous:
             warnings.warn(_ambiguity_message(ambiguous, sets),
                           AmbiguousLabelWarning, stacklevel=3)
+        per_label = {lab: [s] for lab, s in shapelets.items()}
+        if self.max_shapelets_per_label > 1:
+            for lab in sorted(shapelets):
+                per_label[lab] += self._cover(
+                    lab, result["best"][lab], result["groups"], episodes,
+                    episode_times, sets, given, p, rng, search, keep, channels,
+                    collection.times, fit_order)
         self.shapelets_ = shapelets
+        self.shapelets_per_label_ = per_label
         self.classes_ = np.array(sorted(shapelets), dtype=object)
         self.skipped_labels_ = skipped
         self.n_candidates_ = result["n_candidates"]
@@ -694,6 +751,134 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         self.feature_names_in_ = np.array(fit_order, dtype=object)
         self._skshapelet_version = __version__
         return self
+
+    def _cover(self, lab, best, groups, episodes, times, sets, given, p, rng,
+               search, keep, channels, all_times, fit_order):
+        """Further shapelets of ``lab`` for the positive episodes it misses.
+
+        While the label has fewer than ``max_shapelets_per_label`` shapelets
+        and at least :data:`MIN_UNCOVERED` (and :data:`MIN_UNCOVERED_SHARE`)
+        of its positive training episodes hold no detection of them, Alg. 1
+        (and the same choice among near-equal candidates) runs again on those
+        episodes against every episode without the label, cutting candidates
+        from them (and from :data:`COVER_SOURCES` others). The shapelet found
+        is kept when the weak detection F1 of the label's merged detections
+        (:func:`~skshapelet._multi.merge_found`) on every training episode
+        rises by at least :data:`MIN_COVER_GAIN` and, with given times, the
+        event F1 on the timed episodes does not fall. Records what each step
+        bought in ``selection_report_[lab]["cover"]``.
+        """
+        positive = np.array([lab in s for s in sets])
+        window = self.suppression_window
+
+        def spec_of(cand, grp):
+            g, k, delta = cand[:3]
+            return (grp[g].values[k], grp[g].channels, float(delta))
+
+        specs = [spec_of(best, groups)]
+        found = detections_of(episodes, specs, p, self.sigma_min_, self.metric,
+                              window)
+        # with given times of the label: every timed episode is checked
+        timed = [i for i, g in enumerate(given) if g is not None]
+        if not any(label == lab for i in timed for label, _ in given[i]):
+            timed = []
+        want = [np.array([t for label, t in given[i] if label == lab])
+                for i in timed]
+
+        def scores(found_, specs_):
+            lengths = [v.shape[0] for v, _, _ in specs_]
+            ep, start, rank = merge_found(
+                found_, lengths, [d for _, _, d in specs_],
+                [minima_order(n, window) for n in lengths])
+            counts = np.bincount(ep, minlength=len(episodes))
+            at = [np.array([float(event_time(times[i], int(st), lengths[r]))
+                            for st, r in zip(start[ep == i], rank[ep == i])])
+                  for i in timed]
+            return counts, timed_f1(at, want, DEFAULT_DT_MAX)
+
+        counts, t_f1 = scores(found, specs)
+        report, extra = [], []
+        while len(specs) < self.max_shapelets_per_label:
+            uncovered = np.flatnonzero(positive & (counts == 0))
+            step = {"n_positive": int(positive.sum()),
+                    "n_uncovered": int(uncovered.size)}
+            report.append(step)
+            if uncovered.size < max(MIN_UNCOVERED,
+                                    MIN_UNCOVERED_SHARE * positive.sum()):
+                step["kept"] = False
+                break
+            subset = np.union1d(uncovered, np.flatnonzero(~positive))
+            sub_eps = [episodes[i] for i in subset]
+            sub_sets = [sets[i] for i in subset]
+            sub_given = [given[i] for i in subset]
+            sub_times = [times[i] for i in subset]
+            # the uncovered episodes are always candidate sources (and the
+            # timed ones are also cut at their given events)
+            forced = {int(j): np.empty(0, np.intp)
+                      for j in np.searchsorted(subset, uncovered)}
+            forced.update(self._event_positions(sub_given, sub_times) or {})
+            sub = self._search(sub_eps, sub_sets, [lab], rng, search, forced,
+                               COVER_SOURCES)
+            if lab not in sub["best"]:
+                step["kept"] = False
+                break
+            member = np.array([[lab in x for x in sub_sets]])
+            sub_sample = stratified_sample(member, REFINE_EPISODES, rng,
+                                           REFINE_MIN_PER_CLASS)
+            saved = copy.deepcopy(self.selection_report_)
+            if self.selection == "detections":
+                self._choose_by_detections(sub, sub_eps, sub_sets, p, sub_sample)
+            if any(g is not None for g in sub_given):
+                self._choose_with_times(sub, sub_eps, sub_times, sub_sets,
+                                        sub_given, p, sub_sample, [lab])
+            self.selection_report_ = saved
+            cand = sub["best"][lab]
+            spec = spec_of(cand, sub["groups"])
+            new = detections_of(episodes, [spec], p, self.sigma_min_, self.metric,
+                                window)
+            new_counts, new_t_f1 = scores(found + new, specs + [spec])
+            f1 = weak_detection_scores(np.stack([counts, new_counts]), positive)[0]
+            step.update(weak_f1=float(f1[0]), weak_f1_with=float(f1[1]),
+                        timed_f1=float(t_f1), timed_f1_with=float(new_t_f1))
+            step["kept"] = bool(f1[1] >= f1[0] + MIN_COVER_GAIN
+                                and new_t_f1 >= t_f1)
+            if not step["kept"]:
+                break
+            specs.append(spec)
+            found = found + new
+            counts, t_f1 = new_counts, new_t_f1
+            extra.append(_shapelet(lab, cand, sub["groups"], keep[subset],
+                                   channels, all_times, fit_order))
+        self.selection_report_.setdefault(lab, {})["cover"] = report
+        return extra
+
+    def _search(self, episodes, sets, labels, rng, search, extra_positions,
+                max_sources):
+        """Alg. 1 on some episodes: the one call of :func:`learn_shapelets`.
+
+        ``search`` holds the resolved ``lengths``, ``n_channels``, ``p`` and
+        extrema ``window``; the first search runs on every training episode,
+        the cover search of ``max_shapelets_per_label`` on a subset.
+        """
+        return learn_shapelets(
+            episodes, sets, labels,
+            lengths=search["lengths"],
+            subsets=channel_subsets(search["n_channels"], self.max_dims),
+            p=search["p"],
+            sigma_min=self.sigma_min_,
+            metric=self.metric,
+            threshold=self.threshold,
+            extrema_window=search["window"],
+            cluster_radius=self.cluster_radius_,
+            random_state=rng,
+            max_sources=max_sources,
+            screen_size=self.screen_size,
+            screen_top_k=self.screen_top_k,
+            shortlist=self.selection == "detections",
+            extra_positions=extra_positions,
+            n_jobs=self.n_jobs,
+            verbose=self.verbose,
+        )
 
     @staticmethod
     def _event_positions(given, times):
@@ -878,7 +1063,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
     # ------------------------------------------------------------------ predict
     def _map_episodes(self, func, collection, with_times=False):
         """Apply a per-episode kernel to every episode, in parallel if asked."""
-        args = ([self.shapelets_[c] for c in self.classes_], self.normalizer_.p,
+        args = (self._all_shapelets(), self.normalizer_.p,
                 self.normalizer_.sigma_min, self.metric, self.suppression_window)
         items = (zip(collection.values, collection.times) if with_times
                  else ((v,) for v in collection.values))
@@ -965,18 +1150,24 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
 
         Returns
         -------
-        distances : ndarray of shape (n_episodes, n_classes)
-            Column ``j`` is the best match distance (Def. 16) of the shapelet of
-            ``classes_[j]``; 2.0 (the largest possible distance) for an episode
-            shorter than the shapelet.
+        distances : ndarray of shape (n_episodes, n_shapelets)
+            One column per shapelet, label by label in ``classes_`` order
+            (``n_classes`` columns with one shapelet per label; a label with
+            several shapelets has one column for each, see
+            :meth:`get_feature_names_out`): the best match distance (Def. 16);
+            2.0 (the largest possible distance) for an episode shorter than
+            the shapelet.
         """
         collection = self._check_X(X)
         rows = self._map_episodes(_episode_bmd, collection)
-        return np.asarray(rows, dtype=np.float64).reshape(len(collection),
-                                                          len(self.classes_))
+        return np.asarray(rows, dtype=np.float64).reshape(
+            len(collection), len(self._all_shapelets()))
 
     def get_feature_names_out(self, input_features=None):
         """Names of the :meth:`transform` columns: ``bmd_<label>``.
+
+        A label's further shapelets (``max_shapelets_per_label > 1``) are
+        ``bmd_<label>_2``, ``bmd_<label>_3``, ... after its first.
 
         Parameters
         ----------
@@ -988,7 +1179,12 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         names : ndarray of str
         """
         check_is_fitted(self, "shapelets_")
-        return np.array([f"bmd_{c}" for c in self.classes_], dtype=object)
+        names, rank = [], {}
+        for s in self._all_shapelets():
+            rank[s.label] = rank.get(s.label, 0) + 1
+            names.append(f"bmd_{s.label}" if rank[s.label] == 1
+                         else f"bmd_{s.label}_{rank[s.label]}")
+        return np.array(names, dtype=object)
 
     def score(self, X, y):
         """Macro event F1 with a 2 s tolerance (thesis §4.1, Alg. 7).
@@ -1042,7 +1238,10 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         state.setdefault("selection", "gain")
         state.setdefault("use_event_times", False)
         state.setdefault("working_rate", None)
+        state.setdefault("max_shapelets_per_label", 1)
         if "shapelets_" in state:  # a fitted model of an earlier version
+            state.setdefault("shapelets_per_label_", {
+                lab: [s] for lab, s in state["shapelets_"].items()})
             state.setdefault("resampler_", None)
             state.setdefault("alternatives_", {})
             state.setdefault("selection_report_", {})
