@@ -838,8 +838,9 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                                 window)
             new_counts, new_t_f1 = scores(found + new, specs + [spec])
             f1 = weak_detection_scores(np.stack([counts, new_counts]), positive)[0]
-            step.update(weak_f1=float(f1[0]), weak_f1_with=float(f1[1]),
-                        timed_f1=float(t_f1), timed_f1_with=float(new_t_f1))
+            step.update(weak_f1=float(f1[0]), weak_f1_with=float(f1[1]))
+            if timed:
+                step.update(timed_f1=float(t_f1), timed_f1_with=float(new_t_f1))
             step["kept"] = bool(f1[1] >= f1[0] + MIN_COVER_GAIN
                                 and new_t_f1 >= t_f1)
             if not step["kept"]:

@@ -31,6 +31,7 @@ from ._data import (
 )
 from ._detection import event_time, minima_order
 from ._gaps import GAP_PERIODS, StreamGapWarning, detector_rate
+from ._multi import StreamMerger
 from ._streaming import (
     confirmed_minima,
     make_groups,
@@ -386,7 +387,7 @@ class OnlineEventDetector:
                              f"got {gap_tolerance!r}")
         self.gap_tolerance_ = float(gap_tolerance)
 
-        shapelets = [det.shapelets_[c] for c in det.classes_]
+        shapelets = det._all_shapelets()
         self._labels = [s.label for s in shapelets]
         self._groups = make_groups(
             [s.values for s in shapelets],
@@ -404,6 +405,20 @@ class OnlineEventDetector:
         self.max_delay_samples_ = {
             s.label: s.length - 1 + minima_order(s.length, det.suppression_window)
             for s in shapelets}
+        # labels with several shapelets: their detections wait in a merger
+        # until no other shapelet of the label can beat them (skshapelet._multi)
+        ranks, multi = {}, {}
+        for i, s in enumerate(shapelets):
+            ranks[s.label] = ranks.get(s.label, -1) + 1
+            multi[i] = (s.label, ranks[s.label], s.length,
+                        minima_order(s.length, det.suppression_window))
+        multi = {i: m for i, m in multi.items() if ranks[m[0]] > 0}
+        self._merger = (StreamMerger(multi, {i: shapelets[i].delta for i in multi})
+                        if multi else None)
+        for i, (label, *_) in multi.items():
+            self.max_delay_samples_[label] = max(
+                self._merger.max_delay(j) for j, m in multi.items()
+                if m[0] == label)
         self.preprocessing_delay_ = float(sum(st.delay for st in self.steps_))
         # Lazy chain: per-sample steps before one rate-changing step run only
         # when that step has an output due (their results do not change by
@@ -458,6 +473,8 @@ class OnlineEventDetector:
         self._pending = None
         self._next_due = 0
         self.n_samples_seen_ = 0
+        if self._merger is not None:
+            self._merger.reset()
         for step in self.steps_:
             step.reset(self._plan)
         return self
@@ -1045,6 +1062,8 @@ DataFrame or Series
                     # row r of the ring is window (new - length) - 2 * order + r
                     self._emit(group, rows, members, history,
                                new - length - 2 * order, base, None, events)
+        if self._merger is not None:
+            self._release(events)
 
     def _push_block(self, values, times, events):
         k = len(values)
@@ -1081,6 +1100,8 @@ DataFrame or Series
                 # row r of history is window first - 2 * order + r
                 self._emit(group, rows, members, history, first - 2 * order,
                            base, None, events)
+        if self._merger is not None:
+            self._release(events)
 
     def _end_segment(self, reveal_time, events):
         """Decide the pending windows of the segment as at a stream's end."""
@@ -1100,6 +1121,10 @@ DataFrame or Series
                                self._segment - self._end, reveal_time, events)
             self._rings[gi][:] = np.inf
             self._heads[gi] = 0
+        if self._merger is not None:
+            for label, t, distance, _ in self._merger.finish():
+                events.append((label, t, distance,
+                               reveal_time - t + self.preprocessing_delay_))
         self._segment = 0
         self._end = 0
 
@@ -1117,8 +1142,20 @@ DataFrame or Series
             confirm = self._times[cols + group.order + length - 1]
         else:
             confirm = np.full(len(cols), reveal_time)
-        for r, m, t, c in zip(rows, members, when, confirm):
+        merger = self._merger
+        for r, m, t, c, start in zip(rows, members, when, confirm, starts):
             t = float(t)
-            events.append((self._labels[group.members[m]], t,
-                           float(history[r, m]),
-                           float(c) - t + self.preprocessing_delay_))
+            event = (self._labels[group.members[m]], t, float(history[r, m]),
+                     float(c) - t + self.preprocessing_delay_)
+            if merger is not None and merger.takes(int(group.members[m])):
+                merger.add(int(group.members[m]), int(start), event)
+            else:
+                events.append(event)
+
+    def _release(self, events):
+        """Emit the merged detections of multi-shapelet labels now decided."""
+        base = self._segment - self._end   # segment index of buffer column 0
+        for (label, t, distance, _), due in self._merger.release(self._segment):
+            confirm = float(self._times[due - 1 - base])
+            events.append((label, t, distance,
+                           confirm - t + self.preprocessing_delay_))

@@ -16,7 +16,11 @@ measured on them (``docs/precision.md``):
   1-2 s later by a release of a similar shape (a smaller, wider pulse on the
   same channel) that is not an event of its own;
 - ``"confound"``: an impact that is always accompanied, 2-3 s later, by an
-  unlabelled push of another shape (weak labels cannot tell the two apart).
+  unlabelled push of another shape (weak labels cannot tell the two apart);
+- ``"two_families"``: one event with two distinct shapes, each in about half
+  of the episodes that hold it: a short sharp impact on ``fx`` or a slower
+  push on ``fy`` and ``tz`` (a multi-modal event: no single shapelet covers
+  both, see ``max_shapelets_per_label``).
 
 Every episode holds each kind with probability ``p_event``, at a random time,
 in random order; labels are the kind names.
@@ -33,7 +37,8 @@ __all__ = ["make_contact_episodes", "CONTACT_KINDS"]
 #: Task-frame channels of the generated episodes.
 CHANNELS = ("fx", "fy", "fz", "tx", "ty", "tz")
 #: The event kinds :func:`make_contact_episodes` can generate.
-CONTACT_KINDS = ("oscillating", "double", "ramp", "lookalike", "confound")
+CONTACT_KINDS = ("oscillating", "double", "ramp", "lookalike", "confound",
+                 "two_families")
 #: Seconds reserved for one event (its shape and what follows it).
 _SLOT = 6.0
 
@@ -90,6 +95,15 @@ def _event(kind, t, rng):
         x[:, 1] -= 3.0 * amp * _pulse(t - later, 0.6)  # the push, unlabelled
         x[:, 5] -= 0.3 * amp * _pulse(t - later, 0.6)
         return x, 0.15
+    if kind == "two_families":
+        if rng.rand() < 0.5:  # family 1: a short sharp impact on fx
+            x[:, 0] -= 3.0 * amp * _pulse(t, 0.3)
+            x[:, 4] -= 0.3 * amp * _pulse(t, 0.3)
+            return x, 0.15
+        # family 2: a slower push with a rebound on fy and tz
+        x[:, 1] += 2.5 * amp * (_pulse(t, 0.8) - 0.5 * _pulse(t - 0.8, 0.6))
+        x[:, 5] += 0.3 * amp * _pulse(t, 0.8)
+        return x, 0.4
     raise ValueError(f"unknown contact kind {kind!r}; choose from {CONTACT_KINDS}")
 
 
