@@ -43,18 +43,20 @@ import numpy as np
 from _common import git_state, machine_meta, write_results
 from sklearn.model_selection import GroupKFold, KFold
 
-from skshapelet import Downsampler, WeakShapeletEventDetector
-from skshapelet._demo import timed_labels
-from skshapelet.datasets import (
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))  # the checkout this script belongs to
+
+from skshapelet import Downsampler, WeakShapeletEventDetector  # noqa: E402
+from skshapelet._demo import timed_labels  # noqa: E402
+from skshapelet.datasets import (  # noqa: E402
     load_hiro_snap_assembly,
     make_contact_episodes,
     make_wiping_episodes,
 )
-from skshapelet.metrics import event_precision_recall_fscore
-from skshapelet.metrics._classification import default_labels
-from skshapelet.pipeline import make_event_pipeline
+from skshapelet.metrics import event_precision_recall_fscore  # noqa: E402
+from skshapelet.metrics._classification import default_labels  # noqa: E402
+from skshapelet.pipeline import make_event_pipeline  # noqa: E402
 
-REPO = Path(__file__).resolve().parents[1]
 CONTACT_KINDS = ("oscillating", "double", "ramp", "lookalike", "two_families")
 
 
