@@ -9,10 +9,15 @@ import os
 import platform
 import statistics
 import subprocess
+import sys
 import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
+# measure the code of this tree, not an installed copy of skshapelet
+# (``python benchmarks/x.py`` puts only this folder on sys.path)
+if str(REPO) not in sys.path:
+    sys.path.insert(0, str(REPO))
 RESULTS_DIR = Path(__file__).resolve().parent / "results"
 
 
