@@ -83,7 +83,7 @@ MIN_UNCOVERED = 5
 MIN_UNCOVERED_SHARE = 0.05
 #: ... its search cuts candidates from those episodes and from a
 #: label-stratified sample of about this many others ...
-COVER_SOURCES = 64
+COVER_SOURCES = 16
 #: ... and it is kept only when the weak detection F1 of the label's merged
 #: detections on the training episodes rises by at least this much (and the
 #: event F1 on the timed episodes, if any, does not fall).
@@ -730,11 +730,17 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                           AmbiguousLabelWarning, stacklevel=3)
         per_label = {lab: [s] for lab, s in shapelets.items()}
         if self.max_shapelets_per_label > 1:
-            for lab in sorted(shapelets):
+            labs = sorted(shapelets)
+            groups = result["groups"]
+            firsts = [(groups[g].values[k], groups[g].channels, float(d))
+                      for g, k, d, *_ in (result["best"][lab] for lab in labs)]
+            # every label's first shapelet on every episode, in one pass
+            found = detections_of(episodes, firsts, p, self.sigma_min_,
+                                  self.metric, self.suppression_window)
+            for lab, spec, f in zip(labs, firsts, found):
                 per_label[lab] += self._cover(
-                    lab, result["best"][lab], result["groups"], episodes,
-                    episode_times, sets, given, p, rng, search, keep, channels,
-                    collection.times, fit_order)
+                    lab, spec, f, episodes, episode_times, sets, given, p, rng,
+                    search, keep, channels, collection.times, fit_order)
         self.shapelets_ = shapelets
         self.shapelets_per_label_ = per_label
         self.classes_ = np.array(sorted(shapelets), dtype=object)
@@ -752,20 +758,25 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         self._skshapelet_version = __version__
         return self
 
-    def _cover(self, lab, best, groups, episodes, times, sets, given, p, rng,
-               search, keep, channels, all_times, fit_order):
+    def _cover(self, lab, first, first_found, episodes, times, sets, given, p,
+               rng, search, keep, channels, all_times, fit_order):
         """Further shapelets of ``lab`` for the positive episodes it misses.
+
+        ``first`` is the label's chosen candidate ``(values, channels,
+        delta)``, ``first_found`` its detections on ``episodes``.
 
         While the label has fewer than ``max_shapelets_per_label`` shapelets
         and at least :data:`MIN_UNCOVERED` (and :data:`MIN_UNCOVERED_SHARE`)
         of its positive training episodes hold no detection of them, Alg. 1
         (and the same choice among near-equal candidates) runs again on those
         episodes against every episode without the label, cutting candidates
-        from them (and from :data:`COVER_SOURCES` others). The shapelet found
-        is kept when the weak detection F1 of the label's merged detections
-        (:func:`~skshapelet._multi.merge_found`) on every training episode
-        rises by at least :data:`MIN_COVER_GAIN` and, with given times, the
-        event F1 on the timed episodes does not fall. Records what each step
+        from them (and from about :data:`COVER_SOURCES` others). Among its
+        shortlist (and, with given times, the candidate that matches them
+        best) the one whose addition gives the label's merged detections
+        (:func:`~skshapelet._multi.merge_found`) the best weak detection F1
+        on every training episode, without lowering the event F1 on the timed
+        episodes, is kept when that F1 rises by at least
+        :data:`MIN_COVER_GAIN`. Records what each step
         bought in ``selection_report_[lab]["cover"]``.
         """
         positive = np.array([lab in s for s in sets])
@@ -775,9 +786,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             g, k, delta = cand[:3]
             return (grp[g].values[k], grp[g].channels, float(delta))
 
-        specs = [spec_of(best, groups)]
-        found = detections_of(episodes, specs, p, self.sigma_min_, self.metric,
-                              window)
+        specs, found = [first], [first_found]
         # with given times of the label: every timed episode is checked
         timed = [i for i, g in enumerate(given) if g is not None]
         if not any(label == lab for i in timed for label, _ in given[i]):
@@ -822,23 +831,36 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             if lab not in sub["best"]:
                 step["kept"] = False
                 break
-            member = np.array([[lab in x for x in sub_sets]])
-            sub_sample = stratified_sample(member, REFINE_EPISODES, rng,
-                                           REFINE_MIN_PER_CLASS)
-            saved = copy.deepcopy(self.selection_report_)
-            if self.selection == "detections":
-                self._choose_by_detections(sub, sub_eps, sub_sets, p, sub_sample)
+            # the shortlist (Alg. 1's choice first) and, with given times, the
+            # candidate that matches them best; each is judged by the label's
+            # merged detections on every training episode
+            cands = list(sub.get("shortlists", {}).get(lab) or [sub["best"][lab]])
             if any(g is not None for g in sub_given):
+                member = np.array([[lab in x for x in sub_sets]])
+                sub_sample = stratified_sample(member, REFINE_EPISODES, rng,
+                                               REFINE_MIN_PER_CLASS)
+                saved = copy.deepcopy(self.selection_report_)
                 self._choose_with_times(sub, sub_eps, sub_times, sub_sets,
                                         sub_given, p, sub_sample, [lab])
-            self.selection_report_ = saved
-            cand = sub["best"][lab]
-            spec = spec_of(cand, sub["groups"])
-            new = detections_of(episodes, [spec], p, self.sigma_min_, self.metric,
-                                window)
-            new_counts, new_t_f1 = scores(found + new, specs + [spec])
-            f1 = weak_detection_scores(np.stack([counts, new_counts]), positive)[0]
-            step.update(weak_f1=float(f1[0]), weak_f1_with=float(f1[1]))
+                self.selection_report_ = saved
+                if sub["best"][lab][:2] not in [c[:2] for c in cands]:
+                    cands.append(sub["best"][lab])
+            cand_specs = [spec_of(c, sub["groups"]) for c in cands]
+            new_found = detections_of(episodes, cand_specs, p, self.sigma_min_,
+                                      self.metric, window)
+            rows, t_with = [counts], []
+            for spec, f in zip(cand_specs, new_found):
+                c, t = scores(found + [f], specs + [spec])
+                rows.append(c)
+                t_with.append(t)
+            f1 = weak_detection_scores(np.stack(rows), positive)[0]
+            ok = np.array(t_with) >= t_f1
+            choice = int(np.argmax(np.where(ok, f1[1:], -1.0)))
+            cand, spec, new = cands[choice], cand_specs[choice], [new_found[choice]]
+            new_counts, new_t_f1 = rows[choice + 1], t_with[choice]
+            f1 = f1[[0, choice + 1]]
+            step.update(weak_f1=float(f1[0]), weak_f1_with=float(f1[1]),
+                        candidates=len(cands))
             if timed:
                 step.update(timed_f1=float(t_f1), timed_f1_with=float(new_t_f1))
             step["kept"] = bool(f1[1] >= f1[0] + MIN_COVER_GAIN
