@@ -257,7 +257,8 @@ class OnlineEventDetector:
         it.
     max_delay_samples_ : dict of str to int
         For every label, how many samples after a match's *first* sample its
-        event is confirmed: ``len(s) - 1 + len(s) // 2``.
+        event is confirmed: ``len(s) - 1 + len(s) // 2`` (more for a label
+        with several shapelets, see Notes).
     n_samples_seen_ : int
         Samples received since the start (or the last :meth:`reset`/:meth:`flush`).
 
@@ -279,6 +280,12 @@ class OnlineEventDetector:
     by sample ``i + len(s) - 1 + len(s) // 2``: the whole shapelet and the
     following half window must have been seen. The event time is the match's
     middle, so the reported delay is about one shapelet length.
+    A label with several shapelets (``max_shapelets_per_label > 1``) emits
+    an event only once no other of its shapelets can still report a better
+    detection within the merge neighbourhood
+    (:mod:`skshapelet._multi`), which adds up to that neighbourhood plus the
+    slowest other shapelet's confirmation delay; ``max_delay_samples_``
+    includes it.
 
     **Gaps and bad samples.** A time step above ``gap_tolerance`` or a sample
     with NaN or infinite values ends the current segment: its pending minima
