@@ -30,6 +30,7 @@ from ._data import (
 )
 from ._detection import event_time, minima_order, shapelet_window
 from ._gaps import GAP_PERIODS, StreamGapWarning, detector_rate
+from ._multi import StreamMerger, all_shapelets
 from ._streaming import (
     OnlineStepError,
     confirmed_minima,
@@ -277,7 +278,8 @@ class OnlineEventDetector:
         it.
     max_delay_samples_ : dict of str to int
         For every label, how many samples after a match's *first* sample its
-        event is confirmed: ``len(s) - 1 + len(s) // 2``.
+        event is confirmed: ``len(s) - 1 + len(s) // 2`` (more for a label
+        with several shapelets, see Notes).
     n_samples_seen_ : int
         Samples received since the start (or the last :meth:`reset`/:meth:`flush`).
 
@@ -299,6 +301,12 @@ class OnlineEventDetector:
     by sample ``i + len(s) - 1 + len(s) // 2``: the whole shapelet and the
     following half window must have been seen. The event time is the match's
     middle, so the reported delay is about one shapelet length.
+    A label with several shapelets (``max_shapelets_per_label > 1``) emits
+    an event only once no other of its shapelets can still report a better
+    detection within the merge neighbourhood
+    (:mod:`skshapelet._multi`), which adds up to that neighbourhood plus the
+    slowest other shapelet's confirmation delay; ``max_delay_samples_``
+    includes it.
 
     **Gaps and bad samples.** A time step above ``gap_tolerance`` or a sample
     with NaN or infinite values ends the current segment: its pending minima
@@ -412,18 +420,18 @@ class OnlineEventDetector:
                              f"got {gap_tolerance!r}")
         self.gap_tolerance_ = float(gap_tolerance)
 
-        shapelets = [det.shapelets_[c] for c in det.classes_]
+        shapelets = all_shapelets(det)
         self._labels = [s.label for s in shapelets]
         # Alg. 6's neighbourhood of every shapelet, as in batch
-        orders = {s.label: minima_order(
-            s.length, shapelet_window(det.suppression_window, s)) for s in shapelets}
+        orders = [minima_order(s.length, shapelet_window(det.suppression_window, s))
+                  for s in shapelets]
         self._groups = make_groups(
             [s.values for s in shapelets],
             [tuple(s.channel_indices) for s in shapelets],
             [s.delta for s in shapelets],
             np.asarray(det.normalizer_.sigma_min, dtype=np.float64),
             det.normalizer_.p, det.metric,
-            orders=[orders[s.label] for s in shapelets])
+            orders=orders)
         self._max_length = max((g.length for g in self._groups), default=1)
         # samples kept across updates: a window is confirmed ``order`` windows
         # after it starts, and its event time needs its samples' times
@@ -431,7 +439,20 @@ class OnlineEventDetector:
         self._keep = max((g.length + g.order for g in self._groups), default=0)
         self._capacity = self._keep + BLOCK_SIZE
         self.max_delay_samples_ = {
-            s.label: s.length - 1 + orders[s.label] for s in shapelets}
+            s.label: s.length - 1 + orders[i] for i, s in enumerate(shapelets)}
+        # labels with several shapelets: their detections wait in a merger
+        # until no other shapelet of the label can beat them (skshapelet._multi)
+        ranks, multi = {}, {}
+        for i, s in enumerate(shapelets):
+            ranks[s.label] = ranks.get(s.label, -1) + 1
+            multi[i] = (s.label, ranks[s.label], s.length, orders[i])
+        multi = {i: m for i, m in multi.items() if ranks[m[0]] > 0}
+        self._merger = (StreamMerger(multi, {i: shapelets[i].delta for i in multi})
+                        if multi else None)
+        for i, (label, *_) in multi.items():
+            self.max_delay_samples_[label] = max(
+                self._merger.max_delay(j) for j, m in multi.items()
+                if m[0] == label)
         self.preprocessing_delay_ = float(sum(st.delay for st in self.steps_))
         # Lazy chain: per-sample steps before one rate-changing step run only
         # when that step has an output due (their results do not change by
@@ -514,6 +535,8 @@ class OnlineEventDetector:
         self._due_now = 0
         self._chain_last = None
         self.n_samples_seen_ = 0
+        if self._merger is not None:
+            self._merger.reset()
         for step in self.steps_:
             step.reset(self._plan)
         return self
@@ -1208,6 +1231,8 @@ DataFrame or Series
                     # row r of the ring is window candidate - order + r
                     self._emit(group, rows, members, history,
                                candidate - order, new - self._end, None, events)
+        if self._merger is not None:
+            self._release(events)
 
     def _catch_up(self, gi, group, n_windows):
         """Compute the waiting windows of group ``gi`` up to ``n_windows - 1``."""
@@ -1283,6 +1308,8 @@ DataFrame or Series
                 # row r of history is window done - 2 * order + r
                 self._emit(group, rows, members, history, done - 2 * order,
                            base, None, events)
+        if self._merger is not None:
+            self._release(events)
 
     def _end_segment(self, reveal_time, events):
         """Decide the pending windows of the segment as at a stream's end."""
@@ -1305,6 +1332,10 @@ DataFrame or Series
             self._below[gi] = [False] * len(self._below[gi])
             self._heads[gi] = 0
             self._done[gi] = 0
+        if self._merger is not None:
+            for label, t, distance, _ in self._merger.finish():
+                events.append((label, t, distance,
+                               reveal_time - t + self.preprocessing_delay_))
         self._segment = 0
         self._end = 0
 
@@ -1322,8 +1353,20 @@ DataFrame or Series
             confirm = self._times[cols + group.order + length - 1]
         else:
             confirm = np.full(len(cols), reveal_time)
-        for r, m, t, c in zip(rows, members, when, confirm):
+        merger = self._merger
+        for r, m, t, c, start in zip(rows, members, when, confirm, starts):
             t = float(t)
-            events.append((self._labels[group.members[m]], t,
-                           float(history[r, m]),
-                           float(c) - t + self.preprocessing_delay_))
+            event = (self._labels[group.members[m]], t, float(history[r, m]),
+                     float(c) - t + self.preprocessing_delay_)
+            if merger is not None and merger.takes(int(group.members[m])):
+                merger.add(int(group.members[m]), int(start), event)
+            else:
+                events.append(event)
+
+    def _release(self, events):
+        """Emit the merged detections of multi-shapelet labels now decided."""
+        base = self._segment - self._end   # segment index of buffer column 0
+        for (label, t, distance, _), due in self._merger.release(self._segment):
+            confirm = float(self._times[due - 1 - base])
+            events.append((label, t, distance,
+                           confirm - t + self.preprocessing_delay_))

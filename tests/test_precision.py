@@ -132,6 +132,7 @@ def test_auto_window_streams_as_batch_with_mixed_rules():
     for k, lab in enumerate(labels):  # alternate the rules
         det.shapelets_[lab] = replace(det.shapelets_[lab],
                                       window=("shapelet", "half_shapelet")[k % 2])
+        det.shapelets_per_label_[lab] = [det.shapelets_[lab]]
     orders = {g.order for g in OnlineEventDetector(det)._groups}
     assert orders == {12, 6}
     for x in X[30:]:
@@ -149,6 +150,7 @@ def test_fixed_rules_ignore_the_window_learned_by_auto():
     X, y = repeated_bumps(40)
     det = auto_fit(X, y, suppression_window="auto")
     det.shapelets_["screw"] = replace(det.shapelets_["screw"], window="half_shapelet")
+    det.shapelets_per_label_["screw"] = [det.shapelets_["screw"]]
     auto = det.predict_events(X)
     # a fixed rule set after fit applies to every shapelet
     det.set_params(suppression_window="shapelet")
