@@ -17,7 +17,7 @@ thesis's per-fold timings). Figures (seconds, median of ``--repeats`` runs):
   every size of ``--sizes`` (training episodes, default 468) and the
   configurations run, the detector's fit sequentially (``n_jobs=None``), with
   ``n_jobs=J`` as the library runs it (``"auto"``: sequential below
-  ``skshapelet._parallel.MIN_PARALLEL_EPISODES`` episodes or without an idle
+  ``skshapelet.core._parallel.MIN_PARALLEL_EPISODES`` episodes or without an idle
   core) and with ``n_jobs=J`` forced onto the workers (``"forced"``: no size
   or load rule), the three timed alternately in every repeat, plus
   ``predict_events`` on all 520 episodes the same three ways. Ratios are
@@ -39,8 +39,10 @@ from _common import machine_meta, timed, write_results
 from sklearn.model_selection import KFold, cross_validate
 
 import skshapelet
-from skshapelet import WeakShapeletEventDetector, _detector, _parallel
+from skshapelet import WeakShapeletEventDetector
+from skshapelet.core import _parallel
 from skshapelet.datasets import make_wiping_episodes
+from skshapelet.detect import _detector
 from skshapelet.metrics import make_event_scorer
 
 METRICS = ("euclidean", "manhattan", "angular")

@@ -5,7 +5,7 @@ shapelet length 33, every channel subset of at most 3 of the 6 channels (41
 groups) with ``--centres`` normalised shapelets each, cut from random positions
 of the episodes (as clustering centres are). One pair is (window, shapelet):
 the throughput is ``n_windows * n_shapelets / time`` of
-``skshapelet._distance.best_match_distances`` (one BLAS thread, the setting
+``skshapelet.core._distance.best_match_distances`` (one BLAS thread, the setting
 ``fit`` uses).
 
 Reference, measured in the same run: the plain matrix product of all
@@ -37,8 +37,8 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 import skshapelet
-from skshapelet._distance import METRIC_P, best_match_distances
-from skshapelet._normalize import np_normalize
+from skshapelet.core._distance import METRIC_P, best_match_distances
+from skshapelet.core._normalization import np_normalize
 from skshapelet.datasets import make_wiping_episodes
 
 SIGMA = np.array([0.4, 0.4, 0.4, 0.08, 0.08, 0.08])

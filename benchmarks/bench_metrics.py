@@ -4,7 +4,7 @@ Times (median of repeated runs, seconds):
 
 - ``kernel_*``: the matching kernels alone on the flattened arrays;
 - ``match_events_*``: the public function end to end, including the validation
-  of ``y_true`` and ``y_pred`` with ``skshapelet._data.check_events``;
+  of ``y_true`` and ``y_pred`` with ``skshapelet.core._data.check_events``;
 - ``validation``: that validation alone (both event lists);
 - ``scores_macro``: ``event_precision_recall_fscore(..., average="macro")``;
 - ``kernel_optimal_lsa``: the alternative to the dynamic program that issue 17
@@ -27,7 +27,7 @@ from _common import timed, write_results
 from scipy.optimize import linear_sum_assignment
 
 import skshapelet
-from skshapelet._data import check_events
+from skshapelet.core._data import check_events
 from skshapelet.metrics import _matching, event_precision_recall_fscore, match_events
 from skshapelet.metrics._classification import _flatten
 from skshapelet.metrics._matching import match_greedy, match_optimal

@@ -47,7 +47,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))  # the checkout this script belongs to
 
 from skshapelet import Downsampler, WeakShapeletEventDetector  # noqa: E402
-from skshapelet._demo import timed_labels  # noqa: E402
+from skshapelet.cli._demo import timed_labels  # noqa: E402
 from skshapelet.datasets import (  # noqa: E402
     load_hiro_snap_assembly,
     make_contact_episodes,

@@ -56,8 +56,8 @@ from _common import REPO, write_results
 sys.path.insert(0, str(REPO))
 
 from skshapelet import WeakShapeletEventDetector  # noqa: E402
-from skshapelet._online import OnlineEventDetector  # noqa: E402
 from skshapelet.datasets import make_wiping_episodes  # noqa: E402
+from skshapelet.detect._online import OnlineEventDetector  # noqa: E402
 
 THESIS_MS_PER_LABEL = 2.3
 RESULTS = Path(__file__).parent / "results" / "bench_online.json"
@@ -127,7 +127,10 @@ def pipeline_model(det):
     import pandas as pd
     from sklearn.pipeline import make_pipeline
 
-    from skshapelet._preprocessing import GravityCompensator, TaskFrameTransformer
+    from skshapelet.preprocessing._transformers import (
+        GravityCompensator,
+        TaskFrameTransformer,
+    )
 
     raw = ["fx", "fy", "fz", "tx", "ty", "tz", "qx", "qy", "qz", "qw"]
     frame = pd.DataFrame(np.tile([0, 0, 0, 0, 0, 0, 0, 0, 0, 1.0], (3, 1)),

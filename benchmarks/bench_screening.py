@@ -5,7 +5,7 @@ fitted on ``make_wiping_episodes(n, raw=False, random_state=0)[:0.9 n]`` with
 screening switched on but ``screen_top_k`` larger than the number of centres,
 so that every centre is scored on all episodes and the fit learns exactly what
 the exhaustive search learns (``tests/test_detector.py`` checks this). The
-screening's ranking of every label (``skshapelet._learn.screen_rankings``) and
+screening's ranking of every label (``skshapelet.learn._search.screen_rankings``) and
 the exhaustive winners (``_Scores.select``) are recorded, and the script prints
 the winner's position in its label's ranking of each screening round: the
 first round (every centre on a stratified half of the sample) passes on the
@@ -23,7 +23,7 @@ import time
 
 from _common import machine_meta, write_results
 
-import skshapelet._learn as learn
+import skshapelet.learn._search as learn
 from skshapelet import WeakShapeletEventDetector
 from skshapelet.datasets import make_wiping_episodes
 

@@ -1,4 +1,4 @@
-"""Fit time against the channel-subset search work of ``skshapelet._budget``.
+"""Fit time against the channel-subset search work of ``skshapelet.learn._budget``.
 
 The fit refuses a search above ``MAX_WORK`` and warns above ``WARN_WORK``
 (issue 20: ``max_dims`` equal to 16 channels means 65,535 subsets). This script
@@ -27,8 +27,8 @@ import pandas as pd
 from _common import git_state, machine_meta, write_results
 
 from skshapelet import WeakShapeletEventDetector
-from skshapelet._budget import DEFAULT_WORK, MAX_WORK, WARN_WORK, search_work
 from skshapelet.datasets import make_wiping_episodes
+from skshapelet.learn._budget import DEFAULT_WORK, MAX_WORK, WARN_WORK, search_work
 
 CONFIGS = [(6, 1), (6, 3), (6, 6), (8, 4), (8, 8), (10, 3), (12, 3), (10, 5)]
 

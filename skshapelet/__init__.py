@@ -12,18 +12,18 @@ from . import _legacy  # noqa: E402
 
 _legacy.install()  # model files saved before the relayout name old module paths
 
-from ._ambiguity import AmbiguousLabelWarning  # noqa: E402
-from ._detector import WeakShapeletEventDetector  # noqa: E402
-from ._normalizer import NpNormalizer  # noqa: E402
-from ._online import OnlineEventDetector, OnlineStepError, StreamGapWarning  # noqa: E402
-from ._preprocessing import (  # noqa: E402
+from .core._rate import SamplingRateWarning  # noqa: E402
+from .core._shapelet import Shapelet  # noqa: E402
+from .detect._detector import WeakShapeletEventDetector  # noqa: E402
+from .detect._online import OnlineEventDetector, OnlineStepError, StreamGapWarning  # noqa: E402
+from .detect._sources import stream_events  # noqa: E402
+from .learn._ambiguity import AmbiguousLabelWarning  # noqa: E402
+from .preprocessing._np_normalizer import NpNormalizer  # noqa: E402
+from .preprocessing._transformers import (  # noqa: E402
     Downsampler,
     GravityCompensator,
     TaskFrameTransformer,
 )
-from ._rate import SamplingRateWarning  # noqa: E402
-from ._shapelet import Shapelet  # noqa: E402
-from ._sources import stream_events  # noqa: E402
 
 __all__ = [
     "WeakShapeletEventDetector",

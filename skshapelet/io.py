@@ -33,9 +33,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ._config import FT_CHANNELS
-from ._data import check_collection, default_channel_names, event_timestamps
-from ._persistence import load_model, save_model
+from .core._config import FT_CHANNELS
+from .core._data import check_collection, default_channel_names, event_timestamps
+from .core._persistence import load_model, save_model
 
 __all__ = ["read_csv", "read_parquet", "read_rosbag", "iter_rosbag",
            "rosbag_topics", "read_episode", "read_episodes", "find_episodes",

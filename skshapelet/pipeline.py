@@ -221,7 +221,7 @@ class EventPipeline(Pipeline):
             ``Downsampler(causal=False)``, or ``TaskFrameTransformer()``
             without ``start``/``end``).
         """
-        from ._online import OnlineEventDetector
+        from .detect._online import OnlineEventDetector
 
         check_is_fitted(self)
         return OnlineEventDetector(self, **kwargs)

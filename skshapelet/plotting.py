@@ -33,9 +33,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ._data import check_labels
-from ._detection import detect_events, event_time, shapelet_window
-from ._distance import distance_profile
+from .core._data import check_labels
+from .core._distance import distance_profile
+from .detect._minima import detect_events, event_time, shapelet_window
 
 __all__ = [
     "label_confusion",
@@ -117,7 +117,7 @@ def _split_model(model):
     from sklearn.pipeline import Pipeline
     from sklearn.utils.validation import check_is_fitted
 
-    from ._detector import WeakShapeletEventDetector
+    from .detect._detector import WeakShapeletEventDetector
 
     pre = None
     detector = model
@@ -698,7 +698,7 @@ def plot_time_offsets(y_true, y_pred, *, dt_max=None, matching="greedy",
     >>> [ax.get_title().split(":")[0] for ax in fig.axes]
     ['a', 'b']
     """
-    from ._config import DEFAULT_DT_MAX
+    from .core._config import DEFAULT_DT_MAX
     from .metrics import match_events
 
     plt = _pyplot()
@@ -774,8 +774,8 @@ def label_confusion(y_true, y_pred, *, dt_max=None):
     """
     import pandas as pd
 
-    from ._config import DEFAULT_DT_MAX
-    from ._data import check_events
+    from .core._config import DEFAULT_DT_MAX
+    from .core._data import check_events
 
     dt_max = DEFAULT_DT_MAX if dt_max is None else float(dt_max)
     true = check_events(y_true, "y_true")

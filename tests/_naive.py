@@ -1,10 +1,11 @@
 """Loop-based reference implementations of the learning kernels (thesis §3.4-3.5).
 
-Written for obviousness, not speed: every fast kernel of ``skshapelet._normalize``,
-``_distance``, ``_clustering``, ``_threshold``, ``_extrema``, ``_detection`` and
-``_learn`` is asserted against its twin here (``tests/test_kernels.py``) on many
-seeded random inputs. Each function follows the thesis text line by line and uses
-plain Python loops over windows, candidates and thresholds.
+Written for obviousness, not speed: every fast kernel of
+``skshapelet.core._normalization``, ``core._distance``, ``learn._clustering``,
+``learn._thresholds``, ``learn._extrema``, ``detect._minima`` and ``learn._search`` is
+asserted against its twin here (``tests/test_kernels.py``) on many seeded random inputs.
+Each function follows the thesis text line by line and uses plain Python loops over
+windows, candidates and thresholds.
 """
 
 import math

@@ -30,8 +30,8 @@ import pytest
 
 from skshapelet import WeakShapeletEventDetector
 from skshapelet import io as skio
-from skshapelet._cli import EXIT_INPUT, EXIT_OK, EXIT_USAGE, build_parser, main
-from skshapelet._persistence import file_format, load_model, save_model
+from skshapelet.cli._main import EXIT_INPUT, EXIT_OK, EXIT_USAGE, build_parser, main
+from skshapelet.core._persistence import file_format, load_model, save_model
 from skshapelet.datasets import make_wiping_episodes
 from skshapelet.pipeline import EventPipeline
 
@@ -488,7 +488,7 @@ def test_fit_raw_chain_calibrates_the_payload(raw):
 
 
 def test_fit_raw_chain_with_known_payload_and_causal(raw):
-    from skshapelet._cli import _causal_supported
+    from skshapelet.cli._main import _causal_supported
 
     attrs = raw.X[0].attrs
     out = raw.tmp / "known.skops"
@@ -559,7 +559,7 @@ def test_replay_raw_chain_with_a_plan_gives_detect_events(raw, raw_causal):
         assert code == EXIT_OK, err
         assert replayed(out) == rounded(reference), (recording, extra)
     # the Python function returns the events themselves: exactly predict_events
-    from skshapelet._replay import replay
+    from skshapelet.cli._replay import replay
 
     got = replay(model, raw.tmp / "r1.parquet", out=None, start=pos[0],
                  end=pos[-1])

@@ -191,11 +191,11 @@ COLLECTION_EXPECTED_FAILED = {
         "(n_episodes, n_samples, n_channels) or a list of 2-D episodes', not "
         "check_array's 'Reshape your data'"),
     "check_estimator_sparse_array": (
-        "real, to fix in skshapelet/_data.py (check_collection): sparse X is "
+        "real, to fix in skshapelet/core/_data.py (check_collection): sparse X is "
         "read as a list of rows and the error does not say that sparse input "
         "is unsupported"),
     "check_estimator_sparse_matrix": (
-        "real, to fix in skshapelet/_data.py: the same; a dok_matrix is even "
+        "real, to fix in skshapelet/core/_data.py: the same; a dok_matrix is even "
         "reported as 'not a mapping'"),
 }
 for _estimator in ("Downsampler", "GravityCompensator", "TaskFrameTransformer"):

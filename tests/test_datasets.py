@@ -14,7 +14,7 @@ from scipy.signal import resample_poly
 from scipy.spatial.transform import Rotation
 from sklearn.model_selection import GroupKFold
 
-from skshapelet._config import FT_CHANNELS, POS_CHANNELS, QUAT_CHANNELS
+from skshapelet.core._config import FT_CHANNELS, POS_CHANNELS, QUAT_CHANNELS
 from skshapelet.datasets import load_hiro_snap_assembly, make_wiping_episodes
 
 RAW_COLUMNS = list(FT_CHANNELS + QUAT_CHANNELS + POS_CHANNELS)

@@ -6,8 +6,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from skshapelet import WeakShapeletEventDetector, _demo
-from skshapelet._demo import (
+from skshapelet import WeakShapeletEventDetector
+from skshapelet.cli import _demo
+from skshapelet.cli._demo import (
     CONFIGURATIONS,
     Comparison,
     Configuration,
@@ -140,7 +141,7 @@ def test_origins_and_plots_of_the_quick_run(tmp_path, monkeypatch):
 
 
 def test_cross_validate_events_is_out_of_fold_and_reports_progress():
-    from skshapelet._progress import Progress
+    from skshapelet.core._progress import Progress
 
     X, y = make_wiping_episodes(20, raw=False, random_state=0)
     det = WeakShapeletEventDetector(random_state=0, **CHEAP)

@@ -8,7 +8,7 @@ from sklearn.exceptions import NotFittedError
 from sklearn.utils._param_validation import InvalidParameterError
 
 from skshapelet import Shapelet, WeakShapeletEventDetector
-from skshapelet._normalize import np_normalize
+from skshapelet.core._normalization import np_normalize
 
 from ._synthetic import make_toy_events
 
@@ -302,7 +302,7 @@ def test_warning_free_fit_on_clean_data(toy):
 
 # ---------------------------------------------------------------- screening
 def test_stratified_sample_keeps_every_label_learnable():
-    from skshapelet._learn import stratified_sample
+    from skshapelet.learn._search import stratified_sample
 
     rng = np.random.RandomState(0)
     membership = rng.rand(4, 300) < np.array([[0.02], [0.3], [0.5], [0.97]])
@@ -357,7 +357,7 @@ def test_screening_keeps_the_best_centres(toy, threshold):
 def test_screening_rounds(toy, monkeypatch):
     """The first round only narrows the field: on clear events one round and
     two rounds learn the same model, and two rounds stream three times."""
-    import skshapelet._learn as learn
+    import skshapelet.learn._search as learn
 
     X, y = toy
     params = dict(FAST, screen_size=12, screen_top_k=5)
@@ -386,7 +386,7 @@ def test_screening_rounds(toy, monkeypatch):
 def test_screening_sample_of_every_episode():
     """A screening sample that needs every episode (16 positives and negatives
     per label) leaves nothing for the final pass to compute: still exhaustive."""
-    from skshapelet._learn import stratified_sample
+    from skshapelet.learn._search import stratified_sample
 
     X, y = make_toy_events(30, seed=0)
     sets = [{lab for lab, _ in ev} for ev in y]
@@ -401,7 +401,7 @@ def test_screening_sample_of_every_episode():
 
 def test_stream_scores_reuse_known_rows(toy):
     """Scores from rows computed in two parts equal those computed at once."""
-    from skshapelet._learn import SearchSettings, _stream_scores, learn_shapelets
+    from skshapelet.learn._search import SearchSettings, _stream_scores, learn_shapelets
 
     X, y = toy
     det = WeakShapeletEventDetector(**FAST).fit(X, y)  # resolved parameters
@@ -445,7 +445,7 @@ def test_screening_is_honest_deterministic_and_independent_of_n_jobs(toy):
 
 
 def test_max_source_episodes(toy):
-    from skshapelet._learn import stratified_sample
+    from skshapelet.learn._search import stratified_sample
 
     X, y = toy
     exhaustive = WeakShapeletEventDetector(**FAST, max_source_episodes=None).fit(X, y)

@@ -33,7 +33,7 @@ from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 from skshapelet import WeakShapeletEventDetector
-from skshapelet._data import timedelta_seconds
+from skshapelet.core._data import timedelta_seconds
 
 LABELS = ("a", "b", "c")
 NAMES = ("fx", "fy", "fz", "tx", "ty", "tz", "qx", "px", "force", "ch1")

@@ -16,8 +16,8 @@ import pytest
 
 from skshapelet import WeakShapeletEventDetector
 from skshapelet import io as skio
-from skshapelet._persistence import save_model
-from skshapelet._replay import detect, format_event, load_recording, replay
+from skshapelet.cli._replay import detect, format_event, load_recording, replay
+from skshapelet.core._persistence import save_model
 
 FT = ["fx", "fy", "fz", "tx", "ty", "tz"]
 T0 = 1_700_000_000.123456789  # a realistic epoch stamp, seconds

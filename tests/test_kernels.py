@@ -7,15 +7,7 @@ import pytest
 from scipy.stats import gaussian_kde
 
 import tests._naive as naive
-from skshapelet._candidates import _length_candidates, _Sources
-from skshapelet._clustering import radius_clustering
-from skshapelet._detection import (
-    detect_events,
-    event_time,
-    minima_order,
-    relative_minima,
-)
-from skshapelet._distance import (
+from skshapelet.core._distance import (
     METRIC_P,
     METRICS,
     best_match_distances,
@@ -24,8 +16,21 @@ from skshapelet._distance import (
     distance_profile,
     group_distances,
 )
-from skshapelet._extrema import episode_extrema, relative_extrema
-from skshapelet._learn import (
+from skshapelet.core._normalization import (
+    estimate_noise_floor,
+    normalize_rows,
+    np_normalize,
+)
+from skshapelet.detect._minima import (
+    detect_events,
+    event_time,
+    minima_order,
+    relative_minima,
+)
+from skshapelet.learn._candidates import _length_candidates, _Sources
+from skshapelet.learn._clustering import radius_clustering
+from skshapelet.learn._extrema import episode_extrema, relative_extrema
+from skshapelet.learn._search import (
     SearchSettings,
     _decide,
     _Scores,
@@ -34,12 +39,7 @@ from skshapelet._learn import (
     channel_subsets,
     learn_shapelets,
 )
-from skshapelet._normalize import (
-    estimate_noise_floor,
-    normalize_rows,
-    np_normalize,
-)
-from skshapelet._threshold import (
+from skshapelet.learn._thresholds import (
     KDE_DEGENERATE_STD,
     KDE_GRID_SIZE,
     _log_density,
@@ -309,7 +309,7 @@ def test_max_ig_matches_alg2_loop(seed):
 @pytest.mark.parametrize("threshold", ["max_ig", 0.4])
 def test_label_scores_without_gain_tables(threshold, monkeypatch):
     """Above GAIN_TABLE_MAX the gains are computed from the counts: same result."""
-    import skshapelet._threshold as thr
+    import skshapelet.learn._thresholds as thr
 
     rng = np.random.RandomState(3)
     n = 60
@@ -616,7 +616,7 @@ def test_learn_shapelets_matches_naive_pipeline(seed, metric, threshold):
 @pytest.mark.parametrize("tiles", [(1, 5, 1, 2), (3, 17, 40, 4), (2, 9, 80, 1000),
                                    (128, 1024, 16384, 64)])
 def test_best_match_distances_tiling_does_not_matter(metric, tiles, monkeypatch):
-    import skshapelet._distance as dist_mod
+    import skshapelet.core._distance as dist_mod
 
     rng = np.random.RandomState(5)
     p = METRIC_P[metric]
@@ -645,7 +645,7 @@ def test_best_match_distances_tiling_does_not_matter(metric, tiles, monkeypatch)
 
 @pytest.mark.parametrize("threshold", ["kde", "max_ig", 0.3])
 def test_learn_shapelets_streaming_settings_do_not_matter(threshold, monkeypatch):
-    import skshapelet._learn as learn_mod
+    import skshapelet.learn._search as learn_mod
 
     rng = np.random.RandomState(11)
     episodes, sets = [], []

@@ -16,8 +16,13 @@ import pytest
 from sklearn.base import clone
 
 from skshapelet import WeakShapeletEventDetector
-from skshapelet._multi import StreamMerger, cross_suppress, merge_found, merge_offsets
 from skshapelet.datasets import make_contact_episodes
+from skshapelet.detect._multi import (
+    StreamMerger,
+    cross_suppress,
+    merge_found,
+    merge_offsets,
+)
 from skshapelet.metrics import event_precision_recall_fscore
 
 LABEL = "two_families"
@@ -145,7 +150,7 @@ def test_joblib_round_trip(tmp_path, data, multi):
 
 def test_skops_round_trip(tmp_path, data, multi):
     pytest.importorskip("skops.io")
-    from skshapelet._persistence import load_model, save_model
+    from skshapelet.core._persistence import load_model, save_model
 
     path = tmp_path / "m.skops"
     assert save_model(multi, path) == "skops"

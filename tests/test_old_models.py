@@ -14,7 +14,7 @@ import pandas as pd
 import pytest
 
 from skshapelet import WeakShapeletEventDetector
-from skshapelet._persistence import load_model
+from skshapelet.core._persistence import load_model
 from skshapelet.pipeline import EventPipeline
 
 DATA = Path(__file__).parent / "data"

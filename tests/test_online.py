@@ -16,11 +16,15 @@ from hypothesis import strategies as st
 from sklearn.pipeline import make_pipeline
 
 from skshapelet import WeakShapeletEventDetector
-from skshapelet._detection import minima_order
-from skshapelet._distance import distance_profile
-from skshapelet._normalize import np_normalize
-from skshapelet._online import OnlineEventDetector, OnlineStepError, StreamGapWarning
-from skshapelet._streaming import make_groups, stream_windows, window_distances
+from skshapelet.core._distance import distance_profile
+from skshapelet.core._normalization import np_normalize
+from skshapelet.detect._incremental import make_groups, stream_windows, window_distances
+from skshapelet.detect._minima import minima_order
+from skshapelet.detect._online import (
+    OnlineEventDetector,
+    OnlineStepError,
+    StreamGapWarning,
+)
 
 RATE = 25.0
 SHAPES = {
@@ -478,7 +482,10 @@ def raw_training():
     """Sensor-frame episodes with a slowly tilting sensor and a 1 kg payload."""
     from scipy.spatial.transform import Rotation
 
-    from skshapelet._kinematics import gravity_in_sensor_frame, gravity_wrench
+    from skshapelet.preprocessing._kinematics import (
+        gravity_in_sensor_frame,
+        gravity_wrench,
+    )
 
     X, y = make_episodes(30, 2)
     frames = []
@@ -495,7 +502,10 @@ def raw_training():
 
 
 def test_pipeline_with_per_sample_transformers(raw_training):
-    from skshapelet._preprocessing import GravityCompensator, TaskFrameTransformer
+    from skshapelet.preprocessing._transformers import (
+        GravityCompensator,
+        TaskFrameTransformer,
+    )
 
     frames, y = raw_training
     model = make_pipeline(
@@ -523,7 +533,10 @@ def test_pipeline_with_per_sample_transformers(raw_training):
 def test_per_sample_chain_events_come_with_the_sample_that_confirms_them(
         raw_training):
     """A chain without a rate change defers its steps too, never past an event."""
-    from skshapelet._preprocessing import GravityCompensator, TaskFrameTransformer
+    from skshapelet.preprocessing._transformers import (
+        GravityCompensator,
+        TaskFrameTransformer,
+    )
 
     frames, y = raw_training
     model = make_pipeline(
@@ -554,7 +567,7 @@ def test_per_sample_chain_events_come_with_the_sample_that_confirms_them(
 
 
 def test_pipeline_with_downsampler_is_refused(raw_training):
-    from skshapelet._preprocessing import Downsampler
+    from skshapelet.preprocessing._transformers import Downsampler
 
     frames, y = raw_training
     model = make_pipeline(Downsampler(target_rate=12.5),
@@ -570,7 +583,7 @@ def test_pipeline_with_downsampler_is_refused(raw_training):
 def test_pipeline_with_auto_task_frame_is_refused(detector):
     from sklearn.pipeline import Pipeline
 
-    from skshapelet._preprocessing import TaskFrameTransformer
+    from skshapelet.preprocessing._transformers import TaskFrameTransformer
 
     columns = RAW + ["px", "py", "pz"]
     x = np.zeros((20, len(columns)))
@@ -602,7 +615,7 @@ def test_series_sample(detector, stream):
 
 
 def test_pipeline_step_failure_keeps_state(raw_training):
-    from skshapelet._preprocessing import GravityCompensator
+    from skshapelet.preprocessing._transformers import GravityCompensator
 
     frames, y = raw_training
     model = make_pipeline(

@@ -5,8 +5,9 @@ import numpy as np
 import pytest
 from joblib import delayed
 
-from skshapelet import WeakShapeletEventDetector, _parallel
-from skshapelet._parallel import (
+from skshapelet import WeakShapeletEventDetector
+from skshapelet.core import _parallel
+from skshapelet.core._parallel import (
     MIN_PARALLEL_EPISODES,
     idle_cores,
     parallel_map,
@@ -123,7 +124,7 @@ def _same(a, b):
 
 @pytest.mark.parametrize("threshold", [0.2, "kde"])
 def test_fit_and_predict_on_workers_equal_sequential(forced, monkeypatch, threshold):
-    from skshapelet import _detector
+    from skshapelet.detect import _detector
 
     monkeypatch.setattr(_detector, "MIN_PARALLEL_PREDICT_EPISODES", 0)
     X, y = make_toy_events(40, seed=1)

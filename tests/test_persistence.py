@@ -272,12 +272,12 @@ def test_skops_secure_persistence(tmp_path, detector, pipeline, task_data,
         assert type(loaded) is type(model)
         assert_same_events(loaded.predict_events(data), model.predict_events(data))
     assert set(untrusted) == {
-        "skshapelet._detector.WeakShapeletEventDetector",
-        "skshapelet._shapelet.Shapelet",
-        "skshapelet._normalizer.NpNormalizer",
-        "skshapelet._preprocessing.GravityCompensator",
-        "skshapelet._preprocessing.TaskFrameTransformer",
-        "skshapelet._preprocessing.Downsampler",
+        "skshapelet.detect._detector.WeakShapeletEventDetector",
+        "skshapelet.core._shapelet.Shapelet",
+        "skshapelet.preprocessing._np_normalizer.NpNormalizer",
+        "skshapelet.preprocessing._transformers.GravityCompensator",
+        "skshapelet.preprocessing._transformers.TaskFrameTransformer",
+        "skshapelet.preprocessing._transformers.Downsampler",
         "skshapelet.pipeline.EventPipeline",
     }
 
@@ -298,7 +298,7 @@ class _Marker:
 def test_save_and_load_model_skops(tmp_path, detector, pipeline, task_data,
                                    raw_data):
     pytest.importorskip("skops.io")
-    from skshapelet._persistence import file_format, load_model, save_model
+    from skshapelet.core._persistence import file_format, load_model, save_model
 
     for model, (X, _) in ((detector, task_data), (pipeline, raw_data)):
         path = tmp_path / "model.skops"
@@ -310,16 +310,16 @@ def test_save_and_load_model_skops(tmp_path, detector, pipeline, task_data,
 
 
 def test_trusted_types_are_the_packages_own():
-    from skshapelet._persistence import trusted_types
+    from skshapelet.core._persistence import trusted_types
 
     names = trusted_types()
     assert all(n.startswith("skshapelet.") for n in names)
-    assert "skshapelet._detector.WeakShapeletEventDetector" in names
+    assert "skshapelet.detect._detector.WeakShapeletEventDetector" in names
     assert "skshapelet.pipeline.EventPipeline" in names
 
 
 def test_pickle_is_refused_without_trust(tmp_path, detector, task_data):
-    from skshapelet._persistence import load_model, save_model
+    from skshapelet.core._persistence import load_model, save_model
 
     path = tmp_path / "model.joblib"
     save_model(detector, path)
@@ -332,8 +332,8 @@ def test_pickle_is_refused_without_trust(tmp_path, detector, task_data):
 
 
 def test_malicious_pickle_payload_does_not_run(tmp_path):
-    from skshapelet._persistence import load_model
-    from skshapelet._replay import detect, replay
+    from skshapelet.cli._replay import detect, replay
+    from skshapelet.core._persistence import load_model
 
     marker = tmp_path / "marker"
     evil = tmp_path / "evil.joblib"
@@ -352,7 +352,7 @@ def test_skops_file_with_foreign_types_is_refused(tmp_path):
     sio = pytest.importorskip("skops.io")
     from sklearn.linear_model import LogisticRegression
 
-    from skshapelet._persistence import load_model
+    from skshapelet.core._persistence import load_model
 
     path = tmp_path / "foreign.skops"
     sio.dump(_Marker(tmp_path / "never"), path)
@@ -380,7 +380,7 @@ def test_skops_file_with_foreign_types_is_refused(tmp_path):
 
 
 def test_save_model_checks_model_and_format(tmp_path, detector):
-    from skshapelet._persistence import model_format, save_model
+    from skshapelet.core._persistence import model_format, save_model
 
     with pytest.raises(ValueError, match="unfitted WeakShapeletEventDetector"):
         save_model(WeakShapeletEventDetector(), tmp_path / "m.skops")

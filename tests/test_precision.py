@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 from skshapelet import WeakShapeletEventDetector
-from skshapelet._refine import weak_detection_scores
 from skshapelet.datasets import make_contact_episodes
+from skshapelet.learn._refine import weak_detection_scores
 from skshapelet.metrics import event_precision_recall_fscore
 
 from ._synthetic import make_toy_events

@@ -18,8 +18,9 @@ from sklearn.exceptions import NotFittedError
 from sklearn.pipeline import make_pipeline
 from sklearn.utils._param_validation import InvalidParameterError
 
-from skshapelet._config import FT_CHANNELS, POS_CHANNELS, QUAT_CHANNELS
-from skshapelet._kinematics import (
+from skshapelet.core._config import FT_CHANNELS, POS_CHANNELS, QUAT_CHANNELS
+from skshapelet.detect._online import OnlineStepError
+from skshapelet.preprocessing._kinematics import (
     calibrate_payload,
     continuous_quaternions,
     gravity_in_sensor_frame,
@@ -27,16 +28,15 @@ from skshapelet._kinematics import (
     rotate_wrench,
     task_frame_rotation,
 )
-from skshapelet._online import OnlineStepError
-from skshapelet._preprocessing import (
-    Downsampler,
-    GravityCompensator,
-    TaskFrameTransformer,
-)
-from skshapelet._resample import (
+from skshapelet.preprocessing._resample import (
     CausalDecimator,
     causal_decimation_taps,
     rational_ratio,
+)
+from skshapelet.preprocessing._transformers import (
+    Downsampler,
+    GravityCompensator,
+    TaskFrameTransformer,
 )
 
 FT = list(FT_CHANNELS)

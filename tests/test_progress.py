@@ -2,7 +2,7 @@ import io
 
 import pytest
 
-from skshapelet._progress import (
+from skshapelet.core._progress import (
     FIT_PREFIX,
     VERBOSE_EVERY_STEP,
     Progress,

@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 
 from skshapelet import WeakShapeletEventDetector
-from skshapelet._rate import (
+from skshapelet.core._rate import (
     SamplingRateWarning,
     check_rates,
     check_time_unit,

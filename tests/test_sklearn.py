@@ -34,8 +34,8 @@ from skshapelet import (
     TaskFrameTransformer,
     WeakShapeletEventDetector,
 )
-from skshapelet._online import OnlineStepError
 from skshapelet.datasets import make_wiping_episodes
+from skshapelet.detect._online import OnlineStepError
 from skshapelet.metrics import (
     event_precision_recall_fscore,
     event_scorers,

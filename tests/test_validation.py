@@ -1188,7 +1188,7 @@ def test_stream_datetime_timestamps_count_from_the_stream_origin(ctx, form):
 
 
 def test_search_budget_warns_before_it_refuses():
-    from skshapelet._budget import check_search_budget, search_work
+    from skshapelet.learn._budget import check_search_budget, search_work
 
     assert search_work(6, 3, 3) == (41, 123, 288)
     with warnings.catch_warnings():
@@ -1208,7 +1208,7 @@ def test_search_budget_warns_before_it_refuses():
 
 
 def test_event_timestamps_restore_absolute_times(ctx):
-    from skshapelet._data import check_collection, event_timestamps
+    from skshapelet.core._data import check_collection, event_timestamps
 
     names = list(ctx.det.feature_names_in_)
     start = pd.Timestamp("2026-03-01 08:30", tz="UTC")

@@ -10,7 +10,7 @@ import numpy as np
 import pandas as pd
 from sklearn.utils import Bunch
 
-from .._config import FT_CHANNELS, POS_CHANNELS
+from ..core._config import FT_CHANNELS, POS_CHANNELS
 
 __all__ = ["load_hiro_snap_assembly"]
 

@@ -40,7 +40,7 @@ from scipy.signal import resample_poly
 from scipy.spatial.transform import Rotation
 from sklearn.utils import check_random_state
 
-from .._config import FT_CHANNELS, POS_CHANNELS, QUAT_CHANNELS
+from ..core._config import FT_CHANNELS, POS_CHANNELS, QUAT_CHANNELS
 
 __all__ = ["make_wiping_episodes"]
 

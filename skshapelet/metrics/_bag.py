@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 from sklearn.metrics import precision_recall_fscore_support
 
-from .._data import check_labels
+from ..core._data import check_labels
 from ._classification import (
     EventReport,
     _check_label_list,

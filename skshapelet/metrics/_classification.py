@@ -1,7 +1,7 @@
 """Event-aware precision, recall and F1 of timed event predictions (thesis §4.1).
 
 The public functions validate ``y_true``/``y_pred`` with
-:func:`skshapelet._data.check_events`, flatten them into arrays and hand those to
+:func:`skshapelet.core._data.check_events`, flatten them into arrays and hand those to
 the matching kernels of :mod:`skshapelet.metrics._matching`.
 """
 
@@ -14,8 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from .._config import DEFAULT_DT_MAX
-from .._data import check_events, check_label_names
+from ..core._config import DEFAULT_DT_MAX
+from ..core._data import check_events, check_label_names
 from ._latency import detection_latency
 from ._matching import match_greedy, match_optimal
 

@@ -16,7 +16,7 @@ from collections.abc import Iterable
 import numpy as np
 import pandas as pd
 
-from .._data import check_events
+from ..core._data import check_events
 from ._matching import match_greedy, match_optimal
 
 __all__ = ["detection_latency"]

@@ -12,8 +12,8 @@ from __future__ import annotations
 
 from sklearn.metrics import make_scorer
 
-from .._config import DEFAULT_DT_MAX
-from .._data import check_events
+from ..core._config import DEFAULT_DT_MAX
+from ..core._data import check_events
 from ._classification import (
     _check_average,
     _check_dt_max,

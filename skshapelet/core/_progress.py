@@ -6,7 +6,7 @@ plain text, one line per reported step, so that a log file or a pipe reads
 well; on a terminal it uses a ``tqdm`` bar when that optional package is
 installed (``pip install skshapelet[progress]``) and rewrites one line
 otherwise. The learner and the detector route their ``verbose`` output here
-(through :mod:`skshapelet._parallel`), never through joblib's own verbose
+(through :mod:`skshapelet.core._parallel`), never through joblib's own verbose
 printing.
 """
 

@@ -7,10 +7,10 @@ from numbers import Real
 import numpy as np
 from sklearn.base import BaseEstimator, TransformerMixin
 
-from ._compat import Interval
-from ._compat import fit_context as _fit_context
-from ._data import MAX_ABS_VALUE
-from ._normalize import np_normalize
+from ..core._compat import Interval
+from ..core._compat import fit_context as _fit_context
+from ..core._data import MAX_ABS_VALUE
+from ..core._normalization import np_normalize
 
 __all__ = ["NpNormalizer"]
 

@@ -9,11 +9,11 @@ neighbourhood of either are one event, and only the better one is kept.
 
 **The rule** (:func:`cross_suppress`). Every detection has a doubled centre
 ``c2 = 2 * start + length`` (twice the sample position of its event time,
-:func:`skshapelet._detection.event_time`, in integers), a score
+:func:`skshapelet.detect._minima.event_time`, in integers), a score
 ``distance / delta`` (how deep below its own threshold it is, so that
 shapelets with different thresholds compare), the rank of its shapelet within
 its label (0 for the first) and the half-width ``order`` of its shapelet's
-neighbourhood (:func:`skshapelet._detection.minima_order`). Detections ``i``
+neighbourhood (:func:`skshapelet.detect._minima.minima_order`). Detections ``i``
 and ``j`` of different shapelets *conflict* when ``|c2_i - c2_j| <= 2 *
 max(order_i, order_j)``. A detection is kept when its ``(score, rank)`` is
 smaller than that of every detection it conflicts with. Like Alg. 6's
@@ -31,7 +31,7 @@ max_b (2 * max(order_a, order_b) + 2 * order_b + len(b))``, or at the end of
 the segment. The extra latency is at most the neighbourhood plus the
 confirmation delay of the label's slowest other shapelet.
 
-Pure numpy; the batch detector (:func:`skshapelet._detector._episode_events`)
+Pure numpy; the batch detector (:func:`skshapelet.detect._detector._episode_events`)
 and :class:`~skshapelet.OnlineEventDetector` both call :func:`cross_suppress`.
 """
 
@@ -246,7 +246,7 @@ def merge_found(found, lengths, deltas, orders):
     Parameters
     ----------
     found : list of (ndarray of int, ndarray of float, ndarray of int)
-        :func:`skshapelet._refine.detections_of` of the label's shapelets, in
+        :func:`skshapelet.learn._refine.detections_of` of the label's shapelets, in
         rank order: episode, distance and window start of every detection.
     lengths, deltas, orders : sequence
         Every shapelet's length, threshold and neighbourhood half-width.

@@ -104,7 +104,7 @@ def _read_params(args) -> dict:
 
 def _collect(sources, exclude=None) -> list[Path]:
     """Episode paths from files and folders (a folder: its episode files)."""
-    from . import io
+    from .. import io
 
     skip = None if exclude is None else Path(exclude).resolve()
     paths = []
@@ -123,7 +123,7 @@ def _collect(sources, exclude=None) -> list[Path]:
 
 def _read_all(paths, args, channels=None):
     """Read and check every episode before anything is computed or printed."""
-    from . import io
+    from .. import io
 
     read = _read_params(args)
     frames = [io.read_episode(p, topic=args.topic, **read) for p in paths]
@@ -139,7 +139,7 @@ def _read_all(paths, args, channels=None):
 
 
 def _load(args):
-    from ._persistence import load_model
+    from ..core._persistence import load_model
 
     return load_model(args.model, trust_pickle=args.trust_pickle)
 
@@ -165,16 +165,20 @@ def _validate(estimator) -> None:
 
 
 def _causal_supported() -> bool:
-    from ._preprocessing import Downsampler
+    from ..preprocessing._transformers import Downsampler
 
     return "causal" in inspect.signature(Downsampler).parameters
 
 
 def _build_model(args):
     """The detector, or the raw chain ending in it, from the fit options."""
-    from ._detector import WeakShapeletEventDetector
-    from ._preprocessing import Downsampler, GravityCompensator, TaskFrameTransformer
-    from .pipeline import make_event_pipeline
+    from ..detect._detector import WeakShapeletEventDetector
+    from ..pipeline import make_event_pipeline
+    from ..preprocessing._transformers import (
+        Downsampler,
+        GravityCompensator,
+        TaskFrameTransformer,
+    )
 
     params = _parse_params(args.param)
     own = {k: v for k, v in params.items() if "__" not in k}
@@ -242,15 +246,15 @@ def _cmd_demo(args, names):
 
 
 def _cmd_fit(args, names):
-    from . import io
-    from ._persistence import model_format, save_model
+    from .. import io
+    from ..core._persistence import model_format, save_model
 
     try:
         fmt = model_format(args.output, args.format)
     except ValueError as exc:
         raise UsageError(str(exc)) from None
     if fmt == "skops":
-        from ._persistence import _skops_io
+        from ..core._persistence import _skops_io
 
         _skops_io("writing")
     out_dir = Path(args.output).resolve().parent
@@ -275,7 +279,7 @@ def _predict(model, X):
 
 
 def _cmd_detect(args, names):
-    from . import io
+    from .. import io
 
     model = _load(args)
     paths = _collect(args.files)
@@ -307,9 +311,9 @@ def _emit(text, output):
 
 
 def _cmd_evaluate(args, names):
-    from . import io
-    from ._data import check_collection, check_labels
-    from .metrics import bag_report, event_report
+    from .. import io
+    from ..core._data import check_collection, check_labels
+    from ..metrics import bag_report, event_report
 
     model = _load(args)
     paths = _collect(args.files, exclude=args.labels)
@@ -443,7 +447,7 @@ def build_parser() -> argparse.ArgumentParser:
     -------
     parser : argparse.ArgumentParser
     """
-    from . import __version__
+    from .. import __version__
 
     parser = argparse.ArgumentParser(
         prog="skshapelet", formatter_class=_Formatter,

@@ -2,7 +2,7 @@
 
 :func:`centred_scale` is the only implementation of Eq. 3.6 in the package.
 :func:`normalize_rows` applies it to windows stored channel-major (the layout of
-the window-distance kernel, :mod:`skshapelet._distance`), :func:`np_normalize` to
+the window-distance kernel, :mod:`skshapelet.core._distance`), :func:`np_normalize` to
 windows stored sample-major (the layout of candidates and of the public
 transformer :class:`skshapelet.NpNormalizer`), and the learning kernels call it on
 the rows of one channel. Every reduction runs along the window axis only, so a

@@ -1,8 +1,8 @@
 """Shapelet search from weakly labelled episodes (thesis Alg. 1).
 
-Numpy/joblib only: the estimator in ``_detector.py`` validates input, resolves
+Numpy/joblib only: the estimator in ``detect/_detector.py`` validates input, resolves
 parameters into a :class:`SearchSettings` and calls :func:`learn_shapelets` on
-clean arrays; the candidates of Alg. 4 come from ``_candidates.py``.
+clean arrays; the candidates of Alg. 4 come from ``learn/_candidates.py``.
 
 Work is organised so that the expensive parts are matrix products:
 
@@ -36,16 +36,16 @@ import numpy as np
 from joblib import delayed, effective_n_jobs
 from threadpoolctl import threadpool_limits
 
+from ..core._distance import BmdPlan, bmd_block
+from ..core._parallel import run_tasks, worker_pool
 from ._candidates import (
     MAX_SUBSET_BLOCKS,
     _length_groups,
     _Sources,
     _with_extra,
 )
-from ._distance import BmdPlan, bmd_block
 from ._extrema import episode_extrema
-from ._parallel import run_tasks, worker_pool
-from ._threshold import gain_table, kde_threshold, label_scores
+from ._thresholds import gain_table, kde_threshold, label_scores
 
 __all__ = ["candidate_lengths", "channel_subsets", "learn_shapelets", "Choice",
            "SearchResult", "SearchSettings"]
@@ -94,7 +94,7 @@ class SearchSettings:
     sigma_min : ndarray of shape (n_channels,)
         Noise floor of Eq. 3.6 per channel.
     metric : str
-        A key of :data:`skshapelet._distance.METRIC_TABLE`.
+        A key of :data:`skshapelet.core._distance.METRIC_TABLE`.
     threshold : "kde", "max_ig" or float
         The threshold method (Alg. 3, Alg. 2 or a fixed delta).
     extrema_window : int or None
@@ -116,7 +116,7 @@ class SearchSettings:
     n_jobs : int or None
         joblib workers.
     verbose : int
-        Progress output (see :mod:`skshapelet._progress`).
+        Progress output (see :mod:`skshapelet.core._progress`).
 
     Examples
     --------
@@ -275,7 +275,7 @@ SELECT_CHUNK_PAIRS = 2**21
 
 
 #: Shortlist of Alg. 1 (``shortlist=True``, for the detection-aware choice of
-#: :mod:`skshapelet._refine`): the candidates whose gain is at least
+#: :mod:`skshapelet.learn._refine`): the candidates whose gain is at least
 #: ``(1 - GAIN_TOLERANCE)`` times the best gain of their label ...
 GAIN_TOLERANCE = 0.05
 #: ... at most this many, best first (Alg. 1's order) ...

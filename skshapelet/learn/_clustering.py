@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._distance import get_metric, group_distances
+from ..core._distance import get_metric, group_distances
 
 __all__ = ["radius_clustering", "NN_TIE_TOL"]
 
@@ -55,7 +55,7 @@ def radius_clustering(candidates, radius, metric, rng, block_size=32):
     from the seeds are computed for blocks of upcoming seeds with one matrix
     product over the remaining candidates only, and the triangle inequality
     (on a metric that is a monotone function of the distance,
-    :attr:`~skshapelet._distance.Metric.to_metric`) bounds the distances to the
+    :attr:`~skshapelet.core._distance.Metric.to_metric`) bounds the distances to the
     mean and to the centre from
     the seed's row, so that only candidates that can be nearest to the mean or
     lie within ``radius`` of the centre are evaluated.
@@ -80,7 +80,7 @@ def radius_clustering(candidates, radius, metric, rng, block_size=32):
     Examples
     --------
     >>> import numpy as np
-    >>> from skshapelet._normalize import np_normalize
+    >>> from skshapelet.core._normalization import np_normalize
     >>> up = np_normalize(np.linspace(0, 1, 8)[None, :, None], 2, 0.0)
     >>> cands = np.concatenate([up, 0.98 * up + 0.02 * up[:, ::-1], -up])
     >>> centers = radius_clustering(cands, 0.5, "euclidean", np.random.RandomState(0))

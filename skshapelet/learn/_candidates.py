@@ -1,12 +1,12 @@
 """Candidate shapelets (Alg. 4): windows at the extrema, clustered by Alg. 5.
 
 For one candidate length, step 1 cuts the normalised windows centred on the
-extrema of every channel (:func:`skshapelet._extrema.episode_extrema`) of the
+extrema of every channel (:func:`skshapelet.learn._extrema.episode_extrema`) of the
 source episodes; step 2 drops the windows that are the zero vector on every
 channel of a subset; step 3 clusters the rest with Alg. 5
-(:func:`skshapelet._clustering.radius_clustering`). The last line of Alg. 4
+(:func:`skshapelet.learn._clustering.radius_clustering`). The last line of Alg. 4
 (the labels a centre can explain) needs the best match distances and is
-scored by the search (``skshapelet._learn._Scores.add``).
+scored by the search (``skshapelet.learn._search._Scores.add``).
 """
 
 from __future__ import annotations
@@ -15,8 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..core._normalization import np_normalize
 from ._clustering import radius_clustering
-from ._normalize import np_normalize
 
 __all__ = ["Candidates", "MAX_SUBSET_BLOCKS"]
 

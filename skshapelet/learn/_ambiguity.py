@@ -3,7 +3,7 @@
 Weak labels cannot separate two shapes that always occur together (thesis
 §4.3, §5: the box impact and the push that follows it). The library can
 notice it: among the candidates whose gain is near the chosen one's (the pool
-of :func:`skshapelet._learn.learn_shapelets`), an *alternative* is one whose
+of :func:`skshapelet.learn._search.learn_shapelets`), an *alternative* is one whose
 matches in the same positive episodes lie more than ``dt_max`` away from the
 chosen shapelet's. A candidate that matches the same moments on other
 channels sees the same event and is not a rival: detections of either would
@@ -11,7 +11,8 @@ be right. :func:`alternatives`
 finds them; the detector keeps them in ``alternatives_`` and warns with
 :class:`AmbiguousLabelWarning`.
 
-Pure numpy on clean arrays (detections from :func:`skshapelet._refine.detections_of`).
+Pure numpy on clean arrays (detections from
+:func:`skshapelet.learn._refine.detections_of`).
 """
 
 from __future__ import annotations
@@ -42,7 +43,7 @@ def match_times(found, times, length, n_episodes):
     ----------
     found : (ndarray of int, ndarray of float, ndarray of int)
         Episodes, distances and window starts of the detections
-        (:func:`skshapelet._refine.detections_of`).
+        (:func:`skshapelet.learn._refine.detections_of`).
     times : sequence of ndarray
         The episodes' time indexes.
     length : int
@@ -61,7 +62,7 @@ def match_times(found, times, length, n_episodes):
     >>> match_times(found, [np.arange(20.0)] * 3, 4, 3).tolist()
     [11.0, nan, 3.0]
     """
-    from ._detection import event_time
+    from ..detect._minima import event_time
 
     ep, dist, start = found
     best = np.full(n_episodes, np.nan)

@@ -2,7 +2,7 @@
 
 A joblib or pickle file is a program: loading it runs whatever code its author
 put into it (``__reduce__``), before anything can check what it holds. The
-command line and :func:`skshapelet._replay.replay` therefore load models with
+command line and :func:`skshapelet.cli._replay.replay` therefore load models with
 `skops <https://skops.readthedocs.io>`_ (``.skops`` files), which rebuilds
 objects from a schema and only instantiates types it trusts: skops' own list
 (numpy, scipy, scikit-learn, builtins) plus skshapelet's classes
@@ -37,17 +37,17 @@ def trusted_types() -> list[str]:
     Returns
     -------
     names : list of str
-        E.g. ``"skshapelet._detector.WeakShapeletEventDetector"``, and the
+        E.g. ``"skshapelet.detect._detector.WeakShapeletEventDetector"``, and the
         old names of these classes from before a module moved (files saved
         then name them so, see :mod:`skshapelet._legacy`); passed to
         :func:`skops.io.load` as its ``trusted`` list.
 
     Examples
     --------
-    >>> "skshapelet._shapelet.Shapelet" in trusted_types()
+    >>> "skshapelet.core._shapelet.Shapelet" in trusted_types()
     True
     """
-    from . import (
+    from .. import (
         Downsampler,
         GravityCompensator,
         NpNormalizer,
@@ -55,8 +55,8 @@ def trusted_types() -> list[str]:
         TaskFrameTransformer,
         WeakShapeletEventDetector,
     )
-    from ._legacy import legacy_type_names
-    from .pipeline import EventPipeline
+    from .._legacy import legacy_type_names
+    from ..pipeline import EventPipeline
 
     classes = (WeakShapeletEventDetector, Shapelet, NpNormalizer,
                GravityCompensator, TaskFrameTransformer, Downsampler, EventPipeline)
@@ -177,7 +177,7 @@ def check_model(model, source="the model"):
     from sklearn.pipeline import Pipeline
     from sklearn.utils.validation import check_is_fitted
 
-    from ._detector import WeakShapeletEventDetector
+    from ..detect._detector import WeakShapeletEventDetector
 
     final = model.steps[-1][1] if isinstance(model, Pipeline) and model.steps \
         else model

@@ -4,7 +4,7 @@ The detector keeps, per shapelet length, the last ``length - 1`` samples and the
 last ``2 * order`` window distances (``order = length // 2``, the half-width of
 the relative-minimum neighbourhood of Alg. 6). Every new sample completes one
 window per shapelet; its distance is computed with the batch kernel's
-arithmetic (:mod:`skshapelet._streaming`), so the distances, and hence the
+arithmetic (:mod:`skshapelet.detect._incremental`), so the distances, and hence the
 events, are bitwise those of :meth:`WeakShapeletEventDetector.predict_events`
 on the whole stream. A window is confirmed as a minimum once the ``order``
 windows after it are known, i.e. ``order + length - 1`` samples after its first
@@ -23,21 +23,21 @@ import warnings
 import numpy as np
 import pandas as pd
 
-from ._data import (
+from ..core._data import (
     MAX_ABS_VALUE,
     integer_index_problem,
     timedelta_seconds,
 )
-from ._detection import event_time, minima_order, shapelet_window
 from ._gaps import GAP_PERIODS, StreamGapWarning, detector_rate
-from ._multi import StreamMerger, all_shapelets
-from ._streaming import (
+from ._incremental import (
     OnlineStepError,
     confirmed_minima,
     make_groups,
     stream_windows,
     window_distances,
 )
+from ._minima import event_time, minima_order, shapelet_window
+from ._multi import StreamMerger, all_shapelets
 
 __all__ = ["OnlineEventDetector", "StreamGapWarning", "OnlineStepError"]
 
@@ -304,7 +304,7 @@ class OnlineEventDetector:
     A label with several shapelets (``max_shapelets_per_label > 1``) emits
     an event only once no other of its shapelets can still report a better
     detection within the merge neighbourhood
-    (:mod:`skshapelet._multi`), which adds up to that neighbourhood plus the
+    (:mod:`skshapelet.detect._multi`), which adds up to that neighbourhood plus the
     slowest other shapelet's confirmation delay; ``max_delay_samples_``
     includes it.
 
@@ -441,7 +441,7 @@ class OnlineEventDetector:
         self.max_delay_samples_ = {
             s.label: s.length - 1 + orders[i] for i, s in enumerate(shapelets)}
         # labels with several shapelets: their detections wait in a merger
-        # until no other shapelet of the label can beat them (skshapelet._multi)
+        # until no other shapelet of the label can beat them (skshapelet.detect._multi)
         ranks, multi = {}, {}
         for i, s in enumerate(shapelets):
             ranks[s.label] = ranks.get(s.label, -1) + 1

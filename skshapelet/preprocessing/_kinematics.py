@@ -1,7 +1,7 @@
 """Rigid-body kernels for force/torque preprocessing (thesis §3.3.1).
 
 Pure functions on numpy arrays, no scikit-learn: the estimators of
-:mod:`skshapelet._preprocessing` validate their input and call these.
+:mod:`skshapelet.preprocessing._transformers` validate their input and call these.
 
 Conventions (SPEC §3.6): a quaternion ``(qx, qy, qz, qw)`` (scipy's scalar-last
 order) rotates sensor-frame vectors into the world frame, ``v_world = R(q) v_S``;

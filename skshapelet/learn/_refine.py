@@ -11,7 +11,7 @@ labels still say something about detections:
   beyond its likely number of events are surplus.
 
 Among the candidates whose gain is near the best (the shortlist of
-:func:`skshapelet._learn.learn_shapelets`), :func:`choose_by_detections` runs
+:func:`skshapelet.learn._search.learn_shapelets`), :func:`choose_by_detections` runs
 Alg. 6 on the training episodes and picks the one with the best *weak
 detection F1*: hits are detections up to the likely count of a positive
 episode, false alarms are the surplus and every detection in a negative
@@ -29,9 +29,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._detection import SUPPRESSION_WINDOWS, event_minima, minima_order
-from ._distance import channel_distances, prepare_rows, prepared_distances
-from ._normalize import normalize_rows
+from ..core._distance import channel_distances, prepare_rows, prepared_distances
+from ..core._normalization import normalize_rows
+from ..detect._minima import SUPPRESSION_WINDOWS, event_minima, minima_order
 
 __all__ = ["SampleWindows", "detections_of", "detections_by_rule", "likely_counts",
            "weak_detection_scores", "choose_by_detections",
@@ -73,7 +73,7 @@ def detections_of(episodes, candidates, p, sigma_min, metric, window):
     Examples
     --------
     >>> import numpy as np
-    >>> from skshapelet._normalize import np_normalize
+    >>> from skshapelet.core._normalization import np_normalize
     >>> rng = np.random.RandomState(0)
     >>> x = rng.normal(0, 0.05, (60, 1))
     >>> x[20:30, 0] += np.sin(np.linspace(0, np.pi, 10))
@@ -420,7 +420,7 @@ def timed_detection_scores(found, times, length, given, dt_max):
     >>> timed_detection_scores([near, far], t, [4, 4], [np.array([5.1])], 0.5)
     array([1., 0.])
     """
-    from ._detection import event_time
+    from ..detect._minima import event_time
 
     timed = [i for i, g in enumerate(given) if g is not None]
     if not timed:

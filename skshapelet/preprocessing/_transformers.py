@@ -13,10 +13,11 @@ Every transformer also streams (``reset_stream``, ``stream_transform``),
 giving bitwise the rows of ``transform`` in any chunking.
 
 They compose in a :class:`~sklearn.pipeline.Pipeline` before the detector. The
-numerical kernels live in :mod:`skshapelet._kinematics` and
-:mod:`skshapelet._resample`; this module validates and loops over episodes.
+numerical kernels live in :mod:`skshapelet.preprocessing._kinematics` and
+:mod:`skshapelet.preprocessing._resample`; this module validates and loops over
+episodes.
 
-Input is validated by :func:`skshapelet._data.check_collection`, not by
+Input is validated by :func:`skshapelet.core._data.check_collection`, not by
 :func:`sklearn.utils.validation.validate_data`: a collection is ragged (a list
 of episodes of different lengths) or 3-D, carries a time index and named
 channels, and the output must keep the input's kind, none of which
@@ -35,11 +36,12 @@ from sklearn import get_config
 from sklearn.base import BaseEstimator, TransformerMixin
 from sklearn.utils.validation import check_is_fitted
 
-from ._compat import Interval, StrOptions
-from ._compat import fit_context as _fit_context
-from ._config import FT_CHANNELS, POS_CHANNELS, QUAT_CHANNELS
-from ._data import FRAMES, Collection, check_collection
-from ._gaps import default_gap_tolerance
+from ..core._compat import Interval, StrOptions
+from ..core._compat import fit_context as _fit_context
+from ..core._config import FT_CHANNELS, POS_CHANNELS, QUAT_CHANNELS
+from ..core._data import FRAMES, Collection, check_collection
+from ..detect._gaps import default_gap_tolerance
+from ..detect._incremental import OnlineStepError
 from ._kinematics import (
     calibrate_payload,
     continuous_quaternions,
@@ -60,7 +62,6 @@ from ._resample import (
     resample,
     uniform_grid,
 )
-from ._streaming import OnlineStepError
 
 __all__ = ["GravityCompensator", "TaskFrameTransformer", "Downsampler"]
 
@@ -130,7 +131,7 @@ class _CollectionTransformer(TransformerMixin, BaseEstimator,
                              auto_wrap_output_keys=None):
     """Template of the collection transformers: validate once, then compute.
 
-    ``fit`` validates ``X`` with :func:`~skshapelet._data.check_collection`,
+    ``fit`` validates ``X`` with :func:`~skshapelet.core._data.check_collection`,
     calls ``_fit(collection)`` and records ``n_features_in_`` and
     ``feature_names_in_`` (the channel names); ``transform`` validates ``X``
     against those channels, calls ``_transform(collection)``, which returns
@@ -1008,8 +1009,8 @@ class Downsampler(_CollectionTransformer):
         ``"decimate"`` is 23 dB down. Ignored with ``causal=True``.
     causal : bool, default=False
         Filter causally: a linear-phase FIR of ``6 * factor + 1`` taps
-        (:class:`~skshapelet._resample.CausalDecimator`, cut-off at 0.8 times
-        the new Nyquist frequency, -14 dB at it, below -60 dB from 0.8 times
+        (:class:`~skshapelet.preprocessing._resample.CausalDecimator`, cut-off at 0.8
+        times the new Nyquist frequency, -14 dB at it, below -60 dB from 0.8 times
         the new rate on) on past samples, then every ``factor``-th sample, for
         integer factors ``source_rate / target_rate`` only. Output times are
         the input times minus the filter's group delay ``group_delay_`` (0.12 s

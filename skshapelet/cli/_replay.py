@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ._config import POS_CHANNELS, QUAT_CHANNELS
+from ..core._config import POS_CHANNELS, QUAT_CHANNELS
 
 __all__ = ["load_model", "load_recording", "replay", "detect", "format_event",
            "needs_plan", "recording_plan"]
@@ -46,14 +46,14 @@ def load_model(model, *, trust_pickle: bool = False):
         safely; a joblib/pickle file only with ``trust_pickle=True``, because
         loading a pickle runs any code it contains.
     trust_pickle : bool, default=False
-        Accept a pickle file (see :func:`skshapelet._persistence.load_model`).
+        Accept a pickle file (see :func:`skshapelet.core._persistence.load_model`).
 
     Returns
     -------
     model : estimator
     """
-    from ._persistence import check_model
-    from ._persistence import load_model as _load
+    from ..core._persistence import check_model
+    from ..core._persistence import load_model as _load
 
     if isinstance(model, (str, os.PathLike)):
         return _load(model, trust_pickle=trust_pickle)
@@ -79,7 +79,7 @@ def load_recording(recording, *, topic=None, **read_params) -> pd.DataFrame:
     -------
     episode : DataFrame
     """
-    from . import io
+    from .. import io
 
     if isinstance(recording, pd.DataFrame):
         return recording
@@ -157,7 +157,7 @@ def needs_plan(model) -> bool:
     """
     import copy
 
-    from ._streaming import OnlineStepError
+    from ..detect._incremental import OnlineStepError
 
     for step in _plan_steps(model):
         try:
@@ -193,7 +193,7 @@ def recording_plan(frame, name="recording"):
 
 def _recording_arrays(frame, channels, name):
     """Values and times (s from the first sample) of a recording, validated."""
-    from ._data import check_collection
+    from ..core._data import check_collection
 
     try:
         collection = check_collection([frame], channels=channels, allow_nan=True)
@@ -285,7 +285,7 @@ def replay(model, recording, *, topic=None, realtime=False, chunk_size=1,
     >>> events = replay(det, rec)  # the delay depends on the confirmation rule
     t=    1.640 s  bump                  delay=... s  distance=0.0427
     """
-    from ._online import OnlineEventDetector
+    from ..detect._online import OnlineEventDetector
 
     if not (isinstance(chunk_size, (int, np.integer)) and chunk_size >= 1):
         raise ValueError(f"chunk_size must be a positive integer, got {chunk_size!r}")

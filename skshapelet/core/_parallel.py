@@ -13,7 +13,7 @@ shorthand :func:`parallel_map`). It
   honoured with the requested ``n_jobs``;
 - reuses one :class:`joblib.Parallel` (one worker pool, one decision) across
   the phases of a fit inside :func:`worker_pool`;
-- reports progress through :mod:`skshapelet._progress` for ``verbose > 0``
+- reports progress through :mod:`skshapelet.core._progress` for ``verbose > 0``
   and never passes ``verbose`` to joblib (no "Done 1 tasks" lines, none of
   joblib 1.6's ``_pre_dispatch_amount`` warnings).
 
@@ -148,7 +148,7 @@ def run_tasks(tasks, *, n_jobs=None, verbose=0, desc="tasks", total=None,
         ``joblib.delayed(func)(*args, **kwargs)`` items.
     n_jobs : int or None, default=None
     verbose : int, default=0
-        Progress lines on stderr (:func:`skshapelet._progress.fit_progress`).
+        Progress lines on stderr (:func:`skshapelet.core._progress.fit_progress`).
     desc : str, default="tasks"
         What the tasks compute, for the progress lines.
     total : int or None, default=None

@@ -22,8 +22,8 @@ On top of the table:
   :class:`WindowKernel`: raw windows ``(n, channels, length)`` in, distances to
   every shapelet of one length out. Batch detection (:func:`distance_profile`,
   :func:`distance_profiles`, in blocks), online detection
-  (:mod:`skshapelet._streaming`, on the newest windows) and plotting all call it,
-  and every step reduces along the window axis of one window only, so a window's
+  (:mod:`skshapelet.detect._incremental`, on the newest windows) and plotting all call
+  it, and every step reduces along the window axis of one window only, so a window's
   distance is the same bits in a batch of any size (stream == batch);
 - the learning kernels (:func:`channel_distances`, :func:`group_distances`,
   :func:`best_match_distances`, :func:`bmd_block`), which reduce euclidean and
@@ -40,9 +40,9 @@ import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 from scipy.spatial.distance import cdist
 
-from ._normalize import SUMSQ_SUBSCRIPTS as _SUMSQ
-from ._normalize import centred_scale, normalize_rows
-from ._normalize import sum_of_squares as _sumsq
+from ._normalization import SUMSQ_SUBSCRIPTS as _SUMSQ
+from ._normalization import centred_scale, normalize_rows
+from ._normalization import sum_of_squares as _sumsq
 
 __all__ = [
     "Metric",
@@ -391,7 +391,7 @@ class BmdPlan:
 def _prepared_windows(raw, p, sigma_min, metric, dtype):
     """n_p-normalised windows of one channel, ready for :attr:`Metric.tile`.
 
-    Eq. 3.6 (:func:`~skshapelet._normalize.centred_scale`) on rows that are
+    Eq. 3.6 (:func:`~skshapelet.core._normalization.centred_scale`) on rows that are
     already contiguous, then the window side of the metric's product form
     (:attr:`Metric.window_rows`); for ``p=2`` the rows have norm 1 or 0, so
     their indicator stands for the squared norm.
@@ -647,7 +647,7 @@ def window_distances(windows: np.ndarray, kernel: WindowKernel) -> np.ndarray:
     """Distances of raw windows to every shapelet of a kernel (Eq. 3.6, 3.8).
 
     The one window-distance kernel of the package: each window is normalised
-    (:func:`~skshapelet._normalize.normalize_rows`), compared per channel with
+    (:func:`~skshapelet.core._normalization.normalize_rows`), compared per channel with
     every shapelet channel (:attr:`Metric.pair`), and the per-channel distances
     of a shapelet are added in its channel order and divided by their number.
     Every reduction runs along the window axis of one window, so a window's
@@ -668,7 +668,7 @@ def window_distances(windows: np.ndarray, kernel: WindowKernel) -> np.ndarray:
     Examples
     --------
     >>> import numpy as np
-    >>> from skshapelet._normalize import np_normalize
+    >>> from skshapelet.core._normalization import np_normalize
     >>> rng = np.random.RandomState(0)
     >>> x = rng.normal(size=(30, 3))
     >>> s = np_normalize(x[None, 5:15, [0, 2]], 2, 0.0)[0]
@@ -796,7 +796,7 @@ def distance_profile(values, channels, shapelet, p, sigma_min, metric):
     --------
     >>> import numpy as np
     >>> t = np.sin(np.linspace(0, 6, 40))[:, None]
-    >>> from skshapelet._normalize import np_normalize
+    >>> from skshapelet.core._normalization import np_normalize
     >>> s = np_normalize(t[None, 10:20], 2, 0.0)[0]
     >>> d = distance_profile(t, [0], s, 2, np.zeros(1), "euclidean")
     >>> int(np.argmin(d)), bool(d[10] < 1e-7)

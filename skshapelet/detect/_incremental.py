@@ -2,16 +2,16 @@
 
 The online detector must reproduce batch detection *bitwise* (SPEC §3.4, §5). It
 does so by construction: batch detection
-(:func:`skshapelet._distance.distance_profile`) and the online detector call the
-same window-distance kernel, :func:`skshapelet._distance.window_distances`, the
+(:func:`skshapelet.core._distance.distance_profile`) and the online detector call the
+same window-distance kernel, :func:`skshapelet.core._distance.window_distances`, the
 batch on every window of a recording in blocks, the stream on its newest windows,
 and every step of that kernel reduces along the window axis of one window only.
 This module groups the shapelets by length for the stream
-(:class:`ShapeletGroup`, a :class:`~skshapelet._distance.WindowKernel` with the
+(:class:`ShapeletGroup`, a :class:`~skshapelet.core._distance.WindowKernel` with the
 thresholds and the relative-minimum neighbourhood), re-exports the kernel
 (:func:`window_distances`, :func:`stream_windows`) and holds
 :func:`confirmed_minima`, the incremental form of
-:func:`skshapelet._detection.relative_minima`.
+:func:`skshapelet.detect._minima.relative_minima`.
 
 ``tests/test_online.py`` asserts equality (``==``) of streamed and batch events
 on many random streams and chunkings.
@@ -22,9 +22,9 @@ from __future__ import annotations
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 
-from ._detection import minima_order
-from ._distance import WindowKernel, window_distances
-from ._distance import channel_windows as stream_windows
+from ..core._distance import WindowKernel, window_distances
+from ..core._distance import channel_windows as stream_windows
+from ._minima import minima_order
 
 __all__ = [
     "OnlineStepError",
@@ -76,7 +76,7 @@ class ShapeletGroup(WindowKernel):
         Window length.
     order : int
         Half-width of the relative-minimum neighbourhood
-        (:func:`skshapelet._detection.minima_order`).
+        (:func:`skshapelet.detect._minima.minima_order`).
     used : ndarray of int
         The stream channels any member uses, sorted.
     rows : slice or None
@@ -119,8 +119,8 @@ def make_groups(shapelets, channels, deltas, sigma_min, p, metric, orders=None):
     Examples
     --------
     >>> import numpy as np
-    >>> from skshapelet._distance import distance_profile
-    >>> from skshapelet._normalize import np_normalize
+    >>> from skshapelet.core._distance import distance_profile
+    >>> from skshapelet.core._normalization import np_normalize
     >>> rng = np.random.RandomState(0)
     >>> x = rng.normal(size=(30, 3))
     >>> s = np_normalize(x[None, 5:15, [0, 2]], 2, 0.0)[0]
@@ -153,7 +153,7 @@ def confirmed_minima(history: np.ndarray, delta: np.ndarray, order: int,
     history : ndarray of shape (n_rows, n_members)
         Unclipped distances of consecutive windows; rows outside the stream
         segment are ``+inf`` (the padding of
-        :func:`~skshapelet._detection.relative_minima`).
+        :func:`~skshapelet.detect._minima.relative_minima`).
     delta : ndarray of shape (n_members,)
         Thresholds; the series compared is ``min(delta, history)``.
     order : int

@@ -14,46 +14,15 @@ from sklearn.base import BaseEstimator, TransformerMixin
 from sklearn.utils import check_random_state
 from sklearn.utils.validation import check_is_fitted
 
-from . import __version__
-from ._ambiguity import (
-    MAX_CHECKED,
-    AmbiguousLabelWarning,
-    alternatives,
-    match_times,
-)
-from ._compat import HasMethods, Interval, StrOptions
-from ._compat import fit_context as _fit_context
-from ._config import DEFAULT_CLUSTER_RADIUS, DEFAULT_DT_MAX, DEFAULT_SIGMA_MIN
-from ._data import check_collection, check_labels
-from ._detection import (
-    AUTO_WINDOWS,
-    detect_events,
-    event_time,
-    minima_order,
-    shapelet_window,
-)
-from ._distance import METRIC_P, distance_profile
-from ._gaps import (
-    default_gap_tolerance,
-    detector_rate,
-    merge_segment_events,
-    split_at_gaps,
-)
-from ._learn import (
-    SHORTLIST_SIZE,
-    Choice,
-    SearchSettings,
-    candidate_lengths,
-    channel_subsets,
-    learn_shapelets,
-    stratified_sample,
-)
-from ._multi import all_shapelets, cross_suppress, merge_found, timed_f1
-from ._normalize import estimate_noise_floor
-from ._normalizer import NpNormalizer
-from ._parallel import MIN_PARALLEL_PREDICT_EPISODES, run_tasks
-from ._preprocessing import Downsampler
-from ._rate import (
+from .. import __version__
+from ..core._compat import HasMethods, Interval, StrOptions
+from ..core._compat import fit_context as _fit_context
+from ..core._config import DEFAULT_CLUSTER_RADIUS, DEFAULT_DT_MAX, DEFAULT_SIGMA_MIN
+from ..core._data import check_collection, check_labels
+from ..core._distance import METRIC_P, distance_profile
+from ..core._normalization import estimate_noise_floor
+from ..core._parallel import MIN_PARALLEL_PREDICT_EPISODES, run_tasks
+from ..core._rate import (
     MAX_SHAPELET_SECONDS,
     RATE_TOLERANCE,
     WORKING_RATE,
@@ -62,18 +31,49 @@ from ._rate import (
     decimation_factor,
     episode_rate,
 )
-from ._refine import (
+from ..core._shapelet import Shapelet
+from ..learn._ambiguity import (
+    MAX_CHECKED,
+    AmbiguousLabelWarning,
+    alternatives,
+    match_times,
+)
+from ..learn._refine import (
+    SampleWindows,
     best_match_of,
     choose_by_detections,
-    SampleWindows,
     choose_rule_and_candidate,
     detections_by_rule,
     detections_of,
     timed_detection_scores,
     weak_detection_scores,
 )
-from ._shapelet import Shapelet
-from ._threshold import kde_threshold, label_scores
+from ..learn._search import (
+    SHORTLIST_SIZE,
+    Choice,
+    SearchSettings,
+    candidate_lengths,
+    channel_subsets,
+    learn_shapelets,
+    stratified_sample,
+)
+from ..learn._thresholds import kde_threshold, label_scores
+from ..preprocessing._np_normalizer import NpNormalizer
+from ..preprocessing._transformers import Downsampler
+from ._gaps import (
+    default_gap_tolerance,
+    detector_rate,
+    merge_segment_events,
+    split_at_gaps,
+)
+from ._minima import (
+    AUTO_WINDOWS,
+    detect_events,
+    event_time,
+    minima_order,
+    shapelet_window,
+)
+from ._multi import all_shapelets, cross_suppress, merge_found, timed_f1
 
 __all__ = ["WeakShapeletEventDetector"]
 
@@ -201,7 +201,7 @@ def _episode_events(values, times, shapelets, p, sigma, metric, window):
     """Alg. 6 for every shapelet on one episode, events sorted by time.
 
     The detections of a label with several shapelets are merged by the
-    cross-shapelet suppression of :func:`skshapelet._multi.cross_suppress`
+    cross-shapelet suppression of :func:`skshapelet.detect._multi.cross_suppress`
     (the online detector applies the same rule).
     """
     events = []
@@ -271,7 +271,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         values. None means ``{"f": 0.4, "t": 0.08}`` for force/torque channels
         (thesis §4.2.6) and ``"auto"`` for any other channel. ``"auto"``
         estimates each channel's floor from the data, see
-        :func:`skshapelet._normalize.estimate_noise_floor`.
+        :func:`skshapelet.core._normalization.estimate_noise_floor`.
     threshold : "kde", "max_ig" or float, default="kde"
         How delta is chosen (thesis §3.4.3): KDE-delta (Alg. 3), max-IG-delta
         (Alg. 2) or a fixed delta for every shapelet (§3.4.3.3).
@@ -578,7 +578,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
 
         Episodes at the training rate go through ``resampler_``; an episode
         at another rate gets the causal decimation its own rate needs
-        (:func:`~skshapelet._rate.decimation_factor`), so that a 500 Hz
+        (:func:`~skshapelet.core._rate.decimation_factor`), so that a 500 Hz
         recording reaches a model fitted on 200 Hz data at 25 Hz as well.
         """
         if self.resampler_ is None:
@@ -705,7 +705,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             warnings.warn(f"label {lab!r} cannot be learned: {why}; it is skipped",
                           UserWarning, stacklevel=3)
 
-        from ._budget import check_search_budget  # refuse an exploding search
+        from ..learn._budget import check_search_budget  # refuse an exploding search
         check_search_budget(len(channels), self.max_dims, len(lengths))
         search = dict(lengths=lengths, n_channels=len(channels), p=p, window=window)
         result = self._search(episodes, sets, learnable, rng, search,
@@ -800,7 +800,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         from them (and from about :data:`COVER_SOURCES` others). Among its
         shortlist (and, with given times, the candidate that matches them
         best) the one whose addition gives the label's merged detections
-        (:func:`~skshapelet._multi.merge_found`) the best weak detection F1
+        (:func:`~skshapelet.detect._multi.merge_found`) the best weak detection F1
         on every training episode, without lowering the event F1 on the timed
         episodes, is kept when that F1 rises by at least
         :data:`MIN_COVER_GAIN`. Records what each step
@@ -1006,9 +1006,9 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
 
         Pool candidates cut within ``DEFAULT_DT_MAX`` of the chosen
         shapelet's match in their own source episode see the same moment;
-        the best :data:`~skshapelet._ambiguity.MAX_CHECKED` others are
+        the best :data:`~skshapelet.learn._ambiguity.MAX_CHECKED` others are
         compared with it on ``sample`` by
-        :func:`~skshapelet._ambiguity.alternatives`.
+        :func:`~skshapelet.learn._ambiguity.alternatives`.
         """
         out = {}
         groups = result.groups
@@ -1160,7 +1160,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             index, or ``sample / sampling_rate``) and its distance.
         """
         collection = self._check_X(X)
-        # split at time gaps as a stream does (StreamGapWarning), see _gaps.py
+        # split at time gaps as a stream does (StreamGapWarning), see detect/_gaps.py
         if gap_tolerance is None:
             gap_tolerance = default_gap_tolerance(detector_rate(self))
         segments = split_at_gaps(collection.values, collection.times,
@@ -1264,8 +1264,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         -------
         score : float
         """
-        from .metrics import event_precision_recall_fscore
-        from .metrics._classification import default_labels
+        from ..metrics import event_precision_recall_fscore
+        from ..metrics._classification import default_labels
 
         collection = self._check_X(X)
         labels = check_labels(y, len(collection), require_times=True,

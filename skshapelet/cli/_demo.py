@@ -28,9 +28,9 @@ from joblib import delayed
 from sklearn.base import clone
 from sklearn.model_selection import KFold
 
-from ._detector import WeakShapeletEventDetector
-from ._parallel import run_tasks
-from ._progress import Progress, format_seconds
+from ..core._parallel import run_tasks
+from ..core._progress import Progress, format_seconds
+from ..detect._detector import WeakShapeletEventDetector
 
 __all__ = ["Configuration", "Comparison", "ConfigurationResult", "CONFIGURATIONS",
            "COMPARISONS", "DATASETS", "QUICK_SPLITS", "FULL_SPLITS",
@@ -67,13 +67,13 @@ class DataSet:
 
 
 def _task_frame(n_episodes, random_state):
-    from .datasets import make_wiping_episodes
+    from ..datasets import make_wiping_episodes
 
     return make_wiping_episodes(n_episodes, raw=False, random_state=random_state)
 
 
 def _raw(n_episodes, random_state):
-    from .datasets import make_wiping_episodes
+    from ..datasets import make_wiping_episodes
 
     return make_wiping_episodes(n_episodes, raw=True, random_state=random_state)
 
@@ -177,7 +177,11 @@ def timed_labels(y_train, train, per_label=TIMED_PER_LABEL):
 def _raw_pipeline(random_state):
     from sklearn.pipeline import make_pipeline
 
-    from ._preprocessing import Downsampler, GravityCompensator, TaskFrameTransformer
+    from ..preprocessing._transformers import (
+        Downsampler,
+        GravityCompensator,
+        TaskFrameTransformer,
+    )
 
     return make_pipeline(GravityCompensator(), TaskFrameTransformer(),
                          Downsampler(25.0),
@@ -279,7 +283,7 @@ def cross_validate_events(estimator, X, y, *, n_splits=10, random_state=0,
     random_state : int, default=0
         Seeds the shuffled split (thesis §4.1: random 10-fold CV).
     n_jobs : int or None, default=None
-        Folds run in parallel through :func:`skshapelet._parallel.run_tasks`.
+        Folds run in parallel through :func:`skshapelet.core._parallel.run_tasks`.
     fit_labels : callable or None, default=None
         See :class:`Configuration`.
     progress : Progress or None, default=None
@@ -362,7 +366,7 @@ def run_configuration(configuration, X, y, *, n_splits, random_state=0,
     >>> res.n_splits, list(res.report.columns[:3])
     (2, ['label', '#', 'precision'])
     """
-    from .metrics import event_report
+    from ..metrics import event_report
 
     t0 = time.perf_counter()
     est = configuration.make_estimator(random_state)
@@ -579,7 +583,7 @@ def run_demo(*, full=False, n_episodes=520, n_splits=None, raw_pipeline=None,
         report, time offsets and label confusion of the out-of-fold
         predictions of the default configuration (else of that first one).
     n_jobs : int or None, default=None
-        Folds in parallel (see :mod:`skshapelet._parallel`).
+        Folds in parallel (see :mod:`skshapelet.core._parallel`).
     random_state : int, default=0
     out : file-like, default=sys.stdout
         The reports.
@@ -647,7 +651,7 @@ def run_demo(*, full=False, n_episodes=520, n_splits=None, raw_pipeline=None,
         print(reports["origins"].to_string(float_format=lambda v: f"{v:.2f}"),
               file=out)
     if plots:
-        from .plotting import save_demo_plots
+        from ..plotting import save_demo_plots
 
         task = [r for r in results.values() if r.configuration.data == "task"]
         if model is None and task:
@@ -729,10 +733,10 @@ def run_demo_from_args(args) -> int:
 
 
 def main(argv=None) -> int:
-    """``python -m skshapelet._demo [options]``: the demo alone."""
+    """``python -m skshapelet.cli._demo [options]``: the demo alone."""
     import argparse
 
-    parser = argparse.ArgumentParser(prog="python -m skshapelet._demo",
+    parser = argparse.ArgumentParser(prog="python -m skshapelet.cli._demo",
                                      description=__doc__.splitlines()[0])
     return run_demo_from_args(add_demo_arguments(parser).parse_args(argv))
 

@@ -14,7 +14,7 @@ from collections.abc import Iterable, Iterator
 
 import numpy as np
 
-from ._config import FT_CHANNELS, POS_CHANNELS, QUAT_CHANNELS
+from ..core._config import FT_CHANNELS, POS_CHANNELS, QUAT_CHANNELS
 
 __all__ = ["stream_events"]
 
