@@ -102,12 +102,12 @@ def repeated_bumps(n, seed=0, length=200, rate=25.0):
     return X, y
 
 
-def auto_fit(X, y, **params):
+def auto_fit(X, y, timed=False, **params):
     det = WeakShapeletEventDetector(max_length=16, n_lengths=1, max_dims=1,
                                     sampling_rate=25.0, random_state=0, **params)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        return det.fit(X, [{lab for lab, _ in ev} for ev in y])
+        return det.fit(X, y if timed else [{lab for lab, _ in ev} for ev in y])
 
 
 def test_auto_window_merges_the_two_minima_of_a_double_contact():
@@ -158,3 +158,18 @@ def test_fixed_rules_ignore_the_window_learned_by_auto():
     det.set_params(suppression_window="half_shapelet")
     assert [list(map(tuple, e)) for e in det.predict_events(X)] == [
         list(map(tuple, e)) for e in auto]
+
+
+def test_given_event_counts_tell_repeated_events_from_one_event():
+    # weakly, one candidate fires once per episode (the flat onset before the
+    # first bump), so one event per episode looks likely and "auto" merges
+    # the repeats; the given times say there are two or three
+    X, y = repeated_bumps(60)
+    weak = auto_fit(X[:40], y[:40], suppression_window="auto")
+    assert weak.shapelets_["screw"].window == "shapelet"
+    timed = auto_fit(X[:40], y[:40], suppression_window="auto", use_event_times=True,
+                     timed=True)
+    assert timed.shapelets_["screw"].window == "half_shapelet"
+    _, r, _, _ = event_precision_recall_fscore(
+        y[40:], timed.predict_events(X[40:]), labels=["screw"], dt_max=0.3)
+    assert r[0] >= 0.9

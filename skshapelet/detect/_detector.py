@@ -722,7 +722,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                                  self.metric)
         if self.selection == "detections":
             self.selection_report_ = self._choose_by_detections(
-                result, sets, sample, prepared)
+                result, sets, sample, prepared, given)
         if any(g is not None for g in given):
             self._choose_with_times(result, episodes, episode_times, sets, given,
                                     p, sample, learned, prepared)
@@ -985,7 +985,9 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             found = detections_by_rule(prepared, [specs[i] for i in good],
                                        (rule,))[rule]
             positive = np.array([lab in sets[i] for i in sample])
-            choice = good[choose_by_detections(found, positive, len(sample))[0]]
+            choice = good[choose_by_detections(
+                found, positive, len(sample),
+                self._known_counts(lab, given, sample))[0]]
             g, k, delta, ig, q = cands[choice]
             y_lab = np.array([lab in s for s in sets])
             bmd = best_match_of(episodes, specs[choice], p, self.sigma_min_,
@@ -1076,7 +1078,13 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                 })
         return out
 
-    def _choose_by_detections(self, result, sets, sample, prepared):
+    @staticmethod
+    def _known_counts(label, given, sample):
+        """Events of ``label`` in every sampled episode with given times, else -1."""
+        return np.array([-1 if given[i] is None else
+                         sum(lab == label for lab, _ in given[i]) for i in sample])
+
+    def _choose_by_detections(self, result, sets, sample, prepared, given):
         """Replace Alg. 1's choice by the shortlisted candidate that detects best.
 
         The detections are counted on ``sample``, a label-stratified sample of
@@ -1085,6 +1093,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         or all of them). Modifies ``result.best`` in place; returns, per
         label, the size of the shortlist, the rank of the chosen candidate in
         it and the weak detection F1 of Alg. 1's choice and of the chosen one.
+        In episodes with given times (``use_event_times=True``), the number of
+        given events replaces the likely count.
         """
         auto = self.suppression_window == "auto"
         # with one candidate there is nothing to choose, unless the rule is
@@ -1107,13 +1117,14 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             short = result.shortlists[lab]
             mine = {w: [found[w][i] for i in np.flatnonzero(owner == j)]
                     for w in rules}
+            known = self._known_counts(lab, given, sample)
             if auto:
                 rule, choice, f1 = choose_rule_and_candidate(
-                    mine, membership[j, sample], len(sample))
+                    mine, membership[j, sample], len(sample), known)
                 f1 = f1[rule]
             else:
                 choice, f1 = choose_by_detections(
-                    mine[rules[0]], membership[j, sample], len(sample))
+                    mine[rules[0]], membership[j, sample], len(sample), known)
             result.best[lab] = short[choice]
             report[lab] = {"shortlisted": len(short), "chosen_rank": choice,
                            "weak_f1_gain_choice": float(f1[0]),
