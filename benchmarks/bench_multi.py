@@ -145,7 +145,8 @@ def run(name, ks, quick):
 def print_tables(name, result):
     for cond, block in result["conditions"].items():
         ks = list(block)
-        print(f"\n== {name} ({cond} labels{', 5 timed episodes per label' if cond == 'timed' else ''}): "
+        what = ", 5 timed episodes per label" if cond == "timed" else ""
+        print(f"\n== {name} ({cond} labels{what}): "
               f"{result['n_episodes']} episodes, {result['n_folds']} folds, "
               "dt_max 2 s ==")
         print(f"{'label':20s}" + "".join(f"{'k=' + k:>22s}" for k in ks)

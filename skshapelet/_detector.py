@@ -771,8 +771,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         While the label has fewer than ``max_shapelets_per_label`` shapelets
         and at least :data:`MIN_UNCOVERED` (and :data:`MIN_UNCOVERED_SHARE`)
         of its positive training episodes hold no detection of them, Alg. 1
-        (and the same choice among near-equal candidates) runs again on those
-        episodes against every episode without the label, cutting candidates
+        runs again on those episodes against every episode without the
+        label, cutting candidates
         from them (and from about :data:`COVER_SOURCES` others). Among its
         shortlist (and, with given times, the candidate that matches them
         best) the one whose addition gives the label's merged detections

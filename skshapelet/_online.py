@@ -422,7 +422,7 @@ class OnlineEventDetector:
         multi = {i: m for i, m in multi.items() if ranks[m[0]] > 0}
         self._merger = (StreamMerger(multi, {i: shapelets[i].delta for i in multi})
                         if multi else None)
-        for i, (label, *_) in multi.items():
+        for label in {m[0] for m in multi.values()}:
             self.max_delay_samples_[label] = max(
                 self._merger.max_delay(j) for j, m in multi.items()
                 if m[0] == label)

@@ -199,7 +199,7 @@ def test_stream_equals_batch_for_multi_shapelet_labels(data, multi, chunking):
     assert sorted(e[:3] for e in events) == sorted(batch)
     # every event is emitted no later than the label's announced delay
     rate = multi.sampling_rate_
-    for label, t, _, delay in events:
+    for label, _, _, delay in events:
         assert 0 <= delay <= (online.max_delay_samples_[label] + 1) / rate + 1e-9
 
 
