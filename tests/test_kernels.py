@@ -27,7 +27,7 @@ from skshapelet.detect._minima import (
     minima_order,
     relative_minima,
 )
-from skshapelet.learn._candidates import _length_candidates, _Sources
+from skshapelet.learn._candidates import _length_candidates, Sources
 from skshapelet.learn._clustering import radius_clustering
 from skshapelet.learn._extrema import episode_extrema, relative_extrema
 from skshapelet.learn._search import (
@@ -443,7 +443,7 @@ def test_length_candidates_match_naive(seed):
     episodes = [_walk(rng, rng.randint(20, 50), 3) for _ in range(4)]
     ext = [episode_extrema(v, 3) for v in episodes]
     sigma = np.array([0.2, 0.5, 0.1])
-    lc = _length_candidates(_Sources.pack(episodes, ext), 8, 2, sigma)
+    lc = _length_candidates(Sources.pack(episodes, ext), 8, 2, sigma)
     want = []
     for i, (v, e) in enumerate(zip(episodes, ext)):
         by_start = {}

@@ -153,15 +153,14 @@ def _channels(model) -> list[str]:
 
 def _validate(estimator) -> None:
     """Check an estimator's parameters now (sklearn's own validation)."""
-    from sklearn.utils._param_validation import InvalidParameterError
+    from ..core._compat import InvalidParameterError, validate_params
 
     steps = getattr(estimator, "steps", None)
     for est in [s for _, s in steps] if steps else [estimator]:
-        if hasattr(est, "_validate_params"):
-            try:
-                est._validate_params()
-            except InvalidParameterError as exc:
-                raise UsageError(str(exc)) from None
+        try:
+            validate_params(est)
+        except InvalidParameterError as exc:
+            raise UsageError(str(exc)) from None
 
 
 def _causal_supported() -> bool:
@@ -254,9 +253,9 @@ def _cmd_fit(args, names):
     except ValueError as exc:
         raise UsageError(str(exc)) from None
     if fmt == "skops":
-        from ..core._persistence import _skops_io
+        from ..core._persistence import skops_io
 
-        _skops_io("writing")
+        skops_io("writing")
     out_dir = Path(args.output).resolve().parent
     if not out_dir.is_dir():
         raise FileNotFoundError(f"cannot write {args.output}: no such folder "

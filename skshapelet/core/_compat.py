@@ -15,6 +15,7 @@ import functools
 from sklearn.utils._param_validation import (  # noqa: F401 (re-exported)
     HasMethods,
     Interval,
+    InvalidParameterError,
     StrOptions,
 )
 
@@ -33,4 +34,16 @@ except ImportError:  # pragma: no cover - a scikit-learn without it
 
 fit_context = _fit_context
 
-__all__ = ["fit_context", "HasMethods", "Interval", "StrOptions"]
+
+def validate_params(estimator) -> None:
+    """Check an estimator's constructor parameters now, as its ``fit`` would.
+
+    Raises :class:`InvalidParameterError`; estimators without scikit-learn's
+    parameter constraints are not checked.
+    """
+    if hasattr(estimator, "_validate_params"):
+        estimator._validate_params()
+
+
+__all__ = ["fit_context", "validate_params", "HasMethods", "Interval",
+           "InvalidParameterError", "StrOptions"]

@@ -65,7 +65,7 @@ def trusted_types() -> list[str]:
     return sorted(names + legacy_type_names(names))
 
 
-def _skops_io(action: str):
+def skops_io(action: str):
     try:
         import skops.io as sio
     except ImportError:
@@ -237,7 +237,7 @@ def save_model(model, path, *, format: str | None = None) -> str:
     check_model(model)
     format = model_format(path, format)
     if format == "skops":
-        _skops_io("writing").dump(model, os.fspath(path),
+        skops_io("writing").dump(model, os.fspath(path),
                                   compression=zipfile.ZIP_DEFLATED)
     else:
         import joblib
@@ -277,7 +277,7 @@ def load_model(path, *, trust_pickle: bool = False):
     path = Path(os.fspath(path))
     kind = file_format(path)
     if kind == "skops":
-        sio = _skops_io("reading")
+        sio = skops_io("reading")
         try:
             untrusted = sio.get_untrusted_types(file=path)
         except Exception as exc:  # skops raises its own error types

@@ -52,7 +52,7 @@ class _LengthCandidates:
 
 
 @dataclass
-class _Sources:
+class Sources:
     """The source episodes and their extrema in a few flat arrays.
 
     ``values`` holds the episodes one after another (``offsets`` their starts,
@@ -112,13 +112,13 @@ def _cluster_group(values, radius, metric, seed):
 MAX_SUBSET_BLOCKS = 4
 
 
-def _length_groups(sources, source_index, length, subsets, seeds, settings,
+def length_groups(sources, source_index, length, subsets, seeds, settings,
                    n_windows):
     """Alg. 4 for one length and some channel subsets: the cluster centres.
 
     Candidates at the extrema (step 1), without the zero vector (step 2),
     clustered by Alg. 5 with one seed per subset (step 3). ``sources`` are the
-    packed source episodes (:class:`_Sources`), ``source_index`` their
+    packed source episodes (:class:`Sources`), ``source_index`` their
     indices among all episodes; ``settings`` a :class:`SearchSettings`.
     """
     lc = _length_candidates(sources, length, settings.p, settings.sigma_min)
@@ -140,7 +140,7 @@ def _length_groups(sources, source_index, length, subsets, seeds, settings,
     return groups
 
 
-def _with_extra(extrema, extra):
+def with_extra(extrema, extra):
     """Extrema of every channel plus the given positions."""
     if extra is None or not len(extra):
         return extrema

@@ -40,9 +40,9 @@ from ..core._distance import BmdPlan, bmd_block
 from ..core._parallel import run_tasks, worker_pool
 from ._candidates import (
     MAX_SUBSET_BLOCKS,
-    _length_groups,
-    _Sources,
-    _with_extra,
+    length_groups,
+    Sources,
+    with_extra,
 )
 from ._extrema import episode_extrema
 from ._thresholds import gain_table, kde_threshold, label_scores
@@ -685,8 +685,8 @@ def _candidate_groups(episodes, membership, settings, random_state,
     src = stratified_sample(membership, settings.max_sources, random_state)
     if extra_positions:  # episodes with given event times are always sources
         src = np.union1d(src, list(extra_positions)).astype(np.intp)
-    sources = _Sources.pack([episodes[i] for i in src], [
-        _with_extra(episode_extrema(episodes[i], settings.extrema_window),
+    sources = Sources.pack([episodes[i] for i in src], [
+        with_extra(episode_extrema(episodes[i], settings.extrema_window),
                     extra_positions.get(int(i))) for i in src])
     n_blocks = min(effective_n_jobs(settings.n_jobs), MAX_SUBSET_BLOCKS,
                    len(subsets))
@@ -695,7 +695,7 @@ def _candidate_groups(episodes, membership, settings, random_state,
     tasks = [(li, np.arange(b, len(subsets), n_blocks))
              for li in range(len(lengths)) for b in range(n_blocks)]
     results = run_tasks(
-        (delayed(_length_groups)(
+        (delayed(length_groups)(
             sources, src, lengths[li], [subsets[j] for j in idx],
             seeds[li, idx], settings, n_windows[li])
          for li, idx in tasks), n_jobs=settings.n_jobs, verbose=settings.verbose,

@@ -19,8 +19,8 @@ from sklearn.metrics import precision_recall_fscore_support
 from ..core._data import check_labels
 from ._classification import (
     EventReport,
-    _check_label_list,
-    _check_zero_division,
+    check_label_list,
+    check_zero_division,
 )
 
 __all__ = ["bag_precision_recall_fscore", "bag_report"]
@@ -47,7 +47,7 @@ def _indicators(y_true, y_pred, labels):
     if len(true) != len(pred):
         raise ValueError(f"y_true has {len(true)} episodes but y_pred has "
                          f"{len(pred)}; pass one entry per episode to both")
-    labels = _check_label_list(labels)
+    labels = check_label_list(labels)
     if labels is None:
         labels = sorted(set().union(*true, *pred))
     elif len(set(labels)) != len(labels):  # pragma: no cover - checked above
@@ -123,7 +123,7 @@ def bag_precision_recall_fscore(
                                 or average not in _BAG_AVERAGES):
         raise ValueError(f"average must be one of {list(_BAG_AVERAGES)}, got "
                          f"{average!r}")
-    zero_division = _check_zero_division(zero_division)
+    zero_division = check_zero_division(zero_division)
     true, pred, labels = _indicators(y_true, y_pred, labels)
     if not labels:
         if average is None:

@@ -33,7 +33,7 @@ _AVERAGES = (None, "macro", "micro", "weighted")
 # ----------------------------------------------------------------- validation
 
 
-def _check_dt_max(dt_max) -> float:
+def check_dt_max(dt_max) -> float:
     if isinstance(dt_max, (bool, np.bool_)) or not isinstance(
         dt_max, (numbers.Real, np.number)
     ):
@@ -44,7 +44,7 @@ def _check_dt_max(dt_max) -> float:
     return dt_max
 
 
-def _check_matching(matching) -> str:
+def check_matching(matching) -> str:
     if not isinstance(matching, str) or matching not in _MATCHERS:
         raise ValueError(
             f"matching must be one of {sorted(_MATCHERS)}, got {matching!r}"
@@ -52,7 +52,7 @@ def _check_matching(matching) -> str:
     return matching
 
 
-def _check_average(average) -> str | None:
+def check_average(average) -> str | None:
     if average is not None and (
         not isinstance(average, str) or average not in _AVERAGES
     ):
@@ -62,7 +62,7 @@ def _check_average(average) -> str | None:
     return average
 
 
-def _check_zero_division(zero_division) -> float:
+def check_zero_division(zero_division) -> float:
     if isinstance(zero_division, (numbers.Real, np.number)) and not isinstance(
         zero_division, (bool, np.bool_)
     ):
@@ -74,7 +74,7 @@ def _check_zero_division(zero_division) -> float:
     )
 
 
-def _check_label_list(labels) -> list[str] | None:
+def check_label_list(labels) -> list[str] | None:
     if labels is None:
         return None
     out = check_label_names(labels, "labels")
@@ -148,7 +148,7 @@ def default_labels(true, pred, extra=()) -> list:
     return sorted(found)
 
 
-def _count(true, pred, *, dt_max, matching, labels) -> _Counts:
+def count_matches(true, pred, *, dt_max, matching, labels) -> _Counts:
     """Match validated events and count TP, FP, FN per label."""
     if labels is None:
         labels = default_labels(true, pred)
@@ -247,11 +247,11 @@ def match_events(
     0     A   1   1   2      0.4
     1     B   1   1   0     -0.2
     """
-    dt_max = _check_dt_max(dt_max)
-    matching = _check_matching(matching)
-    labels = _check_label_list(labels)
+    dt_max = check_dt_max(dt_max)
+    matching = check_matching(matching)
+    labels = check_label_list(labels)
     true, pred = _check_pair(y_true, y_pred)
-    counts = _count(true, pred, dt_max=dt_max, matching=matching, labels=labels)
+    counts = count_matches(true, pred, dt_max=dt_max, matching=matching, labels=labels)
     return _counts_frame(counts)
 
 
@@ -299,7 +299,7 @@ def _mean(values: np.ndarray, weights=None, empty: float = 0.0) -> float:
     return float(np.average(values[ok], weights=w[ok]))
 
 
-def _scores(counts: _Counts, average, zero_division):
+def scores_of(counts: _Counts, average, zero_division):
     tp, fp, fn = counts.tp, counts.fp, counts.fn
     if average == "micro":
         p, r, f = _ratios(tp.sum(), fp.sum(), fn.sum(), zero_division)
@@ -380,14 +380,14 @@ def event_precision_recall_fscore(
     >>> event_precision_recall_fscore(y_true, y_pred, average="micro")
     (0.5, 0.5, 0.5, None)
     """
-    dt_max = _check_dt_max(dt_max)
-    matching = _check_matching(matching)
-    labels = _check_label_list(labels)
-    average = _check_average(average)
-    zero_division = _check_zero_division(zero_division)
+    dt_max = check_dt_max(dt_max)
+    matching = check_matching(matching)
+    labels = check_label_list(labels)
+    average = check_average(average)
+    zero_division = check_zero_division(zero_division)
     true, pred = _check_pair(y_true, y_pred)
-    counts = _count(true, pred, dt_max=dt_max, matching=matching, labels=labels)
-    return _scores(counts, average, zero_division)
+    counts = count_matches(true, pred, dt_max=dt_max, matching=matching, labels=labels)
+    return scores_of(counts, average, zero_division)
 
 
 # --------------------------------------------------------------------- report
@@ -517,16 +517,16 @@ def event_report(
     wipe_start  2      1.000   0.500  0.667     -0.4    0
     macro avg   3      0.750   0.750  0.667        -    0
     """
-    dt_max = _check_dt_max(dt_max)
-    matching = _check_matching(matching)
-    labels = _check_label_list(labels)
+    dt_max = check_dt_max(dt_max)
+    matching = check_matching(matching)
+    labels = check_label_list(labels)
     if isinstance(digits, (bool, np.bool_)) or not isinstance(
         digits, (numbers.Integral, np.integer)
     ) or digits < 0:
         raise ValueError(f"digits must be a non-negative integer, got {digits!r}")
     true, pred = _check_pair(y_true, y_pred)
-    counts = _count(true, pred, dt_max=dt_max, matching=matching, labels=labels)
-    precision, recall, fscore, support = _scores(counts, None, 0.0)
+    counts = count_matches(true, pred, dt_max=dt_max, matching=matching, labels=labels)
+    precision, recall, fscore, support = scores_of(counts, None, 0.0)
     mean, std = _dt_stats(counts.dt)
     macro = (_mean(precision), _mean(recall), _mean(fscore))
     std_macro = float(np.nanmean(std)) if np.isfinite(std).any() else np.nan

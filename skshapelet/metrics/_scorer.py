@@ -15,11 +15,11 @@ from sklearn.metrics import make_scorer
 from ..core._config import DEFAULT_DT_MAX
 from ..core._data import check_events
 from ._classification import (
-    _check_average,
-    _check_dt_max,
-    _check_matching,
-    _count,
-    _scores,
+    check_average,
+    check_dt_max,
+    check_matching,
+    count_matches,
+    scores_of,
     default_labels,
 )
 
@@ -47,8 +47,8 @@ def _event_score(y_true, y_pred, *, metric, average, dt_max, matching,
             f"{len(true)} entries"
         )
     labels = default_labels(true, pred, classes)
-    counts = _count(true, pred, dt_max=dt_max, matching=matching, labels=labels)
-    return _scores(counts, average, 0.0)[_METRICS[metric]]
+    counts = count_matches(true, pred, dt_max=dt_max, matching=matching, labels=labels)
+    return scores_of(counts, average, 0.0)[_METRICS[metric]]
 
 
 def _estimator_classes(estimator) -> tuple:
@@ -156,9 +156,9 @@ def make_event_scorer(
             "average=None gives one score per label; a scorer needs one number: "
             "use 'macro', 'micro' or 'weighted'"
         )
-    average = _check_average(average)
-    dt_max = _check_dt_max(dt_max)
-    matching = _check_matching(matching)
+    average = check_average(average)
+    dt_max = check_dt_max(dt_max)
+    matching = check_matching(matching)
     scorer = make_scorer(
         _event_score,
         response_method=RESPONSE_METHODS,
