@@ -962,6 +962,9 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         """
         groups = result.groups
         timed = np.array([i for i, g in enumerate(given) if g is not None])
+        # the timed episodes' windows, prepared once for every label
+        timed_windows = SampleWindows([episodes[i] for i in timed], p,
+                                      self.sigma_min_, self.metric)
         for lab in learned:
             want = [np.array([t for label, t in given[i] if label == lab])
                     for i in timed]
@@ -975,16 +978,14 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                     cands.append(c)
             specs = [(groups[g].values[k], groups[g].channels, d)
                      for g, k, d, *_ in cands]
-            found = detections_of([episodes[i] for i in timed], specs, p,
-                                  self.sigma_min_, self.metric,
-                                  self._window_of(lab))
+            rule = self._window_of(lab)
+            found = detections_by_rule(timed_windows, specs, (rule,))[rule]
             f1 = timed_detection_scores(found, [times[i] for i in timed],
                                         [groups[g].length for g, *_ in cands],
                                         want, DEFAULT_DT_MAX)
             good = np.flatnonzero(f1 >= f1.max() - TIMED_F1_TOLERANCE)
             good = good[np.argsort(-np.array([cands[i][3] for i in good]),
                                    kind="stable")][:SHORTLIST_SIZE]
-            rule = self._window_of(lab)
             found = detections_by_rule(prepared, [specs[i] for i in good],
                                        (rule,))[rule]
             positive = np.array([lab in sets[i] for i in sample])
