@@ -27,7 +27,7 @@ from skshapelet.detect._minima import (
     minima_order,
     relative_minima,
 )
-from skshapelet.learn._candidates import _length_candidates, Sources
+from skshapelet.learn._candidates import Sources, _length_candidates
 from skshapelet.learn._clustering import radius_clustering
 from skshapelet.learn._extrema import episode_extrema, relative_extrema
 from skshapelet.learn._search import (

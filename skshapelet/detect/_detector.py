@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import copy
 import warnings
-from dataclasses import replace
 from numbers import Integral, Real
 
 import numpy as np
@@ -157,11 +156,13 @@ def _resolve_sigma_min(spec, channels, episodes, min_length):
     return out
 
 
-def _shapelet(label, chosen, groups, keep, channels, times, fit_order):
+def _shapelet(label, chosen, groups, keep, channels, times, fit_order,
+              window=None):
     """The :class:`Shapelet` of a candidate ``(group, index, delta, ig, q)``.
 
     ``channels`` is the (sorted) order the model learns in, ``fit_order`` the
-    user's column order, which ``channel_indices`` refer to.
+    user's column order, which ``channel_indices`` refer to; ``window`` the
+    Alg. 6 rule chosen by ``suppression_window="auto"`` (None otherwise).
     """
     g, k, delta, ig, q = chosen
     group = groups[g]
@@ -178,6 +179,7 @@ def _shapelet(label, chosen, groups, keep, channels, times, fit_order):
         source_episode=ep,
         source_start=start,
         source_time=float(event_time(times[ep], start, group.length)),
+        window=window,
     )
 
 
@@ -738,10 +740,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                               UserWarning, stacklevel=3)
                 continue
             shapelets[lab] = _shapelet(lab, result.best[lab], result.groups,
-                                       keep, channels, collection.times, fit_order)
-            if self.suppression_window == "auto":
-                shapelets[lab] = replace(shapelets[lab],
-                                         window=self._window_of(lab))
+                                       keep, channels, collection.times, fit_order,
+                                       self._learned_window(lab))
         self.alternatives_ = self._find_alternatives(
             result, episodes, [collection.times[i] for i in keep], sets, p,
             sample, keep, channels, collection.times, fit_order, prepared)
@@ -787,6 +787,10 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         if self.suppression_window != "auto":
             return self.suppression_window
         return self.selection_report_.get(label, {}).get("window", AUTO_WINDOWS[0])
+
+    def _learned_window(self, label):
+        """The rule a shapelet of ``label`` keeps: the "auto" choice, else None."""
+        return self._window_of(label) if self.suppression_window == "auto" else None
 
     def _cover(self, lab, first, first_found, episodes, times, sets, given, p,
                rng, search, keep, channels, all_times, fit_order):
@@ -903,9 +907,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             found = found + new
             counts, t_f1 = new_counts, new_t_f1
             extra.append(_shapelet(lab, cand, sub.groups, keep[subset],
-                                   channels, all_times, fit_order))
-            if self.suppression_window == "auto":
-                extra[-1] = replace(extra[-1], window=window)
+                                   channels, all_times, fit_order,
+                                   self._learned_window(lab)))
         self.selection_report_.setdefault(lab, {})["cover"] = report
         return extra
 
@@ -1101,7 +1104,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         given events replaces the likely count.
         """
         auto = self.suppression_window == "auto"
-        # with one candidate there is nothing to choose, unless the rule is
+        # one candidate leaves nothing to choose, except the rule under "auto"
         labels = [lab for lab, short in result.shortlists.items()
                   if len(short) > 1 or (auto and short)]
         if not labels:

@@ -39,7 +39,8 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["all_shapelets", "cross_suppress", "merge_offsets", "merge_found", "timed_f1", "StreamMerger"]
+__all__ = ["all_shapelets", "cross_suppress", "merge_offsets", "merge_found",
+           "timed_f1", "StreamMerger"]
 
 
 def all_shapelets(detector) -> list:

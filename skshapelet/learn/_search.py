@@ -40,8 +40,8 @@ from ..core._distance import BmdPlan, bmd_block
 from ..core._parallel import run_tasks, worker_pool
 from ._candidates import (
     MAX_SUBSET_BLOCKS,
-    length_groups,
     Sources,
+    length_groups,
     with_extra,
 )
 from ._extrema import episode_extrema

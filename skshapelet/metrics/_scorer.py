@@ -19,8 +19,8 @@ from ._classification import (
     check_dt_max,
     check_matching,
     count_matches,
-    scores_of,
     default_labels,
+    scores_of,
 )
 
 __all__ = ["EVENT_SCORERS", "event_scorers", "make_event_scorer"]
