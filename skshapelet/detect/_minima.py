@@ -5,9 +5,13 @@ from __future__ import annotations
 import numpy as np
 from scipy.ndimage import minimum_filter1d
 
+from ._early import early_hold, early_look_ahead, suppress_following
+
 __all__ = [
     "SUPPRESSION_WINDOWS",
+    "HELD_WINDOWS",
     "minima_order",
+    "minima_hold",
     "relative_minima",
     "AUTO_WINDOWS",
     "shapelet_window",
@@ -21,11 +25,19 @@ __all__ = [
 #: of the shapelet"), as the half-width in samples of a shapelet of length L:
 #: ``"shapelet"`` is ``±L``, Alg. 6's pseudo-code read literally
 #: (``relative_minima(d, len(s))``); ``"half_shapelet"`` is ``±L // 2``, a
-#: window of total width L (skshapelet 0.1).
+#: window of total width L (skshapelet 0.1); ``"early"`` is the short
+#: look-ahead of the early rule (:mod:`skshapelet.detect._early`), whose
+#: detections are then thinned by :data:`HELD_WINDOWS`.
 SUPPRESSION_WINDOWS = {
     "shapelet": lambda length: max(1, int(length)),
     "half_shapelet": lambda length: max(1, int(length) // 2),
+    "early": early_look_ahead,
 }
+
+#: Rules whose relative minima are followed by a causal hold: a detection
+#: starting fewer than ``hold(L)`` windows after the last kept one of the same
+#: shapelet is dropped (:func:`skshapelet.detect._early.suppress_following`).
+HELD_WINDOWS = {"early": early_hold}
 
 
 #: The rules ``suppression_window="auto"`` chooses from, per label, in order
@@ -59,10 +71,12 @@ def minima_order(length: int, window: str = "shapelet") -> int:
     ----------
     length : int
         Shapelet length in samples.
-    window : {"shapelet", "half_shapelet"}, default="shapelet"
+    window : {"shapelet", "half_shapelet", "early"}, default="shapelet"
         ``"shapelet"``: ``±length`` samples, Alg. 6's
         ``relative_minima(d, len(s))``; ``"half_shapelet"``: ``±length // 2``
-        (skshapelet 0.1). See :data:`SUPPRESSION_WINDOWS`.
+        (skshapelet 0.1); ``"early"``: the early rule's short look-ahead
+        (:func:`skshapelet.detect._early.early_look_ahead`). See
+        :data:`SUPPRESSION_WINDOWS`.
 
     Returns
     -------
@@ -74,6 +88,8 @@ def minima_order(length: int, window: str = "shapelet") -> int:
     (50, 16, 1)
     >>> minima_order(50, "half_shapelet"), minima_order(1, "half_shapelet")
     (25, 1)
+    >>> minima_order(50, "early")
+    6
     """
     try:
         rule = SUPPRESSION_WINDOWS[window]
@@ -81,6 +97,18 @@ def minima_order(length: int, window: str = "shapelet") -> int:
         raise ValueError(f"window must be one of {sorted(SUPPRESSION_WINDOWS)}, "
                          f"got {window!r}") from None
     return rule(length)
+
+
+def minima_hold(length: int, window: str = "shapelet") -> int:
+    """Windows after a kept detection in which a rule drops later ones (0: none).
+
+    Examples
+    --------
+    >>> minima_hold(50), minima_hold(50, "early")
+    (0, 50)
+    """
+    rule = HELD_WINDOWS.get(window)
+    return 0 if rule is None else rule(length)
 
 
 def relative_minima(series: np.ndarray, order: int) -> np.ndarray:
@@ -136,7 +164,7 @@ def relative_minima(series: np.ndarray, order: int) -> np.ndarray:
 
 
 def event_minima(clipped: np.ndarray, delta: float, length: int,
-                 window: str = "shapelet") -> np.ndarray:
+                 window: str = "shapelet", allowed=None) -> np.ndarray:
     """Positions of the detections in a clipped distance series ``min(delta, d)``.
 
     The one place where the neighbourhood rule of Alg. 6 is applied to a
@@ -144,9 +172,16 @@ def event_minima(clipped: np.ndarray, delta: float, length: int,
     call it, the online detector applies the same rule incrementally
     (:func:`skshapelet.detect._incremental.confirmed_minima` with the same order).
     ``delta`` is not needed by the current rules (a strict minimum of the
-    clipped series is below it).
+    clipped series is below it). ``allowed`` (bool per position, optional)
+    marks the positions that may hold a detection (e.g. not an episode's
+    first or last window in a series of several episodes); it applies before
+    the hold of a held rule (:data:`HELD_WINDOWS`).
     """
-    return relative_minima(clipped, minima_order(length, window))
+    at = relative_minima(clipped, minima_order(length, window))
+    if allowed is not None:
+        at = at[allowed[at]]
+    hold = minima_hold(length, window)
+    return suppress_following(at, hold) if hold else at
 
 
 def event_time(times: np.ndarray, start, length: int):
@@ -184,8 +219,9 @@ def detect_events(distances: np.ndarray, delta: float, length: int,
     """Window starts of the events found in one distance series (Alg. 6).
 
     The events are the strict relative minima of ``min(delta, distances)``
-    within ``±minima_order(length, window)`` windows; a series that never
-    falls below ``delta`` is flat and has none.
+    within ``±minima_order(length, window)`` windows (under ``"early"``,
+    thinned by its hold); a series that never falls below ``delta`` is flat
+    and has none.
 
     Parameters
     ----------
@@ -195,7 +231,7 @@ def detect_events(distances: np.ndarray, delta: float, length: int,
         The shapelet's threshold; the series is ``min(delta, distances)``.
     length : int
         Shapelet length.
-    window : {"shapelet", "half_shapelet"}, default="shapelet"
+    window : {"shapelet", "half_shapelet", "early"}, default="shapelet"
         The neighbourhood rule, see :func:`minima_order`.
 
     Returns
@@ -210,6 +246,10 @@ def detect_events(distances: np.ndarray, delta: float, length: int,
     array([2, 6])
     >>> detect_events(d, 0.5, 4), detect_events(d, 0.5, 4, "half_shapelet")
     (array([2]), array([2, 6]))
+    >>> detect_events(d, 0.5, 4, "early")   # 6 starts 4 windows after 2
+    array([2, 6])
+    >>> detect_events(d, 0.5, 5, "early")   # within the hold of 5
+    array([2])
     """
     clipped = np.minimum(distances, delta)
     return event_minima(clipped, delta, length, window)

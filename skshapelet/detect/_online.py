@@ -36,7 +36,7 @@ from ._incremental import (
     stream_windows,
     window_distances,
 )
-from ._minima import event_time, minima_order, shapelet_window
+from ._minima import event_time, minima_hold, minima_order, shapelet_window
 from ._multi import StreamMerger, all_shapelets
 
 __all__ = ["OnlineEventDetector", "StreamGapWarning", "OnlineStepError"]
@@ -425,6 +425,11 @@ class OnlineEventDetector:
         # Alg. 6's neighbourhood of every shapelet, as in batch
         orders = [minima_order(s.length, shapelet_window(det.suppression_window, s))
                   for s in shapelets]
+        # the hold of a held rule ("early"): windows after a kept detection of
+        # the shapelet in which later ones are dropped (0: none), as in batch
+        self._holds = [minima_hold(s.length,
+                                   shapelet_window(det.suppression_window, s))
+                       for s in shapelets]
         self._groups = make_groups(
             [s.values for s in shapelets],
             [tuple(s.channel_indices) for s in shapelets],
@@ -535,6 +540,9 @@ class OnlineEventDetector:
         self._due_now = 0
         self._chain_last = None
         self.n_samples_seen_ = 0
+        # per shapelet: window start (in the segment) of its last kept
+        # detection, for the hold of a held rule
+        self._last_kept = [None] * len(self._holds)
         if self._merger is not None:
             self._merger.reset()
         for step in self.steps_:
@@ -1332,6 +1340,7 @@ DataFrame or Series
             self._below[gi] = [False] * len(self._below[gi])
             self._heads[gi] = 0
             self._done[gi] = 0
+        self._last_kept = [None] * len(self._holds)
         if self._merger is not None:
             for label, t, distance, _ in self._merger.finish():
                 events.append((label, t, distance,
@@ -1355,6 +1364,14 @@ DataFrame or Series
             confirm = np.full(len(cols), reveal_time)
         merger = self._merger
         for r, m, t, c, start in zip(rows, members, when, confirm, starts):
+            member = int(group.members[m])
+            hold = self._holds[member]
+            if hold:
+                # the early rule's hold (detect._early.suppress_following)
+                last = self._last_kept[member]
+                if last is not None and start - last < hold:
+                    continue
+                self._last_kept[member] = int(start)
             t = float(t)
             event = (self._labels[group.members[m]], t, float(history[r, m]),
                      float(c) - t + self.preprocessing_delay_)

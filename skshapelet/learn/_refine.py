@@ -193,6 +193,10 @@ def detections_by_rule(sample, candidates, windows):
             continue
         ep_of, first_of, edge, position, size = layout
         padded = np.full(size, np.inf)
+        # an episode's first and last windows are never detections (as in
+        # batch); they are excluded before a held rule's hold sees them
+        allowed = np.zeros(size, dtype=bool)
+        allowed[position[~edge]] = True
         used = sorted({int(c) for i in members for c in candidates[i][1]})
         for a in range(0, len(members), PROFILE_BLOCK):
             block = members[a:a + PROFILE_BLOCK]
@@ -214,7 +218,7 @@ def detections_by_rule(sample, candidates, windows):
                 series = clipped[k]
                 padded[position] = series
                 for w in windows:
-                    at = event_minima(padded, delta, length, w)
+                    at = event_minima(padded, delta, length, w, allowed)
                     win = np.searchsorted(position, at)
                     win = win[~edge[win]]
                     found[w][i] = (ep_of[win], series[win], win - first_of[win])

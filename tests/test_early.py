@@ -1,0 +1,126 @@
+"""The early confirmation rule (issue 25): batch == stream, and how early it is."""
+
+import copy
+
+import numpy as np
+import pytest
+
+from skshapelet import WeakShapeletEventDetector
+from skshapelet.detect._early import (
+    early_hold,
+    early_look_ahead,
+    suppress_following,
+)
+from skshapelet.detect._minima import detect_events, relative_minima
+from tests.test_online import (
+    RATE,
+    SHAPES,
+    batch,
+    by_time,
+    make_episodes,
+    make_stream,
+    run,
+)
+
+
+@pytest.fixture(scope="module")
+def early_detector():
+    X, y = make_episodes(40, 0)
+    return WeakShapeletEventDetector(sampling_rate=RATE, max_dims=2,
+                                     suppression_window="early",
+                                     random_state=0).fit(X, y)
+
+
+@pytest.fixture(scope="module")
+def early_stream():
+    """Random events, then the bump twice within one shapelet length."""
+    x = make_stream(1)
+    rng = np.random.RandomState(3)
+    tail = rng.normal(0.0, 0.1, (120, 6))
+    channel, shape = SHAPES["bump"]
+    for at in (20, 20 + len(shape) - 1):   # 13 apart: within one hold
+        tail[at:at + len(shape), channel] += shape
+    return np.concatenate([x, tail])
+
+
+def naive_early(distances, delta, length):
+    """Loop twin: strict minima within ±look-ahead, then the forward hold."""
+    d = np.minimum(distances, delta)
+    a, hold = early_look_ahead(length), early_hold(length)
+    kept, last = [], None
+    for i in range(1, len(d) - 1):
+        lo, hi = max(0, i - a), min(len(d), i + a + 1)
+        others = np.delete(d[lo:hi], i - lo)
+        if np.all(d[i] < others) and (last is None or i - last >= hold):
+            kept.append(i)
+            last = i
+    return np.array(kept, dtype=np.intp)
+
+
+@pytest.mark.parametrize("seed", range(12))
+@pytest.mark.parametrize("length", [3, 8, 17, 50])
+def test_batch_rule_equals_naive_twin(seed, length):
+    rng = np.random.RandomState(seed)
+    d = np.abs(np.cumsum(rng.normal(0, 0.1, 300))) + rng.uniform(0, 0.2, 300)
+    d[rng.randint(0, 300, 20)] = d.min()  # ties
+    np.testing.assert_array_equal(detect_events(d, 0.6, length, "early"),
+                                  naive_early(d, 0.6, length))
+
+
+def test_hold_keeps_first_and_drops_followers():
+    starts = np.array([10, 12, 30, 31, 60])
+    np.testing.assert_array_equal(suppress_following(starts, 20), [10, 30, 60])
+    # the minima before the hold are those of the look-ahead neighbourhood
+    d = np.array([1, .4, 1, 1, .2, 1, 1, 1, .3, 1, 1.])
+    np.testing.assert_array_equal(relative_minima(d, 1), [1, 4, 8])
+    np.testing.assert_array_equal(detect_events(d, 0.9, 4, "early"), [1, 8])
+
+
+@pytest.mark.parametrize("chunking", ["one", "seven", "whole"])
+def test_stream_equals_batch(early_detector, early_stream, chunking):
+    n = len(early_stream)
+    sizes = {"one": [1] * n, "seven": [7] * (n // 7) + ([n % 7] if n % 7 else []),
+             "whole": [n]}[chunking]
+    ref = batch(early_detector, early_stream)
+    assert ref  # the stream holds events
+    assert by_time(run(early_detector.stream(), early_stream, sizes)) == ref
+
+
+def test_hold_drops_the_repeat_in_batch_and_stream(early_detector, early_stream):
+    late = [e for e in batch(early_detector, early_stream)
+            if e[0] == "bump" and e[1] > len(early_stream) / RATE - 120 / RATE]
+    half = copy.deepcopy(early_detector).set_params(
+        suppression_window="half_shapelet")
+    late_half = [e for e in batch(half, early_stream)
+                 if e[0] == "bump" and e[1] > len(early_stream) / RATE - 120 / RATE]
+    assert len(late_half) == 2 and len(late) == 1
+    assert late[0][1] <= late_half[0][1] + early_look_ahead(
+        early_detector.shapelets_["bump"].length) / RATE
+
+
+def test_confirmed_look_ahead_samples_after_the_match_ends(early_detector,
+                                                         early_stream):
+    online = early_detector.stream()
+    times = np.arange(len(early_stream)) / RATE
+    seen = 0
+    for k, sample in enumerate(early_stream):
+        for label, t, _, delay in online.update(sample, times[k]):
+            s = early_detector.shapelets_[label]
+            start = int(round(t * RATE - s.length / 2))   # t = middle of the match
+            end = start + s.length - 1
+            assert k == end + early_look_ahead(s.length)  # not earlier, not later
+            assert delay == times[k] - t
+            seen += 1
+    assert seen == len(batch(early_detector, early_stream)) - len(online.flush())
+    assert seen > 0
+    assert online.max_delay_samples_ == {
+        s.label: s.length - 1 + early_look_ahead(s.length)
+        for s in early_detector.shapelets_.values()}
+
+
+def test_early_is_sooner_than_the_thesis_rule(early_detector, early_stream):
+    thesis = copy.deepcopy(early_detector).set_params(suppression_window="shapelet")
+    for det in (early_detector, thesis):
+        events = run(det.stream(), early_stream, [len(early_stream)])
+        det.median_delay_ = float(np.median([e[3] for e in events]))
+    assert early_detector.median_delay_ < thesis.median_delay_
