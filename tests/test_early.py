@@ -124,3 +124,55 @@ def test_early_is_sooner_than_the_thesis_rule(early_detector, early_stream):
         events = run(det.stream(), early_stream, [len(early_stream)])
         det.median_delay_ = float(np.median([e[3] for e in events]))
     assert early_detector.median_delay_ < thesis.median_delay_
+
+
+# ------------------------------------------------------------- plan-based rejection
+
+
+def test_plan_drops_a_disallowed_label_online_and_offline(early_detector,
+                                                          early_stream):
+    times = np.arange(len(early_stream)) / RATE
+    every = batch(early_detector, early_stream)
+    labels = sorted({e[0] for e in every})
+    assert len(labels) >= 2
+    cut = float(np.median([e[1] for e in every]))
+    plan = [(0.0, set(labels[1:])), (cut, {labels[0]})]
+    offline = early_detector.predict_events([early_stream], allowed=[plan])[0]
+    expected = [e for e in every
+                if (e[0] in labels[1:] if e[1] < cut else e[0] == labels[0])]
+    assert offline == expected and len(offline) < len(every)
+    # the stream told the same steps, at the moment the plan changes
+    for sizes in ([1] * len(early_stream), [7] * (len(early_stream) // 7 + 1)):
+        online = early_detector.stream().set_allowed(plan[0][1], since=0.0)
+        out, pos, changed = [], 0, False
+        for size in sizes:
+            chunk = early_stream[pos:pos + size]
+            if not len(chunk):
+                break
+            if not changed and times[pos + len(chunk) - 1] >= cut:
+                online.set_allowed(plan[1][1], since=cut)
+                changed = True
+            out += online.update(chunk, times[pos:pos + len(chunk)])
+            pos += len(chunk)
+        out += online.flush()
+        assert by_time(out) == offline
+
+
+def test_plan_for_the_whole_episode_and_errors(early_detector, early_stream):
+    every = batch(early_detector, early_stream)
+    keep = {every[0][0]}
+    got = early_detector.predict_events([early_stream], allowed=[keep])[0]
+    assert got == [e for e in every if e[0] in keep]
+    assert early_detector.predict_events([early_stream], allowed=[None])[0] == every
+    with pytest.raises(ValueError, match="one per episode"):
+        early_detector.predict_events([early_stream], allowed=[keep, keep])
+    with pytest.raises(TypeError, match="one entry per episode"):
+        early_detector.predict_events([early_stream], allowed=keep)
+    with pytest.raises(ValueError, match="must increase"):
+        early_detector.predict_events([early_stream],
+                                      allowed=[[(1.0, keep), (0.5, None)]])
+    online = early_detector.stream().set_allowed(keep, since=2.0)
+    with pytest.raises(ValueError, match="later than"):
+        online.set_allowed(None, since=1.0)
+    with pytest.raises(TypeError, match="label strings"):
+        online.set_allowed("bump")

@@ -37,6 +37,7 @@ from ..learn._ambiguity import (
     alternatives,
     match_times,
 )
+from ..learn._early_choice import EARLY_ANCHORS, prefer_early
 from ..learn._refine import (
     SampleWindows,
     best_match_of,
@@ -73,6 +74,7 @@ from ._minima import (
     shapelet_window,
 )
 from ._multi import all_shapelets, cross_suppress, merge_found, timed_f1
+from ._plan import allowed_events, check_allowed
 
 __all__ = ["WeakShapeletEventDetector"]
 
@@ -360,7 +362,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         never lowered a label's F1 and covered a two-shape event fully (recall
         0.48 to 1.00), but gained little on the simulator and nothing on HIRO
         while fitting up to 1.44x slower.
-    suppression_window : {"shapelet", "half_shapelet", "auto"}, default="shapelet"
+    suppression_window : {"shapelet", "half_shapelet", "early", "auto"}, \
+default="shapelet"
         Neighbourhood in which a detection must be the smallest value of
         ``min(delta, BMD)`` (thesis Alg. 6, "a relative minimum in an area the
         length of the shapelet"): ``"shapelet"`` is ``±len(s)`` windows, Alg.
@@ -374,6 +377,13 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         repeat within a shapelet length (several screws in a second) keep
         ``"half_shapelet"`` and events that give two minima keep
         ``"shapelet"``; the rule is stored in each shapelet's ``window``.
+        ``"early"`` is the low-latency mode (beyond the thesis): a detection
+        is a strict minimum of the ``±len(s) // 8`` windows around it (at
+        least 1), and a detection that starts fewer than ``len(s)`` windows
+        after the shapelet's last kept one is dropped; at fit time the
+        candidates also end at or shortly after an extremum, and among
+        near-equal candidates the one whose detections complete earliest is
+        chosen (see ``docs/online.md``).
         Batch and online detection use the same rule;
         the online confirmation delay is ``len(s) - 1`` samples plus this
         half-width. See ``docs/precision.md`` for the measured effect.
@@ -934,6 +944,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             screen_size=self.screen_size,
             screen_top_k=self.screen_top_k,
             shortlist=self.selection == "detections",
+            anchors=EARLY_ANCHORS if self.suppression_window == "early" else (0.5,),
             n_jobs=self.n_jobs,
             verbose=self.verbose,
         )
@@ -1133,6 +1144,12 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             else:
                 choice, f1 = choose_by_detections(
                     mine[rules[0]], membership[j, sample], len(sample), known)
+                if rules[0] == "early":   # the soonest of the near-equal ones
+                    lengths = [int(result.groups[g].values.shape[1])
+                               for g, *_ in short]
+                    choice = prefer_early(mine[rules[0]], f1, choice, lengths,
+                                          [minima_order(n, "early")
+                                           for n in lengths])
             result.best[lab] = short[choice]
             report[lab] = {"shortlisted": len(short), "chosen_rank": choice,
                            "weak_f1_gain_choice": float(f1[0]),
@@ -1156,7 +1173,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                          total=len(collection), n_episodes=len(collection),
                          min_episodes=MIN_PARALLEL_PREDICT_EPISODES)
 
-    def predict_events(self, X, *, gap_tolerance=None):
+    def predict_events(self, X, *, gap_tolerance=None, allowed=None):
         """Detect and classify the events of every episode (Alg. 6).
 
         An episode with time gaps is split at them (with a
@@ -1170,6 +1187,15 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         gap_tolerance : float, optional
             Largest time step (s) that is not a gap. None: 3 periods of the
             sampling rate, the stream's default.
+        allowed : sequence, optional
+            The application's plan (thesis §5: rejecting false alarms by the
+            current plan step), one entry per episode: None (every label), a
+            collection of the labels allowed in the whole episode, or steps
+            ``[(since, labels), ...]`` in increasing time (seconds, the
+            episode's time base), each allowing its labels (None: all) for
+            the events at or after ``since`` until the next step. Other
+            events are not returned; a stream told the same steps
+            (:meth:`OnlineEventDetector.set_allowed`) returns the same events.
 
         Returns
         -------
@@ -1186,9 +1212,10 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                                  float(gap_tolerance))
         per_episode = merge_segment_events(
             self._map_episodes(_episode_events, segments, with_times=True), segments)
+        plans = check_allowed(allowed, len(per_episode))
         out = np.empty(len(per_episode), dtype=object)
         for i, ev in enumerate(per_episode):
-            out[i] = ev
+            out[i] = allowed_events(ev, plans[i])
         return out
 
     def predict(self, X):

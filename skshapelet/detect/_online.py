@@ -37,6 +37,7 @@ from ._incremental import (
     window_distances,
 )
 from ._minima import event_time, minima_hold, minima_order, shapelet_window
+from ._plan import allowed_events, check_schedule
 from ._multi import StreamMerger, all_shapelets
 
 __all__ = ["OnlineEventDetector", "StreamGapWarning", "OnlineStepError"]
@@ -543,6 +544,8 @@ class OnlineEventDetector:
         # per shapelet: window start (in the segment) of its last kept
         # detection, for the hold of a held rule
         self._last_kept = [None] * len(self._holds)
+        # the plan's steps (set_allowed): [(since, labels or None), ...]
+        self._schedule = []
         if self._merger is not None:
             self._merger.reset()
         for step in self.steps_:
@@ -778,6 +781,67 @@ class OnlineEventDetector:
         return steps
 
     # ------------------------------------------------------------------ update
+    def set_allowed(self, labels=None, since=None):
+        """Say which labels the current plan step allows (thesis §5).
+
+        From now on, the events whose time is at or after ``since`` are
+        returned only if their label is in ``labels``, until the next call's
+        ``since`` (:mod:`skshapelet.detect._plan`). Batch detection told the
+        same steps (``predict_events(X, allowed=[[(since, labels), ...]])``)
+        returns the same events. :meth:`reset` and :meth:`flush` forget the
+        plan with the stream.
+
+        Parameters
+        ----------
+        labels : collection of str or None, default=None
+            The allowed labels; None allows every label.
+        since : float, optional
+            Stream time (s) from which the step applies; later than the
+            previous step's. None: the time of the last sample given (or
+            -inf before the first), so events still pending from before it
+            keep the previous step.
+
+        Returns
+        -------
+        self : OnlineEventDetector
+
+        Examples
+        --------
+        >>> from skshapelet.datasets import make_contact_episodes
+        >>> from skshapelet import WeakShapeletEventDetector
+        >>> X, y = make_contact_episodes(40, kinds=("ramp", "double"),
+        ...                              random_state=0)
+        >>> det = WeakShapeletEventDetector(random_state=0).fit(X, y)
+        >>> online = det.stream().set_allowed({"ramp"})
+        >>> events = online.update(X[0]) + online.flush()
+        >>> {label for label, *_ in events} <= {"ramp"}
+        True
+        """
+        if since is None:
+            since = -np.inf if self._last_time is None else self._last_time
+        step = check_schedule([(since, labels)], "set_allowed")[0]
+        if self._schedule and step[0] <= self._schedule[-1][0]:
+            if step[0] != self._schedule[-1][0] or since is not None and (
+                    self._last_time is None or since != self._last_time):
+                raise ValueError(
+                    f"set_allowed: since={step[0]!r} must be later than the "
+                    f"previous step's {self._schedule[-1][0]!r}")
+            self._schedule.pop()   # a new plan at the same moment replaces it
+        self._schedule.append(step)
+        return self
+
+    def _plan_filter(self, events):
+        """Drop the events the plan does not allow; forget steps no event needs."""
+        events = allowed_events(events, self._schedule)
+        if len(self._schedule) > 1 and self._last_time is not None:
+            # a pending event is at most the longest confirmation wait old
+            horizon = self._last_time - 2.0 * (
+                max(self.max_delay_samples_.values(), default=0) + 1
+            ) / self.sampling_rate_ - self.preprocessing_delay_
+            while len(self._schedule) > 1 and self._schedule[1][0] <= horizon:
+                self._schedule.pop(0)
+        return events
+
     def update(self, samples, timestamps=None) -> list:
         """Feed samples; return the events they confirm.
 
@@ -818,6 +882,12 @@ DataFrame or Series
             When these samples hold a time gap or non-finite values (see
             Notes of :class:`OnlineEventDetector`).
         """
+        events = self._update(samples, timestamps)
+        if self._schedule and events:
+            return self._plan_filter(events)
+        return events
+
+    def _update(self, samples, timestamps):
         if (type(samples) is np.ndarray and samples.ndim == 1
                 and (timestamps is None or type(timestamps) is float
                      or isinstance(timestamps, numbers.Real))
@@ -1172,6 +1242,8 @@ DataFrame or Series
                                events)
         if self._end:
             self._end_segment(float(self._times[self._end - 1]), events)
+        if self._schedule:
+            events = self._plan_filter(events)
         self.reset()
         events.sort(key=lambda e: (e[1], e[0]))
         return events

@@ -1,7 +1,7 @@
 """Candidate shapelets (Alg. 4): windows at the extrema, clustered by Alg. 5.
 
 For one candidate length, step 1 cuts the normalised windows centred on the
-extrema of every channel (:func:`skshapelet.learn._extrema.episode_extrema`) of the
+extrema (and, for the early rule, also ending at them) of every channel (:func:`skshapelet.learn._extrema.episode_extrema`) of the
 source episodes; step 2 drops the windows that are the zero vector on every
 channel of a subset; step 3 clusters the rest with Alg. 5
 (:func:`skshapelet.learn._clustering.radius_clustering`). The last line of Alg. 4
@@ -18,7 +18,7 @@ import numpy as np
 from ..core._normalization import np_normalize
 from ._clustering import radius_clustering
 
-__all__ = ["Candidates", "MAX_SUBSET_BLOCKS"]
+__all__ = ["Candidates", "MAX_SUBSET_BLOCKS", "anchor_offsets"]
 
 
 @dataclass
@@ -83,11 +83,34 @@ class Sources:
                    *(np.concatenate(a).astype(np.intp) for a in (eps, chans, pos)))
 
 
-def _length_candidates(sources, length, p, sigma_min):
-    """Alg. 4 step 1 for every channel at once: windows centred on extrema."""
-    eps, chans = sources.ext_episode, sources.ext_channel
+def anchor_offsets(length: int, anchors=(0.5,)) -> list:
+    """Samples from a window's start to its extremum, for every anchor.
+
+    An anchor is the extremum's place in the window as a fraction of its
+    length: 0.5 centres the window on it (Alg. 4, ``length // 2``), 1.0 ends
+    the window at it (beyond the thesis: such a shapelet's match is complete,
+    and can be confirmed, as soon as the extremum is seen).
+
+    Examples
+    --------
+    >>> anchor_offsets(16), anchor_offsets(16, (0.5, 0.75, 1.0))
+    ([8], [8, 12, 15])
+    """
+    return [min(int(length) - 1, int(a * int(length))) for a in anchors]
+
+
+def _length_candidates(sources, length, p, sigma_min, anchors=(0.5,)):
+    """Alg. 4 step 1 for every channel at once: windows at the extrema.
+
+    Centred on them by default; ``anchors`` places the extremum elsewhere in
+    the window too (:func:`anchor_offsets`).
+    """
+    offsets = anchor_offsets(length, anchors)
+    eps = np.tile(sources.ext_episode, len(offsets))
+    chans = np.tile(sources.ext_channel, len(offsets))
     lengths = np.diff(sources.offsets)
-    starts = np.clip(sources.ext_position - length // 2, 0, lengths[eps] - length)
+    position = np.concatenate([sources.ext_position - o for o in offsets])
+    starts = np.clip(position, 0, lengths[eps] - length)
     key = sources.offsets[eps] + starts  # position in the concatenated episodes
     uniq, inverse = np.unique(key, return_inverse=True)
     found_by = np.zeros((uniq.size, sources.values.shape[1]), dtype=bool)
@@ -121,7 +144,8 @@ def length_groups(sources, source_index, length, subsets, seeds, settings,
     packed source episodes (:class:`Sources`), ``source_index`` their
     indices among all episodes; ``settings`` a :class:`SearchSettings`.
     """
-    lc = _length_candidates(sources, length, settings.p, settings.sigma_min)
+    lc = _length_candidates(sources, length, settings.p, settings.sigma_min,
+                            settings.anchors)
     planes = np.moveaxis(lc.values, 2, 0).copy()  # (n_channels, n, length)
     active = np.any(lc.values != 0, axis=1)  # (n, n_channels)
     groups = []

@@ -113,6 +113,10 @@ class SearchSettings:
     shortlist : bool
         Also return, per label, the candidates of near-equal gain (see
         :data:`GAIN_TOLERANCE`), Alg. 1's choice first.
+    anchors : tuple of float
+        Where candidate windows hold their extremum, as fractions of their
+        length (:func:`skshapelet.learn._candidates.anchor_offsets`); the
+        thesis centres them, ``(0.5,)``.
     n_jobs : int or None
         joblib workers.
     verbose : int
@@ -141,6 +145,7 @@ class SearchSettings:
     screen_size: int | None = None
     screen_top_k: int = 256
     shortlist: bool = False
+    anchors: tuple = (0.5,)
     n_jobs: int | None = None
     verbose: int = 0
 
