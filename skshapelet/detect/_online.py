@@ -37,8 +37,8 @@ from ._incremental import (
     window_distances,
 )
 from ._minima import event_time, minima_hold, minima_order, shapelet_window
-from ._plan import allowed_events, check_schedule
 from ._multi import StreamMerger, all_shapelets
+from ._plan import allowed_events, check_schedule
 
 __all__ = ["OnlineEventDetector", "StreamGapWarning", "OnlineStepError"]
 

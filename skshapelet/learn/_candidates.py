@@ -1,9 +1,10 @@
 """Candidate shapelets (Alg. 4): windows at the extrema, clustered by Alg. 5.
 
 For one candidate length, step 1 cuts the normalised windows centred on the
-extrema (and, for the early rule, also ending at them) of every channel (:func:`skshapelet.learn._extrema.episode_extrema`) of the
-source episodes; step 2 drops the windows that are the zero vector on every
-channel of a subset; step 3 clusters the rest with Alg. 5
+extrema (for the early rule also ending at them) of every channel
+(:func:`skshapelet.learn._extrema.episode_extrema`) of the source episodes;
+step 2 drops the windows that are the zero vector on every channel of a
+subset; step 3 clusters the rest with Alg. 5
 (:func:`skshapelet.learn._clustering.radius_clustering`). The last line of Alg. 4
 (the labels a centre can explain) needs the best match distances and is
 scored by the search (``skshapelet.learn._search._Scores.add``).
