@@ -233,7 +233,7 @@ def test_cli_options(monkeypatch):
 
 def test_default_configurations_build_unfitted_estimators():
     names = [c.name for c in CONFIGURATIONS]
-    assert names == ["thesis", "default", "thesis_rules", "timed", "raw"]
+    assert names == ["thesis", "default", "thesis_rules", "timed", "early", "raw"]
     for c in CONFIGURATIONS:
         est = c.make_estimator(3)
         assert not hasattr(est, "shapelets_")

@@ -197,12 +197,15 @@ CONFIGURATIONS = [
                   note=LATENCY_NOTE),
     Configuration("thesis_rules", "default configuration with the thesis's rules "
                   "(Alg. 1 by information gain, +-len/2 neighbourhood: skshapelet "
-                  "0.1)", _detector({**DEFAULT, **THESIS_RULES})),
+                  "0.1)", _detector({**DEFAULT, **THESIS_RULES}), latency=True),
     Configuration("timed", f"default configuration with event times for "
                   f"{TIMED_PER_LABEL} training episodes per label "
                   "(use_event_times=True)", _detector({"use_event_times": True}),
                   fit_labels=timed_labels,
                   ignore_warnings=(".*weak labels do not tell",)),
+    Configuration("early", "low-latency mode: default configuration with the "
+                  "early confirmation rule (suppression_window='early')",
+                  _detector({"suppression_window": "early"}), latency=True),
     Configuration(
         "raw", "raw pipeline: GravityCompensator -> TaskFrameTransformer -> "
         "Downsampler -> default detector", _raw_pipeline, data="raw",
@@ -225,6 +228,10 @@ COMPARISONS = [
     Comparison("per label: weak labels only vs event times for "
                f"{TIMED_PER_LABEL} training episodes per label",
                ("default", "timed"), ("precision", "recall", "F1")),
+    Comparison("F1 and median latency per label: +-len/2 (0.1), +-len (thesis "
+               "Alg. 6, default) and the early rule", ("thesis_rules", "default",
+                                                      "early"),
+               ("F1", "latency [s]")),
     Comparison("F1 per label: raw pipeline vs task-frame data (default detector)",
                ("default", "raw"), ("F1",), difference=True),
 ]
