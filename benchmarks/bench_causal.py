@@ -50,6 +50,7 @@ against median latency (``bench_causal_latency[_quick].png``)::
 from __future__ import annotations
 
 import argparse
+import json
 import time
 import warnings
 from pathlib import Path
@@ -69,6 +70,7 @@ from skshapelet.metrics import detection_latency, event_precision_recall_fscore
 from skshapelet.pipeline import make_event_pipeline
 
 REPO = Path(__file__).resolve().parents[1]
+RESULTS = REPO / "benchmarks" / "results"
 
 
 def sim_chain(kind):
@@ -353,8 +355,14 @@ def run_latency(args):
     report["git"] = {"commit": commit, "dirty": dirty}
     report["machine"] = machine_meta(numpy=np.__version__)
     stem = "bench_causal_latency" + ("_quick" if args.quick else "")
+    old = RESULTS / (stem + ".json")
+    if args.only and old.exists():   # a partial run updates its data sets only
+        previous = json.loads(old.read_text())
+        for name in [k for k, v in previous.items()
+                     if isinstance(v, dict) and "modes" in v and k not in report]:
+            report[name] = {**previous[name], "git": previous.get("git")}
     write_results(stem + ".json", report)
-    plot_modes(report, REPO / "benchmarks" / "results" / (stem + ".png"))
+    plot_modes(report, RESULTS / (stem + ".png"))
 
 
 def main():

@@ -176,3 +176,34 @@ def test_plan_for_the_whole_episode_and_errors(early_detector, early_stream):
         online.set_allowed(None, since=1.0)
     with pytest.raises(TypeError, match="label strings"):
         online.set_allowed("bump")
+
+
+# ------------------------------------------------------------- the early fit
+
+
+def test_candidates_end_at_the_extremum_too():
+    from skshapelet.learn._candidates import Sources, _length_candidates
+
+    x = np.zeros((60, 1))
+    x[30, 0] = 5.0
+    src = Sources.pack([x], [[np.array([30])]])
+    centred = _length_candidates(src, 10, 2, np.array([0.1]))
+    both = _length_candidates(src, 10, 2, np.array([0.1]), anchors=(0.5, 1.0))
+    assert centred.starts.tolist() == [25]
+    assert sorted(both.starts.tolist()) == [21, 25]   # window 21..30 ends at it
+
+
+def test_prefer_early_needs_shared_detections_and_near_equal_scores():
+    from skshapelet.learn._early_choice import completion_lead, prefer_early
+
+    ref = (np.array([0, 1, 2, 3]), np.zeros(4), np.array([10, 10, 10, 10]))
+    soon = (np.array([0, 1, 2, 3]), np.zeros(4), np.array([4, 4, 4, 4]))
+    elsewhere = (np.array([0, 1, 2, 3]), np.zeros(4), np.array([40, 40, 40, 1]))
+    assert completion_lead(ref, soon, 12, 12, 1, 1) == (6.0, 1.0)
+    lead, shared = completion_lead(ref, elsewhere, 12, 12, 1, 1)
+    assert shared == 0.25 and lead == 9.0
+    found = [ref, elsewhere, soon]
+    assert prefer_early(found, np.array([0.9, 0.9, 0.9]), 0, [12] * 3, [1] * 3) == 2
+    assert prefer_early(found, np.array([0.9, 0.9, 0.8]), 0, [12] * 3, [1] * 3) == 0
+    # a later candidate is never preferred
+    assert prefer_early([soon, ref], np.array([0.9, 0.9]), 0, [12] * 2, [1] * 2) == 0
