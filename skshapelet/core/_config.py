@@ -7,9 +7,6 @@ FT_CHANNELS = ("fx", "fy", "fz", "tx", "ty", "tz")
 QUAT_CHANNELS = ("qx", "qy", "qz", "qw")
 POS_CHANNELS = ("px", "py", "pz")
 
-#: Default noise floor per channel prefix, thesis §4.2.6 (sigma_f, sigma_tau).
-DEFAULT_SIGMA_MIN = {"f": 0.4, "t": 0.08}
-
 #: Default cluster radius d_max of Alg. 5 per metric, thesis §3.4.4.2 / §4.2.
 DEFAULT_CLUSTER_RADIUS = {"euclidean": 0.5, "manhattan": 0.5, "angular": 0.15}
 

@@ -9,11 +9,15 @@
 - :func:`make_contact_episodes` builds synthetic events of known structure
   (oscillating, double contacts, ramps, look-alikes, confounds) for
   precision studies.
+- :func:`make_gripper_episodes` builds pick-and-place episodes with channels
+  that are not forces or torques and labels a shapelet cannot represent
+  (an absence, a software tag, two labels that always co-occur).
 """
 
 from ._contacts import CONTACT_KINDS, make_contact_episodes
+from ._gripper import GRIPPER_KINDS, make_gripper_episodes
 from ._hiro import load_hiro_snap_assembly
 from ._wiping import make_wiping_episodes
 
-__all__ = ["CONTACT_KINDS", "load_hiro_snap_assembly", "make_contact_episodes",
-           "make_wiping_episodes"]
+__all__ = ["CONTACT_KINDS", "GRIPPER_KINDS", "load_hiro_snap_assembly",
+           "make_contact_episodes", "make_gripper_episodes", "make_wiping_episodes"]

@@ -14,9 +14,10 @@ from sklearn.utils import check_random_state
 from sklearn.utils.validation import check_is_fitted
 
 from .. import __version__
+from ..core._channels import THESIS_SIGMA_MIN, force_torque_kind
 from ..core._compat import HasMethods, Interval, StrOptions
 from ..core._compat import fit_context as _fit_context
-from ..core._config import DEFAULT_CLUSTER_RADIUS, DEFAULT_DT_MAX, DEFAULT_SIGMA_MIN
+from ..core._config import DEFAULT_CLUSTER_RADIUS, DEFAULT_DT_MAX
 from ..core._data import check_collection, check_labels
 from ..core._distance import METRIC_P, distance_profile
 from ..core._normalization import estimate_noise_floor
@@ -106,17 +107,41 @@ NO_MATCH_DISTANCE = 2.0
 
 
 def _resolve_sigma_min(spec, channels, episodes, min_length):
-    """One noise floor per channel from a float, array, dict, "auto" or None."""
+    """One noise floor per channel and the rule that gave it.
+
+    ``spec`` is a float, an array, a dict by channel name or prefix, "auto" or
+    None. None gives the thesis's floors (§4.2.6) to the channels whose names
+    say they are force or torque axes
+    (:func:`~skshapelet.core._channels.force_torque_kind`) and estimates every
+    other channel's floor from the data ("auto",
+    :func:`~skshapelet.core._normalization.estimate_noise_floor`).
+
+    Returns
+    -------
+    sigma : ndarray of shape (n_channels,)
+    rules : list of str
+        Per channel ``"force"`` or ``"torque"`` (the thesis's floor),
+        ``"auto"`` (estimated) or ``"given"`` (from ``spec``).
+    """
     n = len(channels)
     if isinstance(spec, str):
         if spec != "auto":
             raise ValueError(f"sigma_min must be a number, an array, a dict or "
                              f"'auto', got {spec!r}")
-        return np.array([estimate_noise_floor(episodes, i, min_length)
-                         for i in range(n)])
-    if spec is None or isinstance(spec, dict):
-        table = DEFAULT_SIGMA_MIN if spec is None else spec
-        bad = {k: v for k, v in table.items()
+        return (np.array([estimate_noise_floor(episodes, i, min_length)
+                          for i in range(n)]), ["auto"] * n)
+    if spec is None:
+        out, rules = np.empty(n), []
+        for i, name in enumerate(channels):
+            kind = force_torque_kind(name)
+            if kind is None:
+                out[i] = estimate_noise_floor(episodes, i, min_length)
+                rules.append("auto")
+            else:
+                out[i] = THESIS_SIGMA_MIN[kind]
+                rules.append(kind)
+    elif isinstance(spec, dict):
+        bad = {k: v for k, v in spec.items()
                if isinstance(v, (bool, np.bool_))
                or not isinstance(v, (Real, np.number))}
         if bad:
@@ -124,15 +149,12 @@ def _resolve_sigma_min(spec, channels, episodes, min_length):
         out = np.empty(n)
         missing = []
         for i, name in enumerate(channels):
-            if name in table:
-                out[i] = table[name]
+            if name in spec:
+                out[i] = spec[name]
                 continue
-            prefixes = [k for k in table if isinstance(k, str) and name.startswith(k)]
+            prefixes = [k for k in spec if isinstance(k, str) and name.startswith(k)]
             if prefixes:
-                out[i] = table[max(prefixes, key=len)]
-            elif spec is None:
-                # not a force/torque channel: estimate its floor from the data
-                out[i] = estimate_noise_floor(episodes, i, min_length)
+                out[i] = spec[max(prefixes, key=len)]
             else:
                 missing.append(name)
         if missing:
@@ -140,6 +162,7 @@ def _resolve_sigma_min(spec, channels, episodes, min_length):
                 f"sigma_min has no entry for channel(s) {missing}; give a value "
                 "for every channel name or prefix, a number, or 'auto'"
             )
+        rules = ["given"] * n
     else:
         try:
             out = np.asarray(spec, dtype=np.float64)
@@ -151,9 +174,10 @@ def _resolve_sigma_min(spec, channels, episodes, min_length):
         elif out.ndim > 1 or out.shape != (n,):
             raise ValueError(f"sigma_min has {out.size} values but there are {n} "
                              f"channels {list(channels)}")
+        rules = ["given"] * n
     if not np.all(np.isfinite(out)) or np.any(out < 0):
         raise ValueError(f"sigma_min must be finite and non-negative, got {out}")
-    return out
+    return out, rules
 
 
 def _shapelet(label, chosen, groups, keep, channels, times, fit_order,
@@ -270,10 +294,14 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
     sigma_min : float, array-like, dict, "auto" or None, default=None
         Noise floor per channel below which a window's channel becomes the zero
         vector (thesis §3.4.2). A dict maps channel names or name prefixes to
-        values. None means ``{"f": 0.4, "t": 0.08}`` for force/torque channels
-        (thesis §4.2.6) and ``"auto"`` for any other channel. ``"auto"``
-        estimates each channel's floor from the data, see
-        :func:`skshapelet.core._normalization.estimate_noise_floor`.
+        values. None gives the thesis's floors (§4.2.6), 0.4 N and 0.08 N m, to
+        the channels whose names say they are force or torque axes (``fx`` ...
+        ``tz`` and the aliases of :mod:`skshapelet.core._channels`, such as
+        ``force_x``, ``Fx``, ``left_tz`` or ``wrench.torque.z``; not every name
+        that starts with f or t) and ``"auto"`` to every other channel.
+        ``"auto"`` estimates each channel's floor from the data, see
+        :func:`skshapelet.core._normalization.estimate_noise_floor`. The rule
+        used per channel is in ``sigma_min_rule_``.
     threshold : "kde", "max_ig" or float, default="kde"
         How delta is chosen (thesis §3.4.3): KDE-delta (Alg. 3), max-IG-delta
         (Alg. 2) or a fixed delta for every shapelet (§3.4.3.3).
@@ -416,6 +444,11 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         screening (``"screened"``, equal to ``"clusters"`` without screening).
     sigma_min_ : ndarray of shape ``(n_features_in_,)``
         The noise floor used for every channel.
+    sigma_min_rule_ : dict of str to str
+        For every channel, the rule its floor came from: ``"force"`` or
+        ``"torque"`` (the thesis's floor for a channel named as a force or
+        torque axis), ``"auto"`` (estimated from the data) or ``"given"``
+        (from ``sigma_min`` or ``normalizer``).
     normalizer_ : NpNormalizer
         The n_p normalisation (Eq. 3.6) that detection applies to every window:
         ``p`` of the metric (or of ``normalizer``) and ``sigma_min_``.
@@ -689,8 +722,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
 
         sigma_spec = (self.sigma_min if self.normalizer is None
                       else self.normalizer.sigma_min)
-        self.sigma_min_ = _resolve_sigma_min(sigma_spec, channels, episodes,
-                                             min(lengths))
+        self.sigma_min_, sigma_rules = _resolve_sigma_min(
+            sigma_spec, channels, episodes, min(lengths))
         self.cluster_radius_ = float(
             DEFAULT_CLUSTER_RADIUS[self.metric] if self.cluster_radius == "auto"
             else self.cluster_radius)
@@ -774,6 +807,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         self.n_features_in_ = len(channels)
         # learned in sorted order; attributes follow the user's order (sklearn)
         self.sigma_min_ = self.sigma_min_[[channels.index(c) for c in fit_order]]
+        self.sigma_min_rule_ = {c: sigma_rules[channels.index(c)] for c in fit_order}
         # the Eq. 3.6 normaliser that detection applies to every window, in
         # the fitted column order (fit checks sigma_min_; nothing is learned)
         self.normalizer_ = NpNormalizer(p=p, sigma_min=self.sigma_min_).fit(
