@@ -51,8 +51,9 @@ def naive_early(distances, delta, length):
     for i in range(1, len(d) - 1):
         lo, hi = max(0, i - a), min(len(d), i + a + 1)
         others = np.delete(d[lo:hi], i - lo)
-        if np.all(d[i] < others) and (last is None or i - last >= hold):
-            kept.append(i)
+        if np.all(d[i] < others):
+            if last is None or i - last >= hold:
+                kept.append(i)
             last = i
     return np.array(kept, dtype=np.intp)
 
@@ -69,7 +70,8 @@ def test_batch_rule_equals_naive_twin(seed, length):
 
 def test_hold_keeps_first_and_drops_followers():
     starts = np.array([10, 12, 30, 31, 60])
-    np.testing.assert_array_equal(suppress_following(starts, 20), [10, 30, 60])
+    np.testing.assert_array_equal(suppress_following(starts, 20), [10, 60])
+    np.testing.assert_array_equal(suppress_following(starts, 18), [10, 30, 60])
     # the minima before the hold are those of the look-ahead neighbourhood
     d = np.array([1, .4, 1, 1, .2, 1, 1, 1, .3, 1, 1.])
     np.testing.assert_array_equal(relative_minima(d, 1), [1, 4, 8])

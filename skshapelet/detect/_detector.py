@@ -407,8 +407,8 @@ default="shapelet"
         ``"shapelet"``; the rule is stored in each shapelet's ``window``.
         ``"early"`` is the low-latency mode (beyond the thesis): a detection
         is a strict minimum of the ``±len(s) // 8`` windows around it (at
-        least 1), and a detection that starts fewer than ``len(s)`` windows
-        after the shapelet's last kept one is dropped; at fit time the
+        least 1), and a minimum that starts fewer than ``len(s)`` windows
+        after the shapelet's previous one is dropped; at fit time the
         candidates also end at or shortly after an extremum, and among
         near-equal candidates the one whose detections complete earliest is
         chosen (see ``docs/online.md``).

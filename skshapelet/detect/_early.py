@@ -10,9 +10,10 @@ of online detection. The *early* rule decides sooner, in two causal steps:
    fraction of the shapelet), so it is confirmed ``look_ahead`` windows after
    it starts;
 2. a candidate that starts fewer than :func:`early_hold` windows (the
-   shapelet's length) after the last *kept* detection of the same shapelet is
+   shapelet's length) after the previous candidate of the same shapelet is
    dropped: the later minima of one occurrence are suppressed without waiting
-   for them.
+   for them, and a run of minima each within a shapelet length of the last
+   (an oscillating contact) gives one detection, its first.
 
 Both steps only look at earlier windows or at the short look-ahead, and both
 are pure functions of the window starts, so batch detection
@@ -69,12 +70,13 @@ def early_hold(length: int) -> int:
 
 
 def suppress_following(starts: np.ndarray, hold: int) -> np.ndarray:
-    """Drop detections that start fewer than ``hold`` windows after a kept one.
+    """Drop candidates that start fewer than ``hold`` windows after the previous.
 
-    Scanning in time order, the first detection is kept; a later one is kept
-    when it starts at least ``hold`` windows after the last kept one. The
-    decision for a detection depends only on earlier ones, so a stream can
-    make it as soon as the detection is confirmed.
+    Scanning in time order, a candidate is kept when it starts at least
+    ``hold`` windows after the previous candidate (kept or not), so a run of
+    candidates closer than ``hold`` to each other gives one detection, the
+    first. The decision depends only on earlier candidates, so a stream can
+    make it as soon as a candidate is confirmed.
 
     Parameters
     ----------
@@ -90,18 +92,14 @@ def suppress_following(starts: np.ndarray, hold: int) -> np.ndarray:
     Examples
     --------
     >>> import numpy as np
-    >>> suppress_following(np.array([3, 5, 9, 14, 15]), 6)
-    array([ 3,  9, 15])
+    >>> suppress_following(np.array([3, 5, 9, 14, 15, 30]), 6)
+    array([ 3, 30])
     >>> suppress_following(np.array([], dtype=int), 6)
     array([], dtype=int64)
     """
     starts = np.asarray(starts, dtype=np.intp)
     if starts.size < 2:
         return starts
-    keep = np.zeros(starts.size, dtype=bool)
-    last = None
-    for k, start in enumerate(starts.tolist()):
-        if last is None or start - last >= hold:
-            keep[k] = True
-            last = start
+    keep = np.ones(starts.size, dtype=bool)
+    keep[1:] = np.diff(starts) >= hold
     return starts[keep]

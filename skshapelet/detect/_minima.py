@@ -34,8 +34,8 @@ SUPPRESSION_WINDOWS = {
     "early": early_look_ahead,
 }
 
-#: Rules whose relative minima are followed by a causal hold: a detection
-#: starting fewer than ``hold(L)`` windows after the last kept one of the same
+#: Rules whose relative minima are followed by a causal hold: a minimum
+#: starting fewer than ``hold(L)`` windows after the previous one of the same
 #: shapelet is dropped (:func:`skshapelet.detect._early.suppress_following`).
 HELD_WINDOWS = {"early": early_hold}
 
@@ -100,7 +100,7 @@ def minima_order(length: int, window: str = "shapelet") -> int:
 
 
 def minima_hold(length: int, window: str = "shapelet") -> int:
-    """Windows after a kept detection in which a rule drops later ones (0: none).
+    """Windows after a minimum in which a rule drops later ones (0: none).
 
     Examples
     --------

@@ -541,8 +541,8 @@ class OnlineEventDetector:
         self._due_now = 0
         self._chain_last = None
         self.n_samples_seen_ = 0
-        # per shapelet: window start (in the segment) of its last kept
-        # detection, for the hold of a held rule
+        # per shapelet: window start (in the segment) of its last candidate
+        # (kept or not), for the hold of a held rule
         self._last_kept = [None] * len(self._holds)
         # the plan's steps (set_allowed): [(since, labels or None), ...]
         self._schedule = []
@@ -1441,9 +1441,9 @@ DataFrame or Series
             if hold:
                 # the early rule's hold (detect._early.suppress_following)
                 last = self._last_kept[member]
+                self._last_kept[member] = int(start)
                 if last is not None and start - last < hold:
                     continue
-                self._last_kept[member] = int(start)
             t = float(t)
             event = (self._labels[group.members[m]], t, float(history[r, m]),
                      float(c) - t + self.preprocessing_delay_)
