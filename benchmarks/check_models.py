@@ -23,6 +23,13 @@ Run on two checkouts and compare::
     python benchmarks/check_models.py --output /tmp/branch.json    # this branch
     python benchmarks/check_models.py --compare /tmp/base.json /tmp/branch.json
 
+The fit paths beyond the thesis (``selection="gain"``, ``suppression_window=
+"auto"``, ``use_event_times`` with the times of every fourth episode,
+``max_shapelets_per_label=2``) are fitted on the first 80 simulated episodes
+(``wiping-paths``); ``max_shapelets_per_label=2`` also on an event of two
+families (``make_contact_episodes(70, kinds=("two_families", "double"))``,
+``contacts-paths``), where a second shapelet is kept.
+
 ``--quick`` fits only the euclidean/0.2 model on each data set (a smoke run).
 ``DIR`` of ``--data`` defaults to ``$SKSHAPELET_HIRO_DIR`` or
 ``../shared/data/hiro_snap_assembly`` relative to the repository.
@@ -45,6 +52,17 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 METRICS = ("euclidean", "manhattan", "angular")
 THRESHOLDS = ("kde", "max_ig", 0.2)
+#: the fit paths beyond the thesis, checked on ``wiping-paths``
+FIT_PATHS = {
+    "gain": dict(selection="gain"),
+    "auto-window": dict(suppression_window="auto"),
+    "event-times": dict(use_event_times=True),
+    "event-times/max_ig": dict(use_event_times=True, threshold="max_ig",
+                               suppression_window="auto"),
+    "two-shapelets": dict(max_shapelets_per_label=2),
+    "two-shapelets/event-times": dict(max_shapelets_per_label=2,
+                                      use_event_times=True, threshold=0.2),
+}
 
 
 def _hex(x) -> str:
@@ -86,7 +104,23 @@ def model_record(det) -> dict:
                             if len(extra) > 1},
         "n_candidates": {k: int(v) for k, v in det.n_candidates_.items()},
         "sigma_min": [_hex(v) for v in det.sigma_min_],
+        "selection_report": _plain(getattr(det, "selection_report_", {})),
     }
+
+
+def _plain(x):
+    """A JSON form of a nested report, floats as ``float.hex``."""
+    if isinstance(x, dict):
+        return {str(k): _plain(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_plain(v) for v in x]
+    if isinstance(x, (float, np.floating)):
+        return _hex(x)
+    if isinstance(x, (bool, np.bool_)):
+        return bool(x)
+    if isinstance(x, (int, np.integer)):
+        return int(x)
+    return str(x)
 
 
 def events_record(pred) -> list:
@@ -96,12 +130,31 @@ def events_record(pred) -> list:
 
 def load_sets(trials: int, data: Path | None):
     from skshapelet import Downsampler
-    from skshapelet.datasets import load_hiro_snap_assembly, make_wiping_episodes
+    from skshapelet.datasets import (
+        load_hiro_snap_assembly,
+        make_contact_episodes,
+        make_wiping_episodes,
+    )
 
     X, y = make_wiping_episodes(160, raw=False, random_state=0)
     sets = {"wiping": (X, [{lab for lab, _ in ev} for ev in y])}
-    folder = data or Path(os.environ.get("SKSHAPELET_HIRO_DIR")
-                          or REPO.parent / "shared" / "data" / "hiro_snap_assembly")
+    # the fit paths beyond the thesis, on the first 80 episodes: every fourth
+    # one keeps its event times (partial supervision)
+    timed = [list(ev) if i % 4 == 0 else {lab for lab, _ in ev}
+             for i, ev in enumerate(y[:80])]
+    sets["wiping-paths"] = (X[:80], timed)
+    # an event of two families, which a second shapelet covers
+    Xc, yc = make_contact_episodes(70, kinds=("two_families", "double"),
+                                   p_event=0.5, random_state=0)
+    sets["contacts-paths"] = (Xc, [list(ev) if i % 4 == 0 else
+                                   {lab for lab, _ in ev}
+                                   for i, ev in enumerate(yc)])
+    # a worktree of the repository sits one level deeper than its main checkout
+    default = next((d / "shared" / "data" / "hiro_snap_assembly"
+                    for d in REPO.parents[:2]
+                    if (d / "shared" / "data" / "hiro_snap_assembly").exists()),
+                   REPO.parent / "shared" / "data" / "hiro_snap_assembly")
+    folder = data or Path(os.environ.get("SKSHAPELET_HIRO_DIR") or default)
     if folder.exists():
         bunch = load_hiro_snap_assembly(folder)
         groups = np.asarray(bunch.groups)
@@ -126,10 +179,14 @@ def fingerprint(args) -> dict:
     configs = ([("euclidean", 0.2)] if args.quick
                else [(m, t) for m in METRICS for t in THRESHOLDS])
     for name, (X, y) in load_sets(args.trials, args.data).items():
-        for metric, threshold in configs:
-            key = f"{name}/{metric}/{threshold}"
-            det = WeakShapeletEventDetector(metric=metric, threshold=threshold,
-                                            random_state=0)
+        if args.sets and name not in args.sets:
+            continue
+        runs = ([(f"{name}/{m}/{t}", dict(metric=m, threshold=t))
+                 for m, t in configs] if not name.endswith("-paths") else
+                [(f"{name}/{k}", kw) for k, kw in FIT_PATHS.items()
+                 if name == "wiping-paths" or "two-shapelets" in k])
+        for key, params in runs:
+            det = WeakShapeletEventDetector(random_state=0, **params)
             start = time.perf_counter()
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
@@ -181,6 +238,9 @@ def main(argv=None) -> int:
     parser.add_argument("--data", type=Path, default=None, help="HIRO data folder")
     parser.add_argument("--quick", action="store_true",
                         help="only euclidean / 0.2 on each data set")
+    parser.add_argument("--sets", nargs="+", default=None,
+                        help="fit only these data sets (wiping, wiping-paths, "
+                             "contacts-paths, hiro)")
     parser.add_argument("--compare", nargs=2, metavar=("A", "B"),
                         help="compare two fingerprint files and exit")
     args = parser.parse_args(argv)

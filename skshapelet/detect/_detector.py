@@ -30,33 +30,9 @@ from ..core._rate import (
     decimation_factor,
     episode_rate,
 )
-from ..core._shapelet import Shapelet
-from ..learn._ambiguity import (
-    MAX_CHECKED,
-    AmbiguousLabelWarning,
-    alternatives,
-    match_times,
-)
-from ..learn._refine import (
-    SampleWindows,
-    best_match_of,
-    choose_by_detections,
-    choose_rule_and_candidate,
-    detections_by_rule,
-    detections_of,
-    timed_detection_scores,
-    weak_detection_scores,
-)
-from ..learn._search import (
-    SHORTLIST_SIZE,
-    Choice,
-    SearchSettings,
-    candidate_lengths,
-    channel_subsets,
-    learn_shapelets,
-    stratified_sample,
-)
-from ..learn._thresholds import kde_threshold, label_scores
+from ..learn._ambiguity import AmbiguousLabelWarning
+from ..learn._fit import FitContext, FitSettings, fit_shapelets
+from ..learn._search import SearchSettings, candidate_lengths, channel_subsets
 from ..preprocessing._np_normalizer import NpNormalizer
 from ..preprocessing._transformers import Downsampler
 from ._gaps import (
@@ -66,39 +42,14 @@ from ._gaps import (
     split_at_gaps,
 )
 from ._minima import (
-    AUTO_WINDOWS,
     detect_events,
     event_time,
     minima_order,
     shapelet_window,
 )
-from ._multi import all_shapelets, cross_suppress, merge_found, timed_f1
+from ._multi import all_shapelets, cross_suppress
 
 __all__ = ["WeakShapeletEventDetector"]
-
-#: selection="detections": detections are counted on a label-stratified sample
-#: of about this many training episodes ...
-REFINE_EPISODES = 128
-#: ... that keeps at least this many positive and negative episodes per label.
-REFINE_MIN_PER_CLASS = 16
-
-#: use_event_times: candidates whose event F1 on the timed episodes is within
-#: this of the best (at most ``SHORTLIST_SIZE``, by gain) are compared by
-#: their weak detection F1.
-TIMED_F1_TOLERANCE = 0.1
-
-#: max_shapelets_per_label > 1: a further shapelet is searched for when at
-#: least this many positive training episodes (and this share of them) have
-#: no detection of the label's shapelets ...
-MIN_UNCOVERED = 5
-MIN_UNCOVERED_SHARE = 0.05
-#: ... its search cuts candidates from those episodes and from a
-#: label-stratified sample of about this many others ...
-COVER_SOURCES = 16
-#: ... and it is kept only when the weak detection F1 of the label's merged
-#: detections on the training episodes rises by at least this much (and the
-#: event F1 on the timed episodes, if any, does not fall).
-MIN_COVER_GAIN = 0.02
 
 #: transform() value for an episode shorter than a shapelet: the largest
 #: distance two normalised subsequences can have (Theorem 1).
@@ -156,31 +107,18 @@ def _resolve_sigma_min(spec, channels, episodes, min_length):
     return out
 
 
-def _shapelet(label, chosen, groups, keep, channels, times, fit_order,
-              window=None):
-    """The :class:`Shapelet` of a candidate ``(group, index, delta, ig, q)``.
-
-    ``channels`` is the (sorted) order the model learns in, ``fit_order`` the
-    user's column order, which ``channel_indices`` refer to; ``window`` the
-    Alg. 6 rule chosen by ``suppression_window="auto"`` (None otherwise).
-    """
-    g, k, delta, ig, q = chosen
-    group = groups[g]
-    ep = int(keep[group.episodes[k]])
-    start = int(group.starts[k])
-    return Shapelet(
-        label=label,
-        values=np.array(group.values[k]),
-        channels=tuple(channels[c] for c in group.channels),
-        channel_indices=tuple(fit_order.index(channels[c]) for c in group.channels),
-        delta=float(delta),
-        info_gain=float(ig),
-        quality=float(q),
-        source_episode=ep,
-        source_start=start,
-        source_time=float(event_time(times[ep], start, group.length)),
-        window=window,
-    )
+def _learnable(classes, sets):
+    """The labels present in some but not every episode, and why the others are not."""
+    learnable, skipped = [], {}
+    n = len(sets)
+    for lab in classes:
+        count = sum(lab in s for s in sets)
+        if count == n or count == 0:
+            skipped[lab] = ("present in every training episode" if count == n
+                            else "present in no usable training episode")
+        else:
+            learnable.append(lab)
+    return learnable, skipped
 
 
 def _ambiguity_message(ambiguous, sets):
@@ -616,15 +554,66 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         ----------
         X : list of DataFrame, list of ndarray or ndarray of shape \
 (n_episodes, n_samples, n_channels)
-            Training episodes (SPEC §2).
+            Training episodes, one per recording (see ``docs/data_model.md``).
         y : sequence of label sets or of timed event lists
-            One entry per episode; only the set of labels is used.
+            One entry per episode; only the set of labels is used, unless
+            ``use_event_times=True``.
 
         Returns
         -------
         self : WeakShapeletEventDetector
         """
         rng = check_random_state(self.random_state)
+        collection, fit_order, labels = self._fit_input(X, y)
+        max_length = (self.max_length if self.max_length is not None else
+                      max(2, int(round(MAX_SHAPELET_SECONDS * self.working_rate_))))
+        lengths = candidate_lengths(max_length, self.n_lengths)
+        p = self._checked_p()
+        ctx = self._fit_context(collection, fit_order, labels, lengths, p)
+        learnable, skipped = _learnable(labels.classes, ctx.sets)
+        for lab, why in skipped.items():
+            warnings.warn(f"label {lab!r} cannot be learned: {why}; it is skipped",
+                          UserWarning, stacklevel=3)
+        from ..learn._budget import check_search_budget  # refuse an exploding search
+        check_search_budget(len(ctx.channels), self.max_dims, len(lengths))
+        outcome = fit_shapelets(ctx, learnable, rng)
+        for lab in outcome.unseparated:
+            skipped[lab] = "no candidate separates its episodes"
+            warnings.warn(f"label {lab!r} cannot be learned: no candidate "
+                          "separates its episodes; it is skipped",
+                          UserWarning, stacklevel=3)
+        ambiguous = {lab: alt for lab, alt in outcome.alternatives.items() if alt}
+        if ambiguous:
+            warnings.warn(_ambiguity_message(ambiguous, ctx.sets),
+                          AmbiguousLabelWarning, stacklevel=3)
+        self.selection_report_ = outcome.report
+        self.alternatives_ = outcome.alternatives
+        self.shapelets_ = outcome.shapelets
+        self.shapelets_per_label_ = outcome.per_label
+        self.classes_ = np.array(sorted(outcome.shapelets), dtype=object)
+        self.skipped_labels_ = skipped
+        self.n_candidates_ = outcome.n_candidates
+        self.lengths_ = lengths
+        channels = ctx.channels
+        self.n_features_in_ = len(channels)
+        # learned in sorted order; attributes follow the user's order (sklearn)
+        self.sigma_min_ = ctx.settings.search.sigma_min[
+            [channels.index(c) for c in fit_order]]
+        # the Eq. 3.6 normaliser that detection applies to every window, in
+        # the fitted column order (fit checks sigma_min_; nothing is learned)
+        self.normalizer_ = NpNormalizer(p=p, sigma_min=self.sigma_min_).fit(
+            np.zeros((1, min(lengths), len(channels))))
+        self.feature_names_in_ = np.array(fit_order, dtype=object)
+        self._skshapelet_version = __version__
+        return self
+
+    def _fit_input(self, X, y):
+        """Validated training episodes at the working rate, and their labels.
+
+        Sets ``sampling_rate_``, ``working_rate_`` and ``resampler_``; returns
+        the collection (channels in sorted order for DataFrames), the user's
+        column order and the checked labels.
+        """
         collection = check_collection(X, sampling_rate=self.sampling_rate)
         fit_order = collection.channels  # the user's order: feature_names_in_
         if collection.kind == "frames":
@@ -649,22 +638,29 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                     collection.values[0][:2], columns=list(collection.channels),
                     index=pd.Index(collection.times[0][:2], name="time"))])
             collection = self._to_working_rate(collection)
-        max_length = (self.max_length if self.max_length is not None else
-                      max(2, int(round(MAX_SHAPELET_SECONDS * self.working_rate_))))
-        lengths = candidate_lengths(max_length, self.n_lengths)
-        channels = collection.channels
+        return collection, fit_order, labels
+
+    def _checked_p(self):
+        """The normalisation order, with the checks of ``normalizer``."""
         if self.normalizer is not None and not isinstance(self.normalizer,
                                                            NpNormalizer):
             raise TypeError("normalizer must be an NpNormalizer or None, got "
                             f"{type(self.normalizer).__name__}")
         p = self._norm_p()
-        if self.normalizer is not None:
-            if p != METRIC_P[self.metric]:
-                warnings.warn(
-                    f"metric={self.metric!r} is paired with n{METRIC_P[self.metric]}"
-                    f" normalisation in the thesis; with p={p:g} distances are no "
-                    "longer bounded by 2 (Theorem 1)", UserWarning, stacklevel=3)
+        if self.normalizer is not None and p != METRIC_P[self.metric]:
+            warnings.warn(
+                f"metric={self.metric!r} is paired with n{METRIC_P[self.metric]}"
+                f" normalisation in the thesis; with p={p:g} distances are no "
+                "longer bounded by 2 (Theorem 1)", UserWarning, stacklevel=4)
+        return p
 
+    def _fit_context(self, collection, fit_order, labels, lengths, p):
+        """The :class:`~skshapelet.learn._fit.FitContext` of a fit.
+
+        Skips (with a warning) the episodes shorter than the longest
+        shapelet, resolves ``sigma_min`` and ``cluster_radius`` (setting
+        ``cluster_radius_``) and collects the search settings.
+        """
         n_samples = collection.lengths
         keep = np.flatnonzero(n_samples >= max(lengths))
         if keep.size == 0:
@@ -678,467 +674,38 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                 f"{len(short)} episode(s) shorter than the longest shapelet "
                 f"({max(lengths)} samples) are skipped: episode "
                 + ", episode ".join(map(str, short[:10]))
-                + (" ..." if len(short) > 10 else ""), UserWarning, stacklevel=3)
+                + (" ..." if len(short) > 10 else ""), UserWarning, stacklevel=4)
         episodes = [collection.values[i] for i in keep]
-        episode_times = [collection.times[i] for i in keep]
-        sets = [labels.sets[i] for i in keep]
-        # partial supervision: the given events of the timed episodes
-        given = [None] * len(keep)
-        if self.use_event_times and labels.events is not None:
-            given = [labels.events[i] for i in keep]
-
+        channels = collection.channels
         sigma_spec = (self.sigma_min if self.normalizer is None
                       else self.normalizer.sigma_min)
-        self.sigma_min_ = _resolve_sigma_min(sigma_spec, channels, episodes,
-                                             min(lengths))
+        sigma = _resolve_sigma_min(sigma_spec, channels, episodes, min(lengths))
         self.cluster_radius_ = float(
             DEFAULT_CLUSTER_RADIUS[self.metric] if self.cluster_radius == "auto"
             else self.cluster_radius)
         window = self.extrema_window
         window = None if window is None or not np.isfinite(window) else int(window)
-
-        learnable, skipped = [], {}
-        n = len(episodes)
-        for lab in labels.classes:
-            count = sum(lab in s for s in sets)
-            if count == n or count == 0:
-                skipped[lab] = ("present in every training episode" if count == n
-                                else "present in no usable training episode")
-            else:
-                learnable.append(lab)
-        for lab, why in skipped.items():
-            warnings.warn(f"label {lab!r} cannot be learned: {why}; it is skipped",
-                          UserWarning, stacklevel=3)
-
-        from ..learn._budget import check_search_budget  # refuse an exploding search
-        check_search_budget(len(channels), self.max_dims, len(lengths))
-        search = dict(lengths=lengths, n_channels=len(channels), p=p, window=window)
-        result = self._search(episodes, sets, learnable, rng, search,
-                              self._event_positions(given, episode_times),
-                              self.max_source_episodes)
-        self.selection_report_ = {}
-        learned = [lab for lab in learnable if lab in result.best]
-        membership = np.array([[lab in s for s in sets] for lab in learned],
-                              dtype=bool).reshape(len(learned), len(episodes))
-        sample = stratified_sample(membership, REFINE_EPISODES, rng,
-                                   REFINE_MIN_PER_CLASS)
-        # the sample's windows, prepared once for every detection-aware step
-        prepared = SampleWindows([episodes[i] for i in sample], p, self.sigma_min_,
-                                 self.metric)
-        if self.selection == "detections":
-            self.selection_report_ = self._choose_by_detections(
-                result, sets, sample, prepared, given)
-        if any(g is not None for g in given):
-            self._choose_with_times(result, episodes, episode_times, sets, given,
-                                    p, sample, learned, prepared)
-        shapelets = {}
-        for lab in learnable:
-            if lab not in result.best:
-                skipped[lab] = "no candidate separates its episodes"
-                warnings.warn(f"label {lab!r} cannot be learned: no candidate "
-                              "separates its episodes; it is skipped",
-                              UserWarning, stacklevel=3)
-                continue
-            shapelets[lab] = _shapelet(lab, result.best[lab], result.groups,
-                                       keep, channels, collection.times, fit_order,
-                                       self._learned_window(lab))
-        self.alternatives_ = self._find_alternatives(
-            result, episodes, [collection.times[i] for i in keep], sets, p,
-            sample, keep, channels, collection.times, fit_order, prepared)
-        ambiguous = {lab: alt for lab, alt in self.alternatives_.items() if alt}
-        if ambiguous:
-            warnings.warn(_ambiguity_message(ambiguous, sets),
-                          AmbiguousLabelWarning, stacklevel=3)
-        per_label = {lab: [s] for lab, s in shapelets.items()}
-        if self.max_shapelets_per_label > 1:
-            labs = sorted(shapelets)
-            groups = result.groups
-            firsts = [(groups[g].values[k], groups[g].channels, float(d))
-                      for g, k, d, *_ in (result.best[lab] for lab in labs)]
-            # every label's first shapelet on every episode, in one pass
-            rules = sorted({self._window_of(lab) for lab in labs})
-            by_rule = detections_by_rule(
-                SampleWindows(episodes, p, self.sigma_min_, self.metric), firsts,
-                rules)
-            found = [by_rule[self._window_of(lab)][j] for j, lab in enumerate(labs)]
-            for lab, spec, f in zip(labs, firsts, found):
-                per_label[lab] += self._cover(
-                    lab, spec, f, episodes, episode_times, sets, given, p, rng,
-                    search, keep, channels, collection.times, fit_order)
-        self.shapelets_ = shapelets
-        self.shapelets_per_label_ = per_label
-        self.classes_ = np.array(sorted(shapelets), dtype=object)
-        self.skipped_labels_ = skipped
-        self.n_candidates_ = result.n_candidates
-        self.lengths_ = lengths
-        self.n_features_in_ = len(channels)
-        # learned in sorted order; attributes follow the user's order (sklearn)
-        self.sigma_min_ = self.sigma_min_[[channels.index(c) for c in fit_order]]
-        # the Eq. 3.6 normaliser that detection applies to every window, in
-        # the fitted column order (fit checks sigma_min_; nothing is learned)
-        self.normalizer_ = NpNormalizer(p=p, sigma_min=self.sigma_min_).fit(
-            np.zeros((1, min(lengths), len(channels))))
-        self.feature_names_in_ = np.array(fit_order, dtype=object)
-        self._skshapelet_version = __version__
-        return self
-
-    def _window_of(self, label):
-        """Alg. 6's rule for a label during fit (the "auto" choice, if any)."""
-        if self.suppression_window != "auto":
-            return self.suppression_window
-        return self.selection_report_.get(label, {}).get("window", AUTO_WINDOWS[0])
-
-    def _learned_window(self, label):
-        """The rule a shapelet of ``label`` keeps: the "auto" choice, else None."""
-        return self._window_of(label) if self.suppression_window == "auto" else None
-
-    def _cover(self, lab, first, first_found, episodes, times, sets, given, p,
-               rng, search, keep, channels, all_times, fit_order):
-        """Further shapelets of ``lab`` for the positive episodes it misses.
-
-        ``first`` is the label's chosen candidate ``(values, channels,
-        delta)``, ``first_found`` its detections on ``episodes``.
-
-        While the label has fewer than ``max_shapelets_per_label`` shapelets
-        and at least :data:`MIN_UNCOVERED` (and :data:`MIN_UNCOVERED_SHARE`)
-        of its positive training episodes hold no detection of them, Alg. 1
-        runs again on those episodes against every episode without the
-        label, cutting candidates
-        from them (and from about :data:`COVER_SOURCES` others). Among its
-        shortlist (and, with given times, the candidate that matches them
-        best) the one whose addition gives the label's merged detections
-        (:func:`~skshapelet.detect._multi.merge_found`) the best weak detection F1
-        on every training episode, without lowering the event F1 on the timed
-        episodes, is kept when that F1 rises by at least
-        :data:`MIN_COVER_GAIN`. Records what each step
-        bought in ``selection_report_[lab]["cover"]``.
-        """
-        positive = np.array([lab in s for s in sets])
-        window = self._window_of(lab)
-
-        def spec_of(cand, grp):
-            g, k, delta = cand[:3]
-            return (grp[g].values[k], grp[g].channels, float(delta))
-
-        specs, found = [first], [first_found]
-        # with given times of the label: every timed episode is checked
-        timed = [i for i, g in enumerate(given) if g is not None]
-        if not any(label == lab for i in timed for label, _ in given[i]):
-            timed = []
-        want = [np.array([t for label, t in given[i] if label == lab])
-                for i in timed]
-
-        def scores(found_, specs_):
-            lengths = [v.shape[0] for v, _, _ in specs_]
-            ep, start, rank = merge_found(
-                found_, lengths, [d for _, _, d in specs_],
-                [minima_order(n, window) for n in lengths])
-            counts = np.bincount(ep, minlength=len(episodes))
-            at = [np.array([float(event_time(times[i], int(st), lengths[r]))
-                            for st, r in zip(start[ep == i], rank[ep == i])])
-                  for i in timed]
-            return counts, timed_f1(at, want, DEFAULT_DT_MAX)
-
-        counts, t_f1 = scores(found, specs)
-        report, extra = [], []
-        while len(specs) < self.max_shapelets_per_label:
-            uncovered = np.flatnonzero(positive & (counts == 0))
-            step = {"n_positive": int(positive.sum()),
-                    "n_uncovered": int(uncovered.size)}
-            report.append(step)
-            if uncovered.size < max(MIN_UNCOVERED,
-                                    MIN_UNCOVERED_SHARE * positive.sum()):
-                step["kept"] = False
-                break
-            subset = np.union1d(uncovered, np.flatnonzero(~positive))
-            sub_eps = [episodes[i] for i in subset]
-            sub_sets = [sets[i] for i in subset]
-            sub_given = [given[i] for i in subset]
-            sub_times = [times[i] for i in subset]
-            # the uncovered episodes are always candidate sources (and the
-            # timed ones are also cut at their given events)
-            forced = {int(j): np.empty(0, np.intp)
-                      for j in np.searchsorted(subset, uncovered)}
-            forced.update(self._event_positions(sub_given, sub_times) or {})
-            sub = self._search(sub_eps, sub_sets, [lab], rng, search, forced,
-                               COVER_SOURCES)
-            if lab not in sub.best:
-                step["kept"] = False
-                break
-            # the shortlist (Alg. 1's choice first) and, with given times, the
-            # candidate that matches them best; each is judged by the label's
-            # merged detections on every training episode
-            cands = list(sub.shortlists.get(lab) or [sub.best[lab]])
-            if any(g is not None for g in sub_given):
-                member = np.array([[lab in x for x in sub_sets]])
-                sub_sample = stratified_sample(member, REFINE_EPISODES, rng,
-                                               REFINE_MIN_PER_CLASS)
-                saved = copy.deepcopy(self.selection_report_)
-                self._choose_with_times(
-                    sub, sub_eps, sub_times, sub_sets, sub_given, p, sub_sample,
-                    [lab], SampleWindows([sub_eps[i] for i in sub_sample], p,
-                                         self.sigma_min_, self.metric))
-                self.selection_report_ = saved
-                if sub.best[lab][:2] not in [c[:2] for c in cands]:
-                    cands.append(sub.best[lab])
-            cand_specs = [spec_of(c, sub.groups) for c in cands]
-            new_found = detections_of(episodes, cand_specs, p, self.sigma_min_,
-                                      self.metric, window)
-            rows, t_with = [counts], []
-            for spec, f in zip(cand_specs, new_found):
-                c, t = scores(found + [f], specs + [spec])
-                rows.append(c)
-                t_with.append(t)
-            f1 = weak_detection_scores(np.stack(rows), positive)[0]
-            ok = np.array(t_with) >= t_f1
-            choice = int(np.argmax(np.where(ok, f1[1:], -1.0)))
-            cand, spec, new = cands[choice], cand_specs[choice], [new_found[choice]]
-            new_counts, new_t_f1 = rows[choice + 1], t_with[choice]
-            f1 = f1[[0, choice + 1]]
-            step.update(weak_f1=float(f1[0]), weak_f1_with=float(f1[1]),
-                        candidates=len(cands))
-            if timed:
-                step.update(timed_f1=float(t_f1), timed_f1_with=float(new_t_f1))
-            step["kept"] = bool(f1[1] >= f1[0] + MIN_COVER_GAIN
-                                and new_t_f1 >= t_f1)
-            if not step["kept"]:
-                break
-            specs.append(spec)
-            found = found + new
-            counts, t_f1 = new_counts, new_t_f1
-            extra.append(_shapelet(lab, cand, sub.groups, keep[subset],
-                                   channels, all_times, fit_order,
-                                   self._learned_window(lab)))
-        self.selection_report_.setdefault(lab, {})["cover"] = report
-        return extra
-
-    def _search(self, episodes, sets, labels, rng, search, extra_positions,
-                max_sources):
-        """Alg. 1 on some episodes: the one call of :func:`learn_shapelets`.
-
-        ``search`` holds the resolved ``lengths``, ``n_channels``, ``p`` and
-        extrema ``window``; the first search runs on every training episode,
-        the cover search of ``max_shapelets_per_label`` on a subset.
-        """
-        settings = SearchSettings(
-            lengths=search["lengths"],
-            subsets=channel_subsets(search["n_channels"], self.max_dims),
-            p=search["p"],
-            sigma_min=self.sigma_min_,
-            metric=self.metric,
-            threshold=self.threshold,
-            extrema_window=search["window"],
-            cluster_radius=self.cluster_radius_,
-            max_sources=max_sources,
-            screen_size=self.screen_size,
+        search = SearchSettings(
+            lengths=lengths, subsets=channel_subsets(len(channels), self.max_dims),
+            p=p, sigma_min=sigma, metric=self.metric, threshold=self.threshold,
+            extrema_window=window, cluster_radius=self.cluster_radius_,
+            max_sources=self.max_source_episodes, screen_size=self.screen_size,
             screen_top_k=self.screen_top_k,
-            shortlist=self.selection == "detections",
-            n_jobs=self.n_jobs,
-            verbose=self.verbose,
-        )
-        return learn_shapelets(episodes, sets, labels, settings, random_state=rng,
-                               extra_positions=extra_positions)
-
-    @staticmethod
-    def _event_positions(given, times):
-        """Sample positions of the given event times, per timed episode."""
-        out = {}
-        for i, (ev, t) in enumerate(zip(given, times)):
-            if ev:
-                at = np.searchsorted(t, [time for _, time in ev])
-                out[i] = np.clip(at, 0, len(t) - 1).astype(np.intp)
-        return out or None
-
-    def _choose_with_times(self, result, episodes, times, sets, given, p, sample,
-                           learned, prepared):
-        """Partial supervision: prefer the candidates that match the given times.
-
-        For every label with given times, the candidates of the wider pool
-        (gain within 20 % of the best) and the shortlist are scored on the
-        timed episodes (:func:`timed_detection_scores`: a detection far from
-        every given time of its label is a false alarm); among those within
-        ``TIMED_F1_TOLERANCE`` of the best, at most ``SHORTLIST_SIZE`` by gain
-        go on to the weak detection F1 on ``sample`` (as for
-        ``selection="detections"``). The chosen candidate's threshold comes
-        from the threshold method on its best match distances to all
-        training episodes. Episodes without times stay weakly supervised.
-        """
-        groups = result.groups
-        timed = np.array([i for i, g in enumerate(given) if g is not None])
-        # the timed episodes' windows, prepared once for every label
-        timed_windows = SampleWindows([episodes[i] for i in timed], p,
-                                      self.sigma_min_, self.metric)
-        for lab in learned:
-            want = [np.array([t for label, t in given[i] if label == lab])
-                    for i in timed]
-            if not any(w.size for w in want):
-                continue
-            seen, cands = set(), []
-            for c in (result.shortlists.get(lab, [])
-                      + [result.best[lab]] + result.pools.get(lab, [])):
-                if c[:2] not in seen:
-                    seen.add(c[:2])
-                    cands.append(c)
-            specs = [(groups[g].values[k], groups[g].channels, d)
-                     for g, k, d, *_ in cands]
-            rule = self._window_of(lab)
-            found = detections_by_rule(timed_windows, specs, (rule,))[rule]
-            f1 = timed_detection_scores(found, [times[i] for i in timed],
-                                        [groups[g].length for g, *_ in cands],
-                                        want, DEFAULT_DT_MAX)
-            good = np.flatnonzero(f1 >= f1.max() - TIMED_F1_TOLERANCE)
-            good = good[np.argsort(-np.array([cands[i][3] for i in good]),
-                                   kind="stable")][:SHORTLIST_SIZE]
-            found = detections_by_rule(prepared, [specs[i] for i in good],
-                                       (rule,))[rule]
-            positive = np.array([lab in sets[i] for i in sample])
-            choice = good[choose_by_detections(
-                found, positive, len(sample),
-                self._known_counts(lab, given, sample))[0]]
-            g, k, delta, ig, q = cands[choice]
-            y_lab = np.array([lab in s for s in sets])
-            bmd = best_match_of(episodes, specs[choice], p, self.sigma_min_,
-                                self.metric)
-            if self.threshold == "kde":
-                delta, ig, q = kde_threshold(bmd, y_lab)
-            elif self.threshold == "max_ig":
-                delta, ig, q = (float(a[0][0]) for a in label_scores(
-                    bmd[None], y_lab[None], "max_ig"))
-            if np.isfinite(delta):
-                result.best[lab] = Choice(g, k, float(delta), float(ig), float(q))
-            self.selection_report_.setdefault(lab, {})["timed_f1"] = float(
-                f1[choice])
-
-    def _find_alternatives(self, result, episodes, times, sets, p, sample, keep,
-                           channels, all_times, fit_order, prepared):
-        """Distinct near-equal alternatives of every label's shapelet.
-
-        Pool candidates cut within ``DEFAULT_DT_MAX`` of the chosen
-        shapelet's match in their own source episode see the same moment;
-        the best :data:`~skshapelet.learn._ambiguity.MAX_CHECKED` others are
-        compared with it on ``sample`` by
-        :func:`~skshapelet.learn._ambiguity.alternatives`.
-        """
-        out = {}
-        groups = result.groups
-        todo = []  # (label, chosen group, its spec, distinct pool candidates)
-        for lab, best in result.best.items():
-            out[lab] = []
-            g0, k0 = best[:2]
-            chosen = groups[g0]
-            spec = (chosen.values[k0], chosen.channels, best[2])
-            pool = [c for c in result.pools.get(lab, []) if c[:2] != (g0, k0)]
-            if not pool:
-                continue
-            # the chosen shapelet's match in each pool candidate's source episode
-            src = np.array([groups[g].episodes[k] for g, k, *_ in pool])
-            uniq = np.unique(src)
-            found = detections_of([episodes[i] for i in uniq], [spec], p,
-                                  self.sigma_min_, self.metric,
-                                  self._window_of(lab))[0]
-            at = match_times(found, [times[i] for i in uniq], chosen.length,
-                             len(uniq))
-            where = dict(zip(uniq.tolist(), at))
-            distinct = []
-            for c, e in zip(pool, src):
-                g, k = c[:2]
-                t_src = float(event_time(times[e], int(groups[g].starts[k]),
-                                         groups[g].length))
-                if abs(t_src - where[int(e)]) <= DEFAULT_DT_MAX:
-                    continue  # cut at the chosen shapelet's own match
-                distinct.append(c)
-                if len(distinct) == MAX_CHECKED:
-                    break
-            if distinct:
-                todo.append((lab, chosen, spec, distinct))
-        # one pass over the sample for every label's candidates (the windows
-        # of each length and channel are normalised once)
-        specs, owner = [], []
-        for j, (_, _, spec, distinct) in enumerate(todo):
-            specs += [spec] + [(groups[g].values[k], groups[g].channels, d)
-                               for g, k, d, *_ in distinct]
-            owner += [j] * (1 + len(distinct))
-        rules = sorted({self._window_of(lab) for lab, *_ in todo})
-        found_all = detections_by_rule(prepared, specs, rules) if specs else {}
-        owner = np.array(owner, dtype=np.intp)
-        sample_times = [times[i] for i in sample]
-        for j, (lab, chosen, _, distinct) in enumerate(todo):
-            found = [found_all[self._window_of(lab)][i]
-                     for i in np.flatnonzero(owner == j)]
-            positive = np.array([lab in sets[i] for i in sample])
-            described = [{"channels": tuple(groups[c[0]].channels),
-                          "length": groups[c[0]].length, "found": f}
-                         for c, f in zip(distinct, found[1:])]
-            picked = alternatives(
-                {"channels": tuple(chosen.channels), "length": chosen.length,
-                 "found": found[0]},
-                described, positive, sample_times, DEFAULT_DT_MAX)
-            for pos, offset, n_shared in picked:
-                c = distinct[pos]
-                out[lab].append({
-                    "shapelet": _shapelet(lab, c, groups, keep, channels, all_times,
-                                          fit_order),
-                    "info_gain": float(c[3]),
-                    "offset": offset,
-                    "n_episodes": n_shared,
-                    "n_positive": int(positive.sum()),
-                })
-        return out
-
-    @staticmethod
-    def _known_counts(label, given, sample):
-        """Events of ``label`` in every sampled episode with given times, else -1."""
-        return np.array([-1 if given[i] is None else
-                         sum(lab == label for lab, _ in given[i]) for i in sample])
-
-    def _choose_by_detections(self, result, sets, sample, prepared, given):
-        """Replace Alg. 1's choice by the shortlisted candidate that detects best.
-
-        The detections are counted on ``sample``, a label-stratified sample of
-        at most about ``REFINE_EPISODES`` training episodes (every label keeps
-        at least ``REFINE_MIN_PER_CLASS`` of its positive and negative episodes
-        or all of them). Modifies ``result.best`` in place; returns, per
-        label, the size of the shortlist, the rank of the chosen candidate in
-        it and the weak detection F1 of Alg. 1's choice and of the chosen one.
-        In episodes with given times (``use_event_times=True``), the number of
-        given events replaces the likely count.
-        """
-        auto = self.suppression_window == "auto"
-        # one candidate leaves nothing to choose, except the rule under "auto"
-        labels = [lab for lab, short in result.shortlists.items()
-                  if len(short) > 1 or (auto and short)]
-        if not labels:
-            return {}
-        membership = np.array([[lab in s for s in sets] for lab in labels])
-        cands, owner = [], []
-        for j, lab in enumerate(labels):
-            for g, k, delta, _, _ in result.shortlists[lab]:
-                group = result.groups[g]
-                cands.append((group.values[k], group.channels, delta))
-                owner.append(j)
-        rules = AUTO_WINDOWS if auto else (self.suppression_window,)
-        found = detections_by_rule(prepared, cands, rules)
-        owner = np.array(owner)
-        report = {}
-        for j, lab in enumerate(labels):
-            short = result.shortlists[lab]
-            mine = {w: [found[w][i] for i in np.flatnonzero(owner == j)]
-                    for w in rules}
-            known = self._known_counts(lab, given, sample)
-            if auto:
-                rule, choice, f1 = choose_rule_and_candidate(
-                    mine, membership[j, sample], len(sample), known)
-                f1 = f1[rule]
-            else:
-                choice, f1 = choose_by_detections(
-                    mine[rules[0]], membership[j, sample], len(sample), known)
-            result.best[lab] = short[choice]
-            report[lab] = {"shortlisted": len(short), "chosen_rank": choice,
-                           "weak_f1_gain_choice": float(f1[0]),
-                           "weak_f1": float(f1[choice])}
-            if auto:
-                report[lab]["window"] = rule
-        return report
+            shortlist=self.selection == "detections", n_jobs=self.n_jobs,
+            verbose=self.verbose)
+        # partial supervision: the given events of the timed episodes
+        given = [None] * len(keep)
+        if self.use_event_times and labels.events is not None:
+            given = [labels.events[i] for i in keep]
+        return FitContext(
+            episodes=episodes, times=[collection.times[i] for i in keep],
+            sets=[labels.sets[i] for i in keep], given=given,
+            settings=FitSettings(
+                search=search, selection=self.selection,
+                suppression_window=self.suppression_window,
+                max_shapelets_per_label=self.max_shapelets_per_label),
+            keep=keep, all_times=list(collection.times), channels=tuple(channels),
+            fit_order=tuple(fit_order))
 
     # ------------------------------------------------------------------ predict
     def _map_episodes(self, func, collection, with_times=False):
