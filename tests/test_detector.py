@@ -27,6 +27,8 @@ def fitted(toy):
 
 
 def _same_model(a, b):
+    """The same bits: what one computation gives on one machine (any n_jobs,
+    any BLAS thread count; docs/reliability.md)."""
     assert list(a.classes_) == list(b.classes_)
     for lab in a.classes_:
         sa, sb = a.shapelets_[lab], b.shapelets_[lab]
@@ -34,6 +36,25 @@ def _same_model(a, b):
         assert (sa.channels, sa.delta, sa.info_gain, sa.quality, sa.source_episode,
                 sa.source_start) == (sb.channels, sb.delta, sb.info_gain,
                                      sb.quality, sb.source_episode, sb.source_start)
+
+
+#: Two computations of the same model whose float32 products differ in shape
+#: (a screened search reuses the sample's distances, computed in other tiles):
+#: the same shapelets, their delta, gain and quality up to float32 rounding
+#: (docs/reliability.md).
+MODEL_RTOL, MODEL_ATOL = 1e-5, 1e-6
+
+
+def _close_model(a, b):
+    assert list(a.classes_) == list(b.classes_)
+    for lab in a.classes_:
+        sa, sb = a.shapelets_[lab], b.shapelets_[lab]
+        np.testing.assert_array_equal(sa.values, sb.values)
+        assert (sa.channels, sa.source_episode, sa.source_start) == (
+            sb.channels, sb.source_episode, sb.source_start)
+        np.testing.assert_allclose(
+            [sa.delta, sa.info_gain, sa.quality],
+            [sb.delta, sb.info_gain, sb.quality], rtol=MODEL_RTOL, atol=MODEL_ATOL)
 
 
 def test_learns_every_label_and_finds_the_events(toy, fitted):
@@ -330,7 +351,7 @@ def test_screening_with_room_for_every_centre_is_exhaustive(toy):
     exhaustive = WeakShapeletEventDetector(**FAST, screen_size=None).fit(X, y)
     screened = WeakShapeletEventDetector(**FAST, screen_size=8,
                                          screen_top_k=10**6).fit(X, y)
-    _same_model(exhaustive, screened)
+    _close_model(exhaustive, screened)
     assert screened.n_candidates_["screened"] == screened.n_candidates_["clusters"]
     # fewer episodes than screen_size: no screening at all
     _same_model(exhaustive, WeakShapeletEventDetector(**FAST).fit(X, y))
@@ -380,7 +401,7 @@ def test_screening_rounds(toy, monkeypatch):
     monkeypatch.setattr(learn, "SCREEN_FIRST_ROUND", None)
     one = WeakShapeletEventDetector(**params).fit(X, y)
     assert len(calls) == 2 and calls[0][2] == 0
-    _same_model(one, two)
+    _close_model(one, two)
 
 
 def test_screening_sample_of_every_episode():
@@ -396,7 +417,7 @@ def test_screening_sample_of_every_episode():
     exhaustive = WeakShapeletEventDetector(**FAST, screen_size=None).fit(X, y)
     screened = WeakShapeletEventDetector(**FAST, screen_size=25,
                                          screen_top_k=10**6).fit(X, y)
-    _same_model(exhaustive, screened)
+    _close_model(exhaustive, screened)
 
 
 def test_stream_scores_reuse_known_rows(toy):

@@ -55,6 +55,7 @@ __all__ = [
     "best_match_distances",
     "BmdPlan",
     "bmd_block",
+    "bmd_chunks",
     "WindowKernel",
     "window_distances",
     "channel_windows",
@@ -413,6 +414,40 @@ def _prepared_windows(raw, p, sigma_min, metric, dtype):
     return metric.window_rows(centred, _sumsq(centred), False, dtype), active
 
 
+def bmd_chunks(episodes, length):
+    """The consecutive chunks of episodes that :func:`bmd_block` computes at once.
+
+    Greedy from the first episode: each chunk ends before its windows reach
+    :data:`BMD_CHUNK_WINDOWS` (an episode with more windows is a chunk of its
+    own). The matrix products of a chunk, and so their rounding, depend on the
+    chunk's episodes only; and the chunks of any run of whole chunks are those
+    chunks again, so parallel tasks made of whole chunks compute the bits of a
+    sequential call.
+
+    Parameters
+    ----------
+    episodes : sequence of ndarray of shape (n_samples_i, n_channels)
+    length : int
+
+    Returns
+    -------
+    chunks : list of (start, stop)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> bmd_chunks([np.zeros((10, 1))] * 3, 5)
+    [(0, 3)]
+    """
+    n_win = np.array([len(v) - length + 1 for v in episodes], dtype=np.int64)
+    chunks, a, n_ep = [], 0, len(episodes)
+    while a < n_ep:
+        b = a + max(1, int(np.searchsorted(np.cumsum(n_win[a:]), BMD_CHUNK_WINDOWS)))
+        chunks.append((a, b))
+        a = b
+    return chunks
+
+
 def bmd_block(episodes, plan, length, p, sigma_min):
     """Best match distances of the shapelets of a :class:`BmdPlan` to episodes.
 
@@ -440,13 +475,9 @@ def bmd_block(episodes, plan, length, p, sigma_min):
     """
     n_ep = len(episodes)
     out = [np.full((k, n_ep), np.inf, dtype=plan.dtype) for k in plan.sizes]
-    n_win = np.array([len(v) - length + 1 for v in episodes])
-    a = 0
-    while a < n_ep:
-        b = a + max(1, int(np.searchsorted(np.cumsum(n_win[a:]), BMD_CHUNK_WINDOWS)))
+    for a, b in bmd_chunks(episodes, length):
         _bmd_chunk(episodes[a:b], plan, length, p, sigma_min,
                    [o[:, a:b] for o in out])
-        a = b
     for o, d in zip(out, plan.n_dims):
         o /= d
         if plan.metric.clip_mean:

@@ -18,8 +18,14 @@ shorthand :func:`parallel_map`). It
   joblib 1.6's ``_pre_dispatch_amount`` warnings).
 
 The tasks and their order never depend on the decision, so neither do the
-results: callers draw their seeds up front and cut their work into tasks by
-``effective_n_jobs`` alone.
+results: callers draw their seeds up front and cut their work into tasks that
+do not depend on ``n_jobs`` at all. BLAS (float32 matrix products of the
+learning kernels) rounds differently with the shape of a product and with its
+number of threads, so every task runs with one BLAS thread
+(:func:`one_blas_thread`), in the calling process as in a worker, and a fit
+runs entirely with one BLAS thread (:func:`with_one_blas_thread`): a model
+is then the same bits whatever ``n_jobs`` and ``OPENBLAS_NUM_THREADS`` are
+(see ``docs/reliability.md``).
 
 The sizes below were measured with ``python benchmarks/bench_fit.py --quick
 --no-grid --no-cv --sizes 200 468 --repeats 3`` (sequential and ``n_jobs=2``
@@ -30,17 +36,20 @@ fits timed alternately in the same run, load average 1.4-1.6); see
 from __future__ import annotations
 
 import contextvars
+import functools
 import os
 import threading
 from contextlib import contextmanager
 
 from joblib import Parallel, cpu_count, delayed, effective_n_jobs
 from joblib.parallel import BACKENDS, get_active_backend
+from threadpoolctl import ThreadpoolController
 
 from ._progress import fit_progress
 
 __all__ = ["MIN_PARALLEL_EPISODES", "MIN_PARALLEL_PREDICT_EPISODES", "idle_cores",
-           "parallel_map", "run_tasks", "worker_count", "worker_pool"]
+           "one_blas_thread", "parallel_map", "run_tasks", "with_one_blas_thread",
+           "worker_count", "worker_pool"]
 
 #: A fit's phases use workers from this many training episodes on (measured on
 #: 2 cores: at 200 episodes two workers lost with a fixed delta, 0.77x, and
@@ -55,6 +64,55 @@ _SEQUENTIAL = "sequential"
 #: and its owner (process id, thread id).
 _ACTIVE_POOL: contextvars.ContextVar = contextvars.ContextVar(
     "skshapelet_worker_pool", default=None)
+
+
+#: The BLAS libraries of this process (found once: scanning them costs about
+#: a millisecond, limiting them through the controller a few microseconds).
+_CONTROLLER: dict = {}
+
+
+@contextmanager
+def one_blas_thread():
+    """Run the body with one BLAS thread (restored afterwards).
+
+    A float32 matrix product may round differently with its number of BLAS
+    threads (OpenBLAS with ``OPENBLAS_CORETYPE=Haswell`` does), so the
+    learning kernels always use one thread: the parallelism comes from joblib.
+
+    Examples
+    --------
+    >>> with one_blas_thread():
+    ...     pass
+    """
+    pid = os.getpid()
+    controller = _CONTROLLER.get(pid)
+    if controller is None:
+        controller = _CONTROLLER[pid] = ThreadpoolController()
+    with controller.limit(limits=1, user_api="blas"):
+        yield
+
+
+def with_one_blas_thread(method):
+    """Decorate ``method`` to run inside :func:`one_blas_thread`.
+
+    Examples
+    --------
+    >>> @with_one_blas_thread
+    ... def double(x):
+    ...     return 2 * x
+    >>> double(3)
+    6
+    """
+    @functools.wraps(method)
+    def wrapper(*args, **kwargs):
+        with one_blas_thread():
+            return method(*args, **kwargs)
+    return wrapper
+
+
+def _call_with_one_blas_thread(func, args, kwargs):
+    with one_blas_thread():
+        return func(*args, **kwargs)
 
 
 def idle_cores() -> int:
@@ -125,7 +183,7 @@ def _pool_here():
 
 def _sequential(tasks):
     for func, args, kwargs in tasks:
-        yield func(*args, **kwargs)
+        yield _call_with_one_blas_thread(func, args, kwargs)
 
 
 def _reported(results, progress, note):
@@ -182,7 +240,11 @@ def run_tasks(tasks, *, n_jobs=None, verbose=0, desc="tasks", total=None,
     if pool is None:
         n = worker_count(n_jobs, n_episodes, min_episodes=min_episodes)
         pool = _SEQUENTIAL if n == 1 else Parallel(n_jobs=n, return_as="generator")
-    results = _sequential(tasks) if pool is _SEQUENTIAL else pool(tasks)
+    if pool is _SEQUENTIAL:
+        results = _sequential(tasks)
+    else:  # a worker may have several BLAS threads (loky: cores / n_jobs)
+        results = pool(delayed(_call_with_one_blas_thread)(func, args, kwargs)
+                       for func, args, kwargs in tasks)
     if progress.enabled:
         results = _reported(results, progress, note)
     return results if generator else list(results)

@@ -20,7 +20,11 @@ from ..core._config import DEFAULT_CLUSTER_RADIUS, DEFAULT_DT_MAX, DEFAULT_SIGMA
 from ..core._data import check_collection, check_labels
 from ..core._distance import METRIC_P, distance_profile
 from ..core._normalization import estimate_noise_floor
-from ..core._parallel import MIN_PARALLEL_PREDICT_EPISODES, run_tasks
+from ..core._parallel import (
+    MIN_PARALLEL_PREDICT_EPISODES,
+    run_tasks,
+    with_one_blas_thread,
+)
 from ..core._rate import (
     MAX_SHAPELET_SECONDS,
     RATE_TOLERANCE,
@@ -609,6 +613,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
 
     # ---------------------------------------------------------------------- fit
     @_fit_context(prefer_skip_nested_validation=True)
+    @with_one_blas_thread  # the same model whatever the BLAS thread count
     def fit(self, X, y):
         """Learn a shapelet and a threshold for every label.
 

@@ -34,10 +34,9 @@ from typing import NamedTuple
 
 import numpy as np
 from joblib import delayed, effective_n_jobs
-from threadpoolctl import threadpool_limits
 
-from ..core._distance import BmdPlan, bmd_block
-from ..core._parallel import run_tasks, worker_pool
+from ..core._distance import BmdPlan, bmd_block, bmd_chunks
+from ..core._parallel import one_blas_thread, run_tasks, worker_pool
 from ._candidates import (
     MAX_SUBSET_BLOCKS,
     Sources,
@@ -192,13 +191,6 @@ class SearchResult:
     shortlists: dict = field(default_factory=dict)
 
 
-def _chunks(n_items, n_chunks):
-    """Split ``range(n_items)`` into at most ``n_chunks`` consecutive ranges."""
-    n_chunks = max(1, min(n_chunks, n_items))
-    edges = np.linspace(0, n_items, n_chunks + 1).round().astype(int)
-    return [(int(a), int(b)) for a, b in zip(edges[:-1], edges[1:]) if b > a]
-
-
 #: Centres whose best match distances are computed together (one plan); their
 #: rows are scored and dropped before the next unit, so that the full
 #: (centres x episodes) matrix is never held in memory.
@@ -228,31 +220,37 @@ def _stream_bmd(episodes, cand_groups, settings, consume):
     ``consume(start, rows)`` receives the float32 rows ``(n_centres_unit,
     n_episodes)`` of the centres ``start:start + n_centres_unit``. Each unit's
     :class:`BmdPlan` shares the distinct shapelet channels of its groups; the
-    episodes are split into a few chunks per worker.
+    episodes are cut into the chunks of :func:`bmd_chunks`, which depend on
+    the episodes alone: every task computes the products that a sequential
+    run computes, so the rows are the same bits whatever ``n_jobs``.
     """
     n_ep = len(episodes)
     p, sigma_min, n_jobs = settings.p, settings.sigma_min, settings.n_jobs
-    n_workers = effective_n_jobs(n_jobs)
     offsets = np.concatenate([[0], np.cumsum([len(c.values) for c in cand_groups])])
-    chunks = _chunks(n_ep, 1 if n_workers == 1 else 4 * n_workers)
     units = _units(cand_groups)
+    chunks = {}
+    for unit in units:
+        length = cand_groups[unit[0]].length
+        if length not in chunks:
+            chunks[length] = bmd_chunks(episodes, length)
 
     def tasks():
         for unit in units:
             plan = BmdPlan([(cand_groups[g].channels, cand_groups[g].values)
                             for g in unit], settings.metric, np.float32)
             length = cand_groups[unit[0]].length
-            for a, b in chunks:
+            for a, b in chunks[length]:
                 yield delayed(bmd_block)(episodes[a:b], plan, length, p, sigma_min)
 
     results = run_tasks(tasks(), n_jobs=n_jobs, verbose=settings.verbose,
                         generator=True,
                         desc="best match distances", n_episodes=n_ep,
-                        total=len(units) * len(chunks))
+                        total=sum(len(chunks[cand_groups[u[0]].length])
+                                  for u in units))
     for unit in units:
         start, stop = offsets[unit[0]], offsets[unit[-1] + 1]
         rows = np.empty((stop - start, n_ep), dtype=np.float32)
-        for a, b in chunks:
+        for a, b in chunks[cand_groups[unit[0]].length]:
             res = next(results)
             for g, r in zip(unit, res):
                 rows[offsets[g] - start:offsets[g + 1] - start, a:b] = r
@@ -660,8 +658,9 @@ def learn_shapelets(episodes, label_sets, labels, settings, *, random_state,
         the shortlists (with ``settings.shortlist``) and the candidate counts.
     """
     # The kernels call BLAS on many small products, and several processes
-    # share the cores: one BLAS thread per worker, parallelism from joblib.
-    with threadpool_limits(limits=1, user_api="blas"), \
+    # share the cores: one BLAS thread per worker, parallelism from joblib
+    # (and one thread count, so one rounding, whatever n_jobs).
+    with one_blas_thread(), \
             worker_pool(settings.n_jobs, len(episodes)):
         return _learn(episodes, label_sets, labels, settings, random_state,
                       extra_positions or {})
