@@ -40,9 +40,11 @@ def _same_model(a, b):
 
 #: Two computations of the same model whose float32 products differ in shape
 #: (a screened search reuses the sample's distances, computed in other tiles):
-#: the same shapelets, their delta, gain and quality up to float32 rounding
-#: (docs/reliability.md).
-MODEL_RTOL, MODEL_ATOL = 1e-5, 1e-6
+#: the same shapelets and gain; delta and quality within DELTA_RTOL, because a
+#: KDE threshold at a nearly tangent crossing of the two log-densities moves
+#: like the square root of the distances' float32 rounding (measured up to
+#: 1.1e-3 with OPENBLAS_CORETYPE=Haswell; docs/reliability.md).
+DELTA_RTOL, GAIN_ATOL = 5e-3, 1e-6
 
 
 def _close_model(a, b):
@@ -52,9 +54,9 @@ def _close_model(a, b):
         np.testing.assert_array_equal(sa.values, sb.values)
         assert (sa.channels, sa.source_episode, sa.source_start) == (
             sb.channels, sb.source_episode, sb.source_start)
-        np.testing.assert_allclose(
-            [sa.delta, sa.info_gain, sa.quality],
-            [sb.delta, sb.info_gain, sb.quality], rtol=MODEL_RTOL, atol=MODEL_ATOL)
+        assert sa.info_gain == pytest.approx(sb.info_gain, abs=GAIN_ATOL)
+        np.testing.assert_allclose([sa.delta, sa.quality], [sb.delta, sb.quality],
+                                   rtol=DELTA_RTOL, atol=1e-6)
 
 
 def test_learns_every_label_and_finds_the_events(toy, fitted):
