@@ -322,31 +322,37 @@ def run_latency(args):
         pos = episode[["px", "py", "pz"]].to_numpy()
         return {"start": pos[0], "end": pos[-1]}
 
-    sets = []
-    X, y = make_wiping_episodes(args.episodes, raw=True, random_state=0)
-    sets.append(("simulator", X, y, list(KFold(args.folds, shuffle=True,
-                                                random_state=0).split(X)), sim, plan))
-    if not args.skip_hiro:
+    n_c = 100 if args.quick else 200
+
+    def load_sim():
+        X, y = make_wiping_episodes(args.episodes, raw=True, random_state=0)
+        return X, y, list(KFold(args.folds, shuffle=True, random_state=0)
+                          .split(X)), sim, plan
+
+    def load_hiro():
         from skshapelet.datasets import load_hiro_snap_assembly
 
         folder = args.hiro_dir or REPO.parent / "shared" / "data" / \
             "hiro_snap_assembly"
         data = load_hiro_snap_assembly(folder)
-        Xh, yh = list(data.X), list(data.y)
-        sets.append(("HIRO", Xh, yh, list(GroupKFold(n_splits=5).split(
-            Xh, groups=np.asarray(data.groups))), hiro, lambda e: {}))
-    n_c = 100 if args.quick else 200
-    Xc, yc = make_contact_episodes(n_c, random_state=0)
-    sets.append(("contacts", Xc, yc, list(KFold(3, shuffle=True, random_state=0)
-                                          .split(Xc)), det, lambda e: {}))
-    Xs, ys = make_contact_episodes(n_c, sampling_rate=50.0, noise=0.12,
-                                   random_state=7)
-    sets.append(("synthetic 50 Hz", Xs, ys, list(KFold(3, shuffle=True,
-                                                       random_state=0).split(Xs)),
-                 det, lambda e: {}))
-    for name, X, y, splits, make, plan_of in sets:
-        if args.only and name not in args.only:
+        X, y = list(data.X), list(data.y)
+        return X, y, list(GroupKFold(n_splits=5).split(
+            X, groups=np.asarray(data.groups))), hiro, lambda e: {}
+
+    def load_contacts(**kwargs):
+        X, y = make_contact_episodes(n_c, **kwargs)
+        return X, y, list(KFold(3, shuffle=True, random_state=0).split(X)), det, \
+            lambda e: {}
+
+    sets = [("simulator", load_sim), ("HIRO", load_hiro),
+            ("contacts", lambda: load_contacts(random_state=0)),
+            ("synthetic 50 Hz", lambda: load_contacts(
+                sampling_rate=50.0, noise=0.12, random_state=7))]
+    for name, load in sets:
+        if (args.only and name not in args.only) or (name == "HIRO"
+                                                     and args.skip_hiro):
             continue
+        X, y, splits, make, plan_of = load()
         print(f"{name}: {len(X)} episodes, {len(splits)} folds", flush=True)
         modes = latency_modes(X, y, splits, make, plan_of)
         print_modes(name, modes)
