@@ -12,7 +12,8 @@ The plan is a stand-in derived from each data set's own structure, on the
 training folds only: every label is allowed in the phase of an episode where
 it occurs in the training episodes, as a fraction of the episode's duration
 (from the smallest to the largest relative time of its training events,
-widened by ``MARGIN`` of the duration on each side). A robot knows its plan's
+widened by ``MARGIN`` seconds on each side: a reported event time may lie up
+to the matching tolerance from the labelled one). A robot knows its plan's
 phases (approach, wipe, lift; mate, insert, rotate) and their planned
 durations; relative time is the simplest such knowledge both data sets share.
 
@@ -47,26 +48,26 @@ from skshapelet.pipeline import make_event_pipeline
 
 REPO = Path(__file__).resolve().parents[1]
 
-#: Widening of every label's phase, as a fraction of the episode's duration.
-MARGIN = 0.05
+#: Widening of every label's phase on each side (s): half the 2 s tolerance.
+MARGIN = 1.0
 #: Shapelet lengths of the "short" models: at most this many seconds.
 SHORT_SECONDS = 0.5
 
 
-def phases(X_train, y_train, margin=MARGIN):
+def phases(X_train, y_train):
     """Every label's phase (lo, hi) as fractions of the episode duration."""
     rel = {}
     for x, ev in zip(X_train, y_train):
         t0, t1 = float(x.index[0]), float(x.index[-1])
         for label, t in ev:
             rel.setdefault(label, []).append((t - t0) / max(t1 - t0, 1e-9))
-    return {lab: (min(v) - margin, max(v) + margin) for lab, v in rel.items()}
+    return {lab: (min(v), max(v)) for lab, v in rel.items()}
 
 
 def plan_steps(episode, phase):
     """The (since, labels) steps of one episode from the labels' phases."""
     t0, t1 = float(episode.index[0]), float(episode.index[-1])
-    span = {lab: (t0 + lo * (t1 - t0), t0 + hi * (t1 - t0))
+    span = {lab: (t0 + lo * (t1 - t0) - MARGIN, t0 + hi * (t1 - t0) + MARGIN)
             for lab, (lo, hi) in phase.items()}
     cuts = sorted({t for pair in span.values() for t in pair})
     steps = [(-np.inf, set())]   # before every phase: nothing expected

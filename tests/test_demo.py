@@ -44,7 +44,9 @@ def test_quick_run_prints_its_plan_both_reports_and_the_comparison():
     assert "per label: thesis best vs default configuration" in text
     # quick: no raw pipeline, no origins
     assert "raw pipeline" not in text.split("== ")[-1]
-    assert set(reports) == {"thesis", "default", "thesis_rules", "timed"}
+    assert set(reports) == {"thesis", "default", "thesis_rules", "timed", "early"}
+    assert "F1 and median latency per label" in text
+    assert "latency [s]" in text
     assert "per label: the thesis's rules vs skshapelet's" in text
     assert "per label: weak labels only vs event times for 5" in text
     assert "where the default configuration's shapelets come from" not in text
@@ -54,7 +56,7 @@ def test_quick_run_prints_its_plan_both_reports_and_the_comparison():
     # one progress line per fold with an ETA before the last one
     lines = [line for line in progress.getvalue().splitlines()
              if "folds" in line]
-    assert len(lines) == 8  # 4 configurations x 2 folds
+    assert len(lines) == 10  # 5 configurations x 2 folds
     assert re.match(r"thesis: 2-fold CV: 1/2 folds \(50%\) elapsed .*, ETA .*fit ",
                     lines[0])
     assert "ETA" not in lines[1] and lines[1].startswith("thesis: 2-fold CV: 2/2")
