@@ -317,7 +317,7 @@ def _frame_values(df: pd.DataFrame, i: int) -> tuple[np.ndarray, tuple[str, ...]
                 f"episode {i}: channel {c!r} is complex (dtype {dtype}); Complex "
                 "data not supported, channels must be real numbers"
             )
-        if dtype == object:
+        if dtype == np.dtype(object):
             bad = next((x for x in df[c] if not (
                 x is None or x is pd.NA or isinstance(x, (numbers.Real, np.bool_)))),
                 None) if df.columns.is_unique else None
@@ -676,11 +676,26 @@ class Labels:
         return sorted(set().union(*self.sets)) if self.sets else []
 
 
+class _Converted(list):
+    """Labels converted with ``str()``, and the labels that were strings."""
+
+    def __init__(self):
+        super().__init__()
+        self.strings = set()
+
+
 def _as_label(item, where: str, converted: list) -> str:
-    if isinstance(item, str):
+    if type(item) is str:
+        strings = getattr(converted, "strings", None)
+        if strings is not None:
+            strings.add(item)
         return item
-    if isinstance(item, np.str_):
-        return str(item)
+    if isinstance(item, str):  # np.str_, a str Enum: its plain string value
+        item = str.__str__(item)
+        strings = getattr(converted, "strings", None)
+        if strings is not None:
+            strings.add(item)
+        return item
     if item is None or isinstance(item, (bytes, float, np.floating, bool,
                                          np.bool_)) or not (
         isinstance(item, (numbers.Integral, np.integer))
@@ -691,6 +706,16 @@ def _as_label(item, where: str, converted: list) -> str:
         )
     converted.append(item)
     return str(item)
+
+
+def _check_collisions(converted, where: str) -> None:
+    """Refuse a non-string label whose ``str()`` is also a string label."""
+    for item in converted:
+        if str(item) in converted.strings:
+            raise ValueError(
+                f"{where} holds the label {item!r} ({type(item).__name__}) and the "
+                f"string label {str(item)!r}: labels are strings, so the two would "
+                "merge into one label; use one form for both")
 
 
 def _is_event(item) -> bool:
@@ -747,7 +772,11 @@ def _parse_entry(entry, i: int, converted: list):
         events = [(it[0], float(it[1])) for it in items]
         if all(math.isfinite(t) for _, t in events):
             events.sort(key=_TIME_LABEL)
-            return frozenset(label for label, _ in events), events
+            labels = frozenset(label for label, _ in events)
+            strings = getattr(converted, "strings", None)
+            if strings is not None:
+                strings.update(labels)
+            return labels, events
     timed = [_is_event(it) for it in items]
     if items and all(timed):
         events = []
@@ -857,8 +886,9 @@ def check_labels(
     if len(entries) != n_episodes:
         raise ValueError(f"y has {len(entries)} entries but X has {n_episodes} "
                          "episodes")
-    converted: list = []
+    converted = _Converted()
     parsed = [_parse_entry(e, i, converted) for i, e in enumerate(entries)]
+    _check_collisions(converted, "y")
     if converted:
         warnings.warn(
             f"labels must be strings; {len(converted)} non-string label(s) such as "
@@ -932,8 +962,9 @@ def check_label_names(labels, name: str = "labels") -> list[str]:
             f"{name} must be a list of label strings, got {labels!r}"
             + (f"; use [{labels!r}]" if isinstance(labels, str) else "")
         )
-    converted: list = []
+    converted = _Converted()
     out = [_as_label(label, name, converted) for label in labels]
+    _check_collisions(converted, name)
     if any(not label.strip() for label in out):
         raise ValueError(f"{name} holds an empty label ''; labels must be "
                          "non-empty names")

@@ -194,6 +194,10 @@ class Metric:
     additive: bool = False
     to_metric: Callable = _identity
 
+    def __reduce__(self):
+        # pickled by name: the table entry (its functions include closures)
+        return get_metric, (self.name,)
+
 
 def _sides(rows):
     return (lambda v, sq, unit_norm, dtype: rows(v, sq, unit_norm, dtype, True),

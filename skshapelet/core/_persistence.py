@@ -18,6 +18,8 @@ import os
 import zipfile
 from pathlib import Path
 
+import numpy as np
+
 __all__ = ["MODEL_FORMATS", "check_model", "file_format", "load_model",
            "model_format", "save_model", "trusted_types"]
 
@@ -94,12 +96,20 @@ def model_format(path, format: str | None = None) -> str:
     >>> model_format("model.skops"), model_format("m.bin", "joblib")
     ('skops', 'joblib')
     """
+    suffix = Path(os.fspath(path)).suffix.lower()
     if format is not None:
         if format not in MODEL_FORMATS:
             raise ValueError(f"format must be one of {list(MODEL_FORMATS)}, got "
                              f"{format!r}")
+        implied = _SUFFIXES.get(suffix)
+        if implied is not None and implied != format:
+            # a pickle named .skops would pass for a file that loads safely
+            raise ValueError(
+                f"{path}: the suffix {suffix!r} means {implied}, but the format "
+                f"asked for is {format!r}; name the file *"
+                + (".skops" if format == "skops" else ".joblib")
+                + " or drop the format")
         return format
-    suffix = Path(os.fspath(path)).suffix.lower()
     if suffix not in _SUFFIXES:
         raise ValueError(f"{path}: cannot tell the model format from the suffix "
                          f"{suffix!r}; name the file *.skops (safe to load) or "
@@ -274,6 +284,9 @@ def load_model(path, *, trust_pickle: bool = False):
     ImportError
         A skops file when skops is not installed.
     """
+    if not isinstance(trust_pickle, (bool, np.bool_)):
+        raise TypeError(f"trust_pickle must be True or False, got {trust_pickle!r} "
+                        f"({type(trust_pickle).__name__})")
     path = Path(os.fspath(path))
     kind = file_format(path)
     if kind == "skops":

@@ -11,6 +11,7 @@ import pandas as pd
 from joblib import delayed, effective_n_jobs
 from sklearn.base import BaseEstimator, TransformerMixin
 from sklearn.utils import check_random_state
+from sklearn.utils._param_validation import Options
 from sklearn.utils.validation import check_is_fitted
 
 from .. import __version__
@@ -26,6 +27,7 @@ from ..core._parallel import (
     run_tasks,
     with_one_blas_thread,
 )
+from ..core._params import check_gap_tolerance, refuse_bools
 from ..core._rate import (
     MAX_SHAPELET_SECONDS,
     RATE_TOLERANCE,
@@ -34,6 +36,7 @@ from ..core._rate import (
     check_time_unit,
     decimation_factor,
     episode_rate,
+    numpy_rate_note,
 )
 from ..core._shapelet import Shapelet
 from ..learn._ambiguity import (
@@ -64,6 +67,7 @@ from ..learn._search import (
 from ..learn._thresholds import kde_threshold, label_scores
 from ..preprocessing._np_normalizer import NpNormalizer
 from ..preprocessing._transformers import Downsampler
+from ._fitted import fitted_param, record_fitted
 from ._gaps import (
     default_gap_tolerance,
     detector_rate,
@@ -110,7 +114,7 @@ MIN_COVER_GAIN = 0.02
 NO_MATCH_DISTANCE = 2.0
 
 
-def _resolve_sigma_min(spec, channels, episodes, min_length):
+def _resolve_sigma_min(spec, channels, episodes, min_length, fit_order=None):
     """One noise floor per channel and the rule that gave it.
 
     ``spec`` is a float, an array, a dict by channel name or prefix, "auto" or
@@ -120,6 +124,10 @@ def _resolve_sigma_min(spec, channels, episodes, min_length):
     other channel's floor from the data ("auto",
     :func:`~skshapelet.core._normalization.estimate_noise_floor`).
 
+    An array is in the user's column order ``fit_order`` (that of
+    ``feature_names_in_``; ``channels`` may be sorted); a Series with channel
+    names in its index is read by name, as a dict.
+
     Returns
     -------
     sigma : ndarray of shape (n_channels,)
@@ -128,6 +136,13 @@ def _resolve_sigma_min(spec, channels, episodes, min_length):
         ``"auto"`` (estimated) or ``"given"`` (from ``spec``).
     """
     n = len(channels)
+    if isinstance(spec, pd.Series):
+        index = spec.index
+        if pd.api.types.is_integer_dtype(index.dtype) and not any(
+                str(c) in map(str, channels) for c in index):
+            spec = spec.to_numpy()  # by position
+        else:
+            spec = {str(k): v for k, v in spec.items()}
     if isinstance(spec, str):
         if spec != "auto":
             raise ValueError(f"sigma_min must be a number, an array, a dict or "
@@ -175,9 +190,17 @@ def _resolve_sigma_min(spec, channels, episodes, min_length):
                             f"dict or 'auto', got {spec!r}") from None
         if out.ndim == 0:
             out = np.full(n, float(out))
-        elif out.ndim > 1 or out.shape != (n,):
+        elif out.ndim > 1:
+            raise ValueError(f"sigma_min has shape {out.shape}; give one value "
+                             f"per channel, shape ({n},), for {list(channels)}"
+                             + (" (e.g. np.ravel(sigma_min))" if out.size == n
+                                else ""))
+        elif out.shape != (n,):
             raise ValueError(f"sigma_min has {out.size} values but there are {n} "
                              f"channels {list(channels)}")
+        elif fit_order is not None and list(fit_order) != list(channels):
+            # given in the user's column order; learning runs in ``channels``
+            out = out[[list(fit_order).index(c) for c in channels]]
         rules = ["given"] * n
     if not np.all(np.isfinite(out)) or np.any(out < 0):
         raise ValueError(f"sigma_min must be finite and non-negative, got {out}")
@@ -524,7 +547,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         "max_length": [Interval(Integral, 2, None, closed="left"), None],
         "n_lengths": [Interval(Integral, 1, None, closed="left")],
         "max_dims": [Interval(Integral, 1, None, closed="left")],
-        "extrema_window": [Interval(Real, 1, None, closed="left"), None],
+        "extrema_window": [Interval(Real, 1, None, closed="left"), None,
+                           Options(Real, {np.inf})],
         "cluster_radius": [Interval(Real, 0, None, closed="left"),
                            StrOptions({"auto"})],
         "sampling_rate": [Interval(Real, 0, None, closed="neither")],
@@ -600,9 +624,13 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         check_is_fitted(self, "shapelets_")
         collection = check_collection(X, sampling_rate=self.sampling_rate,
                                       channels=list(self.feature_names_in_))
-        check_rates([episode_rate(t) for t in collection.times],
-                    self.sampling_rate_, self.working_rate, self.working_rate_)
-        return self._to_working_rate(collection)
+        factors = check_rates([episode_rate(t) for t in collection.times],
+                              self.sampling_rate_, self.working_rate,
+                              self.working_rate_)
+        if collection.kind != "frames":
+            numpy_rate_note(self.sampling_rate, self.sampling_rate_,
+                            self.working_rate_)
+        return self._to_working_rate(collection, factors)
 
     def _at_working_rate(self):
         """A view of the model without ``resampler_``, for data at ``working_rate_``.
@@ -615,26 +643,32 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         core.sampling_rate = core.sampling_rate_ = self.working_rate_
         return core
 
-    def _to_working_rate(self, collection):
+    def _to_working_rate(self, collection, factors=None):
         """The collection decimated to the working rate (itself without ``resampler_``).
 
         Episodes at the training rate go through ``resampler_``; an episode
-        at another rate gets the causal decimation its own rate needs
-        (:func:`~skshapelet.core._rate.decimation_factor`), so that a 500 Hz
-        recording reaches a model fitted on 200 Hz data at 25 Hz as well.
+        at another integer multiple of ``working_rate_`` gets the causal
+        decimation its own rate needs (``factors``, from
+        :func:`~skshapelet.core._rate.check_rates`), so that a 500 Hz
+        recording reaches a model fitted on 200 Hz data at 25 Hz, and a 50 Hz
+        one a model fitted at 25 Hz.
         """
-        if self.resampler_ is None:
+        fitted = 1 if self.resampler_ is None else self.resampler_.factor_
+        if factors is None:
+            factors = [0] * len(collection)
+        if all(f in (0, 1) for f in factors) and self.resampler_ is None:
             return collection
         rates = [episode_rate(t) for t in collection.times]
-        fitted = self.resampler_.factor_
         out = []
-        for v, t, rate in zip(collection.values, collection.times, rates):
+        for v, t, rate, factor in zip(collection.values, collection.times, rates,
+                                      factors):
             frame = pd.DataFrame(v, index=pd.Index(t, name="time"),
                                  columns=list(collection.channels))
-            factor = (fitted if np.isnan(rate)
-                      else decimation_factor(rate, self.working_rate))
-            if factor == fitted and (np.isnan(rate) or abs(
-                    rate / self.resampler_.source_rate_ - 1) <= RATE_TOLERANCE):
+            if not factor:  # too short to tell: as the training data
+                factor = fitted
+            if (self.resampler_ is not None and factor == fitted
+                    and (np.isnan(rate) or abs(
+                        rate / self.resampler_.source_rate_ - 1) <= RATE_TOLERANCE)):
                 out.append(self.resampler_.transform([frame])[0])
             elif factor > 1:
                 resampler = Downsampler(target_rate=rate / factor, source_rate=rate,
@@ -662,6 +696,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         -------
         self : WeakShapeletEventDetector
         """
+        refuse_bools(self)
         rng = check_random_state(self.random_state)
         collection = check_collection(X, sampling_rate=self.sampling_rate)
         fit_order = collection.channels  # the user's order: feature_names_in_
@@ -676,7 +711,10 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         steps = np.concatenate([np.diff(t) for t in collection.times if t.size > 1]
                                or [np.array([1.0 / self.sampling_rate])])
         self.sampling_rate_ = float(1.0 / np.median(steps))
-        check_time_unit(self.sampling_rate_, "the training episodes")
+        check_time_unit(self.sampling_rate_, "the training episodes",
+                        warn_fast=True, parameter=(
+                            None if collection.kind == "frames"
+                            else self.sampling_rate))
         factor = decimation_factor(self.sampling_rate_, self.working_rate)
         self.working_rate_ = self.sampling_rate_ / factor
         self.resampler_ = None
@@ -728,7 +766,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         sigma_spec = (self.sigma_min if self.normalizer is None
                       else self.normalizer.sigma_min)
         self.sigma_min_, sigma_rules = _resolve_sigma_min(
-            sigma_spec, channels, episodes, min(lengths))
+            sigma_spec, channels, episodes, min(lengths), fit_order)
         self.cluster_radius_ = float(
             DEFAULT_CLUSTER_RADIUS[self.metric] if self.cluster_radius == "auto"
             else self.cluster_radius)
@@ -819,6 +857,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             np.zeros((1, min(lengths), len(channels))))
         self.feature_names_in_ = np.array(fit_order, dtype=object)
         self._skshapelet_version = __version__
+        record_fitted(self)  # prediction uses these whatever set_params does
         return self
 
     def _window_of(self, label):
@@ -1183,7 +1222,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
     def _map_episodes(self, func, collection, with_times=False):
         """Apply a per-episode kernel to every episode, in parallel if asked."""
         args = (all_shapelets(self), self.normalizer_.p,
-                self.normalizer_.sigma_min, self.metric, self.suppression_window)
+                self.normalizer_.sigma_min, fitted_param(self, "metric"),
+                fitted_param(self, "suppression_window"))
         items = (zip(collection.values, collection.times) if with_times
                  else ((v,) for v in collection.values))
         # effective_n_jobs follows an active joblib backend (e.g. dask)
@@ -1216,6 +1256,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             time order: the match's middle time in seconds (from the episode's
             index, or ``sample / sampling_rate``) and its distance.
         """
+        if gap_tolerance is not None:  # the stream's rule
+            gap_tolerance = check_gap_tolerance(gap_tolerance)
         collection = self._check_X(X)
         # split at time gaps as a stream does (StreamGapWarning), see detect/_gaps.py
         if gap_tolerance is None:

@@ -28,6 +28,8 @@ from ..core._data import (
     integer_index_problem,
     timedelta_seconds,
 )
+from ..core._params import check_gap_tolerance
+from ._fitted import fitted_param
 from ._gaps import GAP_PERIODS, StreamGapWarning, detector_rate
 from ._incremental import (
     OnlineStepError,
@@ -38,6 +40,7 @@ from ._incremental import (
 )
 from ._minima import event_time, minima_order, shapelet_window
 from ._multi import StreamMerger, all_shapelets
+from ._stream_rate import detector_rate_steps, probe_rate, probe_size
 
 __all__ = ["OnlineEventDetector", "StreamGapWarning", "OnlineStepError"]
 
@@ -187,12 +190,13 @@ def _is_detector(estimator) -> bool:
             and all(hasattr(estimator, a) for a in _DETECTOR_PARAMETERS))
 
 
-def _unpack(detector):
+def _unpack(detector, rate=None):
     """Split a fitted detector or Pipeline into (steps, detector).
 
     A detector that decimates its input to its working rate (``resampler_``)
     streams as that causal Downsampler followed by the detector, as batch
-    detection runs it.
+    detection runs it; a stream at another ``rate`` gets the decimation batch
+    gives an episode at that rate (:mod:`skshapelet.detect._stream_rate`).
     """
     from sklearn.pipeline import Pipeline
     from sklearn.utils.validation import check_is_fitted
@@ -217,9 +221,9 @@ def _unpack(detector):
             f"Pipeline ending in one, got {type(detector).__name__}"
         )
     check_is_fitted(detector, "shapelets_")
-    if getattr(detector, "resampler_", None) is not None:
-        # the detector's own causal decimation to its working rate, as in batch
-        steps.append(_online_step("resampler_", detector.resampler_))
+    # the causal decimation to the working rate, as in batch
+    for name, step in detector_rate_steps(detector, rate, steps):
+        steps.append(_online_step(name, step))
     return steps, detector
 
 
@@ -370,7 +374,14 @@ class OnlineEventDetector:
 
     def __init__(self, detector, *, gap_tolerance=None, sampling_rate=None,
                  start=None, end=None):
-        self.steps_, self.detector_ = _unpack(detector)
+        if sampling_rate is not None and not (
+                isinstance(sampling_rate, numbers.Real)
+                and not isinstance(sampling_rate, bool) and sampling_rate > 0
+                and np.isfinite(sampling_rate)):
+            raise ValueError(f"sampling_rate must be a positive number, got "
+                             f"{sampling_rate!r}")
+        self._source, self._gap_arg = detector, gap_tolerance
+        self.steps_, self.detector_ = _unpack(detector, sampling_rate)
         if (start is None) != (end is None):
             raise ValueError("give both start and end of the episode, or neither")
         if start is not None and not any(st.takes_plan for st in self.steps_):
@@ -415,22 +426,20 @@ class OnlineEventDetector:
         self.sampling_rate_ = rate
         if gap_tolerance is None:
             gap_tolerance = GAP_PERIODS / det_rate
-        if not (isinstance(gap_tolerance, numbers.Real) and gap_tolerance > 0):
-            raise ValueError(f"gap_tolerance must be a positive number of seconds, "
-                             f"got {gap_tolerance!r}")
-        self.gap_tolerance_ = float(gap_tolerance)
+        self.gap_tolerance_ = check_gap_tolerance(gap_tolerance)
 
         shapelets = all_shapelets(det)
         self._labels = [s.label for s in shapelets]
         # Alg. 6's neighbourhood of every shapelet, as in batch
-        orders = [minima_order(s.length, shapelet_window(det.suppression_window, s))
+        window = fitted_param(det, "suppression_window")
+        orders = [minima_order(s.length, shapelet_window(window, s))
                   for s in shapelets]
         self._groups = make_groups(
             [s.values for s in shapelets],
             [tuple(s.channel_indices) for s in shapelets],
             [s.delta for s in shapelets],
             np.asarray(det.normalizer_.sigma_min, dtype=np.float64),
-            det.normalizer_.p, det.metric,
+            det.normalizer_.p, fitted_param(det, "metric"),
             orders=orders)
         self._max_length = max((g.length for g in self._groups), default=1)
         # samples kept across updates: a window is confirmed ``order`` windows
@@ -481,6 +490,9 @@ class OnlineEventDetector:
         self._defer_step = (min(self._lazy_gap, self.gap_tolerance_ / factor)
                             if self._defer else None)
         self.reset()
+        # timestamped samples: their rate is judged on the first ones
+        self._probe_size = probe_size(self)
+        self._rate_probe = [] if sampling_rate is None else None
 
     # ------------------------------------------------------------------ state
     def reset(self, start=None, end=None):
@@ -658,6 +670,11 @@ class OnlineEventDetector:
         if clock is not None:
             times, origin = self._clock_seconds(clock, origin)
         else:
+            if isinstance(timestamps, (bool, np.bool_)) or (
+                    isinstance(timestamps, (np.ndarray, list, tuple))
+                    and np.asarray(timestamps).dtype == np.bool_):
+                raise TypeError(f"timestamps must be numbers (seconds), datetimes "
+                                f"or timedeltas, got {timestamps!r} (bool)")
             try:
                 times = np.atleast_1d(np.asarray(timestamps, dtype=np.float64))
             except (TypeError, ValueError):
@@ -810,9 +827,11 @@ DataFrame or Series
             When these samples hold a time gap or non-finite values (see
             Notes of :class:`OnlineEventDetector`).
         """
-        if (type(samples) is np.ndarray and samples.ndim == 1
+        if (self._rate_probe is None and type(samples) is np.ndarray
+                and samples.ndim == 1
                 and (timestamps is None or type(timestamps) is float
-                     or isinstance(timestamps, numbers.Real))
+                     or (isinstance(timestamps, numbers.Real)
+                         and not isinstance(timestamps, bool)))
                 and samples.shape[0] == len(self.channels_)
                 and samples.dtype.kind in "fiu"):
             # one numpy sample: the fast paths
@@ -826,6 +845,11 @@ DataFrame or Series
         k = len(times)
         if k == 0:
             return []
+        if self._rate_probe is not None:  # the first samples: judge their rate
+            events = probe_rate(self, samples, timestamps, times, explicit,
+                                self._rebuilt)
+            if events is not None:
+                return events
         events: list = []
         if self.steps_:
             self._update_chain(values, times, events)
@@ -838,6 +862,12 @@ DataFrame or Series
         self.n_samples_seen_ += k
         events.sort(key=lambda e: (e[1], e[0]))
         return events
+
+    def _rebuilt(self, rate):
+        """A new stream of the same model for samples at ``rate``."""
+        start, end = (None, None) if self._plan is None else self._plan
+        return type(self)(self._source, gap_tolerance=self._gap_arg,
+                          sampling_rate=rate, start=start, end=end)
 
     def _detect(self, values, times, finite, events, steps=None):
         """Feed samples at the detector's rate; split at gaps and bad rows."""

@@ -1,0 +1,65 @@
+"""Parameter checks that scikit-learn's validation lets through.
+
+``Interval(Real, ...)`` accepts ``True`` and ``False`` (``bool`` is an
+``int``), so ``threshold=True`` would be a delta of 1.0 and
+``sampling_rate=True`` 1 Hz. A parameter that is not a boolean refuses them.
+"""
+
+from __future__ import annotations
+
+import numbers
+
+import numpy as np
+
+from ._compat import InvalidParameterError
+
+__all__ = ["check_gap_tolerance", "refuse_bools"]
+
+#: Constraints under which a bool is a meaningful value.
+_BOOL_CONSTRAINTS = ("boolean", "verbose")
+
+
+def refuse_bools(estimator) -> None:
+    """Raise InvalidParameterError for a bool given to a non-boolean parameter.
+
+    Examples
+    --------
+    >>> from skshapelet import WeakShapeletEventDetector
+    >>> refuse_bools(WeakShapeletEventDetector(threshold=0.2))
+    >>> refuse_bools(WeakShapeletEventDetector(threshold=True))
+    Traceback (most recent call last):
+    ...
+    sklearn.utils._param_validation.InvalidParameterError: The 'threshold' ...
+    """
+    constraints = getattr(type(estimator), "_parameter_constraints", {})
+    for name, allowed in constraints.items():
+        value = getattr(estimator, name, None)
+        if not isinstance(value, (bool, np.bool_)):
+            continue
+        if any(isinstance(c, str) and c in _BOOL_CONSTRAINTS for c in allowed):
+            continue
+        raise InvalidParameterError(
+            f"The {name!r} parameter of {type(estimator).__name__} got {value!r}, "
+            "a bool, where a number is expected (True would be read as 1); give "
+            "a number")
+
+
+def check_gap_tolerance(value) -> float:
+    """``gap_tolerance`` as a float: a positive number of seconds (inf: none).
+
+    The same rule for batch detection and streams.
+
+    Examples
+    --------
+    >>> check_gap_tolerance(0.12)
+    0.12
+    >>> check_gap_tolerance(-1)
+    Traceback (most recent call last):
+    ...
+    ValueError: gap_tolerance must be a positive number of seconds, got -1
+    """
+    if isinstance(value, (bool, np.bool_)) or not isinstance(
+            value, (numbers.Real, np.number)) or not value > 0:
+        raise ValueError(f"gap_tolerance must be a positive number of seconds, "
+                         f"got {value!r}")
+    return float(value)
