@@ -318,6 +318,56 @@ def _dp_batch(
 
 #: Components of one shape solved with the vectorised DP from this many on.
 _BATCH_MIN = 16
+#: Components with more (true x predicted) pairs than this are solved as a
+#: sparse assignment problem (:func:`_assignment_one`) instead of the
+#: quadratic dynamic program.
+_DP_MAX_CELLS = 4096
+
+
+def _assignment_one(
+    true_time: np.ndarray, pred_time: np.ndarray, dt_max: float
+) -> list[tuple[int, int]]:
+    """:func:`_dp_one` for a large component, as a sparse assignment problem.
+
+    Only the pairs closer than ``dt_max`` (decided exactly) are edges, so the
+    graph of a long dense run is a band. Every true event ``i`` also gets a
+    private "unmatched" node, every prediction ``j`` one too, and the two
+    private nodes of a valid pair are joined, so a full matching always
+    exists and each matching of the events extends to one. A matched pair
+    costs ``|dt| + 1``, every other edge ``B + 1`` with ``B`` above any total
+    ``|dt|``: the minimum-cost full matching
+    (:func:`scipy.sparse.csgraph.min_weight_full_bipartite_matching`) has the
+    most pairs, then the least total ``|dt|`` -- the dynamic program's optimum
+    (the same number of pairs; a tie in total ``|dt|`` may pick other pairs).
+    """
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import min_weight_full_bipartite_matching
+
+    n_true, n_pred = len(true_time), len(pred_time)
+    margin = 2.0 * dt_max  # candidates by float, then the exact test
+    lo = np.searchsorted(pred_time, true_time - margin, side="left")
+    hi = np.searchsorted(pred_time, true_time + margin, side="right")
+    ti = np.repeat(np.arange(n_true), hi - lo)
+    pj = (np.arange(ti.size) - np.repeat(np.cumsum(hi - lo) - (hi - lo), hi - lo)
+          + np.repeat(lo, hi - lo))
+    dist, err = _abs_diff(pred_time[pj], true_time[ti])
+    ok = _within(dist, err, dt_max)
+    ti, pj, dist = ti[ok], pj[ok], dist[ok]
+    if not ti.size:
+        return []
+    big = float(min(n_true, n_pred)) * float(dt_max) + 1.0
+    n_edges = ti.size
+    rows = np.concatenate([ti, np.arange(n_true), n_true + np.arange(n_pred),
+                           n_true + pj])
+    cols = np.concatenate([pj, n_pred + np.arange(n_true), np.arange(n_pred),
+                           n_pred + ti])
+    weights = np.concatenate([dist + 1.0, np.full(n_true + n_pred + n_edges,
+                                                  big + 1.0)])
+    graph = csr_matrix((weights, (rows, cols)),
+                       shape=(n_true + n_pred, n_pred + n_true))
+    row_of, col_of = min_weight_full_bipartite_matching(graph)
+    real = (row_of < n_true) & (col_of < n_pred)
+    return sorted(zip(row_of[real].tolist(), col_of[real].tolist()))
 
 
 def _ranks_in_runs(sorted_ids: np.ndarray) -> np.ndarray:
@@ -356,8 +406,10 @@ def match_optimal(
     solved by its nearest prediction (or nearest true event), for all such
     components at once. Components with several of both are solved exactly by
     a dynamic program over their order-preserving matchings, vectorised over
-    the components of equal size. Among equally good matchings one is returned
-    deterministically.
+    the components of equal size; a component with more than
+    ``_DP_MAX_CELLS`` pairs (a long dense run) as a sparse assignment problem,
+    whose cost grows with its valid pairs rather than with all pairs. Among
+    equally good matchings one is returned deterministically.
 
     Examples
     --------
@@ -474,12 +526,16 @@ def _match_several(comps, true_time, pred_time, dt_max):
         ti[row_of[t_comp[tm]], t_rank[tm]] = t_index[tm]
         pi = np.empty((same.size, n_b), dtype=np.intp)
         pi[row_of[p_comp[pm]], p_rank[pm]] = p_index[pm]
-        if same.size >= _BATCH_MIN:
+        if n_a * n_b > _DP_MAX_CELLS:
+            solve = _assignment_one
+        elif same.size >= _BATCH_MIN:
             row, i, j = _dp_batch(true_time[ti], pred_time[pi], dt_max)
             parts.append((ti[row, i], pi[row, j]))
             continue
+        else:
+            solve = _dp_one
         for r in range(same.size):
-            pairs = _dp_one(true_time[ti[r]], pred_time[pi[r]], dt_max)
+            pairs = solve(true_time[ti[r]], pred_time[pi[r]], dt_max)
             if pairs:
                 i, j = np.array(pairs, dtype=np.intp).T
                 parts.append((ti[r, i], pi[r, j]))
