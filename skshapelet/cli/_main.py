@@ -302,6 +302,9 @@ def _cmd_detect(args, names):
 
 def _emit(text, output):
     if output is None or output == "-":
+        if sys.stdout is None:  # started with stdout closed (e.g. ``>&-``)
+            raise OSError("stdout is closed, so the results cannot be written "
+                          "there; give a file with -o")
         sys.stdout.write(text)
         sys.stdout.flush()
     else:

@@ -13,7 +13,7 @@ import numpy as np
 
 from ._compat import InvalidParameterError
 
-__all__ = ["check_gap_tolerance", "refuse_bools"]
+__all__ = ["check_count", "check_gap_tolerance", "refuse_bools"]
 
 #: Constraints under which a bool is a meaningful value.
 _BOOL_CONSTRAINTS = ("boolean", "verbose")
@@ -63,3 +63,24 @@ def check_gap_tolerance(value) -> float:
         raise ValueError(f"gap_tolerance must be a positive number of seconds, "
                          f"got {value!r}")
     return float(value)
+
+
+def check_count(value, name: str) -> int:
+    """A non-negative whole number (``n_episodes`` of the data generators).
+
+    Examples
+    --------
+    >>> check_count(3, "n_episodes")
+    3
+    >>> check_count(2.5, "n_episodes")
+    Traceback (most recent call last):
+    ...
+    TypeError: n_episodes must be a whole number of episodes (an int), got 2.5
+    """
+    if isinstance(value, (bool, np.bool_)) or not isinstance(
+            value, (numbers.Integral, np.integer)):
+        raise TypeError(f"{name} must be a whole number of episodes (an int), got "
+                        f"{value!r}")
+    if value < 0:
+        raise ValueError(f"{name} must be 0 or more, got {value!r}")
+    return int(value)

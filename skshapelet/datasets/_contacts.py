@@ -32,6 +32,8 @@ import numpy as np
 import pandas as pd
 from sklearn.utils import check_random_state
 
+from ..core._params import check_count
+
 __all__ = ["make_contact_episodes", "CONTACT_KINDS"]
 
 #: Task-frame channels of the generated episodes.
@@ -155,6 +157,7 @@ def make_contact_episodes(
         if kind not in CONTACT_KINDS:
             raise ValueError(f"unknown contact kind {kind!r}; choose from "
                              f"{list(CONTACT_KINDS)}")
+    n_episodes = check_count(n_episodes, "n_episodes")
     if not 0.0 <= p_event <= 1.0:
         raise ValueError(f"p_event must be in [0, 1], got {p_event!r}")
     n = int(round((_SLOT * len(kinds) + 4.0) * sampling_rate))

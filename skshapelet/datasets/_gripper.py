@@ -39,6 +39,8 @@ import numpy as np
 import pandas as pd
 from sklearn.utils import check_random_state
 
+from ..core._params import check_count
+
 __all__ = ["make_gripper_episodes", "GRIPPER_KINDS"]
 
 #: Channels of the generated episodes.
@@ -102,6 +104,7 @@ def make_gripper_episodes(
         if kind not in GRIPPER_KINDS:
             raise ValueError(f"unknown gripper event kind {kind!r}; choose from "
                              f"{list(GRIPPER_KINDS)}")
+    n_episodes = check_count(n_episodes, "n_episodes")
     if not 0.0 <= p_event <= 1.0:
         raise ValueError(f"p_event must be in [0, 1], got {p_event!r}")
     n = int(round(_DURATION * sampling_rate))
