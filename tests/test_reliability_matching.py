@@ -4,8 +4,7 @@ assignment problem instead of the quadratic dynamic program, the same optimum.""
 import numpy as np
 import pytest
 
-from skshapelet.metrics import match_events
-from skshapelet.metrics import _matching
+from skshapelet.metrics import _matching, match_events
 
 from ._naive_matching import lsa_optimal, naive_optimal
 from .test_metrics import _assert_same_optimal, _fast, _random_events
