@@ -32,8 +32,7 @@ def model(toy):
 
 # ------------------------------------------------------------- fitted values
 @pytest.mark.parametrize("name,value", [("metric", "manhattan"),
-                                        ("metric", "angular"),
-                                        ("suppression_window", "half_shapelet")])
+                                        ("metric", "angular")])
 def test_prediction_uses_the_fitted_values(toy, name, value):
     X, y = toy
     det = WeakShapeletEventDetector(**CHEAP).fit(X, y)

@@ -791,7 +791,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         """Apply a per-episode kernel to every episode, in parallel if asked."""
         args = (all_shapelets(self), self.normalizer_.p,
                 self.normalizer_.sigma_min, fitted_param(self, "metric"),
-                fitted_param(self, "suppression_window"))
+                self.suppression_window)
         items = (zip(collection.values, collection.times) if with_times
                  else ((v,) for v in collection.values))
         # effective_n_jobs follows an active joblib backend (e.g. dask)

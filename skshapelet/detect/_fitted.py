@@ -1,9 +1,10 @@
 """Prediction uses what was fitted, whatever ``set_params`` changed since.
 
-``metric`` and ``suppression_window`` shape detection (the distance the
-shapelets' thresholds were learned with, the neighbourhood of Alg. 6). A
-model whose parameter was changed after ``fit`` predicts with the fitted
-value and warns once per call that a refit is needed for the new one.
+The shapelets' thresholds were learned with ``metric``: a model whose metric
+was changed after ``fit`` predicts with the fitted one and warns that a refit
+is needed for the new one. (``suppression_window`` is different: a fixed rule
+set after fit is a detection choice that applies to every shapelet, see
+``tests/test_precision.py``.)
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ import warnings
 __all__ = ["FITTED_PARAMETERS", "fitted_param", "record_fitted"]
 
 #: Parameters whose fitted value prediction uses.
-FITTED_PARAMETERS = ("metric", "suppression_window")
+FITTED_PARAMETERS = ("metric",)
 
 
 def record_fitted(detector) -> None:
@@ -31,7 +32,6 @@ def fitted_param(detector, name: str):
     --------
     >>> class Det:
     ...     metric = "euclidean"
-    ...     suppression_window = "shapelet"
     >>> d = Det()
     >>> record_fitted(d)
     >>> d.metric = "manhattan"

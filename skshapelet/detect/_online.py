@@ -431,8 +431,7 @@ class OnlineEventDetector:
         shapelets = all_shapelets(det)
         self._labels = [s.label for s in shapelets]
         # Alg. 6's neighbourhood of every shapelet, as in batch
-        window = fitted_param(det, "suppression_window")
-        orders = [minima_order(s.length, shapelet_window(window, s))
+        orders = [minima_order(s.length, shapelet_window(det.suppression_window, s))
                   for s in shapelets]
         self._groups = make_groups(
             [s.values for s in shapelets],
