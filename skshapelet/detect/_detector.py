@@ -16,6 +16,7 @@ from sklearn.utils.validation import check_is_fitted
 from .. import __version__
 from ..core._compat import HasMethods, Interval, StrOptions
 from ..core._compat import fit_context as _fit_context
+from ..core._channels import extra_channel_warning, select_channels
 from ..core._config import DEFAULT_CLUSTER_RADIUS, DEFAULT_DT_MAX, DEFAULT_SIGMA_MIN
 from ..core._data import check_collection, check_labels
 from ..core._distance import METRIC_P, distance_profile
@@ -383,7 +384,15 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         Seeds the random seed order of the clustering (Alg. 5) and the
         samples of ``max_source_episodes`` and ``screen_size``.
     verbose : int, default=0
-        joblib progress output.
+        Progress lines on stderr for the phases of a fit and a long
+        prediction (1: at most one line every 2 s per phase; 10: one per task).
+    channels : None or list of str, default=None
+        The columns to learn from and detect in, by name (like the column
+        selection of :class:`~sklearn.compose.ColumnTransformer`); None uses
+        every column. Numpy episodes take their default names (``fx ... tz``
+        for six channels, else ``ch0, ch1, ...``). A fit with ``None`` warns
+        when force/torque columns come with others (a pose, a time stamp)
+        that would enter the detector as channels.
 
     Attributes
     ----------
@@ -435,7 +444,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
     n_features_in_ : int
         Number of channels.
     feature_names_in_ : ndarray of str
-        Channel names in the order of the training data's columns; later
+        Channel names in the order of the training data's columns (of
+        ``channels`` when given); later
         DataFrames are matched by name (any column order), numpy input must
         have its columns in this order. The model itself is learned in
         sorted-name order, so it does not depend on the column order.
@@ -503,6 +513,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                    Interval(Integral, 1, None, closed="left"), None],
         "random_state": ["random_state"],
         "verbose": ["verbose"],
+        "channels": [None, str, list, tuple],
     }
 
     def __init__(
@@ -529,6 +540,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         n_jobs=None,
         random_state=None,
         verbose=0,
+        channels=None,
     ):
         self.metric = metric
         self.normalizer = normalizer
@@ -551,6 +563,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         self.n_jobs = n_jobs
         self.random_state = random_state
         self.verbose = verbose
+        self.channels = channels
 
     # ------------------------------------------------------------------ helpers
     def _norm_p(self):
@@ -561,6 +574,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
     def _check_X(self, X):
         """Validate episodes to predict, check their rate, bring them to the model's."""
         check_is_fitted(self, "shapelets_")
+        X = select_channels(X, self.channels)
         collection = check_collection(X, sampling_rate=self.sampling_rate,
                                       channels=list(self.feature_names_in_))
         check_rates([episode_rate(t) for t in collection.times],
@@ -625,7 +639,10 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         self : WeakShapeletEventDetector
         """
         rng = check_random_state(self.random_state)
+        X = select_channels(X, self.channels)
         collection = check_collection(X, sampling_rate=self.sampling_rate)
+        if self.channels is None:
+            extra_channel_warning(collection.channels)
         fit_order = collection.channels  # the user's order: feature_names_in_
         if collection.kind == "frames":
             # DataFrame channels are matched by name: learn in a canonical order
@@ -1337,6 +1354,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         state.setdefault("use_event_times", False)
         state.setdefault("working_rate", None)
         state.setdefault("max_shapelets_per_label", 1)
+        state.setdefault("channels", None)
         if "shapelets_" in state:  # a fitted model of an earlier version
             state.setdefault("shapelets_per_label_", {
                 lab: [s] for lab, s in state["shapelets_"].items()})
