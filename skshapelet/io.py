@@ -13,11 +13,15 @@ input; errors name the file.
   samples in chunks, for replay;
 - :func:`read_episode`: any of these by the file's suffix; :func:`read_episodes`:
   a folder (or list) of episode files and a labels CSV (:func:`read_labels`);
-- :func:`write_detections`: detected events as CSV or JSON;
+- :func:`write_detections`: detected events as CSV or JSON (times rounded by
+  :func:`clean_time`);
+- :func:`cut_episodes`: cut long recordings into episodes from a windows table
+  and carry their labels;
 - :func:`from_aeon`, :func:`to_aeon`, :func:`from_sktime`, :func:`to_sktime`:
   converters from and to aeon/sktime collections (channels-first 3-D arrays,
   lists of 2-D arrays, MultiIndex DataFrames);
-- :func:`save_model`, :func:`load_model`: model files, ``.skops`` (safe to load)
+- :func:`save_model`, :func:`load_model`: model files, ``.skshapelet`` (safe
+  to load, skshapelet's own format), ``.skops`` (safe, needs skops)
   or joblib (a pickle: loading it runs any code it contains, so
   :func:`load_model` needs ``trust_pickle=True`` for it).
 """
@@ -41,8 +45,8 @@ __all__ = ["read_csv", "read_parquet", "read_rosbag", "iter_rosbag",
            "rosbag_topics", "read_episode", "read_episodes", "find_episodes",
            "episode_name", "read_labels", "write_detections", "from_aeon",
            "to_aeon", "from_sktime", "to_sktime", "save_model", "load_model",
-           "event_timestamps",
-           "WRENCH_TYPES",
+           "event_timestamps", "clean_time", "cut_episodes", "write_episodes",
+           "WRENCH_TYPES", "TIME_DECIMALS",
            "EPISODE_SUFFIXES", "DETECTION_COLUMNS", "TIME_UNITS"]
 
 #: Message types read by :func:`read_rosbag` (ROS2 and ROS1 spellings).
@@ -899,7 +903,8 @@ def write_detections(events, file=None, *, episodes: Sequence[str] | None = None
         ``"csv"``: the header ``episode,label,time,distance`` and one row per
         event (a labels file for :func:`read_labels`); ``"json"``: a list of
         objects with these keys. A missing distance is empty (CSV) or null
-        (JSON). Times and distances keep every digit.
+        (JSON). Times are rounded to the nanosecond (:func:`clean_time`),
+        distances keep every digit.
 
     Returns
     -------
@@ -929,7 +934,7 @@ def write_detections(events, file=None, *, episodes: Sequence[str] | None = None
     records = []
     for name, found in zip(names, events):
         for event in found:
-            label, t = str(event[0]), float(event[1])
+            label, t = str(event[0]), clean_time(event[1])
             distance = float(event[2]) if len(event) > 2 else None
             if distance is not None and not np.isfinite(distance):
                 distance = None
@@ -1287,3 +1292,362 @@ n_samples, n_channels)
          np.concatenate(collection.times)], names=["episode", "time"])
     return pd.DataFrame(np.concatenate(collection.values), index=index,
                         columns=list(collection.channels))
+
+
+# ------------------------------------------------------------ event times
+
+#: Decimals of the seconds that :func:`clean_time` keeps: one nanosecond, the
+#: resolution of pandas' time stamps and of ROS time. A time computed on a
+#: resampled grid (``t0 + k / rate``) differs from its decimal value by float
+#: rounding far below that (``7.040000000000003``); times read from files,
+#: datetimes or bags carry no finer information.
+TIME_DECIMALS = 9
+
+
+def clean_time(t) -> float:
+    """A time in seconds rounded to the nanosecond, without float noise.
+
+    Parameters
+    ----------
+    t : float
+
+    Returns
+    -------
+    t : float
+
+    Examples
+    --------
+    >>> 0.04 * 176, clean_time(0.04 * 176)
+    (7.04, 7.04)
+    >>> 7.0 + 0.04, clean_time(7.0 + 0.04)
+    (7.04, 7.04)
+    >>> 1.76 * 4, clean_time(1.76 * 4)
+    (7.04, 7.04)
+    >>> 0.1 + 0.2, clean_time(0.1 + 0.2)
+    (0.30000000000000004, 0.3)
+    """
+    t = float(t)
+    return round(t, TIME_DECIMALS) if np.isfinite(t) else t
+
+
+# ------------------------------------------------------ cutting recordings
+
+_WINDOW_ALIASES = {"recording": ("recording", "trial", "file"),
+                   "episode": ("episode", "crop", "name")}
+
+
+def _window_table(windows, recording_column, episode_column, windowed=True):
+    if isinstance(windows, pd.DataFrame):
+        table, where = windows.copy(), "windows"
+    else:
+        path = _check_file(windows, "windows file")
+        where = str(path)
+        try:
+            table = pd.read_csv(path, dtype=str, keep_default_na=False,
+                                skipinitialspace=True)
+        except (pd.errors.ParserError, UnicodeDecodeError,
+                pd.errors.EmptyDataError) as exc:
+            raise ValueError(f"{path}: cannot be read as a windows CSV: "
+                             f"{exc}") from None
+    table.columns = [str(c).strip() for c in table.columns]
+
+    def column(given, role, required):
+        if given is not None:
+            if given not in table.columns:
+                raise ValueError(f"{where}: no column {given!r} (it has "
+                                 f"{list(table.columns)})")
+            return given
+        for name in _WINDOW_ALIASES[role]:
+            if name in table.columns:
+                return name
+        if required:
+            raise ValueError(
+                f"{where}: the windows file needs a column naming the recording "
+                f"({' or '.join(map(repr, _WINDOW_ALIASES[role]))}, or say which "
+                f"with recording_column / --recording-column), 'start' and 'end' "
+                f"(s); it has {list(table.columns)}")
+        return None
+
+    rec = column(recording_column, "recording", True)
+    ep = column(episode_column, "episode", False)
+    missing = [c for c in ("start", "end") if c not in table.columns]
+    if missing:
+        raise ValueError(f"{where}: the windows file needs the columns 'start' and "
+                         f"'end' (seconds on the recording's time axis); missing "
+                         f"{missing}, it has {list(table.columns)}")
+    for name in ("start", "end"):
+        values = pd.to_numeric(table[name].astype(str).str.strip(),
+                               errors="coerce")
+        bad = np.flatnonzero(~np.isfinite(values.to_numpy(dtype=float,
+                                                          na_value=np.nan)))
+        if bad.size:
+            raise ValueError(f"{where}: row {int(bad[0]) + 2}: {name} is not a "
+                             f"finite number: {table[name].iloc[int(bad[0])]!r}")
+        table[name] = values.astype(float)
+    short = np.flatnonzero((table["end"] <= table["start"]).to_numpy()
+                           & windowed)
+    if short.size:
+        row = int(short[0])
+        raise ValueError(f"{where}: row {row + 2}: end {table['end'].iloc[row]:g} "
+                         f"is not after start {table['start'].iloc[row]:g}")
+    table[rec] = table[rec].astype(str).str.strip()
+    return table, where, rec, ep
+
+
+def _recording_key(name: str) -> str:
+    """A recording named in a windows file, without a file suffix."""
+    path = Path(name)
+    return episode_name(path) if _suffix(path) not in (None, "/") else name
+
+
+def cut_episodes(recordings, windows, *, events=None, recording_column=None,
+                 episode_column=None, **read_params):
+    r"""Cut long recordings into episodes and carry their labels with them.
+
+    Every row of ``windows`` names a recording and a ``start`` and ``end``
+    (seconds on the recording's time axis as read); the episode is the samples
+    with ``start <= t < end``, its time made relative to its first sample (so
+    it starts at 0). Labels come from ``events`` (one row per event of a
+    recording: recording, label, time), each event with ``start <= time <
+    end`` becoming a timed label of its episode (on the episode's time axis),
+    and/or from a ``labels`` column of
+    ``windows`` (label names separated by ``;``, a label set).
+
+    Parameters
+    ----------
+    recordings : str, path-like, sequence of them, or dict of str to DataFrame
+        Recording files or folders of them (see :func:`find_episodes`),
+        named by file name without suffix; or recordings already read, by
+        name.
+    windows : str, path-like or DataFrame
+        A CSV (or table) with a recording column (``recording``, ``trial``
+        or ``file``, or ``recording_column``), ``start`` and ``end``, and
+        optionally an episode name column (``episode``, ``crop`` or
+        ``name``, or ``episode_column``; default ``<recording>_<k>`` for the
+        k-th window of a recording) and ``labels``.
+    events : str, path-like or DataFrame, optional
+        A CSV (or table) of events on the recordings' time axes, with a
+        recording column (as in ``windows``), ``label`` and ``time``.
+    recording_column, episode_column : str, optional
+        The column names, when not one of the usual ones.
+    **read_params
+        Passed to :func:`read_episode` (``time_column``, ``time_unit``,
+        ``sampling_rate``, ``topic``, ``time_source``).
+
+    Returns
+    -------
+    data : :class:`~sklearn.utils.Bunch`
+        ``X`` (episode DataFrames), ``y`` (per episode a list of ``(label,
+        time)`` with times from the window start when ``events`` is given,
+        else a set of labels; None without any labels), ``names`` and
+        ``windows`` (the table, one row per episode).
+
+    Raises
+    ------
+    ValueError
+        Naming the file and the row: a recording no file holds, a window
+        outside its recording or with fewer than two samples, missing columns.
+
+    Examples
+    --------
+    >>> import numpy as np, pandas as pd
+    >>> rec = pd.DataFrame({"fz": np.arange(10.0)},
+    ...                    index=pd.Index(np.arange(10) * 0.5, name="time"))
+    >>> windows = pd.DataFrame({"recording": ["run1", "run1"],
+    ...                         "start": [0.5, 2.0], "end": [2.0, 4.0]})
+    >>> events = pd.DataFrame({"recording": ["run1"], "label": ["touch"],
+    ...                        "time": [3.0]})
+    >>> data = cut_episodes({"run1": rec}, windows, events=events)
+    >>> data.names, data.y
+    (['run1_0', 'run1_1'], [[], [('touch', 1.0)]])
+    >>> data.X[1].index.tolist()
+    [0.0, 0.5, 1.0, 1.5]
+    """
+    from sklearn.utils import Bunch
+
+    table, where, rec_col, ep_col = _window_table(windows, recording_column,
+                                                  episode_column)
+    if isinstance(recordings, dict):
+        frames = {str(k): v for k, v in recordings.items()}
+        read = frames.__getitem__
+        known = list(frames)
+    else:
+        sources = ([recordings] if isinstance(recordings, (str, os.PathLike))
+                   else list(recordings))
+        paths = []
+        for item in map(Path, map(os.fspath, sources)):
+            if item.is_dir() and _suffix(item) != "/":
+                found = find_episodes(item)
+                if not found:
+                    raise ValueError(f"{item}: the folder holds no recording "
+                                     f"files ({', '.join(EPISODE_SUFFIXES)})")
+                paths.extend(found)
+            else:
+                paths.append(item)
+        by_name = dict(zip(_check_names(paths), paths))
+        known = list(by_name)
+        cache: dict[str, pd.DataFrame] = {}
+
+        def read(name):
+            if name not in cache:
+                cache.clear()  # one recording in memory at a time
+                cache[name] = read_episode(by_name[name], **read_params)
+            return cache[name]
+    keys = [_recording_key(r) for r in table[rec_col]]
+    unknown = sorted(set(keys) - set(known))
+    if unknown:
+        raise ValueError(
+            f"{where}: the windows name recording(s) {unknown[:5]}"
+            f"{' ...' if len(unknown) > 5 else ''} that none of the given "
+            f"recordings is (they are {known[:3]}{' ...' if len(known) > 3 else ''}"
+            "; recordings are named by file name without suffix)")
+    timed = None
+    if events is not None:
+        ev_table, ev_where, ev_rec, _ = _window_table(
+            _events_as_windows(events), recording_column, None, windowed=False)
+        timed = {}
+        for key, rows in ev_table.groupby(ev_table[ev_rec].map(_recording_key),
+                                          sort=False):
+            timed[key] = list(zip(rows["label"].astype(str).str.strip(),
+                                  rows["start"].astype(float)))
+    has_sets = "labels" in table.columns
+    names, X, y = [], [], []
+    counter: dict[str, int] = {}
+    order = sorted(range(len(table)), key=lambda i: keys[i])  # read each once
+    cut: dict[int, tuple] = {}
+    for i in order:
+        key = keys[i]
+        start, end = float(table["start"].iloc[i]), float(table["end"].iloc[i])
+        frame = read(key)
+        t = frame.index.to_numpy(dtype=float)
+        if start < t[0] - 1e-9 or start > t[-1] + 1e-9:
+            raise ValueError(f"{where}: row {i + 2}: the window {start:g}-{end:g} s "
+                             f"lies outside the recording {key} "
+                             f"({t[0]:g}-{t[-1]:g} s)")
+        inside = (t >= start - 1e-9) & (t < end - 1e-9)
+        if inside.sum() < 2:
+            raise ValueError(f"{where}: row {i + 2}: the window {start:g}-{end:g} s "
+                             f"holds fewer than two samples of {key}")
+        episode = frame.iloc[np.flatnonzero(inside)].copy()
+        offset = float(t[inside][0])
+        episode.index = pd.Index(
+            [clean_time(v) for v in episode.index.to_numpy(dtype=float) - offset],
+            name="time")
+        cut[i] = (episode, start, end, offset)
+    for i in range(len(table)):
+        key = keys[i]
+        k = counter.get(key, 0)
+        counter[key] = k + 1
+        name = (str(table[ep_col].iloc[i]).strip() if ep_col is not None
+                else f"{key}_{k}")
+        episode, start, end, offset = cut[i]
+        labels = None
+        if timed is not None:
+            labels = sorted(((lab, clean_time(tt - offset))
+                             for lab, tt in timed.get(key, [])
+                             if start - 1e-9 <= tt < end - 1e-9),
+                            key=lambda e: (e[1], e[0]))
+        if has_sets:
+            given = {p.strip() for p in str(table["labels"].iloc[i]).split(";")
+                     if p.strip()}
+            if labels is None:
+                labels = given
+            else:
+                missing = given - {lab for lab, _ in labels}
+                if missing:
+                    raise ValueError(
+                        f"{where}: row {i + 2} lists labels {sorted(missing)} "
+                        f"that no event of {key} inside the window has")
+        names.append(name)
+        X.append(episode)
+        y.append(labels)
+    duplicates = sorted({n for n in names if names.count(n) > 1})
+    if duplicates:
+        raise ValueError(f"{where}: episode names {duplicates[:5]} occur more than "
+                         "once")
+    labelled = timed is not None or has_sets
+    return Bunch(X=X, y=y if labelled else None, names=names,
+                 windows=table.reset_index(drop=True))
+
+
+def _events_as_windows(events):
+    """An events table read like a windows table (time as start and end)."""
+    if isinstance(events, pd.DataFrame):
+        table = events.copy()
+    else:
+        path = _check_file(events, "events file")
+        try:
+            table = pd.read_csv(path, dtype=str, keep_default_na=False,
+                                skipinitialspace=True)
+        except (pd.errors.ParserError, UnicodeDecodeError,
+                pd.errors.EmptyDataError) as exc:
+            raise ValueError(f"{path}: cannot be read as an events CSV: "
+                             f"{exc}") from None
+    table.columns = [str(c).strip() for c in table.columns]
+    missing = [c for c in ("label", "time") if c not in table.columns]
+    if missing:
+        raise ValueError(f"the events file needs the columns 'label' and 'time' "
+                         f"and one naming the recording; missing {missing}, it has "
+                         f"{list(table.columns)}")
+    return table.assign(start=table["time"], end=table["time"])
+
+
+def write_episodes(X, folder, names, y=None, *, labels_name="labels.csv",
+                   float_format="%.9g") -> list[Path]:
+    r"""Write episodes as CSV files ``<folder>/<name>.csv`` and their labels.
+
+    Parameters
+    ----------
+    X : list of DataFrame
+        Episodes (time index in seconds).
+    folder : str or path-like
+        Created when missing.
+    names : sequence of str
+        File names without suffix (the episode names).
+    y : list, optional
+        Per episode a set of labels or a list of ``(label, time)``; written to
+        ``<folder>/<labels_name>`` as ``episode,label[,time]``.
+    labels_name : str, default="labels.csv"
+    float_format : str, default="%.9g"
+        Of the samples; times are written rounded by :func:`clean_time`.
+
+    Returns
+    -------
+    paths : list of Path
+        The episode files (and last, the labels file when ``y`` is given).
+    """
+    import csv
+
+    folder = Path(os.fspath(folder))
+    folder.mkdir(parents=True, exist_ok=True)
+    if len(names) != len(X):
+        raise ValueError(f"{len(X)} episodes but {len(names)} names")
+    for name in names:
+        if not name or "/" in name or "\\" in name or name in (".", ".."):
+            raise ValueError(f"episode name {name!r} cannot be a file name")
+    paths = []
+    for name, frame in zip(names, X):
+        path = folder / f"{name}.csv"
+        out = frame.copy()
+        out.index = pd.Index([repr(clean_time(t)) for t in out.index], name="time")
+        out.to_csv(path, float_format=float_format, lineterminator="\n")
+        paths.append(path)
+    if y is not None:
+        path = folder / labels_name
+        timed = any(isinstance(e, list) for e in y)
+        with open(path, "w", encoding="utf-8", newline="") as f:
+            writer = csv.writer(f, lineterminator="\n")
+            writer.writerow(("episode", "label", "time") if timed
+                            else ("episode", "label"))
+            for name, entry in zip(names, y):
+                if isinstance(entry, (set, frozenset)):
+                    if timed:
+                        raise ValueError(f"episode {name}: label sets and timed "
+                                         "labels cannot share one labels file")
+                    for label in sorted(entry):
+                        writer.writerow((name, label))
+                else:
+                    for label, t in entry or []:
+                        writer.writerow((name, label, repr(clean_time(t))))
+        paths.append(path)
+    return paths

@@ -1,4 +1,4 @@
-"""Save and load fitted models: skops by default, a pickle only when trusted.
+"""Save and load fitted models: safe formats by default, a pickle only when trusted.
 
 A joblib or pickle file is a program: loading it runs whatever code its author
 put into it (``__reduce__``), before anything can check what it holds. The
@@ -9,7 +9,10 @@ objects from a schema and only instantiates types it trusts: skops' own list
 (:func:`trusted_types`). A pickle is loaded only with ``trust_pickle=True``
 (``--trust-pickle`` on the command line).
 
-skops is optional (``pip install skops``); joblib files need nothing extra.
+``.skshapelet`` files (:mod:`skshapelet.core._safe_format`, skshapelet's own
+safe format: JSON and numeric arrays, only trusted classes) need no extra
+package and are the command line's default; skops is optional (``pip install
+skops``); joblib files need nothing extra.
 """
 
 from __future__ import annotations
@@ -18,13 +21,16 @@ import os
 import zipfile
 from pathlib import Path
 
+from . import _safe_format
+from ._safe_format import is_safe_file
+
 __all__ = ["MODEL_FORMATS", "check_model", "file_format", "load_model",
            "model_format", "save_model", "trusted_types"]
 
 #: Formats :func:`save_model` writes.
-MODEL_FORMATS = ("skops", "joblib")
+MODEL_FORMATS = ("skshapelet", "skops", "joblib")
 
-_SUFFIXES = {".skops": "skops", ".joblib": "joblib", ".pkl": "joblib",
+_SUFFIXES = {".skshapelet": "skshapelet", ".skops": "skops", ".joblib": "joblib", ".pkl": "joblib",
              ".pickle": "joblib"}
 
 PICKLE_WARNING = ("loading a pickle (joblib) file runs any code it contains: "
@@ -70,7 +76,9 @@ def skops_io(action: str):
         import skops.io as sio
     except ImportError:
         raise ImportError(f"{action} .skops model files needs the optional 'skops' "
-                          "package: pip install skops") from None
+                          "package: pip install skops; or use skshapelet's own "
+                          "safe format, which needs nothing extra: name the "
+                          "file *.skshapelet") from None
     return sio
 
 
@@ -80,9 +88,9 @@ def model_format(path, format: str | None = None) -> str:
     Parameters
     ----------
     path : str or path-like
-        The model file; ``.skops`` means skops, ``.joblib``, ``.pkl`` and
-        ``.pickle`` mean joblib.
-    format : {"skops", "joblib"}, optional
+        The model file; ``.skshapelet`` means skshapelet's own safe format,
+        ``.skops`` skops, ``.joblib``, ``.pkl`` and ``.pickle`` joblib.
+    format : {"skshapelet", "skops", "joblib"}, optional
         Overrides the suffix.
 
     Returns
@@ -102,13 +110,14 @@ def model_format(path, format: str | None = None) -> str:
     suffix = Path(os.fspath(path)).suffix.lower()
     if suffix not in _SUFFIXES:
         raise ValueError(f"{path}: cannot tell the model format from the suffix "
-                         f"{suffix!r}; name the file *.skops (safe to load) or "
-                         "*.joblib (a pickle), or give the format")
+                         f"{suffix!r}; name the file *.skshapelet (safe to "
+                         "load, needs nothing extra), *.skops (safe, needs skops) "
+                         "or *.joblib (a pickle), or give the format")
     return _SUFFIXES[suffix]
 
 
 def file_format(path) -> str:
-    """Whether a model file is a skops archive or (presumably) a pickle.
+    """Whether a model file is a .skshapelet or skops archive or (presumably) a pickle.
 
     Only the file's first bytes are read: nothing is unpickled.
 
@@ -118,7 +127,7 @@ def file_format(path) -> str:
 
     Returns
     -------
-    format : {"skops", "pickle"}
+    format : {"skshapelet", "skops", "pickle"}
         ``"pickle"`` for every file that is not a zip archive (joblib files,
         plain pickles and anything else).
 
@@ -140,13 +149,16 @@ def file_format(path) -> str:
             with zipfile.ZipFile(path) as archive:
                 if "schema.json" in archive.namelist():
                     return "skops"
+                if is_safe_file(archive):
+                    return "skshapelet"
         except (zipfile.BadZipFile, OSError, EOFError):
             raise ValueError(f"{path} is a damaged zip file (a truncated or "
                              "corrupt .skops model?)") from None
         raise ValueError(f"{path} is a zip file without a skops schema, not a "
-                         "skops model file")
-    if path.suffix.lower() == ".skops":
-        raise ValueError(f"{path} is named .skops but is not a skops file (no zip "
+                         "skops or .skshapelet model file")
+    if path.suffix.lower() in (".skops", ".skshapelet"):
+        raise ValueError(f"{path} is named {path.suffix} but is not such a file "
+                         "(no zip "
                          "archive); if it is a pickle, rename it and load it only "
                          "if you trust it (--trust-pickle)")
     return "pickle"
@@ -201,14 +213,14 @@ def check_model(model, source="the model"):
 
 
 def save_model(model, path, *, format: str | None = None) -> str:
-    """Write a fitted model to ``path`` as skops or joblib.
+    """Write a fitted model to ``path`` as .skshapelet, skops or joblib.
 
     Parameters
     ----------
     model : WeakShapeletEventDetector or Pipeline ending in one
         Fitted.
     path : str or path-like
-    format : {"skops", "joblib"}, optional
+    format : {"skshapelet", "skops", "joblib"}, optional
         Default: from the suffix (see :func:`model_format`).
 
     Returns
@@ -236,7 +248,9 @@ def save_model(model, path, *, format: str | None = None) -> str:
     """
     check_model(model)
     format = model_format(path, format)
-    if format == "skops":
+    if format == "skshapelet":
+        _safe_format.dump(model, path, trusted_types())
+    elif format == "skops":
         skops_io("writing").dump(model, os.fspath(path),
                                   compression=zipfile.ZIP_DEFLATED)
     else:
@@ -276,6 +290,8 @@ def load_model(path, *, trust_pickle: bool = False):
     """
     path = Path(os.fspath(path))
     kind = file_format(path)
+    if kind == "skshapelet":
+        return check_model(_safe_format.load(path, trusted_types()), str(path))
     if kind == "skops":
         sio = skops_io("reading")
         try:
