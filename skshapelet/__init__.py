@@ -19,6 +19,7 @@ from .detect._online import OnlineEventDetector, OnlineStepError, StreamGapWarni
 from .detect._sources import stream_events  # noqa: E402
 from .learn._ambiguity import AmbiguousLabelWarning  # noqa: E402
 from .preprocessing._np_normalizer import NpNormalizer  # noqa: E402
+from .preprocessing._orientation import EulerToQuaternion  # noqa: E402
 from .preprocessing._transformers import (  # noqa: E402
     Downsampler,
     GravityCompensator,
@@ -34,6 +35,7 @@ __all__ = [
     "TaskFrameTransformer",
     "Downsampler",
     "NpNormalizer",
+    "EulerToQuaternion",
     "Shapelet",
     "AmbiguousLabelWarning",
     "SamplingRateWarning",

@@ -55,6 +55,7 @@ def trusted_types() -> list[str]:
     """
     from .. import (
         Downsampler,
+        EulerToQuaternion,
         GravityCompensator,
         NpNormalizer,
         Shapelet,
@@ -65,7 +66,8 @@ def trusted_types() -> list[str]:
     from ..pipeline import EventPipeline
 
     classes = (WeakShapeletEventDetector, Shapelet, NpNormalizer,
-               GravityCompensator, TaskFrameTransformer, Downsampler, EventPipeline)
+               GravityCompensator, TaskFrameTransformer, Downsampler, EventPipeline,
+               EulerToQuaternion)
     names = [f"{c.__module__}.{c.__qualname__}" for c in classes]
     # files saved before a module moved name the classes by their old paths
     return sorted(names + legacy_type_names(names))
