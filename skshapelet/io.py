@@ -1566,7 +1566,7 @@ def cut_episodes(recordings, windows, *, events=None, recording_column=None,
         raise ValueError(f"{where}: episode names {duplicates[:5]} occur more than "
                          "once")
     labelled = timed is not None or has_sets
-    return Bunch(X=X, y=y if labelled else None, names=names,
+    return Bunch(X=X, y=y if labelled else None, names=names, recordings=keys,
                  windows=table.reset_index(drop=True))
 
 

@@ -343,8 +343,8 @@ def _plot_detection_one(plt, det, s, values, times, events, figsize):
     ax_dist.set_xlabel("time [s] (distance drawn at the window's middle)")
     ax_dist.set_ylabel("distance")
     ax_dist.set_title("distance series (Alg. 6)", loc="left", fontsize=9)
-    ax_dist.legend(fontsize=8, loc="lower right", bbox_to_anchor=(1.0, 1.0),
-                   ncol=5, frameon=False)
+    # inside the panel, so that it never covers the title above it
+    ax_dist.legend(fontsize=7, loc="upper right", ncol=3, framealpha=0.85)
     ax_sig.legend(fontsize=8, loc="lower right", bbox_to_anchor=(1.0, 1.0),
                   ncol=len(s.channels) + 1, frameon=False)
     ax_sig.set_xlim(times[0], times[-1])
@@ -378,10 +378,11 @@ def _plot_detection_all(plt, det, values, times, events, figsize):
         ax_sig.plot(times, values[:, j], color=colors[ch], lw=0.9,
                     label=_channel_label(ch))
     ax_sig.set_ylabel(_signal_ylabel(det.feature_names_in_))
+    # the title above the figure, the channel legend above the signal: apart
+    fig.suptitle("detected (solid, ▼) and labelled (dotted) events; distance "
+                 "per label below, δ dashed", x=0.01, ha="left", fontsize=10)
     ax_sig.legend(fontsize=7, loc="lower right", bbox_to_anchor=(1.0, 1.0),
                   ncol=len(det.feature_names_in_), frameon=False)
-    ax_sig.set_title("detected (solid, ▼) and labelled (dotted) events",
-                     loc="left", fontsize=10)
     ax_sig.grid(alpha=0.3)
     for ax, lab in zip(axes[1:], labels):
         s = det.shapelets_[lab]
@@ -389,7 +390,10 @@ def _plot_detection_all(plt, det, values, times, events, figsize):
         if profile.size:
             mid = np.atleast_1d(event_time(times, np.arange(profile.size),
                                            s.length))
-            ax.plot(mid, np.minimum(profile, s.delta), color="tab:blue", lw=1.0)
+            # the whole distance series (clipped at delta it sat flat there)
+            ax.plot(mid, profile, color="tab:blue", lw=1.0)
+            ax.fill_between(mid, profile, s.delta, where=profile < s.delta,
+                            color="tab:blue", alpha=0.2, lw=0)
             found = detect_events(profile, s.delta, s.length,
                                   shapelet_window(det.suppression_window, s))
             ax.plot(mid[found], profile[found], "v", color=DETECTED_COLOR, ms=6)
@@ -401,14 +405,16 @@ def _plot_detection_all(plt, det, values, times, events, figsize):
         for _, t in _true_events(events, lab):
             ax.axvline(t, color=TRUE_EVENT_COLOR, ls=":", lw=1.2)
             ax_sig.axvline(t, color=TRUE_EVENT_COLOR, ls=":", lw=1.0)
-        ax.set_ylim(0, 1.08 * s.delta)
+        top = (float(np.percentile(profile, 99)) if profile.size else s.delta)
+        ax.set_ylim(0, max(1.15 * s.delta, min(2.0, 1.05 * top)))
         ax.set_yticks([0, s.delta])
+        ax.set_yticklabels(["0", f"δ {s.delta:.2g}"])
         ax.tick_params(labelsize=7)
         ax.set_ylabel(lab, rotation=0, ha="right", va="center", fontsize=8)
         ax.grid(alpha=0.3)
     axes[-1].set_xlabel("time [s]")
     axes[-1].set_xlim(times[0], times[-1])
-    fig.tight_layout(h_pad=0.3)
+    fig.tight_layout(h_pad=0.3, rect=(0, 0, 1, 0.97))
     return fig
 
 

@@ -1,4 +1,4 @@
-"""The ``skshapelet`` command line: demo, fit, detect, evaluate, replay.
+"""The ``skshapelet`` command line: demo, cut, fit, detect, evaluate, replay, plot.
 
 Exit codes: 0 success, 1 bad input (a file that cannot be read or holds wrong
 data, a model file that is not a safe skshapelet model, labels that do not
@@ -22,9 +22,15 @@ __all__ = ["main", "build_parser", "EXIT_OK", "EXIT_INPUT", "EXIT_USAGE"]
 
 EXIT_OK, EXIT_INPUT, EXIT_USAGE = 0, 1, 2
 
+#: ASCII column names of the evaluate CSV and JSON (the text report keeps the
+#: thesis's symbols): mean and standard deviation of the detection time minus
+#: the labelled time, in seconds.
+ASCII_COLUMNS = {"μtd [s]": "mu_td_s", "σtd": "sigma_td_s",
+                 "latency [s]": "latency_s", "p95 latency": "p95_latency_s"}
+
 _PICKLE_HELP = ("accept a joblib/pickle model file. Loading a pickle RUNS ANY CODE "
                 "it contains: only for files you made or trust. Without this flag "
-                "only .skops files load")
+                "only .skshapelet and .skops files load")
 
 
 class UsageError(Exception):
@@ -81,6 +87,20 @@ def _positive(kind):
     return parse
 
 
+def _names(text: str) -> list[str]:
+    """An argparse type: comma-separated column names."""
+    names = [c.strip() for c in text.split(",")]
+    if not all(names):
+        raise argparse.ArgumentTypeError(f"expected comma-separated column names, "
+                                         f"e.g. fx,fy,fz,tx,ty,tz, got {text!r}")
+    return names
+
+
+def _note(command: str, text: str) -> None:
+    """A line on stderr for the user (not a warning, not an error)."""
+    print(f"skshapelet {command}: {text}", file=sys.stderr, flush=True)
+
+
 def _parse_params(items) -> dict:
     params = {}
     for item in items or []:
@@ -124,9 +144,16 @@ def _collect(sources, exclude=None) -> list[Path]:
 def _read_all(paths, args, channels=None):
     """Read and check every episode before anything is computed or printed."""
     from .. import io
+    from ..core._progress import Progress
 
     read = _read_params(args)
-    frames = [io.read_episode(p, topic=args.topic, **read) for p in paths]
+    frames = []
+    with Progress(len(paths), f"skshapelet {args.command}: reading", unit="files",
+                  enabled=bool(getattr(args, "verbose", 0)) and len(paths) > 1,
+                  bar="plain", min_interval=2.0) as progress:
+        for p in paths:
+            frames.append(io.read_episode(p, topic=args.topic, **read))
+            progress.update()
     if channels is not None:
         for path, frame in zip(paths, frames):
             missing = [c for c in channels if c not in frame.columns]
@@ -182,6 +209,13 @@ def _build_model(args):
     params = _parse_params(args.param)
     own = {k: v for k, v in params.items() if "__" not in k}
     nested = {k: v for k, v in params.items() if "__" in k}
+    if args.channels is not None:
+        if "channels" in own:
+            raise UsageError("give the channels with --channels or with --param "
+                             "channels=..., not both")
+        own["channels"] = args.channels
+    if args.verbose and "verbose" not in own:
+        own["verbose"] = 1 if args.verbose == 1 else 10
     try:
         detector = WeakShapeletEventDetector(**own)
     except TypeError as exc:
@@ -229,10 +263,86 @@ def _build_model(args):
     return model
 
 
+def _final(model):
+    return model.steps[-1][1] if hasattr(model, "steps") else model
+
+
 def _summary(model) -> str:
-    det = model.steps[-1][1] if hasattr(model, "steps") else model
-    labels = list(det.classes_)
+    labels = list(_final(model).classes_)
     return f"{len(labels)} shapelets ({', '.join(labels)})"
+
+
+def _with_euler(model, columns, args):
+    """The raw chain with EulerToQuaternion first when the pose is roll/pitch/yaw."""
+    from ..core._config import POS_CHANNELS
+    from ..pipeline import EventPipeline
+    from ..preprocessing._orientation import EulerToQuaternion, has_euler_pose
+
+    if not isinstance(model, EventPipeline) or not has_euler_pose(columns):
+        return model
+    columns = [str(c) for c in columns]
+    position = (("x", "y", "z") if all(c in columns for c in "xyz")
+                and not any(c in columns for c in POS_CHANNELS) else None)
+    step = EulerToQuaternion(seq=args.euler_seq, degrees=args.degrees,
+                             position=position)
+    _note("fit", f"the pose is roll/pitch/yaw: the chain starts with "
+                 f"EulerToQuaternion(seq={args.euler_seq!r}, degrees={args.degrees}"
+                 + (", position x y z -> px py pz" if position else "") + ")")
+    return EventPipeline([("eulertoquaternion", step), *model.steps])
+
+
+def _check_useful(model, y, episode_names, labels_path) -> None:
+    """Refuse a model without shapelets, saying why (nothing is saved)."""
+    import pandas as pd
+
+    det = None if model is None else _final(model)
+    if det is not None and len(det.classes_):
+        return
+    given = sorted({lab for entry in y for lab in
+                    (entry if isinstance(entry, set) else [e[0] for e in entry])})
+    if not given:
+        try:
+            listed = pd.read_csv(labels_path, dtype=str,
+                                 keep_default_na=False)["episode"].str.strip()
+        except (KeyError, ValueError, OSError):
+            listed = pd.Series([], dtype=str)
+        listed = list(dict.fromkeys(listed))
+        from .. import io
+
+        stripped = {io.episode_name(Path(n)) for n in listed}
+        why = (f"none of the {len(episode_names)} episodes has a label in "
+               f"{labels_path}")
+        if stripped & set(episode_names):
+            example = next(n for n in listed
+                           if io.episode_name(Path(n)) in episode_names)
+            why += (": the labels file names episodes with a file suffix (e.g. "
+                    f"{example!r}); name them by file name without suffix (e.g. "
+                    f"{io.episode_name(Path(example))!r})")
+        elif listed:
+            why += (f": it lists episodes {listed[:3]}"
+                    f"{' ...' if len(listed) > 3 else ''}, the given episodes "
+                    f"are {episode_names[:3]}{' ...' if len(episode_names) > 3 else ''}"
+                    " (an episode is named by its file name without suffix)")
+        else:
+            why += " (the file lists no events)"
+        raise ValueError(f"learned 0 shapelets, nothing saved: {why}")
+    skipped = getattr(det, "skipped_labels_", {}) or {}
+    reasons = "; ".join(f"{lab}: {why}" for lab, why in skipped.items())
+    raise ValueError("learned 0 shapelets, nothing saved: no label could be "
+                     f"learned from the {len(episode_names)} episodes"
+                     + (f" ({reasons})" if reasons else "")
+                     + "; more episodes with and without each label help")
+
+
+def _stream_problem(model) -> str | None:
+    """Why a model cannot be replayed as a stream (None when it can)."""
+    from ..preprocessing._transformers import Downsampler
+
+    for name, step in getattr(model, "steps", [])[:-1]:
+        if isinstance(step, Downsampler) and not step.causal:
+            return (f"its Downsampler ({name}) filters zero-phase, with future "
+                    "samples")
+    return None
 
 
 # ----------------------------------------------------------------- commands
@@ -266,15 +376,63 @@ def _cmd_fit(args, names):
     episode_names = io._check_names(paths)
     X = _read_all(paths, args)
     y = io.read_labels(args.labels, episode_names)
+    if args.raw:
+        model = _with_euler(model, X[0].columns, args)
+    labels = sorted({lab for entry in y for lab in
+                     (entry if isinstance(entry, set) else [e[0] for e in entry])})
+    if not labels:  # fails now, before minutes of fitting
+        _check_useful(None, y, episode_names, args.labels)
+    _note("fit", f"learning {len(labels)} label(s) from {len(X)} episodes "
+                 f"({X[0].shape[1]} columns); "
+                 + ("progress below" if args.verbose else
+                    "this can take minutes on long recordings (--verbose shows "
+                    "progress)"))
+    import time
+
+    start = time.perf_counter()
     model.fit(X, y)
+    _check_useful(model, y, episode_names, args.labels)
     save_model(model, args.output, format=fmt)
-    print(f"learned {_summary(model)} from {len(X)} episodes; saved to "
+    from ..core._progress import format_seconds
+
+    print(f"learned {_summary(model)} from {len(X)} episodes in "
+          f"{format_seconds(time.perf_counter() - start)}; saved to "
           f"{args.output} ({fmt})")
+    problem = _stream_problem(model)
+    if problem:
+        _note("fit", f"note: this model detects offline (detect, evaluate) but "
+                     f"'skshapelet replay' cannot stream it: {problem}. Fit "
+                     "with --causal for a model that also replays")
     return EXIT_OK
 
 
-def _predict(model, X):
+def _cmd_cut(args, names):
+    from .. import io
+
+    read = _read_params(args)
+    data = io.cut_episodes(args.recordings, args.windows, events=args.events,
+                           recording_column=args.recording_column,
+                           episode_column=args.episode_column, topic=args.topic,
+                           **read)
+    paths = io.write_episodes(data.X, args.output, data.names, data.y)
+    n_events = sum(len(e) for e in data.y or [])
+    recordings = len(set(data.recordings))
+    labels = (f"; labels of {n_events} events in {paths[-1]}" if data.y is not None
+              else "; no labels (give --events or a labels column)")
+    print(f"cut {len(data.X)} episodes from {recordings} recording(s) into "
+          f"{args.output}{labels}")
+    return EXIT_OK
+
+
+def _predict(model, X, verbose=0):
+    if verbose:
+        _final(model).verbose = 1 if verbose == 1 else 10
     return [list(events) for events in model.predict(X)]
+
+
+def _no_events(command, events, n_files) -> None:
+    if not any(events):
+        _note(command, f"no events detected in the {n_files} file(s)")
 
 
 def _cmd_detect(args, names):
@@ -285,7 +443,9 @@ def _cmd_detect(args, names):
     names.paths = [str(p) for p in paths]
     episode_names = io._check_names(paths)
     X = _read_all(paths, args, _channels(model))
-    events = _predict(model, X)
+    events = _predict(model, X, args.verbose)
+    if args.format != "text":
+        _no_events("detect", events, len(paths))
     if args.format == "text":
         from ._replay import format_event
 
@@ -324,7 +484,8 @@ def _cmd_evaluate(args, names):
         raise ValueError(f"{args.labels}: evaluate needs event times: the labels "
                          "file needs a 'time' column (seconds)")
     check_labels(y, len(X), require_times=True, collection=check_collection(X))
-    pred = _predict(model, X)
+    pred = _predict(model, X, args.verbose)
+    _no_events("evaluate", pred, len(paths))
     events = event_report(y, pred, dt_max=args.dt_max)
     bags = bag_report(y, pred)
     if args.format == "text":
@@ -332,7 +493,8 @@ def _cmd_evaluate(args, names):
                 f"event of its label), {len(X)} episodes:\n{events}\n\n"
                 f"bag level (label present in the episode, at any time):\n{bags}\n")
     else:
-        tables = {"event": events, "bag": bags}
+        tables = {"event": events.rename(columns=ASCII_COLUMNS),
+                  "bag": bags.rename(columns=ASCII_COLUMNS)}
         if args.format == "json":
             text = json.dumps({  # to_json writes NaN as null
                 level: json.loads(table.to_json(orient="records",
@@ -373,12 +535,25 @@ def _cmd_replay(args, names):
             "stream does not know: pass the planned ones, --start X Y Z --end X Y "
             "Z (world frame, m), or --plan-from-recording to take them from the "
             "recording (what 'detect' does); or fit with --direction running")
+    problem = _stream_problem(model)
+    if problem:
+        raise ValueError(f"{args.model} cannot be replayed as a stream: {problem}. "
+                         "Refit it with 'skshapelet fit ... --causal' (a causal "
+                         "filter, same events in batch and stream); 'skshapelet "
+                         "detect' runs this model offline")
     plan = ({"start": args.start, "end": args.end} if args.start is not None
             else {})
-    replay(model, args.recording, topic=args.topic, realtime=args.realtime,
-           chunk_size=args.chunk_size, read_params={
-               k: v for k, v in _read_params(args).items()},
-           plan_from_recording=args.plan_from_recording, **plan)
+    events = replay(model, args.recording, topic=args.topic,
+                    realtime=args.realtime, chunk_size=args.chunk_size,
+                    read_params=dict(_read_params(args)),
+                    plan_from_recording=args.plan_from_recording,
+                    format=args.format, **plan)
+    if not events:
+        text = f"no events in {args.recording}"
+        if args.format == "text":
+            print(text, flush=True)
+        else:
+            _note("replay", text)
     return EXIT_OK
 
 
@@ -404,7 +579,8 @@ def _wrap(text: str) -> str:
 
 _EXIT_CODES = ("exit codes: 0 success, 1 bad input (unreadable or wrong files,\n"
                "labels, model files), 2 usage (wrong options or parameters)")
-_PICKLE_NOTE = ("Model files: .skops loads safely; a .joblib file is a pickle, and "
+_PICKLE_NOTE = ("Model files: .skshapelet (skshapelet's own format) and .skops "
+                "load safely; a .joblib file is a pickle, and "
                 "loading a pickle runs any code it contains, so detect, evaluate "
                 "and replay refuse it without --trust-pickle.")
 
@@ -434,7 +610,8 @@ def _reading_options() -> argparse.ArgumentParser:
 def _model_options() -> argparse.ArgumentParser:
     parent = argparse.ArgumentParser(add_help=False)
     parent.add_argument("model", help="model file written by 'skshapelet fit': "
-                        ".skops (loads safely) or, with --trust-pickle, .joblib")
+                        ".skshapelet or .skops (load safely) or, with "
+                        "--trust-pickle, .joblib")
     parent.add_argument("--trust-pickle", action="store_true", help=_PICKLE_HELP)
     return parent
 
@@ -459,11 +636,58 @@ def build_parser() -> argparse.ArgumentParser:
     reading, modelling = _reading_options(), _model_options()
 
     _add_demo(sub)
+    _add_cut(sub, reading)
     _add_fit(sub, reading)
     _add_detect(sub, [modelling, reading])
     _add_evaluate(sub, [modelling, reading])
     _add_replay(sub, [modelling, reading])
+    from ._plot import add_plot_parser
+
+    add_plot_parser(sub, [modelling, reading], _Formatter, _EXIT_CODES)
     return parser
+
+
+def _verbose_option(parser) -> None:
+    parser.add_argument("-v", "--verbose", action="count", default=0,
+                        help="progress lines on stderr while reading files and "
+                             "computing (-vv: one line per task)")
+
+
+def _add_cut(sub, reading) -> None:
+    """``skshapelet cut``: recordings and a windows file in, episode files out."""
+    cut = sub.add_parser(
+        "cut", parents=[reading], formatter_class=_Formatter,
+        help="cut long recordings into episode files from a windows file",
+        description=_wrap("Cut recordings into episodes: every row of the windows "
+                          "CSV (recording, start, end in seconds, optionally an "
+                          "episode name and a ';'-separated labels column) "
+                          "becomes FOLDER/<episode>.csv with its time starting at "
+                          "0, and the labels go to FOLDER/labels.csv: the events "
+                          "of an --events CSV (recording, label, time) inside "
+                          "each window, timed on the episode's axis, or the "
+                          "labels column as label sets."),
+        epilog="example (the HIRO recordings, docs/cli.md):\n"
+               "  skshapelet cut trials/ --windows crops.csv --events events.csv "
+               "-o crops/\n\n" + _EXIT_CODES)
+    cut.add_argument("recordings", nargs="+", metavar="RECORDINGS",
+                     help="recording files or folders of them, named by file "
+                          "name without suffix")
+    cut.add_argument("--windows", required=True,
+                     help="CSV with columns recording (or trial, file), start, "
+                          "end [, episode (or crop, name)] [, labels]")
+    cut.add_argument("--events", default=None,
+                     help="CSV with columns recording (or trial, file), label, "
+                          "time: events on the recordings' time axes")
+    cut.add_argument("--recording-column", metavar="NAME", default=None,
+                     help="the column naming the recording, when it has another "
+                          "name")
+    cut.add_argument("--episode-column", metavar="NAME", default=None,
+                     help="the column naming the episode (default: episode, crop "
+                          "or name; without one <recording>_<k>)")
+    cut.add_argument("-o", "--output", required=True, metavar="FOLDER",
+                     help="folder for the episode files and labels.csv (created "
+                          "if missing)")
+    cut.set_defaults(func=_cmd_cut)
 
 
 def _add_demo(sub) -> None:
@@ -499,10 +723,18 @@ def _add_fit(sub, reading) -> None:
                           "episodes (ignored), an episode it does not list has no "
                           "events")
     fit.add_argument("-o", "--output", required=True,
-                     help="model file to write: *.skops (safe to load, needs "
-                          "skops) or *.joblib (a pickle)")
-    fit.add_argument("--format", choices=["skops", "joblib"], default=None,
+                     help="model file to write: *.skshapelet (safe to load, "
+                          "needs nothing extra), *.skops (safe, needs skops) or "
+                          "*.joblib (a pickle)")
+    fit.add_argument("--format", choices=["skshapelet", "skops", "joblib"],
+                     default=None,
                      help="model file format (default: from the output's suffix)")
+    fit.add_argument("--channels", metavar="NAMES", type=_names, default=None,
+                     help="comma-separated columns the detector learns from, e.g. "
+                          "fx,fy,fz,tx,ty,tz (default: every column; a pose or a "
+                          "time stamp beside the wrench gets a warning). With "
+                          "--raw: columns after the chain")
+    _verbose_option(fit)
     fit.add_argument("--param", action="append", metavar="NAME=VALUE",
                      help="detector parameter, repeatable, e.g. threshold=0.2 or "
                           "sigma_min=auto (JSON values); STEP__NAME=VALUE sets a "
@@ -511,16 +743,25 @@ def _add_fit(sub, reading) -> None:
     chain = fit.add_argument_group("raw sensor chain")
     chain.add_argument("--raw", action="store_true",
                        help="the episodes are raw sensor-frame recordings with "
-                            "orientation (qx qy qz qw) and tool position (px py pz) "
-                            "columns: fit GravityCompensator -> TaskFrameTransformer "
-                            "-> Downsampler -> detector")
+                            "orientation (qx qy qz qw, or roll pitch yaw) and tool "
+                            "position (px py pz, or x y z) columns: fit "
+                            "[EulerToQuaternion ->] GravityCompensator -> "
+                            "TaskFrameTransformer -> Downsampler -> detector")
+    chain.add_argument("--euler-seq", metavar="SEQ", default="xyz",
+                       help="axis sequence of roll pitch yaw columns "
+                            "(scipy Rotation.from_euler; lower case: fixed axes, "
+                            "ROS's roll-pitch-yaw)")
+    chain.add_argument("--degrees", action="store_true",
+                       help="roll pitch yaw are in degrees (default: radians)")
     chain.add_argument("--downsample", metavar="HZ", type=_positive(float),
                        default=None,
                        help="resample to HZ before the detector (default with "
                             "--raw: 25)")
     chain.add_argument("--causal", action="store_true",
-                       help="causal Downsampler filter (same output in batch and "
-                            "stream), where this version supports it")
+                       help="causal Downsampler filter: same events in batch and "
+                            "stream, so 'skshapelet replay' can stream the model "
+                            "(without it a --raw/--downsample model detects "
+                            "offline only)")
     chain.add_argument("--direction", choices=["auto", "running"], default="auto",
                        help="task frame of the raw chain: 'auto' from each "
                             "episode's first and last tool positions (a replay "
@@ -561,6 +802,7 @@ def _add_detect(sub, parents) -> None:
                              "for reading")
     detect.add_argument("-o", "--output", default=None,
                         help="write there instead of stdout")
+    _verbose_option(detect)
     detect.set_defaults(func=_cmd_detect)
 
 
@@ -583,6 +825,7 @@ def _add_evaluate(sub, parents) -> None:
                           default="text", help="report format")
     evaluate.add_argument("-o", "--output", default=None,
                           help="write there instead of stdout")
+    _verbose_option(evaluate)
     evaluate.set_defaults(func=_cmd_evaluate)
 
 
@@ -602,6 +845,10 @@ def _add_replay(sub, parents) -> None:
                         help="feed the samples at their recorded times")
     replay.add_argument("--chunk-size", type=_positive(int), default=1,
                         help="samples per update of the online detector")
+    replay.add_argument("--format", choices=["text", "jsonl"], default="text",
+                        help="text: one line per event for reading; jsonl: one "
+                             "JSON object per event (label, time, distance, "
+                             "delay), for programs")
     plan = replay.add_argument_group(
         "planned task frame (raw chain with TaskFrameTransformer direction 'auto')")
     plan.add_argument("--start", metavar=("X", "Y", "Z"), nargs=3, type=float,

@@ -21,6 +21,7 @@ import pandas as pd
 from ..core._config import POS_CHANNELS, QUAT_CHANNELS
 
 __all__ = ["load_model", "load_recording", "replay", "detect", "format_event",
+           "event_json",
            "needs_plan", "recording_plan"]
 
 _BAG_SUFFIXES = (".bag", ".db3", ".mcap")
@@ -225,9 +226,30 @@ def format_event(event) -> str:
     return f"t={t:9.3f} s  {label:<20s}{delay}  distance={distance:.4f}"
 
 
+def event_json(event) -> str:
+    """One JSON line per event: label, time, distance and delay (s).
+
+    Times are rounded to the nanosecond (:func:`skshapelet.io.clean_time`).
+
+    Examples
+    --------
+    >>> event_json(("wipe_start", 0.04 * 88, 0.1234, 0.76))
+    '{"label": "wipe_start", "time": 3.52, "distance": 0.1234, "delay": 0.76}'
+    """
+    import json
+
+    from ..io import clean_time
+
+    record = {"label": str(event[0]), "time": clean_time(event[1]),
+              "distance": float(event[2])}
+    if len(event) > 3:
+        record["delay"] = clean_time(event[3])
+    return json.dumps(record)
+
+
 def replay(model, recording, *, topic=None, realtime=False, chunk_size=1,
            out=_STDOUT, trust_pickle=False, read_params=None,
-           plan_from_recording=False, **stream_params) -> list:
+           plan_from_recording=False, format="text", **stream_params) -> list:
     """Stream a recording through a model and print events as they are confirmed.
 
     Parameters
@@ -256,6 +278,9 @@ def replay(model, recording, *, topic=None, realtime=False, chunk_size=1,
         take the planned start and end tool positions from the recording's
         first and last samples, as ``predict_events`` does, so that the
         replay gives exactly its events. Otherwise pass ``start`` and ``end``.
+    format : {"text", "jsonl"}, default="text"
+        How every event is printed: :func:`format_event` or one JSON object
+        per line (:func:`event_json`).
     **stream_params
         Passed to :class:`~skshapelet.OnlineEventDetector` (e.g.
         ``gap_tolerance``, or ``start`` and ``end``: the planned tool
@@ -289,6 +314,9 @@ def replay(model, recording, *, topic=None, realtime=False, chunk_size=1,
 
     if not (isinstance(chunk_size, (int, np.integer)) and chunk_size >= 1):
         raise ValueError(f"chunk_size must be a positive integer, got {chunk_size!r}")
+    if format not in ("text", "jsonl"):
+        raise ValueError(f"format must be 'text' or 'jsonl', got {format!r}")
+    line = format_event if format == "text" else event_json
     if out is _STDOUT:
         out = sys.stdout
     model = load_model(model, trust_pickle=trust_pickle)
@@ -314,7 +342,7 @@ def replay(model, recording, *, topic=None, realtime=False, chunk_size=1,
         for event in found:
             events.append(event)
             if out is not None:
-                print(format_event(event), file=out, flush=True)
+                print(line(event), file=out, flush=True)
 
     for pos in range(0, len(values), chunk_size):
         stop = min(pos + chunk_size, len(values))

@@ -176,7 +176,9 @@ def extra_channel_warning(channels: Sequence[str], stacklevel: int = 4) -> None:
     ...     warnings.simplefilter("always")
     ...     extra_channel_warning(["fx", "fz", "x", "roll"])
     >>> print(caught[0].message)  # doctest: +ELLIPSIS
-    besides the force/torque channels ['fx', 'fz'] the episodes have the columns ['x', 'roll'], which enter the detector as channels ...
+    besides the force/torque channels ['fx', 'fz'] the episodes have the columns
+    ['x', 'roll'], which enter the detector as channels ... --channels fx,fz
+    (command line) or channels=['fx', 'fz'] (Python)
     """
     extra = extra_channels(channels)
     if not extra:
@@ -188,5 +190,5 @@ def extra_channel_warning(channels: Sequence[str], stacklevel: int = 4) -> None:
         f"besides the force/torque channels {wrench} the episodes have the "
         f"columns {extra}, which enter the detector as channels (a pose or a "
         f"time stamp learns nothing about contacts); to use only the wrench "
-        f"pass channels={wrench} (on the command line: --channels "
-        f"{','.join(wrench)})", UserWarning, stacklevel=stacklevel)
+        f"give --channels {','.join(wrench)} (command line) or "
+        f"channels={wrench} (Python)", UserWarning, stacklevel=stacklevel)

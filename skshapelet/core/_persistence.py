@@ -30,8 +30,8 @@ __all__ = ["MODEL_FORMATS", "check_model", "file_format", "load_model",
 #: Formats :func:`save_model` writes.
 MODEL_FORMATS = ("skshapelet", "skops", "joblib")
 
-_SUFFIXES = {".skshapelet": "skshapelet", ".skops": "skops", ".joblib": "joblib", ".pkl": "joblib",
-             ".pickle": "joblib"}
+_SUFFIXES = {".skshapelet": "skshapelet", ".skops": "skops", ".joblib": "joblib",
+             ".pkl": "joblib", ".pickle": "joblib"}
 
 PICKLE_WARNING = ("loading a pickle (joblib) file runs any code it contains: "
                   "only trust files you made yourself or got from a trusted source")

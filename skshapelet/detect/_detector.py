@@ -14,9 +14,9 @@ from sklearn.utils import check_random_state
 from sklearn.utils.validation import check_is_fitted
 
 from .. import __version__
+from ..core._channels import extra_channel_warning, select_channels
 from ..core._compat import HasMethods, Interval, StrOptions
 from ..core._compat import fit_context as _fit_context
-from ..core._channels import extra_channel_warning, select_channels
 from ..core._config import DEFAULT_CLUSTER_RADIUS, DEFAULT_DT_MAX, DEFAULT_SIGMA_MIN
 from ..core._data import check_collection, check_labels
 from ..core._distance import METRIC_P, distance_profile
