@@ -495,11 +495,12 @@ def test_write_detections_round_trip(tmp_path):
     text = skio.write_detections(events, episodes=["x", "y", "z"])
     table = pd.read_csv(_io.StringIO(text))
     assert list(table.columns) == list(skio.DETECTION_COLUMNS)
-    assert table["time"].tolist() == [0.1 + 0.2, 2.0, 1e-9]     # every digit
+    # times to the nanosecond, without float noise (clean_time)
+    assert table["time"].tolist() == [0.3, 2.0, 1e-9]
     assert table["label"].tolist() == ["a", "b, c", "a"]        # quoted
     assert np.isnan(table["distance"][1])
     records = json.loads(skio.write_detections(events, format="json"))
-    assert records[0] == {"episode": "0", "label": "a", "time": 0.1 + 0.2,
+    assert records[0] == {"episode": "0", "label": "a", "time": 0.3,
                           "distance": 1 / 3}
     assert records[1]["distance"] is None
     path = tmp_path / "d.csv"

@@ -382,11 +382,12 @@ def _cmd_fit(args, names):
                      (entry if isinstance(entry, set) else [e[0] for e in entry])})
     if not labels:  # fails now, before minutes of fitting
         _check_useful(None, y, episode_names, args.labels)
-    _note("fit", f"learning {len(labels)} label(s) from {len(X)} episodes "
-                 f"({X[0].shape[1]} columns); "
-                 + ("progress below" if args.verbose else
-                    "this can take minutes on long recordings (--verbose shows "
-                    "progress)"))
+    if args.verbose or getattr(sys.stderr, "isatty", lambda: False)():
+        _note("fit", f"learning {len(labels)} label(s) from {len(X)} episodes "
+                     f"({X[0].shape[1]} columns); "
+                     + ("progress below" if args.verbose else
+                        "this can take minutes on long recordings (--verbose "
+                        "shows progress)"))
     import time
 
     start = time.perf_counter()

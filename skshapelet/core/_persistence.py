@@ -159,7 +159,8 @@ def file_format(path) -> str:
         raise ValueError(f"{path} is a zip file without a skops schema, not a "
                          "skops or .skshapelet model file")
     if path.suffix.lower() in (".skops", ".skshapelet"):
-        raise ValueError(f"{path} is named {path.suffix} but is not such a file "
+        kind = "skops" if path.suffix.lower() == ".skops" else ".skshapelet"
+        raise ValueError(f"{path} is named {path.suffix} but is not a {kind} file "
                          "(no zip "
                          "archive); if it is a pickle, rename it and load it only "
                          "if you trust it (--trust-pickle)")
