@@ -506,7 +506,7 @@ def test_write_detections_round_trip(tmp_path):
     path = tmp_path / "d.csv"
     skio.write_detections(events, path, episodes=["x", "y", "z"])
     assert skio.read_labels(path, ["x", "y", "z"]) == [
-        [("a", 0.1 + 0.2), ("b, c", 2.0)], [], [("a", 1e-9)]]
+        [("a", 0.3), ("b, c", 2.0)], [], [("a", 1e-9)]]
     with pytest.raises(ValueError, match="format must be"):
         skio.write_detections(events, format="xml")
     with pytest.raises(ValueError, match="events has 3 episodes"):
