@@ -89,7 +89,8 @@ class EulerToQuaternion(_CollectionTransformer):
     >>> import numpy as np, pandas as pd
     >>> df = pd.DataFrame({"fz": [1.0, 1.0], "x": [0.3, 0.3], "y": [0.0, 0.0],
     ...                    "z": [0.5, 0.5], "roll": [0.0, np.pi],
-    ...                    "pitch": [0.0, 0.0], "yaw": [0.0, 0.0]})
+    ...                    "pitch": [0.0, 0.0], "yaw": [0.0, 0.0]},
+    ...                   index=pd.Index([0.0, 0.002], name="time"))
     >>> out = EulerToQuaternion(position=("x", "y", "z")).fit_transform([df])[0]
     >>> list(out.columns)
     ['fz', 'px', 'py', 'pz', 'qx', 'qy', 'qz', 'qw']
