@@ -450,3 +450,56 @@ def test_plot_saves_the_first_figures(toy, tmp_path):
     code, _, err = run_cli(["plot", model, "--labels", toy.labels, "-o",
                             tmp_path / "x"])
     assert code == EXIT_INPUT and "--labels needs the episode files" in err
+
+
+# ---------------------------------------------------------------------- demo
+
+
+def test_demo_warnings_are_given_once_for_all_folds():
+    from skshapelet import AmbiguousLabelWarning
+    from skshapelet.cli._demo import _warn_once
+
+    fold = ("weak labels do not tell which shape is the event for 'box': 1 "
+            "distinct shapelet(s) explain it almost as well (information gain "
+            "{:.3f}), ...; 'wipe': 1 distinct shapelet(s) explain it ... Check "
+            "detector.alternatives_ (and skshapelet.plotting.plot_alternatives)")
+    found = [[(AmbiguousLabelWarning, fold.format(0.1 * k)),
+              (UserWarning, f"2 episode(s) shorter than {k} samples")]
+             for k in range(1, 4)]
+    found[0].append((AmbiguousLabelWarning, "weak labels do not tell which shape "
+                     "is the event for 'slide': 2 distinct shapelet(s) ..."))
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        _warn_once(found, 3)
+    messages = [str(w.message) for w in caught]
+    assert len(messages) == 2
+    assert "box (3 of 3 folds), slide (1 of 3 folds), wipe (3 of 3 folds)" in \
+        messages[0]
+    assert "detector.alternatives_" not in messages[0]
+    assert "--param use_event_times=true" in messages[0]
+    assert messages[1] == "2 episode(s) shorter than 1 samples (in 3 of 3 folds)"
+
+
+def test_demo_explains_its_terms():
+    from skshapelet.cli._demo import CONFIGURATIONS, TERMS, run_demo
+
+    for word in ("precision", "recall", "\u03bctd", "KDE delta", "information "
+                 "gain", "half a shapelet"):
+        assert word in TERMS
+    assert "Alg. 1 by information gain" not in TERMS
+    out = __import__("io").StringIO()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        run_demo(n_episodes=30, n_splits=2, configurations=CONFIGURATIONS[:1],
+                 comparisons=[], out=out, show_progress=False)
+    assert "How to read it:" in out.getvalue()
+
+
+def test_cli_warnings_give_cli_advice(toy, tmp_path):
+    from skshapelet.cli._main import _for_cli
+
+    text = _for_cli("weak labels do not tell ... with the label. Check "
+                    "detector.alternatives_ (and skshapelet.plotting."
+                    "plot_alternatives), or give the times of a few events and "
+                    "fit with use_event_times=True")
+    assert "alternatives_" not in text and "--param use_event_times=true" in text

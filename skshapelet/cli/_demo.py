@@ -17,6 +17,7 @@ of the default configuration's shapelets.
 
 from __future__ import annotations
 
+import re
 import sys
 import time
 import warnings
@@ -31,6 +32,7 @@ from sklearn.model_selection import KFold
 from ..core._parallel import run_tasks
 from ..core._progress import Progress, format_seconds
 from ..detect._detector import WeakShapeletEventDetector
+from ..learn._ambiguity import AmbiguousLabelWarning
 
 __all__ = ["Configuration", "Comparison", "ConfigurationResult", "CONFIGURATIONS",
            "COMPARISONS", "DATASETS", "QUICK_SPLITS", "FULL_SPLITS",
@@ -188,6 +190,26 @@ def _raw_pipeline(random_state):
                          WeakShapeletEventDetector(random_state=random_state))
 
 
+#: What the demo's words mean, printed once after its plan.
+TERMS = """
+How to read it:
+  #          labelled events of the label in all episodes
+  precision  share of the detections that are right (within 2 s of a labelled
+             event of the same label, each labelled event matched once)
+  recall     share of the labelled events that were detected
+  F1         the balance of the two (their harmonic mean)
+  μtd, σtd   mean and spread (s) of detection time minus labelled time;
+             latency: how long after the event a stream reports it
+  fixed delta 0.2 / KDE delta: the distance threshold below which a shapelet
+             match counts, fixed by hand (the thesis) or chosen per label from
+             a kernel density estimate of the distances (the default)
+  thesis's rules: one shapelet per label chosen by how well it separates the
+             episodes with the label from those without (information gain,
+             thesis Alg. 1), and a detection must be the closest match within
+             half a shapelet length either side (Alg. 6); skshapelet's rules
+             choose among near-equal candidates by their detections and use a
+             whole shapelet length either side"""
+
 #: The configurations of the demo, in the order they run.
 CONFIGURATIONS = [
     Configuration("thesis", "thesis best configuration (euclidean, fixed delta "
@@ -261,12 +283,57 @@ def _fold(estimator, X, y, train, test, fit_labels, stream=False):
     y_train = [y[i] for i in train]
     if fit_labels is not None:
         y_train = fit_labels(y_train, train)
-    t0 = time.perf_counter()
-    est.fit([X[i] for i in train], y_train)
-    fit_time = time.perf_counter() - t0
-    pred = est.predict([X[i] for i in test])  # events; works for Pipelines too
-    streamed = _streamed(est, [X[i] for i in test]) if stream else None
-    return test, list(pred), fit_time, est, streamed
+    # the fold's warnings are recorded (also in a worker process) and given
+    # once per kind for all folds (_warn_once)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        t0 = time.perf_counter()
+        est.fit([X[i] for i in train], y_train)
+        fit_time = time.perf_counter() - t0
+        pred = est.predict([X[i] for i in test])  # events; Pipelines too
+        streamed = _streamed(est, [X[i] for i in test]) if stream else None
+    found = [(w.category, str(w.message)) for w in caught]
+    return test, list(pred), fit_time, est, streamed, found
+
+
+#: The labels an AmbiguousLabelWarning names.
+_AMBIGUOUS = re.compile(r"'([^']+)': \d+ distinct shapelet")
+
+
+def _warn_once(found, n_splits) -> None:
+    """Give the folds' warnings once per kind, saying in how many folds.
+
+    ``found`` holds one list of ``(category, message)`` per fold. Ambiguous
+    labels are summed up per label in one warning, in plain words and with
+    the advice for the command line; any other message is given once (its
+    numbers aside) with the count of folds.
+    """
+    ambiguous: dict[str, int] = {}
+    others: dict[tuple, list] = {}
+    for fold in found:
+        seen = set()
+        for category, message in fold:
+            if issubclass(category, AmbiguousLabelWarning):
+                for label in set(_AMBIGUOUS.findall(message)):
+                    ambiguous[label] = ambiguous.get(label, 0) + 1
+                continue
+            key = (category, re.sub(r"\d+(\.\d+)?", "#", message))
+            if key not in seen:
+                seen.add(key)
+                others.setdefault(key, [message, 0])[1] += 1
+    if ambiguous:
+        labels = ", ".join(f"{lab} ({n} of {n_splits} folds)"
+                           for lab, n in sorted(ambiguous.items()))
+        warnings.warn(
+            f"weak labels do not tell which shape is the event for {labels}: "
+            "another, distinct shapelet separates the episodes with the label "
+            "from those without almost as well. The [timed] configuration shows "
+            "what the times of a few events change; with your own data, give them "
+            "in the labels file's 'time' column and fit with --param "
+            "use_event_times=true", AmbiguousLabelWarning, stacklevel=3)
+    for (category, _), (message, n) in others.items():
+        suffix = f" (in {n} of {n_splits} folds)" if n_splits > 1 else ""
+        warnings.warn(message + suffix, category, stacklevel=3)
 
 
 def cross_validate_events(estimator, X, y, *, n_splits=10, random_state=0,
@@ -323,7 +390,8 @@ def cross_validate_events(estimator, X, y, *, n_splits=10, random_state=0,
     y_pred = [None] * len(X)
     y_stream = [None] * len(X) if return_stream else None
     fit_times = []
-    for test, pred, fit_time, _, streamed in results:
+    _warn_once([r[5] for r in results], n_splits)
+    for test, pred, fit_time, _, streamed, _ in results:
         for k, (i, p) in enumerate(zip(test, pred)):
             y_pred[i] = p
             if return_stream:
@@ -610,6 +678,7 @@ def run_demo(*, full=False, n_episodes=520, n_splits=None, raw_pipeline=None,
     origins = full if origins is None else bool(origins)
     print(_plan(selected, every, n_episodes, n_splits, full, origins), file=out,
           flush=True)
+    print(TERMS, file=out, flush=True)
 
     data = {}
 
@@ -702,7 +771,7 @@ def add_demo_arguments(parser):
         help=f"the whole thesis comparison: {FULL_SPLITS}-fold CV of every "
         "configuration, the raw-sensor pipeline and the shapelets' origins "
         f"(default: a quick {QUICK_SPLITS}-fold CV of the thesis best and the "
-        "default configuration, about a minute on 2 cores)")
+        f"default configuration, {QUICK_TIME_NOTE})")
     parser.add_argument("--n-episodes", type=_positive_int, default=520,
                         help="simulated episodes (default: 520, as the thesis)")
     parser.add_argument("--folds", type=_positive_int, default=None,

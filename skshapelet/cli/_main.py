@@ -869,9 +869,26 @@ def _add_replay(sub, parents) -> None:
 # --------------------------------------------------------------------- main
 
 
+#: Python advice in library warnings, and what a command-line user does instead.
+_CLI_ADVICE = (
+    (re.compile(r"Check detector\.alternatives_.*$"),
+     "To learn the event itself, give the times of a few of its events (a "
+     "'time' column in the labels file) and fit with --param "
+     "use_event_times=true; 'skshapelet plot' draws the learned shapelets"),
+    (re.compile(r"use Downsampler\(causal=True\)"), "fit with --causal"),
+)
+
+
+def _for_cli(text: str) -> str:
+    """A library message with its Python advice replaced by the CLI's."""
+    for pattern, advice in _CLI_ADVICE:
+        text = pattern.sub(advice, text)
+    return text
+
+
 def _warning_printer(command, names):
     def show(message, category, filename, lineno, file=None, line=None):
-        print(f"skshapelet {command}: warning: {names(str(message))}",
+        print(f"skshapelet {command}: warning: {_for_cli(names(str(message)))}",
               file=sys.stderr)
 
     return show
