@@ -39,13 +39,26 @@ from skshapelet.datasets import make_wiping_episodes
 from skshapelet.metrics import event_report, event_scorers
 from skshapelet.pipeline import make_event_pipeline
 
-#: Full-data reference, printed by ``skshapelet demo --full`` (10-fold CV on all
-#: 520 simulated episodes, every model trained on 468 of them; the figures of
-#: docs/getting_started.md): macro event F1 of the thesis best configuration
-#: (fixed delta 0.2), of the default detector (KDE delta) and of the raw-sensor
-#: pipeline with the default detector.
-FULL_DATA_F1 = {"thesis": 0.747, "default": 0.849, "raw": 0.849}
+#: Where the full-data figure is: 10-fold CV of the default detector on the 520
+#: simulated task-frame episodes (``python benchmarks/bench_precision.py --data
+#: sim --variants thesis,new``).
+SIM_DEFAULT_F1 = ("bench_precision_sim.json", "results", "sim", "variants", "new",
+                  "dt_2", "macro", "f1")
 
+def full_data_f1(name, *keys):
+    """A figure of a benchmark JSON in benchmarks/results/ (None without it).
+
+    The full-data reference is read where the benchmark wrote it, never copied.
+    """
+    import json
+
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / "results" / name
+    if not path.exists():
+        return None
+    value = json.loads(path.read_text(encoding="utf-8"))
+    for key in keys:
+        value = value[key]
+    return value
 
 def main(use_dask: bool = False) -> None:
     t_start = time.perf_counter()
@@ -128,9 +141,12 @@ def main(use_dask: bool = False) -> None:
               f"({len(best[-1].classes_)} shapelets); the loaded pipeline "
               f"predicts {'the same' if same else 'DIFFERENTLY'}")
         assert same
-    print(f"(60 episodes and cheap settings: expect less than on the full data, "
-          f"where `skshapelet demo --full` prints macro F1 {FULL_DATA_F1['raw']:.3f} "
-          "for the raw pipeline with the default detector)")
+    reference = full_data_f1(*SIM_DEFAULT_F1)
+    print("(60 episodes and cheap settings: expect less than on the full data"
+          + ("" if reference is None else
+             f", where the default detector gives macro F1 {reference:.3f} on the "
+             f"task-frame data, benchmarks/results/{SIM_DEFAULT_F1[0]}")
+          + "; `skshapelet demo --full` prints the raw pipeline's F1 beside it)")
     print(f"total {time.perf_counter() - t_start:.1f} s")
 
 

@@ -32,10 +32,6 @@ from skshapelet.metrics import event_report
 from skshapelet.pipeline import make_event_pipeline
 
 SMALL = os.environ.get("SKSHAPELET_EXAMPLES_SMALL") == "1"
-#: Full-data reference: macro event F1 (2 s) of ``python benchmarks/bench_hiro.py``
-#: on all 488 crops of the 61 trials, default detector, GroupKFold by trial
-#: (benchmarks/results/bench_hiro.json, docs/hiro.md).
-FULL_DATA_F1 = 0.832
 REPO = Path(__file__).resolve().parents[1]
 
 
@@ -43,6 +39,21 @@ def data_folder():
     env = os.environ.get("SKSHAPELET_HIRO_DIR")
     return Path(env) if env else REPO.parent / "shared" / "data" / "hiro_snap_assembly"
 
+
+def full_data_f1(name, *keys):
+    """A figure of a benchmark JSON in benchmarks/results/ (None without it).
+
+    The full-data reference is read where the benchmark wrote it, never copied.
+    """
+    import json
+
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / "results" / name
+    if not path.exists():
+        return None
+    value = json.loads(path.read_text(encoding="utf-8"))
+    for key in keys:
+        value = value[key]
+    return value
 
 def main():
     folder = data_folder()
@@ -87,9 +98,14 @@ def main():
     print(event_report(y, y_pred, dt_max=2.0))
     print("\nWithin 0.5 s:")
     print(event_report(y, y_pred, dt_max=0.5))
-    print(f"(a subset and cheap settings: on all crops with the default detector "
-          f"`python benchmarks/bench_hiro.py` prints macro F1 {FULL_DATA_F1:.3f} at "
-          "2 s)")
+    reference = full_data_f1("bench_hiro.json", "scores_pooled_out_of_fold",
+                             "dt_max_2s", -1, "f1")
+    print("(a subset and cheap settings"
+          + ("" if reference is None else
+             f"; on all crops with the default detector `python "
+             f"benchmarks/bench_hiro.py` gives macro F1 {reference:.3f} at 2 s, "
+             "benchmarks/results/bench_hiro.json")
+          + ")")
     return 0
 
 

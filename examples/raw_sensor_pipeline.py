@@ -18,6 +18,7 @@ makes it smaller and faster.
 """
 
 import os
+from pathlib import Path
 
 import numpy as np
 from sklearn.model_selection import train_test_split
@@ -33,13 +34,28 @@ from skshapelet.datasets import make_wiping_episodes
 from skshapelet.metrics import event_report
 
 SMALL = os.environ.get("SKSHAPELET_EXAMPLES_SMALL") == "1"
-#: Full-data reference, printed by ``skshapelet demo --full`` (10-fold CV on all
-#: 520 simulated episodes, every model trained on 468 of them; the figures of
-#: docs/getting_started.md): macro event F1 of the thesis best configuration
-#: (fixed delta 0.2), of the default detector (KDE delta) and of the raw-sensor
-#: pipeline with the default detector.
-FULL_DATA_F1 = {"thesis": 0.747, "default": 0.849, "raw": 0.849}
 
+
+#: Where the full-data figure is: 10-fold CV of the default detector on the 520
+#: simulated task-frame episodes (``python benchmarks/bench_precision.py --data
+#: sim --variants thesis,new``).
+SIM_DEFAULT_F1 = ("bench_precision_sim.json", "results", "sim", "variants", "new",
+                  "dt_2", "macro", "f1")
+
+def full_data_f1(name, *keys):
+    """A figure of a benchmark JSON in benchmarks/results/ (None without it).
+
+    The full-data reference is read where the benchmark wrote it, never copied.
+    """
+    import json
+
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / "results" / name
+    if not path.exists():
+        return None
+    value = json.loads(path.read_text(encoding="utf-8"))
+    for key in keys:
+        value = value[key]
+    return value
 
 def main():
     X_raw, y = make_wiping_episodes(60 if SMALL else 120, raw=True, random_state=0)
@@ -84,9 +100,12 @@ def main():
     y_pred = model.predict(X_test)  # the events, as predict_events
     print(event_report(y_test, y_pred))
     print(f"macro event F1: {model.score(X_test, y_test):.3f}")
-    print(f"(a subset and cheap settings: expect less than on the full data, "
-          f"where `skshapelet demo --full` prints macro F1 {FULL_DATA_F1['raw']:.3f} "
-          f"for this pipeline with the default detector)")
+    reference = full_data_f1(*SIM_DEFAULT_F1)
+    print("(a subset and cheap settings: expect less than on the full data"
+          + ("" if reference is None else
+             f", where the default detector gives macro F1 {reference:.3f} on the "
+             f"task-frame data, benchmarks/results/{SIM_DEFAULT_F1[0]}")
+          + "; `skshapelet demo --full` prints this pipeline's F1 beside it)")
 
 
 if __name__ == "__main__":

@@ -78,7 +78,8 @@ def test_extra_columns_warn_and_channels_select(toy):
 
 def test_channels_errors(toy):
     code, _, err = fit(toy, toy.tmp / "bad.skshapelet", "--channels", "fx,nope")
-    assert code == EXIT_INPUT and "has no channel(s) ['nope']" in err
+    assert code == EXIT_INPUT and "--channels names ['fx', 'nope']" in err
+    assert "(missing ['nope'])" in err
     assert "ep0.csv" in err  # the file, not the position
     code, _, err = fit(toy, toy.tmp / "bad.skshapelet", "--channels", "fx,,fz")
     assert code == EXIT_USAGE and "comma-separated" in err

@@ -8,16 +8,19 @@ Sphinx build (an HTML comment):
   before it; column ``N`` (0-based) of every body row is checked against
   ``PATH``, where ``{row}`` stands for the row's first cell (without ``**``)
   and ``PATH|PATH2`` tries the second path when the first does not exist
-  (e.g. the macro row kept elsewhere in the JSON).
+  (e.g. the macro row kept elsewhere in the JSON); a cell's unit after its
+  number is ignored, and commas in numbers and row keys are dropped.
 
-``PATH`` walks the JSON by dot-separated keys, ``[key=value]`` picks the list
-element whose ``key`` is ``value``. The quoted text must be the JSON value
+``PATH`` walks the JSON by dot-separated keys (``[0.2]`` for a key with a dot),
+``[key=value]`` picks the list element whose ``key`` is ``value`` (in a dict it
+is the key ``key=value``). The quoted text must be the JSON value
 rounded to the decimals shown (``16.5`` for 16.46 is fine, ``16.4`` is not);
 ``-``/``–`` stands for null. Files live in ``benchmarks/results/``.
 """
 
 import json
 import re
+from decimal import ROUND_HALF_EVEN, ROUND_HALF_UP, Decimal
 from pathlib import Path
 
 import pytest
@@ -35,7 +38,9 @@ ANY_TAG = re.compile(r"<!-- (fig|table) ")
 def resolve(data, path):
     """The value at ``path`` (see the module), KeyError when it is not there."""
     for part in re.findall(r"\[[^\]]*\]|[^.\[\]]+", path):
-        if part.startswith("["):
+        if part.startswith("[") and (isinstance(data, dict) or "=" not in part):
+            data = data[part[1:-1]]  # a key with dots or "=": [0.2]
+        elif part.startswith("["):
             key, _, value = part[1:-1].partition("=")
             matches = [e for e in data if str(e.get(key)) == value]
             if len(matches) != 1:
@@ -57,8 +62,18 @@ def agrees(text, value, percent=False) -> bool:
         return False
     value = float(value) * (100 if percent else 1)
     decimals = len(text.partition(".")[2])
-    return f"{value:.{decimals}f}" == f"{float(text):.{decimals}f}" or \
-        f"{value:.{decimals}f}" == text
+    quoted = Decimal(text)
+    step = Decimal(1).scaleb(-decimals)
+    # the value as written in the JSON, rounded half up or half even
+    exact = Decimal(repr(value))
+    return quoted in (exact.quantize(step, ROUND_HALF_UP),
+                      exact.quantize(step, ROUND_HALF_EVEN))
+
+
+def _leading_number(cell):
+    """A table cell's number without its unit (``4.6 s`` -> ``4.6``)."""
+    m = re.match(r"\**([-+]?[\d,]*\.?\d+)", cell.strip())
+    return m.group(1) if m else cell
 
 
 def check_text(text, where, load):
@@ -93,7 +108,7 @@ def check_text(text, where, load):
             problems.append(f"{where}: table tag without a table after it")
         for row in body_rows:
             cells = [c.strip() for c in row.strip().strip("|").split("|")]
-            key = cells[0].replace("**", "")
+            key = cells[0].replace("**", "").replace(",", "")
             for col, template in columns.items():
                 value, found = None, False
                 for option in template.split("|"):
@@ -106,7 +121,7 @@ def check_text(text, where, load):
                 if not found:
                     problems.append(f"{where}: row {key!r} column {col}: "
                                     f"{template} not found")
-                elif not agrees(cells[int(col)], value):
+                elif not agrees(_leading_number(cells[int(col)]), value):
                     problems.append(f"{where}: row {key!r} column {col} quotes "
                                     f"{cells[int(col)]}, {m['file']} has "
                                     f"{value!r}")

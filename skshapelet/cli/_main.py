@@ -142,7 +142,10 @@ def _collect(sources, exclude=None) -> list[Path]:
 
 
 def _read_all(paths, args, channels=None):
-    """Read and check every episode before anything is computed or printed."""
+    """Read and check every episode before anything is computed or printed.
+
+    With ``channels``, every file must have them and only they are kept.
+    """
     from .. import io
     from ..core._progress import Progress
 
@@ -158,9 +161,11 @@ def _read_all(paths, args, channels=None):
         for path, frame in zip(paths, frames):
             missing = [c for c in channels if c not in frame.columns]
             if missing:
-                raise ValueError(f"{path}: the model needs channels {channels}, the "
-                                 f"file has {[str(c) for c in frame.columns]} "
-                                 f"(missing {missing})")
+                who = "--channels names" if args.command == "fit" else \
+                    "the model needs channels"
+                raise ValueError(f"{path}: {who} {channels}, the file has "
+                                 f"{[str(c) for c in frame.columns]} (missing "
+                                 f"{missing})")
         frames = [f[channels] for f in frames]
     return frames
 
@@ -374,7 +379,9 @@ def _cmd_fit(args, names):
     paths = _collect(args.episodes, exclude=args.labels)
     names.paths = [str(p) for p in paths]
     episode_names = io._check_names(paths)
-    X = _read_all(paths, args)
+    # without the raw chain the channels are chosen as the files are read, so
+    # that a Downsampler in front of the detector sees only them
+    X = _read_all(paths, args, None if args.raw else args.channels)
     y = io.read_labels(args.labels, episode_names)
     if args.raw:
         model = _with_euler(model, X[0].columns, args)
