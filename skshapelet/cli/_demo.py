@@ -774,8 +774,8 @@ def add_demo_arguments(parser):
         "--full", action="store_true",
         help=f"the whole thesis comparison: {FULL_SPLITS}-fold CV of every "
         "configuration, the raw-sensor pipeline and the shapelets' origins "
-        f"(default: a quick {QUICK_SPLITS}-fold CV of the thesis best and the "
-        f"default configuration, {QUICK_TIME_NOTE})")
+        f"(default: a quick {QUICK_SPLITS}-fold CV of the configurations on the "
+        f"task-frame data, {QUICK_TIME_NOTE})")
     parser.add_argument("--n-episodes", type=_positive_int, default=520,
                         help="simulated episodes (default: 520, as the thesis)")
     parser.add_argument("--folds", type=_positive_int, default=None,
