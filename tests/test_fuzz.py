@@ -47,7 +47,8 @@ ALLOWED_WARNINGS = re.compile(
     r"shorter than the longest shapelet .* are skipped: episode \d+|"
     r"label .* cannot be learned|"
     r"non-string label\(s\) .* converted with str\(\)|"
-    r"weak labels do not tell which shape is the event"
+    r"weak labels do not tell which shape is the event|"
+    r"besides the force/torque channels .* the episodes have the columns"
 )
 
 
