@@ -49,10 +49,11 @@ from ._gaps import (
 from ._minima import (
     detect_events,
     event_time,
+    merge_found,
     minima_order,
     shapelet_window,
 )
-from ._multi import all_shapelets, cross_suppress
+from ._multi import all_shapelets
 
 __all__ = ["WeakShapeletEventDetector"]
 
@@ -169,35 +170,30 @@ def _episode_events(values, times, shapelets, p, sigma, metric, window):
     """Alg. 6 for every shapelet on one episode, events sorted by time.
 
     The detections of a label with several shapelets are merged by the
-    cross-shapelet suppression of :func:`skshapelet.detect._multi.cross_suppress`
-    (the online detector applies the same rule).
+    cross-shapelet suppression of :func:`skshapelet.detect._minima.merge_found`
+    (the fit-time cover search and the online detector apply the same rule).
     """
-    events = []
-    n_of: dict = {}
+    by_label: dict = {}  # label -> [(shapelet, its distance profile, starts)]
     for s in shapelets:
-        n_of[s.label] = n_of.get(s.label, 0) + 1
-    multi: dict = {}  # label -> detections (c2, score, rank, order, event)
-    rank_of: dict = {}
-    for s in shapelets:
-        rank = rank_of[s.label] = rank_of.get(s.label, -1) + 1
         idx = list(s.channel_indices)
         profile = distance_profile(values, idx, s.values, p, sigma[idx], metric)
-        if profile.size == 0:
-            continue
-        starts = detect_events(profile, s.delta, s.length,
-                               shapelet_window(window, s))
-        for start, t in zip(starts, np.atleast_1d(event_time(times, starts,
-                                                             s.length))):
-            event = (s.label, float(t), float(profile[start]))
-            if n_of[s.label] == 1:
-                events.append(event)
-            else:
-                multi.setdefault(s.label, []).append(
-                    (2 * int(start) + s.length, event[2] / s.delta, rank,
-                     minima_order(s.length, shapelet_window(window, s)), event))
-    for found in multi.values():
-        keep = cross_suppress(*zip(*[f[:4] for f in found]))
-        events += [f[4] for f, k in zip(found, keep) if k]
+        starts = (detect_events(profile, s.delta, s.length,
+                                shapelet_window(window, s))
+                  if profile.size else np.empty(0, np.intp))
+        by_label.setdefault(s.label, []).append((s, profile, starts))
+    events = []
+    for found in by_label.values():
+        if len(found) > 1:
+            _, start, rank = merge_found(
+                [(np.zeros(st.size, np.int64), d[st], st) for _, d, st in found],
+                [s.length for s, _, _ in found], [s.delta for s, _, _ in found],
+                [minima_order(s.length, shapelet_window(window, s))
+                 for s, _, _ in found])
+            found = [(s, d, start[rank == r]) for r, (s, d, _) in enumerate(found)]
+        for s, profile, starts in found:
+            times_of = np.atleast_1d(event_time(times, starts, s.length))
+            events += [(s.label, float(t), float(profile[st]))
+                       for st, t in zip(starts, times_of)]
     events.sort(key=lambda e: (e[1], e[0]))
     return events
 

@@ -9,9 +9,10 @@ and every step of that kernel reduces along the window axis of one window only.
 This module groups the shapelets by length for the stream
 (:class:`ShapeletGroup`, a :class:`~skshapelet.core._distance.WindowKernel` with the
 thresholds and the relative-minimum neighbourhood), re-exports the kernel
-(:func:`window_distances`, :func:`stream_windows`) and holds
+(:func:`window_distances`, :func:`stream_windows`) and
 :func:`confirmed_minima`, the incremental form of
-:func:`skshapelet.detect._minima.relative_minima`.
+:func:`skshapelet.detect._minima.relative_minima` (both live in
+:mod:`skshapelet.detect._minima`, the home of the detection rules).
 
 ``tests/test_online.py`` asserts equality (``==``) of streamed and batch events
 on many random streams and chunkings.
@@ -20,11 +21,10 @@ on many random streams and chunkings.
 from __future__ import annotations
 
 import numpy as np
-from numpy.lib.stride_tricks import sliding_window_view
 
 from ..core._distance import WindowKernel, window_distances
 from ..core._distance import channel_windows as stream_windows
-from ._minima import minima_order
+from ._minima import confirmed_minima, minima_order
 
 __all__ = [
     "OnlineStepError",
@@ -144,43 +144,3 @@ def make_groups(shapelets, channels, deltas, sigma_min, p, metric, orders=None):
     return groups
 
 
-def confirmed_minima(history: np.ndarray, delta: np.ndarray, order: int,
-                     first: int, n_candidates: int) -> tuple[np.ndarray, np.ndarray]:
-    """Relative minima among candidate rows of a distance history.
-
-    Parameters
-    ----------
-    history : ndarray of shape (n_rows, n_members)
-        Unclipped distances of consecutive windows; rows outside the stream
-        segment are ``+inf`` (the padding of
-        :func:`~skshapelet.detect._minima.relative_minima`).
-    delta : ndarray of shape (n_members,)
-        Thresholds; the series compared is ``min(delta, history)``.
-    order : int
-        Neighbourhood half-width.
-    first : int
-        Row of the first candidate; ``first - order >= 0`` and
-        ``first + n_candidates - 1 + order < n_rows``.
-    n_candidates : int
-        Number of consecutive candidate rows.
-
-    Returns
-    -------
-    rows, members : ndarray of int
-        Candidate rows (into ``history``) and member columns that are strict
-        minima of their ``±order`` neighbourhood, sorted by row.
-    """
-    cand = history[first:first + n_candidates]
-    below = cand < delta
-    if not below.any():
-        return np.empty(0, dtype=np.intp), np.empty(0, dtype=np.intp)
-    cols = np.flatnonzero(below.any(axis=0))
-    sub = np.minimum(history[first - order:first + n_candidates + order, cols],
-                     delta[cols])
-    centre = sub[order:order + n_candidates]
-    win = sliding_window_view(sub, order, axis=0)  # (n_rows - order + 1, k, order)
-    left = win[:n_candidates].min(axis=-1)
-    right = win[order + 1:order + 1 + n_candidates].min(axis=-1)
-    is_min = (centre < left) & (centre < right)
-    r, c = np.nonzero(is_min)
-    return r + first, cols[c]

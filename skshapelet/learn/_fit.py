@@ -52,7 +52,7 @@ from ._search import (
     learn_shapelets,
     stratified_sample,
 )
-from ._thresholds import kde_threshold, label_scores
+from ._thresholds import threshold_of
 
 __all__ = ["FitSettings", "FitContext", "FitOutcome", "fit_shapelets", "search",
            "choose_by_detections", "choose_with_times", "find_alternatives",
@@ -360,10 +360,7 @@ def _rethreshold(ctx, label, spec, choice):
         return choice.delta, choice.info_gain, choice.quality
     y_lab = np.array([label in x for x in ctx.sets])
     bmd = best_match_of(ctx.episodes, spec, s.p, s.sigma_min, s.metric)
-    if s.threshold == "kde":
-        return kde_threshold(bmd, y_lab)
-    return tuple(float(a[0][0]) for a in label_scores(
-        bmd[None], y_lab[None], "max_ig"))
+    return threshold_of(bmd, y_lab, s.threshold)
 
 
 def choose_with_times(ctx, result, labels, report):

@@ -31,7 +31,13 @@ import numpy as np
 
 from ..core._distance import channel_distances, prepare_rows, prepared_distances
 from ..core._normalization import normalize_rows
-from ..detect._minima import SUPPRESSION_WINDOWS, event_minima, minima_order
+from ..detect._minima import (
+    SUPPRESSION_WINDOWS,
+    event_minima,
+    event_time,
+    minima_order,
+    timed_f1,
+)
 
 __all__ = ["SampleWindows", "detections_of", "detections_by_rule", "likely_counts",
            "weak_detection_scores", "choose_by_detections",
@@ -420,30 +426,15 @@ def timed_detection_scores(found, times, length, given, dt_max):
     >>> timed_detection_scores([near, far], t, [4, 4], [np.array([5.1])], 0.5)
     array([1., 0.])
     """
-    from ..detect._minima import event_time
-
     timed = [i for i, g in enumerate(given) if g is not None]
     if not timed:
         return np.ones(len(found))
-    f1 = np.zeros(len(found))
-    for c, (ep, _, start) in enumerate(found):
-        hits = false = 0
-        n_given = 0
-        for i in timed:
-            at = np.sort([float(event_time(times[i], int(s), length[c]))
-                          for s in start[ep == i]])
-            want = np.asarray(given[i], dtype=np.float64)
-            n_given += want.size
-            used = np.zeros(at.size, dtype=bool)
-            for t in want:  # each given time takes its nearest free detection
-                free = np.flatnonzero(~used & (np.abs(at - t) < dt_max))
-                if free.size:
-                    used[free[np.argmin(np.abs(at[free] - t))]] = True
-            hits += int(used.sum())
-            false += int((~used).sum())
-        missed = n_given - hits
-        f1[c] = 2 * hits / (2 * hits + false + missed) if hits else 0.0
-    return f1
+    want = [np.asarray(given[i], dtype=np.float64) for i in timed]
+    if not sum(w.size for w in want):
+        return np.zeros(len(found))
+    return np.array([timed_f1([event_time(times[i], start[ep == i], length[c])
+                               for i in timed], want, dt_max)
+                     for c, (ep, _, start) in enumerate(found)])
 
 
 def best_match_of(episodes, candidate, p, sigma_min, metric):

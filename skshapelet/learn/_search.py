@@ -45,6 +45,7 @@ from ._candidates import (
 )
 from ._extrema import episode_extrema
 from ._thresholds import gain_table, kde_threshold, label_scores
+from ._thresholds import scoring_method as _scoring_method
 
 __all__ = ["candidate_lengths", "channel_subsets", "learn_shapelets", "Choice",
            "SearchResult", "SearchSettings"]
@@ -316,15 +317,6 @@ def _decide(idx, delta, ig, q, rows, y, threshold, shortlist=False):
     near = order[ig[order] >= (1.0 - GAIN_TOLERANCE) * ig[order[0]]]
     return [(int(idx[k]), float(delta[k]), float(ig[k]), float(q[k]))
             for k in near[:SHORTLIST_SIZE]]
-
-
-def _scoring_method(threshold):
-    """The gains candidates are scored with.
-
-    Alg. 2's for the KDE method too (they bound any threshold's gain), the
-    fixed split for a float.
-    """
-    return "max_ig" if threshold in ("max_ig", "kde") else float(threshold)
 
 
 #: KDE method: best match distances kept per label for the candidates with

@@ -27,6 +27,8 @@ __all__ = [
     "split_gains",
     "separation_quality_many",
     "label_scores",
+    "scoring_method",
+    "threshold_of",
     "KDE_DEGENERATE_STD",
     "KDE_GRID_SIZE",
 ]
@@ -414,3 +416,52 @@ def kde_threshold(d, y, grid_size=KDE_GRID_SIZE):
     delta = float(roots[best])
     q = -float(np.exp(logf1(np.array([delta]))[0]))
     return delta, float(gains[best]), q
+
+
+def scoring_method(threshold):
+    """The gains candidates are ranked with under a threshold method.
+
+    Alg. 2's for the KDE method too (they bound any threshold's gain), the
+    fixed split for a float.
+
+    Examples
+    --------
+    >>> scoring_method("kde"), scoring_method("max_ig"), scoring_method(0.2)
+    ('max_ig', 'max_ig', 0.2)
+    """
+    return "max_ig" if threshold in ("max_ig", "kde") else float(threshold)
+
+
+def threshold_of(d, y, threshold):
+    """``(delta, ig, q)`` of one candidate under a threshold method (§3.4.3).
+
+    The one dispatch on the name of a threshold method for a single
+    candidate: Alg. 3 (``"kde"``, :func:`kde_threshold`), Alg. 2
+    (``"max_ig"``) or a fixed delta (a float), the last two through
+    :func:`label_scores`.
+
+    Parameters
+    ----------
+    d : ndarray of shape (n,)
+        The candidate's best match distances to the training episodes.
+    y : ndarray of bool of shape (n,)
+        Which episodes hold the label.
+    threshold : "kde", "max_ig" or float
+
+    Returns
+    -------
+    delta, ig, q : float
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> d, y = np.array([0.1, 0.3, 0.7, 0.9]), np.array([1, 1, 0, 0], bool)
+    >>> threshold_of(d, y, "max_ig")[:2], threshold_of(d, y, 0.2)[:2]
+    ((0.5, 1.0), (0.2, 0.311278124459))
+    """
+    d = np.asarray(d, dtype=np.float64)
+    y = np.asarray(y, dtype=bool)
+    if isinstance(threshold, str) and threshold == "kde":
+        return kde_threshold(d, y)
+    delta, ig, q = label_scores(d[None], y[None], scoring_method(threshold))
+    return float(delta[0, 0]), float(ig[0, 0]), float(q[0, 0])
