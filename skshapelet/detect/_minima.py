@@ -172,7 +172,7 @@ def event_minima(clipped: np.ndarray, delta: float, length: int,
     The one place where the neighbourhood rule of Alg. 6 is applied to a
     whole series; batch detection and the learner's detection-aware choice
     call it, the online detector applies the same rule incrementally
-    (:func:`skshapelet.detect._incremental.confirmed_minima` with the same order).
+    (:func:`confirmed_minima` with the same order).
     ``delta`` is not needed by the current rules (a strict minimum of the
     clipped series is below it).
     """

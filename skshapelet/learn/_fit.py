@@ -32,8 +32,13 @@ import numpy as np
 
 from ..core._config import DEFAULT_DT_MAX
 from ..core._shapelet import Shapelet
-from ..detect._minima import AUTO_WINDOWS, event_time, minima_order
-from ..detect._multi import merge_found, timed_f1
+from ..detect._minima import (
+    AUTO_WINDOWS,
+    event_time,
+    merge_found,
+    minima_order,
+    timed_f1,
+)
 from ._ambiguity import MAX_CHECKED, alternatives, match_times
 from ._refine import (
     SampleWindows,
@@ -560,7 +565,7 @@ def cover(ctx, lab, first, first_found, report, rng):
     of its positive training episodes hold no detection of them, the
     cover search (:func:`_cover_candidates`) runs. Among its candidates
     the one whose addition gives the label's merged detections
-    (:func:`~skshapelet.detect._multi.merge_found`) the best weak detection F1
+    (:func:`~skshapelet.detect._minima.merge_found`) the best weak detection F1
     on every training episode, without lowering the event F1 on the timed
     episodes, is kept when that F1 rises by at least :data:`MIN_COVER_GAIN`.
 

@@ -165,6 +165,44 @@ class SampleWindows:
         return rows
 
 
+def _distance_series(sample, candidates):
+    """Every candidate's distance to every window of the sample, length by length.
+
+    Yields ``(length, layout, i, series)``: the sample's layout for the
+    candidate's length (:meth:`SampleWindows.layout`) and the candidate's
+    mean per-channel distance to each of its windows (the channels added in
+    increasing order, as the candidates of a search hold them); ``series`` is
+    None when no episode is long enough. Distances of up to
+    :data:`PROFILE_BLOCK` candidates are computed in one matrix product.
+    """
+    by_length: dict = {}
+    for i, (values, _, _) in enumerate(candidates):
+        by_length.setdefault(int(values.shape[0]), []).append(i)
+    for length, members in by_length.items():
+        layout = sample.layout(length)
+        if layout is None:
+            for i in members:
+                yield length, None, i, None
+            continue
+        n_windows = layout[0].size
+        used = sorted({int(c) for i in members for c in candidates[i][1]})
+        for a in range(0, len(members), PROFILE_BLOCK):
+            block = members[a:a + PROFILE_BLOCK]
+            total = np.zeros((len(block), n_windows))  # a row per candidate
+            for c in used:
+                cols = [k for k, i in enumerate(block) if c in candidates[i][1]]
+                if not cols:
+                    continue
+                shapes = np.stack([
+                    candidates[block[k]][0][:, list(candidates[block[k]][1]).index(c)]
+                    for k in cols])
+                total[cols] += prepared_distances(sample.rows(length, c), shapes,
+                                                  sample.metric).T
+            n_dims = np.array([len(candidates[i][1]) for i in block], dtype=np.float64)
+            for k, i in enumerate(block):
+                yield length, layout, i, total[k] / n_dims[k]
+
+
 def detections_by_rule(sample, candidates, windows):
     """:func:`detections_of` under several neighbourhood rules at once.
 
@@ -186,44 +224,24 @@ def detections_by_rule(sample, candidates, windows):
     """
     windows = tuple(windows)
     found = {w: [None] * len(candidates) for w in windows}
-    by_length: dict = {}
-    for i, (values, _, _) in enumerate(candidates):
-        by_length.setdefault(int(values.shape[0]), []).append(i)
-    for length, members in by_length.items():
-        layout = sample.layout(length)
+    padded, padded_for = None, None
+    for length, layout, i, series in _distance_series(sample, candidates):
         if layout is None:
             for w in windows:
-                for i in members:
-                    found[w][i] = (np.empty(0, np.intp), np.empty(0),
-                                   np.empty(0, np.intp))
+                found[w][i] = (np.empty(0, np.intp), np.empty(0),
+                               np.empty(0, np.intp))
             continue
         ep_of, first_of, edge, position, size = layout
-        padded = np.full(size, np.inf)
-        used = sorted({int(c) for i in members for c in candidates[i][1]})
-        for a in range(0, len(members), PROFILE_BLOCK):
-            block = members[a:a + PROFILE_BLOCK]
-            total = np.zeros((len(block), ep_of.size))  # a row per candidate
-            for c in used:
-                cols = [k for k, i in enumerate(block) if c in candidates[i][1]]
-                if not cols:
-                    continue
-                shapes = np.stack([
-                    candidates[block[k]][0][:, list(candidates[block[k]][1]).index(c)]
-                    for k in cols])
-                total[cols] += prepared_distances(sample.rows(length, c), shapes,
-                                                  sample.metric).T
-            n_dims = np.array([len(candidates[i][1]) for i in block], dtype=np.float64)
-            deltas = np.array([candidates[i][2] for i in block], dtype=np.float64)
-            clipped = np.minimum(total / n_dims[:, None], deltas[:, None])
-            for k, i in enumerate(block):
-                delta = candidates[i][2]
-                series = clipped[k]
-                padded[position] = series
-                for w in windows:
-                    at = event_minima(padded, delta, length, w)
-                    win = np.searchsorted(position, at)
-                    win = win[~edge[win]]
-                    found[w][i] = (ep_of[win], series[win], win - first_of[win])
+        if padded_for != length:
+            padded, padded_for = np.full(size, np.inf), length
+        delta = candidates[i][2]
+        series = np.minimum(series, np.float64(delta))
+        padded[position] = series
+        for w in windows:
+            at = event_minima(padded, delta, length, w)
+            win = np.searchsorted(position, at)
+            win = win[~edge[win]]
+            found[w][i] = (ep_of[win], series[win], win - first_of[win])
     return found
 
 
@@ -440,9 +458,12 @@ def timed_detection_scores(found, times, length, given, dt_max):
 def best_match_of(episodes, candidate, p, sigma_min, metric):
     """Best match distance (Def. 16) of one candidate to every episode.
 
-    The same arithmetic as :func:`detections_of` (n_p-normalised windows,
-    per-channel distances averaged over the channels); 2.0, the largest
-    distance, for an episode shorter than the candidate.
+    The same steps as :func:`detections_of` (n_p-normalised windows,
+    per-channel distances averaged over the channels) with the shapelet's
+    channel as a strided column of the product: rounding one bit away from
+    :func:`_distance_series`, which the KDE threshold of the timed choice
+    amplifies, so models fitted with ``use_event_times`` keep this form.
+    2.0, the largest distance, for an episode shorter than the candidate.
     """
     values, channels, _ = candidate
     length = values.shape[0]
