@@ -38,6 +38,7 @@ from ..core._rate import (
     episode_rate,
     numpy_rate_note,
 )
+from ..core._select import extra_channel_warning, select_channels
 from ..learn._ambiguity import AmbiguousLabelWarning
 from ..learn._fit import FitContext, FitSettings, fit_shapelets
 from ..learn._search import SearchSettings, candidate_lengths, channel_subsets
@@ -53,10 +54,11 @@ from ._gaps import (
 from ._minima import (
     detect_events,
     event_time,
+    merge_found,
     minima_order,
     shapelet_window,
 )
-from ._multi import all_shapelets, cross_suppress
+from ._multi import all_shapelets
 
 __all__ = ["WeakShapeletEventDetector"]
 
@@ -192,35 +194,30 @@ def _episode_events(values, times, shapelets, p, sigma, metric, window):
     """Alg. 6 for every shapelet on one episode, events sorted by time.
 
     The detections of a label with several shapelets are merged by the
-    cross-shapelet suppression of :func:`skshapelet.detect._multi.cross_suppress`
-    (the online detector applies the same rule).
+    cross-shapelet suppression of :func:`skshapelet.detect._minima.merge_found`
+    (the fit-time cover search and the online detector apply the same rule).
     """
-    events = []
-    n_of: dict = {}
+    by_label: dict = {}  # label -> [(shapelet, its distance profile, starts)]
     for s in shapelets:
-        n_of[s.label] = n_of.get(s.label, 0) + 1
-    multi: dict = {}  # label -> detections (c2, score, rank, order, event)
-    rank_of: dict = {}
-    for s in shapelets:
-        rank = rank_of[s.label] = rank_of.get(s.label, -1) + 1
         idx = list(s.channel_indices)
         profile = distance_profile(values, idx, s.values, p, sigma[idx], metric)
-        if profile.size == 0:
-            continue
-        starts = detect_events(profile, s.delta, s.length,
-                               shapelet_window(window, s))
-        for start, t in zip(starts, np.atleast_1d(event_time(times, starts,
-                                                             s.length))):
-            event = (s.label, float(t), float(profile[start]))
-            if n_of[s.label] == 1:
-                events.append(event)
-            else:
-                multi.setdefault(s.label, []).append(
-                    (2 * int(start) + s.length, event[2] / s.delta, rank,
-                     minima_order(s.length, shapelet_window(window, s)), event))
-    for found in multi.values():
-        keep = cross_suppress(*zip(*[f[:4] for f in found]))
-        events += [f[4] for f, k in zip(found, keep) if k]
+        starts = (detect_events(profile, s.delta, s.length,
+                                shapelet_window(window, s))
+                  if profile.size else np.empty(0, np.intp))
+        by_label.setdefault(s.label, []).append((s, profile, starts))
+    events = []
+    for found in by_label.values():
+        if len(found) > 1:
+            _, start, rank = merge_found(
+                [(np.zeros(st.size, np.int64), d[st], st) for _, d, st in found],
+                [s.length for s, _, _ in found], [s.delta for s, _, _ in found],
+                [minima_order(s.length, shapelet_window(window, s))
+                 for s, _, _ in found])
+            found = [(s, d, start[rank == r]) for r, (s, d, _) in enumerate(found)]
+        for s, profile, starts in found:
+            times_of = np.atleast_1d(event_time(times, starts, s.length))
+            events += [(s.label, float(t), float(profile[st]))
+                       for st, t in zip(starts, times_of)]
     events.sort(key=lambda e: (e[1], e[0]))
     return events
 
@@ -376,7 +373,15 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         Seeds the random seed order of the clustering (Alg. 5) and the
         samples of ``max_source_episodes`` and ``screen_size``.
     verbose : int, default=0
-        joblib progress output.
+        Progress lines on stderr for the phases of a fit and a long
+        prediction (1: at most one line every 2 s per phase; 10: one per task).
+    channels : None or list of str, default=None
+        The columns to learn from and detect in, by name (like the column
+        selection of :class:`~sklearn.compose.ColumnTransformer`); None uses
+        every column. Numpy episodes take their default names (``fx ... tz``
+        for six channels, else ``ch0, ch1, ...``). A fit with ``None`` warns
+        when force/torque columns come with others (a pose, a time stamp)
+        that would enter the detector as channels.
 
     Attributes
     ----------
@@ -433,7 +438,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
     n_features_in_ : int
         Number of channels.
     feature_names_in_ : ndarray of str
-        Channel names in the order of the training data's columns; later
+        Channel names in the order of the training data's columns (of
+        ``channels`` when given); later
         DataFrames are matched by name (any column order), numpy input must
         have its columns in this order. The model itself is learned in
         sorted-name order, so it does not depend on the column order.
@@ -502,6 +508,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                    Interval(Integral, 1, None, closed="left"), None],
         "random_state": ["random_state"],
         "verbose": ["verbose"],
+        "channels": [None, str, list, tuple],
     }
 
     def __init__(
@@ -528,6 +535,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         n_jobs=None,
         random_state=None,
         verbose=0,
+        channels=None,
     ):
         self.metric = metric
         self.normalizer = normalizer
@@ -550,6 +558,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         self.n_jobs = n_jobs
         self.random_state = random_state
         self.verbose = verbose
+        self.channels = channels
 
     # ------------------------------------------------------------------ helpers
     def _norm_p(self):
@@ -560,6 +569,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
     def _check_X(self, X):
         """Validate episodes to predict, check their rate, bring them to the model's."""
         check_is_fitted(self, "shapelets_")
+        X = select_channels(X, self.channels)
         collection = check_collection(X, sampling_rate=self.sampling_rate,
                                       channels=list(self.feature_names_in_))
         factors = check_rates([episode_rate(t) for t in collection.times],
@@ -688,7 +698,10 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         the collection (channels in sorted order for DataFrames), the user's
         column order and the checked labels.
         """
+        X = select_channels(X, self.channels)
         collection = check_collection(X, sampling_rate=self.sampling_rate)
+        if self.channels is None:
+            extra_channel_warning(collection.channels)
         fit_order = collection.channels  # the user's order: feature_names_in_
         if collection.kind == "frames":
             # DataFrame channels are matched by name: learn in a canonical order
@@ -986,6 +999,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         state.setdefault("use_event_times", False)
         state.setdefault("working_rate", None)
         state.setdefault("max_shapelets_per_label", 1)
+        state.setdefault("channels", None)
         if "shapelets_" in state:  # a fitted model of an earlier version
             state.setdefault("shapelets_per_label_", {
                 lab: [s] for lab, s in state["shapelets_"].items()})
