@@ -226,16 +226,16 @@ def check_rates(rates, fitted_rate: float, working_rate: float | None,
         if np.isnan(rate):
             factors.append(0)
             continue
-        check_time_unit(rate, name)
         ratio = rate / fitted_rate
         for scale, unit in _UNITS:
             if abs(ratio * scale - 1.0) < 0.05 or abs(ratio / scale - 1.0) < 0.05:
                 raise ValueError(
-                    f"{name} is sampled at {rate:.4g} Hz by its time index, the "
+                    f"{name}: sampled at {rate:.4g} Hz by its time index, the "
                     f"model was fitted at {fitted_rate:.4g} Hz: a factor "
                     f"{scale:.0e} apart, so one of the time indexes is probably "
                     f"in {unit} instead of seconds (if the rates are right, "
                     "resample the data first, e.g. with Downsampler)")
+        check_time_unit(rate, name)
         k = rate_factor(rate, model_rate)
         if k:
             factors.append(k)
