@@ -12,7 +12,8 @@ thesis shows for its method:
   :func:`skshapelet.metrics.event_report` table (thesis Table 4.2);
 - :func:`plot_time_offsets`: per label, a histogram of the time offsets
   (predicted minus labelled time) of the matched events;
-- :func:`plot_label_confusion` (counts from :func:`label_confusion`): which
+- :func:`plot_label_confusion` (counts from
+  :func:`skshapelet.metrics.label_confusion`): which
   label fires where another one is labelled;
 - :func:`plot_feature_space`: the one-dimensional best-match-distance feature
   space of one shapelet with its delta, episodes with and without the label in
@@ -37,8 +38,10 @@ from .core._data import check_labels
 from .core._distance import distance_profile
 from .detect._minima import detect_events, event_time, shapelet_window
 
+# a metric (skshapelet.metrics.label_confusion), importable from here as before
+from .metrics._confusion import NO_EVENT, label_confusion  # noqa: F401
+
 __all__ = [
-    "label_confusion",
     "plot_alternatives",
     "plot_detection",
     "plot_event_report",
@@ -734,80 +737,15 @@ def plot_time_offsets(y_true, y_pred, *, dt_max=None, matching="greedy",
 
 # ---------------------------------------------------------- label confusion
 
-#: Row of :func:`label_confusion` for predictions with no labelled event near.
-NO_EVENT = "(no labelled event)"
-
-
-def label_confusion(y_true, y_pred, *, dt_max=None):
-    """Which label fires where another is labelled: counts of predictions.
-
-    Every predicted event is assigned to the nearest labelled event of its
-    episode (any label) within ``dt_max`` seconds, or to :data:`NO_EVENT`
-    when there is none. The diagonal counts predictions near an event of
-    their own label; an off-diagonal cell ``(a, b)`` counts predictions of
-    ``b`` near a labelled ``a``: ``b``'s shapelet confuses the two events.
-    Unlike the one-to-one matching of the scores, several predictions can be
-    counted at one labelled event.
-
-    Parameters
-    ----------
-    y_true, y_pred : sequence of list of (str, float)
-    dt_max : float, optional
-        Tolerance in seconds (default 2.0, the scorer's).
-
-    Returns
-    -------
-    counts : pandas.DataFrame
-        Integer counts, rows the labelled labels (sorted) and
-        :data:`NO_EVENT`, columns the predicted labels (sorted; the labelled
-        ones first).
-
-    Examples
-    --------
-    >>> y_true = [[("a", 1.0), ("b", 5.0)]]
-    >>> y_pred = [[("a", 1.1), ("a", 5.2), ("b", 9.0)]]
-    >>> label_confusion(y_true, y_pred)
-                         a  b
-    a                    1  0
-    b                    1  0
-    (no labelled event)  0  1
-    """
-    import pandas as pd
-
-    from .core._config import DEFAULT_DT_MAX
-    from .core._data import check_events
-
-    dt_max = DEFAULT_DT_MAX if dt_max is None else float(dt_max)
-    true = check_events(y_true, "y_true")
-    pred = check_events(y_pred, "y_pred")
-    if len(true) != len(pred):
-        raise ValueError(f"y_true has {len(true)} episodes but y_pred has "
-                         f"{len(pred)}; pass one event list per episode to both")
-    true_labels = sorted({lab for ev in true for lab, _ in ev})
-    pred_labels = sorted({lab for ev in pred for lab, _ in ev})
-    columns = true_labels + [lab for lab in pred_labels if lab not in true_labels]
-    rows = true_labels + [NO_EVENT]
-    counts = pd.DataFrame(0, index=rows, columns=columns, dtype=np.int64)
-    for t_ev, p_ev in zip(true, pred):
-        if not p_ev:
-            continue
-        t_time = np.array([t for _, t in t_ev], dtype=float)
-        for lab, t in p_ev:
-            if t_time.size:
-                k = int(np.argmin(np.abs(t_time - t)))
-                near = t_ev[k][0] if abs(t_time[k] - t) < dt_max else NO_EVENT
-            else:
-                near = NO_EVENT
-            counts.loc[near, lab] += 1
-    return counts
-
-
 def plot_label_confusion(y_true, y_pred, *, dt_max=None, figsize=None):
-    """Heat map of :func:`label_confusion`: which label fires near which event.
+    """Heat map of label confusion counts: which label fires near which event.
+
+    The counts are :func:`skshapelet.metrics.label_confusion`.
 
     Rows are the labelled events, columns the predicted labels; cell counts
     are written in the cells. A clean detector has a diagonal and an empty
-    last row (:data:`NO_EVENT`: false alarms far from any labelled event).
+    last row (:data:`skshapelet.metrics._confusion.NO_EVENT`: false alarms far
+    from any labelled event).
 
     Parameters
     ----------

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import copy
 import warnings
 from numbers import Integral, Real
 
@@ -537,17 +536,6 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         check_rates([episode_rate(t) for t in collection.times],
                     self.sampling_rate_, self.working_rate, self.working_rate_)
         return self._to_working_rate(collection)
-
-    def _at_working_rate(self):
-        """A view of the model without ``resampler_``, for data at ``working_rate_``.
-
-        :class:`OnlineEventDetector` streams a resampling model as the
-        resampler followed by this view of it.
-        """
-        core = copy.copy(self)
-        core.resampler_ = None
-        core.sampling_rate = core.sampling_rate_ = self.working_rate_
-        return core
 
     def _to_working_rate(self, collection):
         """The collection decimated to the working rate (itself without ``resampler_``).

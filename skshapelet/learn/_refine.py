@@ -245,27 +245,18 @@ def detections_by_rule(sample, candidates, windows):
     return found
 
 
-#: How the likely number of events of a positive episode is estimated from the
-#: shortlisted candidates' detection counts there: "min" (the fewest, at
-#: least 1) or "median" (of the candidates that fire there).
-LIKELY_COUNT = "min"
-
-
 def likely_counts(pos):
     """Likely number of events of every positive episode (columns of ``pos``).
 
     ``pos`` holds the detection counts of the shortlisted candidates (rows) in
     the positive episodes (columns): the fewest detections, at least 1, by
-    which some candidate explains the episode (:data:`LIKELY_COUNT`).
+    which some candidate explains the episode. (A median of the counts was
+    measured and rejected, see ``docs/precision.md``.)
     """
     fired = np.where(pos > 0, pos, np.nan).astype(np.float64)
     none = np.all(pos == 0, axis=0)
     fired[:, none] = 1.0
-    if LIKELY_COUNT == "median":
-        likely = np.floor(np.nanmedian(fired, axis=0))
-    else:
-        likely = np.nanmin(fired, axis=0)
-    return np.maximum(1, likely).astype(np.int64)
+    return np.maximum(1, np.nanmin(fired, axis=0)).astype(np.int64)
 
 
 def weak_detection_scores(counts, positive, likely=None):

@@ -9,6 +9,7 @@ seconds away (thesis Alg. 7); see :func:`match_events`.
   per label or averaged, like :func:`sklearn.metrics.precision_recall_fscore_support`;
 - :func:`event_report`: the per-label table of thesis Table 4.2;
 - :func:`detection_latency`: when a stream confirms its true positives;
+- :func:`label_confusion`: which label fires near which labelled event;
 - :func:`make_event_scorer`, :func:`event_scorers`, :data:`EVENT_SCORERS`:
   scorers for ``GridSearchCV`` and ``cross_validate``.
 """
@@ -20,6 +21,7 @@ from ._classification import (
     event_report,
     match_events,
 )
+from ._confusion import label_confusion
 from ._latency import detection_latency
 from ._scorer import EVENT_SCORERS, event_scorers, make_event_scorer
 
@@ -32,6 +34,7 @@ __all__ = [
     "event_precision_recall_fscore",
     "event_report",
     "event_scorers",
+    "label_confusion",
     "make_event_scorer",
     "match_events",
 ]
