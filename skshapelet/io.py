@@ -1,6 +1,7 @@
 """Read recorded episodes: CSV, Parquet and ROS bags of force/torque messages.
 
-Every reader returns an *episode* (SPEC §2): a :class:`pandas.DataFrame` whose
+Every reader returns an *episode* (see ``docs/data_model.md``): a
+:class:`pandas.DataFrame` whose
 index is the time in seconds (float, strictly increasing, named ``time``) and
 whose columns are channels, validated by the same checks as every estimator
 input; errors name the file.

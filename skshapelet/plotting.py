@@ -62,7 +62,7 @@ DETECTED_COLOR = "black"
 TRUE_EVENT_COLOR = "#e6007e"
 #: Shading of the windows a shapelet matched (a detection) on the signal.
 MATCH_COLOR = "gold"
-#: Units of the channels by name prefix (SPEC §2: forces in N, torques in N m).
+#: Units of the channels by name prefix (forces in N, torques in N m).
 CHANNEL_UNITS = {"f": "N", "t": "N m"}
 #: Quantity names of :data:`CHANNEL_UNITS`, for the axis labels.
 UNIT_QUANTITIES = {"N": "force", "N m": "torque"}
@@ -431,7 +431,7 @@ def plot_detection(detector, episode, label=None, events=None, *, figsize=None):
         preprocessing steps are applied to ``episode`` first and the signal
         is drawn as the detector sees it.
     episode : DataFrame or ndarray of shape (n_samples, n_channels)
-        One episode (SPEC §2), e.g. ``X[i]``.
+        One episode, e.g. ``X[i]``.
     label : str, optional
         Draw this label in three panels like Fig. 3.14: the episode's channels
         of the shapelet (in N and N m for F/T channels) with every matched
@@ -809,7 +809,7 @@ def plot_feature_space(detector, X, y, label, *, random_state=0, figsize=None):
         A fitted detector, or a fitted Pipeline ending in one (the Pipeline's
         preprocessing is applied to ``X``).
     X : list of DataFrame, list of ndarray or ndarray
-        Episodes (SPEC §2).
+        Episodes.
     y : sequence of label sets or of timed event lists
         One entry per episode; only the label sets are used.
     label : str
@@ -888,7 +888,7 @@ def save_demo_plots(detector, X, y, directory, *, y_pred=None, dpi=110):
     detector : WeakShapeletEventDetector or Pipeline
         A fitted detector or Pipeline ending in one.
     X : list of DataFrame, list of ndarray or ndarray
-        Episodes to draw (SPEC §2), e.g. a test set.
+        Episodes to draw, e.g. a test set.
     y : sequence of label sets or of timed event lists
         Their labels. Timed labels are drawn in the detection plots and give
         the event report.

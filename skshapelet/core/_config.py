@@ -1,9 +1,9 @@
 """Tunables and conventions shared by the whole package, kept in one place."""
 
-#: Default channel names of a 6-axis force/torque sensor (SPEC §2).
+#: Default channel names of a 6-axis force/torque sensor.
 FT_CHANNELS = ("fx", "fy", "fz", "tx", "ty", "tz")
 
-#: Orientation (scipy scalar-last quaternion) and position column names (SPEC §3.6).
+#: Orientation (scipy scalar-last quaternion) and position column names.
 QUAT_CHANNELS = ("qx", "qy", "qz", "qw")
 POS_CHANNELS = ("px", "py", "pz")
 

@@ -1,7 +1,7 @@
 """One place that turns user input into one clean internal representation.
 
 Every estimator, transformer, metric and loader of skshapelet calls the functions
-of this module first and trusts their output afterwards (SPEC §2, §5):
+of this module first and trusts their output afterwards:
 
 - :func:`check_collection` turns a list of DataFrames, a list of 2-D arrays or a
   3-D array into a :class:`Collection` of float64 sample arrays, time arrays in
@@ -584,7 +584,7 @@ n_samples, n_channels)
 def event_timestamps(events, X) -> list[list[tuple]]:
     """Map predicted event times back onto the episodes' own time axes.
 
-    ``predict_events`` reports times in float seconds (SPEC §2): for an
+    ``predict_events`` reports times in float seconds: for an
     episode with a ``DatetimeIndex`` they count from its first timestamp. This
     function gives such events their absolute time again, as a
     ``pandas.Timestamp`` (with the index's time zone); times of episodes with

@@ -27,10 +27,8 @@ runs entirely with one BLAS thread (:func:`with_one_blas_thread`): a model
 is then the same bits whatever ``n_jobs`` and ``OPENBLAS_NUM_THREADS`` are
 (see ``docs/reliability.md``).
 
-The sizes below were measured with ``python benchmarks/bench_fit.py --quick
---no-grid --no-cv --sizes 200 468 --repeats 3`` (sequential and ``n_jobs=2``
-fits timed alternately in the same run, load average 1.4-1.6); see
-``docs/tuning.md``.
+The sizes below come from ``benchmarks/bench_fit.py``; the command and its
+figures are in ``docs/tuning.md``.
 """
 
 from __future__ import annotations
@@ -51,12 +49,11 @@ __all__ = ["MIN_PARALLEL_EPISODES", "MIN_PARALLEL_PREDICT_EPISODES", "idle_cores
            "one_blas_thread", "parallel_map", "run_tasks", "with_one_blas_thread",
            "worker_count", "worker_pool"]
 
-#: A fit's phases use workers from this many training episodes on (measured on
-#: 2 cores: at 200 episodes two workers lost with a fixed delta, 0.77x, and
-#: won little with KDE-delta, 1.18x; at 468 they won 1.44x with both).
+#: A fit's phases use workers from this many training episodes on (below it
+#: two workers did not pay on 2 cores, see ``docs/tuning.md``).
 MIN_PARALLEL_EPISODES = 300
 #: Prediction (a few milliseconds per episode) uses workers from this many
-#: episodes on (measured: 520 episodes 1.51 s sequential, 0.86 s on two).
+#: episodes on (see ``docs/tuning.md``).
 MIN_PARALLEL_PREDICT_EPISODES = 500
 
 _SEQUENTIAL = "sequential"

@@ -320,11 +320,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         episodes), so a label may keep fewer. The detections of a label's
         shapelets are merged: two within the suppression neighbourhood of
         either are one event, the one deeper below its own threshold is kept
-        (see ``docs/multimodal.md``). 1 is the thesis's model and the default:
-        measured on the simulator, HIRO and the synthetic contact shapes, 2
-        never lowered a label's F1 and covered a two-shape event fully (recall
-        0.48 to 1.00), but gained little on the simulator and nothing on HIRO
-        while fitting up to 1.44x slower.
+        (see ``docs/multimodal.md``). 1 is the thesis's model and the default;
+        ``docs/multimodal.md`` gives what 2 gains and costs per data set.
     suppression_window : {"shapelet", "half_shapelet", "auto"}, default="shapelet"
         Neighbourhood in which a detection must be the smallest value of
         ``min(delta, BMD)`` (thesis Alg. 6, "a relative minimum in an area the

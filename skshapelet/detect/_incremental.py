@@ -1,6 +1,6 @@
 """Streaming kernels of the online detector (thesis §3.5): no sklearn, no state.
 
-The online detector must reproduce batch detection *bitwise* (SPEC §3.4, §5). It
+The online detector must reproduce batch detection *bitwise*. It
 does so by construction: batch detection
 (:func:`skshapelet.core._distance.distance_profile`) and the online detector call the
 same window-distance kernel, :func:`skshapelet.core._distance.window_distances`, the

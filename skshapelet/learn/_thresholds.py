@@ -330,8 +330,8 @@ def _log_density(values):
 
     Numerically the same estimate as ``scipy.stats.gaussian_kde(values).logpdf``
     (checked in the tests) but evaluated with one vectorised log-sum-exp, which
-    is about 20 times faster for the 1-D case that Alg. 3 evaluates thousands of
-    times. A class whose values are all equal gets a narrow Gaussian instead
+    is much cheaper for the 1-D case that Alg. 3 evaluates thousands of times.
+    A class whose values are all equal gets a narrow Gaussian instead
     (thesis §3.4.3.2).
     """
     values = np.asarray(values, dtype=np.float64)

@@ -3,8 +3,9 @@
 Pure functions on numpy arrays, no scikit-learn: the estimators of
 :mod:`skshapelet.preprocessing._transformers` validate their input and call these.
 
-Conventions (SPEC §3.6): a quaternion ``(qx, qy, qz, qw)`` (scipy's scalar-last
-order) rotates sensor-frame vectors into the world frame, ``v_world = R(q) v_S``;
+Conventions (``docs/data_model.md``): a quaternion ``(qx, qy, qz, qw)`` (scipy's
+scalar-last order) rotates sensor-frame vectors into the world frame,
+``v_world = R(q) v_S``;
 world z points up; a wrench is ``(fx, fy, fz, tx, ty, tz)`` in the sensor frame,
 the torque taken about the sensor origin.
 

@@ -1,6 +1,6 @@
 """Preprocessing transformers for raw robot force/torque episodes (thesis §3.3.1).
 
-Three scikit-learn transformers on collections of episodes (SPEC §2, §3.2):
+Three scikit-learn transformers on collections of episodes (``docs/data_model.md``):
 
 - :class:`GravityCompensator` removes the payload's weight (Eq. 3.11) and the
   sensor bias, and calibrates both from contact-free samples;
@@ -196,7 +196,7 @@ class _CollectionTransformer(TransformerMixin, BaseEstimator,
         ----------
         X : list of DataFrame, list of ndarray or ndarray of shape \
 (n_episodes, n_samples, n_channels)
-            The episodes (SPEC §2).
+            The episodes.
         y : None
             Ignored; present for Pipeline compatibility.
 
