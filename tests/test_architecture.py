@@ -125,3 +125,71 @@ def test_private_names_in_the_docs_exist(page):
             _resolve(ref)
         except AttributeError as exc:
             pytest.fail(f"{page.name}: `{code}`: {exc}")
+
+
+#: Longest function body (lines of code, the docstring not counted) and longest
+#: parameter list (``self``/``cls`` not counted) of the package.
+MAX_FUNCTION_LINES = 80
+MAX_PARAMETERS = 8
+#: Known exceptions, with the size they may not exceed. A scikit-learn
+#: estimator's ``__init__`` lists every parameter (its convention), so it is not
+#: counted; the others are still to be split.
+LONG_FUNCTIONS = {
+    "core/_data.py::check_collection": 139,
+    "detect/_online.py::OnlineEventDetector.__init__": 113,
+    "preprocessing/_kinematics.py::calibrate_payload": 89,
+    "cli/_demo.py::run_demo": 87,
+}
+WIDE_FUNCTIONS = {
+    "cli/_demo.py::run_demo": 13,
+    "core/_parallel.py::run_tasks": 10,
+    "cli/_replay.py::replay": 10,
+    "cli/_demo.py::cross_validate_events": 10,
+    "io.py::read_episodes": 9,
+}
+
+
+def _functions():
+    """``(name, code lines, parameters, is_estimator_init)`` of every function."""
+    package = ROOT / "skshapelet"
+    for path in sorted(package.rglob("*.py")):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        yield from _walk(tree, path.relative_to(package).as_posix() + "::", None)
+
+
+def _walk(node, prefix, owner):
+    for child in ast.iter_child_nodes(node):
+        if isinstance(child, ast.ClassDef):
+            yield from _walk(child, prefix + child.name + ".", child)
+        elif isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            body = child.body
+            lines = child.end_lineno - child.lineno + 1
+            if (body and isinstance(body[0], ast.Expr)
+                    and isinstance(body[0].value, ast.Constant)
+                    and isinstance(body[0].value.value, str)):
+                lines -= body[0].end_lineno - body[0].lineno + 1
+            a = child.args
+            n = (len(a.posonlyargs) + len(a.args) + len(a.kwonlyargs)
+                 + (a.vararg is not None) + (a.kwarg is not None))
+            if a.args and a.args[0].arg in ("self", "cls"):
+                n -= 1
+            estimator_init = (child.name == "__init__" and owner is not None
+                              and any(isinstance(s, ast.AnnAssign | ast.Assign)
+                                      and "_parameter_constraints" in ast.dump(s)
+                                      for s in owner.body))
+            yield prefix + child.name, lines, n, estimator_init
+            yield from _walk(child, prefix + child.name + ".", None)
+
+
+def test_functions_are_short_and_take_few_parameters():
+    long, wide, seen = [], [], set()
+    for name, lines, n, estimator_init in _functions():
+        seen.add(name)
+        if lines > LONG_FUNCTIONS.get(name, MAX_FUNCTION_LINES):
+            long.append(f"{name}: {lines} lines")
+        if not estimator_init and n > WIDE_FUNCTIONS.get(name, MAX_PARAMETERS):
+            wide.append(f"{name}: {n} parameters")
+    assert not long, f"functions over {MAX_FUNCTION_LINES} lines of code: {long}"
+    assert not wide, f"parameter lists over {MAX_PARAMETERS}: {wide}"
+    # an exception that was split or renamed leaves the list
+    assert set(LONG_FUNCTIONS) | set(WIDE_FUNCTIONS) <= seen

@@ -120,6 +120,10 @@ def test_origins_and_plots_of_the_quick_run(tmp_path, monkeypatch):
 
     matplotlib.use("Agg")
     X, y = make_wiping_episodes(30, raw=False, random_state=0)
+    # two labels: every kind of figure, a few files each (the plots of every
+    # label are tested in tests/test_plotting.py)
+    keep = {"wipe_start", "wipe_end"}
+    y = [[e for e in ev if e[0] in keep] for ev in y]
     monkeypatch.setitem(_demo.DATASETS, "task", DataSet("task", lambda n, rs: (X, y)))
     monkeypatch.setattr(_demo, "DEFAULT", CHEAP)
     out = io.StringIO()
@@ -129,8 +133,10 @@ def test_origins_and_plots_of_the_quick_run(tmp_path, monkeypatch):
     assert list(reports["origins"].columns) == [
         "channels", "length", "source_episode", "source_time", "nearest_event",
         "offset_s"]
+    assert set(reports["origins"].index) <= keep
     assert "saved" in out.getvalue()
-    assert (tmp_path / "figs" / "shapelets.png").exists()
+    for name in ("shapelets", "detection", "event_report", "label_confusion"):
+        assert (tmp_path / "figs" / f"{name}.png").exists()
     # the quick run has no all-data model: the last fold's model is drawn,
     # the report of the out-of-fold predictions
     out = io.StringIO()

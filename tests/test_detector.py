@@ -495,3 +495,46 @@ def test_screening_parameters_are_validated(toy):
                 dict(max_source_episodes=0), dict(screen_size=2.5)):
         with pytest.raises(InvalidParameterError):
             WeakShapeletEventDetector(**FAST, **bad).fit(X, y)
+
+
+@pytest.mark.parametrize("window", ["shapelet", "half_shapelet"])
+def test_fit_time_detections_are_the_predicted_events(window):
+    """The detections the fit-time choices count are those of predict_events.
+
+    The fit-time choices (learn/_fit.py, learn/_refine.py) find Alg. 6's
+    detections with the matrix-product form of the distance, predict_events
+    with the pair form; both must give the same events at the same times.
+    """
+    from skshapelet.datasets import make_wiping_episodes
+    from skshapelet.detect._minima import event_time
+    from skshapelet.learn._refine import SampleWindows, detections_by_rule
+
+    X, y = make_wiping_episodes(24, raw=False, random_state=3)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        det = WeakShapeletEventDetector(
+            max_length=20, n_lengths=2, max_dims=2, suppression_window=window,
+            random_state=0).fit(X, [{lab for lab, _ in ev} for ev in y])
+    episodes = det.detection_input(X)
+    sample = SampleWindows([v for v, _ in episodes], det.normalizer_.p,
+                           det.normalizer_.sigma_min, det.metric)
+    labels = list(det.classes_)
+    specs = [(det.shapelets_[lab].values, det.shapelets_[lab].channel_indices,
+              det.shapelets_[lab].delta) for lab in labels]
+    found = detections_by_rule(sample, specs, (window,))[window]
+    predicted = det.predict_events(X)
+    n_events = 0
+    for lab, (ep, dist, start) in zip(labels, found):
+        s = det.shapelets_[lab]
+        fit_time = sorted((int(e), float(event_time(episodes[e][1], int(st),
+                                                     s.length)), float(d))
+                          for e, st, d in zip(ep, start, dist))
+        batch = sorted((e, t, d) for e, ev in enumerate(predicted)
+                       for label, t, d in ev if label == lab)
+        assert [x[:2] for x in fit_time] == [x[:2] for x in batch], lab
+        # the product form's distance of a perfect match is the square root
+        # of a rounding error (about 1e-8)
+        np.testing.assert_allclose([x[2] for x in fit_time],
+                                   [x[2] for x in batch], rtol=1e-9, atol=1e-7)
+        n_events += len(batch)
+    assert n_events > 20
