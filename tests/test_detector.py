@@ -138,14 +138,14 @@ def test_fit_uses_only_the_label_sets(toy):
     _same_model(a, c)
 
 
-def test_deterministic_and_independent_of_n_jobs(toy):
+def test_deterministic(toy):
+    # independence of n_jobs and BLAS threads, with the work really on two
+    # workers: tests/test_reliability_determinism.py
     X, y = toy
     a = WeakShapeletEventDetector(**FAST).fit(X, y)
     b = WeakShapeletEventDetector(**FAST).fit(X, y)
-    c = WeakShapeletEventDetector(**FAST, n_jobs=2).fit(X, y)
     _same_model(a, b)
-    _same_model(a, c)
-    assert list(a.predict_events(X)) == list(c.predict_events(X))
+    assert list(a.predict_events(X)) == list(b.predict_events(X))
 
 
 def test_channel_order_of_dataframes_does_not_matter(toy, fitted):
@@ -455,12 +455,12 @@ def test_stream_scores_reuse_known_rows(toy):
     np.testing.assert_array_equal(again.possible, whole.possible)
 
 
-def test_screening_is_honest_deterministic_and_independent_of_n_jobs(toy):
+def test_screening_is_honest_and_deterministic(toy):
+    # n_jobs: tests/test_reliability_determinism.py
     X, y = toy
     params = dict(FAST, screen_size=12, screen_top_k=5, max_source_episodes=20)
     a = WeakShapeletEventDetector(**params).fit(X, y)
     _same_model(a, WeakShapeletEventDetector(**params).fit(X, y))
-    _same_model(a, WeakShapeletEventDetector(**params, n_jobs=2).fit(X, y))
     sets = [{lab for lab, _ in ev} for ev in y]
     shifted = [[(lab, 0.0) for lab, _ in ev] for ev in y]
     _same_model(a, WeakShapeletEventDetector(**params).fit(X, sets))

@@ -114,24 +114,17 @@ def test_verbose_shows_our_progress_and_none_of_joblibs(forced, capfd):
     assert "[skshapelet]" not in captured.out + captured.err
 
 
-def _same(a, b):
-    assert list(a.classes_) == list(b.classes_)
-    for lab in a.classes_:
-        np.testing.assert_array_equal(a.shapelets_[lab].values,
-                                      b.shapelets_[lab].values)
-        assert a.shapelets_[lab].delta == b.shapelets_[lab].delta
-
-
-@pytest.mark.parametrize("threshold", [0.2, "kde"])
-def test_fit_and_predict_on_workers_equal_sequential(forced, monkeypatch, threshold):
+def test_predict_on_workers_equals_sequential(forced, monkeypatch):
+    # fits on workers: tests/test_reliability_determinism.py
     from skshapelet.detect import _detector
 
     monkeypatch.setattr(_detector, "MIN_PARALLEL_PREDICT_EPISODES", 0)
     X, y = make_toy_events(40, seed=1)
-    seq = WeakShapeletEventDetector(**CHEAP, threshold=threshold).fit(X, y)
-    par = WeakShapeletEventDetector(**CHEAP, threshold=threshold, n_jobs=2).fit(X, y)
-    _same(seq, par)
-    assert list(par.predict_events(X)) == list(seq.predict_events(X))
+    det = WeakShapeletEventDetector(**CHEAP).fit(X, y)
+    seq = list(det.predict_events(X))
+    assert list(det.set_params(n_jobs=2).predict_events(X)) == seq
+    np.testing.assert_array_equal(det.transform(X),
+                                  det.set_params(n_jobs=None).transform(X))
 
 
 def test_small_predictions_stay_in_process(monkeypatch):

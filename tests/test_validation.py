@@ -1019,14 +1019,6 @@ def test_equal_random_state_gives_identical_models_and_events(ctx, kde_setup):
     np.testing.assert_array_equal(again.transform(ctx.X), det.transform(ctx.X))
 
 
-def test_results_do_not_depend_on_n_jobs(ctx, kde_setup):
-    params, det = kde_setup
-    parallel = WeakShapeletEventDetector(**params, n_jobs=2).fit(ctx.X, ctx.y)
-    assert _model(parallel) == _model(det)
-    assert _events(parallel.predict_events(ctx.X)) == \
-        _events(det.predict_events(ctx.X))
-
-
 def test_results_do_not_depend_on_the_column_order(ctx, kde_setup):
     params, det = kde_setup
     rng = np.random.RandomState(0)
