@@ -34,6 +34,7 @@ from ..core._rate import (
     decimation_factor,
     episode_rate,
 )
+from ..core._select import extra_channel_warning, select_channels
 from ..learn._ambiguity import AmbiguousLabelWarning
 from ..learn._fit import FitContext, FitSettings, fit_shapelets
 from ..learn._search import SearchSettings, candidate_lengths, channel_subsets
@@ -345,7 +346,15 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         Seeds the random seed order of the clustering (Alg. 5) and the
         samples of ``max_source_episodes`` and ``screen_size``.
     verbose : int, default=0
-        joblib progress output.
+        Progress lines on stderr for the phases of a fit and a long
+        prediction (1: at most one line every 2 s per phase; 10: one per task).
+    channels : None or list of str, default=None
+        The columns to learn from and detect in, by name (like the column
+        selection of :class:`~sklearn.compose.ColumnTransformer`); None uses
+        every column. Numpy episodes take their default names (``fx ... tz``
+        for six channels, else ``ch0, ch1, ...``). A fit with ``None`` warns
+        when force/torque columns come with others (a pose, a time stamp)
+        that would enter the detector as channels.
 
     Attributes
     ----------
@@ -402,7 +411,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
     n_features_in_ : int
         Number of channels.
     feature_names_in_ : ndarray of str
-        Channel names in the order of the training data's columns; later
+        Channel names in the order of the training data's columns (of
+        ``channels`` when given); later
         DataFrames are matched by name (any column order), numpy input must
         have its columns in this order. The model itself is learned in
         sorted-name order, so it does not depend on the column order.
@@ -470,6 +480,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                    Interval(Integral, 1, None, closed="left"), None],
         "random_state": ["random_state"],
         "verbose": ["verbose"],
+        "channels": [None, str, list, tuple],
     }
 
     def __init__(
@@ -496,6 +507,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         n_jobs=None,
         random_state=None,
         verbose=0,
+        channels=None,
     ):
         self.metric = metric
         self.normalizer = normalizer
@@ -518,6 +530,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         self.n_jobs = n_jobs
         self.random_state = random_state
         self.verbose = verbose
+        self.channels = channels
 
     # ------------------------------------------------------------------ helpers
     def _norm_p(self):
@@ -528,6 +541,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
     def _check_X(self, X):
         """Validate episodes to predict, check their rate, bring them to the model's."""
         check_is_fitted(self, "shapelets_")
+        X = select_channels(X, self.channels)
         collection = check_collection(X, sampling_rate=self.sampling_rate,
                                       channels=list(self.feature_names_in_))
         check_rates([episode_rate(t) for t in collection.times],
@@ -633,7 +647,10 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         the collection (channels in sorted order for DataFrames), the user's
         column order and the checked labels.
         """
+        X = select_channels(X, self.channels)
         collection = check_collection(X, sampling_rate=self.sampling_rate)
+        if self.channels is None:
+            extra_channel_warning(collection.channels)
         fit_order = collection.channels  # the user's order: feature_names_in_
         if collection.kind == "frames":
             # DataFrame channels are matched by name: learn in a canonical order
@@ -925,6 +942,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         state.setdefault("use_event_times", False)
         state.setdefault("working_rate", None)
         state.setdefault("max_shapelets_per_label", 1)
+        state.setdefault("channels", None)
         if "shapelets_" in state:  # a fitted model of an earlier version
             state.setdefault("shapelets_per_label_", {
                 lab: [s] for lab, s in state["shapelets_"].items()})
