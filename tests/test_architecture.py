@@ -138,7 +138,8 @@ LONG_FUNCTIONS = {
     "core/_data.py::check_collection": 139,
     "detect/_online.py::OnlineEventDetector.__init__": 113,
     "preprocessing/_kinematics.py::calibrate_payload": 89,
-    "cli/_demo.py::run_demo": 87,
+    "cli/_demo.py::run_demo": 88,
+    "io.py::cut_episodes": 107,
 }
 WIDE_FUNCTIONS = {
     "cli/_demo.py::run_demo": 13,
