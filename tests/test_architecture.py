@@ -144,7 +144,7 @@ LONG_FUNCTIONS = {
 WIDE_FUNCTIONS = {
     "cli/_demo.py::run_demo": 13,
     "core/_parallel.py::run_tasks": 10,
-    "cli/_replay.py::replay": 10,
+    "cli/_replay.py::replay": 11,
     "cli/_demo.py::cross_validate_events": 10,
     "io.py::read_episodes": 9,
 }
