@@ -40,7 +40,12 @@ from ._incremental import (
 )
 from ._minima import event_time, minima_order, shapelet_window
 from ._multi import StreamMerger, all_shapelets
-from ._stream_rate import detector_rate_steps, probe_rate, probe_size
+from ._stream_rate import (
+    check_stream_rate,
+    detector_rate_steps,
+    probe_rate,
+    start_probe,
+)
 
 __all__ = ["OnlineEventDetector", "StreamGapWarning", "OnlineStepError"]
 
@@ -374,12 +379,7 @@ class OnlineEventDetector:
 
     def __init__(self, detector, *, gap_tolerance=None, sampling_rate=None,
                  start=None, end=None):
-        if sampling_rate is not None and not (
-                isinstance(sampling_rate, numbers.Real)
-                and not isinstance(sampling_rate, bool) and sampling_rate > 0
-                and np.isfinite(sampling_rate)):
-            raise ValueError(f"sampling_rate must be a positive number, got "
-                             f"{sampling_rate!r}")
+        check_stream_rate(sampling_rate)
         self._source, self._gap_arg = detector, gap_tolerance
         self.steps_, self.detector_ = _unpack(detector, sampling_rate)
         if (start is None) != (end is None):
@@ -417,11 +417,7 @@ class OnlineEventDetector:
                         if getattr(st.step, "source_rate_", None) is not None]
         if sampling_rate is None:
             rate = source_rates[0] if source_rates else det_rate
-        else:
-            if not (isinstance(sampling_rate, numbers.Real) and sampling_rate > 0
-                    and np.isfinite(sampling_rate)):
-                raise ValueError(f"sampling_rate must be a positive number, got "
-                                 f"{sampling_rate!r}")
+        else:  # checked by check_stream_rate
             rate = float(sampling_rate)
         self.sampling_rate_ = rate
         if gap_tolerance is None:
@@ -489,9 +485,7 @@ class OnlineEventDetector:
         self._defer_step = (min(self._lazy_gap, self.gap_tolerance_ / factor)
                             if self._defer else None)
         self.reset()
-        # timestamped samples: their rate is judged on the first ones
-        self._probe_size = probe_size(self)
-        self._rate_probe = [] if sampling_rate is None else None
+        start_probe(self, sampling_rate)  # timestamps: judged on the first ones
 
     # ------------------------------------------------------------------ state
     def reset(self, start=None, end=None):

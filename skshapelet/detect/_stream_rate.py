@@ -18,6 +18,7 @@ refuses a time index that is off by 1e3. A stream does the same:
 from __future__ import annotations
 
 import copy
+import numbers
 import warnings
 
 import numpy as np
@@ -25,10 +26,30 @@ import pandas as pd
 
 from ..core._rate import RATE_TOLERANCE, SamplingRateWarning, check_rates
 
-__all__ = ["detector_rate_steps", "probe_rate", "probe_size"]
+__all__ = ["check_stream_rate", "detector_rate_steps", "probe_rate",
+           "probe_size", "start_probe"]
 
 #: At most this many samples are probed for the rate of a timestamped stream.
 MAX_PROBE = 16
+
+
+def check_stream_rate(sampling_rate) -> None:
+    """Raise ValueError unless ``sampling_rate`` is None or a positive number."""
+    if sampling_rate is not None and not (
+            isinstance(sampling_rate, numbers.Real)
+            and not isinstance(sampling_rate, bool) and sampling_rate > 0
+            and np.isfinite(sampling_rate)):
+        raise ValueError(f"sampling_rate must be a positive number, got "
+                         f"{sampling_rate!r}")
+
+
+def start_probe(stream, sampling_rate) -> None:
+    """Set a new stream up to judge the rate of its first timestamped samples.
+
+    With ``sampling_rate`` given the rate is known: nothing to judge.
+    """
+    stream._probe_size = probe_size(stream)
+    stream._rate_probe = [] if sampling_rate is None else None
 
 
 def _has_rate_steps(steps) -> bool:
