@@ -268,6 +268,14 @@ def test_plot_time_offsets_histograms_are_the_matched_offsets(data, detector):
         plot_time_offsets([[]], [[("a", 1.0)]])
 
 
+def test_label_confusion_is_a_metric_still_importable_from_plotting():
+    import skshapelet.metrics
+    import skshapelet.plotting
+
+    assert skshapelet.plotting.label_confusion is skshapelet.metrics.label_confusion
+    assert "label_confusion" in skshapelet.metrics.__all__
+
+
 def test_label_confusion_counts():
     y_true = [[("a", 1.0), ("b", 5.0)], [("b", 2.0)], []]
     y_pred = [[("a", 1.3), ("b", 4.0), ("a", 5.5)], [("a", 2.1), ("b", 9.0)],
