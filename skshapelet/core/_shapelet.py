@@ -36,11 +36,23 @@ class Shapelet:
     source_start : int
         Sample offset of its first sample in that episode.
     source_time : float
-        Time (seconds) of its middle in that episode, as detection reports it.
+        Time (seconds) of its middle in that episode (the match centre of
+        Alg. 6, without ``time_offset``).
     window : str or None
         The neighbourhood rule of Alg. 6 chosen for it at fit time by
         ``suppression_window="auto"`` (``"shapelet"`` or ``"half_shapelet"``);
         None when the detector's fixed rule applies.
+    time_offset : float, default=0.0
+        Seconds from the match centre to the event, added to every event time
+        detection reports (batch and stream alike). Learned from the training
+        episodes with given event times (``use_event_times=True``) as the
+        median of the given times minus the matched windows' centres; 0.0 (the
+        centre, Alg. 6) without timed episodes.
+    time_offset_spread : float, default=nan
+        Robust spread of those differences (1.4826 times their median absolute
+        deviation from ``time_offset``, seconds); nan when not calibrated.
+    n_time_pairs : int, default=0
+        Number of given events paired with a match to learn ``time_offset``.
     """
 
     label: str
@@ -54,6 +66,10 @@ class Shapelet:
     source_start: int
     source_time: float
     window: str | None = None
+    # defaults: shapelets pickled before the time calibration still load
+    time_offset: float = 0.0
+    time_offset_spread: float = float("nan")
+    n_time_pairs: int = 0
 
     @property
     def length(self) -> int:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import dataclasses
 import warnings
 from numbers import Integral, Real
 
@@ -37,6 +38,7 @@ from ..learn._ambiguity import (
     alternatives,
     match_times,
 )
+from ..learn._calibration import calibrate_shapelet
 from ..learn._refine import (
     SampleWindows,
     best_match_of,
@@ -220,8 +222,8 @@ def _episode_events(values, times, shapelets, p, sigma, metric, window):
             continue
         starts = detect_events(profile, s.delta, s.length,
                                shapelet_window(window, s))
-        for start, t in zip(starts, np.atleast_1d(event_time(times, starts,
-                                                             s.length))):
+        for start, t in zip(starts, np.atleast_1d(event_time(
+                times, starts, s.length, s.time_offset))):
             event = (s.label, float(t), float(profile[start]))
             if n_of[s.label] == 1:
                 events.append(event)
@@ -765,6 +767,11 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                 per_label[lab] += self._cover(
                     lab, spec, f, episodes, episode_times, sets, given, p, rng,
                     search, keep, channels, collection.times, fit_order)
+        if any(g is not None for g in given):
+            # where each shapelet's event lies: learned from the timed episodes
+            per_label = self._calibrate_times(per_label, episodes, episode_times,
+                                              given, p, channels)
+            shapelets = {lab: shapes[0] for lab, shapes in per_label.items()}
         self.shapelets_ = shapelets
         self.shapelets_per_label_ = per_label
         self.classes_ = np.array(sorted(shapelets), dtype=object)
@@ -781,6 +788,46 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         self.feature_names_in_ = np.array(fit_order, dtype=object)
         self._skshapelet_version = __version__
         return self
+
+    def _calibrate_times(self, per_label, episodes, times, given, p, channels):
+        """Every shapelet with its event's place in it, from the given times.
+
+        :func:`~skshapelet.learn._calibration.calibrate_shapelet` pairs the
+        given times of a label in the timed episodes with the detections of
+        each of its shapelets there; the median difference becomes the
+        shapelet's ``time_offset`` (a label without given times keeps the
+        match centre). Records offset, spread and pairs per label in
+        ``selection_report_``.
+        """
+        timed = [i for i, g in enumerate(given) if g is not None]
+        windows = SampleWindows([episodes[i] for i in timed], p, self.sigma_min_,
+                                self.metric)
+        timed_times = [times[i] for i in timed]
+        out = {}
+        for lab, shapes in per_label.items():
+            want = [np.array([t for label, t in given[i] if label == lab])
+                    for i in timed]
+            if not any(w.size for w in want):
+                out[lab] = shapes
+                continue
+            rule = self._window_of(lab)
+            specs = [(s.values, tuple(channels.index(c) for c in s.channels),
+                      s.delta) for s in shapes]
+            found = detections_by_rule(windows, specs, (rule,))[rule]
+            calibrated = []
+            for s, f in zip(shapes, found):
+                cal = calibrate_shapelet(f, timed_times, want, s.length,
+                                         DEFAULT_DT_MAX)
+                calibrated.append(dataclasses.replace(
+                    s, time_offset=cal.offset, time_offset_spread=cal.spread,
+                    n_time_pairs=cal.n_pairs))
+            first = calibrated[0]
+            self.selection_report_.setdefault(lab, {}).update(
+                time_offset=first.time_offset,
+                time_offset_spread=first.time_offset_spread,
+                n_time_pairs=first.n_time_pairs)
+            out[lab] = calibrated
+        return out
 
     def _window_of(self, label):
         """Alg. 6's rule for a label during fit (the "auto" choice, if any)."""

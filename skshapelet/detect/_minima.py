@@ -149,18 +149,23 @@ def event_minima(clipped: np.ndarray, delta: float, length: int,
     return relative_minima(clipped, minima_order(length, window))
 
 
-def event_time(times: np.ndarray, start, length: int):
+def event_time(times: np.ndarray, start, length: int, offset=0.0):
     """Time of a match: window start plus half the shapelet length (Alg. 6).
 
     For an odd length the middle falls between two samples and the time is
-    their mean. Batch and online detection both call this function, so their
-    event times agree exactly.
+    their mean. ``offset`` (seconds, a shapelet's ``time_offset`` learned from
+    timed training episodes, see :mod:`skshapelet.learn._calibration`) is
+    added to it; with the default 0.0 the time is the centre itself. Batch
+    and online detection both call this function, so their event times agree
+    exactly.
 
     Parameters
     ----------
     times : ndarray of shape (n_samples,)
     start : int or ndarray of int
     length : int
+    offset : float or ndarray of float, default=0.0
+        Added to the centre (broadcast against ``start``).
 
     Returns
     -------
@@ -172,11 +177,17 @@ def event_time(times: np.ndarray, start, length: int):
     >>> t = np.arange(10) / 10
     >>> float(event_time(t, 2, 4)), float(event_time(t, 2, 3))
     (0.4, 0.35)
+    >>> float(event_time(t, 2, 4, offset=-0.25))
+    0.15000000000000002
     """
     mid = np.asarray(start) + length // 2
     if length % 2 == 0:
-        return times[mid]
-    return (times[mid] + times[mid + 1]) / 2.0
+        centre = times[mid]
+    else:
+        centre = (times[mid] + times[mid + 1]) / 2.0
+    if np.any(offset):
+        return centre + offset
+    return centre
 
 
 def detect_events(distances: np.ndarray, delta: float, length: int,
