@@ -1187,6 +1187,127 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                 report[lab]["window"] = rule
         return report
 
+    # ------------------------------------------------------- which to time
+    def suggest_episodes_to_time(self, X, y, *, n_per_label=5):
+        """Name the few training episodes whose event times would help most.
+
+        After a weak fit, timing a handful of episodes per label and refitting
+        with ``use_event_times=True`` lets the detector choose among shapes
+        that weak labels cannot tell apart and learn where each label's event
+        lies inside its shapelet (``Shapelet.time_offset``). This method picks
+        that handful (:mod:`skshapelet.learn._suggest`): per label, the
+        positive episodes where an alternative shapelet (``alternatives_``)
+        and the chosen one disagree, then episodes that cover the variety of
+        the label's matches (farthest-point selection over their distance,
+        count and place, starting from the typical match). An episode picked
+        for one label counts for every label it holds: time every event in
+        it. Episodes whose ``y`` is already timed count as timed.
+
+        Parameters
+        ----------
+        X : list of DataFrame, list of ndarray or 3-D ndarray
+            The training episodes (or any episodes with known label sets).
+        y : sequence of label sets or timed event lists
+            One entry per episode, as for :meth:`fit`.
+        n_per_label : int, default=5
+            Timed episodes wanted per label.
+
+        Returns
+        -------
+        table : DataFrame
+            One row per event to time, episode by episode in the order picked,
+            with the columns ``episode`` (position in ``X``), ``label``,
+            ``why`` (why the episode was picked, on the rows of the label it
+            was picked for), ``suggested_time`` (where the model detects the
+            label now, seconds: one row per detection, NaN without one) and
+            ``time`` (NaN: fill in the true time, add a row for an event the
+            model missed, delete the row of a detection that is no event).
+            :func:`skshapelet.io.with_event_times` merges the filled table
+            into ``y``.
+
+        See Also
+        --------
+        skshapelet.io.with_event_times : Merge the filled table into ``y``.
+
+        Examples
+        --------
+        >>> from skshapelet import WeakShapeletEventDetector
+        >>> from skshapelet.datasets import make_contact_episodes
+        >>> X, y = make_contact_episodes(30, kinds=("double",), random_state=0)
+        >>> sets = [{label for label, _ in ev} for ev in y]
+        >>> det = WeakShapeletEventDetector(max_length=25, n_lengths=1,
+        ...                                 random_state=0).fit(X, sets)
+        >>> table = det.suggest_episodes_to_time(X, sets, n_per_label=3)
+        >>> list(table.columns)
+        ['episode', 'label', 'why', 'suggested_time', 'time']
+        >>> table["episode"].nunique()
+        3
+        """
+        from ..learn._suggest import match_features, pick_episodes
+
+        check_is_fitted(self, "shapelets_")
+        if (isinstance(n_per_label, (bool, np.bool_))
+                or not isinstance(n_per_label, Integral) or n_per_label < 1):
+            raise ValueError(f"n_per_label must be a positive integer, got "
+                             f"{n_per_label!r}")
+        collection = self._check_X(X)
+        labels = check_labels(y, len(collection), collection=collection,
+                              partial=True)
+        sets = labels.sets
+        timed = ([] if labels.events is None else
+                 [i for i, ev in enumerate(labels.events) if ev is not None])
+        # the chosen shapelets and every alternative, on every episode
+        alt_key = {}
+        extra = []
+        for lab in self.classes_:
+            for j, alt in enumerate(getattr(self, "alternatives_", {}).get(lab, [])):
+                key = f"{lab}\x00{j}"
+                alt_key[key] = (lab, alt["shapelet"])
+                extra.append(dataclasses.replace(alt["shapelet"], label=key))
+        shapelets = all_shapelets(self) + extra
+        p, sigma = self.normalizer_.p, self.normalizer_.sigma_min
+        per_episode = [
+            _episode_events(v, t, shapelets, p, sigma, self.metric,
+                            self.suppression_window)
+            for v, t in zip(collection.values, collection.times)]
+
+        def of(name):
+            return [[(e[1], e[2]) for e in ev if e[0] == name]
+                    for ev in per_episode]
+
+        chosen, alternatives, features = {}, {}, {}
+        duration = [(t[0], t[-1]) if t.size else (0.0, 0.0)
+                    for t in collection.times]
+        for lab in self.classes_:
+            pos = np.array([i for i, s in enumerate(sets) if lab in s], np.intp)
+            if not pos.size:
+                continue
+            chosen[lab] = of(lab)
+            features[lab] = (pos, match_features(
+                [chosen[lab][i] for i in pos], [duration[i] for i in pos],
+                self.shapelets_[lab].delta))
+        for key, (lab, alt) in alt_key.items():
+            if lab in chosen:
+                desc = f"{'+'.join(alt.channels)}, {alt.length} samples"
+                alternatives.setdefault(lab, []).append((desc, of(key)))
+        picks = pick_episodes(sets, chosen, alternatives, features, n_per_label,
+                              DEFAULT_DT_MAX, timed)
+        rows, seen = [], set()
+        for episode, lab, why in picks:
+            if episode in seen:
+                continue
+            seen.add(episode)
+            reasons = {lab: why}
+            reasons.update((lb, w) for e, lb, w in picks
+                           if e == episode and lb not in reasons)
+            for label in sorted(sets[episode]):
+                found = sorted(chosen[label][episode]) if label in chosen else []
+                text = reasons.get(label, "")
+                for t in [f[0] for f in found] or [np.nan]:
+                    rows.append((episode, label, text, float(t), np.nan))
+        return pd.DataFrame(rows, columns=["episode", "label", "why",
+                                           "suggested_time", "time"])
+
     # ------------------------------------------------------------------ predict
     def _map_episodes(self, func, collection, with_times=False):
         """Apply a per-episode kernel to every episode, in parallel if asked."""
