@@ -196,6 +196,27 @@ class EventPipeline(Pipeline):
         Xt = self._transform_all_but_last(X)
         return self.steps[-1][1].predict_labels(Xt, **params)
 
+    @available_if(_final_step_has("suggest_episodes_to_time"))
+    def suggest_episodes_to_time(self, X, y, **params):
+        """Transform ``X`` with all steps but the last, then suggest episodes to time.
+
+        Parameters
+        ----------
+        X : list of DataFrame, list of ndarray or 3-D ndarray
+            Episodes in the form the first step accepts.
+        y : sequence of label sets or timed event lists
+        **params : dict
+            Passed to the final step's ``suggest_episodes_to_time``.
+
+        Returns
+        -------
+        table : DataFrame
+            See :meth:`skshapelet.WeakShapeletEventDetector.suggest_episodes_to_time`.
+        """
+        check_is_fitted(self)
+        Xt = self._transform_all_but_last(X)
+        return self.steps[-1][1].suggest_episodes_to_time(Xt, y, **params)
+
     @available_if(_final_step_has("stream"))
     def stream(self, **kwargs):
         """An :class:`~skshapelet.OnlineEventDetector` running the whole pipeline.

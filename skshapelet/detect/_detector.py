@@ -1300,7 +1300,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             reasons = {lab: why}
             reasons.update((lb, w) for e, lb, w in picks
                            if e == episode and lb not in reasons)
-            for label in sorted(sets[episode]):
+            # the label it was picked for first, then the others it holds
+            for label in [lab] + sorted(sets[episode] - {lab}):
                 found = sorted(chosen[label][episode]) if label in chosen else []
                 text = reasons.get(label, "")
                 for t in [f[0] for f in found] or [np.nan]:
