@@ -39,7 +39,8 @@ from .core._persistence import load_model, save_model
 
 __all__ = ["read_csv", "read_parquet", "read_rosbag", "iter_rosbag",
            "rosbag_topics", "read_episode", "read_episodes", "find_episodes",
-           "episode_name", "read_labels", "write_detections", "from_aeon",
+           "episode_name", "read_labels", "read_event_times", "with_event_times",
+           "write_detections", "from_aeon",
            "to_aeon", "from_sktime", "to_sktime", "save_model", "load_model",
            "event_timestamps",
            "WRENCH_TYPES",
@@ -805,6 +806,154 @@ def read_labels(path, episodes: Sequence[str]) -> list:
         else:
             y.append(set(rows["label"]))
     return y
+
+
+def read_event_times(path) -> pd.DataFrame:
+    r"""Read a filled-in table of event times (the ``--suggest-times`` CSV).
+
+    The file has the columns ``episode``, ``label`` and ``time`` (seconds),
+    one row per event, as written by ``skshapelet fit --suggest-times`` (its
+    other columns, ``suggested_time`` and ``why``, are ignored). A blank time
+    stays NaN here; :func:`with_event_times` refuses it.
+
+    Parameters
+    ----------
+    path : str or path-like
+
+    Returns
+    -------
+    table : DataFrame
+        Columns ``episode`` (str), ``label`` (str) and ``time`` (float).
+
+    Raises
+    ------
+    ValueError
+        Naming the file and the row: missing columns, an empty label, a time
+        that is not a number.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> path = os.path.join(tempfile.mkdtemp(), "times.csv")
+    >>> with open(path, "w") as f:
+    ...     _ = f.write("episode,label,time,why\nep1,bump,2.5,typical match\n")
+    >>> read_event_times(path).to_dict("records")
+    [{'episode': 'ep1', 'label': 'bump', 'time': 2.5}]
+    """
+    path = _check_file(path, "event times file")
+    try:
+        table = pd.read_csv(path, dtype=str, keep_default_na=False,
+                            skipinitialspace=True)
+    except (pd.errors.ParserError, UnicodeDecodeError,
+            pd.errors.EmptyDataError) as exc:
+        raise ValueError(f"{path}: cannot be read as an event times CSV: "
+                         f"{exc}") from None
+    table.columns = [str(c).strip() for c in table.columns]
+    missing = {"episode", "label", "time"} - set(table.columns)
+    if missing:
+        raise ValueError(f"{path}: the event times file needs columns 'episode', "
+                         f"'label' and 'time'; missing {sorted(missing)}, it has "
+                         f"{list(table.columns)}")
+    out = pd.DataFrame({"episode": table["episode"].str.strip(),
+                        "label": table["label"].str.strip()})
+    empty = np.flatnonzero((out["label"] == "").to_numpy())
+    if empty.size:
+        row = int(empty[0])
+        raise ValueError(f"{path}: row {row + 2} (episode "
+                         f"{out['episode'].iloc[row]!r}) has an empty label")
+    text = table["time"].str.strip()
+    times = pd.to_numeric(text, errors="coerce").astype(float)
+    bad = np.flatnonzero(((text != "") & times.isna()).to_numpy()
+                         | np.isinf(times.to_numpy()))
+    if bad.size:
+        row = int(bad[0])
+        raise ValueError(f"{path}: row {row + 2} has a time that is not a "
+                         f"finite number: {table['time'].iloc[row]!r}")
+    out["time"] = times
+    return out
+
+
+def with_event_times(y, table, episodes: Sequence[str] | None = None) -> list:
+    """Labels ``y`` with the events of some episodes timed from ``table``.
+
+    The episodes listed in ``table`` get the timed form ``[(label, time),
+    ...]``; every other entry of ``y`` stays as it is. Fit the result with
+    ``use_event_times=True``. A timed episode's labels are the labels it has
+    times for, so every event of a listed episode needs its time, and the
+    labels must be the episode's labels in ``y``.
+
+    Parameters
+    ----------
+    y : sequence of label sets or timed event lists
+        One entry per episode.
+    table : DataFrame
+        Columns ``episode``, ``label`` and ``time`` (e.g. the table of
+        :meth:`~skshapelet.WeakShapeletEventDetector.suggest_episodes_to_time`
+        with its ``time`` column filled in, or :func:`read_event_times`);
+        other columns are ignored.
+    episodes : sequence of str, optional
+        The names of ``y``'s episodes that ``table["episode"]`` refers to;
+        None: ``table["episode"]`` holds positions in ``y``.
+
+    Returns
+    -------
+    y : list
+
+    Raises
+    ------
+    ValueError
+        Naming the episode: an unknown episode, a missing time, labels that
+        differ from the episode's labels in ``y``.
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> y = [{"bump"}, {"bump", "step"}, set()]
+    >>> table = pd.DataFrame({"episode": [1, 1], "label": ["step", "bump"],
+    ...                       "time": [3.0, 1.5]})
+    >>> with_event_times(y, table)
+    [{'bump'}, [('bump', 1.5), ('step', 3.0)], set()]
+    """
+    missing = {"episode", "label", "time"} - set(table.columns)
+    if missing:
+        raise ValueError(f"the event times table needs columns 'episode', 'label' "
+                         f"and 'time'; missing {sorted(missing)}")
+    out = list(y)
+    if episodes is None:
+        position = {i: i for i in range(len(out))}
+    else:
+        position = {str(name): i for i, name in enumerate(episodes)}
+    for key, rows in table.groupby("episode", sort=False):
+        name = key if episodes is None else str(key)
+        try:
+            i = position[int(name) if episodes is None else name]
+        except (KeyError, ValueError, TypeError):
+            raise ValueError(f"event times: episode {key!r} is not one of the "
+                             f"{len(out)} episodes") from None
+        times = pd.to_numeric(rows["time"], errors="coerce").astype(float)
+        blank = rows["label"][~np.isfinite(times.to_numpy())]
+        if len(blank):
+            raise ValueError(
+                f"event times: episode {key!r} has no time for {blank.iloc[0]!r}; "
+                "fill in the time of every event of a timed episode, or delete "
+                "the row of a detection that is no event")
+        events = sorted(zip(rows["label"].astype(str), times.tolist()),
+                        key=lambda e: (e[1], e[0]))
+        before = {e[0] if isinstance(e, tuple) else e for e in out[i]}
+        after = {label for label, _ in events}
+        if before != after:
+            parts = []
+            if before - after:
+                parts.append(f"no time for {sorted(before - after)}")
+            if after - before:
+                parts.append(f"times for {sorted(after - before)}, which its "
+                             "labels do not hold")
+            raise ValueError(
+                f"event times: episode {key!r} has " + " and ".join(parts)
+                + "; a timed episode needs a time for every one of its labels "
+                "(and only those)")
+        out[i] = events
+    return out
 
 
 def read_episodes(source, labels=None, *, time_column: str | None = "time",

@@ -266,11 +266,29 @@ def _cmd_fit(args, names):
     episode_names = io._check_names(paths)
     X = _read_all(paths, args)
     y = io.read_labels(args.labels, episode_names)
+    if args.times is not None:
+        # a few timed episodes: their times choose shapelets and place events
+        y = io.with_event_times(y, io.read_event_times(args.times), episode_names)
+        final = model.steps[-1][1] if hasattr(model, "steps") else model
+        final.set_params(use_event_times=True)
     model.fit(X, y)
     save_model(model, args.output, format=fmt)
     print(f"learned {_summary(model)} from {len(X)} episodes; saved to "
           f"{args.output} ({fmt})")
+    if args.suggest_times is not None:
+        _write_suggestions(model, X, y, episode_names, args)
     return EXIT_OK
+
+
+def _write_suggestions(model, X, y, episode_names, args):
+    """Write the episodes worth timing as a CSV for the user to fill in."""
+    table = model.suggest_episodes_to_time(X, y, n_per_label=args.n_per_label)
+    table = table.assign(episode=[episode_names[i] for i in table["episode"]])
+    table = table[["episode", "label", "time", "suggested_time", "why"]]
+    table.to_csv(args.suggest_times, index=False, float_format="%.6g")
+    print(f"suggested {table['episode'].nunique()} episodes to time "
+          f"({len(table)} events) in {args.suggest_times}: fill in the time "
+          f"column and refit with --times {args.suggest_times}")
 
 
 def _predict(model, X):
@@ -489,7 +507,11 @@ def _add_fit(sub, reading) -> None:
         epilog="examples:\n"
                "  skshapelet fit episodes/ --labels labels.csv -o model.skops\n"
                "  skshapelet fit raw/ --labels labels.csv -o model.skops --raw \\\n"
-               "      --param threshold=0.2 --param max_dims=2\n\n" + _EXIT_CODES)
+               "      --param threshold=0.2 --param max_dims=2\n"
+               "  skshapelet fit episodes/ --labels labels.csv -o weak.skops \\\n"
+               "      --suggest-times times.csv   # then fill in times.csv\n"
+               "  skshapelet fit episodes/ --labels labels.csv -o model.skops \\\n"
+               "      --times times.csv\n\n" + _EXIT_CODES)
     fit.add_argument("episodes", nargs="+", metavar="EPISODES",
                      help="episode files (.csv[.gz], .parquet, .bag, .db3, .mcap) "
                           "or folders of them")
@@ -508,6 +530,19 @@ def _add_fit(sub, reading) -> None:
                           "sigma_min=auto (JSON values); STEP__NAME=VALUE sets a "
                           "pipeline step's parameter, e.g. "
                           "downsampler__method=poly")
+    timing = fit.add_argument_group("a few timed episodes")
+    timing.add_argument("--suggest-times", metavar="FILE", default=None,
+                        help="after fitting, write the few episodes whose event "
+                             "times would help most to FILE (CSV: episode, label, "
+                             "time (blank: fill it in), suggested_time, why)")
+    timing.add_argument("--n-per-label", metavar="N", type=_positive(int),
+                        default=5,
+                        help="episodes to suggest per label")
+    timing.add_argument("--times", metavar="FILE", default=None,
+                        help="the filled-in --suggest-times CSV (columns "
+                             "episode,label,time): these episodes' events are "
+                             "timed, the others keep their labels; fits with "
+                             "use_event_times=True")
     chain = fit.add_argument_group("raw sensor chain")
     chain.add_argument("--raw", action="store_true",
                        help="the episodes are raw sensor-frame recordings with "
