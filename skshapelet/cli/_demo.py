@@ -36,6 +36,7 @@ __all__ = ["Configuration", "Comparison", "ConfigurationResult", "CONFIGURATIONS
            "COMPARISONS", "DATASETS", "QUICK_SPLITS", "FULL_SPLITS",
            "add_demo_arguments", "cross_validate_events", "run_configuration",
            "run_demo", "run_demo_from_args", "shapelet_origins", "side_by_side",
+           "timing_loop",
            "THESIS_BEST", "DEFAULT"]
 
 #: Thesis Table 4.2: euclidean distance with a fixed delta of 0.2.
@@ -489,6 +490,101 @@ def shapelet_origins(detector, X, y):
     return pd.DataFrame.from_dict(rows, orient="index").rename_axis("label")
 
 
+def timing_loop(X, y, *, n_per_label=TIMED_PER_LABEL, random_state=0,
+                test_share=1 / 3):
+    """The few-timed-labels loop on one split: weak fit, suggestions, refit.
+
+    Fits the default detector on the label sets of the training part, asks
+    it which training episodes to time
+    (:meth:`~skshapelet.WeakShapeletEventDetector.suggest_episodes_to_time`),
+    gives their true times (the simulator's ground truth standing in for a
+    user), refits with ``use_event_times=True`` and scores both models on the
+    test part at dt_max 2 s and 0.5 s.
+
+    Parameters
+    ----------
+    X, y : episodes and their timed events
+    n_per_label : int, default=TIMED_PER_LABEL
+    random_state : int, default=0
+        Seeds the split and the fits.
+    test_share : float, default=1/3
+
+    Returns
+    -------
+    table : DataFrame
+        Per label (and ``macro avg``): F1 at 2 s and 0.5 s before and after,
+        the learned ``time_offset`` and its spread (s), and the number of
+        timed training episodes that hold the label.
+    suggestions : DataFrame
+        The table of ``suggest_episodes_to_time`` (episode positions within
+        the training part).
+
+    Examples
+    --------
+    >>> from skshapelet.datasets import make_wiping_episodes
+    >>> X, y = make_wiping_episodes(40, raw=False, random_state=0)
+    >>> table, suggested = timing_loop(X, y, n_per_label=2)  # doctest: +SKIP
+    """
+    import pandas as pd
+
+    from ..io import with_event_times
+    from ..metrics import event_precision_recall_fscore
+
+    rng = np.random.RandomState(random_state)
+    order = rng.permutation(len(X))
+    n_test = int(round(test_share * len(X)))
+    test, train = np.sort(order[:n_test]), np.sort(order[n_test:])
+    X_train, y_train = [X[i] for i in train], [y[i] for i in train]
+    sets = [{label for label, *_ in ev} for ev in y_train]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        weak = WeakShapeletEventDetector(random_state=random_state).fit(X_train,
+                                                                        sets)
+        suggestions = weak.suggest_episodes_to_time(X_train, sets,
+                                                    n_per_label=n_per_label)
+        picked = sorted(set(suggestions["episode"]))
+        truth = pd.DataFrame([(i, lab, t) for i in picked for lab, t, *_ in
+                              y_train[i]], columns=["episode", "label", "time"])
+        timed = clone(weak).set_params(use_event_times=True).fit(
+            X_train, with_event_times(sets, truth))
+    y_test = [y[i] for i in test]
+    labels = sorted(set(weak.classes_) | set(timed.classes_))
+    cols = {}
+    for name, model in (("weak", weak), ("timed", timed)):
+        pred = list(model.predict_events([X[i] for i in test]))
+        for dt in (2.0, 0.5):
+            f1 = event_precision_recall_fscore(y_test, pred, dt_max=dt,
+                                               labels=labels)[2]
+            cols[f"F1 {dt:g} s {name}"] = list(f1) + [float(np.mean(f1))]
+    shapes = timed.shapelets_
+    cols["time_offset"] = [shapes[lab].time_offset if lab in shapes else np.nan
+                           for lab in labels] + [np.nan]
+    cols["spread"] = [shapes[lab].time_offset_spread if lab in shapes else np.nan
+                      for lab in labels] + [np.nan]
+    cols["timed episodes"] = [sum(lab in sets[i] for i in picked)
+                              for lab in labels] + [len(picked)]
+    table = pd.DataFrame(cols, index=pd.Index(labels + ["macro avg"],
+                                              name="label"))
+    return table, suggestions
+
+
+def _print_timing_loop(X, y, out, random_state):
+    t0 = time.perf_counter()
+    table, suggestions = timing_loop(X, y, random_state=random_state)
+    first = suggestions.drop_duplicates("episode")
+    print(f"\n== a few timed labels: weak fit -> {len(first)} suggested training "
+          f"episodes to time (at most {TIMED_PER_LABEL} per label) -> their "
+          "true times -> refit with use_event_times=True (one split, 1/3 "
+          f"held out; {time.perf_counter() - t0:.0f} s)", file=out)
+    print(first.head(8)[["episode", "label", "why"]].to_string(index=False),
+          file=out)
+    if len(first) > 8:
+        print(f"... and {len(first) - 8} more", file=out)
+    print(table.to_string(float_format=lambda v: f"{v:.3f}", na_rep="-"),
+          file=out)
+    return table
+
+
 def _print_result(result, out):
     c, times = result.configuration, result.fit_times
     print(f"\n== {result.n_splits}-fold CV, {c.title} [{c.name}]", file=out)
@@ -543,7 +639,7 @@ def _full_estimate(results, n_episodes):
 def run_demo(*, full=False, n_episodes=520, n_splits=None, raw_pipeline=None,
              configurations=None, comparisons=None, origins=None, plots=None,
              n_jobs=None, random_state=0, out=None, progress_out=None,
-             show_progress=True):
+             show_progress=True, timing=None):
     """Run the main job on the embedded simulated wiping data.
 
     Simulates ``n_episodes`` wiping episodes and cross-validates every
@@ -590,11 +686,16 @@ def run_demo(*, full=False, n_episodes=520, n_splits=None, raw_pipeline=None,
     progress_out : file-like, default=sys.stderr
         The progress lines.
     show_progress : bool, default=True
+    timing : bool or None, default=None
+        Run :func:`timing_loop` (weak fit, suggested episodes to time, their
+        times, refit) and print its per-label table; None: when
+        ``configurations`` is the default.
 
     Returns
     -------
     reports : dict of str to EventReport
-        By configuration name; also ``"origins"`` when computed.
+        By configuration name; also ``"origins"`` and ``"timing"`` (the table
+        of :func:`timing_loop`) when computed.
     """
     out = sys.stdout if out is None else out
     t_start = time.perf_counter()
@@ -639,6 +740,9 @@ def run_demo(*, full=False, n_episodes=520, n_splits=None, raw_pipeline=None,
             print(table.to_string(float_format=lambda v: f"{v:.3f}",
                                   na_rep="-"), file=out)
     reports = {name: r.report for name, r in results.items()}
+    if configurations is None if timing is None else timing:
+        reports["timing"] = _print_timing_loop(*dataset("task"), out, random_state)
+        out.flush()
     model = None
     if origins:
         X, y = dataset("task")
@@ -721,6 +825,10 @@ def add_demo_arguments(parser):
                         help="seed of the simulation, the splits and the fits")
     parser.add_argument("--no-progress", action="store_true",
                         help="no progress lines on stderr")
+    parser.add_argument("--no-timing", dest="timing", action="store_false",
+                        default=None,
+                        help="skip the few-timed-labels loop (weak fit, "
+                        "suggested episodes to time, refit)")
     return parser
 
 
@@ -728,7 +836,8 @@ def run_demo_from_args(args) -> int:
     """Run :func:`run_demo` with the options of :func:`add_demo_arguments`."""
     run_demo(full=args.full, n_episodes=args.n_episodes, n_splits=args.folds,
              raw_pipeline=args.raw, plots=args.plots, n_jobs=args.n_jobs,
-             random_state=args.random_state, show_progress=not args.no_progress)
+             random_state=args.random_state, show_progress=not args.no_progress,
+             timing=getattr(args, "timing", None))
     return 0
 
 
