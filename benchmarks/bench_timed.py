@@ -12,7 +12,8 @@ better to time than random ones. Per fold (default parameters, ``random_state=0`
   shuffled training set; an episode serves every label it holds), seeds 0..4;
 - ``suggested``: ``use_event_times=True`` with the true times of the episodes
   that the weak fit's ``suggest_episodes_to_time(X, y, n_per_label=5)`` names
-  (their complete ground truth, as a user who times every event in them).
+  (their complete ground truth, as a user who times every event in them);
+  ``suggested_farthest`` with ``strategy="farthest"`` (``--strategies``).
 
 Every other training episode keeps its label set. Scores are event precision /
 recall / F1 (Alg. 7, greedy) at dt_max 2 s and 0.5 s on the pooled
@@ -96,10 +97,11 @@ def random_timed(y_train, seed):
     return out
 
 
-def suggested_timed(model, X_train, y_train):
+def suggested_timed(model, X_train, y_train, strategy="medoids"):
     """The episodes the weak fit suggests keep their (true) times."""
     table = model.suggest_episodes_to_time(X_train, weak(y_train),
-                                           n_per_label=N_PER_LABEL)
+                                           n_per_label=N_PER_LABEL,
+                                           strategy=strategy)
     out = weak(y_train)
     for i in sorted(set(table["episode"])):
         out[i] = list(y_train[i])
@@ -162,9 +164,11 @@ def offsets_of(models):
             for lab, vals in sorted(per.items())}
 
 
-def run(name, quick, folds, n_seeds):
+def run(name, quick, folds, n_seeds, strategies):
     X, y, splits, factory = load(name, quick, folds)
-    conds = ["weak", "suggested"] + [f"random_{s}" for s in range(n_seeds)]
+    suggested = ["suggested" if s == "medoids" else f"suggested_{s}"
+                 for s in strategies]
+    conds = ["weak", *suggested] + [f"random_{s}" for s in range(n_seeds)]
     preds = {c: [None] * len(X) for c in conds}
     seconds = {c: [] for c in conds}
     n_timed = {c: [] for c in conds}
@@ -176,9 +180,10 @@ def run(name, quick, folds, n_seeds):
         targets = {}
         model, sec = fit(factory, X_train, weak(y_train))
         fitted = {"weak": (model, sec)}
-        start = time.perf_counter()
-        targets["suggested"], _ = suggested_timed(model, X_train, y_train)
-        suggest_seconds.append(time.perf_counter() - start)
+        for strategy, c in zip(strategies, suggested):
+            start = time.perf_counter()
+            targets[c], _ = suggested_timed(model, X_train, y_train, strategy)
+            suggest_seconds.append(time.perf_counter() - start)
         for s in range(n_seeds):
             targets[f"random_{s}"] = random_timed(y_train, s)
         for c, target in targets.items():
@@ -213,7 +218,8 @@ def run(name, quick, folds, n_seeds):
 
 
 def print_tables(name, result):
-    shown = ["weak", "random_mean", "suggested"]
+    shown = ["weak", "random_mean"] + [c for c in result["conditions"]
+                                       if c.startswith("suggested")]
     block = result["conditions"]
     for dt_key in [k for k in block["weak"] if k.startswith("dt_")]:
         print(f"\n== {name}: {result['n_episodes']} episodes, {result['n_folds']} "
@@ -236,9 +242,9 @@ def print_tables(name, result):
         print(f"{'random seeds F1':20s}  " + " ".join(seeds))
     print(f"{'timed episodes':20s}" + "".join(
         f"{block[c]['mean_timed_episodes']:>22.1f}" for c in shown))
-    print("time offsets (suggested, median over folds): " + ", ".join(
+    print(f"time offsets ({shown[2]}, median over folds): " + ", ".join(
         f"{lab} {v['time_offset']:+.2f} s" for lab, v in
-        block["suggested"]["time_offsets"].items()))
+        block[shown[2]]["time_offsets"].items()))
 
 
 def main(argv=None):
@@ -248,6 +254,9 @@ def main(argv=None):
                         help="random seeds of the random condition (default 5, "
                         "2 with --quick)")
     parser.add_argument("--folds", type=int, default=None)
+    parser.add_argument("--strategies", default="medoids",
+                        help="suggest_episodes_to_time strategies to run, comma "
+                        "separated (medoids, farthest)")
     parser.add_argument("--quick", action="store_true",
                         help="200 simulated episodes, 2 folds, 2 seeds")
     parser.add_argument("--output", default=None)
@@ -256,7 +265,8 @@ def main(argv=None):
     results = {}
     for name in args.data.split(","):
         start = time.perf_counter()
-        results[name] = run(name, args.quick, args.folds, n_seeds)
+        results[name] = run(name, args.quick, args.folds, n_seeds,
+                            args.strategies.split(","))
         results[name]["seconds"] = round(time.perf_counter() - start, 1)
         print_tables(name, results[name])
     commit, dirty = git_state()

@@ -1188,7 +1188,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         return report
 
     # ------------------------------------------------------- which to time
-    def suggest_episodes_to_time(self, X, y, *, n_per_label=5):
+    def suggest_episodes_to_time(self, X, y, *, n_per_label=5,
+                                 strategy="medoids"):
         """Name the few training episodes whose event times would help most.
 
         After a weak fit, timing a handful of episodes per label and refitting
@@ -1197,9 +1198,9 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         lies inside its shapelet (``Shapelet.time_offset``). This method picks
         that handful (:mod:`skshapelet.learn._suggest`): per label, the
         positive episodes where an alternative shapelet (``alternatives_``)
-        and the chosen one disagree, then episodes that cover the variety of
-        the label's matches (farthest-point selection over their distance,
-        count and place, starting from the typical match). An episode picked
+        and the chosen one disagree, then episodes that cover the label's
+        matches (greedy k-medoids over their distance, count and place,
+        starting from the typical match). An episode picked
         for one label counts for every label it holds: time every event in
         it. Episodes whose ``y`` is already timed count as timed.
 
@@ -1211,6 +1212,10 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             One entry per episode, as for :meth:`fit`.
         n_per_label : int, default=5
             Timed episodes wanted per label.
+        strategy : {"medoids", "farthest"}, default="medoids"
+            How the picks after the disagreements cover the matches: typical
+            members of their groups (greedy k-medoids), or the extremes
+            (farthest points).
 
         Returns
         -------
@@ -1243,13 +1248,16 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         >>> table["episode"].nunique()
         3
         """
-        from ..learn._suggest import match_features, pick_episodes
+        from ..learn._suggest import STRATEGIES, match_features, pick_episodes
 
         check_is_fitted(self, "shapelets_")
         if (isinstance(n_per_label, (bool, np.bool_))
                 or not isinstance(n_per_label, Integral) or n_per_label < 1):
             raise ValueError(f"n_per_label must be a positive integer, got "
                              f"{n_per_label!r}")
+        if strategy not in STRATEGIES:
+            raise ValueError(f"strategy must be one of {sorted(STRATEGIES)}, got "
+                             f"{strategy!r}")
         collection = self._check_X(X)
         labels = check_labels(y, len(collection), collection=collection,
                               partial=True)
@@ -1291,7 +1299,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                 desc = f"{'+'.join(alt.channels)}, {alt.length} samples"
                 alternatives.setdefault(lab, []).append((desc, of(key)))
         picks = pick_episodes(sets, chosen, alternatives, features, n_per_label,
-                              DEFAULT_DT_MAX, timed)
+                              DEFAULT_DT_MAX, timed, strategy)
         rows, seen = [], set()
         for episode, lab, why in picks:
             if episode in seen:

@@ -11,12 +11,14 @@ episodes where weak labels cannot decide. Per label, this module picks
    (``alternatives_``, a distinct shape that explains the weak labels almost as
    well) and the chosen one disagree: they match more than ``dt_max`` apart, or
    only one of them matches; a given time there says which shape is the event;
-2. then, up to the budget, positive episodes by farthest-point selection
-   (a greedy k-centre cover, Gonzalez 1985) over the label's match in each
-   episode: its distance relative to delta (1 for a missed episode), its
-   number of detections and its place in the episode, each scaled by its
-   spread; the first pick, when no episode is timed yet, is the medoid (the
-   typical match), which anchors the time calibration.
+2. then, up to the budget, positive episodes that cover the label's matches:
+   each episode is described by its match (distance relative to delta, 1 for
+   a missed episode; number of detections; place in the episode; each scaled
+   by its spread) and greedy k-medoids (the BUILD step of PAM, Kaufman and
+   Rousseeuw 1990) picks typical members of the groups these form, starting
+   from the medoid of all (the typical match, which anchors the time
+   calibration). ``strategy="farthest"`` picks by farthest points instead (a
+   greedy k-centre cover, Gonzalez 1985): the extremes.
 
 Episodes picked for one label count for every label they hold (the user times
 all events of a picked episode), and labels with fewer positive episodes are
@@ -28,8 +30,8 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["MAX_DISAGREEMENTS", "farthest_points", "match_features",
-           "pick_episodes"]
+__all__ = ["MAX_DISAGREEMENTS", "STRATEGIES", "farthest_points", "medoid_points",
+           "match_features", "pick_episodes"]
 
 #: At most this many of a label's picks come from the episodes where an
 #: alternative shapelet and the chosen one disagree.
@@ -89,6 +91,60 @@ def farthest_points(features, n: int, start=()) -> list:
     return new
 
 
+def medoid_points(features, n: int, start=()) -> list:
+    """Greedy k-medoids (the BUILD step of PAM): each pick serves the most points.
+
+    Every new point is the one that lowers the total distance of all points
+    to their nearest picked point the most, so the picks are typical members
+    of the groups the points form, not their outliers (as
+    :func:`farthest_points` would pick).
+
+    Parameters
+    ----------
+    features : ndarray of shape (n_points, n_features)
+    n : int
+        Number of points to add.
+    start : sequence of int, default=()
+        Points already picked.
+
+    Returns
+    -------
+    picked : list of int
+        The new points in the order picked (fewer than ``n`` when the points
+        run out). Ties go to the lowest index.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> f = np.array([[0.0], [0.1], [0.2], [0.3], [5.0], [5.1]])
+    >>> medoid_points(f, 2)
+    [2, 4]
+    >>> medoid_points(f, 1, start=[1])
+    [4]
+    """
+    f = np.asarray(features, dtype=np.float64)
+    if f.ndim == 1:
+        f = f[:, None]
+    m = f.shape[0]
+    picked = [int(i) for i in start]
+    new = []
+    if m == 0 or n <= 0:
+        return new
+    dist = np.sqrt(((f[:, None, :] - f[None, :, :]) ** 2).sum(axis=-1))
+    nearest = dist[:, picked].min(axis=1) if picked else np.full(m, np.inf)
+    free = np.ones(m, dtype=bool)
+    free[picked] = False
+    while len(new) < n and free.any():
+        # total distance to the nearest pick if column j were added
+        total = np.minimum(nearest[:, None], dist).sum(axis=0)
+        total[~free] = np.inf
+        j = int(np.argmin(total))
+        new.append(j)
+        free[j] = False
+        nearest = np.minimum(nearest, dist[:, j])
+    return new
+
+
 def match_features(events, duration, delta) -> np.ndarray:
     """The features of a label's match in every episode, for farthest points.
 
@@ -133,8 +189,13 @@ def _best_time(ev):
     return min(ev, key=lambda e: e[1])[0] if len(ev) else None
 
 
+#: How the picks after the disagreements cover a label's matches: greedy
+#: k-medoids (typical members of every group) or farthest points (extremes).
+STRATEGIES = {"medoids": medoid_points, "farthest": farthest_points}
+
+
 def pick_episodes(sets, chosen, alternatives, features, n_per_label: int,
-                  dt_max: float, timed=()):
+                  dt_max: float, timed=(), strategy: str = "medoids"):
     """Per label, the episodes to time and why.
 
     Parameters
@@ -155,6 +216,9 @@ def pick_episodes(sets, chosen, alternatives, features, n_per_label: int,
         Matches farther apart than this disagree.
     timed : sequence of int, default=()
         Episodes whose times are already given; they count for their labels.
+    strategy : {"medoids", "farthest"}, default="medoids"
+        How the picks after the disagreements cover the matches
+        (:func:`medoid_points` or :func:`farthest_points`).
 
     Returns
     -------
@@ -197,19 +261,20 @@ def pick_episodes(sets, chosen, alternatives, features, n_per_label: int,
             new = [disagree[k] for k in sub]
             for j in new:
                 picks.append((int(pos[j]), lab, "disagreement: " + reason[j]))
-        # 2. the variety of the label's matches
-        rest = farthest_points(feats, want - len(new), start=have + new)
+        # 2. cover the label's matches
+        rest = STRATEGIES[strategy](feats, want - len(new), start=have + new)
         for k, j in enumerate(rest):
             ev = mine[pos[j]]
             if not have and not new and k == 0:
                 why = "typical match (the medoid of the label's matches)"
             elif not len(ev):
-                why = "variety: no detection (a missed event)"
+                why = "coverage: no detection (a missed event?)"
             else:
                 d = min(ev, key=lambda e: e[1])[1]
-                why = (f"variety: {len(ev)} detection(s), best distance "
+                why = (f"coverage: {len(ev)} detection(s), best distance "
                        f"{d:.3g}")
             picks.append((int(pos[j]), lab, why))
         for j in new + rest:
             taken[int(pos[j])] = lab
     return picks
+
