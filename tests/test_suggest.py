@@ -12,8 +12,10 @@ from skshapelet.cli._main import EXIT_INPUT, EXIT_OK
 from skshapelet.datasets import make_contact_episodes
 from skshapelet.learn._suggest import (
     MAX_DISAGREEMENTS,
+    STRATEGIES,
     farthest_points,
     match_features,
+    medoid_points,
     pick_episodes,
 )
 
@@ -45,6 +47,17 @@ def test_farthest_points_cover_the_spread():
     assert set(rest) == {2, 3}
     assert farthest_points(f, 10, start=[2]) == [3, 0, 1, 4]
     assert farthest_points(f, 0) == [] and farthest_points(np.empty((0, 2)), 3) == []
+
+
+def test_medoids_pick_typical_members_not_extremes():
+    # two groups: the medoids are their centres, farthest points their ends
+    f = np.array([[0.0], [0.1], [0.2], [5.0], [5.1], [5.2], [5.3]])
+    picks = medoid_points(f, 2)
+    assert 1 in picks and picks[0] in (3, 4)  # the medoid of all first
+    assert 0 in farthest_points(f, 2)  # an end of the first group
+    rest = medoid_points(f, 10, start=[1])
+    assert rest[0] == 4 and sorted(rest) == [0, 2, 3, 4, 5, 6]
+    assert medoid_points(f, 0) == [] and set(STRATEGIES) == {"medoids", "farthest"}
 
 
 def test_match_features_mark_a_missed_episode():
