@@ -201,3 +201,19 @@ def test_calibrate_shapelet_skips_episodes_without_given_times():
     given = [np.array([1.0]), np.array([]), np.array([3.0])]
     cal = calibrate_shapelet(found, t, given, 4, 2.0)
     assert cal.n_pairs == 2 and cal.offset == pytest.approx(-0.2)
+
+
+def test_demo_timing_loop_reports_before_and_after():
+    from skshapelet.cli._demo import timing_loop
+    from skshapelet.datasets import make_wiping_episodes
+
+    X, y = make_wiping_episodes(36, raw=False, random_state=0)
+    table, suggested = timing_loop(X, y, n_per_label=2,
+                                   params={"max_dims": 1, "n_lengths": 2})
+    assert list(table.columns) == [
+        "F1 2 s weak", "F1 0.5 s weak", "F1 2 s timed", "F1 0.5 s timed",
+        "time_offset", "spread", "timed episodes"]
+    assert table.index[-1] == "macro avg"
+    assert table.loc["macro avg", "timed episodes"] == suggested["episode"].nunique()
+    assert (table["F1 0.5 s weak"] <= table["F1 2 s weak"] + 1e-12).all()
+    assert table["time_offset"].iloc[:-1].abs().max() > 0

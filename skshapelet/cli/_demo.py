@@ -491,7 +491,7 @@ def shapelet_origins(detector, X, y):
 
 
 def timing_loop(X, y, *, n_per_label=TIMED_PER_LABEL, random_state=0,
-                test_share=1 / 3):
+                test_share=1 / 3, params=None):
     """The few-timed-labels loop on one split: weak fit, suggestions, refit.
 
     Fits the default detector on the label sets of the training part, asks
@@ -508,6 +508,8 @@ def timing_loop(X, y, *, n_per_label=TIMED_PER_LABEL, random_state=0,
     random_state : int, default=0
         Seeds the split and the fits.
     test_share : float, default=1/3
+    params : dict, optional
+        Detector parameters (default: the library defaults).
 
     Returns
     -------
@@ -538,8 +540,8 @@ def timing_loop(X, y, *, n_per_label=TIMED_PER_LABEL, random_state=0,
     sets = [{label for label, *_ in ev} for ev in y_train]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        weak = WeakShapeletEventDetector(random_state=random_state).fit(X_train,
-                                                                        sets)
+        weak = WeakShapeletEventDetector(random_state=random_state,
+                                         **(params or {})).fit(X_train, sets)
         suggestions = weak.suggest_episodes_to_time(X_train, sets,
                                                     n_per_label=n_per_label)
         picked = sorted(set(suggestions["episode"]))
