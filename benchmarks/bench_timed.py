@@ -209,6 +209,8 @@ def run(name, quick, folds, n_seeds, strategies):
             "time_offsets": offsets_of(models[c]),
         }
     randoms = [result["conditions"][f"random_{s}"] for s in range(n_seeds)]
+    if not randoms:
+        return result
     result["conditions"]["random_mean"] = {
         **mean_of([{k: v for k, v in r.items() if k.startswith("dt_")}
                    for r in randoms]),
@@ -220,6 +222,7 @@ def run(name, quick, folds, n_seeds, strategies):
 def print_tables(name, result):
     shown = ["weak", "random_mean"] + [c for c in result["conditions"]
                                        if c.startswith("suggested")]
+    shown = [c for c in shown if c in result["conditions"]]
     block = result["conditions"]
     for dt_key in [k for k in block["weak"] if k.startswith("dt_")]:
         print(f"\n== {name}: {result['n_episodes']} episodes, {result['n_folds']} "
@@ -242,9 +245,9 @@ def print_tables(name, result):
         print(f"{'random seeds F1':20s}  " + " ".join(seeds))
     print(f"{'timed episodes':20s}" + "".join(
         f"{block[c]['mean_timed_episodes']:>22.1f}" for c in shown))
-    print(f"time offsets ({shown[2]}, median over folds): " + ", ".join(
+    print(f"time offsets ({shown[-1]}, median over folds): " + ", ".join(
         f"{lab} {v['time_offset']:+.2f} s" for lab, v in
-        block[shown[2]]["time_offsets"].items()))
+        block[shown[-1]]["time_offsets"].items()))
 
 
 def main(argv=None):
@@ -261,7 +264,7 @@ def main(argv=None):
                         help="200 simulated episodes, 2 folds, 2 seeds")
     parser.add_argument("--output", default=None)
     args = parser.parse_args(argv)
-    n_seeds = args.seeds or (2 if args.quick else 5)
+    n_seeds = args.seeds if args.seeds is not None else (2 if args.quick else 5)
     results = {}
     for name in args.data.split(","):
         start = time.perf_counter()

@@ -773,9 +773,10 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             One entry per episode, as for :meth:`fit`.
         n_per_label : int, default=5
             Timed episodes wanted per label.
-        strategy : {"medoids", "farthest"}, default="medoids"
+        strategy : {"medoids", "quantiles", "farthest"}, default="medoids"
             How the picks after the disagreements cover the matches: typical
-            members of their groups (greedy k-medoids), or the extremes
+            members of their groups (greedy k-medoids), evenly spaced ranks
+            of the match distance (a systematic sample), or the extremes
             (farthest points).
 
         Returns

@@ -31,7 +31,7 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = ["MAX_DISAGREEMENTS", "STRATEGIES", "farthest_points", "medoid_points",
-           "match_features", "pick_episodes"]
+           "quantile_points", "match_features", "pick_episodes"]
 
 #: At most this many of a label's picks come from the episodes where an
 #: alternative shapelet and the chosen one disagree.
@@ -145,6 +145,54 @@ def medoid_points(features, n: int, start=()) -> list:
     return new
 
 
+def quantile_points(features, n: int, start=()) -> list:
+    """A systematic sample along the match quality: evenly spaced ranks.
+
+    The points not in ``start`` are ordered by their first feature (the
+    match distance relative to delta; ties by the others, then by index) and
+    taken at the ranks ``(k + 1/2) m / n``, ``k = 0 .. n - 1``: good matches,
+    poor ones and misses each get picks in proportion to their number, as a
+    random sample would on average, without its chance of missing a group
+    (systematic sampling of an ordered list stratifies it implicitly).
+
+    Parameters
+    ----------
+    features : ndarray of shape (n_points, n_features)
+    n : int
+        Number of points to add.
+    start : sequence of int, default=()
+        Points already picked (left out).
+
+    Returns
+    -------
+    picked : list of int
+        In rank order; all remaining points when there are at most ``n``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> f = np.array([[0.9], [0.1], [1.0], [1.0], [0.3], [1.0]])
+    >>> quantile_points(f, 3)
+    [4, 2, 5]
+    >>> quantile_points(f, 10, start=[2])
+    [1, 4, 0, 3, 5]
+    """
+    f = np.asarray(features, dtype=np.float64)
+    if f.ndim == 1:
+        f = f[:, None]
+    taken = {int(i) for i in start}
+    free = np.array([i for i in range(f.shape[0]) if i not in taken], dtype=np.intp)
+    if n <= 0 or not free.size:
+        return []
+    keys = [free] + [f[free, j] for j in range(f.shape[1] - 1, -1, -1)]
+    order = free[np.lexsort(keys)]
+    m = order.size
+    if n >= m:
+        return order.tolist()
+    ranks = ((np.arange(n) + 0.5) * m / n).astype(np.intp)
+    return order[ranks].tolist()
+
+
 def match_features(events, duration, delta) -> np.ndarray:
     """The features of a label's match in every episode, for farthest points.
 
@@ -189,9 +237,11 @@ def _best_time(ev):
     return min(ev, key=lambda e: e[1])[0] if len(ev) else None
 
 
-#: How the picks after the disagreements cover a label's matches: greedy
-#: k-medoids (typical members of every group) or farthest points (extremes).
-STRATEGIES = {"medoids": medoid_points, "farthest": farthest_points}
+#: How the picks after the disagreements cover a label's matches: evenly
+#: spaced ranks of the match quality, greedy k-medoids (typical members of
+#: every group) or farthest points (the extremes).
+STRATEGIES = {"quantiles": quantile_points, "medoids": medoid_points,
+              "farthest": farthest_points}
 
 
 def pick_episodes(sets, chosen, alternatives, features, n_per_label: int,
@@ -216,9 +266,10 @@ def pick_episodes(sets, chosen, alternatives, features, n_per_label: int,
         Matches farther apart than this disagree.
     timed : sequence of int, default=()
         Episodes whose times are already given; they count for their labels.
-    strategy : {"medoids", "farthest"}, default="medoids"
+    strategy : {"quantiles", "medoids", "farthest"}, default="medoids"
         How the picks after the disagreements cover the matches
-        (:func:`medoid_points` or :func:`farthest_points`).
+        (:func:`quantile_points`, :func:`medoid_points` or
+        :func:`farthest_points`).
 
     Returns
     -------
@@ -265,7 +316,7 @@ def pick_episodes(sets, chosen, alternatives, features, n_per_label: int,
         rest = STRATEGIES[strategy](feats, want - len(new), start=have + new)
         for k, j in enumerate(rest):
             ev = mine[pos[j]]
-            if not have and not new and k == 0:
+            if strategy == "medoids" and not have and not new and k == 0:
                 why = "typical match (the medoid of the label's matches)"
             elif not len(ev):
                 why = "coverage: no detection (a missed event?)"
