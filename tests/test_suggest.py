@@ -57,7 +57,8 @@ def test_medoids_pick_typical_members_not_extremes():
     assert 0 in farthest_points(f, 2)  # an end of the first group
     rest = medoid_points(f, 10, start=[1])
     assert rest[0] == 4 and sorted(rest) == [0, 2, 3, 4, 5, 6]
-    assert medoid_points(f, 0) == [] and set(STRATEGIES) == {"medoids", "farthest"}
+    assert medoid_points(f, 0) == [] and set(STRATEGIES) == {"medoids", "quantiles",
+                                                         "farthest"}
 
 
 def test_match_features_mark_a_missed_episode():
@@ -178,3 +179,13 @@ def test_cli_suggests_then_fits_the_filled_times(tmp_path):
     model = skio.load_model(tmp_path / "timed.skops")
     assert model.use_event_times
     assert any(s.n_time_pairs for s in model.shapelets_.values())
+
+
+def test_quantiles_sample_every_part_of_the_match_quality():
+    from skshapelet.learn._suggest import quantile_points
+
+    # half the episodes are misses (distance 1): about half the picks are
+    f = np.concatenate([np.linspace(0.1, 0.5, 10), np.ones(10)])[:, None]
+    picks = quantile_points(f, 4)
+    assert sum(f[picks, 0] == 1.0) == 2
+    assert quantile_points(f, 30, start=[0]) == list(range(1, 20))
