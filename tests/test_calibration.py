@@ -217,3 +217,16 @@ def test_demo_timing_loop_reports_before_and_after():
     assert table.loc["macro avg", "timed episodes"] == suggested["episode"].nunique()
     assert (table["F1 0.5 s weak"] <= table["F1 2 s weak"] + 1e-12).all()
     assert table["time_offset"].iloc[:-1].abs().max() > 0
+
+
+@pytest.mark.parametrize("suffix", [".skshapelet", ".joblib"])
+def test_calibrated_models_round_trip(data, calibrated, tmp_path, suffix):
+    from skshapelet.core._persistence import load_model, save_model
+
+    X, _ = data
+    path = tmp_path / f"model{suffix}"
+    save_model(calibrated, path)
+    loaded = load_model(path, trust_pickle=True)
+    assert _fingerprint(loaded) == _fingerprint(calibrated)
+    assert [list(e) for e in loaded.predict_events(X[40:])] == [
+        list(e) for e in calibrated.predict_events(X[40:])]
