@@ -10,10 +10,10 @@ better to time than random ones. Per fold (default parameters, ``random_state=0`
 - ``random``: ``use_event_times=True`` with the true times of 5 random training
   episodes per label (the ``timed_labels`` rule of ``skshapelet demo`` on a
   shuffled training set; an episode serves every label it holds), seeds 0..4;
-- ``suggested``: ``use_event_times=True`` with the true times of the episodes
-  that the weak fit's ``suggest_episodes_to_time(X, y, n_per_label=5)`` names
-  (their complete ground truth, as a user who times every event in them);
-  ``suggested_farthest`` with ``strategy="farthest"`` (``--strategies``).
+- ``suggested_<strategy>``: ``use_event_times=True`` with the true times of the
+  episodes that the weak fit's ``suggest_episodes_to_time(X, y, n_per_label=5,
+  strategy=...)`` names (their complete ground truth, as a user who times every
+  event in them); ``--strategies quantiles,medoids,farthest``.
 
 Every other training episode keeps its label set. Scores are event precision /
 recall / F1 (Alg. 7, greedy) at dt_max 2 s and 0.5 s on the pooled
@@ -30,7 +30,9 @@ Data sets:
 Run from the repository root::
 
     python benchmarks/bench_timed.py [--data sim,hiro] [--seeds 5] [--folds K]
-        [--quick] [--output FILE]
+        [--strategies quantiles,medoids] [--quick] [--output FILE]
+
+(``--seeds 0`` skips the random condition; the stored runs used ``--folds 3``.)
 
 ``--quick`` (a smoke run: 200 simulated episodes, 2 folds, 2 seeds) writes
 ``bench_timed_quick.json``; the full run ``bench_timed.json``.
@@ -97,7 +99,7 @@ def random_timed(y_train, seed):
     return out
 
 
-def suggested_timed(model, X_train, y_train, strategy="medoids"):
+def suggested_timed(model, X_train, y_train, strategy="quantiles"):
     """The episodes the weak fit suggests keep their (true) times."""
     table = model.suggest_episodes_to_time(X_train, weak(y_train),
                                            n_per_label=N_PER_LABEL,
@@ -166,8 +168,7 @@ def offsets_of(models):
 
 def run(name, quick, folds, n_seeds, strategies):
     X, y, splits, factory = load(name, quick, folds)
-    suggested = ["suggested" if s == "medoids" else f"suggested_{s}"
-                 for s in strategies]
+    suggested = [f"suggested_{s}" for s in strategies]
     conds = ["weak", *suggested] + [f"random_{s}" for s in range(n_seeds)]
     preds = {c: [None] * len(X) for c in conds}
     seconds = {c: [] for c in conds}
@@ -257,9 +258,9 @@ def main(argv=None):
                         help="random seeds of the random condition (default 5, "
                         "2 with --quick)")
     parser.add_argument("--folds", type=int, default=None)
-    parser.add_argument("--strategies", default="medoids",
+    parser.add_argument("--strategies", default="quantiles",
                         help="suggest_episodes_to_time strategies to run, comma "
-                        "separated (medoids, farthest)")
+                        "separated (quantiles, medoids, farthest)")
     parser.add_argument("--quick", action="store_true",
                         help="200 simulated episodes, 2 folds, 2 seeds")
     parser.add_argument("--output", default=None)

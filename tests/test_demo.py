@@ -44,10 +44,7 @@ def test_quick_run_prints_its_plan_both_reports_and_the_comparison():
     assert "per label: thesis best vs default configuration" in text
     # quick: no raw pipeline, no origins
     assert "raw pipeline" not in text.split("== ")[-1]
-    assert set(reports) == {"thesis", "default", "thesis_rules", "timed", "timing"}
-    # the few-timed-labels loop: weak fit, suggestions, refit
-    assert "== a few timed labels: weak fit ->" in text
-    assert "F1 0.5 s timed" in text
+    assert set(reports) == {"thesis", "default", "thesis_rules", "timed"}
     assert "per label: the thesis's rules vs skshapelet's" in text
     assert "per label: weak labels only vs event times for 5" in text
     assert "where the default configuration's shapelets come from" not in text

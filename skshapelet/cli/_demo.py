@@ -593,11 +593,7 @@ def timing_loop(X, y, *, n_per_label=TIMED_PER_LABEL, random_state=0,
         The table of ``suggest_episodes_to_time`` (episode positions within
         the training part).
 
-    Examples
-    --------
-    >>> from skshapelet.datasets import make_wiping_episodes
-    >>> X, y = make_wiping_episodes(40, raw=False, random_state=0)
-    >>> table, suggested = timing_loop(X, y, n_per_label=2)  # doctest: +SKIP
+    ``tests/test_calibration.py`` runs it on a small simulation.
     """
     import pandas as pd
 
@@ -713,7 +709,7 @@ def _full_estimate(results, n_episodes):
 def run_demo(*, full=False, n_episodes=520, n_splits=None, raw_pipeline=None,
              configurations=None, comparisons=None, origins=None, plots=None,
              n_jobs=None, random_state=0, out=None, progress_out=None,
-             show_progress=True, timing=None):
+             show_progress=True):
     """Run the main job on the embedded simulated wiping data.
 
     Simulates ``n_episodes`` wiping episodes and cross-validates every
@@ -760,16 +756,11 @@ def run_demo(*, full=False, n_episodes=520, n_splits=None, raw_pipeline=None,
     progress_out : file-like, default=sys.stderr
         The progress lines.
     show_progress : bool, default=True
-    timing : bool or None, default=None
-        Run :func:`timing_loop` (weak fit, suggested episodes to time, their
-        times, refit) and print its per-label table; None: when
-        ``configurations`` is the default.
 
     Returns
     -------
     reports : dict of str to EventReport
-        By configuration name; also ``"origins"`` and ``"timing"`` (the table
-        of :func:`timing_loop`) when computed.
+        By configuration name; also ``"origins"`` when computed.
     """
     out = sys.stdout if out is None else out
     t_start = time.perf_counter()
@@ -815,9 +806,6 @@ def run_demo(*, full=False, n_episodes=520, n_splits=None, raw_pipeline=None,
             print(table.to_string(float_format=lambda v: f"{v:.3f}",
                                   na_rep="-"), file=out)
     reports = {name: r.report for name, r in results.items()}
-    if configurations is None if timing is None else timing:
-        reports["timing"] = _print_timing_loop(*dataset("task"), out, random_state)
-        out.flush()
     model = None
     if origins:
         X, y = dataset("task")
@@ -908,11 +896,18 @@ def add_demo_arguments(parser):
 
 
 def run_demo_from_args(args) -> int:
-    """Run :func:`run_demo` with the options of :func:`add_demo_arguments`."""
+    """Run :func:`run_demo` with the options of :func:`add_demo_arguments`.
+
+    Then, unless ``--no-timing``, the few-timed-labels loop
+    (:func:`timing_loop`) on the same simulated task-frame episodes.
+    """
     run_demo(full=args.full, n_episodes=args.n_episodes, n_splits=args.folds,
              raw_pipeline=args.raw, plots=args.plots, n_jobs=args.n_jobs,
-             random_state=args.random_state, show_progress=not args.no_progress,
-             timing=getattr(args, "timing", None))
+             random_state=args.random_state, show_progress=not args.no_progress)
+    if getattr(args, "timing", None) is not False:
+        X, y = DATASETS["task"].load(args.n_episodes, args.random_state)
+        _print_timing_loop(X, y, sys.stdout, args.random_state)
+        sys.stdout.flush()
     return 0
 
 

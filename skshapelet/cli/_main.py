@@ -727,6 +727,23 @@ def _add_demo(sub) -> None:
     demo.set_defaults(func=_cmd_demo)
 
 
+def _add_timing_options(fit) -> None:
+    """``fit --suggest-times/--n-per-label/--times``: a few timed episodes."""
+    timing = fit.add_argument_group("a few timed episodes")
+    timing.add_argument("--suggest-times", metavar="FILE", default=None,
+                        help="after fitting, write the few episodes whose event "
+                             "times would help most to FILE (CSV: episode, label, "
+                             "time (blank: fill it in), suggested_time, why)")
+    timing.add_argument("--n-per-label", metavar="N", type=_positive(int),
+                        default=5,
+                        help="episodes to suggest per label")
+    timing.add_argument("--times", metavar="FILE", default=None,
+                        help="the filled-in --suggest-times CSV (columns "
+                             "episode,label,time): these episodes' events are "
+                             "timed, the others keep their labels; fits with "
+                             "use_event_times=True")
+
+
 def _add_fit(sub, reading) -> None:
     """``skshapelet fit``: episode files and labels in, a model file out."""
     fit = sub.add_parser(
@@ -739,10 +756,8 @@ def _add_fit(sub, reading) -> None:
                "  skshapelet fit episodes/ --labels labels.csv -o model.skops\n"
                "  skshapelet fit raw/ --labels labels.csv -o model.skops --raw \\\n"
                "      --param threshold=0.2 --param max_dims=2\n"
-               "  skshapelet fit episodes/ --labels labels.csv -o weak.skops \\\n"
-               "      --suggest-times times.csv   # then fill in times.csv\n"
-               "  skshapelet fit episodes/ --labels labels.csv -o model.skops \\\n"
-               "      --times times.csv\n\n" + _EXIT_CODES)
+               "  skshapelet fit ep/ --labels l.csv -o w.skops --suggest-times t.csv\n"
+               "\n" + _EXIT_CODES)
     fit.add_argument("episodes", nargs="+", metavar="EPISODES",
                      help="episode files (.csv[.gz], .parquet, .bag, .db3, .mcap) "
                           "or folders of them")
@@ -769,19 +784,7 @@ def _add_fit(sub, reading) -> None:
                           "sigma_min=auto (JSON values); STEP__NAME=VALUE sets a "
                           "pipeline step's parameter, e.g. "
                           "downsampler__method=poly")
-    timing = fit.add_argument_group("a few timed episodes")
-    timing.add_argument("--suggest-times", metavar="FILE", default=None,
-                        help="after fitting, write the few episodes whose event "
-                             "times would help most to FILE (CSV: episode, label, "
-                             "time (blank: fill it in), suggested_time, why)")
-    timing.add_argument("--n-per-label", metavar="N", type=_positive(int),
-                        default=5,
-                        help="episodes to suggest per label")
-    timing.add_argument("--times", metavar="FILE", default=None,
-                        help="the filled-in --suggest-times CSV (columns "
-                             "episode,label,time): these episodes' events are "
-                             "timed, the others keep their labels; fits with "
-                             "use_event_times=True")
+    _add_timing_options(fit)
     chain = fit.add_argument_group("raw sensor chain")
     chain.add_argument("--raw", action="store_true",
                        help="the episodes are raw sensor-frame recordings with "

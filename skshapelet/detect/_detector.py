@@ -749,7 +749,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
 
     # ------------------------------------------------------- which to time
     def suggest_episodes_to_time(self, X, y, *, n_per_label=5,
-                                 strategy="medoids"):
+                                 strategy="quantiles"):
         """Name the few training episodes whose event times would help most.
 
         After a weak fit, timing a handful of episodes per label and refitting
@@ -759,8 +759,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         that handful (:mod:`skshapelet.learn._suggest`): per label, the
         positive episodes where an alternative shapelet (``alternatives_``)
         and the chosen one disagree, then episodes that cover the label's
-        matches (greedy k-medoids over their distance, count and place,
-        starting from the typical match). An episode picked
+        matches (a systematic sample along their match distance: good
+        matches, poor ones and misses in proportion). An episode picked
         for one label counts for every label it holds: time every event in
         it. Episodes whose ``y`` is already timed count as timed.
 
@@ -772,10 +772,11 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             One entry per episode, as for :meth:`fit`.
         n_per_label : int, default=5
             Timed episodes wanted per label.
-        strategy : {"medoids", "quantiles", "farthest"}, default="medoids"
-            How the picks after the disagreements cover the matches: typical
-            members of their groups (greedy k-medoids), evenly spaced ranks
-            of the match distance (a systematic sample), or the extremes
+        strategy : {"quantiles", "medoids", "farthest"}, default="quantiles"
+            How the picks after the disagreements cover the matches: evenly
+            spaced ranks of the match distance (a systematic sample, which
+            keeps good matches, poor ones and misses in proportion), typical
+            members of their groups (greedy k-medoids), or the extremes
             (farthest points).
 
         Returns

@@ -422,8 +422,6 @@ class OnlineEventDetector:
 
         shapelets = all_shapelets(det)
         self._labels = [s.label for s in shapelets]
-        # seconds from the match centre to the reported event time (as batch)
-        self._offsets = np.array([s.time_offset for s in shapelets], dtype=np.float64)
         # Alg. 6's neighbourhood of every shapelet, as in batch
         orders = [minima_order(s.length, shapelet_window(det.suppression_window, s))
                   for s in shapelets]
@@ -1350,8 +1348,10 @@ DataFrame or Series
         if not rows.size:
             return
         cols = starts - base
+        # seconds from the match centre to the reported event time (as batch)
+        offsets = np.array([s.time_offset for s in all_shapelets(self.detector_)])
         when = np.atleast_1d(event_time(self._times, cols, length,
-                                        self._offsets[group.members[members]]))
+                                        offsets[group.members[members]]))
         if reveal_time is None:
             confirm = self._times[cols + group.order + length - 1]
         else:

@@ -14,11 +14,16 @@ episodes where weak labels cannot decide. Per label, this module picks
 2. then, up to the budget, positive episodes that cover the label's matches:
    each episode is described by its match (distance relative to delta, 1 for
    a missed episode; number of detections; place in the episode; each scaled
-   by its spread) and greedy k-medoids (the BUILD step of PAM, Kaufman and
-   Rousseeuw 1990) picks typical members of the groups these form, starting
-   from the medoid of all (the typical match, which anchors the time
-   calibration). ``strategy="farthest"`` picks by farthest points instead (a
-   greedy k-centre cover, Gonzalez 1985): the extremes.
+   by its spread). The default, ``strategy="quantiles"``, orders the episodes
+   by the match distance and takes evenly spaced ranks (a systematic sample:
+   good matches, poor ones and misses in proportion to their number, which
+   the timed choice and the calibration need; a random sample has that on
+   average only). ``"medoids"`` picks typical members of the groups the
+   descriptions form by greedy k-medoids (the BUILD step of PAM, Kaufman and
+   Rousseeuw 1990), starting from the medoid of all; ``"farthest"`` the
+   extremes by farthest points (a greedy k-centre cover, Gonzalez 1985).
+   Both give one pick to a group of identical descriptions (e.g. all misses)
+   however large it is, and measure lower (``benchmarks/bench_timed.py``).
 
 Episodes picked for one label count for every label they hold (the user times
 all events of a picked episode), and labels with fewer positive episodes are
@@ -245,7 +250,7 @@ STRATEGIES = {"quantiles": quantile_points, "medoids": medoid_points,
 
 
 def pick_episodes(sets, chosen, alternatives, features, n_per_label: int,
-                  dt_max: float, timed=(), strategy: str = "medoids"):
+                  dt_max: float, timed=(), strategy: str = "quantiles"):
     """Per label, the episodes to time and why.
 
     Parameters
@@ -266,7 +271,7 @@ def pick_episodes(sets, chosen, alternatives, features, n_per_label: int,
         Matches farther apart than this disagree.
     timed : sequence of int, default=()
         Episodes whose times are already given; they count for their labels.
-    strategy : {"quantiles", "medoids", "farthest"}, default="medoids"
+    strategy : {"quantiles", "medoids", "farthest"}, default="quantiles"
         How the picks after the disagreements cover the matches
         (:func:`quantile_points`, :func:`medoid_points` or
         :func:`farthest_points`).
