@@ -385,6 +385,10 @@ def _cmd_fit(args, names):
     y = io.read_labels(args.labels, episode_names)
     if args.raw:
         model = _with_euler(model, X[0].columns, args)
+    if args.times is not None:
+        # a few timed episodes: their times choose shapelets and place events
+        y = io.with_event_times(y, io.read_event_times(args.times), episode_names)
+        _final(model).set_params(use_event_times=True)
     labels = sorted({lab for entry in y for lab in
                      (entry if isinstance(entry, set) else [e[0] for e in entry])})
     if not labels:  # fails now, before minutes of fitting
@@ -406,12 +410,25 @@ def _cmd_fit(args, names):
     print(f"learned {_summary(model)} from {len(X)} episodes in "
           f"{format_seconds(time.perf_counter() - start)}; saved to "
           f"{args.output} ({fmt})")
+    if args.suggest_times is not None:
+        _write_suggestions(model, X, y, episode_names, args)
     problem = _stream_problem(model)
     if problem:
         _note("fit", f"note: this model detects offline (detect, evaluate) but "
                      f"'skshapelet replay' cannot stream it: {problem}. Fit "
                      "with --causal for a model that also replays")
     return EXIT_OK
+
+
+def _write_suggestions(model, X, y, episode_names, args):
+    """Write the episodes worth timing as a CSV for the user to fill in."""
+    table = model.suggest_episodes_to_time(X, y, n_per_label=args.n_per_label)
+    table = table.assign(episode=[episode_names[i] for i in table["episode"]])
+    table = table[["episode", "label", "time", "suggested_time", "why"]]
+    table.to_csv(args.suggest_times, index=False, float_format="%.6g")
+    print(f"suggested {table['episode'].nunique()} episodes to time "
+          f"({len(table)} events) in {args.suggest_times}: fill in the time "
+          f"column and refit with --times {args.suggest_times}")
 
 
 def _cmd_cut(args, names):
@@ -713,6 +730,23 @@ def _add_demo(sub) -> None:
     demo.set_defaults(func=_cmd_demo)
 
 
+def _add_timing_options(fit) -> None:
+    """``fit --suggest-times/--n-per-label/--times``: a few timed episodes."""
+    timing = fit.add_argument_group("a few timed episodes")
+    timing.add_argument("--suggest-times", metavar="FILE", default=None,
+                        help="after fitting, write the few episodes whose event "
+                             "times would help most to FILE (CSV: episode, label, "
+                             "time (blank: fill it in), suggested_time, why)")
+    timing.add_argument("--n-per-label", metavar="N", type=_positive(int),
+                        default=5,
+                        help="episodes to suggest per label")
+    timing.add_argument("--times", metavar="FILE", default=None,
+                        help="the filled-in --suggest-times CSV (columns "
+                             "episode,label,time): these episodes' events are "
+                             "timed, the others keep their labels; fits with "
+                             "use_event_times=True")
+
+
 def _add_fit(sub, reading) -> None:
     """``skshapelet fit``: episode files and labels in, a model file out."""
     fit = sub.add_parser(
@@ -724,7 +758,9 @@ def _add_fit(sub, reading) -> None:
         epilog="examples:\n"
                "  skshapelet fit episodes/ --labels labels.csv -o model.skops\n"
                "  skshapelet fit raw/ --labels labels.csv -o model.skops --raw \\\n"
-               "      --param threshold=0.2 --param max_dims=2\n\n" + _EXIT_CODES)
+               "      --param threshold=0.2 --param max_dims=2\n"
+               "  skshapelet fit ep/ --labels l.csv -o w.skops --suggest-times t.csv\n"
+               "\n" + _EXIT_CODES)
     fit.add_argument("episodes", nargs="+", metavar="EPISODES",
                      help="episode files (.csv[.gz], .parquet, .bag, .db3, .mcap) "
                           "or folders of them")
@@ -751,6 +787,7 @@ def _add_fit(sub, reading) -> None:
                           "sigma_min=auto (JSON values); STEP__NAME=VALUE sets a "
                           "pipeline step's parameter, e.g. "
                           "downsampler__method=poly")
+    _add_timing_options(fit)
     chain = fit.add_argument_group("raw sensor chain")
     chain.add_argument("--raw", action="store_true",
                        help="the episodes are raw sensor-frame recordings with "

@@ -16,7 +16,9 @@ then runs, in this order:
 4. the distinct near-equal alternatives of every shapelet
    (:func:`find_alternatives`);
 5. ``max_shapelets_per_label > 1``: further shapelets for the positive
-   episodes a label's shapelets miss (:func:`cover`).
+   episodes a label's shapelets miss (:func:`cover`);
+6. with given event times: where each shapelet's event lies relative to its
+   match (:func:`calibrate_times`, :mod:`skshapelet.learn._calibration`).
 
 Every step takes records and returns new ones (a new
 :class:`~skshapelet.learn._search.SearchResult` with other ``best`` entries,
@@ -40,6 +42,7 @@ from ..detect._minima import (
     timed_f1,
 )
 from ._ambiguity import MAX_CHECKED, alternatives, match_times
+from ._calibration import calibrate_shapelet
 from ._refine import (
     SampleWindows,
     best_match_of,
@@ -61,7 +64,8 @@ from ._thresholds import threshold_of
 
 __all__ = ["FitSettings", "FitContext", "FitOutcome", "fit_shapelets", "search",
            "choose_by_detections", "choose_with_times", "find_alternatives",
-           "cover", "window_of", "make_shapelet", "event_positions"]
+           "cover", "calibrate_times", "window_of", "make_shapelet",
+           "event_positions"]
 
 #: selection="detections": detections are counted on a label-stratified sample
 #: of about this many training episodes ...
@@ -650,6 +654,49 @@ def _cover_all(ctx, result, shapelets, report, rng):
     return per_label, steps
 
 
+def calibrate_times(ctx, per_label, report):
+    """Every shapelet with its event's place in it, from the given times.
+
+    :func:`~skshapelet.learn._calibration.calibrate_shapelet` pairs the given
+    times of a label in the timed episodes with the detections of each of its
+    shapelets there; the median difference becomes the shapelet's
+    ``time_offset`` (a label without given times keeps the match centre).
+
+    Returns
+    -------
+    per_label : dict of str to list of Shapelet
+        New shapelets with ``time_offset``, ``time_offset_spread`` and
+        ``n_time_pairs``.
+    calibration : dict of str to dict
+        Those three of every calibrated label's first shapelet.
+    """
+    timed = [i for i, g in enumerate(ctx.given) if g is not None]
+    windows = ctx.windows([ctx.episodes[i] for i in timed])
+    times = [ctx.times[i] for i in timed]
+    out, calibration = {}, {}
+    for lab, shapes in per_label.items():
+        want = [np.array([t for label, t in ctx.given[i] if label == lab])
+                for i in timed]
+        if not any(w.size for w in want):
+            out[lab] = shapes
+            continue
+        rule = window_of(ctx.settings, report, lab)
+        specs = [(s.values, tuple(ctx.channels.index(c) for c in s.channels),
+                  s.delta) for s in shapes]
+        found = detections_by_rule(windows, specs, (rule,))[rule]
+        out[lab] = []
+        for s, f in zip(shapes, found):
+            cal = calibrate_shapelet(f, times, want, s.length, DEFAULT_DT_MAX)
+            out[lab].append(replace(s, time_offset=cal.offset,
+                                    time_offset_spread=cal.spread,
+                                    n_time_pairs=cal.n_pairs))
+        first = out[lab][0]
+        calibration[lab] = {"time_offset": first.time_offset,
+                            "time_offset_spread": first.time_offset_spread,
+                            "n_time_pairs": first.n_time_pairs}
+    return out, calibration
+
+
 def fit_shapelets(ctx: FitContext, labels, rng) -> FitOutcome:
     """Learn the shapelets of ``labels``: every step of a fit after validation.
 
@@ -682,9 +729,16 @@ def fit_shapelets(ctx: FitContext, labels, rng) -> FitOutcome:
                  for lab in labels if lab in result.best}
     found_alternatives = find_alternatives(ctx, result, report)
     per_label, steps = _cover_all(ctx, result, shapelets, report, rng)
+    report = _with_entries(report, "cover", steps)
+    if ctx.timed:
+        per_label, calibration = calibrate_times(ctx, per_label, report)
+        shapelets = {lab: shapes[0] for lab, shapes in per_label.items()}
+        for name in ("time_offset", "time_offset_spread", "n_time_pairs"):
+            report = _with_entries(report, name, {
+                lab: entry[name] for lab, entry in calibration.items()})
     return FitOutcome(
         shapelets=shapelets, per_label=per_label,
         alternatives=found_alternatives,
-        report=_with_entries(report, "cover", steps),
+        report=report,
         unseparated=[lab for lab in labels if lab not in result.best],
         n_candidates=result.n_candidates)
