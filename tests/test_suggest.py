@@ -68,17 +68,17 @@ def test_match_features_mark_a_missed_episode():
 
 
 def test_picks_count_shared_episodes_and_respect_the_budget():
-    sets = [{"a", "b"}] * 6 + [{"a"}] * 6
+    # episodes 0-5 hold "a" and "b", 6-11 only "a"
     found = [[(1.0, 0.1 * (i % 4))] for i in range(12)]
     chosen = {"a": found, "b": found}
     feats = {lab: (pos, match_features([found[i] for i in pos],
                                        [(0, 10)] * len(pos), 0.5))
              for lab, pos in (("a", np.arange(12)), ("b", np.arange(6)))}
-    picks = pick_episodes(sets, chosen, {}, feats, 3, 2.0)
+    picks = pick_episodes(chosen, {}, feats, 3, 2.0)
     # "b" (fewer positives) first; its 3 episodes also hold "a"
     assert [p[1] for p in picks] == ["b"] * 3
     assert all(p[0] < 6 for p in picks)
-    assert pick_episodes(sets, chosen, {}, feats, 3, 2.0, timed=range(12)) == []
+    assert pick_episodes(chosen, {}, feats, 3, 2.0, timed=range(12)) == []
 
 
 def test_disagreeing_episodes_come_first(confound):

@@ -860,7 +860,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             if lab in chosen:
                 desc = f"{'+'.join(alt.channels)}, {alt.length} samples"
                 alternatives.setdefault(lab, []).append((desc, of(key)))
-        picks = pick_episodes(sets, chosen, alternatives, features, n_per_label,
+        picks = pick_episodes(chosen, alternatives, features, n_per_label,
                               DEFAULT_DT_MAX, timed, strategy)
         rows, seen = [], set()
         for episode, lab, why in picks:

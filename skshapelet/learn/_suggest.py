@@ -28,7 +28,7 @@ episodes where weak labels cannot decide. Per label, this module picks
 Episodes picked for one label count for every label they hold (the user times
 all events of a picked episode), and labels with fewer positive episodes are
 served first, so frequent labels are mostly covered by the others' picks.
-These are pure functions on arrays and label sets.
+These are pure functions on arrays.
 """
 
 from __future__ import annotations
@@ -249,14 +249,12 @@ STRATEGIES = {"quantiles": quantile_points, "medoids": medoid_points,
               "farthest": farthest_points}
 
 
-def pick_episodes(sets, chosen, alternatives, features, n_per_label: int,
+def pick_episodes(chosen, alternatives, features, n_per_label: int,
                   dt_max: float, timed=(), strategy: str = "quantiles"):
     """Per label, the episodes to time and why.
 
     Parameters
     ----------
-    sets : sequence of set of str
-        The label set of every episode.
     chosen : dict
         label -> per episode the chosen shapelet's detections ``(time,
         distance)``.
