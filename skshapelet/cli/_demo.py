@@ -17,6 +17,7 @@ of the default configuration's shapelets.
 
 from __future__ import annotations
 
+import re
 import sys
 import time
 import warnings
@@ -31,11 +32,13 @@ from sklearn.model_selection import KFold
 from ..core._parallel import run_tasks
 from ..core._progress import Progress, format_seconds
 from ..detect._detector import WeakShapeletEventDetector
+from ..learn._ambiguity import AmbiguousLabelWarning
 
 __all__ = ["Configuration", "Comparison", "ConfigurationResult", "CONFIGURATIONS",
            "COMPARISONS", "DATASETS", "QUICK_SPLITS", "FULL_SPLITS",
            "add_demo_arguments", "cross_validate_events", "run_configuration",
            "run_demo", "run_demo_from_args", "shapelet_origins", "side_by_side",
+           "timing_loop",
            "THESIS_BEST", "DEFAULT"]
 
 #: Thesis Table 4.2: euclidean distance with a fixed delta of 0.2.
@@ -55,6 +58,10 @@ LATENCY_NOTE = ("(latency [s], p95 latency: the latency a user feels, confirmati
                 "model; the stream gives exactly the events scored above)")
 #: Folds of the quick default run and of ``--full`` (thesis §4.1).
 QUICK_SPLITS = 3
+#: How long the quick run takes (``skshapelet demo --help``): measured with
+#: ``time skshapelet demo`` on the shared 2-core development machine.
+QUICK_TIME_NOTE = ("3 min 41 s measured on 2 shared cores at load average 5, "
+                   "9 min 25 s at load average 10")
 FULL_SPLITS = 10
 
 
@@ -188,6 +195,26 @@ def _raw_pipeline(random_state):
                          WeakShapeletEventDetector(random_state=random_state))
 
 
+#: What the demo's words mean, printed once after its plan.
+TERMS = """
+How to read it:
+  #          labelled events of the label in all episodes
+  precision  share of the detections that are right (within 2 s of a labelled
+             event of the same label, each labelled event matched once)
+  recall     share of the labelled events that were detected
+  F1         the balance of the two (their harmonic mean)
+  μtd, σtd   mean and spread (s) of detection time minus labelled time;
+             latency: how long after the event a stream reports it
+  fixed delta 0.2 / KDE delta: the distance threshold below which a shapelet
+             match counts, fixed by hand (the thesis) or chosen per label from
+             a kernel density estimate of the distances (the default)
+  thesis's rules: one shapelet per label chosen by how well it separates the
+             episodes with the label from those without (information gain,
+             thesis Alg. 1), and a detection must be the closest match within
+             half a shapelet length either side (Alg. 6); skshapelet's rules
+             choose among near-equal candidates by their detections and use a
+             whole shapelet length either side"""
+
 #: The configurations of the demo, in the order they run.
 CONFIGURATIONS = [
     Configuration("thesis", "thesis best configuration (euclidean, fixed delta "
@@ -268,12 +295,57 @@ def _fold(estimator, X, y, train, test, fit_labels, stream=False):
     y_train = [y[i] for i in train]
     if fit_labels is not None:
         y_train = fit_labels(y_train, train)
-    t0 = time.perf_counter()
-    est.fit([X[i] for i in train], y_train)
-    fit_time = time.perf_counter() - t0
-    pred = est.predict([X[i] for i in test])  # events; works for Pipelines too
-    streamed = _streamed(est, [X[i] for i in test]) if stream else None
-    return test, list(pred), fit_time, est, streamed
+    # the fold's warnings are recorded (also in a worker process) and given
+    # once per kind for all folds (_warn_once)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        t0 = time.perf_counter()
+        est.fit([X[i] for i in train], y_train)
+        fit_time = time.perf_counter() - t0
+        pred = est.predict([X[i] for i in test])  # events; Pipelines too
+        streamed = _streamed(est, [X[i] for i in test]) if stream else None
+    found = [(w.category, str(w.message)) for w in caught]
+    return test, list(pred), fit_time, est, streamed, found
+
+
+#: The labels an AmbiguousLabelWarning names.
+_AMBIGUOUS = re.compile(r"'([^']+)': \d+ distinct shapelet")
+
+
+def _warn_once(found, n_splits) -> None:
+    """Give the folds' warnings once per kind, saying in how many folds.
+
+    ``found`` holds one list of ``(category, message)`` per fold. Ambiguous
+    labels are summed up per label in one warning, in plain words and with
+    the advice for the command line; any other message is given once (its
+    numbers aside) with the count of folds.
+    """
+    ambiguous: dict[str, int] = {}
+    others: dict[tuple, list] = {}
+    for fold in found:
+        seen = set()
+        for category, message in fold:
+            if issubclass(category, AmbiguousLabelWarning):
+                for label in set(_AMBIGUOUS.findall(message)):
+                    ambiguous[label] = ambiguous.get(label, 0) + 1
+                continue
+            key = (category, re.sub(r"\d+(\.\d+)?", "#", message))
+            if key not in seen:
+                seen.add(key)
+                others.setdefault(key, [message, 0])[1] += 1
+    if ambiguous:
+        labels = ", ".join(f"{lab} ({n} of {n_splits} folds)"
+                           for lab, n in sorted(ambiguous.items()))
+        warnings.warn(
+            f"weak labels do not tell which shape is the event for {labels}: "
+            "another, distinct shapelet separates the episodes with the label "
+            "from those without almost as well. The [timed] configuration shows "
+            "what the times of a few events change; with your own data, give them "
+            "in the labels file's 'time' column and fit with --param "
+            "use_event_times=true", AmbiguousLabelWarning, stacklevel=3)
+    for (category, _), (message, n) in others.items():
+        suffix = f" (in {n} of {n_splits} folds)" if n_splits > 1 else ""
+        warnings.warn(message + suffix, category, stacklevel=3)
 
 
 def cross_validate_events(estimator, X, y, *, n_splits=10, random_state=0,
@@ -330,7 +402,8 @@ def cross_validate_events(estimator, X, y, *, n_splits=10, random_state=0,
     y_pred = [None] * len(X)
     y_stream = [None] * len(X) if return_stream else None
     fit_times = []
-    for test, pred, fit_time, _, streamed in results:
+    _warn_once([r[5] for r in results], n_splits)
+    for test, pred, fit_time, _, streamed, _ in results:
         for k, (i, p) in enumerate(zip(test, pred)):
             y_pred[i] = p
             if return_stream:
@@ -496,6 +569,99 @@ def shapelet_origins(detector, X, y):
     return pd.DataFrame.from_dict(rows, orient="index").rename_axis("label")
 
 
+def timing_loop(X, y, *, n_per_label=TIMED_PER_LABEL, random_state=0,
+                test_share=1 / 3, params=None):
+    """The few-timed-labels loop on one split: weak fit, suggestions, refit.
+
+    Fits the default detector on the label sets of the training part, asks
+    it which training episodes to time
+    (:meth:`~skshapelet.WeakShapeletEventDetector.suggest_episodes_to_time`),
+    gives their true times (the simulator's ground truth standing in for a
+    user), refits with ``use_event_times=True`` and scores both models on the
+    test part at dt_max 2 s and 0.5 s.
+
+    Parameters
+    ----------
+    X, y : episodes and their timed events
+    n_per_label : int, default=TIMED_PER_LABEL
+    random_state : int, default=0
+        Seeds the split and the fits.
+    test_share : float, default=1/3
+    params : dict, optional
+        Detector parameters (default: the library defaults).
+
+    Returns
+    -------
+    table : DataFrame
+        Per label (and ``macro avg``): F1 at 2 s and 0.5 s before and after,
+        the learned ``time_offset`` and its spread (s), and the number of
+        timed training episodes that hold the label.
+    suggestions : DataFrame
+        The table of ``suggest_episodes_to_time`` (episode positions within
+        the training part).
+
+    ``tests/test_calibration.py`` runs it on a small simulation.
+    """
+    import pandas as pd
+
+    from ..io import with_event_times
+    from ..metrics import event_precision_recall_fscore
+
+    rng = np.random.RandomState(random_state)
+    order = rng.permutation(len(X))
+    n_test = int(round(test_share * len(X)))
+    test, train = np.sort(order[:n_test]), np.sort(order[n_test:])
+    X_train, y_train = [X[i] for i in train], [y[i] for i in train]
+    sets = [{label for label, *_ in ev} for ev in y_train]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        weak = WeakShapeletEventDetector(random_state=random_state,
+                                         **(params or {})).fit(X_train, sets)
+        suggestions = weak.suggest_episodes_to_time(X_train, sets,
+                                                    n_per_label=n_per_label)
+        picked = sorted(set(suggestions["episode"]))
+        truth = pd.DataFrame([(i, lab, t) for i in picked for lab, t, *_ in
+                              y_train[i]], columns=["episode", "label", "time"])
+        timed = clone(weak).set_params(use_event_times=True).fit(
+            X_train, with_event_times(sets, truth))
+    y_test = [y[i] for i in test]
+    labels = sorted(set(weak.classes_) | set(timed.classes_))
+    cols = {}
+    for name, model in (("weak", weak), ("timed", timed)):
+        pred = list(model.predict_events([X[i] for i in test]))
+        for dt in (2.0, 0.5):
+            f1 = event_precision_recall_fscore(y_test, pred, dt_max=dt,
+                                               labels=labels)[2]
+            cols[f"F1 {dt:g} s {name}"] = list(f1) + [float(np.mean(f1))]
+    shapes = timed.shapelets_
+    cols["time_offset"] = [shapes[lab].time_offset if lab in shapes else np.nan
+                           for lab in labels] + [np.nan]
+    cols["spread"] = [shapes[lab].time_offset_spread if lab in shapes else np.nan
+                      for lab in labels] + [np.nan]
+    cols["timed episodes"] = [sum(lab in sets[i] for i in picked)
+                              for lab in labels] + [len(picked)]
+    table = pd.DataFrame(cols, index=pd.Index(labels + ["macro avg"],
+                                              name="label"))
+    return table, suggestions
+
+
+def _print_timing_loop(X, y, out, random_state):
+    t0 = time.perf_counter()
+    table, suggestions = timing_loop(X, y, random_state=random_state)
+    first = suggestions.drop_duplicates("episode")
+    print(f"\n== a few timed labels: weak fit -> {len(first)} suggested training "
+          f"episodes to time (at most {TIMED_PER_LABEL} per label) -> their "
+          "true times -> refit with use_event_times=True (one split, 1/3 "
+          f"held out; {time.perf_counter() - t0:.0f} s)", file=out)
+    print(first.head(8)[["episode", "label", "why"]].to_string(index=False),
+          file=out)
+    if len(first) > 8:
+        print(f"... and {len(first) - 8} more", file=out)
+    print(table.to_string(float_format=lambda v: f"{v:.3f}", na_rep="-"),
+          file=out)
+    return table
+
+
 def _print_result(result, out):
     c, times = result.configuration, result.fit_times
     print(f"\n== {result.n_splits}-fold CV, {c.title} [{c.name}]", file=out)
@@ -617,6 +783,7 @@ def run_demo(*, full=False, n_episodes=520, n_splits=None, raw_pipeline=None,
     origins = full if origins is None else bool(origins)
     print(_plan(selected, every, n_episodes, n_splits, full, origins), file=out,
           flush=True)
+    print(TERMS, file=out, flush=True)
 
     data = {}
 
@@ -708,8 +875,8 @@ def add_demo_arguments(parser):
         "--full", action="store_true",
         help=f"the whole thesis comparison: {FULL_SPLITS}-fold CV of every "
         "configuration, the raw-sensor pipeline and the shapelets' origins "
-        f"(default: a quick {QUICK_SPLITS}-fold CV of the thesis best and the "
-        "default configuration, about a minute on 2 cores)")
+        f"(default: a quick {QUICK_SPLITS}-fold CV of the configurations on the "
+        f"task-frame data, {QUICK_TIME_NOTE})")
     parser.add_argument("--n-episodes", type=_positive_int, default=520,
                         help="simulated episodes (default: 520, as the thesis)")
     parser.add_argument("--folds", type=_positive_int, default=None,
@@ -728,14 +895,26 @@ def add_demo_arguments(parser):
                         help="seed of the simulation, the splits and the fits")
     parser.add_argument("--no-progress", action="store_true",
                         help="no progress lines on stderr")
+    parser.add_argument("--no-timing", dest="timing", action="store_false",
+                        default=None,
+                        help="skip the few-timed-labels loop (weak fit, "
+                        "suggested episodes to time, refit)")
     return parser
 
 
 def run_demo_from_args(args) -> int:
-    """Run :func:`run_demo` with the options of :func:`add_demo_arguments`."""
+    """Run :func:`run_demo` with the options of :func:`add_demo_arguments`.
+
+    Then, unless ``--no-timing``, the few-timed-labels loop
+    (:func:`timing_loop`) on the same simulated task-frame episodes.
+    """
     run_demo(full=args.full, n_episodes=args.n_episodes, n_splits=args.folds,
              raw_pipeline=args.raw, plots=args.plots, n_jobs=args.n_jobs,
              random_state=args.random_state, show_progress=not args.no_progress)
+    if getattr(args, "timing", None) is not False:
+        X, y = DATASETS["task"].load(args.n_episodes, args.random_state)
+        _print_timing_loop(X, y, sys.stdout, args.random_state)
+        sys.stdout.flush()
     return 0
 
 

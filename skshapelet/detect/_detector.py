@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import copy
+import dataclasses
 import warnings
 from numbers import Integral, Real
 
@@ -11,6 +11,7 @@ import pandas as pd
 from joblib import delayed, effective_n_jobs
 from sklearn.base import BaseEstimator, TransformerMixin
 from sklearn.utils import check_random_state
+from sklearn.utils._param_validation import Options
 from sklearn.utils.validation import check_is_fitted
 
 from .. import __version__
@@ -26,6 +27,7 @@ from ..core._parallel import (
     run_tasks,
     with_one_blas_thread,
 )
+from ..core._params import check_gap_tolerance, refuse_bools
 from ..core._rate import (
     MAX_SHAPELET_SECONDS,
     RATE_TOLERANCE,
@@ -34,13 +36,16 @@ from ..core._rate import (
     check_time_unit,
     decimation_factor,
     episode_rate,
+    numpy_rate_note,
 )
+from ..core._select import extra_channel_warning, select_channels
 from ..learn._ambiguity import AmbiguousLabelWarning
 from ..learn._early_choice import EARLY_ANCHORS
 from ..learn._fit import FitContext, FitSettings, fit_shapelets
 from ..learn._search import SearchSettings, candidate_lengths, channel_subsets
 from ..preprocessing._np_normalizer import NpNormalizer
 from ..preprocessing._transformers import Downsampler
+from ._fitted import fitted_param, record_fitted
 from ._gaps import (
     default_gap_tolerance,
     detector_rate,
@@ -50,10 +55,11 @@ from ._gaps import (
 from ._minima import (
     detect_events,
     event_time,
+    merge_found,
     minima_order,
     shapelet_window,
 )
-from ._multi import all_shapelets, cross_suppress
+from ._multi import all_shapelets
 from ._plan import allowed_events, check_allowed
 
 __all__ = ["WeakShapeletEventDetector"]
@@ -63,7 +69,7 @@ __all__ = ["WeakShapeletEventDetector"]
 NO_MATCH_DISTANCE = 2.0
 
 
-def _resolve_sigma_min(spec, channels, episodes, min_length):
+def _resolve_sigma_min(spec, channels, episodes, min_length, fit_order=None):
     """One noise floor per channel and the rule that gave it.
 
     ``spec`` is a float, an array, a dict by channel name or prefix, "auto" or
@@ -73,6 +79,10 @@ def _resolve_sigma_min(spec, channels, episodes, min_length):
     other channel's floor from the data ("auto",
     :func:`~skshapelet.core._normalization.estimate_noise_floor`).
 
+    An array is in the user's column order ``fit_order`` (that of
+    ``feature_names_in_``; ``channels`` may be sorted); a Series with channel
+    names in its index is read by name, as a dict.
+
     Returns
     -------
     sigma : ndarray of shape (n_channels,)
@@ -81,6 +91,13 @@ def _resolve_sigma_min(spec, channels, episodes, min_length):
         ``"auto"`` (estimated) or ``"given"`` (from ``spec``).
     """
     n = len(channels)
+    if isinstance(spec, pd.Series):
+        index = spec.index
+        if pd.api.types.is_integer_dtype(index.dtype) and not any(
+                str(c) in map(str, channels) for c in index):
+            spec = spec.to_numpy()  # by position
+        else:
+            spec = {str(k): v for k, v in spec.items()}
     if isinstance(spec, str):
         if spec != "auto":
             raise ValueError(f"sigma_min must be a number, an array, a dict or "
@@ -128,9 +145,17 @@ def _resolve_sigma_min(spec, channels, episodes, min_length):
                             f"dict or 'auto', got {spec!r}") from None
         if out.ndim == 0:
             out = np.full(n, float(out))
-        elif out.ndim > 1 or out.shape != (n,):
+        elif out.ndim > 1:
+            raise ValueError(f"sigma_min has shape {out.shape}; give one value "
+                             f"per channel, shape ({n},), for {list(channels)}"
+                             + (" (e.g. np.ravel(sigma_min))" if out.size == n
+                                else ""))
+        elif out.shape != (n,):
             raise ValueError(f"sigma_min has {out.size} values but there are {n} "
                              f"channels {list(channels)}")
+        elif fit_order is not None and list(fit_order) != list(channels):
+            # given in the user's column order; learning runs in ``channels``
+            out = out[[list(fit_order).index(c) for c in channels]]
         rules = ["given"] * n
     if not np.all(np.isfinite(out)) or np.any(out < 0):
         raise ValueError(f"sigma_min must be finite and non-negative, got {out}")
@@ -171,35 +196,31 @@ def _episode_events(values, times, shapelets, p, sigma, metric, window):
     """Alg. 6 for every shapelet on one episode, events sorted by time.
 
     The detections of a label with several shapelets are merged by the
-    cross-shapelet suppression of :func:`skshapelet.detect._multi.cross_suppress`
-    (the online detector applies the same rule).
+    cross-shapelet suppression of :func:`skshapelet.detect._minima.merge_found`
+    (the fit-time cover search and the online detector apply the same rule).
     """
-    events = []
-    n_of: dict = {}
+    by_label: dict = {}  # label -> [(shapelet, its distance profile, starts)]
     for s in shapelets:
-        n_of[s.label] = n_of.get(s.label, 0) + 1
-    multi: dict = {}  # label -> detections (c2, score, rank, order, event)
-    rank_of: dict = {}
-    for s in shapelets:
-        rank = rank_of[s.label] = rank_of.get(s.label, -1) + 1
         idx = list(s.channel_indices)
         profile = distance_profile(values, idx, s.values, p, sigma[idx], metric)
-        if profile.size == 0:
-            continue
-        starts = detect_events(profile, s.delta, s.length,
-                               shapelet_window(window, s))
-        for start, t in zip(starts, np.atleast_1d(event_time(times, starts,
-                                                             s.length))):
-            event = (s.label, float(t), float(profile[start]))
-            if n_of[s.label] == 1:
-                events.append(event)
-            else:
-                multi.setdefault(s.label, []).append(
-                    (2 * int(start) + s.length, event[2] / s.delta, rank,
-                     minima_order(s.length, shapelet_window(window, s)), event))
-    for found in multi.values():
-        keep = cross_suppress(*zip(*[f[:4] for f in found]))
-        events += [f[4] for f, k in zip(found, keep) if k]
+        starts = (detect_events(profile, s.delta, s.length,
+                                shapelet_window(window, s))
+                  if profile.size else np.empty(0, np.intp))
+        by_label.setdefault(s.label, []).append((s, profile, starts))
+    events = []
+    for found in by_label.values():
+        if len(found) > 1:
+            _, start, rank = merge_found(
+                [(np.zeros(st.size, np.int64), d[st], st) for _, d, st in found],
+                [s.length for s, _, _ in found], [s.delta for s, _, _ in found],
+                [minima_order(s.length, shapelet_window(window, s))
+                 for s, _, _ in found])
+            found = [(s, d, start[rank == r]) for r, (s, d, _) in enumerate(found)]
+        for s, profile, starts in found:
+            times_of = np.atleast_1d(event_time(times, starts, s.length,
+                                                  s.time_offset))
+            events += [(s.label, float(t), float(profile[st]))
+                       for st, t in zip(starts, times_of)]
     events.sort(key=lambda e: (e[1], e[0]))
     return events
 
@@ -327,11 +348,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         episodes), so a label may keep fewer. The detections of a label's
         shapelets are merged: two within the suppression neighbourhood of
         either are one event, the one deeper below its own threshold is kept
-        (see ``docs/multimodal.md``). 1 is the thesis's model and the default:
-        measured on the simulator, HIRO and the synthetic contact shapes, 2
-        never lowered a label's F1 and covered a two-shape event fully (recall
-        0.48 to 1.00), but gained little on the simulator and nothing on HIRO
-        while fitting up to 1.44x slower.
+        (see ``docs/multimodal.md``). 1 is the thesis's model and the default;
+        ``docs/multimodal.md`` gives what 2 gains and costs per data set.
     suppression_window : {"shapelet", "half_shapelet", "early", "auto"}, \
 default="shapelet"
         Neighbourhood in which a detection must be the smallest value of
@@ -363,7 +381,15 @@ default="shapelet"
         Seeds the random seed order of the clustering (Alg. 5) and the
         samples of ``max_source_episodes`` and ``screen_size``.
     verbose : int, default=0
-        joblib progress output.
+        Progress lines on stderr for the phases of a fit and a long
+        prediction (1: at most one line every 2 s per phase; 10: one per task).
+    channels : None or list of str, default=None
+        The columns to learn from and detect in, by name (like the column
+        selection of :class:`~sklearn.compose.ColumnTransformer`); None uses
+        every column. Numpy episodes take their default names (``fx ... tz``
+        for six channels, else ``ch0, ch1, ...``). A fit with ``None`` warns
+        when force/torque columns come with others (a pose, a time stamp)
+        that would enter the detector as channels.
 
     Attributes
     ----------
@@ -420,7 +446,8 @@ default="shapelet"
     n_features_in_ : int
         Number of channels.
     feature_names_in_ : ndarray of str
-        Channel names in the order of the training data's columns; later
+        Channel names in the order of the training data's columns (of
+        ``channels`` when given); later
         DataFrames are matched by name (any column order), numpy input must
         have its columns in this order. The model itself is learned in
         sorted-name order, so it does not depend on the column order.
@@ -472,7 +499,8 @@ default="shapelet"
         "max_length": [Interval(Integral, 2, None, closed="left"), None],
         "n_lengths": [Interval(Integral, 1, None, closed="left")],
         "max_dims": [Interval(Integral, 1, None, closed="left")],
-        "extrema_window": [Interval(Real, 1, None, closed="left"), None],
+        "extrema_window": [Interval(Real, 1, None, closed="left"), None,
+                           Options(Real, {np.inf})],
         "cluster_radius": [Interval(Real, 0, None, closed="left"),
                            StrOptions({"auto"})],
         "sampling_rate": [Interval(Real, 0, None, closed="neither")],
@@ -489,6 +517,7 @@ default="shapelet"
                    Interval(Integral, 1, None, closed="left"), None],
         "random_state": ["random_state"],
         "verbose": ["verbose"],
+        "channels": [None, str, list, tuple],
     }
 
     def __init__(
@@ -515,6 +544,7 @@ default="shapelet"
         n_jobs=None,
         random_state=None,
         verbose=0,
+        channels=None,
     ):
         self.metric = metric
         self.normalizer = normalizer
@@ -537,6 +567,7 @@ default="shapelet"
         self.n_jobs = n_jobs
         self.random_state = random_state
         self.verbose = verbose
+        self.channels = channels
 
     # ------------------------------------------------------------------ helpers
     def _norm_p(self):
@@ -547,43 +578,43 @@ default="shapelet"
     def _check_X(self, X):
         """Validate episodes to predict, check their rate, bring them to the model's."""
         check_is_fitted(self, "shapelets_")
+        X = select_channels(X, self.channels)
         collection = check_collection(X, sampling_rate=self.sampling_rate,
                                       channels=list(self.feature_names_in_))
-        check_rates([episode_rate(t) for t in collection.times],
-                    self.sampling_rate_, self.working_rate, self.working_rate_)
-        return self._to_working_rate(collection)
+        factors = check_rates([episode_rate(t) for t in collection.times],
+                              self.sampling_rate_, self.working_rate,
+                              self.working_rate_)
+        if collection.kind != "frames":
+            numpy_rate_note(self.sampling_rate, self.sampling_rate_,
+                            self.working_rate_)
+        return self._to_working_rate(collection, factors)
 
-    def _at_working_rate(self):
-        """A view of the model without ``resampler_``, for data at ``working_rate_``.
-
-        :class:`OnlineEventDetector` streams a resampling model as the
-        resampler followed by this view of it.
-        """
-        core = copy.copy(self)
-        core.resampler_ = None
-        core.sampling_rate = core.sampling_rate_ = self.working_rate_
-        return core
-
-    def _to_working_rate(self, collection):
+    def _to_working_rate(self, collection, factors=None):
         """The collection decimated to the working rate (itself without ``resampler_``).
 
         Episodes at the training rate go through ``resampler_``; an episode
-        at another rate gets the causal decimation its own rate needs
-        (:func:`~skshapelet.core._rate.decimation_factor`), so that a 500 Hz
-        recording reaches a model fitted on 200 Hz data at 25 Hz as well.
+        at another integer multiple of ``working_rate_`` gets the causal
+        decimation its own rate needs (``factors``, from
+        :func:`~skshapelet.core._rate.check_rates`), so that a 500 Hz
+        recording reaches a model fitted on 200 Hz data at 25 Hz, and a 50 Hz
+        one a model fitted at 25 Hz.
         """
-        if self.resampler_ is None:
+        fitted = 1 if self.resampler_ is None else self.resampler_.factor_
+        if factors is None:
+            factors = [0] * len(collection)
+        if all(f in (0, 1) for f in factors) and self.resampler_ is None:
             return collection
         rates = [episode_rate(t) for t in collection.times]
-        fitted = self.resampler_.factor_
         out = []
-        for v, t, rate in zip(collection.values, collection.times, rates):
+        for v, t, rate, factor in zip(collection.values, collection.times, rates,
+                                      factors):
             frame = pd.DataFrame(v, index=pd.Index(t, name="time"),
                                  columns=list(collection.channels))
-            factor = (fitted if np.isnan(rate)
-                      else decimation_factor(rate, self.working_rate))
-            if factor == fitted and (np.isnan(rate) or abs(
-                    rate / self.resampler_.source_rate_ - 1) <= RATE_TOLERANCE):
+            if not factor:  # too short to tell: as the training data
+                factor = fitted
+            if (self.resampler_ is not None and factor == fitted
+                    and (np.isnan(rate) or abs(
+                        rate / self.resampler_.source_rate_ - 1) <= RATE_TOLERANCE)):
                 out.append(self.resampler_.transform([frame])[0])
             elif factor > 1:
                 resampler = Downsampler(target_rate=rate / factor, source_rate=rate,
@@ -612,6 +643,7 @@ default="shapelet"
         -------
         self : WeakShapeletEventDetector
         """
+        refuse_bools(self)
         rng = check_random_state(self.random_state)
         collection, fit_order, labels = self._fit_input(X, y)
         max_length = (self.max_length if self.max_length is not None else
@@ -654,6 +686,7 @@ default="shapelet"
             np.zeros((1, min(lengths), len(channels))))
         self.feature_names_in_ = np.array(fit_order, dtype=object)
         self._skshapelet_version = __version__
+        record_fitted(self)  # prediction uses these whatever set_params does
         return self
 
     def _fit_input(self, X, y):
@@ -663,7 +696,10 @@ default="shapelet"
         the collection (channels in sorted order for DataFrames), the user's
         column order and the checked labels.
         """
+        X = select_channels(X, self.channels)
         collection = check_collection(X, sampling_rate=self.sampling_rate)
+        if self.channels is None:
+            extra_channel_warning(collection.channels)
         fit_order = collection.channels  # the user's order: feature_names_in_
         if collection.kind == "frames":
             # DataFrame channels are matched by name: learn in a canonical order
@@ -676,7 +712,10 @@ default="shapelet"
         steps = np.concatenate([np.diff(t) for t in collection.times if t.size > 1]
                                or [np.array([1.0 / self.sampling_rate])])
         self.sampling_rate_ = float(1.0 / np.median(steps))
-        check_time_unit(self.sampling_rate_, "the training episodes")
+        check_time_unit(self.sampling_rate_, "the training episodes",
+                        warn_fast=True, parameter=(
+                            None if collection.kind == "frames"
+                            else self.sampling_rate))
         factor = decimation_factor(self.sampling_rate_, self.working_rate)
         self.working_rate_ = self.sampling_rate_ / factor
         self.resampler_ = None
@@ -729,7 +768,7 @@ default="shapelet"
         sigma_spec = (self.sigma_min if self.normalizer is None
                       else self.normalizer.sigma_min)
         sigma, sigma_rules = _resolve_sigma_min(sigma_spec, channels, episodes,
-                                                min(lengths))
+                                                min(lengths), fit_order)
         self.sigma_min_rule_ = {c: sigma_rules[channels.index(c)] for c in fit_order}
         self.cluster_radius_ = float(
             DEFAULT_CLUSTER_RADIUS[self.metric] if self.cluster_radius == "auto"
@@ -760,11 +799,144 @@ default="shapelet"
             keep=keep, all_times=list(collection.times), channels=tuple(channels),
             fit_order=tuple(fit_order))
 
+    # ------------------------------------------------------- which to time
+    def suggest_episodes_to_time(self, X, y, *, n_per_label=5,
+                                 strategy="quantiles"):
+        """Name the few training episodes whose event times would help most.
+
+        After a weak fit, timing a handful of episodes per label and refitting
+        with ``use_event_times=True`` lets the detector choose among shapes
+        that weak labels cannot tell apart and learn where each label's event
+        lies inside its shapelet (``Shapelet.time_offset``). This method picks
+        that handful (:mod:`skshapelet.learn._suggest`): per label, the
+        positive episodes where an alternative shapelet (``alternatives_``)
+        and the chosen one disagree, then episodes that cover the label's
+        matches (a systematic sample along their match distance: good
+        matches, poor ones and misses in proportion). An episode picked
+        for one label counts for every label it holds: time every event in
+        it. Episodes whose ``y`` is already timed count as timed.
+
+        Parameters
+        ----------
+        X : list of DataFrame, list of ndarray or 3-D ndarray
+            The training episodes (or any episodes with known label sets).
+        y : sequence of label sets or timed event lists
+            One entry per episode, as for :meth:`fit`.
+        n_per_label : int, default=5
+            Timed episodes wanted per label.
+        strategy : {"quantiles", "medoids", "farthest"}, default="quantiles"
+            How the picks after the disagreements cover the matches: evenly
+            spaced ranks of the match distance (a systematic sample, which
+            keeps good matches, poor ones and misses in proportion), typical
+            members of their groups (greedy k-medoids), or the extremes
+            (farthest points).
+
+        Returns
+        -------
+        table : DataFrame
+            One row per event to time, episode by episode in the order picked,
+            with the columns ``episode`` (position in ``X``), ``label``,
+            ``why`` (why the episode was picked, on the rows of the label it
+            was picked for), ``suggested_time`` (where the model detects the
+            label now, seconds: one row per detection, NaN without one) and
+            ``time`` (NaN: fill in the true time, add a row for an event the
+            model missed, delete the row of a detection that is no event).
+            :func:`skshapelet.io.with_event_times` merges the filled table
+            into ``y``.
+
+        See Also
+        --------
+        skshapelet.io.with_event_times : Merge the filled table into ``y``.
+
+        Examples
+        --------
+        >>> from skshapelet import WeakShapeletEventDetector
+        >>> from skshapelet.datasets import make_contact_episodes
+        >>> X, y = make_contact_episodes(30, kinds=("double",), random_state=0)
+        >>> sets = [{label for label, _ in ev} for ev in y]
+        >>> det = WeakShapeletEventDetector(max_length=25, n_lengths=1,
+        ...                                 random_state=0).fit(X, sets)
+        >>> table = det.suggest_episodes_to_time(X, sets, n_per_label=3)
+        >>> list(table.columns)
+        ['episode', 'label', 'why', 'suggested_time', 'time']
+        >>> table["episode"].nunique()
+        3
+        """
+        from ..learn._suggest import STRATEGIES, match_features, pick_episodes
+
+        check_is_fitted(self, "shapelets_")
+        if (isinstance(n_per_label, (bool, np.bool_))
+                or not isinstance(n_per_label, Integral) or n_per_label < 1):
+            raise ValueError(f"n_per_label must be a positive integer, got "
+                             f"{n_per_label!r}")
+        if strategy not in STRATEGIES:
+            raise ValueError(f"strategy must be one of {sorted(STRATEGIES)}, got "
+                             f"{strategy!r}")
+        collection = self._check_X(X)
+        labels = check_labels(y, len(collection), collection=collection,
+                              partial=True)
+        sets = labels.sets
+        timed = ([] if labels.events is None else
+                 [i for i, ev in enumerate(labels.events) if ev is not None])
+        # the chosen shapelets and every alternative, on every episode
+        alt_key = {}
+        extra = []
+        for lab in self.classes_:
+            for j, alt in enumerate(getattr(self, "alternatives_", {}).get(lab, [])):
+                key = f"{lab}\x00{j}"
+                alt_key[key] = (lab, alt["shapelet"])
+                extra.append(dataclasses.replace(alt["shapelet"], label=key))
+        shapelets = all_shapelets(self) + extra
+        p, sigma = self.normalizer_.p, self.normalizer_.sigma_min
+        per_episode = [
+            _episode_events(v, t, shapelets, p, sigma, self.metric,
+                            self.suppression_window)
+            for v, t in zip(collection.values, collection.times)]
+
+        def of(name):
+            return [[(e[1], e[2]) for e in ev if e[0] == name]
+                    for ev in per_episode]
+
+        chosen, alternatives, features = {}, {}, {}
+        duration = [(t[0], t[-1]) if t.size else (0.0, 0.0)
+                    for t in collection.times]
+        for lab in self.classes_:
+            pos = np.array([i for i, s in enumerate(sets) if lab in s], np.intp)
+            if not pos.size:
+                continue
+            chosen[lab] = of(lab)
+            features[lab] = (pos, match_features(
+                [chosen[lab][i] for i in pos], [duration[i] for i in pos],
+                self.shapelets_[lab].delta))
+        for key, (lab, alt) in alt_key.items():
+            if lab in chosen:
+                desc = f"{'+'.join(alt.channels)}, {alt.length} samples"
+                alternatives.setdefault(lab, []).append((desc, of(key)))
+        picks = pick_episodes(chosen, alternatives, features, n_per_label,
+                              DEFAULT_DT_MAX, timed, strategy)
+        rows, seen = [], set()
+        for episode, lab, why in picks:
+            if episode in seen:
+                continue
+            seen.add(episode)
+            reasons = {lab: why}
+            reasons.update((lb, w) for e, lb, w in picks
+                           if e == episode and lb not in reasons)
+            # the label it was picked for first, then the others it holds
+            for label in [lab] + sorted(sets[episode] - {lab}):
+                found = sorted(chosen[label][episode]) if label in chosen else []
+                text = reasons.get(label, "")
+                for t in [f[0] for f in found] or [np.nan]:
+                    rows.append((episode, label, text, float(t), np.nan))
+        return pd.DataFrame(rows, columns=["episode", "label", "why",
+                                           "suggested_time", "time"])
+
     # ------------------------------------------------------------------ predict
     def _map_episodes(self, func, collection, with_times=False):
         """Apply a per-episode kernel to every episode, in parallel if asked."""
         args = (all_shapelets(self), self.normalizer_.p,
-                self.normalizer_.sigma_min, self.metric, self.suppression_window)
+                self.normalizer_.sigma_min, fitted_param(self, "metric"),
+                self.suppression_window)
         items = (zip(collection.values, collection.times) if with_times
                  else ((v,) for v in collection.values))
         # effective_n_jobs follows an active joblib backend (e.g. dask)
@@ -806,6 +978,8 @@ default="shapelet"
             time order: the match's middle time in seconds (from the episode's
             index, or ``sample / sampling_rate``) and its distance.
         """
+        if gap_tolerance is not None:  # the stream's rule
+            gap_tolerance = check_gap_tolerance(gap_tolerance)
         collection = self._check_X(X)
         # split at time gaps as a stream does (StreamGapWarning), see detect/_gaps.py
         if gap_tolerance is None:
@@ -967,6 +1141,7 @@ default="shapelet"
         state.setdefault("use_event_times", False)
         state.setdefault("working_rate", None)
         state.setdefault("max_shapelets_per_label", 1)
+        state.setdefault("channels", None)
         if "shapelets_" in state:  # a fitted model of an earlier version
             state.setdefault("shapelets_per_label_", {
                 lab: [s] for lab, s in state["shapelets_"].items()})
