@@ -427,14 +427,12 @@ class OnlineEventDetector:
 
         shapelets = all_shapelets(det)
         self._labels = [s.label for s in shapelets]
-        # Alg. 6's neighbourhood of every shapelet, as in batch
-        orders = [minima_order(s.length, shapelet_window(det.suppression_window, s))
-                  for s in shapelets]
-        # the hold of a held rule ("early"): windows after a kept detection of
-        # the shapelet in which later ones are dropped (0: none), as in batch
-        self._holds = [minima_hold(s.length,
-                                   shapelet_window(det.suppression_window, s))
-                       for s in shapelets]
+        # Alg. 6's neighbourhood of every shapelet and the hold of a held rule
+        # ("early": windows after a minimum in which later ones are dropped)
+        rules = [(s.length, shapelet_window(det.suppression_window, s))
+                 for s in shapelets]
+        orders = [minima_order(*r) for r in rules]
+        self._holds = [minima_hold(*r) for r in rules]
         self._groups = make_groups(
             [s.values for s in shapelets],
             [tuple(s.channel_indices) for s in shapelets],
