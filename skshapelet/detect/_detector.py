@@ -38,6 +38,7 @@ from ..learn._ambiguity import (
     alternatives,
     match_times,
 )
+from ..learn._diagnosis import UnreliableLabelWarning, assess_labels, warning_text
 from ..learn._refine import (
     SampleWindows,
     best_match_of,
@@ -45,6 +46,7 @@ from ..learn._refine import (
     choose_rule_and_candidate,
     detections_by_rule,
     detections_of,
+    likely_counts,
     timed_detection_scores,
     weak_detection_scores,
 )
@@ -100,6 +102,12 @@ COVER_SOURCES = 16
 #: detections on the training episodes rises by at least this much (and the
 #: event F1 on the timed episodes, if any, does not fall).
 MIN_COVER_GAIN = 0.02
+
+#: label_quality_ is estimated on a label-stratified sample of about this many
+#: training episodes ...
+QUALITY_EPISODES = 256
+#: ... with at least this many positive and negative episodes per label.
+QUALITY_MIN_PER_CLASS = 32
 
 #: transform() value for an episode shorter than a shapelet: the largest
 #: distance two normalised subsequences can have (Theorem 1).
@@ -405,6 +413,14 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         Batch and online detection use the same rule;
         the online confirmation delay is ``len(s) - 1`` samples plus this
         half-width. See ``docs/precision.md`` for the measured effect.
+    unreliable_labels : {"keep", "drop"}, default="keep"
+        What to do with a label whose estimated precision or recall (see
+        ``label_quality_``) is below 0.5, or whose shapelet matches quiet
+        windows: ``"keep"`` predicts it anyway (the fit's
+        :class:`~skshapelet.learn._diagnosis.UnreliableLabelWarning` names
+        it), ``"drop"`` leaves it out of prediction (it goes to
+        ``skipped_labels_`` with the reason). See ``docs/will_it_work.md``
+        for why the default keeps them.
     n_jobs : int or None, default=None
         Parallel jobs through joblib (the active backend is used, e.g. dask).
     random_state : int, RandomState instance or None, default=None
@@ -435,7 +451,24 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         fire) and ``n_positive``. Empty lists when none; an
         :class:`AmbiguousLabelWarning` names every label that has some.
     skipped_labels_ : dict of str to str
-        Labels seen in ``y`` that could not be learned, with the reason.
+        Labels seen in ``y`` that could not be learned (or were left out by
+        ``unreliable_labels="drop"``), with the reason.
+    label_quality_ : dict of str to dict
+        For every learned label, an estimate of its own detection quality from
+        the training data alone (not in the thesis): ``precision``,
+        ``recall`` and ``false_per_event`` of Alg. 6 on the training episodes
+        with weak labels (a detection in an episode without the label is a
+        false alarm, a positive episode without one a miss, detections beyond
+        its ``likely_count`` surplus), each episode scored at the threshold
+        the threshold method gives on the other half of the episodes and
+        never on the shapelet's own source episode (on a label-stratified
+        sample of about 256 training episodes); ``n_positive``,
+        ``timing_spread`` (s, from timed ``y`` only) and ``causes`` (quiet
+        shapelet, co-occurring label, wide timing spread, few positive
+        episodes). :meth:`label_report` shows it; an
+        :class:`~skshapelet.learn._diagnosis.UnreliableLabelWarning` names
+        every label below 0.5 or with a cause (see
+        :mod:`skshapelet.learn._diagnosis`).
     n_candidates_ : dict of str to int
         Candidate counts after each stage (thesis Table H.2): all windows of
         the candidate lengths and channel subsets (``"windows"``), centred on
@@ -532,6 +565,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         "selection": [StrOptions({"detections", "gain"})],
         "use_event_times": ["boolean"],
         "max_shapelets_per_label": [Interval(Integral, 1, None, closed="left")],
+        "unreliable_labels": [StrOptions({"keep", "drop"})],
         "n_jobs": [Interval(Integral, None, -1, closed="right"),
                    Interval(Integral, 1, None, closed="left"), None],
         "random_state": ["random_state"],
@@ -559,6 +593,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         selection="detections",
         use_event_times=False,
         max_shapelets_per_label=1,
+        unreliable_labels="keep",
         n_jobs=None,
         random_state=None,
         verbose=0,
@@ -581,6 +616,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         self.selection = selection
         self.use_event_times = use_event_times
         self.max_shapelets_per_label = max_shapelets_per_label
+        self.unreliable_labels = unreliable_labels
         self.n_jobs = n_jobs
         self.random_state = random_state
         self.verbose = verbose
@@ -798,6 +834,36 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                 per_label[lab] += self._cover(
                     lab, spec, f, episodes, episode_times, sets, given, p, rng,
                     search, keep, channels, collection.times, fit_order)
+        # the label report: every label's estimated quality and what makes
+        # it unlearnable (learn/_diagnosis.py)
+        # on a label-stratified sample of the training episodes (cost)
+        scored = stratified_sample(
+            np.array([[lab in s for s in sets] for lab in sorted(per_label)],
+                     dtype=bool).reshape(len(per_label), len(sets)),
+            QUALITY_EPISODES, rng, QUALITY_MIN_PER_CLASS)
+        events = [None if labels.events is None else labels.events[keep[i]]
+                  for i in scored]
+        self.label_quality_ = assess_labels(
+            SampleWindows([episodes[i] for i in scored], p, self.sigma_min_,
+                          self.metric),
+            [episode_times[i] for i in scored], [sets[i] for i in scored],
+            events, per_label, channels, keep[scored],
+            {lab: self._window_of(lab) for lab in per_label}, self.metric,
+            self.threshold, {lab: r.get("likely_count")
+                             for lab, r in self.selection_report_.items()},
+            {lab: sum(lab in s for s in sets) for lab in per_label})
+        flagged = {lab: q for lab, q in self.label_quality_.items() if q["warn"]}
+        if self.unreliable_labels == "drop":
+            for lab, q in flagged.items():
+                if q["below_floor"] or "quiet shapelet" in q["causes"]:
+                    q["dropped"] = True
+                    skipped[lab] = "left out of prediction: " + q["summary"]
+                    shapelets.pop(lab)
+                    per_label.pop(lab)
+                    self.alternatives_.pop(lab, None)
+        if flagged:
+            warnings.warn(warning_text(flagged), UnreliableLabelWarning,
+                          stacklevel=3)
         self.shapelets_ = shapelets
         self.shapelets_per_label_ = per_label
         self.classes_ = np.array(sorted(shapelets), dtype=object)
@@ -1167,7 +1233,12 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                 choice, f1 = choose_by_detections(
                     mine[rules[0]], membership[j, sample], len(sample), known)
             result.best[lab] = short[choice]
-            report[lab] = {"shortlisted": len(short), "chosen_rank": choice,
+            positive = membership[j, sample]
+            counts = np.array([np.bincount(f[0], minlength=len(sample))
+                               for f in mine[rules[-1]]])
+            report[lab] = {"likely_count": float(np.median(
+                               likely_counts(counts[:, positive]))),
+                           "shortlisted": len(short), "chosen_rank": choice,
                            "weak_f1_gain_choice": float(f1[0]),
                            "weak_f1": float(f1[choice])}
             if auto:
@@ -1277,6 +1348,29 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         return np.asarray(rows, dtype=np.float64).reshape(
             len(collection), len(all_shapelets(self)))
 
+    def label_report(self) -> pd.DataFrame:
+        """Per label: will it work? Its estimated quality and what may stop it.
+
+        One row per label seen in the training ``y``: ``status`` ("ok",
+        "warning", "left out" by ``unreliable_labels="drop"``, "not
+        learned"), its positive training episodes, the shapelet's channels
+        and length, the estimated precision, recall and false alarms per
+        event of ``label_quality_``, the timing spread (with timed ``y``) and
+        the causes (or why the label was not learned). See
+        ``docs/will_it_work.md``.
+
+        Returns
+        -------
+        report : DataFrame
+            Indexed by label.
+        """
+        from ..learn._diagnosis import report_rows
+
+        check_is_fitted(self, "shapelets_")
+        rows = report_rows(self.label_quality_, self.shapelets_per_label_,
+                           self.skipped_labels_, self.working_rate_)
+        return pd.DataFrame(rows).set_index("label") if rows else pd.DataFrame()
+
     def get_feature_names_out(self, input_features=None):
         """Names of the :meth:`transform` columns: ``bmd_<label>``.
 
@@ -1371,12 +1465,15 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         state.setdefault("use_event_times", False)
         state.setdefault("working_rate", None)
         state.setdefault("max_shapelets_per_label", 1)
+        state.setdefault("unreliable_labels", "keep")
         if "shapelets_" in state:  # a fitted model of an earlier version
             state.setdefault("shapelets_per_label_", {
                 lab: [s] for lab, s in state["shapelets_"].items()})
             state.setdefault("resampler_", None)
             state.setdefault("alternatives_", {})
             state.setdefault("selection_report_", {})
+            state.setdefault("label_quality_", {})
+            state.setdefault("sigma_min_rule_", {})
             if "sampling_rate_" in state:
                 state.setdefault("working_rate_", state["sampling_rate_"])
         version = state.get("_skshapelet_version")

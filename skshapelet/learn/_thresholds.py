@@ -22,6 +22,7 @@ __all__ = [
     "separation_quality",
     "sorted_splits",
     "kde_threshold",
+    "choose_delta",
     "scott_bandwidth",
     "gain_table",
     "split_gains",
@@ -414,3 +415,25 @@ def kde_threshold(d, y, grid_size=KDE_GRID_SIZE):
     delta = float(roots[best])
     q = -float(np.exp(logf1(np.array([delta]))[0]))
     return delta, float(gains[best]), q
+
+
+def choose_delta(d, y, threshold) -> float:
+    """The threshold one method gives a candidate's best match distances.
+
+    ``threshold`` is ``"kde"`` (Alg. 3), ``"max_ig"`` (Alg. 2) or a number
+    (the fixed delta, returned as it is).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> d = np.array([0.1, 0.2, 0.8, 0.9])
+    >>> y = np.array([True, True, False, False])
+    >>> choose_delta(d, y, "max_ig"), choose_delta(d, y, 0.3)
+    (0.5, 0.3)
+    """
+    if not isinstance(threshold, str):
+        return float(threshold)
+    if threshold == "kde":
+        return float(kde_threshold(d, y)[0])
+    return float(label_scores(np.asarray(d)[None], np.asarray(y)[None],
+                              "max_ig")[0][0][0])
