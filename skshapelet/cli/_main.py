@@ -270,6 +270,11 @@ def _cmd_fit(args, names):
     save_model(model, args.output, format=fmt)
     print(f"learned {_summary(model)} from {len(X)} episodes; saved to "
           f"{args.output} ({fmt})")
+    det = model.steps[-1][1] if hasattr(model, "steps") else model
+    print("label report (estimated from the training episodes alone, see "
+          "docs/will_it_work.md):")
+    print(det.label_report().to_string(float_format=lambda v: f"{v:.2f}",
+                                       na_rep="-"))
     return EXIT_OK
 
 
