@@ -70,7 +70,8 @@ def run(name, folds):
                     if q["below_floor"] or "quiet shapelet" in q["causes"]}
         for lab, q in det.label_quality_.items():
             estimates.setdefault(lab, []).append(
-                (q["precision"], q["recall"], q["false_per_event"]))
+                (q["precision"], q["recall"], q["false_per_event"],
+                 q["timed_precision"], q["timed_recall"]))
             if q["warn"]:
                 flagged.setdefault(lab, []).append(q["summary"])
         out = model.predict([X[i] for i in test])
@@ -90,7 +91,7 @@ def run(name, folds):
                 for lab, _ in ev:
                     n_pred[lab] += 1
             for lab, a, b, c in zip(labels, p, r, f):
-                est = np.array(estimates.get(lab, [(np.nan,) * 3]))
+                est = np.array(estimates.get(lab, [(np.nan,) * 5]))
                 fp = n_pred[lab] - a * n_pred[lab]
                 result["labels"][lab] = {
                     "measured_precision": float(a), "measured_recall": float(b),
@@ -100,6 +101,8 @@ def run(name, folds):
                     "estimated_precision": float(np.mean(est[:, 0])),
                     "estimated_recall": float(np.mean(est[:, 1])),
                     "estimated_false_per_event": float(np.mean(est[:, 2])),
+                    "timed_precision": float(np.mean(est[:, 3])),
+                    "timed_recall": float(np.mean(est[:, 4])),
                     "folds_learned": int(len(estimates.get(lab, []))),
                     "warned_in_folds": len(flagged.get(lab, [])),
                     "warning": flagged.get(lab, [""])[0],
@@ -109,6 +112,10 @@ def run(name, folds):
     good = [abs(v["estimated_precision"] - v["measured_precision"]) <= TOLERANCE
             for v in rows]
     result["share_within_tolerance"] = float(np.mean(good)) if good else None
+    timed = [abs(v["timed_precision"] - v["measured_precision"]) <= TOLERANCE
+             for v in rows if np.isfinite(v["timed_precision"])]
+    result["share_within_tolerance_timed"] = (float(np.mean(timed)) if timed
+                                              else None)
     result["noisy_unwarned"] = [
         lab for lab, v in result["labels"].items()
         if v["measured_false_per_event"] is not None
@@ -119,20 +126,22 @@ def run(name, folds):
 def print_table(name, res):
     print(f"\n== {name}: {res['n_episodes']} episodes, {res['n_folds']} folds, "
           f"dt 2 s ==")
-    print(f"{'label':20s} {'n':>5s} {'P meas':>7s} {'P est':>7s} {'R meas':>7s} "
-          f"{'R est':>7s} {'FA/ev':>6s} {'warned':>7s}  warning")
+    print(f"{'label':20s} {'n':>5s} {'P meas':>7s} {'P est':>7s} {'P timed':>7s} "
+          f"{'R meas':>7s} {'R est':>7s} {'FA/ev':>6s} {'warned':>7s}  warning")
     for lab, v in sorted(res["labels"].items()):
         fa = v["measured_false_per_event"]
         print(f"{lab:20s} {v['n_true']:5d} {v['measured_precision']:7.3f} "
-              f"{v['estimated_precision']:7.3f} {v['measured_recall']:7.3f} "
+              f"{v['estimated_precision']:7.3f} {v['timed_precision']:7.3f} "
+              f"{v['measured_recall']:7.3f} "
               f"{v['estimated_recall']:7.3f} "
               f"{'-' if fa is None else format(fa, '6.2f'):>6s} "
               f"{v['warned_in_folds']:3d}/{v['folds_learned']:<3d}  "
               f"{v['warning'][:70]}")
     print(f"macro F1 keep {res['macro_f1_keep']:.3f}, drop {res['macro_f1_drop']:.3f}; "
           f"estimates within {TOLERANCE} of measured precision: "
-          f"{res['share_within_tolerance']:.0%}; labels with > 1 false alarm per "
-          f"event and no warning: {res['noisy_unwarned'] or 'none'}; "
+          f"{res['share_within_tolerance']:.0%} (weak), "
+          f"{res['share_within_tolerance_timed'] or 0:.0%} (timed); labels "
+          f"with > 1 false alarm per event and no warning: {res['noisy_unwarned'] or 'none'}; "
           f"median fit {res['median_fit_seconds']:.1f} s")
 
 

@@ -462,7 +462,10 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         its ``likely_count`` surplus), each episode scored at the threshold
         the threshold method gives on the other half of the episodes and
         never on the shapelet's own source episode (on a label-stratified
-        sample of about 256 training episodes); ``n_positive``,
+        sample of about 256 training episodes); with timed ``y`` also
+        ``timed_precision`` and ``timed_recall`` (Alg. 7 on the same
+        episodes; times never change the model, and only the weak estimate
+        decides ``unreliable_labels="drop"``); ``n_positive``,
         ``timing_spread`` (s, from timed ``y`` only) and ``causes`` (quiet
         shapelet, co-occurring label, wide timing spread, few positive
         episodes). :meth:`label_report` shows it; an

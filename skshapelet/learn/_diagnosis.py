@@ -45,6 +45,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..core._config import DEFAULT_DT_MAX
 from ..core._distance import zero_window_distance
 from ..detect._minima import event_time, minima_order
 from ..detect._multi import merge_found
@@ -269,6 +270,43 @@ def timing_spread(detected, given):
     return float(q3 - q1)
 
 
+def timed_quality(detected, given, dt_max=DEFAULT_DT_MAX):
+    """Event precision and recall (Alg. 7) on episodes whose times are given.
+
+    Parameters
+    ----------
+    detected : sequence of ndarray
+        Per timed episode (with or without the label), the detection times.
+    given : sequence of ndarray
+        Per episode, the given times of the label.
+    dt_max : float
+
+    Returns
+    -------
+    precision, recall : float
+        NaN when no episode is timed.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> timed_quality([np.array([1.0, 5.0]), np.array([2.0])],
+    ...               [np.array([1.2]), np.array([])])
+    (0.3333333333333333, 1.0)
+    """
+    from ..metrics._matching import match_greedy
+
+    if not len(detected):
+        return float("nan"), float("nan")
+    pred_g = np.concatenate([np.full(len(d), i) for i, d in enumerate(detected)])
+    true_g = np.concatenate([np.full(len(g), i) for i, g in enumerate(given)])
+    pred_t = np.concatenate([np.asarray(d, np.float64) for d in detected])
+    true_t = np.concatenate([np.asarray(g, np.float64) for g in given])
+    tp = match_greedy(true_g.astype(np.int64), true_t, pred_g.astype(np.int64),
+                      pred_t, dt_max)[0].size
+    return (tp / pred_t.size if pred_t.size else 0.0,
+            tp / true_t.size if true_t.size else float("nan"))
+
+
 def below_floor(quality) -> bool:
     """Whether an estimated precision or recall is below :data:`QUALITY_FLOOR`."""
     return bool(quality["precision"] < QUALITY_FLOOR
@@ -342,7 +380,10 @@ def assess_labels(windows, times, sets, events, per_label, channels, keep,
     quality : dict of str to dict
         Per label: ``precision``, ``recall``, ``false_per_event`` (see
         :func:`weak_quality`), ``likely_count``, ``n_positive``,
-        ``n_scored``, ``timing_spread`` (s, NaN without timed episodes),
+        ``n_scored``, ``timed_precision`` and ``timed_recall`` (the event
+        precision and recall, Alg. 7 with a 2 s tolerance, on the scored
+        episodes whose times are given; NaN without any),
+        ``timing_spread`` (s, NaN without timed episodes),
         ``causes`` (list of str), ``below_floor``, ``warn`` and a one-line
         ``summary``.
     """
@@ -391,21 +432,26 @@ def assess_labels(windows, times, sets, events, per_label, channels, keep,
             fired = counts[positive & (counts > 0)]
             likely = float(np.median(fired)) if fired.size else 1.0
         q = weak_quality(counts[scored], positive[scored], likely)
-        timed = [i for i in range(n) if events[i] is not None and positive[i]]
-        spread = float("nan")
-        if timed:
-            spread = timing_spread(
-                [np.array([float(event_time(times[i], int(st), lengths[r]))
-                           for st, r in zip(start[ep == i], rank[ep == i])])
-                 for i in timed],
-                [np.array([t for label, t in events[i] if label == lab])
-                 for i in timed])
+        timed = [i for i in range(n) if events[i] is not None and scored[i]]
+        detected = [np.array([float(event_time(times[i], int(st), lengths[r]))
+                              for st, r in zip(start[ep == i], rank[ep == i])])
+                    for i in timed]
+        given = [np.array([t for label, t in events[i] if label == lab])
+                 for i in timed]
+        with_label = [k for k, i in enumerate(timed) if positive[i]]
+        spread = timing_spread([detected[k] for k in with_label],
+                               [given[k] for k in with_label])
+        timed_p, timed_r = timed_quality(detected, given)
         quiet = any(matches_quiet(s.values, s.delta, metric) for s in shapelets)
         causes = label_causes(quiet=quiet, partners=partners.get(lab, []),
                               spread=spread, n_positive=n_positive[lab])
         low = below_floor(q)
+        timed_low = bool(timed_p < QUALITY_FLOOR or timed_r < QUALITY_FLOOR)
         summary = (f"estimated precision {q['precision']:.2f}, recall "
                    f"{q['recall']:.2f}")
+        if np.isfinite(timed_p):
+            summary += (f" (on the timed episodes {timed_p:.2f}, "
+                        f"{timed_r:.2f})")
         if causes:
             summary += ": " + ", ".join(causes)
         out[lab] = {
@@ -413,8 +459,10 @@ def assess_labels(windows, times, sets, events, per_label, channels, keep,
             "false_per_event": float(q["false_per_event"]),
             "likely_count": max(1.0, float(round(likely))),
             "n_positive": int(n_positive[lab]), "n_scored": int(scored.sum()),
+            "timed_precision": timed_p, "timed_recall": timed_r,
             "timing_spread": spread, "causes": causes, "below_floor": low,
-            "warn": bool(low or causes), "dropped": False, "summary": summary,
+            "warn": bool(low or timed_low or causes), "dropped": False,
+            "summary": summary,
         }
     return out
 
@@ -465,6 +513,8 @@ def report_rows(quality, per_label, skipped, rate) -> list:
             "length [s]": (shapelets[0].length / rate if shapelets else nan),
             "est. precision": q["precision"] if q else nan,
             "est. recall": q["recall"] if q else nan,
+            "timed precision": q.get("timed_precision", nan) if q else nan,
+            "timed recall": q.get("timed_recall", nan) if q else nan,
             "false per event": q["false_per_event"] if q else nan,
             "timing spread [s]": q["timing_spread"] if q else nan,
             "causes": ("; ".join(q["causes"]) if q else skipped.get(lab, "")),
