@@ -141,7 +141,8 @@ def print_table(name, res):
           f"estimates within {TOLERANCE} of measured precision: "
           f"{res['share_within_tolerance']:.0%} (weak), "
           f"{res['share_within_tolerance_timed'] or 0:.0%} (timed); labels "
-          f"with > 1 false alarm per event and no warning: {res['noisy_unwarned'] or 'none'}; "
+          f"with > 1 false alarm per event and no warning: "
+          f"{res['noisy_unwarned'] or 'none'}; "
           f"median fit {res['median_fit_seconds']:.1f} s")
 
 
