@@ -840,7 +840,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         # the label report: every label's estimated quality and what makes
         # it unlearnable (learn/_diagnosis.py)
         # on a label-stratified sample of the training episodes (cost)
-        scored = stratified_sample(
+        scored = np.arange(0) if not per_label else stratified_sample(
             np.array([[lab in s for s in sets] for lab in sorted(per_label)],
                      dtype=bool).reshape(len(per_label), len(sets)),
             QUALITY_EPISODES, rng, QUALITY_MIN_PER_CLASS)
