@@ -852,7 +852,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             [episode_times[i] for i in scored], [sets[i] for i in scored],
             events, per_label, channels, keep[scored],
             {lab: self._window_of(lab) for lab in per_label}, self.metric,
-            self.threshold, {lab: r.get("likely_counts")
+            self.threshold, {lab: r.get("likely_count")
                              for lab, r in self.selection_report_.items()},
             {lab: sum(lab in s for s in sets) for lab in per_label})
         flagged = {lab: q for lab, q in self.label_quality_.items() if q["warn"]}
@@ -1239,8 +1239,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             positive = membership[j, sample]
             counts = np.array([np.bincount(f[0], minlength=len(sample))
                                for f in mine[rules[-1]]])
-            report[lab] = {"likely_counts": sorted(
-                               likely_counts(counts[:, positive]).tolist()),
+            report[lab] = {"likely_count": float(np.median(
+                               likely_counts(counts[:, positive]))),
                            "shortlisted": len(short), "chosen_rank": choice,
                            "weak_f1_gain_choice": float(f1[0]),
                            "weak_f1": float(f1[choice])}

@@ -53,7 +53,6 @@ from ._refine import detections_by_rule
 from ._thresholds import choose_delta
 
 __all__ = ["UnreliableLabelWarning", "assess_labels", "warning_text",
-           "matched_likely", "timed_quality",
            "report_rows", "QUALITY_FLOOR", "MIN_POSITIVE", "WIDE_SPREAD", "N_FOLDS",
            "cooccurring_labels", "matches_quiet", "fold_of", "fold_deltas",
            "weak_quality", "timing_spread", "label_causes", "below_floor"]
@@ -194,9 +193,8 @@ def weak_quality(counts, positive, likely):
     counts : ndarray of int of shape (n_episodes,)
         Detections of the label in every scored episode.
     positive : ndarray of bool of shape (n_episodes,)
-    likely : float or ndarray of shape (n_positive,)
-        Likely number of events of a positive episode (at least 1), or of
-        each positive episode.
+    likely : float
+        Likely number of events of a positive episode (at least 1).
 
     Returns
     -------
@@ -219,13 +217,13 @@ def weak_quality(counts, positive, likely):
     """
     counts = np.asarray(counts, dtype=np.int64)
     positive = np.asarray(positive, dtype=bool)
+    likely = max(1, int(round(likely)))
     pos = counts[positive]
-    likely = np.maximum(1, np.rint(np.broadcast_to(likely, pos.shape)))
     hits = int(np.minimum(pos, likely).sum())
     surplus = int(np.maximum(pos - likely, 0).sum())
     in_negative = int(counts[~positive].sum())
     false = in_negative + surplus
-    events = int(likely.sum())
+    events = likely * int(positive.sum())
     return {
         "precision": hits / (hits + false) if hits + false else 0.0,
         "recall": hits / events if events else 0.0,
@@ -234,34 +232,6 @@ def weak_quality(counts, positive, likely):
                            if (~positive).any() else float("nan")),
         "hits": hits, "false": false, "missed": events - hits,
     }
-
-
-def matched_likely(counts, likely):
-    """Likely event counts for episodes, matched to them by rank.
-
-    ``likely`` are the likely counts the detection-aware choice inferred for
-    a sample of positive episodes (:func:`~._refine.likely_counts`). Each
-    episode of ``counts`` gets the quantile of ``likely`` at its rank among
-    ``counts``: an episode with more detections is taken to hold more
-    events (several screws in one wipe), while a shapelet that fires twice
-    per event, whose sample needs only one event per episode, still pays
-    for its surplus.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> matched_likely(np.array([3, 1, 1, 2]), [1, 1, 2, 3]).tolist()
-    [3.0, 1.0, 1.0, 2.0]
-    >>> matched_likely(np.array([2, 2, 1]), [1, 1, 1]).tolist()
-    [1.0, 1.0, 1.0]
-    """
-    counts = np.asarray(counts)
-    if counts.size == 0:
-        return np.zeros(0)
-    ranks = np.argsort(np.argsort(counts, kind="stable"), kind="stable")
-    q = (ranks + 0.5) / counts.size
-    return np.quantile(np.asarray(likely, dtype=np.float64), q,
-                       method="inverted_cdf").astype(np.float64)
 
 
 def timing_spread(detected, given):
@@ -396,12 +366,11 @@ def assess_labels(windows, times, sets, events, per_label, channels, keep,
     metric : str
     threshold : "kde", "max_ig" or float
         The fit's threshold method, applied again per fold.
-    likely_hint : dict of str to list or None
-        The likely counts of a sample of a label's positive episodes from the
-        detection-aware choice (its shortlisted candidates, :mod:`._refine`),
-        matched to the scored episodes by rank (:func:`matched_likely`);
-        without them, the median detection count of the positive episodes
-        that hold a detection.
+    likely_hint : dict of str to float or None
+        The likely count of a label's positive episodes from the detection-
+        aware choice (its shortlisted candidates, :mod:`._refine`); without
+        one, the median detection count of the positive episodes that hold a
+        detection.
     n_positive : dict of str to int
         Positive episodes of every label in the whole training set (the
         episodes scored here may be a sample of it).
@@ -458,10 +427,8 @@ def assess_labels(windows, times, sets, events, per_label, channels, keep,
                 kept, lengths, [s.delta for s in shapelets],
                 [minima_order(m, rules[lab]) for m in lengths])
         counts = np.bincount(ep, minlength=n)
-        hint = likely_hint.get(lab)
-        if hint:
-            likely = matched_likely(counts[scored & positive], hint)
-        else:
+        likely = likely_hint.get(lab)
+        if likely is None:
             fired = counts[positive & (counts > 0)]
             likely = float(np.median(fired)) if fired.size else 1.0
         q = weak_quality(counts[scored], positive[scored], likely)
@@ -490,7 +457,7 @@ def assess_labels(windows, times, sets, events, per_label, channels, keep,
         out[lab] = {
             "precision": float(q["precision"]), "recall": float(q["recall"]),
             "false_per_event": float(q["false_per_event"]),
-            "likely_count": max(1.0, float(np.mean(likely))),
+            "likely_count": max(1.0, float(round(likely))),
             "n_positive": int(n_positive[lab]), "n_scored": int(scored.sum()),
             "timed_precision": timed_p, "timed_recall": timed_r,
             "timing_spread": spread, "causes": causes, "below_floor": low,
