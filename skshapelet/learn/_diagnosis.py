@@ -47,12 +47,13 @@ import numpy as np
 
 from ..core._config import DEFAULT_DT_MAX
 from ..core._distance import zero_window_distance
-from ..detect._minima import event_time, minima_order
-from ..detect._multi import merge_found
+from ..detect._minima import event_time, merge_found, minima_order
 from ._refine import detections_by_rule
-from ._thresholds import choose_delta
+from ._search import stratified_sample
+from ._thresholds import threshold_of
 
-__all__ = ["UnreliableLabelWarning", "assess_labels", "warning_text",
+__all__ = ["UnreliableLabelWarning", "assess_fit", "leave_out", "assess_labels",
+           "warning_text",
            "report_rows", "QUALITY_FLOOR", "MIN_POSITIVE", "WIDE_SPREAD", "N_FOLDS",
            "cooccurring_labels", "matches_quiet", "fold_of", "fold_deltas",
            "weak_quality", "timing_spread", "label_causes", "below_floor"]
@@ -66,6 +67,11 @@ MIN_POSITIVE = 10
 #: above which the timing is called wide: half the scorer's default tolerance
 #: of 2 s, so that a quarter of the events lie farther than it from the rest.
 WIDE_SPREAD = 1.0
+#: :func:`assess_fit` scores a label-stratified sample of about this many
+#: training episodes ...
+QUALITY_EPISODES = 256
+#: ... with at least this many positive and negative episodes per label.
+QUALITY_MIN_PER_CLASS = 32
 #: Parts of the stratified split of :func:`fold_deltas`.
 N_FOLDS = 2
 #: Distance at which Alg. 6 runs once for every fold: the largest distance of
@@ -415,7 +421,7 @@ def assess_labels(windows, times, sets, events, per_label, channels, keep,
             ep, dist, start = mine[0]
             folds = fold_of(positive)
             deltas = fold_deltas(_bmd(ep, dist, n), positive, folds,
-                                 lambda d, y: choose_delta(d, y, threshold),
+                                 lambda d, y: threshold_of(d, y, threshold)[0],
                                  shapelets[0].delta)
             hit = dist < deltas[folds[ep]]
             ep, start = ep[hit], start[hit]
@@ -465,6 +471,71 @@ def assess_labels(windows, times, sets, events, per_label, channels, keep,
             "summary": summary,
         }
     return out
+
+
+def assess_fit(ctx, outcome, events, rng):
+    """:func:`assess_labels` for the outcome of one fit.
+
+    Parameters
+    ----------
+    ctx : FitContext
+        The fit's episodes and settings (:mod:`._fit`).
+    outcome : FitOutcome
+        What the fit learned.
+    events : list
+        The given event times of every training episode (None where ``y``
+        gave a label set), used for the timed columns only.
+    rng : RandomState
+        Draws the scored sample (after every draw of the fit itself).
+
+    Returns
+    -------
+    quality : dict of str to dict
+    """
+    from ._fit import window_of
+
+    per_label = outcome.per_label
+    if not per_label:
+        return {}
+    labs = sorted(per_label)
+    membership = np.array([[lab in s for s in ctx.sets] for lab in labs],
+                          dtype=bool)
+    scored = stratified_sample(membership, QUALITY_EPISODES, rng,
+                               QUALITY_MIN_PER_CLASS)
+    search = ctx.settings.search
+    return assess_labels(
+        ctx.windows([ctx.episodes[i] for i in scored]),
+        [ctx.times[i] for i in scored], [ctx.sets[i] for i in scored],
+        [events[i] for i in scored], per_label, ctx.channels, ctx.keep[scored],
+        {lab: window_of(ctx.settings, outcome.report, lab) for lab in labs},
+        search.metric, search.threshold,
+        {lab: r.get("likely_count") for lab, r in outcome.report.items()},
+        {lab: sum(lab in s for s in ctx.sets) for lab in labs})
+
+
+def leave_out(quality, shapelets, per_label, alternatives):
+    """Without the labels ``unreliable_labels="drop"`` leaves out of prediction.
+
+    A label is left out when its weak estimate is below
+    :data:`QUALITY_FLOOR` or its shapelet matches quiet windows (the timed
+    estimate, which depends on event times, never decides).
+
+    Returns
+    -------
+    quality, shapelets, per_label, alternatives : dict
+        New dictionaries (``quality`` with ``dropped`` marks).
+    reasons : dict of str to str
+        The left-out labels, with the reason.
+    """
+    out = {lab: dict(q) for lab, q in quality.items()}
+    reasons = {}
+    for lab, q in out.items():
+        if q["below_floor"] or "quiet shapelet" in q["causes"]:
+            q["dropped"] = True
+            reasons[lab] = "left out of prediction: " + q["summary"]
+    return (out, {k: v for k, v in shapelets.items() if k not in reasons},
+            {k: v for k, v in per_label.items() if k not in reasons},
+            {k: v for k, v in alternatives.items() if k not in reasons}, reasons)
 
 
 def warning_text(flagged) -> str:

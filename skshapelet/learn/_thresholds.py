@@ -22,12 +22,13 @@ __all__ = [
     "separation_quality",
     "sorted_splits",
     "kde_threshold",
-    "choose_delta",
     "scott_bandwidth",
     "gain_table",
     "split_gains",
     "separation_quality_many",
     "label_scores",
+    "scoring_method",
+    "threshold_of",
     "KDE_DEGENERATE_STD",
     "KDE_GRID_SIZE",
 ]
@@ -417,23 +418,50 @@ def kde_threshold(d, y, grid_size=KDE_GRID_SIZE):
     return delta, float(gains[best]), q
 
 
-def choose_delta(d, y, threshold) -> float:
-    """The threshold one method gives a candidate's best match distances.
+def scoring_method(threshold):
+    """The gains candidates are ranked with under a threshold method.
 
-    ``threshold`` is ``"kde"`` (Alg. 3), ``"max_ig"`` (Alg. 2) or a number
-    (the fixed delta, returned as it is).
+    Alg. 2's for the KDE method too (they bound any threshold's gain), the
+    fixed split for a float.
+
+    Examples
+    --------
+    >>> scoring_method("kde"), scoring_method("max_ig"), scoring_method(0.2)
+    ('max_ig', 'max_ig', 0.2)
+    """
+    return "max_ig" if threshold in ("max_ig", "kde") else float(threshold)
+
+
+def threshold_of(d, y, threshold):
+    """``(delta, ig, q)`` of one candidate under a threshold method (§3.4.3).
+
+    The one dispatch on the name of a threshold method for a single
+    candidate: Alg. 3 (``"kde"``, :func:`kde_threshold`), Alg. 2
+    (``"max_ig"``) or a fixed delta (a float), the last two through
+    :func:`label_scores`.
+
+    Parameters
+    ----------
+    d : ndarray of shape (n,)
+        The candidate's best match distances to the training episodes.
+    y : ndarray of bool of shape (n,)
+        Which episodes hold the label.
+    threshold : "kde", "max_ig" or float
+
+    Returns
+    -------
+    delta, ig, q : float
 
     Examples
     --------
     >>> import numpy as np
-    >>> d = np.array([0.1, 0.2, 0.8, 0.9])
-    >>> y = np.array([True, True, False, False])
-    >>> choose_delta(d, y, "max_ig"), choose_delta(d, y, 0.3)
-    (0.5, 0.3)
+    >>> d, y = np.array([0.1, 0.3, 0.7, 0.9]), np.array([1, 1, 0, 0], bool)
+    >>> threshold_of(d, y, "max_ig")[:2], threshold_of(d, y, 0.2)[:2]
+    ((0.5, 1.0), (0.2, 0.311278124459))
     """
-    if not isinstance(threshold, str):
-        return float(threshold)
-    if threshold == "kde":
-        return float(kde_threshold(d, y)[0])
-    return float(label_scores(np.asarray(d)[None], np.asarray(y)[None],
-                              "max_ig")[0][0][0])
+    d = np.asarray(d, dtype=np.float64)
+    y = np.asarray(y, dtype=bool)
+    if isinstance(threshold, str) and threshold == "kde":
+        return kde_threshold(d, y)
+    delta, ig, q = label_scores(d[None], y[None], scoring_method(threshold))
+    return float(delta[0, 0]), float(ig[0, 0]), float(q[0, 0])
