@@ -587,6 +587,7 @@ def report_rows(quality, per_label, skipped, rate) -> list:
             "timed precision": q.get("timed_precision", nan) if q else nan,
             "timed recall": q.get("timed_recall", nan) if q else nan,
             "false per event": q["false_per_event"] if q else nan,
+            "likely count": q["likely_count"] if q else nan,
             "timing spread [s]": q["timing_spread"] if q else nan,
             "causes": ("; ".join(q["causes"]) if q else skipped.get(lab, "")),
         })
