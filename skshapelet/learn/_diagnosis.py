@@ -542,8 +542,8 @@ def warning_text(flagged) -> str:
     """One warning naming every flagged label with its estimate and causes."""
     parts = [f"{lab!r} ({q['summary']})" for lab, q in sorted(flagged.items())]
     return ("these labels may not work: " + "; ".join(parts)
-            + f". Estimates below {QUALITY_FLOOR} come from the training "
-            "episodes (weak labels); see detector.label_report() and "
+            + f" (named: an estimate below {QUALITY_FLOOR}, from the training "
+            "episodes alone, or a cause). See detector.label_report() and "
             "docs/will_it_work.md for what each cause means and what to do")
 
 
