@@ -273,6 +273,8 @@ def test_cli_reports_bad_input(ctx, build, code, match):
 def test_fit_detect_round_trip(ctx):
     code, out, err = run_cli(fit_argv(ctx))
     assert code == EXIT_OK and "learned 3 shapelets (bump, step, wave)" in out, err
+    assert "label report (estimated from the training episodes alone" in out
+    assert "est. precision" in out
     assert file_format(ctx.files["out"]) == "skops"
     model = load_model(ctx.files["out"])
     ref = model.predict_events(ctx.X)

@@ -48,6 +48,7 @@ def test_quick_run_prints_its_plan_both_reports_and_the_comparison():
     assert "per label: the thesis's rules vs skshapelet's" in text
     assert "per label: weak labels only vs event times for 5" in text
     assert "where the default configuration's shapelets come from" not in text
+    assert "will it work? the default configuration's label report" in text
     assert re.search(r"demo finished in .*--full` takes .* to .* here", text)
     for name in ("thesis", "default"):
         assert reports[name].iloc[-1]["F1"] > 0.3

@@ -642,12 +642,11 @@ def run_demo(*, full=False, n_episodes=520, n_splits=None, raw_pipeline=None,
     if "default" in results and results["default"].last_estimator is not None:
         last = results["default"].last_estimator
         last = last.steps[-1][1] if hasattr(last, "steps") else last
-        reports["labels"] = last.label_report()
         print("\n== will it work? the default configuration's label report "
               "(last fold; estimated from its training episodes alone, "
               "docs/will_it_work.md)", file=out)
-        print(reports["labels"].to_string(float_format=lambda v: f"{v:.2f}",
-                                          na_rep="-"), file=out)
+        print(last.label_report().to_string(float_format=lambda v: f"{v:.2f}",
+                                            na_rep="-"), file=out)
     model = None
     if origins:
         X, y = dataset("task")
