@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import copy
 import warnings
 from numbers import Integral, Real
 
@@ -35,6 +34,7 @@ from ..core._rate import (
     decimation_factor,
     episode_rate,
 )
+from ..core._select import extra_channel_warning, select_channels
 from ..learn._ambiguity import AmbiguousLabelWarning
 from ..learn._diagnosis import (
     UnreliableLabelWarning,
@@ -327,11 +327,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         episodes), so a label may keep fewer. The detections of a label's
         shapelets are merged: two within the suppression neighbourhood of
         either are one event, the one deeper below its own threshold is kept
-        (see ``docs/multimodal.md``). 1 is the thesis's model and the default:
-        measured on the simulator, HIRO and the synthetic contact shapes, 2
-        never lowered a label's F1 and covered a two-shape event fully (recall
-        0.48 to 1.00), but gained little on the simulator and nothing on HIRO
-        while fitting up to 1.44x slower.
+        (see ``docs/multimodal.md``). 1 is the thesis's model and the default;
+        ``docs/multimodal.md`` gives what 2 gains and costs per data set.
     suppression_window : {"shapelet", "half_shapelet", "auto"}, default="shapelet"
         Neighbourhood in which a detection must be the smallest value of
         ``min(delta, BMD)`` (thesis Alg. 6, "a relative minimum in an area the
@@ -363,7 +360,15 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         Seeds the random seed order of the clustering (Alg. 5) and the
         samples of ``max_source_episodes`` and ``screen_size``.
     verbose : int, default=0
-        joblib progress output.
+        Progress lines on stderr for the phases of a fit and a long
+        prediction (1: at most one line every 2 s per phase; 10: one per task).
+    channels : None or list of str, default=None
+        The columns to learn from and detect in, by name (like the column
+        selection of :class:`~sklearn.compose.ColumnTransformer`); None uses
+        every column. Numpy episodes take their default names (``fx ... tz``
+        for six channels, else ``ch0, ch1, ...``). A fit with ``None`` warns
+        when force/torque columns come with others (a pose, a time stamp)
+        that would enter the detector as channels.
 
     Attributes
     ----------
@@ -440,7 +445,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
     n_features_in_ : int
         Number of channels.
     feature_names_in_ : ndarray of str
-        Channel names in the order of the training data's columns; later
+        Channel names in the order of the training data's columns (of
+        ``channels`` when given); later
         DataFrames are matched by name (any column order), numpy input must
         have its columns in this order. The model itself is learned in
         sorted-name order, so it does not depend on the column order.
@@ -509,6 +515,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                    Interval(Integral, 1, None, closed="left"), None],
         "random_state": ["random_state"],
         "verbose": ["verbose"],
+        "channels": [None, str, list, tuple],
     }
 
     def __init__(
@@ -536,6 +543,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         n_jobs=None,
         random_state=None,
         verbose=0,
+        channels=None,
     ):
         self.metric = metric
         self.normalizer = normalizer
@@ -559,6 +567,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         self.n_jobs = n_jobs
         self.random_state = random_state
         self.verbose = verbose
+        self.channels = channels
 
     # ------------------------------------------------------------------ helpers
     def _norm_p(self):
@@ -569,22 +578,12 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
     def _check_X(self, X):
         """Validate episodes to predict, check their rate, bring them to the model's."""
         check_is_fitted(self, "shapelets_")
+        X = select_channels(X, self.channels)
         collection = check_collection(X, sampling_rate=self.sampling_rate,
                                       channels=list(self.feature_names_in_))
         check_rates([episode_rate(t) for t in collection.times],
                     self.sampling_rate_, self.working_rate, self.working_rate_)
         return self._to_working_rate(collection)
-
-    def _at_working_rate(self):
-        """A view of the model without ``resampler_``, for data at ``working_rate_``.
-
-        :class:`OnlineEventDetector` streams a resampling model as the
-        resampler followed by this view of it.
-        """
-        core = copy.copy(self)
-        core.resampler_ = None
-        core.sampling_rate = core.sampling_rate_ = self.working_rate_
-        return core
 
     def _to_working_rate(self, collection):
         """The collection decimated to the working rate (itself without ``resampler_``).
@@ -701,7 +700,10 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         the collection (channels in sorted order for DataFrames), the user's
         column order and the checked labels.
         """
+        X = select_channels(X, self.channels)
         collection = check_collection(X, sampling_rate=self.sampling_rate)
+        if self.channels is None:
+            extra_channel_warning(collection.channels)
         fit_order = collection.channels  # the user's order: feature_names_in_
         if collection.kind == "frames":
             # DataFrame channels are matched by name: learn in a canonical order
@@ -1017,6 +1019,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         state.setdefault("working_rate", None)
         state.setdefault("max_shapelets_per_label", 1)
         state.setdefault("unreliable_labels", "keep")
+        state.setdefault("channels", None)
         if "shapelets_" in state:  # a fitted model of an earlier version
             state.setdefault("shapelets_per_label_", {
                 lab: [s] for lab, s in state["shapelets_"].items()})
