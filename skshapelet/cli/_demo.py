@@ -571,6 +571,14 @@ def _print_result(result, out):
     print(result.report, file=out)
     if c.note:
         print(c.note, file=out)
+    last = result.last_estimator
+    if c.name == "default" and last is not None:
+        last = last.steps[-1][1] if hasattr(last, "steps") else last
+        print("\n== will it work? the default configuration's label report "
+              "(last fold; estimated from its training episodes alone, "
+              "docs/will_it_work.md)", file=out)
+        print(last.label_report().to_string(float_format=lambda v: f"{v:.2f}",
+                                            na_rep="-"), file=out)
 
 
 def _plan(selected, every, n_episodes, n_splits, full, origins):
@@ -712,14 +720,6 @@ def run_demo(*, full=False, n_episodes=520, n_splits=None, raw_pipeline=None,
             print(table.to_string(float_format=lambda v: f"{v:.3f}",
                                   na_rep="-"), file=out)
     reports = {name: r.report for name, r in results.items()}
-    if "default" in results and results["default"].last_estimator is not None:
-        last = results["default"].last_estimator
-        last = last.steps[-1][1] if hasattr(last, "steps") else last
-        print("\n== will it work? the default configuration's label report "
-              "(last fold; estimated from its training episodes alone, "
-              "docs/will_it_work.md)", file=out)
-        print(last.label_report().to_string(float_format=lambda v: f"{v:.2f}",
-                                            na_rep="-"), file=out)
     model = None
     if origins:
         X, y = dataset("task")

@@ -43,6 +43,8 @@ clean arrays.
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
 from ..core._config import DEFAULT_DT_MAX
@@ -52,7 +54,8 @@ from ._refine import detections_by_rule
 from ._search import stratified_sample
 from ._thresholds import threshold_of
 
-__all__ = ["UnreliableLabelWarning", "assess_fit", "leave_out", "assess_labels",
+__all__ = ["UnreliableLabelWarning", "ScoredEpisodes",
+           "assess_fit", "leave_out", "assess_labels",
            "warning_text",
            "report_rows", "QUALITY_FLOOR", "MIN_POSITIVE", "WIDE_SPREAD", "N_FOLDS",
            "cooccurring_labels", "matches_quiet", "fold_of", "fold_deltas",
@@ -346,27 +349,65 @@ def _bmd(ep, dist, n):
     return out
 
 
-def assess_labels(windows, times, sets, events, per_label, channels, keep,
-                  rules, metric, threshold, likely_hint, n_positive):
-    """Estimated quality and causes of every learned label of one fit.
+class ScoredEpisodes(NamedTuple):
+    """The training episodes :func:`assess_labels` scores.
 
-    Parameters
+    Attributes
     ----------
     windows : SampleWindows
-        The training episodes (their prepared windows).
+        The episodes (their prepared windows).
     times : sequence of ndarray
         Their time indexes.
     sets : sequence of frozenset
         Their label sets.
     events : sequence of list of (str, float) or None
         Their given event times where ``y`` was timed (None elsewhere); used
-        for the timing spread only.
+        for the timed columns and the timing spread only.
+    keep : ndarray of int
+        Index in the user's ``X`` of every episode (for the shapelets'
+        source episodes).
+    """
+
+    windows: object
+    times: list
+    sets: list
+    events: list
+    keep: np.ndarray
+
+
+def _detections(found, shapelets, positive, threshold, rule):
+    """A label's detections ``(episode, start, rank)`` at the fold thresholds.
+
+    ``found`` holds every shapelet's relative minima below the largest
+    distance. One shapelet: each fold is cut at the threshold chosen on the
+    other folds (:func:`fold_deltas`); several: at their fitted thresholds,
+    merged (:func:`~skshapelet.detect._minima.merge_found`).
+    """
+    if len(shapelets) == 1:
+        ep, dist, start = found[0]
+        folds = fold_of(positive)
+        deltas = fold_deltas(_bmd(ep, dist, positive.size), positive, folds,
+                             lambda d, y: threshold_of(d, y, threshold)[0],
+                             shapelets[0].delta)
+        hit = dist < deltas[folds[ep]]
+        return ep[hit], start[hit], np.zeros(int(hit.sum()), dtype=np.int64)
+    lengths = [s.length for s in shapelets]
+    kept = [(e[d < s.delta], d[d < s.delta], st[d < s.delta])
+            for (e, d, st), s in zip(found, shapelets)]
+    return merge_found(kept, lengths, [s.delta for s in shapelets],
+                       [minima_order(m, rule) for m in lengths])
+
+
+def assess_labels(scored_episodes, per_label, channels, rules, metric, threshold,
+                  likely_hint, n_positive):
+    """Estimated quality and causes of every learned label of one fit.
+
+    Parameters
+    ----------
+    scored_episodes : ScoredEpisodes
     per_label : dict of str to list of Shapelet
     channels : sequence of str
-        The channel order of ``windows``.
-    keep : ndarray of int
-        Index in the user's ``X`` of every training episode (for the
-        shapelets' source episodes).
+        The channel order of the episodes.
     rules : dict of str to str
         Alg. 6's neighbourhood rule of every label.
     metric : str
@@ -393,6 +434,7 @@ def assess_labels(windows, times, sets, events, per_label, channels, keep,
         ``causes`` (list of str), ``below_floor``, ``warn`` and a one-line
         ``summary``.
     """
+    windows, times, sets, events, keep = scored_episodes
     labs = sorted(per_label)
     n = len(sets)
     membership = np.array([[lab in s for s in sets] for lab in labs],
@@ -417,21 +459,8 @@ def assess_labels(windows, times, sets, events, per_label, channels, keep,
             if s.source_episode in source:
                 scored[source[s.source_episode]] = False
         lengths = [s.length for s in shapelets]
-        if len(shapelets) == 1:
-            ep, dist, start = mine[0]
-            folds = fold_of(positive)
-            deltas = fold_deltas(_bmd(ep, dist, n), positive, folds,
-                                 lambda d, y: threshold_of(d, y, threshold)[0],
-                                 shapelets[0].delta)
-            hit = dist < deltas[folds[ep]]
-            ep, start = ep[hit], start[hit]
-            rank = np.zeros(ep.size, dtype=np.int64)
-        else:  # several shapelets: their fitted thresholds, merged
-            kept = [(e[d < s.delta], d[d < s.delta], st[d < s.delta])
-                    for (e, d, st), s in zip(mine, shapelets)]
-            ep, start, rank = merge_found(
-                kept, lengths, [s.delta for s in shapelets],
-                [minima_order(m, rules[lab]) for m in lengths])
+        ep, start, rank = _detections(mine, shapelets, positive, threshold,
+                                      rules[lab])
         counts = np.bincount(ep, minlength=n)
         likely = likely_hint.get(lab)
         if likely is None:
@@ -504,9 +533,11 @@ def assess_fit(ctx, outcome, events, rng):
                                QUALITY_MIN_PER_CLASS)
     search = ctx.settings.search
     return assess_labels(
-        ctx.windows([ctx.episodes[i] for i in scored]),
-        [ctx.times[i] for i in scored], [ctx.sets[i] for i in scored],
-        [events[i] for i in scored], per_label, ctx.channels, ctx.keep[scored],
+        ScoredEpisodes(ctx.windows([ctx.episodes[i] for i in scored]),
+                       [ctx.times[i] for i in scored],
+                       [ctx.sets[i] for i in scored],
+                       [events[i] for i in scored], ctx.keep[scored]),
+        per_label, ctx.channels,
         {lab: window_of(ctx.settings, outcome.report, lab) for lab in labs},
         search.metric, search.threshold,
         {lab: r.get("likely_count") for lab, r in outcome.report.items()},
