@@ -963,14 +963,15 @@ EDGE_CASES = [
      "'always' cannot be learned: present in every training episode"),
     ("label-in-no-usable-episode", _label_nowhere_usable,
      "'rare' cannot be learned: present in no usable training episode"),
-    ("constant-channel", _constant_channel, None),
+    # the toy data hold 8 positive episodes per label: named as few
+    ("constant-channel", _constant_channel, r"few positive episodes \(8\)"),
     ("all-channels-constant", _all_constant,
      "'a' cannot be learned: no candidate separates"),
     ("near-constant-channels", _near_constant, "cannot be learned"),
     ("single-episode", _single_episode, "present in every training episode"),
     ("integer-labels", _int_labels, r"converted with str\(\)"),
     ("no-learnable-label", _no_learnable_label, None),
-    ("other-forms-of-y", _y_forms, None),
+    ("other-forms-of-y", _y_forms, r"few positive episodes \(8\)"),
     ("timedelta-datetime-offset-index", _time_index_kinds, None),
     ("3-D-bool-and-nested-list-input", _array_kinds, None),
 ]
