@@ -48,6 +48,7 @@ ALLOWED_WARNINGS = re.compile(
     r"label .* cannot be learned|"
     r"non-string label\(s\) .* converted with str\(\)|"
     r"weak labels do not tell which shape is the event|"
+    r"these labels may not work: |"
     r"besides the force/torque channels .* the episodes have the columns"
 )
 
