@@ -665,6 +665,14 @@ def _print_result(result, out):
     print(result.report, file=out)
     if c.note:
         print(c.note, file=out)
+    last = result.last_estimator
+    if c.name == "default" and last is not None:
+        last = last.steps[-1][1] if hasattr(last, "steps") else last
+        print("\n== will it work? the default configuration's label report "
+              "(last fold; estimated from its training episodes alone, "
+              "docs/will_it_work.md)", file=out)
+        print(last.label_report().to_string(float_format=lambda v: f"{v:.2f}",
+                                            na_rep="-"), file=out)
 
 
 def _plan(selected, every, n_episodes, n_splits, full, origins):

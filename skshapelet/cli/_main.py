@@ -410,6 +410,11 @@ def _cmd_fit(args, names):
     print(f"learned {_summary(model)} from {len(X)} episodes in "
           f"{format_seconds(time.perf_counter() - start)}; saved to "
           f"{args.output} ({fmt})")
+    det = model.steps[-1][1] if hasattr(model, "steps") else model
+    print("label report (estimated from the training episodes alone, see "
+          "docs/will_it_work.md):")
+    print(det.label_report().to_string(float_format=lambda v: f"{v:.2f}",
+                                       na_rep="-"))
     if args.suggest_times is not None:
         _write_suggestions(model, X, y, episode_names, args)
     problem = _stream_problem(model)

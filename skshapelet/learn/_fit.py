@@ -49,6 +49,7 @@ from ._refine import (
     choose_rule_and_candidate,
     detections_by_rule,
     detections_of,
+    likely_counts,
     timed_detection_scores,
     weak_detection_scores,
 )
@@ -316,8 +317,9 @@ def choose_by_detections(ctx, result):
         A new ``best`` mapping for the search result.
     report : dict
         Per label, the size of the shortlist, the rank of the chosen
-        candidate in it and the weak detection F1 of Alg. 1's choice and of
-        the chosen one (and the chosen rule under ``"auto"``).
+        candidate in it, the weak detection F1 of Alg. 1's choice and of
+        the chosen one (and the chosen rule under ``"auto"``) and the median
+        likely count of the sampled positive episodes (``likely_count``).
     """
     rule_setting = ctx.settings.suppression_window
     auto = rule_setting == "auto"
@@ -351,7 +353,11 @@ def choose_by_detections(ctx, result):
             choice, f1 = _choose_among(
                 mine[rules[0]], membership[j, sample], len(sample), known)
         best[lab] = short[choice]
-        report[lab] = {"shortlisted": len(short), "chosen_rank": choice,
+        counts = np.array([np.bincount(f[0], minlength=len(sample))
+                           for f in mine[rules[-1]]])
+        report[lab] = {"likely_count": float(np.median(likely_counts(
+                           counts[:, membership[j, sample]]))),
+                       "shortlisted": len(short), "chosen_rank": choice,
                        "weak_f1_gain_choice": float(f1[0]),
                        "weak_f1": float(f1[choice])}
         if auto:
