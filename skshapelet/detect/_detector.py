@@ -40,6 +40,12 @@ from ..core._rate import (
 )
 from ..core._select import extra_channel_warning, select_channels
 from ..learn._ambiguity import AmbiguousLabelWarning
+from ..learn._diagnosis import (
+    UnreliableLabelWarning,
+    assess_fit,
+    leave_out,
+    warning_text,
+)
 from ..learn._early_choice import EARLY_ANCHORS
 from ..learn._fit import FitContext, FitSettings, fit_shapelets
 from ..learn._search import SearchSettings, candidate_lengths, channel_subsets
@@ -375,6 +381,14 @@ default="shapelet"
         Batch and online detection use the same rule;
         the online confirmation delay is ``len(s) - 1`` samples plus this
         half-width. See ``docs/precision.md`` for the measured effect.
+    unreliable_labels : {"keep", "drop"}, default="keep"
+        What to do with a label whose estimated precision or recall (see
+        ``label_quality_``) is below 0.5, or whose shapelet matches quiet
+        windows: ``"keep"`` predicts it anyway (the fit's
+        :class:`~skshapelet.learn._diagnosis.UnreliableLabelWarning` names
+        it), ``"drop"`` leaves it out of prediction (it goes to
+        ``skipped_labels_`` with the reason). See ``docs/will_it_work.md``
+        for why the default keeps them.
     n_jobs : int or None, default=None
         Parallel jobs through joblib (the active backend is used, e.g. dask).
     random_state : int, RandomState instance or None, default=None
@@ -413,7 +427,27 @@ default="shapelet"
         fire) and ``n_positive``. Empty lists when none; an
         :class:`AmbiguousLabelWarning` names every label that has some.
     skipped_labels_ : dict of str to str
-        Labels seen in ``y`` that could not be learned, with the reason.
+        Labels seen in ``y`` that could not be learned (or were left out by
+        ``unreliable_labels="drop"``), with the reason.
+    label_quality_ : dict of str to dict
+        For every learned label, an estimate of its own detection quality from
+        the training data alone (not in the thesis): ``precision``,
+        ``recall`` and ``false_per_event`` of Alg. 6 on the training episodes
+        with weak labels (a detection in an episode without the label is a
+        false alarm, a positive episode without one a miss, detections beyond
+        its ``likely_count`` surplus), each episode scored at the threshold
+        the threshold method gives on the other half of the episodes and
+        never on the shapelet's own source episode (on a label-stratified
+        sample of about 256 training episodes); with timed ``y`` also
+        ``timed_precision`` and ``timed_recall`` (Alg. 7 on the same
+        episodes; times never change the model, and only the weak estimate
+        decides ``unreliable_labels="drop"``); ``n_positive``,
+        ``timing_spread`` (s, from timed ``y`` only) and ``causes`` (quiet
+        shapelet, co-occurring label, wide timing spread, few positive
+        episodes). :meth:`label_report` shows it; an
+        :class:`~skshapelet.learn._diagnosis.UnreliableLabelWarning` names
+        every label below 0.5 or with a cause (see
+        :mod:`skshapelet.learn._diagnosis`).
     n_candidates_ : dict of str to int
         Candidate counts after each stage (thesis Table H.2): all windows of
         the candidate lengths and channel subsets (``"windows"``), centred on
@@ -513,6 +547,7 @@ default="shapelet"
         "selection": [StrOptions({"detections", "gain"})],
         "use_event_times": ["boolean"],
         "max_shapelets_per_label": [Interval(Integral, 1, None, closed="left")],
+        "unreliable_labels": [StrOptions({"keep", "drop"})],
         "n_jobs": [Interval(Integral, None, -1, closed="right"),
                    Interval(Integral, 1, None, closed="left"), None],
         "random_state": ["random_state"],
@@ -541,6 +576,7 @@ default="shapelet"
         selection="detections",
         use_event_times=False,
         max_shapelets_per_label=1,
+        unreliable_labels="keep",
         n_jobs=None,
         random_state=None,
         verbose=0,
@@ -564,6 +600,7 @@ default="shapelet"
         self.selection = selection
         self.use_event_times = use_event_times
         self.max_shapelets_per_label = max_shapelets_per_label
+        self.unreliable_labels = unreliable_labels
         self.n_jobs = n_jobs
         self.random_state = random_state
         self.verbose = verbose
@@ -667,11 +704,27 @@ default="shapelet"
         if ambiguous:
             warnings.warn(_ambiguity_message(ambiguous, ctx.sets),
                           AmbiguousLabelWarning, stacklevel=3)
+        # the label report: every label's estimated quality and what makes it
+        # unlearnable (learn/_diagnosis.py); timed y feeds its timed columns
+        events = [None if labels.events is None else labels.events[i]
+                  for i in ctx.keep]
+        quality = assess_fit(ctx, outcome, events, rng)
+        shapelets, per_label = outcome.shapelets, outcome.per_label
+        alternatives = outcome.alternatives
+        if self.unreliable_labels == "drop":
+            quality, shapelets, per_label, alternatives, dropped = leave_out(
+                quality, shapelets, per_label, alternatives)
+            skipped.update(dropped)
+        flagged = {lab: q for lab, q in quality.items() if q["warn"]}
+        if flagged:
+            warnings.warn(warning_text(flagged), UnreliableLabelWarning,
+                          stacklevel=3)
+        self.label_quality_ = quality
         self.selection_report_ = outcome.report
-        self.alternatives_ = outcome.alternatives
-        self.shapelets_ = outcome.shapelets
-        self.shapelets_per_label_ = outcome.per_label
-        self.classes_ = np.array(sorted(outcome.shapelets), dtype=object)
+        self.alternatives_ = alternatives
+        self.shapelets_ = shapelets
+        self.shapelets_per_label_ = per_label
+        self.classes_ = np.array(sorted(shapelets), dtype=object)
         self.skipped_labels_ = skipped
         self.n_candidates_ = outcome.n_candidates
         self.lengths_ = lengths
@@ -1047,6 +1100,29 @@ default="shapelet"
         return np.asarray(rows, dtype=np.float64).reshape(
             len(collection), len(all_shapelets(self)))
 
+    def label_report(self) -> pd.DataFrame:
+        """Per label: will it work? Its estimated quality and what may stop it.
+
+        One row per label seen in the training ``y``: ``status`` ("ok",
+        "warning", "left out" by ``unreliable_labels="drop"``, "not
+        learned"), its positive training episodes, the shapelet's channels
+        and length, the estimated precision, recall and false alarms per
+        event of ``label_quality_``, the timing spread (with timed ``y``) and
+        the causes (or why the label was not learned). See
+        ``docs/will_it_work.md``.
+
+        Returns
+        -------
+        report : DataFrame
+            Indexed by label.
+        """
+        from ..learn._diagnosis import report_rows
+
+        check_is_fitted(self, "shapelets_")
+        rows = report_rows(self.label_quality_, self.shapelets_per_label_,
+                           self.skipped_labels_, self.working_rate_)
+        return pd.DataFrame(rows).set_index("label") if rows else pd.DataFrame()
+
     def get_feature_names_out(self, input_features=None):
         """Names of the :meth:`transform` columns: ``bmd_<label>``.
 
@@ -1141,6 +1217,7 @@ default="shapelet"
         state.setdefault("use_event_times", False)
         state.setdefault("working_rate", None)
         state.setdefault("max_shapelets_per_label", 1)
+        state.setdefault("unreliable_labels", "keep")
         state.setdefault("channels", None)
         if "shapelets_" in state:  # a fitted model of an earlier version
             state.setdefault("shapelets_per_label_", {
@@ -1148,6 +1225,8 @@ default="shapelet"
             state.setdefault("resampler_", None)
             state.setdefault("alternatives_", {})
             state.setdefault("selection_report_", {})
+            state.setdefault("label_quality_", {})
+            state.setdefault("sigma_min_rule_", {})
             if "sampling_rate_" in state:
                 state.setdefault("working_rate_", state["sampling_rate_"])
         version = state.get("_skshapelet_version")
