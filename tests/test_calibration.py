@@ -230,3 +230,12 @@ def test_calibrated_models_round_trip(data, calibrated, tmp_path, suffix):
     assert _fingerprint(loaded) == _fingerprint(calibrated)
     assert [list(e) for e in loaded.predict_events(X[40:])] == [
         list(e) for e in calibrated.predict_events(X[40:])]
+
+
+def test_label_report_shows_the_calibration_only_when_learned(weak_model,
+                                                             calibrated):
+    report = calibrated.label_report()
+    for lab, s in calibrated.shapelets_.items():
+        assert report.loc[lab, "time offset [s]"] == s.time_offset
+        assert report.loc[lab, "offset spread [s]"] == s.time_offset_spread
+    assert "time offset [s]" not in weak_model.label_report().columns

@@ -595,6 +595,9 @@ def report_rows(quality, per_label, skipped, rate) -> list:
     Returns
     -------
     rows : list of dict
+        With ``time offset [s]`` and ``offset spread [s]`` (the first
+        shapelet's calibration, :mod:`skshapelet.learn._calibration`) when
+        some shapelet was calibrated on given event times.
     """
     rows = []
     for lab in sorted(set(quality) | set(skipped) | set(per_label)):
@@ -622,4 +625,11 @@ def report_rows(quality, per_label, skipped, rate) -> list:
             "timing spread [s]": q["timing_spread"] if q else nan,
             "causes": ("; ".join(q["causes"]) if q else skipped.get(lab, "")),
         })
+    if any(s.n_time_pairs for shapes in per_label.values() for s in shapes):
+        # fitted with given times: where each label's event lies in its shapelet
+        for row in rows:
+            first = (per_label.get(row["label"]) or [None])[0]
+            row["time offset [s]"] = first.time_offset if first else float("nan")
+            row["offset spread [s]"] = (first.time_offset_spread if first
+                                        else float("nan"))
     return rows
