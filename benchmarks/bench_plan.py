@@ -144,6 +144,8 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--skip-hiro", action="store_true")
+    parser.add_argument("--skip-sim", action="store_true",
+                        help="HIRO only (writes bench_plan_hiro[_quick].json)")
     parser.add_argument("--hiro-dir", default=None)
     args = parser.parse_args()
     n, folds = (120, 3) if args.quick else (520, 5)
@@ -156,8 +158,8 @@ def main():
         return WeakShapeletEventDetector(random_state=0, suppression_window="early",
                                          max_length=max_length)
 
-    X, y = make_wiping_episodes(n, raw=True, random_state=0)
-    print(f"simulator: {n} raw episodes, {folds}-fold, causal chain")
+    X, y = make_wiping_episodes(n if not args.skip_sim else 1, raw=True,
+                                random_state=0)
 
     def sim(max_length):
         return make_event_pipeline(GravityCompensator(), TaskFrameTransformer(),
@@ -167,8 +169,11 @@ def main():
         pos = episode[["px", "py", "pz"]].to_numpy()
         return {"start": pos[0], "end": pos[-1]}
 
-    report["simulator"] = run(X, y, list(KFold(folds, shuffle=True, random_state=0)
-                                         .split(X)), sim, plan, 25.0)
+    if not args.skip_sim:
+        print(f"simulator: {n} raw episodes, {folds}-fold, causal chain")
+        report["simulator"] = run(X, y, list(KFold(folds, shuffle=True,
+                                                   random_state=0).split(X)),
+                                  sim, plan, 25.0)
     if not args.skip_hiro:
         from skshapelet.datasets import load_hiro_snap_assembly
 
@@ -187,8 +192,8 @@ def main():
     commit, dirty = git_state()
     report["git"] = {"commit": commit, "dirty": dirty}
     report["machine"] = machine_meta(numpy=np.__version__)
-    write_results("bench_plan_quick.json" if args.quick else "bench_plan.json",
-                  report)
+    stem = "bench_plan_hiro" if args.skip_sim else "bench_plan"
+    write_results(stem + ("_quick.json" if args.quick else ".json"), report)
 
 
 if __name__ == "__main__":
