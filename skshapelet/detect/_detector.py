@@ -46,6 +46,7 @@ from ..learn._diagnosis import (
     leave_out,
     warning_text,
 )
+from ..learn._early_choice import EARLY_ANCHORS
 from ..learn._fit import FitContext, FitSettings, fit_shapelets
 from ..learn._search import SearchSettings, candidate_lengths, channel_subsets
 from ..preprocessing._np_normalizer import NpNormalizer
@@ -65,6 +66,7 @@ from ._minima import (
     shapelet_window,
 )
 from ._multi import all_shapelets
+from ._plan import allowed_events, check_allowed
 
 __all__ = ["WeakShapeletEventDetector"]
 
@@ -354,7 +356,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         either are one event, the one deeper below its own threshold is kept
         (see ``docs/multimodal.md``). 1 is the thesis's model and the default;
         ``docs/multimodal.md`` gives what 2 gains and costs per data set.
-    suppression_window : {"shapelet", "half_shapelet", "auto"}, default="shapelet"
+    suppression_window : {"shapelet", "half_shapelet", "early", "auto"}, \
+default="shapelet"
         Neighbourhood in which a detection must be the smallest value of
         ``min(delta, BMD)`` (thesis Alg. 6, "a relative minimum in an area the
         length of the shapelet"): ``"shapelet"`` is ``±len(s)`` windows, Alg.
@@ -368,6 +371,13 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         repeat within a shapelet length (several screws in a second) keep
         ``"half_shapelet"`` and events that give two minima keep
         ``"shapelet"``; the rule is stored in each shapelet's ``window``.
+        ``"early"`` is the low-latency mode (beyond the thesis): a detection
+        is a strict minimum of the ``±len(s) // 8`` windows around it (at
+        least 1), and a minimum that starts fewer than ``len(s)`` windows
+        after the shapelet's previous one is dropped; at fit time the
+        candidates also end at or shortly after an extremum, and among
+        near-equal candidates the one whose detections complete earliest is
+        chosen (see ``docs/online.md``).
         Batch and online detection use the same rule;
         the online confirmation delay is ``len(s) - 1`` samples plus this
         half-width. See ``docs/precision.md`` for the measured effect.
@@ -532,7 +542,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         "screen_size": [Interval(Integral, 2, None, closed="left"), None],
         "screen_top_k": [Interval(Integral, 1, None, closed="left")],
         "max_source_episodes": [Interval(Integral, 1, None, closed="left"), None],
-        "suppression_window": [StrOptions({"shapelet", "half_shapelet", "auto"})],
+        "suppression_window": [StrOptions({"shapelet", "half_shapelet", "early",
+                                             "auto"})],
         "selection": [StrOptions({"detections", "gain"})],
         "use_event_times": ["boolean"],
         "max_shapelets_per_label": [Interval(Integral, 1, None, closed="left")],
@@ -823,7 +834,9 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             extrema_window=window, cluster_radius=self.cluster_radius_,
             max_sources=self.max_source_episodes, screen_size=self.screen_size,
             screen_top_k=self.screen_top_k,
-            shortlist=self.selection == "detections", n_jobs=self.n_jobs,
+            shortlist=self.selection == "detections",
+            anchors=EARLY_ANCHORS if self.suppression_window == "early" else (0.5,),
+            n_jobs=self.n_jobs,
             verbose=self.verbose)
         # partial supervision: the given events of the timed episodes
         given = [None] * len(keep)
@@ -987,7 +1000,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                          total=len(collection), n_episodes=len(collection),
                          min_episodes=MIN_PARALLEL_PREDICT_EPISODES)
 
-    def predict_events(self, X, *, gap_tolerance=None):
+    def predict_events(self, X, *, gap_tolerance=None, allowed=None):
         """Detect and classify the events of every episode (Alg. 6).
 
         An episode with time gaps is split at them (with a
@@ -1001,6 +1014,15 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         gap_tolerance : float, optional
             Largest time step (s) that is not a gap. None: 3 periods of the
             sampling rate, the stream's default.
+        allowed : sequence, optional
+            The application's plan (thesis §5: rejecting false alarms by the
+            current plan step), one entry per episode: None (every label), a
+            collection of the labels allowed in the whole episode, or steps
+            ``[(since, labels), ...]`` in increasing time (seconds, the
+            episode's time base), each allowing its labels (None: all) for
+            the events at or after ``since`` until the next step. Other
+            events are not returned; a stream told the same steps
+            (:meth:`OnlineEventDetector.set_allowed`) returns the same events.
 
         Returns
         -------
@@ -1019,9 +1041,10 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                                  float(gap_tolerance))
         per_episode = merge_segment_events(
             self._map_episodes(_episode_events, segments, with_times=True), segments)
+        plans = check_allowed(allowed, len(per_episode))
         out = np.empty(len(per_episode), dtype=object)
         for i, ev in enumerate(per_episode):
-            out[i] = ev
+            out[i] = allowed_events(ev, plans[i])
         return out
 
     def predict(self, X):

@@ -38,8 +38,9 @@ from ._incremental import (
     stream_windows,
     window_distances,
 )
-from ._minima import event_time, minima_order, shapelet_window
+from ._minima import event_time, minima_hold, minima_order, shapelet_window
 from ._multi import StreamMerger, all_shapelets
+from ._plan import allowed_events, check_schedule
 from ._stream_rate import (
     check_stream_rate,
     detector_rate_steps,
@@ -426,9 +427,12 @@ class OnlineEventDetector:
 
         shapelets = all_shapelets(det)
         self._labels = [s.label for s in shapelets]
-        # Alg. 6's neighbourhood of every shapelet, as in batch
-        orders = [minima_order(s.length, shapelet_window(det.suppression_window, s))
-                  for s in shapelets]
+        # Alg. 6's neighbourhood of every shapelet and the hold of a held rule
+        # ("early": windows after a minimum in which later ones are dropped)
+        rules = [(s.length, shapelet_window(det.suppression_window, s))
+                 for s in shapelets]
+        orders = [minima_order(*r) for r in rules]
+        self._holds = [minima_hold(*r) for r in rules]
         self._groups = make_groups(
             [s.values for s in shapelets],
             [tuple(s.channel_indices) for s in shapelets],
@@ -540,6 +544,11 @@ class OnlineEventDetector:
         self._due_now = 0
         self._chain_last = None
         self.n_samples_seen_ = 0
+        # per shapelet: window start (in the segment) of its last candidate
+        # (kept or not), for the hold of a held rule
+        self._last_kept = [None] * len(self._holds)
+        # the plan's steps (set_allowed): [(since, labels or None), ...]
+        self._schedule = []
         if self._merger is not None:
             self._merger.reset()
         for step in self.steps_:
@@ -780,6 +789,67 @@ class OnlineEventDetector:
         return steps
 
     # ------------------------------------------------------------------ update
+    def set_allowed(self, labels=None, since=None):
+        """Say which labels the current plan step allows (thesis §5).
+
+        From now on, the events whose time is at or after ``since`` are
+        returned only if their label is in ``labels``, until the next call's
+        ``since`` (:mod:`skshapelet.detect._plan`). Batch detection told the
+        same steps (``predict_events(X, allowed=[[(since, labels), ...]])``)
+        returns the same events. :meth:`reset` and :meth:`flush` forget the
+        plan with the stream.
+
+        Parameters
+        ----------
+        labels : collection of str or None, default=None
+            The allowed labels; None allows every label.
+        since : float, optional
+            Stream time (s) from which the step applies; later than the
+            previous step's. None: the time of the last sample given (or
+            -inf before the first), so events still pending from before it
+            keep the previous step.
+
+        Returns
+        -------
+        self : OnlineEventDetector
+
+        Examples
+        --------
+        >>> from skshapelet.datasets import make_contact_episodes
+        >>> from skshapelet import WeakShapeletEventDetector
+        >>> X, y = make_contact_episodes(40, kinds=("ramp", "double"),
+        ...                              random_state=0)
+        >>> det = WeakShapeletEventDetector(random_state=0).fit(X, y)
+        >>> online = det.stream().set_allowed({"ramp"})
+        >>> events = online.update(X[0]) + online.flush()
+        >>> {label for label, *_ in events} <= {"ramp"}
+        True
+        """
+        if since is None:
+            since = -np.inf if self._last_time is None else self._last_time
+        step = check_schedule([(since, labels)], "set_allowed")[0]
+        if self._schedule and step[0] <= self._schedule[-1][0]:
+            if step[0] != self._schedule[-1][0] or since is not None and (
+                    self._last_time is None or since != self._last_time):
+                raise ValueError(
+                    f"set_allowed: since={step[0]!r} must be later than the "
+                    f"previous step's {self._schedule[-1][0]!r}")
+            self._schedule.pop()   # a new plan at the same moment replaces it
+        self._schedule.append(step)
+        return self
+
+    def _plan_filter(self, events):
+        """Drop the events the plan does not allow; forget steps no event needs."""
+        events = allowed_events(events, self._schedule)
+        if len(self._schedule) > 1 and self._last_time is not None:
+            # a pending event is at most the longest confirmation wait old
+            horizon = self._last_time - 2.0 * (
+                max(self.max_delay_samples_.values(), default=0) + 1
+            ) / self.sampling_rate_ - self.preprocessing_delay_
+            while len(self._schedule) > 1 and self._schedule[1][0] <= horizon:
+                self._schedule.pop(0)
+        return events
+
     def update(self, samples, timestamps=None) -> list:
         """Feed samples; return the events they confirm.
 
@@ -820,6 +890,12 @@ DataFrame or Series
             When these samples hold a time gap or non-finite values (see
             Notes of :class:`OnlineEventDetector`).
         """
+        events = self._update(samples, timestamps)
+        if self._schedule and events:
+            return self._plan_filter(events)
+        return events
+
+    def _update(self, samples, timestamps):
         if (self._rate_probe is None and type(samples) is np.ndarray
                 and samples.ndim == 1
                 and (timestamps is None or type(timestamps) is float
@@ -1187,6 +1263,8 @@ DataFrame or Series
                                events)
         if self._end:
             self._end_segment(float(self._times[self._end - 1]), events)
+        if self._schedule:
+            events = self._plan_filter(events)
         self.reset()
         events.sort(key=lambda e: (e[1], e[0]))
         return events
@@ -1355,6 +1433,7 @@ DataFrame or Series
             self._below[gi] = [False] * len(self._below[gi])
             self._heads[gi] = 0
             self._done[gi] = 0
+        self._last_kept = [None] * len(self._holds)
         if self._merger is not None:
             for label, t, distance, _ in self._merger.finish():
                 events.append((label, t, distance,
@@ -1381,6 +1460,14 @@ DataFrame or Series
             confirm = np.full(len(cols), reveal_time)
         merger = self._merger
         for r, m, t, c, start in zip(rows, members, when, confirm, starts):
+            member = int(group.members[m])
+            hold = self._holds[member]
+            if hold:
+                # the early rule's hold (detect._early.suppress_following)
+                last = self._last_kept[member]
+                self._last_kept[member] = int(start)
+                if last is not None and start - last < hold:
+                    continue
             t = float(t)
             event = (self._labels[group.members[m]], t, float(history[r, m]),
                      float(c) - t + self.preprocessing_delay_)

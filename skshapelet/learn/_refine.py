@@ -234,11 +234,15 @@ def detections_by_rule(sample, candidates, windows):
         ep_of, first_of, edge, position, size = layout
         if padded_for != length:
             padded, padded_for = np.full(size, np.inf), length
+            # an episode's first and last windows are never detections (as
+            # in batch); they are excluded before a held rule's hold sees them
+            allowed = np.zeros(size, dtype=bool)
+            allowed[position[~edge]] = True
         delta = candidates[i][2]
         series = np.minimum(series, np.float64(delta))
         padded[position] = series
         for w in windows:
-            at = event_minima(padded, delta, length, w)
+            at = event_minima(padded, delta, length, w, allowed)
             win = np.searchsorted(position, at)
             win = win[~edge[win]]
             found[w][i] = (ep_of[win], series[win], win - first_of[win])
