@@ -27,6 +27,7 @@ from pathlib import Path
 import joblib
 import numpy as np
 import pandas as pd
+from _reference import full_data_f1  # examples/ is on the path
 from sklearn.model_selection import GridSearchCV, KFold, cross_validate
 
 from skshapelet import (
@@ -45,20 +46,6 @@ from skshapelet.pipeline import make_event_pipeline
 SIM_DEFAULT_F1 = ("bench_precision_sim.json", "results", "sim", "variants", "new",
                   "dt_2", "macro", "f1")
 
-def full_data_f1(name, *keys):
-    """A figure of a benchmark JSON in benchmarks/results/ (None without it).
-
-    The full-data reference is read where the benchmark wrote it, never copied.
-    """
-    import json
-
-    path = Path(__file__).resolve().parents[1] / "benchmarks" / "results" / name
-    if not path.exists():
-        return None
-    value = json.loads(path.read_text(encoding="utf-8"))
-    for key in keys:
-        value = value[key]
-    return value
 
 def main(use_dask: bool = False) -> None:
     t_start = time.perf_counter()

@@ -24,6 +24,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+from _reference import full_data_f1  # examples/ is on the path
 from sklearn.model_selection import GroupKFold
 
 from skshapelet import Downsampler, WeakShapeletEventDetector
@@ -39,21 +40,6 @@ def data_folder():
     env = os.environ.get("SKSHAPELET_HIRO_DIR")
     return Path(env) if env else REPO.parent / "shared" / "data" / "hiro_snap_assembly"
 
-
-def full_data_f1(name, *keys):
-    """A figure of a benchmark JSON in benchmarks/results/ (None without it).
-
-    The full-data reference is read where the benchmark wrote it, never copied.
-    """
-    import json
-
-    path = Path(__file__).resolve().parents[1] / "benchmarks" / "results" / name
-    if not path.exists():
-        return None
-    value = json.loads(path.read_text(encoding="utf-8"))
-    for key in keys:
-        value = value[key]
-    return value
 
 def main():
     folder = data_folder()

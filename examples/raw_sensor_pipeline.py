@@ -18,9 +18,9 @@ makes it smaller and faster.
 """
 
 import os
-from pathlib import Path
 
 import numpy as np
+from _reference import full_data_f1  # examples/ is on the path
 from sklearn.model_selection import train_test_split
 from sklearn.pipeline import make_pipeline
 
@@ -42,20 +42,6 @@ SMALL = os.environ.get("SKSHAPELET_EXAMPLES_SMALL") == "1"
 SIM_DEFAULT_F1 = ("bench_precision_sim.json", "results", "sim", "variants", "new",
                   "dt_2", "macro", "f1")
 
-def full_data_f1(name, *keys):
-    """A figure of a benchmark JSON in benchmarks/results/ (None without it).
-
-    The full-data reference is read where the benchmark wrote it, never copied.
-    """
-    import json
-
-    path = Path(__file__).resolve().parents[1] / "benchmarks" / "results" / name
-    if not path.exists():
-        return None
-    value = json.loads(path.read_text(encoding="utf-8"))
-    for key in keys:
-        value = value[key]
-    return value
 
 def main():
     X_raw, y = make_wiping_episodes(60 if SMALL else 120, raw=True, random_state=0)

@@ -34,6 +34,7 @@ These are pure functions on arrays.
 from __future__ import annotations
 
 import numpy as np
+from scipy.spatial.distance import cdist
 
 __all__ = ["MAX_DISAGREEMENTS", "STRATEGIES", "farthest_points", "medoid_points",
            "quantile_points", "match_features", "pick_episodes"]
@@ -42,6 +43,14 @@ __all__ = ["MAX_DISAGREEMENTS", "STRATEGIES", "farthest_points", "medoid_points"
 #: alternative shapelet and the chosen one disagree.
 MAX_DISAGREEMENTS = 2
 
+
+
+def _pairwise(features, start):
+    """Euclidean distances between the points, and the picks as a list."""
+    f = np.asarray(features, dtype=np.float64)
+    if f.ndim == 1:
+        f = f[:, None]
+    return cdist(f, f), [int(i) for i in start]
 
 def farthest_points(features, n: int, start=()) -> list:
     """Greedy farthest-point selection: each pick is farthest from the picked.
@@ -71,15 +80,11 @@ def farthest_points(features, n: int, start=()) -> list:
     >>> farthest_points(f, 1, start=[4])
     [0]
     """
-    f = np.asarray(features, dtype=np.float64)
-    if f.ndim == 1:
-        f = f[:, None]
-    m = f.shape[0]
-    picked = [int(i) for i in start]
+    dist, picked = _pairwise(features, start)
+    m = dist.shape[0]
     new = []
     if m == 0 or n <= 0:
         return new
-    dist = np.sqrt(((f[:, None, :] - f[None, :, :]) ** 2).sum(axis=-1))
     if not picked:
         first = int(np.argmin(dist.sum(axis=1)))
         picked.append(first)
@@ -127,15 +132,11 @@ def medoid_points(features, n: int, start=()) -> list:
     >>> medoid_points(f, 1, start=[1])
     [4]
     """
-    f = np.asarray(features, dtype=np.float64)
-    if f.ndim == 1:
-        f = f[:, None]
-    m = f.shape[0]
-    picked = [int(i) for i in start]
+    dist, picked = _pairwise(features, start)
+    m = dist.shape[0]
     new = []
     if m == 0 or n <= 0:
         return new
-    dist = np.sqrt(((f[:, None, :] - f[None, :, :]) ** 2).sum(axis=-1))
     nearest = dist[:, picked].min(axis=1) if picked else np.full(m, np.inf)
     free = np.ones(m, dtype=bool)
     free[picked] = False
