@@ -24,17 +24,31 @@ thesis's per-fold timings). Figures (seconds, median of ``--repeats`` runs):
   sequential / parallel of the same run; the load averages are recorded
   before and after.
 
+- ``channel_sweep`` (``--channels 6 9 12 24``; issue 28): the default
+  detector fitted on ``--sweep-episodes`` simulated episodes (default 200)
+  widened to every channel count with slow random walks (``n0``, ``n1``, ...;
+  step std 0.05 N per sample), for every ``--channel-search`` mode (default
+  "forward"; "exhaustive" only up to ``--exhaustive-max`` channels). Each fit
+  runs in a fresh process (one core, ``n_jobs=None``), which reports its fit
+  time (median of ``--repeats``), its peak resident memory, the channels of
+  the learned shapelets and the macro event F1 (2 s) on the 100 held-out
+  episodes that follow; ratios to the 6-channel fit of the same mode.
+
 Run ``python benchmarks/bench_fit.py [--repeats N] [--n-jobs J] [--quick]
-[--sizes N ...] [--compare-jobs J] [--out NAME]``; it prints the table and
-writes ``benchmarks/results/NAME`` (default ``bench_fit.json``).
+[--sizes N ...] [--compare-jobs J] [--channels C ...] [--out NAME]``; it prints
+the tables and writes ``benchmarks/results/NAME`` (default ``bench_fit.json``).
 """
 
 import argparse
 import os
+import resource
 import time
+from concurrent.futures import ProcessPoolExecutor
 from contextlib import contextmanager
+from multiprocessing import get_context
 
 import numpy as np
+import pandas as pd
 from _common import machine_meta, timed, write_results
 from sklearn.model_selection import KFold, cross_validate
 
@@ -67,15 +81,25 @@ def main():
                         "(0: skip it)")
     parser.add_argument("--no-grid", action="store_true",
                         help="skip the metric x threshold table")
+    parser.add_argument("--channels", type=int, nargs="*", default=[],
+                        help="channel counts of the channel sweep (e.g. 6 9 12 24)")
+    parser.add_argument("--channel-search", nargs="+", default=["forward"],
+                        help="channel_search modes of the sweep")
+    parser.add_argument("--exhaustive-max", type=int, default=12,
+                        help="largest channel count swept with 'exhaustive'")
+    parser.add_argument("--sweep-episodes", type=int, default=200)
     parser.add_argument("--out", default="bench_fit.json",
                         help="file name under benchmarks/results/")
     args = parser.parse_args()
 
+    results = {}
+    if args.channels:
+        results["channel_sweep"] = channel_sweep(args)
     X, y = make_wiping_episodes(520, raw=False, random_state=0)
     X_fit, y_fit = X[:468], y[:468]
     configs = ([("euclidean", 0.2), ("euclidean", "kde")] if args.quick
                else [(m, t) for m in METRICS for t in THRESHOLDS])
-    results = {"fit": {}, "n_candidates": {}}
+    results.update({"fit": {}, "n_candidates": {}})
     searches = [("fit", {})]
     if args.exhaustive:
         results["fit_exhaustive"] = {}
@@ -126,6 +150,66 @@ def main():
         detector_n_jobs=args.n_jobs, repeats=args.repeats,
         data="make_wiping_episodes(520, raw=False, random_state=0), fit on [:468]")
     write_results(args.out, results)
+
+
+def widen(X, n_channels, seed=1):
+    """Add slow random walks ``n0, n1, ...`` until there are ``n_channels``."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for x in X:
+        extra = {f"n{j}": np.cumsum(rng.normal(0.0, 0.05, len(x)))
+                 for j in range(n_channels - x.shape[1])}
+        out.append(pd.concat([x, pd.DataFrame(extra, index=x.index)], axis=1))
+    return out
+
+
+def _sweep_fit(n_channels, mode, n_train, repeats):
+    """One sweep point, run in a fresh process: time, peak RSS, channels, F1."""
+    X, y = make_wiping_episodes(n_train + 100, raw=False, random_state=0)
+    X = widen(X, n_channels)
+    sets = [{lab for lab, _ in ev} for ev in y[:n_train]]
+    times = []
+    for _ in range(repeats):
+        est = WeakShapeletEventDetector(random_state=0, channel_search=mode)
+        start = time.perf_counter()
+        est.fit(X[:n_train], sets)
+        times.append(time.perf_counter() - start)
+    f1 = make_event_scorer()(est, X[n_train:], y[n_train:])
+    used = sorted({c for s in est.shapelets_.values() for c in s.channels})
+    return {"median_s": round(float(np.median(times)), 3),
+            "runs_s": [round(t, 3) for t in times],
+            "peak_rss_gb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+                                 / 2**20, 3),
+            "channels_used": used,
+            "noise_channels_used": [c for c in used if c.startswith("n")],
+            "shapelets": {lab: list(s.channels) for lab, s in
+                          sorted(est.shapelets_.items())},
+            "heldout_macro_f1": round(float(f1), 4),
+            "n_candidates": {k: int(v) for k, v in est.n_candidates_.items()}}
+
+
+def channel_sweep(args):
+    """Fit time, memory, chosen channels and F1 against the channel count."""
+    out = {"episodes": args.sweep_episodes, "heldout": 100,
+           "load_before": os.getloadavg()}
+    for mode in args.channel_search:
+        rows = {}
+        for n in args.channels:
+            if mode == "exhaustive" and n > args.exhaustive_max:
+                continue
+            with ProcessPoolExecutor(1, mp_context=get_context("spawn")) as pool:
+                rows[n] = pool.submit(_sweep_fit, n, mode, args.sweep_episodes,
+                                      args.repeats).result()
+            base = rows[min(rows)]["median_s"]
+            rows[n]["x_first"] = round(rows[n]["median_s"] / base, 3)
+            print(f"channels {mode:10s} {n:3d}: fit {rows[n]['median_s']:7.2f} s "
+                  f"(x{rows[n]['x_first']:.2f}), peak RSS "
+                  f"{rows[n]['peak_rss_gb']:.2f} GB, held-out macro F1 "
+                  f"{rows[n]['heldout_macro_f1']:.3f}, channels "
+                  f"{' '.join(rows[n]['channels_used'])}", flush=True)
+        out[mode] = {str(n): r for n, r in rows.items()}
+    out["load_after"] = os.getloadavg()
+    return out
 
 
 @contextmanager

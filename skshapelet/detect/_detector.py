@@ -286,6 +286,14 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         ``floor(max_length * i / n_lengths)``.
     max_dims : int, default=3
         Largest channel subset of a shapelet (``dim_max``).
+    channel_search : {"forward", "exhaustive"}, default="forward"
+        Which channel subsets are searched. "exhaustive" scores every subset
+        of at most ``max_dims`` channels (thesis Alg. 1), a number that grows
+        like ``n_channels ** max_dims``. "forward" scores every single
+        channel, then per label extends its best few subsets one channel at
+        a time with its best single channels, keeping a larger subset only
+        when it raises the information gain; its cost grows about linearly
+        with the number of channels (see ``docs/scaling.md``).
     extrema_window : int, float or None, default=None
         Candidates are centred on extrema within ``±extrema_window`` samples of
         each channel and its derivative (``w_ext``, thesis §3.4.4.1). None or
@@ -487,6 +495,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         "max_length": [Interval(Integral, 2, None, closed="left"), None],
         "n_lengths": [Interval(Integral, 1, None, closed="left")],
         "max_dims": [Interval(Integral, 1, None, closed="left")],
+        "channel_search": [StrOptions({"forward", "exhaustive"})],
         "extrema_window": [Interval(Real, 1, None, closed="left"), None],
         "cluster_radius": [Interval(Real, 0, None, closed="left"),
                            StrOptions({"auto"})],
@@ -515,6 +524,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         max_length=None,
         n_lengths=3,
         max_dims=3,
+        channel_search="forward",
         extrema_window=None,
         cluster_radius="auto",
         sampling_rate=25.0,
@@ -537,6 +547,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         self.max_length = max_length
         self.n_lengths = n_lengths
         self.max_dims = max_dims
+        self.channel_search = channel_search
         self.extrema_window = extrema_window
         self.cluster_radius = cluster_radius
         self.sampling_rate = sampling_rate
@@ -922,7 +933,10 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         """
         settings = SearchSettings(
             lengths=search["lengths"],
-            subsets=channel_subsets(search["n_channels"], self.max_dims),
+            subsets=channel_subsets(search["n_channels"], self.max_dims
+                                    if self.channel_search == "exhaustive" else 1),
+            channel_search=self.channel_search,
+            max_dims=self.max_dims,
             p=search["p"],
             sigma_min=self.sigma_min_,
             metric=self.metric,

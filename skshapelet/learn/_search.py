@@ -38,6 +38,7 @@ from threadpoolctl import threadpool_limits
 
 from ..core._distance import BmdPlan, bmd_block
 from ..core._parallel import run_tasks, worker_pool
+from ._channels import ForwardState, subset_gains
 from ._candidates import (
     MAX_SUBSET_BLOCKS,
     Sources,
@@ -113,6 +114,13 @@ class SearchSettings:
     shortlist : bool
         Also return, per label, the candidates of near-equal gain (see
         :data:`GAIN_TOLERANCE`), Alg. 1's choice first.
+    channel_search : {"exhaustive", "forward"}
+        ``"exhaustive"`` scores every subset of ``subsets`` (Alg. 1);
+        ``"forward"`` starts from ``subsets`` (single channels) and extends
+        them one channel at a time up to ``max_dims`` channels
+        (:mod:`skshapelet.learn._channels`).
+    max_dims : int
+        Largest subset of the forward search.
     n_jobs : int or None
         joblib workers.
     verbose : int
@@ -141,6 +149,8 @@ class SearchSettings:
     screen_size: int | None = None
     screen_top_k: int = 256
     shortlist: bool = False
+    channel_search: str = "exhaustive"
+    max_dims: int = 1
     n_jobs: int | None = None
     verbose: int = 0
 
@@ -335,6 +345,11 @@ def _scoring_method(threshold):
 KDE_KEEP_ROWS = 256
 
 
+#: Forward channel search with the KDE method: centres per subset and label
+#: whose KDE gain is computed to rank the subset (best bounds first).
+SUBSET_KDE_EVALS = 4
+
+
 class _Scores:
     """Alg. 1's scores of all candidates, fed rows of best match distances.
 
@@ -391,6 +406,53 @@ class _Scores:
             order = np.lexsort((all_idx, -all_bound))[:KDE_KEEP_ROWS]
             all_rows = np.concatenate([kept, block[new]])
             self.kept[j] = (all_idx[order], all_bound[order], all_rows[order])
+
+    @classmethod
+    def merged(cls, parts):
+        """The scores of several candidate lists, one after the other."""
+        first = parts[0]
+        out = cls.__new__(cls)
+        out.membership, out.radius = first.membership, first.radius
+        out.threshold, out.method = first.threshold, first.method
+        out.tables, out.ind = first.tables, first.ind
+        out.possible = np.concatenate([s.possible for s in parts], axis=1)
+        out.scores = np.concatenate([s.scores for s in parts], axis=2)
+        offsets = np.cumsum([0] + [s.possible.shape[1] for s in parts])
+        out.kept = [tuple(np.concatenate(a) for a in zip(*(
+            (s.kept[j][0] + off, s.kept[j][1], s.kept[j][2])
+            for s, off in zip(parts, offsets))))
+            for j in range(first.membership.shape[0])]
+        return out
+
+    def kde_subset_gains(self, subset_of, bounds):
+        """Per label, each subset's best KDE gain among its kept centres.
+
+        ``bounds`` are the subsets' best max-IG gains (which bound the KDE
+        gains); a subset without a kept centre gets ``-inf``. The kept centres
+        of a label are evaluated by decreasing bound, a subset's only while
+        their bound can still beat its best KDE gain, at most
+        :data:`SUBSET_KDE_EVALS` per subset.
+        """
+        out = np.full(bounds.shape, -np.inf)
+        for j, (idx, bound, rows) in enumerate(self.kept):
+            count = np.zeros(bounds.shape[1], np.intp)
+            for i, b, row in zip(idx, bound, rows):
+                s = subset_of[i]
+                if count[s] >= SUBSET_KDE_EVALS or b <= out[j, s]:
+                    continue
+                count[s] += 1
+                _, ig, q = kde_threshold(row, self.membership[j])
+                if ig > 0 or (ig == 0 and q > 0):
+                    out[j, s] = max(out[j, s], ig)
+        return out
+
+    def drop_impossible(self):
+        """Keep (KDE method) only the rows of possible candidates, best first."""
+        for j, (idx, bound, rows) in enumerate(self.kept):
+            ok = self.possible[j, idx]
+            idx, bound, rows = idx[ok], bound[ok], rows[ok]
+            order = np.lexsort((idx, -bound))[:KDE_KEEP_ROWS]
+            self.kept[j] = (idx[order], bound[order], rows[order])
 
     def pool(self, j):
         """Candidates of label ``j`` of near-best gain, best first.
@@ -668,30 +730,28 @@ def learn_shapelets(episodes, label_sets, labels, settings, *, random_state,
 
 
 def _candidate_groups(episodes, membership, settings, random_state,
-                      extra_positions):
+                      extra_positions, prepared=None, seeds=None):
     """Alg. 4 and 5 on every (length, channel subset): the candidate groups.
 
     One task per length and block of channel subsets; each task cuts its own
     candidates, so only the source episodes travel to the workers and only
     the centres come back (interleaved blocks: the subsets grow in size along
     the list; at most :data:`MAX_SUBSET_BLOCKS` per length, as every task
-    holds its length's windows).
+    holds its length's windows). ``prepared`` (from :func:`_prepare_sources`)
+    and ``seeds`` (one per length and subset) are drawn here when not given.
     """
     lengths, subsets = settings.lengths, settings.subsets
     # Alg. 4 step 3 / Alg. 5, one seed per group drawn up front so that the
     # result does not depend on n_jobs
-    seeds = random_state.randint(np.iinfo(np.int32).max,
-                                 size=(len(lengths), len(subsets)))
-    src = stratified_sample(membership, settings.max_sources, random_state)
-    if extra_positions:  # episodes with given event times are always sources
-        src = np.union1d(src, list(extra_positions)).astype(np.intp)
-    sources = Sources.pack([episodes[i] for i in src], [
-        with_extra(episode_extrema(episodes[i], settings.extrema_window),
-                    extra_positions.get(int(i))) for i in src])
+    if seeds is None:
+        seeds = random_state.randint(np.iinfo(np.int32).max,
+                                     size=(len(lengths), len(subsets)))
+    if prepared is None:
+        prepared = _prepare_sources(episodes, membership, settings, random_state,
+                                    extra_positions)
+    src, sources, n_windows = prepared
     n_blocks = min(effective_n_jobs(settings.n_jobs), MAX_SUBSET_BLOCKS,
                    len(subsets))
-    n_windows = [int(sum(len(v) - length + 1 for v in episodes))
-                 for length in lengths]
     tasks = [(li, np.arange(b, len(subsets), n_blocks))
              for li in range(len(lengths)) for b in range(n_blocks)]
     results = run_tasks(
@@ -706,29 +766,135 @@ def _candidate_groups(episodes, membership, settings, random_state,
     return [slots[key] for key in sorted(slots)]
 
 
+def _prepare_sources(episodes, membership, settings, random_state,
+                     extra_positions):
+    """The candidate source episodes (a stratified sample), packed with extrema.
+
+    Returns ``(src, sources, n_windows)``: the sources' indices, the packed
+    :class:`Sources` and the number of windows of every length.
+    """
+    src = stratified_sample(membership, settings.max_sources, random_state)
+    if extra_positions:  # episodes with given event times are always sources
+        src = np.union1d(src, list(extra_positions)).astype(np.intp)
+    sources = Sources.pack([episodes[i] for i in src], [
+        with_extra(episode_extrema(episodes[i], settings.extrema_window),
+                    extra_positions.get(int(i))) for i in src])
+    n_windows = [int(sum(len(v) - length + 1 for v in episodes))
+                 for length in settings.lengths]
+    return src, sources, n_windows
+
+
 def _learn(episodes, label_sets, labels, settings, random_state, extra_positions):
     membership = np.array([[lab in s for s in label_sets] for lab in labels],
                           dtype=bool).reshape(len(labels), len(episodes))
-    cand_groups = _candidate_groups(episodes, membership, settings, random_state,
-                                    extra_positions)
-    n_clusters = int(sum(len(c.values) for c in cand_groups))
+    if settings.channel_search == "forward":
+        return _learn_forward(episodes, membership, labels, settings, random_state,
+                              extra_positions)
+    base = int(random_state.randint(np.iinfo(np.int32).max))
+    cand_groups = _candidate_groups(
+        episodes, membership, settings, random_state, extra_positions,
+        seeds=_subset_seeds(base, len(settings.lengths), settings.subsets))
+    n_candidates = _counts(cand_groups)
+    sample = None
+    if _screens(settings, episodes, cand_groups):
+        sample = stratified_sample(membership, settings.screen_size, random_state)
+    scores = _score_groups(episodes, cand_groups, membership, settings, sample,
+                           random_state)
+    n_candidates["screened"] = int(sum(len(c.values) for c in cand_groups))
+    return _choices(scores, episodes, cand_groups, labels, settings, n_candidates)
+
+
+def _screens(settings, episodes, cand_groups):
+    """Whether the screening pass runs (see :attr:`SearchSettings.screen_size`)."""
+    return (settings.screen_size is not None and len(episodes) > settings.screen_size
+            and any(len(c.values) for c in cand_groups))
+
+
+def _counts(cand_groups):
+    """Candidates after Alg. 4's steps and Alg. 5 (before the screening)."""
+    return {"windows": int(sum(c.n_windows for c in cand_groups)),
+            "extrema": int(sum(c.n_extrema for c in cand_groups)),
+            "nonzero": int(sum(c.n_nonzero for c in cand_groups)),
+            "clusters": int(sum(len(c.values) for c in cand_groups))}
+
+
+def _score_groups(episodes, cand_groups, membership, settings, sample,
+                  random_state):
+    """The screening pass on ``sample`` (if not None), then scores on all episodes.
+
+    Keeps only the screened centres in ``cand_groups`` (in place).
+    """
     known = None
-    screen_size = settings.screen_size
-    if screen_size is not None and len(episodes) > screen_size and n_clusters:
-        sample = stratified_sample(membership, screen_size, random_state)
+    if sample is not None:
         known = _screen(episodes, cand_groups, membership, settings, sample,
                         random_state)
     # the screening sample's distances are known: only the rest is computed
     scores, _ = _stream_scores(episodes, cand_groups, membership,
                                np.arange(len(episodes)), known, settings)
-    n_candidates = {
-        "windows": int(sum(c.n_windows for c in cand_groups)),
-        "extrema": int(sum(c.n_extrema for c in cand_groups)),
-        "nonzero": int(sum(c.n_nonzero for c in cand_groups)),
-        "clusters": n_clusters,
-        "screened": int(sum(len(c.values) for c in cand_groups)),
-    }
-    return _choices(scores, episodes, cand_groups, labels, settings, n_candidates)
+    return scores
+
+
+def _subset_seeds(base, n_lengths, subsets):
+    """Alg. 5 seeds per (length, subset), each a function of ``base`` and the group.
+
+    The forward search scores subsets stage by stage; a subset's seed does
+    not depend on the stage or on the other subsets scored with it.
+    """
+    return np.array([[np.random.SeedSequence([base, li, *s]).generate_state(1)[0]
+                      for s in subsets] for li in range(n_lengths)],
+                    dtype=np.int64)
+
+
+def _learn_forward(episodes, membership, labels, settings, random_state,
+                   extra_positions):
+    """Alg. 1 on the channel subsets of a forward (beam) search.
+
+    Stage 1 scores every subset of ``settings.subsets`` (single channels),
+    every later stage the extensions proposed by
+    :class:`~skshapelet.learn._channels.ForwardState`; each stage is a full
+    candidate search (Alg. 4, 5, screening, scores on all episodes) on its
+    subsets, from the same source episodes and screening sample. A label's
+    choice is made among the centres of the subsets admitted for it.
+    """
+    base = int(random_state.randint(np.iinfo(np.int32).max))
+    prepared = _prepare_sources(episodes, membership, settings, random_state,
+                                extra_positions)
+    sample = None
+    if settings.screen_size is not None and len(episodes) > settings.screen_size:
+        sample = stratified_sample(membership, settings.screen_size, random_state)
+    state = ForwardState(len(labels), settings.max_dims)
+    stage_subsets = list(settings.subsets)
+    groups, parts, counts, subset_of = [], [], [], []
+    while stage_subsets:
+        stage = replace(settings, subsets=stage_subsets)
+        cand_groups = _candidate_groups(
+            episodes, membership, stage, random_state, extra_positions, prepared,
+            _subset_seeds(base, len(settings.lengths), stage_subsets))
+        counts.append(_counts(cand_groups))
+        screened = sample if _screens(stage, episodes, cand_groups) else None
+        scores = _score_groups(episodes, cand_groups, membership, stage, screened,
+                               random_state)
+        index = {s: i for i, s in enumerate(stage_subsets)}
+        of = np.concatenate([np.full(len(c.values), index[c.channels], np.intp)
+                             for c in cand_groups] + [np.empty(0, np.intp)])
+        gains = subset_gains(scores.scores[1], scores.possible, of,
+                             len(stage_subsets))
+        if settings.threshold == "kde":
+            gains = scores.kde_subset_gains(of, gains)
+        state.update(stage_subsets, gains)
+        groups += cand_groups
+        parts.append(scores)
+        subset_of += [stage_subsets[i] for i in of]
+        stage_subsets = state.proposals()
+    scores = _Scores.merged(parts)
+    for j in range(len(labels)):
+        admitted = state.admitted(j)
+        scores.possible[j] &= np.isin(np.arange(len(subset_of)), [
+            i for i, s in enumerate(subset_of) if s in admitted])
+    scores.drop_impossible()
+    n_candidates = {key: int(sum(c[key] for c in counts)) for key in counts[0]}
+    n_candidates["screened"] = int(sum(len(c.values) for c in groups))
+    return _choices(scores, episodes, groups, labels, settings, n_candidates)
 
 
 def _choices(scores, episodes, cand_groups, labels, settings, n_candidates):

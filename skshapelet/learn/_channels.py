@@ -1,0 +1,184 @@
+"""Forward (beam) search over channel subsets: pure functions on gain tables.
+
+Alg. 1 of the thesis scores every channel subset of at most ``max_dims``
+channels, ``sum_k C(n, k)`` of them, so its cost grows like ``n**max_dims``
+with the number of channels ``n``. The forward search (not in the thesis)
+scores, per label, only
+
+1. every single channel (stage 1, ``n`` subsets);
+2. then, stage by stage, the best :data:`BEAM_WIDTH` subsets of the previous
+   stage extended by one channel among the label's :data:`TOP_CHANNELS` best
+   single channels (screened by their own gain).
+
+An extended subset is extended further when its best gain is larger than
+the gain of every beam subset it extends, and it is *admitted* (its centres
+may be chosen) only when its gain is also larger than that of every smaller
+subset admitted before: a channel enters a shapelet only when it adds
+information gain. The cost after stage 1 depends on the number of labels,
+the beam and the channel shortlist, not on ``n``.
+
+Gains here are each subset's best gain (Alg. 2's for the KDE method, whose
+gains bound any threshold's) over the centres that can explain the label.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["BEAM_WIDTH", "TOP_CHANNELS", "subset_gains", "ForwardState"]
+
+#: Subsets per label kept at every stage and extended by one channel.
+BEAM_WIDTH = 3
+#: Channels per label (best single-channel gains) that extend the beam.
+TOP_CHANNELS = 4
+
+
+def subset_gains(gains, possible, subset_index, n_subsets):
+    """Best gain per label and subset.
+
+    Parameters
+    ----------
+    gains : ndarray of shape (n_labels, n_centres)
+    possible : ndarray of bool, shape (n_labels, n_centres)
+        The centres that can explain each label.
+    subset_index : ndarray of int, shape (n_centres,)
+        The subset of every centre (an index below ``n_subsets``).
+    n_subsets : int
+
+    Returns
+    -------
+    best : ndarray of shape (n_labels, n_subsets)
+        ``-inf`` where a subset has no centre that can explain the label.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> gains = np.array([[0.1, 0.4, 0.3]])
+    >>> possible = np.array([[True, False, True]])
+    >>> subset_gains(gains, possible, np.array([0, 0, 1]), 3)
+    array([[ 0.1,  0.3, -inf]])
+    """
+    best = np.full((gains.shape[0], n_subsets), -np.inf)
+    for j in range(gains.shape[0]):
+        at = np.flatnonzero(possible[j])
+        np.maximum.at(best[j], subset_index[at], gains[j, at])
+    return best
+
+
+def _ranked(subsets, gains, k):
+    """The ``k`` subsets of positive gain with the largest gains, best first."""
+    order = sorted((i for i, g in enumerate(gains) if g > 0),
+                   key=lambda i: (-gains[i], subsets[i]))
+    return [subsets[i] for i in order[:k]]
+
+
+class ForwardState:
+    """Per-label beams of the forward search, stage by stage.
+
+    Feed every stage's best subset gains to :meth:`update`; :meth:`proposals`
+    gives the subsets to score next (per label and their union) and
+    :meth:`admitted` the subsets whose centres may be chosen for a label.
+
+    Parameters
+    ----------
+    n_labels : int
+    max_dims : int
+        Largest subset.
+    beam_width, top_channels : int
+        See :data:`BEAM_WIDTH` and :data:`TOP_CHANNELS`.
+
+    Examples
+    --------
+    Two labels, four channels; label 0 gains from channels 0 and 1 together,
+    label 1 only from channel 2 (channel 3 adds nothing to it):
+
+    >>> import numpy as np
+    >>> state = ForwardState(2, max_dims=2, beam_width=2, top_channels=2)
+    >>> singles = [(0,), (1,), (2,), (3,)]
+    >>> state.update(singles, np.array([[0.3, 0.2, 0.0, 0.0],
+    ...                                  [0.0, 0.0, 0.5, 0.1]]))
+    >>> state.proposals()
+    [(0, 1), (2, 3)]
+    >>> state.update([(0, 1), (2, 3)], np.array([[0.6, -np.inf],
+    ...                                          [0.1, 0.5]]))
+    >>> state.admitted(0), state.admitted(1)
+    ([(0,), (1,), (2,), (3,), (0, 1)], [(0,), (1,), (2,), (3,)])
+    >>> state.proposals()
+    []
+    """
+
+    def __init__(self, n_labels, max_dims, beam_width=BEAM_WIDTH,
+                 top_channels=TOP_CHANNELS):
+        self.max_dims = int(max_dims)
+        self.beam_width = int(beam_width)
+        self.top_channels = int(top_channels)
+        self.size = 0
+        self.channels = [[] for _ in range(n_labels)]
+        self.beams = [[] for _ in range(n_labels)]  # (subset, gain)
+        self.proposed = [set() for _ in range(n_labels)]
+        self._admitted = [set() for _ in range(n_labels)]
+        self.best = [-np.inf] * n_labels  # best gain of an admitted subset
+
+    def update(self, subsets, gains):
+        """Record a stage: ``gains[j, i]`` is the best gain of ``subsets[i]``.
+
+        The first stage holds every single channel (all admitted). In a later
+        stage, per label, the proposed subsets whose gain exceeds the gain of
+        every beam subset they extend form the next beam, and those whose gain
+        also exceeds the best gain of every subset admitted before are
+        admitted.
+        """
+        subsets = [tuple(s) for s in subsets]
+        self.size += 1
+        for j in range(len(self.beams)):
+            g = gains[j]
+            if self.size == 1:
+                self._admitted[j].update(subsets)
+                self.channels[j] = [s[0] for s in _ranked(subsets, g,
+                                                          self.top_channels)]
+                self.beams[j] = [(s, g[subsets.index(s)])
+                                 for s in _ranked(subsets, g, self.beam_width)]
+                self.best[j] = float(np.max(g, initial=-np.inf))
+                continue
+            parents = dict(self.beams[j])
+            grown, grown_gain = [], []
+            for i, s in enumerate(subsets):
+                if s not in self.proposed[j]:
+                    continue
+                parent = max(parents[p] for p in _drop_one(s) if p in parents)
+                if g[i] > parent:
+                    grown.append(s)
+                    grown_gain.append(g[i])
+            # chosen only above every smaller subset; extended when better
+            # than the subsets it extends
+            best = self.best[j]
+            self._admitted[j].update(s for s, v in zip(grown, grown_gain)
+                                     if v > best)
+            self.best[j] = max([best] + grown_gain)
+            self.beams[j] = [(s, grown_gain[grown.index(s)])
+                             for s in _ranked(grown, grown_gain, self.beam_width)]
+
+    def proposals(self):
+        """The subsets of the next stage (union over labels, sorted).
+
+        Empty once every beam is empty or the subsets reached ``max_dims``.
+        """
+        out = set()
+        for j, beam in enumerate(self.beams):
+            self.proposed[j] = set()
+            if self.size >= self.max_dims:
+                continue
+            for s, _ in beam:
+                for c in self.channels[j]:
+                    if c not in s:
+                        self.proposed[j].add(tuple(sorted(s + (c,))))
+            out |= self.proposed[j]
+        return sorted(out)
+
+    def admitted(self, j):
+        """The subsets whose centres may be chosen for label ``j``, sorted."""
+        return sorted(self._admitted[j], key=lambda s: (len(s), s))
+
+
+def _drop_one(subset):
+    return [subset[:i] + subset[i + 1:] for i in range(len(subset))]
