@@ -59,10 +59,12 @@ def main(argv=None):
           f"{'x default':>9} {'cpu s':>7} {'wall s':>7} {'ms/work':>8}")
     for n_channels, max_dims in CONFIGS:
         Xw = widen(X, n_channels)
-        n_subsets, n_groups, work = search_work(n_channels, max_dims, 3)
+        n_subsets, work = search_work(n_channels, max_dims, 3)
+        n_groups = 3 * n_subsets
         cpu, wall = [], []
         for _ in range(args.repeats):
             det = WeakShapeletEventDetector(threshold=0.2, max_dims=max_dims,
+                                            channel_search="exhaustive",
                                             random_state=0)
             c0, w0 = time.process_time(), time.perf_counter()
             with warnings.catch_warnings():

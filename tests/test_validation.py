@@ -1190,21 +1190,27 @@ def test_stream_datetime_timestamps_count_from_the_stream_origin(ctx, form):
 def test_search_budget_warns_before_it_refuses():
     from skshapelet.learn._budget import check_search_budget, search_work
 
-    assert search_work(6, 3, 3) == (41, 123, 288)
+    assert search_work(6, 3, 3) == (41, 288)
+    # the forward search scores every channel, then a bounded number of
+    # extensions per label and stage
+    assert search_work(24, 3, 3, "forward", n_labels=10) == (264, 1872)
+    assert search_work(6, 3, 3, "forward", n_labels=10) == (41, 288)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         check_search_budget(6, 3, 3)         # the thesis set-up
         check_search_budget(13, 3, 3)        # raw channels with pose columns
         check_search_budget(8, 8, 3)         # 255 subsets
-    with pytest.warns(UserWarning, match=r"max_dims=12 with 12 channels means "
-                      r"4,095 channel subsets \(12,285 .* about 256x .* may take "
-                      r"long; to speed it up, lower max_dims \(max_dims=3 gives "
-                      r"298 subsets here\)"):
+        check_search_budget(100, 3, 3, "forward", n_labels=10)
+    with pytest.warns(UserWarning, match=r"max_dims=12 with 12 channels means up "
+                      r"to 4,095 channel subsets, 256x .* may take long; use "
+                      r"channel_search='forward'"):
         check_search_budget(12, 12, 3)
     with pytest.raises(ValueError, match="65,535 channel subsets"):
         check_search_budget(16, 16, 3)
     with pytest.raises(ValueError, match="max_dims=20 with 20 channels"):
         check_search_budget(20, 20, 1)
+    with pytest.raises(ValueError, match="lower max_dims or give fewer channels"):
+        check_search_budget(60, 60, 3, "forward", n_labels=10)
 
 
 def test_event_timestamps_restore_absolute_times(ctx):

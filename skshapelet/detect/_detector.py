@@ -722,7 +722,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                           UserWarning, stacklevel=3)
 
         from ..learn._budget import check_search_budget  # refuse an exploding search
-        check_search_budget(len(channels), self.max_dims, len(lengths))
+        check_search_budget(len(channels), self.max_dims, len(lengths),
+                            self.channel_search, len(learnable))
         search = dict(lengths=lengths, n_channels=len(channels), p=p, window=window)
         result = self._search(episodes, sets, learnable, rng, search,
                               self._event_positions(given, episode_times),

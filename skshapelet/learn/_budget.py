@@ -1,18 +1,13 @@
-"""How much candidate search a fit asks for, checked before it starts (issue 20).
+"""How much channel-subset search a fit asks for, checked before it starts.
 
-Alg. 1 of the thesis searches every (length, channel subset) group: with
-``n`` channels and ``max_dims = d`` there are ``sum_k C(n, k)``, ``k <= d``,
-subsets, which grows like ``2**n`` once ``d`` approaches ``n`` (16 channels
-and ``max_dims=16``: 65,535 subsets). Each group cuts, normalises,
-clusters and scores windows of ``k`` channels, so its cost grows with ``k``.
-The *search work* counted here is therefore
-
-    work = n_lengths * sum over subsets of (number of channels in the subset),
-
-a count that does not depend on the data; the fit time grows about in
-proportion to it for a given data set (``benchmarks/subset_budget.py``
-measures the relation). :func:`check_search_budget` warns above
-:data:`WARN_WORK` and refuses above :data:`MAX_WORK`, before any work is done.
+The *work* is ``n_lengths`` times the summed channel count of the subsets a
+search may score (each (length, subset) group cuts, clusters and scores
+windows of all its channels). The exhaustive search of Alg. 1 scores every
+subset of at most ``max_dims`` channels; the forward search every single
+channel plus, per label and stage, at most ``BEAM_WIDTH * TOP_CHANNELS``
+extensions (:mod:`skshapelet.learn._channels`). A fit warns above
+:data:`WARN_WORK` and refuses above :data:`MAX_WORK`, both multiples of the
+thesis set-up (6 F/T channels, ``max_dims=3``, 3 lengths, exhaustive).
 """
 
 from __future__ import annotations
@@ -20,76 +15,45 @@ from __future__ import annotations
 import warnings
 from math import comb
 
+from ._channels import BEAM_WIDTH, TOP_CHANNELS
+
 __all__ = ["search_work", "check_search_budget", "WARN_WORK", "MAX_WORK"]
 
-#: Work of the thesis configuration: 6 F/T channels, max_dims=3, 3 lengths.
+#: Work of the thesis set-up.
 DEFAULT_WORK = 3 * sum(k * comb(6, k) for k in range(1, 4))  # 288
-#: Above this (50x the default) a fit warns that it may take long.
 WARN_WORK = 50 * DEFAULT_WORK
-#: Above this (1000x the default) a fit is refused.
 MAX_WORK = 1000 * DEFAULT_WORK
 
 
-def search_work(n_channels: int, max_dims: int, n_lengths: int) -> tuple[int, int, int]:
-    """Size of the candidate search of one fit.
-
-    Parameters
-    ----------
-    n_channels : int
-        Number of channels of the training data.
-    max_dims : int
-        Largest channel subset of a shapelet.
-    n_lengths : int
-        Number of distinct candidate lengths.
-
-    Returns
-    -------
-    n_subsets : int
-        Number of channel subsets of at most ``max_dims`` channels.
-    n_groups : int
-        Number of (length, channel subset) groups searched.
-    work : int
-        ``n_lengths`` times the summed channel count of the subsets.
+def search_work(n_channels: int, max_dims: int, n_lengths: int,
+                channel_search: str = "exhaustive", n_labels: int = 1
+                ) -> tuple[int, int]:
+    """Most channel subsets a search scores, and its work.
 
     Examples
     --------
     >>> search_work(6, 3, 3)
-    (41, 123, 288)
-    >>> search_work(16, 16, 3)
-    (65535, 196605, 1572864)
+    (41, 288)
+    >>> search_work(24, 3, 3, "forward", n_labels=10)
+    (264, 1872)
     """
-    dims = min(int(max_dims), int(n_channels))
-    n_subsets = sum(comb(n_channels, k) for k in range(1, dims + 1))
-    channels = sum(k * comb(n_channels, k) for k in range(1, dims + 1))
-    return n_subsets, n_subsets * n_lengths, channels * n_lengths
+    per_size = [comb(n_channels, k) for k in range(1, min(max_dims, n_channels) + 1)]
+    if channel_search == "forward":
+        per_size = per_size[:1] + [min(c, n_labels * BEAM_WIDTH * TOP_CHANNELS)
+                                   for c in per_size[1:]]
+    work = sum(k * c for k, c in enumerate(per_size, start=1))
+    return sum(per_size), n_lengths * work
 
 
-def check_search_budget(n_channels: int, max_dims: int, n_lengths: int) -> int:
-    """Refuse or warn about a fit whose channel-subset search explodes.
-
-    Parameters
-    ----------
-    n_channels : int
-        Number of channels of the training data.
-    max_dims : int
-        Largest channel subset of a shapelet.
-    n_lengths : int
-        Number of distinct candidate lengths.
-
-    Returns
-    -------
-    work : int
-        The search work (see :func:`search_work`).
+def check_search_budget(n_channels: int, max_dims: int, n_lengths: int,
+                        channel_search: str = "exhaustive", n_labels: int = 1
+                        ) -> int:
+    """The work of :func:`search_work`; warn or refuse when it explodes.
 
     Raises
     ------
     ValueError
-        Above :data:`MAX_WORK`, naming the number of subsets and what to do.
-
-    Warns
-    -----
-    UserWarning
-        Above :data:`WARN_WORK`.
+        Above :data:`MAX_WORK`, naming the subsets and what to do.
 
     Examples
     --------
@@ -98,31 +62,23 @@ def check_search_budget(n_channels: int, max_dims: int, n_lengths: int) -> int:
     >>> check_search_budget(16, 16, 3)
     Traceback (most recent call last):
     ...
-    ValueError: max_dims=16 with 16 channels means 65,535 channel subsets \
-(196,605 (length, subset) groups with 3 lengths), about 5461x the candidate \
-search of the thesis set-up (6 channels, max_dims=3), above the limit of \
-1000x; lower max_dims (max_dims=3 gives 696 subsets here) or give fewer \
-channels (e.g. only fx fy fz tx ty tz, without pose columns)
+    ValueError: max_dims=16 with 16 channels means up to 65,535 channel \
+subsets, 5461x the search of the thesis set-up (limit 1000x); use \
+channel_search='forward', lower max_dims or give fewer channels
+    >>> check_search_budget(24, 3, 3, "forward", n_labels=10)
+    1872
     """
-    n_subsets, n_groups, work = search_work(n_channels, max_dims, n_lengths)
+    n_subsets, work = search_work(n_channels, max_dims, n_lengths, channel_search,
+                                  n_labels)
     if work <= WARN_WORK:
         return work
-    ratio = work / DEFAULT_WORK
-    fewer = search_work(n_channels, 3, n_lengths)[0]
-    what = (f"max_dims={max_dims} with {n_channels} channels means "
-            f"{n_subsets:,} channel subsets ({n_groups:,} (length, subset) groups "
-            f"with {n_lengths} length{'s' if n_lengths != 1 else ''}), about "
-            f"{ratio:.0f}x the candidate search of the thesis set-up (6 channels, "
-            "max_dims=3)")
-    advice = ("lower max_dims"
-              + (f" (max_dims=3 gives {fewer:,} subsets here)"
-                 if max_dims > 3 and n_channels > 3 else "")
-              + " or give fewer channels (e.g. only fx fy fz tx ty tz, without "
-              "pose columns)")
+    advice = ("" if channel_search == "forward" else
+              "use channel_search='forward', ") + "lower max_dims or give fewer channels"
+    what = (f"max_dims={max_dims} with {n_channels} channels means up to "
+            f"{n_subsets:,} channel subsets, {work / DEFAULT_WORK:.0f}x the search "
+            "of the thesis set-up")
     if work > MAX_WORK:
-        raise ValueError(f"{what}, above the limit of "
-                         f"{MAX_WORK // DEFAULT_WORK}x; {advice}")
-    warnings.warn(f"{what}; the fit time grows about in proportion, so it may "
-                  f"take long; to speed it up, {advice}", UserWarning,
+        raise ValueError(f"{what} (limit {MAX_WORK // DEFAULT_WORK}x); {advice}")
+    warnings.warn(f"{what}: the fit may take long; {advice}", UserWarning,
                   stacklevel=4)
     return work

@@ -83,22 +83,36 @@ class Sources:
                    *(np.concatenate(a).astype(np.intp) for a in (eps, chans, pos)))
 
 
-def _length_candidates(sources, length, p, sigma_min):
-    """Alg. 4 step 1 for every channel at once: windows centred on extrema."""
-    eps, chans = sources.ext_episode, sources.ext_channel
+def _length_candidates(sources, length, p, sigma_min, channels=None):
+    """Alg. 4 step 1 for some channels at once: windows centred on extrema.
+
+    Only the windows centred on an extremum of one of ``channels`` are cut,
+    and only those channels of them are normalised (Eq. 3.6 treats every
+    channel on its own), so the work grows with the channels a task needs
+    (None: every channel).
+    """
+    n_channels = sources.values.shape[1]
+    channels = np.arange(n_channels) if channels is None else np.asarray(
+        channels, dtype=np.intp)
+    column = np.full(n_channels, -1, dtype=np.intp)
+    column[channels] = np.arange(channels.size)
+    on = column[sources.ext_channel] >= 0
+    eps, chans = sources.ext_episode[on], column[sources.ext_channel[on]]
     lengths = np.diff(sources.offsets)
-    starts = np.clip(sources.ext_position - length // 2, 0, lengths[eps] - length)
+    starts = np.clip(sources.ext_position[on] - length // 2, 0,
+                     lengths[eps] - length)
     key = sources.offsets[eps] + starts  # position in the concatenated episodes
     uniq, inverse = np.unique(key, return_inverse=True)
-    found_by = np.zeros((uniq.size, sources.values.shape[1]), dtype=bool)
+    found_by = np.zeros((uniq.size, channels.size), dtype=bool)
     found_by[inverse, chans] = True
     first = np.zeros(uniq.size, dtype=np.intp)
     first[inverse[::-1]] = np.arange(key.size)[::-1]
-    windows = sources.values[uniq[:, None] + np.arange(length)]
+    windows = sources.values[:, channels][uniq[:, None] + np.arange(length)]
     return _LengthCandidates(
         episodes=eps[first], starts=starts[first],
-        values=np_normalize(windows, p, sigma_min), found_by=found_by,
-        n_windows=int((lengths - length + 1).sum()))
+        values=np_normalize(windows, p, np.broadcast_to(
+            np.asarray(sigma_min, dtype=np.float64), (n_channels,))[channels]),
+        found_by=found_by, n_windows=int((lengths - length + 1).sum()))
 
 
 def _cluster_group(values, radius, metric, seed):
@@ -121,12 +135,14 @@ def length_groups(sources, source_index, length, subsets, seeds, settings,
     packed source episodes (:class:`Sources`), ``source_index`` their
     indices among all episodes; ``settings`` a :class:`SearchSettings`.
     """
-    lc = _length_candidates(sources, length, settings.p, settings.sigma_min)
-    planes = np.moveaxis(lc.values, 2, 0).copy()  # (n_channels, n, length)
-    active = np.any(lc.values != 0, axis=1)  # (n, n_channels)
+    needed = sorted({c for subset in subsets for c in subset})
+    column = {c: i for i, c in enumerate(needed)}
+    lc = _length_candidates(sources, length, settings.p, settings.sigma_min, needed)
+    planes = np.moveaxis(lc.values, 2, 0).copy()  # (n_needed, n, length)
+    active = np.any(lc.values != 0, axis=1)  # (n, n_needed)
     groups = []
     for subset, seed in zip(subsets, seeds):
-        chans = list(subset)
+        chans = [column[c] for c in subset]
         mask = lc.found_by[:, chans].any(axis=1)
         # without the candidates that are the zero vector on every channel
         keep = np.flatnonzero(mask & active[:, chans].any(axis=1))

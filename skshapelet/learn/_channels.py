@@ -30,7 +30,7 @@ __all__ = ["BEAM_WIDTH", "TOP_CHANNELS", "subset_gains", "ForwardState"]
 #: Subsets per label kept at every stage and extended by one channel.
 BEAM_WIDTH = 3
 #: Channels per label (best single-channel gains) that extend the beam.
-TOP_CHANNELS = 4
+TOP_CHANNELS = 6
 
 
 def subset_gains(gains, possible, subset_index, n_subsets):
@@ -86,6 +86,9 @@ class ForwardState:
         Largest subset.
     beam_width, top_channels : int
         See :data:`BEAM_WIDTH` and :data:`TOP_CHANNELS`.
+    max_gains : array-like of shape (n_labels,), optional
+        The largest gain each label can reach (its episodes split perfectly):
+        a label whose best subset reaches it proposes no more subsets.
 
     Examples
     --------
@@ -108,8 +111,10 @@ class ForwardState:
     """
 
     def __init__(self, n_labels, max_dims, beam_width=BEAM_WIDTH,
-                 top_channels=TOP_CHANNELS):
+                 top_channels=TOP_CHANNELS, max_gains=None):
         self.max_dims = int(max_dims)
+        self.max_gains = (np.full(n_labels, np.inf) if max_gains is None
+                          else np.asarray(max_gains, dtype=float))
         self.beam_width = int(beam_width)
         self.top_channels = int(top_channels)
         self.size = 0
@@ -161,12 +166,14 @@ class ForwardState:
     def proposals(self):
         """The subsets of the next stage (union over labels, sorted).
 
-        Empty once every beam is empty or the subsets reached ``max_dims``.
+        Empty once every beam is empty, reached its label's largest gain or
+        ``max_dims`` channels.
         """
         out = set()
         for j, beam in enumerate(self.beams):
             self.proposed[j] = set()
-            if self.size >= self.max_dims:
+            if (self.size >= self.max_dims
+                    or self.best[j] >= self.max_gains[j] * (1 - 1e-9)):
                 continue
             for s, _ in beam:
                 for c in self.channels[j]:

@@ -46,7 +46,7 @@ from ._candidates import (
     with_extra,
 )
 from ._extrema import episode_extrema
-from ._thresholds import gain_table, kde_threshold, label_scores
+from ._thresholds import gain_table, kde_threshold, label_scores, split_gains
 
 __all__ = ["candidate_lengths", "channel_subsets", "learn_shapelets", "Choice",
            "SearchResult", "SearchSettings"]
@@ -347,7 +347,7 @@ KDE_KEEP_ROWS = 256
 
 #: Forward channel search with the KDE method: centres per subset and label
 #: whose KDE gain is computed to rank the subset (best bounds first).
-SUBSET_KDE_EVALS = 4
+SUBSET_KDE_EVALS = 8
 
 
 class _Scores:
@@ -862,7 +862,11 @@ def _learn_forward(episodes, membership, labels, settings, random_state,
     sample = None
     if settings.screen_size is not None and len(episodes) > settings.screen_size:
         sample = stratified_sample(membership, settings.screen_size, random_state)
-    state = ForwardState(len(labels), settings.max_dims)
+    n_pos, n_ep = membership.sum(axis=1), membership.shape[1]
+    # the gain of a perfect split bounds every gain of a label
+    perfect = [float(split_gains(None, np.array([k]), np.array([k]), k, n_ep)[0])
+               for k in n_pos]
+    state = ForwardState(len(labels), settings.max_dims, max_gains=perfect)
     stage_subsets = list(settings.subsets)
     groups, parts, counts, subset_of = [], [], [], []
     while stage_subsets:

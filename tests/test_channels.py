@@ -1,0 +1,84 @@
+"""The forward channel search (issue 28) against the exhaustive one of Alg. 1."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from skshapelet import WeakShapeletEventDetector
+from skshapelet.learn._channels import ForwardState, subset_gains
+
+from ._synthetic import make_toy_events
+
+CHANNEL_OF = {"bump": "fx", "step": "fz", "wave": "ty"}
+
+
+def _with_walks(X, n_walks, seed=1):
+    rng = np.random.default_rng(seed)
+    return [pd.concat([x, pd.DataFrame(
+        {f"n{j}": np.cumsum(rng.normal(0.0, 0.05, len(x))) for j in range(n_walks)},
+        index=x.index)], axis=1) for x in X]
+
+
+@pytest.fixture(scope="module")
+def toy():
+    X, y = make_toy_events(40, seed=0)
+    return X, [{lab for lab, _ in ev} for ev in y], y
+
+
+@pytest.mark.parametrize("threshold", ["kde", 0.2])
+def test_forward_and_exhaustive_find_the_same_shapelets(toy, threshold):
+    X, sets, _ = toy
+    fits = {mode: WeakShapeletEventDetector(threshold=threshold, random_state=0,
+                                            channel_search=mode).fit(X, sets)
+            for mode in ("forward", "exhaustive")}
+    fw, ex = fits["forward"].shapelets_, fits["exhaustive"].shapelets_
+    assert sorted(fw) == sorted(ex) == sorted(CHANNEL_OF)
+    for lab, channel in CHANNEL_OF.items():
+        assert channel in fw[lab].channels
+        # the same candidate group and the same gain
+        assert fw[lab].channels == ex[lab].channels
+        assert len(fw[lab].values) == len(ex[lab].values)
+        assert fw[lab].info_gain == pytest.approx(ex[lab].info_gain)
+    # fewer subsets scored, fewer centres clustered
+    assert (fits["forward"].n_candidates_["clusters"]
+            <= fits["exhaustive"].n_candidates_["clusters"])
+
+
+def test_noise_channels_do_not_enter_the_shapelets(toy):
+    X, sets, y = toy
+    Xn = _with_walks(X, 6)
+    det = WeakShapeletEventDetector(random_state=0).fit(Xn, sets)
+    assert det.channel_search == "forward"
+    for lab, s in det.shapelets_.items():
+        assert not [c for c in s.channels if c.startswith("n")], (lab, s.channels)
+        assert CHANNEL_OF[lab] in s.channels
+    clean = WeakShapeletEventDetector(random_state=0).fit(X, sets)
+    assert det.score(Xn, y) >= clean.score(X, y) - 0.05
+
+
+def test_forward_state_adds_a_channel_only_when_it_adds_gain():
+    state = ForwardState(1, max_dims=3, beam_width=2, top_channels=3)
+    state.update([(0,), (1,), (2,)], np.array([[0.5, 0.2, 0.1]]))
+    assert state.proposals() == [(0, 1), (0, 2), (1, 2)]
+    # (0, 1) ties with channel 0 alone: not admitted, not extended; (1, 2)
+    # beats its parent (1,) but not channel 0: extended, not admitted
+    state.update([(0, 1), (0, 2), (1, 2)], np.array([[0.5, 0.45, 0.3]]))
+    assert state.admitted(0) == [(0,), (1,), (2,)]
+    assert state.proposals() == [(0, 1, 2)]
+    state.update([(0, 1, 2)], np.array([[0.7]]))
+    assert state.admitted(0) == [(0,), (1,), (2,), (0, 1, 2)]
+    assert state.proposals() == []  # max_dims reached
+
+
+def test_forward_state_without_gain_proposes_nothing():
+    state = ForwardState(2, max_dims=3)
+    state.update([(0,), (1,)], np.array([[0.0, 0.0], [-np.inf, 0.3]]))
+    assert state.proposals() == []  # label 0: no gain; label 1: one channel
+    assert subset_gains(np.zeros((1, 0)), np.zeros((1, 0), bool),
+                        np.empty(0, np.intp), 2).tolist() == [[-np.inf, -np.inf]]
+
+
+def test_channel_search_is_validated(toy):
+    X, sets, _ = toy
+    with pytest.raises(ValueError, match="channel_search"):
+        WeakShapeletEventDetector(channel_search="greedy").fit(X, sets)
