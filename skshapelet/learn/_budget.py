@@ -72,8 +72,8 @@ channel_search='forward', lower max_dims or give fewer channels
                                   n_labels)
     if work <= WARN_WORK:
         return work
-    advice = ("" if channel_search == "forward" else
-              "use channel_search='forward', ") + "lower max_dims or give fewer channels"
+    advice = ("" if channel_search == "forward" else "use channel_search='forward', "
+              ) + "lower max_dims or give fewer channels"
     what = (f"max_dims={max_dims} with {n_channels} channels means up to "
             f"{n_subsets:,} channel subsets, {work / DEFAULT_WORK:.0f}x the search "
             "of the thesis set-up")
