@@ -49,6 +49,7 @@ class _LengthCandidates:
     values: np.ndarray  # (n, length, n_channels) normalised windows
     found_by: np.ndarray  # (n, n_channels) bool: extremum of that channel
     n_windows: int  # windows of this length in the episodes given
+    positions: np.ndarray = None  # (n,) start in the concatenated episodes
 
 
 @dataclass
@@ -83,13 +84,14 @@ class Sources:
                    *(np.concatenate(a).astype(np.intp) for a in (eps, chans, pos)))
 
 
-def _length_candidates(sources, length, p, sigma_min, channels=None):
+def _length_candidates(sources, length, p, sigma_min, channels=None,
+                       normalise=True):
     """Alg. 4 step 1 for some channels at once: windows centred on extrema.
 
     Only the windows centred on an extremum of one of ``channels`` are cut,
     and only those channels of them are normalised (Eq. 3.6 treats every
     channel on its own), so the work grows with the channels a task needs
-    (None: every channel).
+    (None: every channel). Without ``normalise``, ``values`` is None.
     """
     n_channels = sources.values.shape[1]
     channels = np.arange(n_channels) if channels is None else np.asarray(
@@ -107,12 +109,48 @@ def _length_candidates(sources, length, p, sigma_min, channels=None):
     found_by[inverse, chans] = True
     first = np.zeros(uniq.size, dtype=np.intp)
     first[inverse[::-1]] = np.arange(key.size)[::-1]
-    windows = sources.values[:, channels][uniq[:, None] + np.arange(length)]
+    values = None
+    if normalise:
+        windows = sources.values[:, channels][uniq[:, None] + np.arange(length)]
+        values = np_normalize(windows, p, _floors(sigma_min, n_channels)[channels])
     return _LengthCandidates(
-        episodes=eps[first], starts=starts[first],
-        values=np_normalize(windows, p, np.broadcast_to(
-            np.asarray(sigma_min, dtype=np.float64), (n_channels,))[channels]),
-        found_by=found_by, n_windows=int((lengths - length + 1).sum()))
+        episodes=eps[first], starts=starts[first], values=values,
+        found_by=found_by, n_windows=int((lengths - length + 1).sum()),
+        positions=uniq)
+
+
+def _floors(sigma_min, n_channels):
+    return np.broadcast_to(np.asarray(sigma_min, dtype=np.float64), (n_channels,))
+
+
+def _channel_planes(sources, lc, length, p, sigma_min, channels, subsets):
+    """Normalised windows of every channel, only where a subset needs them.
+
+    Channel ``channels[i]`` is cut at the windows found by an extremum of a
+    channel it shares a subset with (single channels: its own extrema).
+    Returns per channel ``(index, plane, active)``: the plane's row of every
+    window (-1: not cut), the ``(n_cut, length)`` normalised windows and
+    whether each window is non-zero there.
+    """
+    floors = _floors(sigma_min, sources.values.shape[1])
+    partners = {x: set() for x in channels}
+    for subset in subsets:
+        for x in subset:
+            partners[x].update(subset)
+    column = {c: i for i, c in enumerate(channels)}
+    out = {}
+    n = lc.found_by.shape[0]
+    for x in channels:
+        rows = np.flatnonzero(lc.found_by[:, [column[c] for c in sorted(partners[x])]]
+                              .any(axis=1))
+        plane = np_normalize(sources.values[lc.positions[rows][:, None]
+                                            + np.arange(length), x], p, floors[x])
+        index = np.full(n, -1, dtype=np.intp)
+        index[rows] = np.arange(rows.size)
+        active = np.zeros(n, dtype=bool)
+        active[rows] = np.any(plane != 0, axis=1)
+        out[x] = (index, plane, active)
+    return out
 
 
 def _cluster_group(values, radius, metric, seed):
@@ -137,16 +175,17 @@ def length_groups(sources, source_index, length, subsets, seeds, settings,
     """
     needed = sorted({c for subset in subsets for c in subset})
     column = {c: i for i, c in enumerate(needed)}
-    lc = _length_candidates(sources, length, settings.p, settings.sigma_min, needed)
-    planes = np.moveaxis(lc.values, 2, 0).copy()  # (n_needed, n, length)
-    active = np.any(lc.values != 0, axis=1)  # (n, n_needed)
+    lc = _length_candidates(sources, length, settings.p, settings.sigma_min, needed,
+                            normalise=False)
+    planes = _channel_planes(sources, lc, length, settings.p, settings.sigma_min,
+                             needed, subsets)
     groups = []
     for subset, seed in zip(subsets, seeds):
-        chans = [column[c] for c in subset]
-        mask = lc.found_by[:, chans].any(axis=1)
+        mask = lc.found_by[:, [column[c] for c in subset]].any(axis=1)
         # without the candidates that are the zero vector on every channel
-        keep = np.flatnonzero(mask & active[:, chans].any(axis=1))
-        values = np.stack([planes[x][keep] for x in chans], axis=2)
+        keep = np.flatnonzero(mask & np.any([planes[x][2] for x in subset], axis=0))
+        values = np.stack([planes[x][1][planes[x][0][keep]] for x in subset],
+                          axis=2)
         c = Candidates(length, tuple(subset), values,
                        source_index[lc.episodes[keep]], lc.starts[keep],
                        n_windows, int(mask.sum()), int(keep.size))
