@@ -10,6 +10,11 @@ thesis's per-fold timings). Figures (seconds, median of ``--repeats`` runs):
 - ``fit_exhaustive[metric][threshold]`` (``--exhaustive``): the same for the
   thesis's exhaustive search (``screen_size=None, max_source_episodes=None``)
   of the configurations run, measured in the same run as the defaults;
+- ``fit_channels_exhaustive[metric][threshold]`` (``--channel-search forward
+  exhaustive``): the same with the thesis's exhaustive channel-subset search
+  (``channel_search="exhaustive"``); ``--train-size`` sets the training
+  episodes (default 468; 520 is the thesis's whole set). Every entry also
+  records the channels and length of each learned shapelet;
 - ``cv10``: 10-fold ``cross_validate`` (fit + event-F1 scoring) of the thesis
   best configuration (euclidean, fixed delta 0.2), once with ``n_jobs=1`` and
   once with the folds in parallel (``--cv-jobs``, default 2);
@@ -88,6 +93,8 @@ def main():
     parser.add_argument("--exhaustive-max", type=int, default=12,
                         help="largest channel count swept with 'exhaustive'")
     parser.add_argument("--sweep-episodes", type=int, default=200)
+    parser.add_argument("--train-size", type=int, default=468,
+                        help="training episodes of the metric x threshold table")
     parser.add_argument("--out", default="bench_fit.json",
                         help="file name under benchmarks/results/")
     args = parser.parse_args()
@@ -96,11 +103,14 @@ def main():
     if args.channels:
         results["channel_sweep"] = channel_sweep(args)
     X, y = make_wiping_episodes(520, raw=False, random_state=0)
-    X_fit, y_fit = X[:468], y[:468]
+    X_fit, y_fit = X[:args.train_size], y[:args.train_size]
     configs = ([("euclidean", 0.2), ("euclidean", "kde")] if args.quick
                else [(m, t) for m in METRICS for t in THRESHOLDS])
     results.update({"fit": {}, "n_candidates": {}})
-    searches = [("fit", {})]
+    searches = [("fit" if mode == "forward" else f"fit_channels_{mode}",
+                 {"channel_search": mode}) for mode in args.channel_search]
+    for key, _ in searches:
+        results.setdefault(key, {})
     if args.exhaustive:
         results["fit_exhaustive"] = {}
         searches.append(("fit_exhaustive",
@@ -113,6 +123,8 @@ def main():
             med, times, _ = timed(lambda est=est: est.fit(X_fit, y_fit),
                                   args.repeats)
             results[key].setdefault(metric, {})[str(threshold)] = {
+                "shapelets": {lab: [list(sh.channels), len(sh.values)]
+                              for lab, sh in sorted(est.shapelets_.items())},
                 "median_s": round(med, 3), "runs_s": [round(t, 3) for t in times]}
             if key == "fit":
                 results["n_candidates"].setdefault(metric, {})[str(threshold)] = {
@@ -148,7 +160,8 @@ def main():
     results["meta"] = machine_meta(
         skshapelet=skshapelet.__version__, numpy=np.__version__,
         detector_n_jobs=args.n_jobs, repeats=args.repeats,
-        data="make_wiping_episodes(520, raw=False, random_state=0), fit on [:468]")
+        data="make_wiping_episodes(520, raw=False, random_state=0), fit on "
+        f"[:{args.train_size}]", channel_search=args.channel_search)
     write_results(args.out, results)
 
 
