@@ -195,8 +195,9 @@ def _sweep_fit(n_channels, mode, n_train, repeats):
                                  / 2**20, 3),
             "channels_used": used,
             "noise_channels_used": [c for c in used if c.startswith("n")],
-            "shapelets": {lab: list(s.channels) for lab, s in
-                          sorted(est.shapelets_.items())},
+            "shapelets": {lab: [list(s.channels), len(s.values),
+                                round(float(s.info_gain), 4)]
+                          for lab, s in sorted(est.shapelets_.items())},
             "heldout_macro_f1": round(float(f1), 4),
             "n_candidates": {k: int(v) for k, v in est.n_candidates_.items()}}
 

@@ -25,11 +25,13 @@ def toy():
     return X, [{lab for lab, _ in ev} for ev in y], y
 
 
-@pytest.mark.parametrize("threshold", ["kde", 0.2])
-def test_forward_and_exhaustive_find_the_same_shapelets(toy, threshold):
+@pytest.mark.parametrize("threshold, screen", [("kde", {}), (0.2, {}),
+                                               ("kde", {"screen_size": 16})])
+def test_forward_and_exhaustive_find_the_same_shapelets(toy, threshold, screen):
     X, sets, _ = toy
     fits = {mode: WeakShapeletEventDetector(threshold=threshold, random_state=0,
-                                            channel_search=mode).fit(X, sets)
+                                            channel_search=mode, **screen
+                                            ).fit(X, sets)
             for mode in ("forward", "exhaustive")}
     fw, ex = fits["forward"].shapelets_, fits["exhaustive"].shapelets_
     assert sorted(fw) == sorted(ex) == sorted(CHANNEL_OF)
