@@ -240,9 +240,9 @@ def frame(c, i=0):
 
 
 def fit_wide(c, max_dims):
-    """Fit on 16 channels (the F/T channels repeated)."""
+    """Fit on 16 channels (the F/T channels repeated), exhaustive search."""
     X = [np.hstack([x, x, x[:, :4]]) for x in c.Xn]
-    return tiny(max_dims=max_dims).fit(X, c.weak)
+    return tiny(max_dims=max_dims, channel_search="exhaustive").fit(X, c.weak)
 
 
 def sample_numbers(x):
@@ -468,12 +468,12 @@ BAD_INPUT = [
     # issue 20: max_dims equal to 16 channels hung the fit (65,535 subsets)
     *cases(fit_wide, [
         ("max_dims-16-of-16-channels", lambda c: 16, ValueError,
-         r"max_dims=16 with 16 channels means 65,535 channel subsets \(196,605|"
-         r"max_dims=16 with 16 channels means 65,535 channel subsets .* lower "
-         r"max_dims \(max_dims=3 gives 696 subsets here\) or give fewer channels"),
+         r"max_dims=16 with 16 channels means up to 65,535 channel subsets, "
+         r"5461x .* use channel_search='forward', lower max_dims or give fewer "
+         r"channels"),
         ("max_dims-9-of-16-channels", lambda c: 9, ValueError,
-         r"max_dims=9 with 16 channels means 50,642 channel subsets.*above the "
-         "limit of 1000x"),
+         r"max_dims=9 with 16 channels means up to 50,642 channel subsets.*"
+         r"\(limit 1000x\)"),
     ]),
     # ------------------------------------------------ predict and friends
     *[p for entry in (predict_events, predict, predict_labels, transform, score_X)

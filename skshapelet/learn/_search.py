@@ -850,89 +850,54 @@ def _learn_forward(episodes, membership, labels, settings, random_state,
 
     Stage 1 scores every subset of ``settings.subsets`` (single channels),
     every later stage the extensions proposed by
-    :class:`~skshapelet.learn._channels.ForwardState`; each stage runs Alg. 4
-    and 5 on its subsets, from the same source episodes. With screening, a
-    stage's centres are screened on the screening sample, whose gains rank
-    the subsets; once the stages end, the screened centres of all stages are
-    ranked together and the ``screen_top_k`` best per label are scored on
-    every episode, as in the exhaustive search. Without screening, every
-    stage is scored on every episode. A label's choice is made among the
-    centres of the subsets admitted for it.
+    :class:`~skshapelet.learn._channels.ForwardState`; each stage is a full
+    candidate search (Alg. 4, 5, screening, scores on all episodes) on its
+    subsets, from the same source episodes and screening sample. A label's
+    choice is made among the centres of the subsets admitted for it.
     """
     base = int(random_state.randint(np.iinfo(np.int32).max))
     prepared = _prepare_sources(episodes, membership, settings, random_state,
                                 extra_positions)
-    n_ep = membership.shape[1]
-    screening = settings.screen_size is not None and n_ep > settings.screen_size
-    sample = (stratified_sample(membership, settings.screen_size, random_state)
-              if screening else np.arange(n_ep))
+    sample = None
+    if settings.screen_size is not None and len(episodes) > settings.screen_size:
+        sample = stratified_sample(membership, settings.screen_size, random_state)
+    n_pos, n_ep = membership.sum(axis=1), membership.shape[1]
     # the gain of a perfect split bounds every gain of a label
-    n_pos = membership[:, sample].sum(axis=1)
-    perfect = [float(split_gains(None, np.array([k]), np.array([k]), k,
-                                 sample.size)[0]) for k in n_pos]
+    perfect = [float(split_gains(None, np.array([k]), np.array([k]), k, n_ep)[0])
+               for k in n_pos]
     state = ForwardState(len(labels), settings.max_dims, max_gains=perfect)
     stage_subsets = list(settings.subsets)
-    groups, parts, rows, counts, subset_of = [], [], [], [], []
+    groups, parts, counts, subset_of = [], [], [], []
     while stage_subsets:
         stage = replace(settings, subsets=stage_subsets)
         cand_groups = _candidate_groups(
             episodes, membership, stage, random_state, extra_positions, prepared,
             _subset_seeds(base, len(settings.lengths), stage_subsets))
         counts.append(_counts(cand_groups))
-        n = int(sum(len(c.values) for c in cand_groups))
-        if screening and n:
-            known = _screen(episodes, cand_groups, membership, stage, sample,
-                            random_state)
-            rows.append(known[1])
-            part = _Scores(len(known[1]), membership[:, sample],
-                           settings.cluster_radius, settings.threshold)
-            part.add(0, known[1])
-        elif screening:
-            rows.append(np.empty((0, sample.size), np.float32))
-            part = _Scores(0, membership[:, sample], settings.cluster_radius,
-                           settings.threshold)
-        else:
-            part, _ = _stream_scores(episodes, cand_groups, membership, sample,
-                                     None, stage)
+        screened = sample if _screens(stage, episodes, cand_groups) else None
+        scores = _score_groups(episodes, cand_groups, membership, stage, screened,
+                               random_state)
         index = {s: i for i, s in enumerate(stage_subsets)}
         of = np.concatenate([np.full(len(c.values), index[c.channels], np.intp)
                              for c in cand_groups] + [np.empty(0, np.intp)])
-        gains = subset_gains(part.scores[1], part.possible, of, len(stage_subsets))
+        gains = subset_gains(scores.scores[1], scores.possible, of,
+                             len(stage_subsets))
         if settings.threshold == "kde":
-            gains = part.kde_subset_gains(of, gains)
+            gains = scores.kde_subset_gains(of, gains)
         state.update(stage_subsets, gains)
         groups += cand_groups
-        parts.append(part)
+        parts.append(scores)
         subset_of += [stage_subsets[i] for i in of]
         stage_subsets = state.proposals()
     scores = _Scores.merged(parts)
-    allowed = _admitted_mask(state, subset_of, len(labels))
-    if screening and subset_of:
-        # one final pass: the best screened centres of all stages per label
-        source_of = np.concatenate([c.episodes for c in groups])
-        possible = (scores.possible | membership[:, source_of]) & allowed
-        keep = np.zeros(len(subset_of), dtype=bool)
-        for ranking in screen_rankings(scores.scores, possible):
-            keep[ranking[:settings.screen_top_k]] = True
-        kept = np.flatnonzero(keep)
-        _keep_centres(groups, kept)
-        scores, _ = _stream_scores(episodes, groups, membership, np.arange(n_ep),
-                                   (sample, np.concatenate(rows)[kept]), settings)
-        allowed = allowed[:, kept]
-    scores.possible &= allowed
+    for j in range(len(labels)):
+        admitted = state.admitted(j)
+        scores.possible[j] &= np.isin(np.arange(len(subset_of)), [
+            i for i, s in enumerate(subset_of) if s in admitted])
     scores.drop_impossible()
     n_candidates = {key: int(sum(c[key] for c in counts)) for key in counts[0]}
     n_candidates["screened"] = int(sum(len(c.values) for c in groups))
     return _choices(scores, episodes, groups, labels, settings, n_candidates)
-
-
-def _admitted_mask(state, subset_of, n_labels):
-    """``(n_labels, n_centres)``: whether a centre's subset is admitted."""
-    out = np.zeros((n_labels, len(subset_of)), dtype=bool)
-    for j in range(n_labels):
-        admitted = set(state.admitted(j))
-        out[j] = [s in admitted for s in subset_of]
-    return out
 
 
 def _choices(scores, episodes, cand_groups, labels, settings, n_candidates):
