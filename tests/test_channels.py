@@ -50,11 +50,12 @@ def test_noise_channels_do_not_enter_the_shapelets(toy):
     X, sets, y = toy
     Xn = _with_walks(X, 6)
     det = WeakShapeletEventDetector(random_state=0).fit(Xn, sets)
-    assert det.channel_search == "forward"
+    assert det.channel_search_ == "forward"  # "auto" with 12 channels
     for lab, s in det.shapelets_.items():
         assert not [c for c in s.channels if c.startswith("n")], (lab, s.channels)
         assert CHANNEL_OF[lab] in s.channels
     clean = WeakShapeletEventDetector(random_state=0).fit(X, sets)
+    assert clean.channel_search_ == "exhaustive"  # "auto" with 6 channels
     assert det.score(Xn, y) >= clean.score(X, y) - 0.05
 
 

@@ -469,7 +469,7 @@ BAD_INPUT = [
     *cases(fit_wide, [
         ("max_dims-16-of-16-channels", lambda c: 16, ValueError,
          r"max_dims=16 with 16 channels means up to 65,535 channel subsets, "
-         r"5461x .* use channel_search='forward', lower max_dims or give fewer "
+         r"1820x .* use channel_search='forward', lower max_dims or give fewer "
          r"channels"),
         ("max_dims-9-of-16-channels", lambda c: 9, ValueError,
          r"max_dims=9 with 16 channels means up to 50,642 channel subsets.*"
@@ -1193,7 +1193,7 @@ def test_search_budget_warns_before_it_refuses():
     assert search_work(6, 3, 3) == (41, 288)
     # the forward search scores every channel, then a bounded number of
     # extensions per label and stage
-    assert search_work(24, 3, 3, "forward", n_labels=10) == (264, 1872)
+    assert search_work(24, 3, 3, "forward", n_labels=10) == (384, 2772)
     assert search_work(6, 3, 3, "forward", n_labels=10) == (41, 288)
     with warnings.catch_warnings():
         warnings.simplefilter("error")

@@ -318,14 +318,17 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         ``floor(max_length * i / n_lengths)``.
     max_dims : int, default=3
         Largest channel subset of a shapelet (``dim_max``).
-    channel_search : {"forward", "exhaustive"}, default="forward"
+    channel_search : {"auto", "forward", "exhaustive"}, default="auto"
         Which channel subsets are searched. "exhaustive" scores every subset
         of at most ``max_dims`` channels (thesis Alg. 1), a number that grows
         like ``n_channels ** max_dims``. "forward" scores every single
         channel, then per label extends its best few subsets one channel at
         a time with its best single channels, keeping a larger subset only
         when it raises the information gain; its cost grows about linearly
-        with the number of channels (see ``docs/scaling.md``).
+        with the number of channels (see ``docs/scaling.md``). "auto" runs
+        the forward search where it scores fewer subsets than the exhaustive
+        one could (with ``max_dims=3`` and ten labels: above 9 channels);
+        ``channel_search_`` records the search run.
     extrema_window : int, float or None, default=None
         Candidates are centred on extrema within ``±extrema_window`` samples of
         each channel and its derivative (``w_ext``, thesis §3.4.4.1). None or
@@ -532,7 +535,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         "max_length": [Interval(Integral, 2, None, closed="left"), None],
         "n_lengths": [Interval(Integral, 1, None, closed="left")],
         "max_dims": [Interval(Integral, 1, None, closed="left")],
-        "channel_search": [StrOptions({"forward", "exhaustive"})],
+        "channel_search": [StrOptions({"auto", "forward", "exhaustive"})],
         "extrema_window": [Interval(Real, 1, None, closed="left"), None],
         "cluster_radius": [Interval(Real, 0, None, closed="left"),
                            StrOptions({"auto"})],
@@ -561,7 +564,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         max_length=None,
         n_lengths=3,
         max_dims=3,
-        channel_search="forward",
+        channel_search="auto",
         extrema_window=None,
         cluster_radius="auto",
         sampling_rate=25.0,
@@ -759,9 +762,14 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             warnings.warn(f"label {lab!r} cannot be learned: {why}; it is skipped",
                           UserWarning, stacklevel=3)
 
-        from ..learn._budget import check_search_budget  # refuse an exploding search
+        from ..learn._budget import (  # refuse an exploding search
+            check_search_budget,
+            resolve_channel_search,
+        )
+        self.channel_search_ = resolve_channel_search(
+            self.channel_search, len(channels), self.max_dims, len(learnable))
         check_search_budget(len(channels), self.max_dims, len(lengths),
-                            self.channel_search, len(learnable))
+                            self.channel_search_, len(learnable))
         search = dict(lengths=lengths, n_channels=len(channels), p=p, window=window)
         result = self._search(episodes, sets, learnable, rng, search,
                               self._event_positions(given, episode_times),
@@ -974,8 +982,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         settings = SearchSettings(
             lengths=search["lengths"],
             subsets=channel_subsets(search["n_channels"], self.max_dims
-                                    if self.channel_search == "exhaustive" else 1),
-            channel_search=self.channel_search,
+                                    if self.channel_search_ == "exhaustive" else 1),
+            channel_search=self.channel_search_,
             max_dims=self.max_dims,
             p=search["p"],
             sigma_min=self.sigma_min_,

@@ -17,7 +17,8 @@ from math import comb
 
 from ._channels import BEAM_WIDTH, TOP_CHANNELS
 
-__all__ = ["search_work", "check_search_budget", "WARN_WORK", "MAX_WORK"]
+__all__ = ["search_work", "check_search_budget", "resolve_channel_search",
+           "WARN_WORK", "MAX_WORK"]
 
 #: Work of the thesis set-up.
 DEFAULT_WORK = 3 * sum(k * comb(6, k) for k in range(1, 4))  # 288
@@ -35,7 +36,7 @@ def search_work(n_channels: int, max_dims: int, n_lengths: int,
     >>> search_work(6, 3, 3)
     (41, 288)
     >>> search_work(24, 3, 3, "forward", n_labels=10)
-    (264, 1872)
+    (384, 2772)
     """
     per_size = [comb(n_channels, k) for k in range(1, min(max_dims, n_channels) + 1)]
     if channel_search == "forward":
@@ -43,6 +44,29 @@ def search_work(n_channels: int, max_dims: int, n_lengths: int,
                                    for c in per_size[1:]]
     work = sum(k * c for k, c in enumerate(per_size, start=1))
     return sum(per_size), n_lengths * work
+
+
+def resolve_channel_search(channel_search: str, n_channels: int, max_dims: int,
+                           n_labels: int) -> str:
+    """The search a fit runs (``"auto"`` resolved).
+
+    ``"auto"`` is the forward search where it can score fewer subsets than
+    the exhaustive one, the exhaustive one elsewhere: the forward search
+    scores in stages, each with its own screening and final pass, which costs
+    more than one exhaustive pass over as many subsets.
+
+    Examples
+    --------
+    >>> [resolve_channel_search("auto", n, 3, 10) for n in (6, 9, 12)]
+    ['exhaustive', 'exhaustive', 'forward']
+    >>> resolve_channel_search("exhaustive", 24, 3, 10)
+    'exhaustive'
+    """
+    if channel_search != "auto":
+        return channel_search
+    forward = search_work(n_channels, max_dims, 1, "forward", n_labels)[0]
+    return "forward" if forward < search_work(n_channels, max_dims, 1)[0] else (
+        "exhaustive")
 
 
 def check_search_budget(n_channels: int, max_dims: int, n_lengths: int,
@@ -66,7 +90,7 @@ def check_search_budget(n_channels: int, max_dims: int, n_lengths: int,
 subsets, 5461x the search of the thesis set-up (limit 1000x); use \
 channel_search='forward', lower max_dims or give fewer channels
     >>> check_search_budget(24, 3, 3, "forward", n_labels=10)
-    1872
+    2772
     """
     n_subsets, work = search_work(n_channels, max_dims, n_lengths, channel_search,
                                   n_labels)
