@@ -46,6 +46,7 @@ from ._candidates import (
 from ._channels import ForwardState, subset_gains
 from ._extrema import episode_extrema
 from ._thresholds import gain_table, kde_threshold, label_scores, split_gains
+from ._thresholds import scoring_method as _scoring_method
 
 __all__ = ["candidate_lengths", "channel_subsets", "learn_shapelets", "Choice",
            "SearchResult", "SearchSettings"]
@@ -152,6 +153,19 @@ class SearchSettings:
     max_dims: int = 1
     n_jobs: int | None = None
     verbose: int = 0
+
+    def with_channel_search(self, channel_search, max_dims):
+        """These settings for ``channel_search`` up to ``max_dims`` channels.
+
+        The subsets are rebuilt from the channel count of ``sigma_min``: all of
+        at most ``max_dims`` channels (exhaustive) or the single channels the
+        forward search starts from.
+        """
+        n_channels = len(self.sigma_min)
+        return replace(self, channel_search=channel_search, max_dims=int(max_dims),
+                       subsets=channel_subsets(n_channels, max_dims
+                                               if channel_search == "exhaustive"
+                                               else 1))
 
     def __post_init__(self):
         object.__setattr__(self, "lengths", tuple(int(v) for v in self.lengths))
@@ -326,15 +340,6 @@ def _decide(idx, delta, ig, q, rows, y, threshold, shortlist=False):
     near = order[ig[order] >= (1.0 - GAIN_TOLERANCE) * ig[order[0]]]
     return [(int(idx[k]), float(delta[k]), float(ig[k]), float(q[k]))
             for k in near[:SHORTLIST_SIZE]]
-
-
-def _scoring_method(threshold):
-    """The gains candidates are scored with.
-
-    Alg. 2's for the KDE method too (they bound any threshold's gain), the
-    fixed split for a float.
-    """
-    return "max_ig" if threshold in ("max_ig", "kde") else float(threshold)
 
 
 #: KDE method: best match distances kept per label for the candidates with
