@@ -479,9 +479,9 @@ def test_max_source_episodes(toy):
     assert det.n_candidates_["windows"] == exhaustive.n_candidates_["windows"]
     assert list(det.classes_) == ["bump", "step", "wave"]
     # every shapelet is cut from one of the sampled episodes, which is the
-    # sample drawn right after the base seed of the clustering
+    # sample drawn right after the clustering seeds
     rng = np.random.RandomState(0)
-    rng.randint(np.iinfo(np.int32).max)
+    rng.randint(np.iinfo(np.int32).max, size=len(det.lengths_) * 21)
     labels = sorted({lab for ev in y for lab, _ in ev})
     sets = [{lab for lab, _ in ev} for ev in y]
     membership = np.array([[lab in s for s in sets] for lab in labels])

@@ -794,10 +794,8 @@ def _learn(episodes, label_sets, labels, settings, random_state, extra_positions
     if settings.channel_search == "forward":
         return _learn_forward(episodes, membership, labels, settings, random_state,
                               extra_positions)
-    base = int(random_state.randint(np.iinfo(np.int32).max))
-    cand_groups = _candidate_groups(
-        episodes, membership, settings, random_state, extra_positions,
-        seeds=_subset_seeds(base, len(settings.lengths), settings.subsets))
+    cand_groups = _candidate_groups(episodes, membership, settings, random_state,
+                                    extra_positions)
     n_candidates = _counts(cand_groups)
     sample = None
     if _screens(settings, episodes, cand_groups):
@@ -839,10 +837,11 @@ def _score_groups(episodes, cand_groups, membership, settings, sample,
 
 
 def _subset_seeds(base, n_lengths, subsets):
-    """Alg. 5 seeds per (length, subset), each a function of ``base`` and the group.
+    """Alg. 5 seeds of the forward search per (length, subset).
 
-    The forward search scores subsets stage by stage; a subset's seed does
-    not depend on the stage or on the other subsets scored with it.
+    Each is a function of ``base`` and the group: the forward search scores
+    subsets stage by stage, and a subset's seed does not depend on the stage
+    or on the other subsets scored with it.
     """
     return np.array([[np.random.SeedSequence([base, li, *s]).generate_state(1)[0]
                       for s in subsets] for li in range(n_lengths)],
