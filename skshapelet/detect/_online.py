@@ -1348,7 +1348,10 @@ DataFrame or Series
         if not rows.size:
             return
         cols = starts - base
-        when = np.atleast_1d(event_time(self._times, cols, length))
+        # seconds from the match centre to the reported event time (as batch)
+        offsets = np.array([s.time_offset for s in all_shapelets(self.detector_)])
+        when = np.atleast_1d(event_time(self._times, cols, length,
+                                        offsets[group.members[members]]))
         if reveal_time is None:
             confirm = self._times[cols + group.order + length - 1]
         else:
