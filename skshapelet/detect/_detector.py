@@ -12,6 +12,7 @@ import pandas as pd
 from joblib import delayed, effective_n_jobs
 from sklearn.base import BaseEstimator, TransformerMixin
 from sklearn.utils import check_random_state
+from sklearn.utils._param_validation import Options
 from sklearn.utils.validation import check_is_fitted
 
 from .. import __version__
@@ -27,6 +28,7 @@ from ..core._parallel import (
     run_tasks,
     with_one_blas_thread,
 )
+from ..core._params import check_gap_tolerance, refuse_bools
 from ..core._rate import (
     MAX_SHAPELET_SECONDS,
     RATE_TOLERANCE,
@@ -35,13 +37,22 @@ from ..core._rate import (
     check_time_unit,
     decimation_factor,
     episode_rate,
+    numpy_rate_note,
 )
 from ..core._select import extra_channel_warning, select_channels
 from ..learn._ambiguity import AmbiguousLabelWarning
+from ..learn._diagnosis import (
+    UnreliableLabelWarning,
+    assess_fit,
+    leave_out,
+    warning_text,
+)
+from ..learn._early_choice import EARLY_ANCHORS
 from ..learn._fit import FitContext, FitSettings, fit_shapelets
 from ..learn._search import SearchSettings, candidate_lengths, channel_subsets
 from ..preprocessing._np_normalizer import NpNormalizer
 from ..preprocessing._transformers import Downsampler
+from ._fitted import fitted_param, record_fitted
 from ._gaps import (
     default_gap_tolerance,
     detector_rate,
@@ -56,6 +67,7 @@ from ._minima import (
     shapelet_window,
 )
 from ._multi import all_shapelets
+from ._plan import allowed_events, check_allowed
 
 __all__ = ["WeakShapeletEventDetector"]
 
@@ -64,7 +76,7 @@ __all__ = ["WeakShapeletEventDetector"]
 NO_MATCH_DISTANCE = 2.0
 
 
-def _resolve_sigma_min(spec, channels, episodes, min_length):
+def _resolve_sigma_min(spec, channels, episodes, min_length, fit_order=None):
     """One noise floor per channel and the rule that gave it.
 
     ``spec`` is a float, an array, a dict by channel name or prefix, "auto" or
@@ -74,6 +86,10 @@ def _resolve_sigma_min(spec, channels, episodes, min_length):
     other channel's floor from the data ("auto",
     :func:`~skshapelet.core._normalization.estimate_noise_floor`).
 
+    An array is in the user's column order ``fit_order`` (that of
+    ``feature_names_in_``; ``channels`` may be sorted); a Series with channel
+    names in its index is read by name, as a dict.
+
     Returns
     -------
     sigma : ndarray of shape (n_channels,)
@@ -82,6 +98,13 @@ def _resolve_sigma_min(spec, channels, episodes, min_length):
         ``"auto"`` (estimated) or ``"given"`` (from ``spec``).
     """
     n = len(channels)
+    if isinstance(spec, pd.Series):
+        index = spec.index
+        if pd.api.types.is_integer_dtype(index.dtype) and not any(
+                str(c) in map(str, channels) for c in index):
+            spec = spec.to_numpy()  # by position
+        else:
+            spec = {str(k): v for k, v in spec.items()}
     if isinstance(spec, str):
         if spec != "auto":
             raise ValueError(f"sigma_min must be a number, an array, a dict or "
@@ -129,9 +152,17 @@ def _resolve_sigma_min(spec, channels, episodes, min_length):
                             f"dict or 'auto', got {spec!r}") from None
         if out.ndim == 0:
             out = np.full(n, float(out))
-        elif out.ndim > 1 or out.shape != (n,):
+        elif out.ndim > 1:
+            raise ValueError(f"sigma_min has shape {out.shape}; give one value "
+                             f"per channel, shape ({n},), for {list(channels)}"
+                             + (" (e.g. np.ravel(sigma_min))" if out.size == n
+                                else ""))
+        elif out.shape != (n,):
             raise ValueError(f"sigma_min has {out.size} values but there are {n} "
                              f"channels {list(channels)}")
+        elif fit_order is not None and list(fit_order) != list(channels):
+            # given in the user's column order; learning runs in ``channels``
+            out = out[[list(fit_order).index(c) for c in channels]]
         rules = ["given"] * n
     if not np.all(np.isfinite(out)) or np.any(out < 0):
         raise ValueError(f"sigma_min must be finite and non-negative, got {out}")
@@ -337,7 +368,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         either are one event, the one deeper below its own threshold is kept
         (see ``docs/multimodal.md``). 1 is the thesis's model and the default;
         ``docs/multimodal.md`` gives what 2 gains and costs per data set.
-    suppression_window : {"shapelet", "half_shapelet", "auto"}, default="shapelet"
+    suppression_window : {"shapelet", "half_shapelet", "early", "auto"}, \
+default="shapelet"
         Neighbourhood in which a detection must be the smallest value of
         ``min(delta, BMD)`` (thesis Alg. 6, "a relative minimum in an area the
         length of the shapelet"): ``"shapelet"`` is ``±len(s)`` windows, Alg.
@@ -351,9 +383,24 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         repeat within a shapelet length (several screws in a second) keep
         ``"half_shapelet"`` and events that give two minima keep
         ``"shapelet"``; the rule is stored in each shapelet's ``window``.
+        ``"early"`` is the low-latency mode (beyond the thesis): a detection
+        is a strict minimum of the ``±len(s) // 8`` windows around it (at
+        least 1), and a minimum that starts fewer than ``len(s)`` windows
+        after the shapelet's previous one is dropped; at fit time the
+        candidates also end at or shortly after an extremum, and among
+        near-equal candidates the one whose detections complete earliest is
+        chosen (see ``docs/online.md``).
         Batch and online detection use the same rule;
         the online confirmation delay is ``len(s) - 1`` samples plus this
         half-width. See ``docs/precision.md`` for the measured effect.
+    unreliable_labels : {"keep", "drop"}, default="keep"
+        What to do with a label whose estimated precision or recall (see
+        ``label_quality_``) is below 0.5, or whose shapelet matches quiet
+        windows: ``"keep"`` predicts it anyway (the fit's
+        :class:`~skshapelet.learn._diagnosis.UnreliableLabelWarning` names
+        it), ``"drop"`` leaves it out of prediction (it goes to
+        ``skipped_labels_`` with the reason). See ``docs/will_it_work.md``
+        for why the default keeps them.
     n_jobs : int or None, default=None
         Parallel jobs through joblib (the active backend is used, e.g. dask).
     random_state : int, RandomState instance or None, default=None
@@ -392,7 +439,27 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         fire) and ``n_positive``. Empty lists when none; an
         :class:`AmbiguousLabelWarning` names every label that has some.
     skipped_labels_ : dict of str to str
-        Labels seen in ``y`` that could not be learned, with the reason.
+        Labels seen in ``y`` that could not be learned (or were left out by
+        ``unreliable_labels="drop"``), with the reason.
+    label_quality_ : dict of str to dict
+        For every learned label, an estimate of its own detection quality from
+        the training data alone (not in the thesis): ``precision``,
+        ``recall`` and ``false_per_event`` of Alg. 6 on the training episodes
+        with weak labels (a detection in an episode without the label is a
+        false alarm, a positive episode without one a miss, detections beyond
+        its ``likely_count`` surplus), each episode scored at the threshold
+        the threshold method gives on the other half of the episodes and
+        never on the shapelet's own source episode (on a label-stratified
+        sample of about 256 training episodes); with timed ``y`` also
+        ``timed_precision`` and ``timed_recall`` (Alg. 7 on the same
+        episodes; times never change the model, and only the weak estimate
+        decides ``unreliable_labels="drop"``); ``n_positive``,
+        ``timing_spread`` (s, from timed ``y`` only) and ``causes`` (quiet
+        shapelet, co-occurring label, wide timing spread, few positive
+        episodes). :meth:`label_report` shows it; an
+        :class:`~skshapelet.learn._diagnosis.UnreliableLabelWarning` names
+        every label below 0.5 or with a cause (see
+        :mod:`skshapelet.learn._diagnosis`).
     n_candidates_ : dict of str to int
         Candidate counts after each stage (thesis Table H.2): all windows of
         the candidate lengths and channel subsets (``"windows"``), centred on
@@ -479,7 +546,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         "n_lengths": [Interval(Integral, 1, None, closed="left")],
         "max_dims": [Interval(Integral, 1, None, closed="left")],
         "channel_search": [StrOptions({"auto", "forward", "exhaustive"})],
-        "extrema_window": [Interval(Real, 1, None, closed="left"), None],
+        "extrema_window": [Interval(Real, 1, None, closed="left"), None,
+                           Options(Real, {np.inf})],
         "cluster_radius": [Interval(Real, 0, None, closed="left"),
                            StrOptions({"auto"})],
         "sampling_rate": [Interval(Real, 0, None, closed="neither")],
@@ -487,10 +555,12 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         "screen_size": [Interval(Integral, 2, None, closed="left"), None],
         "screen_top_k": [Interval(Integral, 1, None, closed="left")],
         "max_source_episodes": [Interval(Integral, 1, None, closed="left"), None],
-        "suppression_window": [StrOptions({"shapelet", "half_shapelet", "auto"})],
+        "suppression_window": [StrOptions({"shapelet", "half_shapelet", "early",
+                                             "auto"})],
         "selection": [StrOptions({"detections", "gain"})],
         "use_event_times": ["boolean"],
         "max_shapelets_per_label": [Interval(Integral, 1, None, closed="left")],
+        "unreliable_labels": [StrOptions({"keep", "drop"})],
         "n_jobs": [Interval(Integral, None, -1, closed="right"),
                    Interval(Integral, 1, None, closed="left"), None],
         "random_state": ["random_state"],
@@ -520,6 +590,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         selection="detections",
         use_event_times=False,
         max_shapelets_per_label=1,
+        unreliable_labels="keep",
         n_jobs=None,
         random_state=None,
         verbose=0,
@@ -544,6 +615,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         self.selection = selection
         self.use_event_times = use_event_times
         self.max_shapelets_per_label = max_shapelets_per_label
+        self.unreliable_labels = unreliable_labels
         self.n_jobs = n_jobs
         self.random_state = random_state
         self.verbose = verbose
@@ -561,30 +633,40 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         X = select_channels(X, self.channels)
         collection = check_collection(X, sampling_rate=self.sampling_rate,
                                       channels=list(self.feature_names_in_))
-        check_rates([episode_rate(t) for t in collection.times],
-                    self.sampling_rate_, self.working_rate, self.working_rate_)
-        return self._to_working_rate(collection)
+        factors = check_rates([episode_rate(t) for t in collection.times],
+                              self.sampling_rate_, self.working_rate,
+                              self.working_rate_)
+        if collection.kind != "frames":
+            numpy_rate_note(self.sampling_rate, self.sampling_rate_,
+                            self.working_rate_)
+        return self._to_working_rate(collection, factors)
 
-    def _to_working_rate(self, collection):
+    def _to_working_rate(self, collection, factors=None):
         """The collection decimated to the working rate (itself without ``resampler_``).
 
         Episodes at the training rate go through ``resampler_``; an episode
-        at another rate gets the causal decimation its own rate needs
-        (:func:`~skshapelet.core._rate.decimation_factor`), so that a 500 Hz
-        recording reaches a model fitted on 200 Hz data at 25 Hz as well.
+        at another integer multiple of ``working_rate_`` gets the causal
+        decimation its own rate needs (``factors``, from
+        :func:`~skshapelet.core._rate.check_rates`), so that a 500 Hz
+        recording reaches a model fitted on 200 Hz data at 25 Hz, and a 50 Hz
+        one a model fitted at 25 Hz.
         """
-        if self.resampler_ is None:
+        fitted = 1 if self.resampler_ is None else self.resampler_.factor_
+        if factors is None:
+            factors = [0] * len(collection)
+        if all(f in (0, 1) for f in factors) and self.resampler_ is None:
             return collection
         rates = [episode_rate(t) for t in collection.times]
-        fitted = self.resampler_.factor_
         out = []
-        for v, t, rate in zip(collection.values, collection.times, rates):
+        for v, t, rate, factor in zip(collection.values, collection.times, rates,
+                                      factors):
             frame = pd.DataFrame(v, index=pd.Index(t, name="time"),
                                  columns=list(collection.channels))
-            factor = (fitted if np.isnan(rate)
-                      else decimation_factor(rate, self.working_rate))
-            if factor == fitted and (np.isnan(rate) or abs(
-                    rate / self.resampler_.source_rate_ - 1) <= RATE_TOLERANCE):
+            if not factor:  # too short to tell: as the training data
+                factor = fitted
+            if (self.resampler_ is not None and factor == fitted
+                    and (np.isnan(rate) or abs(
+                        rate / self.resampler_.source_rate_ - 1) <= RATE_TOLERANCE)):
                 out.append(self.resampler_.transform([frame])[0])
             elif factor > 1:
                 resampler = Downsampler(target_rate=rate / factor, source_rate=rate,
@@ -613,6 +695,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         -------
         self : WeakShapeletEventDetector
         """
+        refuse_bools(self)
         rng = check_random_state(self.random_state)
         collection, fit_order, labels = self._fit_input(X, y)
         max_length = (self.max_length if self.max_length is not None else
@@ -645,11 +728,27 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         if ambiguous:
             warnings.warn(_ambiguity_message(ambiguous, ctx.sets),
                           AmbiguousLabelWarning, stacklevel=3)
+        # the label report: every label's estimated quality and what makes it
+        # unlearnable (learn/_diagnosis.py); timed y feeds its timed columns
+        events = [None if labels.events is None else labels.events[i]
+                  for i in ctx.keep]
+        quality = assess_fit(ctx, outcome, events, rng)
+        shapelets, per_label = outcome.shapelets, outcome.per_label
+        alternatives = outcome.alternatives
+        if self.unreliable_labels == "drop":
+            quality, shapelets, per_label, alternatives, dropped = leave_out(
+                quality, shapelets, per_label, alternatives)
+            skipped.update(dropped)
+        flagged = {lab: q for lab, q in quality.items() if q["warn"]}
+        if flagged:
+            warnings.warn(warning_text(flagged), UnreliableLabelWarning,
+                          stacklevel=3)
+        self.label_quality_ = quality
         self.selection_report_ = outcome.report
-        self.alternatives_ = outcome.alternatives
-        self.shapelets_ = outcome.shapelets
-        self.shapelets_per_label_ = outcome.per_label
-        self.classes_ = np.array(sorted(outcome.shapelets), dtype=object)
+        self.alternatives_ = alternatives
+        self.shapelets_ = shapelets
+        self.shapelets_per_label_ = per_label
+        self.classes_ = np.array(sorted(shapelets), dtype=object)
         self.skipped_labels_ = skipped
         self.n_candidates_ = outcome.n_candidates
         self.lengths_ = lengths
@@ -664,6 +763,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             np.zeros((1, min(lengths), len(channels))))
         self.feature_names_in_ = np.array(fit_order, dtype=object)
         self._skshapelet_version = __version__
+        record_fitted(self)  # prediction uses these whatever set_params does
         return self
 
     def _fit_input(self, X, y):
@@ -689,7 +789,10 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         steps = np.concatenate([np.diff(t) for t in collection.times if t.size > 1]
                                or [np.array([1.0 / self.sampling_rate])])
         self.sampling_rate_ = float(1.0 / np.median(steps))
-        check_time_unit(self.sampling_rate_, "the training episodes")
+        check_time_unit(self.sampling_rate_, "the training episodes",
+                        warn_fast=True, parameter=(
+                            None if collection.kind == "frames"
+                            else self.sampling_rate))
         factor = decimation_factor(self.sampling_rate_, self.working_rate)
         self.working_rate_ = self.sampling_rate_ / factor
         self.resampler_ = None
@@ -742,7 +845,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         sigma_spec = (self.sigma_min if self.normalizer is None
                       else self.normalizer.sigma_min)
         sigma, sigma_rules = _resolve_sigma_min(sigma_spec, channels, episodes,
-                                                min(lengths))
+                                                min(lengths), fit_order)
         self.sigma_min_rule_ = {c: sigma_rules[channels.index(c)] for c in fit_order}
         self.cluster_radius_ = float(
             DEFAULT_CLUSTER_RADIUS[self.metric] if self.cluster_radius == "auto"
@@ -755,7 +858,9 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             extrema_window=window, cluster_radius=self.cluster_radius_,
             max_sources=self.max_source_episodes, screen_size=self.screen_size,
             screen_top_k=self.screen_top_k,
-            shortlist=self.selection == "detections", n_jobs=self.n_jobs,
+            shortlist=self.selection == "detections",
+            anchors=EARLY_ANCHORS if self.suppression_window == "early" else (0.5,),
+            n_jobs=self.n_jobs,
             verbose=self.verbose)
         # partial supervision: the given events of the timed episodes
         given = [None] * len(keep)
@@ -907,7 +1012,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
     def _map_episodes(self, func, collection, with_times=False):
         """Apply a per-episode kernel to every episode, in parallel if asked."""
         args = (all_shapelets(self), self.normalizer_.p,
-                self.normalizer_.sigma_min, self.metric, self.suppression_window)
+                self.normalizer_.sigma_min, fitted_param(self, "metric"),
+                self.suppression_window)
         items = (zip(collection.values, collection.times) if with_times
                  else ((v,) for v in collection.values))
         # effective_n_jobs follows an active joblib backend (e.g. dask)
@@ -918,7 +1024,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                          total=len(collection), n_episodes=len(collection),
                          min_episodes=MIN_PARALLEL_PREDICT_EPISODES)
 
-    def predict_events(self, X, *, gap_tolerance=None):
+    def predict_events(self, X, *, gap_tolerance=None, allowed=None):
         """Detect and classify the events of every episode (Alg. 6).
 
         An episode with time gaps is split at them (with a
@@ -932,6 +1038,15 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         gap_tolerance : float, optional
             Largest time step (s) that is not a gap. None: 3 periods of the
             sampling rate, the stream's default.
+        allowed : sequence, optional
+            The application's plan (thesis §5: rejecting false alarms by the
+            current plan step), one entry per episode: None (every label), a
+            collection of the labels allowed in the whole episode, or steps
+            ``[(since, labels), ...]`` in increasing time (seconds, the
+            episode's time base), each allowing its labels (None: all) for
+            the events at or after ``since`` until the next step. Other
+            events are not returned; a stream told the same steps
+            (:meth:`OnlineEventDetector.set_allowed`) returns the same events.
 
         Returns
         -------
@@ -940,6 +1055,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             time order: the match's middle time in seconds (from the episode's
             index, or ``sample / sampling_rate``) and its distance.
         """
+        if gap_tolerance is not None:  # the stream's rule
+            gap_tolerance = check_gap_tolerance(gap_tolerance)
         collection = self._check_X(X)
         # split at time gaps as a stream does (StreamGapWarning), see detect/_gaps.py
         if gap_tolerance is None:
@@ -948,9 +1065,10 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
                                  float(gap_tolerance))
         per_episode = merge_segment_events(
             self._map_episodes(_episode_events, segments, with_times=True), segments)
+        plans = check_allowed(allowed, len(per_episode))
         out = np.empty(len(per_episode), dtype=object)
         for i, ev in enumerate(per_episode):
-            out[i] = ev
+            out[i] = allowed_events(ev, plans[i])
         return out
 
     def predict(self, X):
@@ -1005,6 +1123,29 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         rows = self._map_episodes(_episode_bmd, collection)
         return np.asarray(rows, dtype=np.float64).reshape(
             len(collection), len(all_shapelets(self)))
+
+    def label_report(self) -> pd.DataFrame:
+        """Per label: will it work? Its estimated quality and what may stop it.
+
+        One row per label seen in the training ``y``: ``status`` ("ok",
+        "warning", "left out" by ``unreliable_labels="drop"``, "not
+        learned"), its positive training episodes, the shapelet's channels
+        and length, the estimated precision, recall and false alarms per
+        event of ``label_quality_``, the timing spread (with timed ``y``) and
+        the causes (or why the label was not learned). See
+        ``docs/will_it_work.md``.
+
+        Returns
+        -------
+        report : DataFrame
+            Indexed by label.
+        """
+        from ..learn._diagnosis import report_rows
+
+        check_is_fitted(self, "shapelets_")
+        rows = report_rows(self.label_quality_, self.shapelets_per_label_,
+                           self.skipped_labels_, self.working_rate_)
+        return pd.DataFrame(rows).set_index("label") if rows else pd.DataFrame()
 
     def get_feature_names_out(self, input_features=None):
         """Names of the :meth:`transform` columns: ``bmd_<label>``.
@@ -1100,6 +1241,7 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         state.setdefault("use_event_times", False)
         state.setdefault("working_rate", None)
         state.setdefault("max_shapelets_per_label", 1)
+        state.setdefault("unreliable_labels", "keep")
         state.setdefault("channels", None)
         if "shapelets_" in state:  # a fitted model of an earlier version
             state.setdefault("shapelets_per_label_", {
@@ -1107,6 +1249,8 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
             state.setdefault("resampler_", None)
             state.setdefault("alternatives_", {})
             state.setdefault("selection_report_", {})
+            state.setdefault("label_quality_", {})
+            state.setdefault("sigma_min_rule_", {})
             if "sampling_rate_" in state:
                 state.setdefault("working_rate_", state["sampling_rate_"])
         version = state.get("_skshapelet_version")

@@ -28,6 +28,8 @@ from ..core._data import (
     integer_index_problem,
     timedelta_seconds,
 )
+from ..core._params import check_gap_tolerance
+from ._fitted import fitted_param
 from ._gaps import GAP_PERIODS, StreamGapWarning, detector_rate
 from ._incremental import (
     OnlineStepError,
@@ -36,8 +38,15 @@ from ._incremental import (
     stream_windows,
     window_distances,
 )
-from ._minima import event_time, minima_order, shapelet_window
+from ._minima import event_time, minima_hold, minima_order, shapelet_window
 from ._multi import StreamMerger, all_shapelets
+from ._plan import allowed_events, check_schedule
+from ._stream_rate import (
+    check_stream_rate,
+    detector_rate_steps,
+    probe_rate,
+    start_probe,
+)
 
 __all__ = ["OnlineEventDetector", "StreamGapWarning", "OnlineStepError"]
 
@@ -187,12 +196,13 @@ def _is_detector(estimator) -> bool:
             and all(hasattr(estimator, a) for a in _DETECTOR_PARAMETERS))
 
 
-def _unpack(detector):
+def _unpack(detector, rate=None):
     """Split a fitted detector or Pipeline into (steps, detector).
 
     A detector that decimates its input to its working rate (``resampler_``)
     streams as that causal Downsampler followed by the detector, as batch
-    detection runs it.
+    detection runs it; a stream at another ``rate`` gets the decimation batch
+    gives an episode at that rate (:mod:`skshapelet.detect._stream_rate`).
     """
     from sklearn.pipeline import Pipeline
     from sklearn.utils.validation import check_is_fitted
@@ -217,9 +227,9 @@ def _unpack(detector):
             f"Pipeline ending in one, got {type(detector).__name__}"
         )
     check_is_fitted(detector, "shapelets_")
-    if getattr(detector, "resampler_", None) is not None:
-        # the detector's own causal decimation to its working rate, as in batch
-        steps.append(_online_step("resampler_", detector.resampler_))
+    # the causal decimation to the working rate, as in batch
+    for name, step in detector_rate_steps(detector, rate, steps):
+        steps.append(_online_step(name, step))
     return steps, detector
 
 
@@ -370,7 +380,9 @@ class OnlineEventDetector:
 
     def __init__(self, detector, *, gap_tolerance=None, sampling_rate=None,
                  start=None, end=None):
-        self.steps_, self.detector_ = _unpack(detector)
+        check_stream_rate(sampling_rate)
+        self._source, self._gap_arg = detector, gap_tolerance
+        self.steps_, self.detector_ = _unpack(detector, sampling_rate)
         if (start is None) != (end is None):
             raise ValueError("give both start and end of the episode, or neither")
         if start is not None and not any(st.takes_plan for st in self.steps_):
@@ -406,31 +418,27 @@ class OnlineEventDetector:
                         if getattr(st.step, "source_rate_", None) is not None]
         if sampling_rate is None:
             rate = source_rates[0] if source_rates else det_rate
-        else:
-            if not (isinstance(sampling_rate, numbers.Real) and sampling_rate > 0
-                    and np.isfinite(sampling_rate)):
-                raise ValueError(f"sampling_rate must be a positive number, got "
-                                 f"{sampling_rate!r}")
+        else:  # checked by check_stream_rate
             rate = float(sampling_rate)
         self.sampling_rate_ = rate
         if gap_tolerance is None:
             gap_tolerance = GAP_PERIODS / det_rate
-        if not (isinstance(gap_tolerance, numbers.Real) and gap_tolerance > 0):
-            raise ValueError(f"gap_tolerance must be a positive number of seconds, "
-                             f"got {gap_tolerance!r}")
-        self.gap_tolerance_ = float(gap_tolerance)
+        self.gap_tolerance_ = check_gap_tolerance(gap_tolerance)
 
         shapelets = all_shapelets(det)
         self._labels = [s.label for s in shapelets]
-        # Alg. 6's neighbourhood of every shapelet, as in batch
-        orders = [minima_order(s.length, shapelet_window(det.suppression_window, s))
-                  for s in shapelets]
+        # Alg. 6's neighbourhood of every shapelet and the hold of a held rule
+        # ("early": windows after a minimum in which later ones are dropped)
+        rules = [(s.length, shapelet_window(det.suppression_window, s))
+                 for s in shapelets]
+        orders = [minima_order(*r) for r in rules]
+        self._holds = [minima_hold(*r) for r in rules]
         self._groups = make_groups(
             [s.values for s in shapelets],
             [tuple(s.channel_indices) for s in shapelets],
             [s.delta for s in shapelets],
             np.asarray(det.normalizer_.sigma_min, dtype=np.float64),
-            det.normalizer_.p, det.metric,
+            det.normalizer_.p, fitted_param(det, "metric"),
             orders=orders)
         self._max_length = max((g.length for g in self._groups), default=1)
         # samples kept across updates: a window is confirmed ``order`` windows
@@ -481,6 +489,7 @@ class OnlineEventDetector:
         self._defer_step = (min(self._lazy_gap, self.gap_tolerance_ / factor)
                             if self._defer else None)
         self.reset()
+        start_probe(self, sampling_rate)  # timestamps: judged on the first ones
 
     # ------------------------------------------------------------------ state
     def reset(self, start=None, end=None):
@@ -535,6 +544,11 @@ class OnlineEventDetector:
         self._due_now = 0
         self._chain_last = None
         self.n_samples_seen_ = 0
+        # per shapelet: window start (in the segment) of its last candidate
+        # (kept or not), for the hold of a held rule
+        self._last_kept = [None] * len(self._holds)
+        # the plan's steps (set_allowed): [(since, labels or None), ...]
+        self._schedule = []
         if self._merger is not None:
             self._merger.reset()
         for step in self.steps_:
@@ -658,6 +672,11 @@ class OnlineEventDetector:
         if clock is not None:
             times, origin = self._clock_seconds(clock, origin)
         else:
+            if isinstance(timestamps, (bool, np.bool_)) or (
+                    isinstance(timestamps, (np.ndarray, list, tuple))
+                    and np.asarray(timestamps).dtype == np.bool_):
+                raise TypeError(f"timestamps must be numbers (seconds), datetimes "
+                                f"or timedeltas, got {timestamps!r} (bool)")
             try:
                 times = np.atleast_1d(np.asarray(timestamps, dtype=np.float64))
             except (TypeError, ValueError):
@@ -770,6 +789,67 @@ class OnlineEventDetector:
         return steps
 
     # ------------------------------------------------------------------ update
+    def set_allowed(self, labels=None, since=None):
+        """Say which labels the current plan step allows (thesis §5).
+
+        From now on, the events whose time is at or after ``since`` are
+        returned only if their label is in ``labels``, until the next call's
+        ``since`` (:mod:`skshapelet.detect._plan`). Batch detection told the
+        same steps (``predict_events(X, allowed=[[(since, labels), ...]])``)
+        returns the same events. :meth:`reset` and :meth:`flush` forget the
+        plan with the stream.
+
+        Parameters
+        ----------
+        labels : collection of str or None, default=None
+            The allowed labels; None allows every label.
+        since : float, optional
+            Stream time (s) from which the step applies; later than the
+            previous step's. None: the time of the last sample given (or
+            -inf before the first), so events still pending from before it
+            keep the previous step.
+
+        Returns
+        -------
+        self : OnlineEventDetector
+
+        Examples
+        --------
+        >>> from skshapelet.datasets import make_contact_episodes
+        >>> from skshapelet import WeakShapeletEventDetector
+        >>> X, y = make_contact_episodes(40, kinds=("ramp", "double"),
+        ...                              random_state=0)
+        >>> det = WeakShapeletEventDetector(random_state=0).fit(X, y)
+        >>> online = det.stream().set_allowed({"ramp"})
+        >>> events = online.update(X[0]) + online.flush()
+        >>> {label for label, *_ in events} <= {"ramp"}
+        True
+        """
+        if since is None:
+            since = -np.inf if self._last_time is None else self._last_time
+        step = check_schedule([(since, labels)], "set_allowed")[0]
+        if self._schedule and step[0] <= self._schedule[-1][0]:
+            if step[0] != self._schedule[-1][0] or since is not None and (
+                    self._last_time is None or since != self._last_time):
+                raise ValueError(
+                    f"set_allowed: since={step[0]!r} must be later than the "
+                    f"previous step's {self._schedule[-1][0]!r}")
+            self._schedule.pop()   # a new plan at the same moment replaces it
+        self._schedule.append(step)
+        return self
+
+    def _plan_filter(self, events):
+        """Drop the events the plan does not allow; forget steps no event needs."""
+        events = allowed_events(events, self._schedule)
+        if len(self._schedule) > 1 and self._last_time is not None:
+            # a pending event is at most the longest confirmation wait old
+            horizon = self._last_time - 2.0 * (
+                max(self.max_delay_samples_.values(), default=0) + 1
+            ) / self.sampling_rate_ - self.preprocessing_delay_
+            while len(self._schedule) > 1 and self._schedule[1][0] <= horizon:
+                self._schedule.pop(0)
+        return events
+
     def update(self, samples, timestamps=None) -> list:
         """Feed samples; return the events they confirm.
 
@@ -810,9 +890,17 @@ DataFrame or Series
             When these samples hold a time gap or non-finite values (see
             Notes of :class:`OnlineEventDetector`).
         """
-        if (type(samples) is np.ndarray and samples.ndim == 1
+        events = self._update(samples, timestamps)
+        if self._schedule and events:
+            return self._plan_filter(events)
+        return events
+
+    def _update(self, samples, timestamps):
+        if (self._rate_probe is None and type(samples) is np.ndarray
+                and samples.ndim == 1
                 and (timestamps is None or type(timestamps) is float
-                     or isinstance(timestamps, numbers.Real))
+                     or (isinstance(timestamps, numbers.Real)
+                         and not isinstance(timestamps, bool)))
                 and samples.shape[0] == len(self.channels_)
                 and samples.dtype.kind in "fiu"):
             # one numpy sample: the fast paths
@@ -826,6 +914,11 @@ DataFrame or Series
         k = len(times)
         if k == 0:
             return []
+        if self._rate_probe is not None:  # the first samples: judge their rate
+            events = probe_rate(self, samples, timestamps, times, explicit,
+                                self._rebuilt)
+            if events is not None:
+                return events
         events: list = []
         if self.steps_:
             self._update_chain(values, times, events)
@@ -838,6 +931,12 @@ DataFrame or Series
         self.n_samples_seen_ += k
         events.sort(key=lambda e: (e[1], e[0]))
         return events
+
+    def _rebuilt(self, rate):
+        """A new stream of the same model for samples at ``rate``."""
+        start, end = (None, None) if self._plan is None else self._plan
+        return type(self)(self._source, gap_tolerance=self._gap_arg,
+                          sampling_rate=rate, start=start, end=end)
 
     def _detect(self, values, times, finite, events, steps=None):
         """Feed samples at the detector's rate; split at gaps and bad rows."""
@@ -1164,6 +1263,8 @@ DataFrame or Series
                                events)
         if self._end:
             self._end_segment(float(self._times[self._end - 1]), events)
+        if self._schedule:
+            events = self._plan_filter(events)
         self.reset()
         events.sort(key=lambda e: (e[1], e[0]))
         return events
@@ -1332,6 +1433,7 @@ DataFrame or Series
             self._below[gi] = [False] * len(self._below[gi])
             self._heads[gi] = 0
             self._done[gi] = 0
+        self._last_kept = [None] * len(self._holds)
         if self._merger is not None:
             for label, t, distance, _ in self._merger.finish():
                 events.append((label, t, distance,
@@ -1358,6 +1460,14 @@ DataFrame or Series
             confirm = np.full(len(cols), reveal_time)
         merger = self._merger
         for r, m, t, c, start in zip(rows, members, when, confirm, starts):
+            member = int(group.members[m])
+            hold = self._holds[member]
+            if hold:
+                # the early rule's hold (detect._early.suppress_following)
+                last = self._last_kept[member]
+                self._last_kept[member] = int(start)
+                if last is not None and start - last < hold:
+                    continue
             t = float(t)
             event = (self._labels[group.members[m]], t, float(history[r, m]),
                      float(c) - t + self.preprocessing_delay_)

@@ -1,9 +1,10 @@
 """Candidate shapelets (Alg. 4): windows at the extrema, clustered by Alg. 5.
 
 For one candidate length, step 1 cuts the normalised windows centred on the
-extrema of every channel (:func:`skshapelet.learn._extrema.episode_extrema`) of the
-source episodes; step 2 drops the windows that are the zero vector on every
-channel of a subset; step 3 clusters the rest with Alg. 5
+extrema (for the early rule also ending at them) of every channel
+(:func:`skshapelet.learn._extrema.episode_extrema`) of the source episodes;
+step 2 drops the windows that are the zero vector on every channel of a
+subset; step 3 clusters the rest with Alg. 5
 (:func:`skshapelet.learn._clustering.radius_clustering`). The last line of Alg. 4
 (the labels a centre can explain) needs the best match distances and is
 scored by the search (``skshapelet.learn._search._Scores.add``).
@@ -18,7 +19,7 @@ import numpy as np
 from ..core._normalization import np_normalize
 from ._clustering import radius_clustering
 
-__all__ = ["Candidates", "MAX_SUBSET_BLOCKS"]
+__all__ = ["Candidates", "MAX_SUBSET_BLOCKS", "anchor_offsets"]
 
 
 @dataclass
@@ -84,14 +85,32 @@ class Sources:
                    *(np.concatenate(a).astype(np.intp) for a in (eps, chans, pos)))
 
 
-def _length_candidates(sources, length, p, sigma_min, channels=None,
-                       normalise=True):
-    """Alg. 4 step 1 for some channels at once: windows centred on extrema.
+def anchor_offsets(length: int, anchors=(0.5,)) -> list:
+    """Samples from a window's start to its extremum, for every anchor.
 
-    Only the windows centred on an extremum of one of ``channels`` are cut,
-    and only those channels of them are normalised (Eq. 3.6 treats every
-    channel on its own), so the work grows with the channels a task needs
-    (None: every channel). Without ``normalise``, ``values`` is None.
+    An anchor is the extremum's place in the window as a fraction of its
+    length: 0.5 centres the window on it (Alg. 4, ``length // 2``), 1.0 ends
+    the window at it (beyond the thesis: such a shapelet's match is complete,
+    and can be confirmed, as soon as the extremum is seen).
+
+    Examples
+    --------
+    >>> anchor_offsets(16), anchor_offsets(16, (0.5, 0.75, 1.0))
+    ([8], [8, 12, 15])
+    """
+    return [min(int(length) - 1, int(a * int(length))) for a in anchors]
+
+
+def _length_candidates(sources, length, p, sigma_min, channels=None,
+                       normalise=True, anchors=(0.5,)):
+    """Alg. 4 step 1 for some channels at once: windows at the extrema.
+
+    Centred on them by default; ``anchors`` places the extremum elsewhere in
+    the window too (:func:`anchor_offsets`). Only the windows at an extremum
+    of one of ``channels`` are cut, and only those channels of them are
+    normalised (Eq. 3.6 treats every channel on its own), so the work grows
+    with the channels a task needs (None: every channel). Without
+    ``normalise``, ``values`` is None.
     """
     n_channels = sources.values.shape[1]
     channels = np.arange(n_channels) if channels is None else np.asarray(
@@ -99,10 +118,12 @@ def _length_candidates(sources, length, p, sigma_min, channels=None,
     column = np.full(n_channels, -1, dtype=np.intp)
     column[channels] = np.arange(channels.size)
     on = column[sources.ext_channel] >= 0
-    eps, chans = sources.ext_episode[on], column[sources.ext_channel[on]]
+    offsets = anchor_offsets(length, anchors)
+    eps = np.tile(sources.ext_episode[on], len(offsets))
+    chans = np.tile(column[sources.ext_channel[on]], len(offsets))
     lengths = np.diff(sources.offsets)
-    starts = np.clip(sources.ext_position[on] - length // 2, 0,
-                     lengths[eps] - length)
+    position = np.concatenate([sources.ext_position[on] - o for o in offsets])
+    starts = np.clip(position, 0, lengths[eps] - length)
     key = sources.offsets[eps] + starts  # position in the concatenated episodes
     uniq, inverse = np.unique(key, return_inverse=True)
     found_by = np.zeros((uniq.size, channels.size), dtype=bool)
@@ -176,7 +197,7 @@ def length_groups(sources, source_index, length, subsets, seeds, settings,
     needed = sorted({c for subset in subsets for c in subset})
     column = {c: i for i, c in enumerate(needed)}
     lc = _length_candidates(sources, length, settings.p, settings.sigma_min, needed,
-                            normalise=False)
+                            normalise=False, anchors=settings.anchors)
     planes = _channel_planes(sources, lc, length, settings.p, settings.sigma_min,
                              needed, subsets)
     groups = []

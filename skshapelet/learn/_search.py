@@ -121,6 +121,10 @@ class SearchSettings:
         (:mod:`skshapelet.learn._channels`).
     max_dims : int
         Largest subset of the forward search.
+    anchors : tuple of float
+        Where candidate windows hold their extremum, as fractions of their
+        length (:func:`skshapelet.learn._candidates.anchor_offsets`); the
+        thesis centres them, ``(0.5,)``.
     n_jobs : int or None
         joblib workers.
     verbose : int
@@ -151,6 +155,7 @@ class SearchSettings:
     shortlist: bool = False
     channel_search: str = "exhaustive"
     max_dims: int = 1
+    anchors: tuple = (0.5,)
     n_jobs: int | None = None
     verbose: int = 0
 
