@@ -383,7 +383,7 @@ def test_screening_rounds(toy, monkeypatch):
     import skshapelet.learn._search as learn
 
     X, y = toy
-    params = dict(FAST, screen_size=12, screen_top_k=5)
+    params = dict(FAST, screen_size=12, screen_top_k=5, channel_search="exhaustive")
     calls = []
     stream = learn._stream_scores
 

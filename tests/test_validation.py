@@ -240,9 +240,9 @@ def frame(c, i=0):
 
 
 def fit_wide(c, max_dims):
-    """Fit on 16 channels (the F/T channels repeated)."""
+    """Fit on 16 channels (the F/T channels repeated), exhaustive search."""
     X = [np.hstack([x, x, x[:, :4]]) for x in c.Xn]
-    return tiny(max_dims=max_dims).fit(X, c.weak)
+    return tiny(max_dims=max_dims, channel_search="exhaustive").fit(X, c.weak)
 
 
 def sample_numbers(x):
@@ -468,12 +468,12 @@ BAD_INPUT = [
     # issue 20: max_dims equal to 16 channels hung the fit (65,535 subsets)
     *cases(fit_wide, [
         ("max_dims-16-of-16-channels", lambda c: 16, ValueError,
-         r"max_dims=16 with 16 channels means 65,535 channel subsets \(196,605|"
-         r"max_dims=16 with 16 channels means 65,535 channel subsets .* lower "
-         r"max_dims \(max_dims=3 gives 696 subsets here\) or give fewer channels"),
+         r"max_dims=16 with 16 channels means up to 65,535 channel subsets, "
+         r"1820x .* use channel_search='forward', lower max_dims or give fewer "
+         r"channels"),
         ("max_dims-9-of-16-channels", lambda c: 9, ValueError,
-         r"max_dims=9 with 16 channels means 50,642 channel subsets.*above the "
-         "limit of 1000x"),
+         r"max_dims=9 with 16 channels means up to 50,642 channel subsets.*"
+         r"\(limit 1000x\)"),
     ]),
     # ------------------------------------------------ predict and friends
     *[p for entry in (predict_events, predict, predict_labels, transform, score_X)
@@ -1183,21 +1183,27 @@ def test_stream_datetime_timestamps_count_from_the_stream_origin(ctx, form):
 def test_search_budget_warns_before_it_refuses():
     from skshapelet.learn._budget import check_search_budget, search_work
 
-    assert search_work(6, 3, 3) == (41, 123, 288)
+    assert search_work(6, 3, 3) == (41, 288)
+    # the forward search scores every channel, then a bounded number of
+    # extensions per label and stage
+    assert search_work(24, 3, 3, "forward", n_labels=10) == (384, 2772)
+    assert search_work(6, 3, 3, "forward", n_labels=10) == (41, 288)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         check_search_budget(6, 3, 3)         # the thesis set-up
         check_search_budget(13, 3, 3)        # raw channels with pose columns
         check_search_budget(8, 8, 3)         # 255 subsets
-    with pytest.warns(UserWarning, match=r"max_dims=12 with 12 channels means "
-                      r"4,095 channel subsets \(12,285 .* about 256x .* may take "
-                      r"long; to speed it up, lower max_dims \(max_dims=3 gives "
-                      r"298 subsets here\)"):
+        check_search_budget(100, 3, 3, "forward", n_labels=10)
+    with pytest.warns(UserWarning, match=r"max_dims=12 with 12 channels means up "
+                      r"to 4,095 channel subsets, 256x .* may take long; use "
+                      r"channel_search='forward'"):
         check_search_budget(12, 12, 3)
     with pytest.raises(ValueError, match="65,535 channel subsets"):
         check_search_budget(16, 16, 3)
     with pytest.raises(ValueError, match="max_dims=20 with 20 channels"):
         check_search_budget(20, 20, 1)
+    with pytest.raises(ValueError, match="lower max_dims or give fewer channels"):
+        check_search_budget(60, 60, 3, "forward", n_labels=10)
 
 
 def test_event_timestamps_restore_absolute_times(ctx):

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import warnings
+from dataclasses import replace
 from numbers import Integral, Real
 
 import numpy as np
@@ -285,6 +286,17 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         ``floor(max_length * i / n_lengths)``.
     max_dims : int, default=3
         Largest channel subset of a shapelet (``dim_max``).
+    channel_search : {"auto", "forward", "exhaustive"}, default="auto"
+        Which channel subsets are searched. "exhaustive" scores every subset
+        of at most ``max_dims`` channels (thesis Alg. 1), a number that grows
+        like ``n_channels ** max_dims``. "forward" scores every single
+        channel, then per label extends its best few subsets one channel at
+        a time with its best single channels, keeping a larger subset only
+        when it raises the information gain; its cost grows about linearly
+        with the number of channels (see ``docs/scaling.md``). "auto" runs
+        the forward search where it scores fewer subsets than the exhaustive
+        one could (with ``max_dims=3`` and ten labels: above 9 channels);
+        ``channel_search_`` records the search run.
     extrema_window : int, float or None, default=None
         Candidates are centred on extrema within ``±extrema_window`` samples of
         each channel and its derivative (``w_ext``, thesis §3.4.4.1). None or
@@ -533,6 +545,7 @@ default="shapelet"
         "max_length": [Interval(Integral, 2, None, closed="left"), None],
         "n_lengths": [Interval(Integral, 1, None, closed="left")],
         "max_dims": [Interval(Integral, 1, None, closed="left")],
+        "channel_search": [StrOptions({"auto", "forward", "exhaustive"})],
         "extrema_window": [Interval(Real, 1, None, closed="left"), None,
                            Options(Real, {np.inf})],
         "cluster_radius": [Interval(Real, 0, None, closed="left"),
@@ -565,6 +578,7 @@ default="shapelet"
         max_length=None,
         n_lengths=3,
         max_dims=3,
+        channel_search="auto",
         extrema_window=None,
         cluster_radius="auto",
         sampling_rate=25.0,
@@ -589,6 +603,7 @@ default="shapelet"
         self.max_length = max_length
         self.n_lengths = n_lengths
         self.max_dims = max_dims
+        self.channel_search = channel_search
         self.extrema_window = extrema_window
         self.cluster_radius = cluster_radius
         self.sampling_rate = sampling_rate
@@ -692,8 +707,17 @@ default="shapelet"
         for lab, why in skipped.items():
             warnings.warn(f"label {lab!r} cannot be learned: {why}; it is skipped",
                           UserWarning, stacklevel=3)
-        from ..learn._budget import check_search_budget  # refuse an exploding search
-        check_search_budget(len(ctx.channels), self.max_dims, len(lengths))
+        from ..learn._budget import (  # refuse an exploding search
+            check_search_budget,
+            resolve_channel_search,
+        )
+        self.channel_search_ = resolve_channel_search(
+            self.channel_search, len(ctx.channels), self.max_dims, len(learnable))
+        check_search_budget(len(ctx.channels), self.max_dims, len(lengths),
+                            self.channel_search_, len(learnable))
+        ctx = replace(ctx, settings=replace(ctx.settings, search=(
+            ctx.settings.search.with_channel_search(self.channel_search_,
+                                                    self.max_dims))))
         outcome = fit_shapelets(ctx, learnable, rng)
         for lab in outcome.unseparated:
             skipped[lab] = "no candidate separates its episodes"

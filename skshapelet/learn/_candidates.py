@@ -50,6 +50,7 @@ class _LengthCandidates:
     values: np.ndarray  # (n, length, n_channels) normalised windows
     found_by: np.ndarray  # (n, n_channels) bool: extremum of that channel
     n_windows: int  # windows of this length in the episodes given
+    positions: np.ndarray = None  # (n,) start in the concatenated episodes
 
 
 @dataclass
@@ -100,29 +101,77 @@ def anchor_offsets(length: int, anchors=(0.5,)) -> list:
     return [min(int(length) - 1, int(a * int(length))) for a in anchors]
 
 
-def _length_candidates(sources, length, p, sigma_min, anchors=(0.5,)):
-    """Alg. 4 step 1 for every channel at once: windows at the extrema.
+def _length_candidates(sources, length, p, sigma_min, channels=None,
+                       normalise=True, anchors=(0.5,)):
+    """Alg. 4 step 1 for some channels at once: windows at the extrema.
 
     Centred on them by default; ``anchors`` places the extremum elsewhere in
-    the window too (:func:`anchor_offsets`).
+    the window too (:func:`anchor_offsets`). Only the windows at an extremum
+    of one of ``channels`` are cut, and only those channels of them are
+    normalised (Eq. 3.6 treats every channel on its own), so the work grows
+    with the channels a task needs (None: every channel). Without
+    ``normalise``, ``values`` is None.
     """
+    n_channels = sources.values.shape[1]
+    channels = np.arange(n_channels) if channels is None else np.asarray(
+        channels, dtype=np.intp)
+    column = np.full(n_channels, -1, dtype=np.intp)
+    column[channels] = np.arange(channels.size)
+    on = column[sources.ext_channel] >= 0
     offsets = anchor_offsets(length, anchors)
-    eps = np.tile(sources.ext_episode, len(offsets))
-    chans = np.tile(sources.ext_channel, len(offsets))
+    eps = np.tile(sources.ext_episode[on], len(offsets))
+    chans = np.tile(column[sources.ext_channel[on]], len(offsets))
     lengths = np.diff(sources.offsets)
-    position = np.concatenate([sources.ext_position - o for o in offsets])
+    position = np.concatenate([sources.ext_position[on] - o for o in offsets])
     starts = np.clip(position, 0, lengths[eps] - length)
     key = sources.offsets[eps] + starts  # position in the concatenated episodes
     uniq, inverse = np.unique(key, return_inverse=True)
-    found_by = np.zeros((uniq.size, sources.values.shape[1]), dtype=bool)
+    found_by = np.zeros((uniq.size, channels.size), dtype=bool)
     found_by[inverse, chans] = True
     first = np.zeros(uniq.size, dtype=np.intp)
     first[inverse[::-1]] = np.arange(key.size)[::-1]
-    windows = sources.values[uniq[:, None] + np.arange(length)]
+    values = None
+    if normalise:
+        windows = sources.values[:, channels][uniq[:, None] + np.arange(length)]
+        values = np_normalize(windows, p, _floors(sigma_min, n_channels)[channels])
     return _LengthCandidates(
-        episodes=eps[first], starts=starts[first],
-        values=np_normalize(windows, p, sigma_min), found_by=found_by,
-        n_windows=int((lengths - length + 1).sum()))
+        episodes=eps[first], starts=starts[first], values=values,
+        found_by=found_by, n_windows=int((lengths - length + 1).sum()),
+        positions=uniq)
+
+
+def _floors(sigma_min, n_channels):
+    return np.broadcast_to(np.asarray(sigma_min, dtype=np.float64), (n_channels,))
+
+
+def _channel_planes(sources, lc, length, p, sigma_min, channels, subsets):
+    """Normalised windows of every channel, only where a subset needs them.
+
+    Channel ``channels[i]`` is cut at the windows found by an extremum of a
+    channel it shares a subset with (single channels: its own extrema).
+    Returns per channel ``(index, plane, active)``: the plane's row of every
+    window (-1: not cut), the ``(n_cut, length)`` normalised windows and
+    whether each window is non-zero there.
+    """
+    floors = _floors(sigma_min, sources.values.shape[1])
+    partners = {x: set() for x in channels}
+    for subset in subsets:
+        for x in subset:
+            partners[x].update(subset)
+    column = {c: i for i, c in enumerate(channels)}
+    out = {}
+    n = lc.found_by.shape[0]
+    for x in channels:
+        rows = np.flatnonzero(lc.found_by[:, [column[c] for c in sorted(partners[x])]]
+                              .any(axis=1))
+        plane = np_normalize(sources.values[lc.positions[rows][:, None]
+                                            + np.arange(length), x], p, floors[x])
+        index = np.full(n, -1, dtype=np.intp)
+        index[rows] = np.arange(rows.size)
+        active = np.zeros(n, dtype=bool)
+        active[rows] = np.any(plane != 0, axis=1)
+        out[x] = (index, plane, active)
+    return out
 
 
 def _cluster_group(values, radius, metric, seed):
@@ -145,17 +194,19 @@ def length_groups(sources, source_index, length, subsets, seeds, settings,
     packed source episodes (:class:`Sources`), ``source_index`` their
     indices among all episodes; ``settings`` a :class:`SearchSettings`.
     """
-    lc = _length_candidates(sources, length, settings.p, settings.sigma_min,
-                            settings.anchors)
-    planes = np.moveaxis(lc.values, 2, 0).copy()  # (n_channels, n, length)
-    active = np.any(lc.values != 0, axis=1)  # (n, n_channels)
+    needed = sorted({c for subset in subsets for c in subset})
+    column = {c: i for i, c in enumerate(needed)}
+    lc = _length_candidates(sources, length, settings.p, settings.sigma_min, needed,
+                            normalise=False, anchors=settings.anchors)
+    planes = _channel_planes(sources, lc, length, settings.p, settings.sigma_min,
+                             needed, subsets)
     groups = []
     for subset, seed in zip(subsets, seeds):
-        chans = list(subset)
-        mask = lc.found_by[:, chans].any(axis=1)
+        mask = lc.found_by[:, [column[c] for c in subset]].any(axis=1)
         # without the candidates that are the zero vector on every channel
-        keep = np.flatnonzero(mask & active[:, chans].any(axis=1))
-        values = np.stack([planes[x][keep] for x in chans], axis=2)
+        keep = np.flatnonzero(mask & np.any([planes[x][2] for x in subset], axis=0))
+        values = np.stack([planes[x][1][planes[x][0][keep]] for x in subset],
+                          axis=2)
         c = Candidates(length, tuple(subset), values,
                        source_index[lc.episodes[keep]], lc.starts[keep],
                        n_windows, int(mask.sum()), int(keep.size))
