@@ -18,6 +18,7 @@ from .detect._detector import WeakShapeletEventDetector  # noqa: E402
 from .detect._online import OnlineEventDetector, OnlineStepError, StreamGapWarning  # noqa: E402
 from .detect._sources import stream_events  # noqa: E402
 from .learn._ambiguity import AmbiguousLabelWarning  # noqa: E402
+from .learn._diagnosis import UnreliableLabelWarning  # noqa: E402
 from .preprocessing._np_normalizer import NpNormalizer  # noqa: E402
 from .preprocessing._orientation import EulerToQuaternion  # noqa: E402
 from .preprocessing._transformers import (  # noqa: E402
@@ -38,6 +39,7 @@ __all__ = [
     "EulerToQuaternion",
     "Shapelet",
     "AmbiguousLabelWarning",
+    "UnreliableLabelWarning",
     "SamplingRateWarning",
     "stream_events",
     "__version__",

@@ -18,7 +18,7 @@ import pandas as pd
 import pytest
 from sklearn.utils._param_validation import InvalidParameterError
 
-from skshapelet import WeakShapeletEventDetector
+from skshapelet import UnreliableLabelWarning, WeakShapeletEventDetector
 from skshapelet.core._persistence import load_model, save_model
 from skshapelet.core._rate import SamplingRateWarning
 from skshapelet.pipeline import make_event_pipeline
@@ -263,6 +263,9 @@ def test_label_types(label, expected, form):
     else:
         with warnings.catch_warnings():
             warnings.simplefilter("error", UserWarning)
+            # 16 toy episodes: the label report names the few positive
+            # episodes, which is the truth, not a label-type conversion
+            warnings.simplefilter("ignore", UnreliableLabelWarning)
             det.fit(X, y)
     assert name in det.classes_.tolist()
     assert all(type(c) is str for c in det.classes_)
