@@ -139,6 +139,21 @@ def _check_file(path, what="file") -> Path:
     return path
 
 
+def _read_text_table(path, what: str) -> pd.DataFrame:
+    """A CSV read as text (no NaN guessing), column names stripped.
+
+    ``what`` names the file in the error (``"a labels CSV"``).
+    """
+    try:
+        table = pd.read_csv(path, dtype=str, keep_default_na=False,
+                            skipinitialspace=True)
+    except (pd.errors.ParserError, UnicodeDecodeError,
+            pd.errors.EmptyDataError) as exc:
+        raise ValueError(f"{path}: cannot be read as {what}: {exc}") from None
+    table.columns = [str(c).strip() for c in table.columns]
+    return table
+
+
 def _to_datetime(column, path, name):
     """Parse a time column of strings.
 
@@ -758,13 +773,7 @@ def read_labels(path, episodes: Sequence[str]) -> list:
                         f"{episodes!r}; use [{episodes!r}]")
     episodes = [str(e) for e in episodes]
     path = _check_file(path, "labels file")
-    try:
-        table = pd.read_csv(path, dtype=str, keep_default_na=False,
-                            skipinitialspace=True)
-    except (pd.errors.ParserError, UnicodeDecodeError,
-            pd.errors.EmptyDataError) as exc:
-        raise ValueError(f"{path}: cannot be read as a labels CSV: {exc}") from None
-    table.columns = [str(c).strip() for c in table.columns]
+    table = _read_text_table(path, "a labels CSV")
     missing = {"episode", "label"} - set(table.columns)
     if missing:
         raise ValueError(f"{path}: the labels file needs columns 'episode' and "
@@ -846,14 +855,7 @@ def read_event_times(path) -> pd.DataFrame:
     [{'episode': 'ep1', 'label': 'bump', 'time': 2.5}]
     """
     path = _check_file(path, "event times file")
-    try:
-        table = pd.read_csv(path, dtype=str, keep_default_na=False,
-                            skipinitialspace=True)
-    except (pd.errors.ParserError, UnicodeDecodeError,
-            pd.errors.EmptyDataError) as exc:
-        raise ValueError(f"{path}: cannot be read as an event times CSV: "
-                         f"{exc}") from None
-    table.columns = [str(c).strip() for c in table.columns]
+    table = _read_text_table(path, "an event times CSV")
     missing = {"episode", "label", "time"} - set(table.columns)
     if missing:
         raise ValueError(f"{path}: the event times file needs columns 'episode', "
@@ -1492,13 +1494,7 @@ def _window_table(windows, recording_column, episode_column, windowed=True):
     else:
         path = _check_file(windows, "windows file")
         where = str(path)
-        try:
-            table = pd.read_csv(path, dtype=str, keep_default_na=False,
-                                skipinitialspace=True)
-        except (pd.errors.ParserError, UnicodeDecodeError,
-                pd.errors.EmptyDataError) as exc:
-            raise ValueError(f"{path}: cannot be read as a windows CSV: "
-                             f"{exc}") from None
+        table = _read_text_table(path, "a windows CSV")
     table.columns = [str(c).strip() for c in table.columns]
 
     def column(given, role, required):
@@ -1726,13 +1722,7 @@ def _events_as_windows(events):
         table = events.copy()
     else:
         path = _check_file(events, "events file")
-        try:
-            table = pd.read_csv(path, dtype=str, keep_default_na=False,
-                                skipinitialspace=True)
-        except (pd.errors.ParserError, UnicodeDecodeError,
-                pd.errors.EmptyDataError) as exc:
-            raise ValueError(f"{path}: cannot be read as an events CSV: "
-                             f"{exc}") from None
+        table = _read_text_table(path, "an events CSV")
     table.columns = [str(c).strip() for c in table.columns]
     missing = [c for c in ("label", "time") if c not in table.columns]
     if missing:
