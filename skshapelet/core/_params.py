@@ -13,7 +13,8 @@ import numpy as np
 
 from ._compat import InvalidParameterError
 
-__all__ = ["check_count", "check_gap_tolerance", "refuse_bools"]
+__all__ = ["check_count", "check_gap_tolerance", "check_generator",
+           "refuse_bools"]
 
 #: Constraints under which a bool is a meaningful value.
 _BOOL_CONSTRAINTS = ("boolean", "verbose")
@@ -84,3 +85,41 @@ def check_count(value, name: str) -> int:
     if value < 0:
         raise ValueError(f"{name} must be 0 or more, got {value!r}")
     return int(value)
+
+
+def check_generator(n_episodes, kinds, known, what: str, p_event):
+    """The common arguments of the synthetic episode generators, checked.
+
+    Parameters
+    ----------
+    n_episodes : int
+    kinds : iterable of str
+        Event kinds asked for; each must be one of ``known``.
+    known : sequence of str
+    what : str
+        The kinds' name in the error (``"contact kind"``).
+    p_event : float
+        Probability of each kind in an episode, in [0, 1].
+
+    Returns
+    -------
+    n_episodes : int
+    kinds : tuple of str
+
+    Examples
+    --------
+    >>> check_generator(3, ["a"], ("a", "b"), "kind", 0.5)
+    (3, ('a',))
+    >>> check_generator(3, ["c"], ("a", "b"), "kind", 0.5)
+    Traceback (most recent call last):
+    ...
+    ValueError: unknown kind 'c'; choose from ['a', 'b']
+    """
+    kinds = tuple(kinds)
+    for kind in kinds:
+        if kind not in known:
+            raise ValueError(f"unknown {what} {kind!r}; choose from {list(known)}")
+    n_episodes = check_count(n_episodes, "n_episodes")
+    if not 0.0 <= p_event <= 1.0:
+        raise ValueError(f"p_event must be in [0, 1], got {p_event!r}")
+    return n_episodes, kinds

@@ -32,7 +32,7 @@ import numpy as np
 import pandas as pd
 from sklearn.utils import check_random_state
 
-from ..core._params import check_count
+from ..core._params import check_generator
 
 __all__ = ["make_contact_episodes", "CONTACT_KINDS"]
 
@@ -152,14 +152,8 @@ def make_contact_episodes(
     ((250, 6), ['double'])
     """
     rng = check_random_state(random_state)
-    kinds = tuple(kinds)
-    for kind in kinds:
-        if kind not in CONTACT_KINDS:
-            raise ValueError(f"unknown contact kind {kind!r}; choose from "
-                             f"{list(CONTACT_KINDS)}")
-    n_episodes = check_count(n_episodes, "n_episodes")
-    if not 0.0 <= p_event <= 1.0:
-        raise ValueError(f"p_event must be in [0, 1], got {p_event!r}")
+    n_episodes, kinds = check_generator(n_episodes, kinds, CONTACT_KINDS,
+                                        "contact kind", p_event)
     n = int(round((_SLOT * len(kinds) + 4.0) * sampling_rate))
     t = np.arange(n) / sampling_rate
     scale = np.array([1.0, 1.0, 1.0, 0.1, 0.1, 0.1])

@@ -39,7 +39,7 @@ import numpy as np
 import pandas as pd
 from sklearn.utils import check_random_state
 
-from ..core._params import check_count
+from ..core._params import check_generator
 
 __all__ = ["make_gripper_episodes", "GRIPPER_KINDS"]
 
@@ -99,14 +99,8 @@ def make_gripper_episodes(
     (['fz', 'tactile_left', 'tactile_right', 'tool_speed'], ['collision'])
     """
     rng = check_random_state(random_state)
-    kinds = tuple(kinds)
-    for kind in kinds:
-        if kind not in GRIPPER_KINDS:
-            raise ValueError(f"unknown gripper event kind {kind!r}; choose from "
-                             f"{list(GRIPPER_KINDS)}")
-    n_episodes = check_count(n_episodes, "n_episodes")
-    if not 0.0 <= p_event <= 1.0:
-        raise ValueError(f"p_event must be in [0, 1], got {p_event!r}")
+    n_episodes, kinds = check_generator(n_episodes, kinds, GRIPPER_KINDS,
+                                        "gripper event kind", p_event)
     n = int(round(_DURATION * sampling_rate))
     t = np.arange(n) / sampling_rate
     X, y = [], []
