@@ -12,6 +12,7 @@ from skshapelet.core._shapelet import Shapelet
 from skshapelet.learn._calibration import (
     MIN_TIME_PAIRS,
     calibrate_shapelet,
+    calibrated_timed_scores,
     pair_offsets,
     robust_offset,
 )
@@ -239,3 +240,73 @@ def test_label_report_shows_the_calibration_only_when_learned(weak_model,
         assert report.loc[lab, "time offset [s]"] == s.time_offset
         assert report.loc[lab, "offset spread [s]"] == s.time_offset_spread
     assert "time offset [s]" not in weak_model.label_report().columns
+
+
+def steady_and_jittery(n_episodes, seed, n_samples=250):
+    """Every other episode holds "ev" (the end of a small bump on channel 0)
+    and, up to 1.2 s before or after it, a larger wave on channel 2: both
+    explain the label sets alike, only the bump says when the event is."""
+    rng = np.random.RandomState(seed)
+    bump = np.sin(np.linspace(0, np.pi, 14))
+    wave = np.sin(np.linspace(0, 2 * np.pi, 18)) * 3.0
+    X, y = [], []
+    for k in range(n_episodes):
+        x = rng.normal(0.0, 0.1, (n_samples, 4))
+        x[:, 0] += rng.normal(0.0, 0.1, n_samples)
+        events = []
+        if k % 2 == 0:
+            at = rng.randint(60, n_samples - 80)
+            x[at:at + 14, 0] += bump
+            lag = int(round(rng.uniform(-1.2, 1.2) * RATE))
+            x[at + 4 + lag:at + 22 + lag, 2] += wave
+            events.append(("ev", (at + 13) / RATE))
+        X.append(x)
+        y.append(events)
+    return X, y
+
+
+def test_timed_choice_prefers_the_shape_that_places_the_event():
+    # weakly the wave wins (it is the clearer shape); both come within 2 s of
+    # every given time, so only the calibrated score at tighter tolerances
+    # tells the bump (one offset places every event) from the wave
+    X, y = steady_and_jittery(60, 0)
+    timed = weak(y)
+    for i in range(0, 10, 2):
+        timed[i] = list(y[i])
+    def one_channel(y, **params):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            return WeakShapeletEventDetector(
+                max_length=20, n_lengths=2, max_dims=1, random_state=0,
+                **params).fit(X, y).shapelets_["ev"]
+
+    weakly = one_channel(weak(y))
+    chosen = one_channel(timed, use_event_times=True)
+    assert weakly.channels == ("ch2",)
+    assert chosen.channels == ("ch0",)
+    assert chosen.n_time_pairs == 5 and chosen.time_offset_spread < 0.1
+
+
+def test_calibrated_scores_reward_a_constant_lag_not_a_varying_one():
+    t = [np.arange(300) * 0.1] * 4
+    given = [np.array([5.0]), np.array([10.0]), np.array([15.0]),
+             np.array([20.0])]
+    ep = np.arange(4)
+    late = (ep, np.zeros(4), np.array([63, 113, 163, 213]))     # 1.5 s late
+    varying = (ep, np.zeros(4), np.array([38, 113, 143, 208]))  # -1.0..+1.5 s
+    scores, cal = calibrated_timed_scores([late, varying], t, [4, 4], given, 2.0)
+    assert scores[0] == 1.0 and cal[0].offset == pytest.approx(-1.5)
+    assert scores[1] < 0.8
+    # the tolerances are what makes the difference: at 2 s alone both are 1
+    wide, _ = calibrated_timed_scores([late, varying], t, [4, 4], given, 2.0,
+                                      fractions=(1.0,))
+    assert wide.tolist() == [1.0, 1.0]
+    # a detection far from every given time is a false alarm
+    extra = (np.arange(5) % 4, np.zeros(5), np.array([63, 113, 163, 213, 250]))
+    assert calibrated_timed_scores([extra], t, [4], given, 2.0)[0][0] < 1.0
+    # fewer pairs than MIN_TIME_PAIRS keep the centre; no given time scores 0
+    one = (np.array([0]), np.zeros(1), np.array([63]))
+    s1, c1 = calibrated_timed_scores([one], t[:1], [4], given[:1], 2.0)
+    assert c1[0].offset == 0.0 and s1[0] == pytest.approx(1 / 3)
+    none = [np.array([])] * 4
+    assert calibrated_timed_scores([late], t, [4], none, 2.0)[0].tolist() == [0.0]

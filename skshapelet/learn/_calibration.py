@@ -22,12 +22,17 @@ from typing import NamedTuple
 
 import numpy as np
 
-__all__ = ["MIN_TIME_PAIRS", "TimeCalibration", "pair_offsets", "robust_offset",
-           "calibrate_shapelet"]
+__all__ = ["MIN_TIME_PAIRS", "TIMING_FRACTIONS", "TimeCalibration", "pair_offsets",
+           "robust_offset", "calibrate_shapelet", "calibrated_timed_scores"]
 
 #: A shapelet's offset is learned only from at least this many given events
 #: paired with a detection; with fewer it keeps the match centre.
 MIN_TIME_PAIRS = 2
+
+#: The timed choice scores a candidate by its event F1 on the timed episodes
+#: after its own calibration, averaged over the tolerances ``dt_max`` times
+#: these fractions (2, 1 and 0.5 s for the default ``dt_max`` of 2 s).
+TIMING_FRACTIONS = (1.0, 0.5, 0.25)
 
 #: Scale of the median absolute deviation that estimates a normal standard
 #: deviation (1 / Phi^-1(3/4)).
@@ -162,3 +167,74 @@ def calibrate_shapelet(found, times, given, length: int, dt_max: float,
         offsets.append(pair_offsets(at, want, dt_max))
     offsets = np.concatenate(offsets) if offsets else np.empty(0)
     return robust_offset(offsets, min_pairs)
+
+
+def calibrated_timed_scores(found, times, lengths, given, dt_max: float,
+                            fractions=TIMING_FRACTIONS,
+                            min_pairs: int = MIN_TIME_PAIRS):
+    """Event F1 of candidates on timed episodes, each after its own calibration.
+
+    Every candidate is calibrated as :func:`calibrate_shapelet` does (pairs
+    within ``dt_max``) and its detections, moved by its offset, are scored by
+    :func:`skshapelet.detect._minima.timed_f1` at every tolerance ``dt_max *
+    f`` for ``f`` in ``fractions``; the score is the mean of those F1 values,
+    the area under the candidate's F1 against the tolerance. Scoring the
+    match centres at ``dt_max`` alone cannot tell a candidate whose event
+    lies at the same place in every match from one whose timing varies by a
+    second: after calibration the first places every event within a small
+    tolerance, the second does not, and the mean over tolerances prefers it
+    (as the average precision of object detection averages over overlap
+    thresholds, Lin et al. 2014).
+
+    Parameters
+    ----------
+    found : list of tuples
+        :func:`skshapelet.learn._refine.detections_of` of the candidates on
+        the timed episodes (episode = position in ``times``).
+    times : sequence of ndarray
+        The timed episodes' time indexes.
+    lengths : sequence of int
+        Each candidate's length, samples.
+    given : sequence of ndarray
+        The given times of the label in every timed episode (empty where the
+        episode holds none).
+    dt_max : float
+        Largest tolerance and largest distance of a calibration pair, seconds.
+    fractions : sequence of float, default=TIMING_FRACTIONS
+    min_pairs : int, default=MIN_TIME_PAIRS
+
+    Returns
+    -------
+    scores : ndarray of shape (n_candidates,)
+        Mean event F1 over the tolerances (0.0 for every candidate when no
+        time is given).
+    calibrations : list of TimeCalibration
+        Each candidate's calibration.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = [np.arange(200) * 0.1] * 3
+    >>> given = [np.array([5.0]), np.array([10.0]), np.array([15.0])]
+    >>> steady = (np.array([0, 1, 2]), np.zeros(3), np.array([53, 103, 153]))
+    >>> jitter = (np.array([0, 1, 2]), np.zeros(3), np.array([48, 110, 145]))
+    >>> scores, cal = calibrated_timed_scores([steady, jitter], t, [4, 4],
+    ...                                       given, 2.0)
+    >>> scores.round(3).tolist(), [c.offset for c in cal]
+    ([1.0, 0.778], [-0.5, 0.0])
+    """
+    from ..detect._minima import event_time, timed_f1
+
+    want = [np.asarray(g, dtype=np.float64) for g in given]
+    scores, calibrations = [], []
+    for (ep, dist, start), length in zip(found, lengths):
+        cal = calibrate_shapelet((ep, dist, start), times, want, int(length),
+                                 dt_max, min_pairs)
+        at = [np.atleast_1d(event_time(times[i], start[ep == i].astype(np.intp),
+                                       int(length), cal.offset))
+              for i in range(len(want))]
+        scores.append(float(np.mean([timed_f1(at, want, dt_max * f)
+                                     for f in fractions]))
+                      if sum(w.size for w in want) else 0.0)
+        calibrations.append(cal)
+    return np.array(scores, dtype=np.float64), calibrations

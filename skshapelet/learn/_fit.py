@@ -42,7 +42,7 @@ from ..detect._minima import (
     timed_f1,
 )
 from ._ambiguity import MAX_CHECKED, alternatives, match_times
-from ._calibration import calibrate_shapelet
+from ._calibration import calibrate_shapelet, calibrated_timed_scores
 from ._early_choice import prefer_early
 from ._refine import (
     SampleWindows,
@@ -51,7 +51,6 @@ from ._refine import (
     detections_by_rule,
     detections_of,
     likely_counts,
-    timed_detection_scores,
     weak_detection_scores,
 )
 from ._refine import choose_by_detections as _choose_among
@@ -389,8 +388,13 @@ def choose_with_times(ctx, result, labels, report):
 
     For every label with given times, the candidates of the wider pool
     (gain within 20 % of the best) and the shortlist are scored on the
-    timed episodes (:func:`timed_detection_scores`: a detection far from
-    every given time of its label is a false alarm); among those within
+    timed episodes, each after its own time calibration
+    (:func:`~skshapelet.learn._calibration.calibrated_timed_scores`: the
+    event F1 of its offset detections, averaged over tolerances from
+    2 s down to 0.5 s; a detection far from every given time of its label is
+    a false alarm), so a candidate whose event lies at the same place in
+    every match wins over one that only comes near the given times;
+    among those within
     :data:`TIMED_F1_TOLERANCE` of the best, at most ``SHORTLIST_SIZE`` by gain
     go on to the weak detection F1 on ``ctx.sample`` (as for
     ``selection="detections"``). The chosen candidate's threshold comes
@@ -403,7 +407,8 @@ def choose_with_times(ctx, result, labels, report):
     result : SearchResult
         A new result with the timed choices in ``best``.
     timed_f1 : dict of str to float
-        The event F1 of every label's chosen candidate on the timed episodes.
+        The score of every label's chosen candidate on the timed episodes
+        (the calibrated event F1, mean over the tolerances).
     """
     groups = result.groups
     best = dict(result.best)
@@ -426,9 +431,9 @@ def choose_with_times(ctx, result, labels, report):
         specs = [_spec(groups, c) for c in cands]
         rule = window_of(ctx.settings, report, lab)
         found = detections_by_rule(timed_windows, specs, (rule,))[rule]
-        f1 = timed_detection_scores(found, [ctx.times[i] for i in timed],
-                                    [groups[c.group].length for c in cands],
-                                    want, DEFAULT_DT_MAX)
+        f1, _ = calibrated_timed_scores(found, [ctx.times[i] for i in timed],
+                                        [groups[c.group].length for c in cands],
+                                        want, DEFAULT_DT_MAX)
         good = np.flatnonzero(f1 >= f1.max() - TIMED_F1_TOLERANCE)
         good = good[np.argsort(-np.array([cands[i].info_gain for i in good]),
                                kind="stable")][:SHORTLIST_SIZE]
