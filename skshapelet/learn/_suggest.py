@@ -40,8 +40,9 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial.distance import cdist
 
-__all__ = ["MAX_DISAGREEMENTS", "MAX_SURPLUS", "STRATEGIES", "surplus_points", "farthest_points", "medoid_points",
-           "quantile_points", "match_features", "pick_episodes"]
+__all__ = ["MAX_DISAGREEMENTS", "MAX_SURPLUS", "STRATEGIES", "surplus_points",
+           "farthest_points", "medoid_points", "quantile_points", "match_features",
+           "pick_episodes"]
 
 #: At most this many of a label's picks come from the episodes where an
 #: alternative shapelet and the chosen one disagree ...
