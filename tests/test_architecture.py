@@ -139,14 +139,14 @@ LONG_FUNCTIONS = {
     "detect/_online.py::OnlineEventDetector.__init__": 113,
     "preprocessing/_kinematics.py::calibrate_payload": 89,
     "cli/_demo.py::run_demo": 88,
-    "io.py::cut_episodes": 107,
 }
 WIDE_FUNCTIONS = {
     "cli/_demo.py::run_demo": 13,
     "core/_parallel.py::run_tasks": 10,
     "cli/_replay.py::replay": 11,
     "cli/_demo.py::cross_validate_events": 10,
-    "io.py::read_episodes": 9,
+    # public: the reader options of read_episode, labels and return_X_y
+    "io/_folders.py::read_episodes": 9,
 }
 
 

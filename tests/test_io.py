@@ -61,6 +61,30 @@ def frame_of(values, times):
 # ------------------------------------------------------------------ CSV, Parquet
 
 
+#: ``skshapelet.io.__all__`` of 0.3, when io was one module (io.py): the package
+#: skshapelet/io/ keeps this namespace.
+IO_NAMES = ["read_csv", "read_parquet", "read_rosbag", "iter_rosbag",
+            "rosbag_topics", "read_episode", "read_episodes", "find_episodes",
+            "episode_name", "read_labels", "read_event_times", "with_event_times",
+            "write_detections", "from_aeon", "to_aeon", "from_sktime", "to_sktime",
+            "save_model", "load_model", "event_timestamps", "clean_time",
+            "cut_episodes", "write_episodes", "WRENCH_TYPES", "TIME_DECIMALS",
+            "EPISODE_SUFFIXES", "DETECTION_COLUMNS", "TIME_UNITS"]
+
+
+def test_the_io_namespace_is_that_of_the_single_module():
+    import importlib
+
+    assert skio.__all__ == IO_NAMES
+    module = importlib.import_module("skshapelet.io")
+    for name in IO_NAMES:
+        exec(f"from skshapelet.io import {name}", {})
+        assert getattr(module, name) is getattr(skio, name)
+    # the functions keep their documented behaviour, whatever file holds them
+    assert skio.episode_name("runs/ep_07.csv.gz") == "ep_07"
+    assert skio.TIME_UNITS["ms"] == 1e-3
+
+
 def test_csv_round_trip(tmp_path, recording):
     values, times = recording
     path = tmp_path / "ep.csv"

@@ -122,23 +122,12 @@ def _read_params(args) -> dict:
                 sampling_rate=args.sampling_rate, time_source=args.time_source)
 
 
-def _collect(sources, exclude=None) -> list[Path]:
-    """Episode paths from files and folders (a folder: its episode files)."""
-    from .. import io
+def _collect(sources, exclude=None) -> tuple[list[Path], list[str]]:
+    """Episode paths from files and folders (a folder: its episode files), names."""
+    from ..io._folders import _check_names, episode_paths
 
-    skip = None if exclude is None else Path(exclude).resolve()
-    paths = []
-    for source in sources:
-        path = Path(source)
-        if path.is_dir() and not (path / "metadata.yaml").exists():
-            found = [p for p in io.find_episodes(path) if p.resolve() != skip]
-            if not found:
-                raise ValueError(f"{path}: the folder holds no episode files "
-                                 f"({', '.join(io.EPISODE_SUFFIXES)})")
-            paths.extend(found)
-        else:
-            paths.append(path)
-    return paths
+    paths = episode_paths(sources, skip=exclude)
+    return paths, _check_names(paths)
 
 
 def _read_all(paths, args, channels=None):
@@ -376,9 +365,8 @@ def _cmd_fit(args, names):
         raise FileNotFoundError(f"cannot write {args.output}: no such folder "
                                 f"{out_dir}")
     model = _build_model(args)
-    paths = _collect(args.episodes, exclude=args.labels)
+    paths, episode_names = _collect(args.episodes, exclude=args.labels)
     names.paths = [str(p) for p in paths]
-    episode_names = io._check_names(paths)
     # without the raw chain the channels are chosen as the files are read, so
     # that a Downsampler in front of the detector sees only them
     X = _read_all(paths, args, None if args.raw else args.channels)
@@ -469,9 +457,8 @@ def _cmd_detect(args, names):
     from .. import io
 
     model = _load(args)
-    paths = _collect(args.files)
+    paths, episode_names = _collect(args.files)
     names.paths = [str(p) for p in paths]
-    episode_names = io._check_names(paths)
     X = _read_all(paths, args, _channels(model))
     events = _predict(model, X, args.verbose)
     if args.format != "text":
@@ -508,9 +495,8 @@ def _cmd_evaluate(args, names):
     from ..metrics import bag_report, event_report
 
     model = _load(args)
-    paths = _collect(args.files, exclude=args.labels)
+    paths, episode_names = _collect(args.files, exclude=args.labels)
     names.paths = [str(p) for p in paths]
-    episode_names = io._check_names(paths)
     X = _read_all(paths, args, _channels(model))
     y = io.read_labels(args.labels, episode_names)
     if any(isinstance(entry, set) for entry in y):

@@ -81,9 +81,8 @@ def cmd_plot(args, names) -> int:
 
     save(plot_shapelets(model), "shapelets.png")
     if args.files:
-        paths = _collect(args.files, exclude=args.labels)
+        paths, episode_names = _collect(args.files, exclude=args.labels)
         names.paths = [str(p) for p in paths]
-        episode_names = io._check_names(paths)
         X = _read_all(paths, args, _channels(model))
         y = (io.read_labels(args.labels, episode_names) if args.labels
              else [None] * len(X))
