@@ -12,13 +12,11 @@ from skshapelet.cli._main import EXIT_INPUT, EXIT_OK
 from skshapelet.datasets import make_contact_episodes
 from skshapelet.learn._suggest import (
     MAX_DISAGREEMENTS,
-    MAX_SURPLUS,
     STRATEGIES,
     farthest_points,
     match_features,
     medoid_points,
     pick_episodes,
-    surplus_points,
 )
 
 from ._synthetic import make_toy_events
@@ -81,28 +79,6 @@ def test_picks_count_shared_episodes_and_respect_the_budget():
     assert [p[1] for p in picks] == ["b"] * 3
     assert all(p[0] < 6 for p in picks)
     assert pick_episodes(chosen, {}, feats, 3, 2.0, timed=range(12)) == []
-
-
-def test_an_episode_with_surplus_detections_is_picked():
-    # one detection in every positive episode but episode 7 (three) and 9
-    # (none): 7 is picked first, for its surplus; at most MAX_SURPLUS such
-    found = [[(1.0, 0.1 + 0.01 * i)] for i in range(12)]
-    found[7] = [(1.0, 0.3), (4.0, 0.2), (6.0, 0.35)]
-    found[3] = [(1.0, 0.3), (4.0, 0.2)]
-    found[9] = []
-    pos = np.arange(12)
-    feats = {"a": (pos, match_features(found, [(0, 10)] * 12, 0.5))}
-    picks = pick_episodes({"a": found}, {}, feats, 3, 2.0)
-    assert picks[0][0] == 7 and picks[0][2].startswith("surplus: 3 detections")
-    assert sum(p[2].startswith("surplus") for p in picks) == MAX_SURPLUS == 1
-    # no surplus when every detected episode has the typical count
-    plain = [[(1.0, 0.1 + 0.01 * i)] for i in range(12)]
-    feats = {"a": (pos, match_features(plain, [(0, 10)] * 12, 0.5))}
-    assert not any(p[2].startswith("surplus")
-                   for p in pick_episodes({"a": plain}, {}, feats, 3, 2.0))
-    assert surplus_points([0, 0, 0], 2) == []
-    assert surplus_points([1, 2, 1], 0) == []
-    assert surplus_points([1, 2, 1, 2], 5) == [1, 3]
 
 
 def test_disagreeing_episodes_come_first(confound):

@@ -11,11 +11,7 @@ episodes where weak labels cannot decide. Per label, this module picks
    (``alternatives_``, a distinct shape that explains the weak labels almost as
    well) and the chosen one disagree: they match more than ``dt_max`` apart, or
    only one of them matches; a given time there says which shape is the event;
-2. at most one positive episode where the chosen shapelet fires more often
-   than it typically does (more detections than the median count of the
-   positive episodes it detects): a false alarm next to the event, or a
-   repeat, where a given time says which detection is the event;
-3. then, up to the budget, positive episodes that cover the label's matches:
+2. then, up to the budget, positive episodes that cover the label's matches:
    each episode is described by its match (distance relative to delta, 1 for
    a missed episode; number of detections; place in the episode; each scaled
    by its spread). The default, ``strategy="quantiles"``, orders the episodes
@@ -40,16 +36,12 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial.distance import cdist
 
-__all__ = ["MAX_DISAGREEMENTS", "MAX_SURPLUS", "STRATEGIES", "surplus_points",
-           "farthest_points", "medoid_points", "quantile_points", "match_features",
-           "pick_episodes"]
+__all__ = ["MAX_DISAGREEMENTS", "STRATEGIES", "farthest_points", "medoid_points",
+           "quantile_points", "match_features", "pick_episodes"]
 
 #: At most this many of a label's picks come from the episodes where an
-#: alternative shapelet and the chosen one disagree ...
+#: alternative shapelet and the chosen one disagree.
 MAX_DISAGREEMENTS = 2
-#: ... and at most this many from the positive episodes with more detections
-#: than the label's typical count (surplus detections).
-MAX_SURPLUS = 1
 
 
 
@@ -247,50 +239,6 @@ def match_features(events, duration, delta) -> np.ndarray:
     return f / scale
 
 
-def surplus_points(counts, n: int, start=()) -> list:
-    """Points with more detections than the typical count, most surplus first.
-
-    The typical count is the median count of the points with at least one
-    detection (the label's likely count, as the detection-aware choice
-    estimates it). A point above it holds a false alarm or a repeat the
-    other points do not show: the weak model is most likely wrong there, and
-    a given time says which of its detections is the event.
-
-    Parameters
-    ----------
-    counts : array-like of int
-        Detections per point (positive episode).
-    n : int
-        Number of points to add.
-    start : sequence of int, default=()
-        Points already picked (left out).
-
-    Returns
-    -------
-    picked : list of int
-        At most ``n`` points, largest surplus first (ties: the lowest index);
-        empty when no point lies above the typical count.
-
-    Examples
-    --------
-    >>> surplus_points([1, 1, 3, 0, 2, 1], 2)
-    [2, 4]
-    >>> surplus_points([1, 1, 3, 0, 2, 1], 2, start=[2])
-    [4]
-    >>> surplus_points([2, 2, 2], 1)
-    []
-    """
-    c = np.asarray(counts, dtype=np.int64).ravel()
-    if n <= 0 or not (c > 0).any():
-        return []
-    typical = np.median(c[c > 0])
-    free = np.ones(c.size, dtype=bool)
-    free[[int(i) for i in start]] = False
-    above = np.flatnonzero(free & (c > typical))
-    order = above[np.argsort(-c[above], kind="stable")]
-    return order[:n].tolist()
-
-
 def _best_time(ev):
     return min(ev, key=lambda e: e[1])[0] if len(ev) else None
 
@@ -368,15 +316,7 @@ def pick_episodes(chosen, alternatives, features, n_per_label: int,
             new = [disagree[k] for k in sub]
             for j in new:
                 picks.append((int(pos[j]), lab, "disagreement: " + reason[j]))
-        # 2. where the chosen shapelet fires more often than it typically does
-        counts = [len(mine[e]) for e in pos]
-        extra = surplus_points(counts, min(MAX_SURPLUS, want - len(new)),
-                               start=have + new)
-        for j in extra:
-            picks.append((int(pos[j]), lab, f"surplus: {counts[j]} detections"
-                          f" (typically {np.median([c for c in counts if c]):g})"))
-        new += extra
-        # 3. cover the label's matches
+        # 2. cover the label's matches
         rest = STRATEGIES[strategy](feats, want - len(new), start=have + new)
         for k, j in enumerate(rest):
             ev = mine[pos[j]]
