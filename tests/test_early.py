@@ -209,3 +209,64 @@ def test_prefer_early_needs_shared_detections_and_near_equal_scores():
     assert prefer_early(found, np.array([0.9, 0.9, 0.8]), 0, [12] * 3, [1] * 3) == 0
     # a later candidate is never preferred
     assert prefer_early([soon, ref], np.array([0.9, 0.9]), 0, [12] * 2, [1] * 2) == 0
+
+
+def test_f1_difference_se_is_the_delete_one_jackknife_of_the_weak_f1():
+    from skshapelet.learn._early_choice import f1_difference_se
+    from skshapelet.learn._refine import weak_detection_scores
+
+    rng = np.random.RandomState(3)
+    positive = rng.rand(30) < 0.5
+    counts = rng.poisson(0.8, (2, 30))
+    likely = np.ones(positive.sum(), dtype=int)
+    # the naive twin: the F1 difference without each episode in turn
+    d = []
+    for e in range(30):
+        keep = np.arange(30) != e
+        f1 = weak_detection_scores(counts[:, keep], positive[keep],
+                                   likely[keep[positive]])[0]
+        d.append(f1[0] - f1[1])
+    d = np.array(d)
+    naive = np.sqrt(29 / 30 * np.sum((d - d.mean()) ** 2))
+    assert f1_difference_se(counts, positive, likely, 0, 1) == pytest.approx(naive)
+    assert f1_difference_se(counts, positive, likely, 1, 1) == 0.0
+
+
+def test_early_choice_loses_no_more_f1_than_its_standard_error():
+    from skshapelet.learn._early_choice import early_choice
+    from skshapelet.learn._refine import weak_detection_scores
+
+    positive = np.array([True] * 64 + [False] * 64)
+    ep = np.arange(64)
+    late = (ep, np.zeros(64), np.full(64, 20))
+
+    def pick(soon, extra=False):
+        counts = np.array([np.bincount(f[0], minlength=128) for f in (late, soon)])
+        f1 = weak_detection_scores(counts, positive)[0]
+        if extra:   # the sooner one from the pool, scored by early_choice
+            return early_choice([late], f1[:1], 0, [12], positive, 128,
+                                extra_found=[soon], extra_lengths=[12])
+        return early_choice([late, soon], f1, 0, [12, 12], positive, 128)
+
+    # one episode fewer: within the paired error, so the sooner one is taken
+    assert pick((ep[1:], np.zeros(63), np.full(63, 14))) == 1
+    assert pick((ep[1:], np.zeros(63), np.full(63, 14)), extra=True) == 1
+    # two fewer: F1 within NEAR_EQUAL_F1 (0.016) but beyond the error
+    assert pick((ep[2:], np.zeros(62), np.full(62, 14))) == 0
+    # the same detections, but later: kept
+    assert pick((ep, np.zeros(64), np.full(64, 24))) == 0
+
+
+def test_sooner_pool_takes_candidates_cut_at_a_detection_that_complete_sooner():
+    from skshapelet.learn._early_choice import sooner_pool
+
+    chosen = (np.array([0, 1, 2]), np.zeros(3), np.array([10, 30, 50]))
+    sources = np.array([0, 1, 1, -1, 2, 2, 0])
+    starts = np.array([4, 40, 26, 0, 50, 60, 12])
+    lengths = np.full(7, 12)
+    # chosen (length 16) completes at start + 15 + 2, a 12-sample candidate
+    # at start + 11 + 1: starts 4 (16 < 27), 26 (38 < 47), 50 (62 < 67) and
+    # 12 (24 < 27) are sooner; 40 (52 > 47) and 60 (72 > 67) overlap a
+    # detection but complete later; an episode not sampled (-1) is skipped
+    assert sooner_pool(sources, starts, lengths, chosen, 16).tolist() == [0, 2, 4, 6]
+    assert sooner_pool(sources, starts, lengths, chosen, 16, max_n=2).tolist() == [0, 2]
