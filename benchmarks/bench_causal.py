@@ -45,6 +45,10 @@ the budget below which each label's F1 falls by more than 0.01. Writes
 against median latency (``bench_causal_latency[_quick].png``)::
 
     python benchmarks/bench_causal.py --latency --quick
+
+``--only NAME...`` runs some data sets, ``--modes PART...`` reruns the modes
+whose names contain a part (e.g. ``--modes low-latency``); the rest of the
+JSON is kept from the last run (with the commit it came from).
 """
 
 from __future__ import annotations
@@ -348,22 +352,32 @@ def run_latency(args):
             ("contacts", lambda: load_contacts(random_state=0)),
             ("synthetic 50 Hz", lambda: load_contacts(
                 sampling_rate=50.0, noise=0.12, random_state=7))]
+    stem = "bench_causal_latency" + ("_quick" if args.quick else "")
+    old = RESULTS / (stem + ".json")
+    previous = json.loads(old.read_text()) if old.exists() else {}
     for name, load in sets:
         if (args.only and name not in args.only) or (name == "HIRO"
                                                      and args.skip_hiro):
             continue
         X, y, splits, make, plan_of = load()
         print(f"{name}: {len(X)} episodes, {len(splits)} folds", flush=True)
-        modes = latency_modes(X, y, splits, make, plan_of)
+        chosen = [m for m in LATENCY_MODES
+                  if not args.modes or any(k in m[0] for k in args.modes)]
+        modes = latency_modes(X, y, splits, make, plan_of, chosen)
         print_modes(name, modes)
         report[name] = {"n_episodes": len(X), "folds": len(splits), "modes": modes}
+        if args.modes and name in previous:   # the other modes from the last run
+            kept = {k: v for k, v in previous[name]["modes"].items()
+                    if k not in modes}
+            report[name]["modes"] = {k: modes.get(k, kept.get(k))
+                                     for k in [m[0] for m in LATENCY_MODES]
+                                     if k in modes or k in kept}
+            report[name]["git_other_modes"] = previous[name].get(
+                "git", previous.get("git"))
     commit, dirty = git_state()
     report["git"] = {"commit": commit, "dirty": dirty}
     report["machine"] = machine_meta(numpy=np.__version__)
-    stem = "bench_causal_latency" + ("_quick" if args.quick else "")
-    old = RESULTS / (stem + ".json")
-    if args.only and old.exists():   # a partial run updates its data sets only
-        previous = json.loads(old.read_text())
+    if args.only and previous:   # a partial run updates its data sets only
         for name in [k for k, v in previous.items()
                      if isinstance(v, dict) and "modes" in v and k not in report]:
             report[name] = {**previous[name], "git": previous.get("git")}
@@ -382,6 +396,9 @@ def main():
                         help="compare the confirmation rules (issue 25)")
     parser.add_argument("--only", nargs="*", default=None,
                         help="with --latency: data sets to run (by name)")
+    parser.add_argument("--modes", nargs="*", default=None,
+                        help="with --latency: modes to rerun (parts of their "
+                             "names); the others are kept from the last run")
     args = parser.parse_args()
     if args.quick:
         args.episodes, args.folds = 120, 3
