@@ -321,18 +321,13 @@ def choose_by_detections(ctx, result):
         candidate in it, the weak detection F1 of Alg. 1's choice and of
         the chosen one (and the chosen rule under ``"auto"``) and the median
         likely count of the sampled positive episodes (``likely_count``).
-        Under ``"early"`` the chosen candidate is the soonest of the
-        near-equal ones (:func:`~skshapelet.learn._early_choice.choose_early`),
-        and ``early_from_pool`` says whether it came from the wider pool.
     """
     rule_setting = ctx.settings.suppression_window
     auto = rule_setting == "auto"
     best = dict(result.best)
     # one candidate leaves nothing to choose, except the rule under "auto"
-    # and the sooner pool candidates under "early"
-    wider = auto or rule_setting == "early"
     labels = [lab for lab, short in result.shortlists.items()
-              if len(short) > 1 or (wider and short)]
+              if len(short) > 1 or (auto and short)]
     if not labels:
         return best, {}
     sample = ctx.sample
@@ -372,8 +367,6 @@ def choose_by_detections(ctx, result):
                        "weak_f1": float(f1[choice])}
         if auto:
             report[lab]["window"] = rule
-        if not auto and rules[0] == "early":
-            report[lab]["early_from_pool"] = best[lab] not in short
     return best, report
 
 
