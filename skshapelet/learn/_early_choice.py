@@ -24,11 +24,10 @@ from __future__ import annotations
 import numpy as np
 
 from ..detect._minima import minima_order
-from ._refine import _likely, detections_by_rule, weak_detection_scores
+from ._refine import _likely
 
 __all__ = ["EARLY_ANCHORS", "NEAR_EQUAL_F1", "MIN_SHARED_FRACTION", "completion_lead",
-           "SOONER_POOL", "f1_difference_se", "prefer_early", "sooner_pool",
-           "early_choice", "choose_early"]
+           "f1_difference_se", "prefer_early", "early_choice"]
 
 #: Where the early rule's candidate windows hold their extremum (fractions of
 #: the length, :func:`skshapelet.learn._candidates.anchor_offsets`): centred
@@ -43,11 +42,6 @@ NEAR_EQUAL_F1 = 0.02
 #: A candidate is compared with the chosen one only if it detects (near the
 #: same place) at least this fraction of the chosen one's detections.
 MIN_SHARED_FRACTION = 0.8
-
-#: Besides the shortlist, at most this many candidates of the wider pool (by
-#: gain) that were cut at one of the chosen candidate's detections and
-#: complete sooner there are compared (:func:`sooner_pool`).
-SOONER_POOL = 8
 
 
 def completion_lead(ref, other, ref_length, other_length, ref_wait, other_wait):
@@ -237,106 +231,7 @@ def prefer_early(found, scores, choice, lengths, waits,
     return best
 
 
-def sooner_pool(sources, starts, lengths, chosen, chosen_length,
-                max_n=SOONER_POOL):
-    """Pool candidates cut at one of the chosen's detections, completing sooner.
-
-    A candidate is cut from a window of a training episode. When that
-    episode is sampled and the chosen candidate detects something there
-    whose window overlaps the candidate's, the candidate shows the same
-    occurrence; it is worth comparing when its window (with the early
-    rule's look-ahead) completes before the chosen one's detection does.
-
-    Parameters
-    ----------
-    sources : ndarray of int
-        For every pool candidate, the sample position of its source episode
-        (-1 when that episode is not sampled).
-    starts, lengths : ndarray of int
-        Its window's start in that episode and its length.
-    chosen : tuple of (ndarray of int, ndarray, ndarray of int)
-        The chosen candidate's detections on the sample.
-    chosen_length : int
-    max_n : int, default=SOONER_POOL
-
-    Returns
-    -------
-    ndarray of int
-        Positions in the pool (in its order) of at most ``max_n`` such
-        candidates.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> chosen = (np.array([0, 1]), np.zeros(2), np.array([10, 30]))
-    >>> sooner_pool(np.array([0, 1, 1, -1]), np.array([4, 40, 26, 0]),
-    ...             np.array([12, 12, 12, 12]), chosen, 16)
-    array([0, 2])
-    """
-    sources, starts = np.asarray(sources), np.asarray(starts)
-    lengths = np.asarray(lengths)
-    c_ep, _, c_start = chosen
-    c_ep, c_start = np.asarray(c_ep), np.asarray(c_start)
-    c_done = c_start + chosen_length - 1 + minima_order(chosen_length, "early")
-    keep = []
-    for k in range(len(sources)):
-        if sources[k] < 0:
-            continue
-        at = c_ep == sources[k]
-        ends = starts[k] + lengths[k]
-        overlap = at & (c_start < ends) & (starts[k] < c_start + chosen_length)
-        done = ends - 1 + minima_order(int(lengths[k]), "early")
-        if overlap.any() and done < c_done[overlap].min():
-            keep.append(k)
-            if len(keep) == max_n:
-                break
-    return np.array(keep, dtype=np.intp)
-
-
-def choose_early(ctx, result, label, found, scores, choice, specs, known,
-                 spec_of):
-    """The fit's choice of ``label``'s candidate under the early rule.
-
-    The shortlist (``found``, ``scores``, ``specs``) and up to
-    :data:`SOONER_POOL` candidates of the wider pool that complete sooner
-    than ``choice`` on its own detections (:func:`sooner_pool`) are compared
-    by :func:`early_choice`; the pool's are scored on ``ctx.sample`` with the
-    shortlist's likely counts.
-
-    Returns
-    -------
-    Choice
-        The chosen candidate, from the shortlist or the pool.
-    """
-    short = result.shortlists[label]
-    groups = result.groups
-    seen = {(c.group, c.index) for c in short}
-    pool = [c for c in result.pools.get(label, [])
-            if (c.group, c.index) not in seen]
-    where = {int(e): k for k, e in enumerate(ctx.sample)}
-    extra = []
-    if pool:
-        sources = np.array([where.get(int(groups[c.group].episodes[c.index]), -1)
-                            for c in pool])
-        starts = np.array([int(groups[c.group].starts[c.index]) for c in pool])
-        lengths = np.array([groups[c.group].length for c in pool])
-        picked = sooner_pool(sources, starts, lengths, found[choice],
-                             int(specs[choice][0].shape[0]))
-        extra = [pool[k] for k in picked]
-    positive = np.array([label in ctx.sets[i] for i in ctx.sample])
-    n = len(ctx.sample)
-    extra_found = (detections_by_rule(ctx.prepared, [spec_of(groups, c)
-                                                     for c in extra],
-                                      ("early",))["early"] if extra else [])
-    k = early_choice(found, scores, choice,
-                     [int(sp[0].shape[0]) for sp in specs], positive, n, known,
-                     extra_found=extra_found,
-                     extra_lengths=[groups[c.group].length for c in extra])
-    return short[k] if k < len(short) else extra[k - len(short)]
-
-
-def early_choice(found, scores, choice, lengths, positive, n_episodes, known=None,
-                 extra_found=(), extra_lengths=()):
+def early_choice(found, scores, choice, lengths, positive, n_episodes, known=None):
     """The fit's choice under the early rule: :func:`prefer_early` with errors.
 
     Parameters
@@ -355,18 +250,13 @@ def early_choice(found, scores, choice, lengths, positive, n_episodes, known=Non
     n_episodes : int
     known : ndarray of int of shape (n_episodes,), optional
         Known numbers of events (given times), -1 elsewhere.
-    extra_found : list of tuples, optional
-        Detections of further candidates (e.g. :func:`sooner_pool`'s),
-        scored with the likely counts of ``found``.
-    extra_lengths : sequence of int, optional
-        Their lengths.
 
     Returns
     -------
     int
-        The chosen candidate (positions past ``found`` are the extra ones):
-        the soonest to complete among those whose F1 deficit is within both
-        :data:`NEAR_EQUAL_F1` and its standard error (:func:`f1_difference_se`).
+        The chosen candidate: the soonest to complete among those whose F1
+        deficit is within both :data:`NEAR_EQUAL_F1` and its standard error
+        (:func:`f1_difference_se`).
 
     Examples
     --------
@@ -386,14 +276,6 @@ def early_choice(found, scores, choice, lengths, positive, n_episodes, known=Non
     positive = np.asarray(positive, dtype=bool)
     counts = np.array([np.bincount(f[0], minlength=n_episodes) for f in found])
     likely = _likely(counts, positive, known)
-    found, lengths = list(found) + list(extra_found), list(lengths) + list(
-        extra_lengths)
-    if len(extra_found):
-        more = np.array([np.bincount(f[0], minlength=n_episodes)
-                         for f in extra_found])
-        scores = np.concatenate([scores, weak_detection_scores(
-            more, positive, likely)[0]])
-        counts = np.concatenate([counts, more])
     se = [f1_difference_se(counts, positive, likely, choice, i)
           for i in range(len(found))]
     return prefer_early(found, scores, choice, lengths,

@@ -43,7 +43,7 @@ from ..detect._minima import (
 )
 from ._ambiguity import MAX_CHECKED, alternatives, match_times
 from ._calibration import calibrate_shapelet
-from ._early_choice import choose_early
+from ._early_choice import early_choice
 from ._refine import (
     SampleWindows,
     best_match_of,
@@ -353,11 +353,12 @@ def choose_by_detections(ctx, result):
         else:
             choice, f1 = _choose_among(
                 mine[rules[0]], membership[j, sample], len(sample), known)
+            if rules[0] == "early":   # the soonest of the near-equal ones
+                lengths = [int(cands[i][0].shape[0])
+                           for i in np.flatnonzero(owner == j)]
+                choice = early_choice(mine[rules[0]], f1, choice, lengths,
+                                      membership[j, sample], len(sample), known)
         best[lab] = short[choice]
-        if not auto and rules[0] == "early":   # the soonest of the near-equal
-            best[lab] = choose_early(ctx, result, lab, mine["early"], f1, choice,
-                                     [cands[i] for i in np.flatnonzero(owner == j)],
-                                     known, _spec)
         counts = np.array([np.bincount(f[0], minlength=len(sample))
                            for f in mine[rules[-1]]])
         report[lab] = {"likely_count": float(np.median(likely_counts(
