@@ -209,3 +209,50 @@ def test_prefer_early_needs_shared_detections_and_near_equal_scores():
     assert prefer_early(found, np.array([0.9, 0.9, 0.8]), 0, [12] * 3, [1] * 3) == 0
     # a later candidate is never preferred
     assert prefer_early([soon, ref], np.array([0.9, 0.9]), 0, [12] * 2, [1] * 2) == 0
+
+
+def test_f1_difference_se_is_the_delete_one_jackknife_of_the_weak_f1():
+    from skshapelet.learn._early_choice import f1_difference_se
+    from skshapelet.learn._refine import weak_detection_scores
+
+    rng = np.random.RandomState(3)
+    positive = rng.rand(30) < 0.5
+    counts = rng.poisson(0.8, (2, 30))
+    likely = np.ones(positive.sum(), dtype=int)
+    # the naive twin: the F1 difference without each episode in turn
+    d = []
+    for e in range(30):
+        keep = np.arange(30) != e
+        f1 = weak_detection_scores(counts[:, keep], positive[keep],
+                                   likely[keep[positive]])[0]
+        d.append(f1[0] - f1[1])
+    d = np.array(d)
+    naive = np.sqrt(29 / 30 * np.sum((d - d.mean()) ** 2))
+    assert f1_difference_se(counts, positive, likely, 0, 1) == pytest.approx(naive)
+    assert f1_difference_se(counts, positive, likely, 1, 1) == 0.0
+
+
+def test_early_choice_loses_no_more_f1_than_its_standard_error():
+    from skshapelet.learn._early_choice import early_choice, prefer_early
+    from skshapelet.learn._refine import weak_detection_scores
+
+    positive = np.array([True] * 64 + [False] * 64)
+    ep = np.arange(64)
+    late = (ep, np.zeros(64), np.full(64, 20))
+
+    def scores(soon):
+        counts = np.array([np.bincount(f[0], minlength=128) for f in (late, soon)])
+        return weak_detection_scores(counts, positive)[0]
+
+    def pick(soon):
+        return early_choice([late, soon], scores(soon), 0, [12, 12], positive, 128)
+
+    # one episode fewer: within the paired error, so the sooner one is taken
+    assert pick((ep[1:], np.zeros(63), np.full(63, 14))) == 1
+    # two fewer: F1 within NEAR_EQUAL_F1 (0.016 below) but beyond the error;
+    # the earlier rule (0.02 alone) took it
+    two = (ep[2:], np.zeros(62), np.full(62, 14))
+    assert pick(two) == 0
+    assert prefer_early([late, two], scores(two), 0, [12, 12], [1, 1]) == 1
+    # the same detections, but later: kept
+    assert pick((ep, np.zeros(64), np.full(64, 24))) == 0
