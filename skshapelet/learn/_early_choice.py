@@ -13,21 +13,14 @@ their completion samples there is measured without knowing the event's time.
 where both fire; :func:`prefer_early` picks, among the candidates whose weak
 detection F1 is within :data:`NEAR_EQUAL_F1` of the chosen one, the one that
 completes earliest relative to it (the chosen one when none is earlier).
-:func:`early_choice`, the fit's hook, narrows that tolerance for every
-candidate to the jackknife standard error of its F1 difference with the
-chosen one (:func:`f1_difference_se`), so the preference never gives up
-more detection F1 than the sample of episodes could explain.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..detect._minima import minima_order
-from ._refine import _likely
-
 __all__ = ["EARLY_ANCHORS", "NEAR_EQUAL_F1", "MIN_SHARED_FRACTION", "completion_lead",
-           "f1_difference_se", "prefer_early", "early_choice"]
+           "prefer_early"]
 
 #: Where the early rule's candidate windows hold their extremum (fractions of
 #: the length, :func:`skshapelet.learn._candidates.anchor_offsets`): centred
@@ -109,72 +102,8 @@ def completion_lead(ref, other, ref_length, other_length, ref_wait, other_wait):
     return float(np.median(leads[found])), float(found.mean())
 
 
-def f1_difference_se(counts, positive, likely, a, b):
-    """Jackknife standard error of weak detection F1 of ``a`` minus ``b``.
-
-    The weak detection F1 (:func:`skshapelet.learn._refine.weak_detection_scores`)
-    sums hits, false alarms and misses over the sampled episodes; both
-    candidates are scored on the same episodes, so the difference of their
-    F1 is paired. Leaving out one episode at a time (the likely counts held
-    fixed) gives its delete-one jackknife standard error: how much of the
-    difference the sample of episodes alone could make.
-
-    Parameters
-    ----------
-    counts : ndarray of int of shape (n_candidates, n_episodes)
-        Detections of every candidate in every sampled episode.
-    positive : ndarray of bool of shape (n_episodes,)
-    likely : ndarray of int of shape (n_positive,)
-        The likely (or known) number of events of every positive episode.
-    a, b : int
-        Rows of the two candidates.
-
-    Returns
-    -------
-    float
-        Zero when the two detect alike in every episode.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> positive = np.array([True] * 4 + [False] * 4)
-    >>> counts = np.array([[1, 1, 1, 1, 0, 0, 0, 0],
-    ...                    [1, 1, 1, 1, 0, 0, 0, 0],
-    ...                    [1, 1, 1, 0, 1, 0, 0, 0]])
-    >>> likely = np.ones(4, dtype=int)
-    >>> f1_difference_se(counts, positive, likely, 0, 1)
-    0.0
-    >>> round(f1_difference_se(counts, positive, likely, 0, 2), 3)
-    0.195
-    """
-    counts = np.asarray(counts, dtype=np.int64)
-    positive = np.asarray(positive, dtype=bool)
-    n = counts.shape[1]
-    if n < 2:
-        return 0.0
-
-    def parts(row):
-        h = np.zeros(n)
-        f = counts[row].astype(np.float64)   # negatives: every detection is false
-        m = np.zeros(n)
-        pos = counts[row, positive]
-        h[positive] = np.minimum(pos, likely)
-        f[positive] = np.maximum(pos - likely, 0)
-        m[positive] = likely - h[positive]
-        return h, f, m
-
-    def f1_without(h, f, m):
-        hits, false, missed = h.sum() - h, f.sum() - f, m.sum() - m
-        with np.errstate(invalid="ignore", divide="ignore"):
-            return np.where(hits > 0, 2 * hits / (2 * hits + false + missed), 0.0)
-
-    d = f1_without(*parts(a)) - f1_without(*parts(b))
-    return float(np.sqrt((n - 1) / n * np.sum((d - d.mean()) ** 2)))
-
-
 def prefer_early(found, scores, choice, lengths, waits,
-                 tolerance=NEAR_EQUAL_F1, min_shared=MIN_SHARED_FRACTION,
-                 deficit_se=None):
+                 tolerance=NEAR_EQUAL_F1, min_shared=MIN_SHARED_FRACTION):
     """The near-equal candidate that completes earliest relative to ``choice``.
 
     Parameters
@@ -190,17 +119,12 @@ def prefer_early(found, scores, choice, lengths, waits,
         Every candidate's length and the rule's look-ahead for it.
     tolerance : float, default=NEAR_EQUAL_F1
     min_shared : float, default=MIN_SHARED_FRACTION
-    deficit_se : sequence of float, optional
-        Every candidate's standard error of its F1 difference with
-        ``choice`` (:func:`f1_difference_se`). When given, a candidate may
-        lose at most ``min(tolerance, deficit_se[i])`` of F1: no more than
-        the sample of episodes could explain.
 
     Returns
     -------
     choice : int
         The candidate with the largest positive median lead over ``choice``
-        (:func:`completion_lead`) among those within the tolerance of its
+        (:func:`completion_lead`) among those within ``tolerance`` of its
         score that share at least ``min_shared`` of its detections; ties keep
         the earlier position; ``choice`` itself when none completes sooner.
 
@@ -212,72 +136,14 @@ def prefer_early(found, scores, choice, lengths, waits,
     >>> c = (np.array([0, 1]), np.zeros(2), np.array([2, 30]))   # worse F1
     >>> prefer_early([a, b, c], np.array([0.9, 0.89, 0.5]), 0, [20] * 3, [2] * 3)
     1
-    >>> prefer_early([a, b, c], np.array([0.9, 0.89, 0.5]), 0, [20] * 3, [2] * 3,
-    ...              deficit_se=[0.0, 0.005, 0.1])   # b's loss is not noise
-    0
     """
     scores = np.asarray(scores, dtype=np.float64)
-    allowed = np.full(len(found), float(tolerance))
-    if deficit_se is not None:
-        allowed = np.minimum(allowed, np.asarray(deficit_se, dtype=np.float64))
     best, best_lead = int(choice), 0.0
     for i in range(len(found)):
-        if i == choice or scores[i] < scores[choice] - allowed[i]:
+        if i == choice or scores[i] < scores[choice] - tolerance:
             continue
         lead, shared = completion_lead(found[choice], found[i], lengths[choice],
                                        lengths[i], waits[choice], waits[i])
         if shared >= min_shared and lead > best_lead:
             best, best_lead = i, lead
     return best
-
-
-def early_choice(found, scores, choice, lengths, positive, n_episodes, known=None):
-    """The fit's choice under the early rule: :func:`prefer_early` with errors.
-
-    Parameters
-    ----------
-    found : list of tuples
-        Detections of the shortlisted candidates under the early rule, on the
-        sampled episodes (:func:`skshapelet.learn._refine.detections_of`).
-    scores : ndarray of shape (n_candidates,)
-        Their weak detection F1.
-    choice : int
-        The candidate of the best score.
-    lengths : sequence of int
-        The candidates' lengths.
-    positive : ndarray of bool of shape (n_episodes,)
-        Sampled episodes that hold the label.
-    n_episodes : int
-    known : ndarray of int of shape (n_episodes,), optional
-        Known numbers of events (given times), -1 elsewhere.
-
-    Returns
-    -------
-    int
-        The chosen candidate: the soonest to complete among those whose F1
-        deficit is within both :data:`NEAR_EQUAL_F1` and its standard error
-        (:func:`f1_difference_se`).
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> positive = np.array([True] * 64 + [False] * 64)
-    >>> ep = np.arange(64)
-    >>> late = (ep, np.zeros(64), np.full(64, 20))
-    >>> soon = (ep[1:], np.zeros(63), np.full(63, 14))   # 6 sooner, misses one
-    >>> early_choice([late, soon], np.array([1.0, 126 / 127]), 0, [12, 12],
-    ...              positive, 128)                    # within its error
-    1
-    >>> soon = (ep[2:], np.zeros(62), np.full(62, 14))   # misses two
-    >>> early_choice([late, soon], np.array([1.0, 124 / 126]), 0, [12, 12],
-    ...              positive, 128)        # within 0.02, beyond its error
-    0
-    """
-    positive = np.asarray(positive, dtype=bool)
-    counts = np.array([np.bincount(f[0], minlength=n_episodes) for f in found])
-    likely = _likely(counts, positive, known)
-    se = [f1_difference_se(counts, positive, likely, choice, i)
-          for i in range(len(found))]
-    return prefer_early(found, scores, choice, lengths,
-                        [minima_order(n, "early") for n in lengths],
-                        deficit_se=se)

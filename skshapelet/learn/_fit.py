@@ -43,7 +43,7 @@ from ..detect._minima import (
 )
 from ._ambiguity import MAX_CHECKED, alternatives, match_times
 from ._calibration import calibrate_shapelet
-from ._early_choice import early_choice
+from ._early_choice import prefer_early
 from ._refine import (
     SampleWindows,
     best_match_of,
@@ -356,8 +356,8 @@ def choose_by_detections(ctx, result):
             if rules[0] == "early":   # the soonest of the near-equal ones
                 lengths = [int(cands[i][0].shape[0])
                            for i in np.flatnonzero(owner == j)]
-                choice = early_choice(mine[rules[0]], f1, choice, lengths,
-                                      membership[j, sample], len(sample), known)
+                choice = prefer_early(mine[rules[0]], f1, choice, lengths,
+                                      [minima_order(n, "early") for n in lengths])
         best[lab] = short[choice]
         counts = np.array([np.bincount(f[0], minlength=len(sample))
                            for f in mine[rules[-1]]])
