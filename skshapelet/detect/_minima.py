@@ -483,7 +483,9 @@ def timed_f1(at, given, dt_max):
         The given times of the label in the same episodes.
     dt_max : float
         A detection within ``dt_max`` of a given time is its hit (each given
-        time takes its nearest free detection); the others are false alarms.
+        time takes its nearest free detection,
+        :func:`skshapelet.metrics._matching.match_nearest_free`); the others
+        are false alarms.
 
     Returns
     -------
@@ -496,18 +498,17 @@ def timed_f1(at, given, dt_max):
     >>> timed_f1([np.array([1.0, 5.0])], [np.array([1.2])], 0.5)
     0.6666666666666666
     """
-    hits = false = n_given = 0
-    for det, want in zip(at, given):
-        det = np.sort(np.asarray(det, dtype=np.float64))
-        want = np.asarray(want, dtype=np.float64)
-        n_given += want.size
-        used = np.zeros(det.size, dtype=bool)
-        for t in want:
-            free = np.flatnonzero(~used & (np.abs(det - t) < dt_max))
-            if free.size:
-                used[free[np.argmin(np.abs(det[free] - t))]] = True
-        hits += int(used.sum())
-        false += int((~used).sum())
-    if hits + false + n_given == 0:
+    from ..metrics._matching import match_nearest_free
+
+    pred = [np.asarray(det, dtype=np.float64).reshape(-1) for det in at]
+    true = [np.asarray(want, dtype=np.float64).reshape(-1) for want in given]
+    n_pred, n_given = sum(p.size for p in pred), sum(t.size for t in true)
+    if n_pred + n_given == 0:
         return 1.0
+    episode = np.arange(len(true))
+    hits = len(match_nearest_free(
+        np.repeat(episode, [t.size for t in true]), np.concatenate(true),
+        np.repeat(episode, [p.size for p in pred]), np.concatenate(pred),
+        dt_max)[0])
+    false = n_pred - hits
     return 2 * hits / (2 * hits + false + (n_given - hits)) if hits else 0.0

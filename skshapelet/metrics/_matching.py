@@ -27,7 +27,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-__all__ = ["match_greedy", "match_optimal", "nearest_in_group"]
+__all__ = ["match_greedy", "match_nearest_free", "match_optimal",
+           "nearest_in_group"]
 
 _EMPTY = np.zeros(0, dtype=np.intp)
 
@@ -222,6 +223,59 @@ def match_greedy(
     first = np.minimum.reduceat(np.where(at_min, np.arange(cand.size), cand.size),
                                 starts)
     return cand[first], owner_of[starts]
+
+
+def match_nearest_free(
+    true_group: np.ndarray,
+    true_time: np.ndarray,
+    pred_group: np.ndarray,
+    pred_time: np.ndarray,
+    dt_max: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Match with the nearest-free greedy rule (beyond the thesis).
+
+    Every true event, in time order within its group, takes the nearest
+    prediction of its group that no earlier true event has taken, if
+    ``|dt| < dt_max`` (ties: the earlier prediction). Unlike Alg. 7
+    (:func:`match_greedy`), a true event whose nearest prediction is taken
+    looks for the next free one, and nobody loses a prediction once taken.
+    The fit-time choices score detections with it
+    (:func:`skshapelet.detect._minima.timed_f1`).
+
+    Parameters and returns as :func:`match_greedy`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> args = (np.zeros(2, int), np.array([0.0, 0.5]),
+    ...         np.zeros(2, int), np.array([-1.0, 0.4]))
+    >>> match_nearest_free(*args, dt_max=2.0)
+    (array([0, 1]), array([1, 0]))
+    >>> match_greedy(*args, dt_max=2.0)  # Alg. 7: 0.5 takes 0.4 from 0.0
+    (array([1]), array([1]))
+    """
+    if len(true_time) == 0 or len(pred_time) == 0:
+        return _EMPTY, _EMPTY
+    tkey, pkey = _sort_keys((true_group, pred_group), (true_time, pred_time))
+    by_pred = np.argsort(pkey, kind="stable")
+    sorted_group, sorted_time = pred_group[by_pred], pred_time[by_pred]
+    free = np.ones(by_pred.size, dtype=bool)
+    true_index, pred_index = [], []
+    for i in np.argsort(tkey, kind="stable"):
+        lo, hi = np.searchsorted(sorted_group, true_group[i], side="left"), \
+            np.searchsorted(sorted_group, true_group[i], side="right")
+        s, e = _abs_diff(sorted_time[lo:hi], true_time[i])
+        ok = np.flatnonzero(free[lo:hi] & _within(s, e, dt_max))
+        if ok.size:
+            best = ok[0]
+            for k in ok[1:]:  # exact minimum, the first of equal ones
+                if _less(s[k], e[k], s[best], e[best]):
+                    best = k
+            free[lo + best] = False
+            true_index.append(i)
+            pred_index.append(by_pred[lo + best])
+    return (np.asarray(true_index, dtype=np.intp),
+            np.asarray(pred_index, dtype=np.intp))
 
 
 def _dp_one(
