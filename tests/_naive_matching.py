@@ -69,6 +69,20 @@ def greedy_one(r, p, dt_max):
     return [(i, j) for j, i in tps.items()]
 
 
+def nearest_free_one(r, p, dt_max):
+    """Every true time in order takes its nearest free prediction (ties: the first)."""
+    dist = _exact_distances(r, p)
+    limit = Fraction(dt_max)
+    used, pairs = set(), []
+    for i in range(len(r)):
+        free = [j for j in range(len(p)) if j not in used and dist[i][j] < limit]
+        if free:
+            j = min(free, key=lambda j: dist[i][j])  # min keeps the first of ties
+            used.add(j)
+            pairs.append((i, j))
+    return pairs
+
+
 def optimal_one(r, p, dt_max):
     """Exhaustive search over all one-to-one matchings: most pairs, then least |dt|.
 

@@ -24,6 +24,7 @@ from skshapelet.metrics._matching import (
     _dp_batch,
     _dp_one,
     match_greedy,
+    match_nearest_free,
     match_optimal,
     nearest_in_group,
 )
@@ -35,7 +36,12 @@ from tests._dummy import (
     StepDetector,
     make_step_data,
 )
-from tests._naive_matching import lsa_optimal, naive_greedy, naive_optimal
+from tests._naive_matching import (
+    lsa_optimal,
+    naive_greedy,
+    naive_optimal,
+    nearest_free_one,
+)
 
 MATCHINGS = ["greedy", "optimal"]
 
@@ -375,7 +381,7 @@ def test_distances_are_compared_without_rounding():
 
 def test_kernels_on_empty_and_duplicate_input():
     empty = np.zeros(0, dtype=np.intp)
-    for kernel in (match_greedy, match_optimal):
+    for kernel in (match_greedy, match_optimal, match_nearest_free):
         ti, pi = kernel(empty, np.zeros(0), np.zeros(1, np.intp), np.ones(1), 2.0)
         assert ti.size == pi.size == 0
         ti, pi = kernel(np.zeros(1, np.intp), np.ones(1), empty, np.zeros(0), 2.0)
@@ -384,6 +390,29 @@ def test_kernels_on_empty_and_duplicate_input():
     nearest, d, err = nearest_in_group(np.array([0]), np.array([1.0]),
                                   np.array([0, 0, 0]), np.array([2.0, 0.0, 0.0]))
     assert nearest.tolist() == [1] and d.tolist() == [1.0] and err.tolist() == [0]
+
+
+def test_nearest_free_rule_equals_its_loop():
+    # the rule the fit-time timed F1 counts with (detect._minima.timed_f1):
+    # on a coarse grid, with ties and crowded groups, pair for pair
+    rng = np.random.default_rng(5)
+    for dt_max in (0.25, 1.0, 3.0):
+        tg, tt, pg, pt, expected = [], [], [], [], []
+        n_true = n_pred = 0
+        for group in range(60):
+            r = np.sort(rng.integers(0, 16, size=int(rng.integers(0, 6))) / 4.0)
+            p = rng.integers(0, 16, size=int(rng.integers(0, 6))) / 4.0
+            by_time = np.argsort(p, kind="stable")
+            expected += [(n_true + i, n_pred + int(by_time[j])) for i, j in
+                         nearest_free_one(r.tolist(), p[by_time].tolist(), dt_max)]
+            tg += [group] * r.size
+            pg += [group] * p.size
+            tt += r.tolist()
+            pt += p.tolist()
+            n_true, n_pred = n_true + r.size, n_pred + p.size
+        ti, pi = match_nearest_free(np.array(tg), np.array(tt), np.array(pg),
+                                    np.array(pt), dt_max)
+        assert sorted(zip(ti.tolist(), pi.tolist())) == sorted(expected)
 
 
 def test_vectorised_dynamic_program_equals_the_loop():
