@@ -18,7 +18,8 @@ thesis shows for its method:
 - :func:`plot_feature_space`: the one-dimensional best-match-distance feature
   space of one shapelet with its delta, episodes with and without the label in
   two colours (thesis Fig. 3.7);
-- :func:`save_demo_plots`: all of them as PNG files.
+- :func:`save_demo_plots`: all of them as PNG files (the demo's figures,
+  defined with the demo in ``skshapelet/cli/_demo_plots.py``).
 
 matplotlib is an optional dependency (``pip install skshapelet[plot]``); it
 is imported when a function is called, never when this module is imported.
@@ -29,11 +30,10 @@ making many.
 
 from __future__ import annotations
 
-import os
-from pathlib import Path
-
 import numpy as np
 
+# the demo's figures (they live with the demo), public here as before
+from .cli._demo_plots import save_demo_plots
 from .core._data import check_labels
 from .core._distance import distance_profile
 from .detect._minima import detect_events, event_time, shapelet_window
@@ -869,95 +869,3 @@ def _draw_feature_space(plt, det, s, distances, sets, random_state, figsize):
     ax.grid(axis="x", alpha=0.3)
     fig.tight_layout()
     return fig
-
-
-# ------------------------------------------------------------------ all plots
-
-
-def _file_label(label):
-    return "".join(c if c.isalnum() or c in "-_" else "_" for c in str(label))
-
-
-def save_demo_plots(detector, X, y, directory, *, y_pred=None, dpi=110):
-    """Write the plots of a fitted model on a data set as PNG files.
-
-    Writes ``shapelets.png``; ``detection.png`` (all labels on the episode
-    with the most distinct labelled events); ``detection_<label>.png`` (each
-    label on the first episode holding it, or an episode where it was
-    detected); ``feature_space_<label>.png`` for every label; and, when ``y``
-    has the timed form, ``event_report.png``, ``time_offsets.png`` and
-    ``label_confusion.png`` (of ``y_pred``). ``skshapelet demo --plots DIR``
-    calls this function.
-
-    Parameters
-    ----------
-    detector : WeakShapeletEventDetector or Pipeline
-        A fitted detector or Pipeline ending in one.
-    X : list of DataFrame, list of ndarray or ndarray
-        Episodes to draw, e.g. a test set.
-    y : sequence of label sets or of timed event lists
-        Their labels. Timed labels are drawn in the detection plots and give
-        the event report.
-    directory : str or path-like
-        Output folder; created if needed. Existing files are overwritten.
-    y_pred : sequence of event lists, optional
-        The events the report, time offsets and label confusion are made of,
-        and that pick the episode of a label never labelled in ``y``:
-        ``detector.predict_events(X)`` by default, or e.g. out-of-fold
-        predictions of a cross-validation. The detection plots always draw
-        ``detector``'s own detections.
-    dpi : int, default=110
-        Resolution of the PNG files.
-
-    Returns
-    -------
-    paths : list of pathlib.Path
-        The files written, in the order above.
-    """
-    plt = _pyplot()
-    _, det = _split_model(detector)
-    out = Path(os.fspath(directory))
-    out.mkdir(parents=True, exist_ok=True)
-    labels = check_labels(y, len(X))
-    timed = labels.events
-    if y_pred is None and (timed is not None or len(det.classes_)):
-        y_pred = detector.predict(X)  # the events, for a Pipeline too
-    paths = []
-
-    def save(fig, name):
-        path = out / name
-        fig.savefig(path, dpi=dpi)
-        plt.close(fig)
-        paths.append(path)
-
-    save(plot_shapelets(detector), "shapelets.png")
-    if len(X):
-        richest = int(np.argmax([len(st) for st in labels.sets]))
-        save(plot_detection(detector, X[richest],
-                            events=None if timed is None else timed[richest]),
-             "detection.png")
-        for lab in det.classes_:
-            with_label = [i for i, st in enumerate(labels.sets) if lab in st]
-            detected = [i for i, ev in enumerate(y_pred)
-                        if any(e[0] == lab for e in ev)]
-            pick = (with_label or detected or [richest])[0]
-            save(plot_detection(detector, X[pick], label=lab,
-                                events=None if timed is None else timed[pick]),
-                 f"detection_{_file_label(lab)}.png")
-    if len(det.classes_):
-        distances = np.asarray(detector.transform(X))
-        for lab in det.classes_:
-            save(_draw_feature_space(plt, det, det.shapelets_[lab], distances,
-                                     labels.sets, 0, None),
-                 f"feature_space_{_file_label(lab)}.png")
-    if timed is not None:
-        from .metrics import event_report
-
-        report = event_report(list(timed), list(y_pred))
-        save(plot_event_report(report, title="Event detection report "
-                               "(Δt_max = 2 s)"), "event_report.png")
-        if any(len(ev) for ev in timed):
-            save(plot_time_offsets(list(timed), list(y_pred)), "time_offsets.png")
-        save(plot_label_confusion(list(timed), list(y_pred)),
-             "label_confusion.png")
-    return paths

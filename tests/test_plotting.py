@@ -306,6 +306,14 @@ def test_plot_label_confusion(data, detector):
     assert sum(int(t.get_text()) for t in ax.texts) == sum(map(len, y_pred))
 
 
+def test_save_demo_plots_is_the_demos_function_under_its_public_name():
+    import skshapelet.plotting
+    from skshapelet.cli import _demo_plots
+
+    assert skshapelet.plotting.save_demo_plots is _demo_plots.save_demo_plots
+    assert "save_demo_plots" in skshapelet.plotting.__all__
+
+
 def test_save_demo_plots_writes_pngs(tmp_path, data, detector):
     X, y = data
     out = tmp_path / "plots"

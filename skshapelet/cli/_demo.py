@@ -833,7 +833,7 @@ def run_demo(*, full=False, n_episodes=520, n_splits=None, raw_pipeline=None,
         print(reports["origins"].to_string(float_format=lambda v: f"{v:.2f}"),
               file=out)
     if plots:
-        from ..plotting import save_demo_plots
+        from ._demo_plots import save_demo_plots
 
         task = [r for r in results.values() if r.configuration.data == "task"]
         if model is None and task:
