@@ -14,7 +14,6 @@ from skshapelet.cli._demo import (
     Configuration,
     DataSet,
     add_demo_arguments,
-    cross_validate_events,
     run_demo,
     run_demo_from_args,
     shapelet_origins,
@@ -22,6 +21,7 @@ from skshapelet.cli._demo import (
 )
 from skshapelet.datasets import make_wiping_episodes
 from skshapelet.metrics import event_report
+from skshapelet.metrics._evaluation import cross_validate_events
 
 CHEAP = dict(max_length=20, n_lengths=1, max_dims=1, threshold=0.2)
 
@@ -150,20 +150,25 @@ def test_origins_and_plots_of_the_quick_run(tmp_path, monkeypatch):
 
 
 def test_cross_validate_events_is_out_of_fold_and_reports_progress():
+    from sklearn.model_selection import KFold
+
     from skshapelet.core._progress import Progress
 
     X, y = make_wiping_episodes(20, raw=False, random_state=0)
     det = WeakShapeletEventDetector(random_state=0, **CHEAP)
     buf = io.StringIO()
-    y_pred, times, last = cross_validate_events(
-        det, X, y, n_splits=2, progress=Progress(2, "cv", out=buf, bar="plain"),
-        return_estimator=True)
-    assert len(y_pred) == 20 and all(p is not None for p in y_pred)
-    assert len(times) == 2 and hasattr(last, "shapelets_")
+    res = cross_validate_events(
+        det, X, y, cv=2, progress=Progress(2, "cv", out=buf, bar="plain"))
+    assert len(res.y_pred) == 20 and all(p is not None for p in res.y_pred)
+    assert len(res.fit_times) == 2 and hasattr(res.last_estimator, "shapelets_")
+    assert len(res.warnings) == 2 and res.y_stream is None
     assert buf.getvalue().count("\n") == 2
+    # out of fold: each episode's events are those of the model of its fold
+    *_, (_, test) = KFold(2, shuffle=True, random_state=0).split(X)
+    assert [res.y_pred[i] for i in test] == list(res.last_estimator.predict(
+        [X[i] for i in test]))
     # the same with the folds on two workers
-    y_par, _ = cross_validate_events(det, X, y, n_splits=2, n_jobs=2)
-    assert y_par == y_pred
+    assert cross_validate_events(det, X, y, cv=2, n_jobs=2).y_pred == res.y_pred
 
 
 def test_latency_columns_come_from_streaming_the_test_folds(monkeypatch):

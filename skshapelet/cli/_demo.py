@@ -25,18 +25,17 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
-from joblib import delayed
 from sklearn.base import clone
 from sklearn.model_selection import KFold
 
-from ..core._parallel import run_tasks
 from ..core._progress import Progress, format_seconds
 from ..detect._detector import WeakShapeletEventDetector
 from ..learn._ambiguity import AmbiguousLabelWarning
+from ..metrics._evaluation import cross_validate_events
 
 __all__ = ["Configuration", "Comparison", "ConfigurationResult", "CONFIGURATIONS",
            "COMPARISONS", "DATASETS", "QUICK_SPLITS", "FULL_SPLITS",
-           "add_demo_arguments", "cross_validate_events", "run_configuration",
+           "add_demo_arguments", "run_configuration",
            "run_demo", "run_demo_from_args", "shapelet_origins", "side_by_side",
            "timing_loop",
            "THESIS_BEST", "DEFAULT"]
@@ -281,33 +280,6 @@ class ConfigurationResult:
     y_stream: list | None = field(default=None, repr=False)
 
 
-def _streamed(model, episodes):
-    """The events of every episode streamed through ``model``, with delays."""
-    online = model.stream()
-    out = []
-    for episode in episodes:
-        out.append(online.update(episode) + online.flush())
-    return out
-
-
-def _fold(estimator, X, y, train, test, fit_labels, stream=False):
-    est = clone(estimator)
-    y_train = [y[i] for i in train]
-    if fit_labels is not None:
-        y_train = fit_labels(y_train, train)
-    # the fold's warnings are recorded (also in a worker process) and given
-    # once per kind for all folds (_warn_once)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        t0 = time.perf_counter()
-        est.fit([X[i] for i in train], y_train)
-        fit_time = time.perf_counter() - t0
-        pred = est.predict([X[i] for i in test])  # events; Pipelines too
-        streamed = _streamed(est, [X[i] for i in test]) if stream else None
-    found = [(w.category, str(w.message)) for w in caught]
-    return test, list(pred), fit_time, est, streamed, found
-
-
 #: The labels an AmbiguousLabelWarning names.
 _AMBIGUOUS = re.compile(r"'([^']+)': \d+ distinct shapelet")
 
@@ -342,79 +314,10 @@ def _warn_once(found, n_splits) -> None:
             "from those without almost as well. The [timed] configuration shows "
             "what the times of a few events change; with your own data, give them "
             "in the labels file's 'time' column and fit with --param "
-            "use_event_times=true", AmbiguousLabelWarning, stacklevel=3)
+            "use_event_times=true", AmbiguousLabelWarning, stacklevel=2)
     for (category, _), (message, n) in others.items():
         suffix = f" (in {n} of {n_splits} folds)" if n_splits > 1 else ""
-        warnings.warn(message + suffix, category, stacklevel=3)
-
-
-def cross_validate_events(estimator, X, y, *, n_splits=10, random_state=0,
-                          n_jobs=None, fit_labels=None, progress=None,
-                          return_estimator=False, return_stream=False):
-    """K-fold predictions of every episode and the fit time of every fold.
-
-    Parameters
-    ----------
-    estimator : estimator or Pipeline whose ``predict`` returns events
-    X : list of episodes
-    y : list of timed events
-    n_splits : int, default=10
-    random_state : int, default=0
-        Seeds the shuffled split (thesis §4.1: random 10-fold CV).
-    n_jobs : int or None, default=None
-        Folds run in parallel through :func:`skshapelet.core._parallel.run_tasks`.
-    fit_labels : callable or None, default=None
-        See :class:`Configuration`.
-    progress : Progress or None, default=None
-        Advanced once per finished fold (with its fit time).
-    return_estimator : bool, default=False
-        Also return the model of the last fold.
-    return_stream : bool, default=False
-        Also stream every test episode through its fold's model and return
-        the streamed events (with their delays).
-
-    Returns
-    -------
-    y_pred : list of list of tuple
-        Out-of-fold predicted events of every episode.
-    fit_times : list of float
-        Seconds per fold.
-    estimator : estimator
-        Only with ``return_estimator``.
-    y_stream : list of list of tuple
-        Only with ``return_stream``: out-of-fold streamed events
-        ``(label, time, distance, delay)`` of every episode.
-
-    Examples
-    --------
-    >>> from skshapelet.datasets import make_wiping_episodes
-    >>> X, y = make_wiping_episodes(30, raw=False, random_state=0)
-    >>> det = WeakShapeletEventDetector(threshold=0.2, random_state=0)
-    >>> y_pred, fit_times = cross_validate_events(det, X, y, n_splits=2)
-    >>> len(y_pred), len(fit_times)
-    (30, 2)
-    """
-    folds = KFold(n_splits, shuffle=True, random_state=random_state).split(X)
-    results = run_tasks(
-        (delayed(_fold)(estimator, X, y, train, test, fit_labels, return_stream)
-         for train, test in folds), n_jobs=n_jobs, total=n_splits,
-        progress=progress, note=lambda r: f"fit {r[2]:.1f} s")
-    y_pred = [None] * len(X)
-    y_stream = [None] * len(X) if return_stream else None
-    fit_times = []
-    _warn_once([r[5] for r in results], n_splits)
-    for test, pred, fit_time, _, streamed, _ in results:
-        for k, (i, p) in enumerate(zip(test, pred)):
-            y_pred[i] = p
-            if return_stream:
-                y_stream[i] = streamed[k]
-        fit_times.append(fit_time)
-    out = (y_pred, fit_times)
-    if return_estimator:
-        out += (results[-1][3],)
-    if return_stream:
-        out += (y_stream,)
-    return out
+        warnings.warn(message + suffix, category, stacklevel=2)
 
 
 def run_configuration(configuration, X, y, *, n_splits, random_state=0,
@@ -455,15 +358,16 @@ def run_configuration(configuration, X, y, *, n_splits, random_state=0,
     with warnings.catch_warnings():
         for pattern in configuration.ignore_warnings:
             warnings.filterwarnings("ignore", message=pattern)
-        y_pred, fit_times, last, *streamed = cross_validate_events(
-            est, X, y, n_splits=n_splits, random_state=random_state, n_jobs=n_jobs,
-            fit_labels=configuration.fit_labels, progress=progress,
-            return_estimator=True, return_stream=configuration.latency)
-    y_stream = streamed[0] if streamed else None
-    report = event_report(y, y_pred, latency=y_stream)
+        cv = cross_validate_events(
+            est, X, y, cv=KFold(n_splits, shuffle=True, random_state=random_state),
+            n_jobs=n_jobs, fit_labels=configuration.fit_labels, progress=progress,
+            stream=configuration.latency)
+        _warn_once(cv.warnings, n_splits)
+    report = event_report(y, cv.y_pred, latency=cv.y_stream)
     n_train = int(round(len(X) * (n_splits - 1) / n_splits))
-    return ConfigurationResult(configuration, report, y_pred, fit_times, n_splits,
-                               n_train, time.perf_counter() - t0, last, y_stream)
+    return ConfigurationResult(configuration, report, cv.y_pred, cv.fit_times,
+                               n_splits, n_train, time.perf_counter() - t0,
+                               cv.last_estimator, cv.y_stream)
 
 
 def side_by_side(reports, columns=("precision", "recall", "F1"), *,
