@@ -452,6 +452,50 @@ n_samples, n_channels)
             and sampling_rate > 0):
         raise ValueError(f"sampling_rate must be a positive number, got "
                          f"{sampling_rate!r}")
+    episodes, kind = _episode_list(X, channels)
+    if len(episodes) == 0:
+        raise ValueError("X is empty: at least one episode is required")
+
+    values, times, origins = [], [], []
+    names = None if channels is None else tuple(str(c) for c in channels)
+    for i, ep in enumerate(episodes):
+        if isinstance(ep, pd.Series):
+            ep = ep.to_frame()
+        if isinstance(ep, pd.DataFrame):
+            ep_kind = FRAMES
+            v, t, names = _frame_episode(ep, i, names, reorder)
+            origins.append(ep.index[0] if isinstance(ep.index, pd.DatetimeIndex)
+                           and len(ep.index) else None)
+        else:
+            ep_kind = ARRAYS
+            v, names = _array_episode(ep, i, names, kind == ARRAY3D)
+            t = np.arange(v.shape[0], dtype=np.float64) / float(sampling_rate)
+            origins.append(None)
+        if kind is None:
+            kind = ep_kind
+        elif kind != ep_kind and not (kind == ARRAY3D and ep_kind == ARRAYS):
+            raise TypeError(
+                f"episode {i} is a {'DataFrame' if ep_kind == FRAMES else 'array'}"
+                " but earlier episodes are not; do not mix DataFrames and arrays"
+            )
+        if v.shape[1] == 0:
+            raise ValueError(f"episode {i} has no channels")
+        if v.shape[0] == 0:
+            raise ValueError(f"episode {i} has no samples")
+        _check_times(t, i)
+        if not allow_nan:
+            _check_finite(v, i, names)
+        _check_magnitude(v, i, names)
+        values.append(np.ascontiguousarray(v))
+        times.append(t)
+    return Collection(tuple(values), tuple(times), tuple(names), kind,
+                      float(sampling_rate),
+                      tuple(origins) if any(o is not None for o in origins)
+                      else None)
+
+
+def _episode_list(X, channels):
+    """``(episodes, kind)`` of a collection: its items, ARRAY3D or None (a list)."""
     if X is None:
         raise TypeError("X is None: pass a list of episodes (DataFrames or 2-D "
                         "arrays) or a 3-D array")
@@ -505,80 +549,54 @@ n_samples, n_channels)
             )
         episodes = list(X)
         kind = None
-    if len(episodes) == 0:
-        raise ValueError("X is empty: at least one episode is required")
+    return episodes, kind
 
-    values, times, origins = [], [], []
-    names = None if channels is None else tuple(str(c) for c in channels)
-    for i, ep in enumerate(episodes):
-        if isinstance(ep, pd.Series):
-            ep = ep.to_frame()
-        if isinstance(ep, pd.DataFrame):
-            ep_kind = FRAMES
-            v, cols = _frame_values(ep, i)
-            t = _time_seconds(ep.index, i)
-            origins.append(ep.index[0] if isinstance(ep.index, pd.DatetimeIndex)
-                           and len(ep.index) else None)
-            if names is None:
-                names = cols
-            if cols != names:
-                missing = [c for c in names if c not in cols]
-                extra = [c for c in cols if c not in names]
-                if missing or extra or not reorder:
-                    raise ValueError(
-                        f"episode {i} has channels {list(cols)}, expected "
-                        f"{list(names)}"
-                        + (f" (missing {missing})" if missing else "")
-                        + (f" (unexpected {extra})" if extra else "")
-                    )
-                v = v[:, [cols.index(c) for c in names]]
-        else:
-            ep_kind = ARRAYS
-            if isinstance(ep, (str, bytes, numbers.Number)) or ep is None:
-                raise TypeError(
-                    f"episode {i} must be a DataFrame or a 2-D array, got "
-                    f"{type(ep).__name__}"
-                )
-            v = _array_values(ep, i)
-            if v.ndim != 2:
-                raise ValueError(
-                    f"episode {i} is a {v.ndim}-D array of shape {v.shape}; each "
-                    "episode must be 2-D (n_samples, n_channels)"
-                    + ("; use x.reshape(-1, 1) for one channel" if v.ndim == 1
-                       else "")
-                )
-            if kind != ARRAY3D and v.ndim == 2:
-                _check_layout(v.shape, names, f"episode {i}", v.shape)
-            if names is None:
-                names = default_channel_names(v.shape[1])
-            if v.shape[1] != len(names):
-                raise ValueError(
-                    f"episode {i} has {v.shape[1]} channels, expected {len(names)}"
-                    f" ({list(names)})"
-                )
-            t = np.arange(v.shape[0], dtype=np.float64) / float(sampling_rate)
-            origins.append(None)
-        if kind is None:
-            kind = ep_kind
-        elif kind != ep_kind and not (kind == ARRAY3D and ep_kind == ARRAYS):
-            raise TypeError(
-                f"episode {i} is a {'DataFrame' if ep_kind == FRAMES else 'array'}"
-                " but earlier episodes are not; do not mix DataFrames and arrays"
+
+def _frame_episode(ep, i, names, reorder):
+    """Values, times and channel names of DataFrame episode ``i``."""
+    v, cols = _frame_values(ep, i)
+    t = _time_seconds(ep.index, i)
+    if names is None:
+        names = cols
+    if cols != names:
+        missing = [c for c in names if c not in cols]
+        extra = [c for c in cols if c not in names]
+        if missing or extra or not reorder:
+            raise ValueError(
+                f"episode {i} has channels {list(cols)}, expected "
+                f"{list(names)}"
+                + (f" (missing {missing})" if missing else "")
+                + (f" (unexpected {extra})" if extra else "")
             )
-        if v.shape[1] == 0:
-            raise ValueError(f"episode {i} has no channels")
-        if v.shape[0] == 0:
-            raise ValueError(f"episode {i} has no samples")
-        _check_times(t, i)
-        if not allow_nan:
-            _check_finite(v, i, names)
-        _check_magnitude(v, i, names)
-        values.append(np.ascontiguousarray(v))
-        times.append(t)
-    return Collection(tuple(values), tuple(times), tuple(names), kind,
-                      float(sampling_rate),
-                      tuple(origins) if any(o is not None for o in origins)
-                      else None)
+        v = v[:, [cols.index(c) for c in names]]
+    return v, t, names
+
+
+def _array_episode(ep, i, names, of_3d):
+    """Values and channel names of array episode ``i`` (an item of a 3-D array)."""
+    if isinstance(ep, (str, bytes, numbers.Number)) or ep is None:
+        raise TypeError(
+            f"episode {i} must be a DataFrame or a 2-D array, got "
+            f"{type(ep).__name__}"
+        )
+    v = _array_values(ep, i)
+    if v.ndim != 2:
+        raise ValueError(
+            f"episode {i} is a {v.ndim}-D array of shape {v.shape}; each "
+            "episode must be 2-D (n_samples, n_channels)"
+            + ("; use x.reshape(-1, 1) for one channel" if v.ndim == 1
+               else "")
+        )
+    if not of_3d:
+        _check_layout(v.shape, names, f"episode {i}", v.shape)
+    if names is None:
+        names = default_channel_names(v.shape[1])
+    if v.shape[1] != len(names):
+        raise ValueError(
+            f"episode {i} has {v.shape[1]} channels, expected {len(names)}"
+            f" ({list(names)})"
+        )
+    return v, names
 
 
 def event_timestamps(events, X) -> list[list[tuple]]:
