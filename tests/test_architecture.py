@@ -136,7 +136,6 @@ MAX_PARAMETERS = 8
 #: counted; the others are still to be split.
 LONG_FUNCTIONS = {
     "detect/_online.py::OnlineEventDetector.__init__": 113,
-    "preprocessing/_kinematics.py::calibrate_payload": 89,
     "cli/_demo.py::run_demo": 88,
 }
 WIDE_FUNCTIONS = {

@@ -341,9 +341,19 @@ def _spread(regressor: np.ndarray, centre: bool) -> float:
     return float(sv[-1] / np.sqrt(n))
 
 
-def _solve(blocks: list[np.ndarray], target: np.ndarray) -> tuple[np.ndarray, float]:
-    """Least squares on stacked ``(n, 3, k_j)`` blocks; solution and rms residual."""
+def _solve(regressor, target: np.ndarray, fit_bias: bool) -> tuple[np.ndarray, float]:
+    """Least squares of ``target`` (n, 3) on an ``(n, 3, k)`` regressor and a bias.
+
+    ``regressor`` None: no unknown but the bias (if ``fit_bias``). Returns the
+    solution (regressor coefficients, then the bias) and the rms residual (of
+    ``target`` itself when there is nothing to fit).
+    """
     n = target.shape[0]
+    blocks = [] if regressor is None else [regressor]
+    if fit_bias:
+        blocks.append(np.broadcast_to(np.eye(3), (n, 3, 3)))
+    if not blocks:
+        return np.zeros(0), float(np.sqrt(np.mean(target**2)))
     design = np.concatenate(blocks, axis=2).reshape(3 * n, -1)
     rhs = target.reshape(3 * n)
     coef, *_ = np.linalg.lstsq(design, rhs, rcond=None)
@@ -450,7 +460,6 @@ def calibrate_payload(
     if not np.all(g_norm > 0):
         raise ValueError("gravity must not be the zero vector")
     unit = g_sensor / g_norm[:, None]
-    eye = np.broadcast_to(np.eye(3), (n, 3, 3))
     force, torque = wrench[:, :3], wrench[:, 3:]
     fit_bias = bias is None
     bias_out = np.zeros(6) if fit_bias else np.asarray(bias, float).copy()
@@ -458,33 +467,24 @@ def calibrate_payload(
     # Force: f - b_f(known) = g_S m + b_f, unknowns (m?, b_f?).
     spreads = []
     target = force - (0.0 if fit_bias else bias_out[:3])
-    blocks = []
     if mass is None:
-        blocks.append(g_sensor[:, :, None])
         spreads.append(_spread(unit[:, :, None], fit_bias))
     else:
         target = target - float(mass) * g_sensor
+    coef, force_rms = _solve(g_sensor[:, :, None] if mass is None else None,
+                             target, fit_bias)
+    if mass is None:
+        mass, coef = float(coef[0]), coef[1:]
     if fit_bias:
-        blocks.append(eye)
-    force_rms = float(np.sqrt(np.mean(target**2)))
-    if blocks:
-        coef, force_rms = _solve(blocks, target)
-        if mass is None:
-            mass, coef = float(coef[0]), coef[1:]
-        if fit_bias:
-            bias_out[:3] = coef
+        bias_out[:3] = coef
 
     # Torque: tau - b_tau(known) = -[g_S]_x (m c) + b_tau, unknowns (m c?, b_tau?).
     target = torque - (0.0 if fit_bias else bias_out[3:])
-    blocks = []
-    if center_of_mass is None:
-        blocks.append(-_skew(g_sensor))
+    com = None if center_of_mass is None else np.asarray(center_of_mass, float)
+    if com is None:
         spreads.append(_spread(-_skew(unit), fit_bias))
     else:
-        moment = float(mass) * np.asarray(center_of_mass, float)
-        target = target - np.cross(moment, g_sensor)
-    if fit_bias:
-        blocks.append(eye)
+        target = target - np.cross(float(mass) * com, g_sensor)
     spread = min(spreads) if spreads else float("inf")
     if spread < min_pose_spread:
         raise ValueError(
@@ -496,14 +496,12 @@ def calibrate_payload(
             "vertical do not count). Record contact-free samples in more "
             "orientations, or give mass and center_of_mass"
         )
-    torque_rms = float(np.sqrt(np.mean(target**2)))
-    com = None if center_of_mass is None else np.asarray(center_of_mass, float)
-    if blocks:
-        coef, torque_rms = _solve(blocks, target)
-        if center_of_mass is None:
-            moment, coef = coef[:3], coef[3:]
-        if fit_bias:
-            bias_out[3:] = coef
+    coef, torque_rms = _solve(-_skew(g_sensor) if com is None else None, target,
+                              fit_bias)
+    if com is None:
+        moment, coef = coef[:3], coef[3:]
+    if fit_bias:
+        bias_out[3:] = coef
     if require_positive_mass and not mass > 0:
         raise ValueError(
             f"the estimated payload mass is {mass:.4g} kg, not positive; check "
