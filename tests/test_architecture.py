@@ -140,7 +140,6 @@ LONG_FUNCTIONS = {
 }
 WIDE_FUNCTIONS = {
     "cli/_demo.py::run_demo": 13,
-    "core/_parallel.py::run_tasks": 10,
     "cli/_replay.py::replay": 11,
     # public: the reader options of read_episode, labels and return_X_y
     "io/_folders.py::read_episodes": 9,

@@ -10,7 +10,6 @@ from skshapelet.core import _parallel
 from skshapelet.core._parallel import (
     MIN_PARALLEL_EPISODES,
     idle_cores,
-    parallel_map,
     run_tasks,
     worker_count,
     worker_pool,
@@ -63,7 +62,6 @@ def test_results_in_order_sequential_and_parallel(forced):
     assert run_tasks(tasks, n_jobs=2) == [2**k for k in range(7)]
     gen = run_tasks(iter(tasks), n_jobs=2, generator=True)
     assert not isinstance(gen, list) and list(gen) == [2**k for k in range(7)]
-    assert parallel_map(divmod, [(9, 2), (7, 7)], n_jobs=2) == [(4, 1), (1, 0)]
 
 
 def test_worker_pool_reuses_one_pool_across_calls(forced):

@@ -1,7 +1,6 @@
 """Run tasks through joblib only when workers make them faster.
 
-Every parallel loop of the package goes through :func:`run_tasks` (or its
-shorthand :func:`parallel_map`). It
+Every parallel loop of the package goes through :func:`run_tasks`. It
 
 - runs the tasks in the calling process when joblib would use one worker,
   when the work is small (fewer episodes than a measured size: below it, the
@@ -46,7 +45,7 @@ from threadpoolctl import ThreadpoolController
 from ._progress import fit_progress
 
 __all__ = ["MIN_PARALLEL_EPISODES", "MIN_PARALLEL_PREDICT_EPISODES", "idle_cores",
-           "one_blas_thread", "parallel_map", "run_tasks", "with_one_blas_thread",
+           "one_blas_thread", "run_tasks", "with_one_blas_thread",
            "worker_count", "worker_pool"]
 
 #: A fit's phases use workers from this many training episodes on (below it
@@ -183,18 +182,17 @@ def _sequential(tasks):
         yield _call_with_one_blas_thread(func, args, kwargs)
 
 
-def _reported(results, progress, note):
+def _reported(results, progress):
     try:
         for res in results:
-            progress.update(note=note(res) if note is not None else "")
+            progress.update()
             yield res
     finally:
         progress.close()
 
 
 def run_tasks(tasks, *, n_jobs=None, verbose=0, desc="tasks", total=None,
-              n_episodes=None, min_episodes=None,
-              generator=False, progress=None, note=None):
+              n_episodes=None, min_episodes=None, generator=False):
     """Run ``delayed`` tasks in order, in parallel only when it pays.
 
     Parameters
@@ -211,12 +209,8 @@ def run_tasks(tasks, *, n_jobs=None, verbose=0, desc="tasks", total=None,
     n_episodes, min_episodes : int or None
         See :func:`worker_count`.
     generator : bool, default=False
-        Return a generator of the results (in task order) instead of a list.
-    progress : Progress or None, default=None
-        A reporter to advance once per result instead of one made from
-        ``verbose``.
-    note : callable or None, default=None
-        ``note(result)`` is printed after the progress of each result.
+        Return a generator of the results (in task order) instead of a list
+        (e.g. to report each result as it comes).
 
     Returns
     -------
@@ -230,9 +224,8 @@ def run_tasks(tasks, *, n_jobs=None, verbose=0, desc="tasks", total=None,
     """
     if total is None and hasattr(tasks, "__len__"):
         total = len(tasks)
-    if progress is None:
-        label = desc if n_episodes is None else f"{desc} ({n_episodes} episodes)"
-        progress = fit_progress(verbose, label, total)
+    label = desc if n_episodes is None else f"{desc} ({n_episodes} episodes)"
+    progress = fit_progress(verbose, label, total)
     pool = _pool_here()  # inside worker_pool: its decision and workers
     if pool is None:
         n = worker_count(n_jobs, n_episodes, min_episodes=min_episodes)
@@ -243,19 +236,8 @@ def run_tasks(tasks, *, n_jobs=None, verbose=0, desc="tasks", total=None,
         results = pool(delayed(_call_with_one_blas_thread)(func, args, kwargs)
                        for func, args, kwargs in tasks)
     if progress.enabled:
-        results = _reported(results, progress, note)
+        results = _reported(results, progress)
     return results if generator else list(results)
-
-
-def parallel_map(func, iterable, **kwargs):
-    """``[func(*args) for args in iterable]`` through :func:`run_tasks`.
-
-    Examples
-    --------
-    >>> parallel_map(divmod, [(7, 2), (9, 4)], n_jobs=2)
-    [(3, 1), (2, 1)]
-    """
-    return run_tasks((delayed(func)(*args) for args in iterable), **kwargs)
 
 
 @contextmanager

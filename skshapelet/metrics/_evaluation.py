@@ -105,10 +105,17 @@ def cross_validate_events(estimator, X, y, *, cv=10, n_jobs=None, fit_labels=Non
     if isinstance(cv, int):
         cv = KFold(cv, shuffle=True, random_state=0)
     n_splits = cv.get_n_splits(X)
-    results = run_tasks(
-        (delayed(_fold)(estimator, X, y, train, test, fit_labels, stream)
-         for train, test in cv.split(X)), n_jobs=n_jobs, total=n_splits,
-        progress=progress, note=lambda r: f"fit {r[2]:.1f} s")
+    results = []
+    try:
+        for r in run_tasks((delayed(_fold)(estimator, X, y, train, test, fit_labels,
+                                           stream) for train, test in cv.split(X)),
+                           n_jobs=n_jobs, total=n_splits, generator=True):
+            results.append(r)
+            if progress is not None:
+                progress.update(note=f"fit {r[2]:.1f} s")
+    finally:
+        if progress is not None:
+            progress.close()
     y_pred = [None] * len(X)
     y_stream = [None] * len(X) if stream else None
     for test, pred, _, _, streamed, _ in results:
