@@ -133,13 +133,12 @@ MAX_FUNCTION_LINES = 80
 MAX_PARAMETERS = 8
 #: Known exceptions, with the size they may not exceed. A scikit-learn
 #: estimator's ``__init__`` lists every parameter (its convention), so it is not
-#: counted; the others are still to be split.
+#: counted; the wide ones are public functions whose keywords are user options.
 LONG_FUNCTIONS = {
     "detect/_online.py::OnlineEventDetector.__init__": 113,
-    "cli/_demo.py::run_demo": 88,
 }
 WIDE_FUNCTIONS = {
-    "cli/_demo.py::run_demo": 13,
+    # documented in docs/online.md: the options of `skshapelet replay` in Python
     "cli/_replay.py::replay": 11,
     # public: the reader options of read_episode, labels and return_X_y
     "io/_folders.py::read_episodes": 9,

@@ -22,7 +22,7 @@ import sys
 import time
 import warnings
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from sklearn.base import clone
@@ -34,6 +34,7 @@ from ..learn._ambiguity import AmbiguousLabelWarning
 from ..metrics._evaluation import cross_validate_events
 
 __all__ = ["Configuration", "Comparison", "ConfigurationResult", "CONFIGURATIONS",
+           "DemoOptions",
            "COMPARISONS", "DATASETS", "QUICK_SPLITS", "FULL_SPLITS",
            "add_demo_arguments", "run_configuration",
            "run_demo", "run_demo_from_args", "shapelet_origins", "side_by_side",
@@ -625,10 +626,26 @@ def _full_estimate(results, n_episodes):
     return low, high
 
 
-def run_demo(*, full=False, n_episodes=520, n_splits=None, raw_pipeline=None,
-             configurations=None, comparisons=None, origins=None, plots=None,
-             n_jobs=None, random_state=0, out=None, progress_out=None,
-             show_progress=True):
+@dataclass(frozen=True)
+class DemoOptions:
+    """The options of :func:`run_demo` (each is documented there)."""
+
+    full: bool = False
+    n_episodes: int = 520
+    n_splits: int | None = None
+    raw_pipeline: bool | None = None
+    configurations: list | None = None
+    comparisons: list | None = None
+    origins: bool | None = None
+    plots: str | None = None
+    n_jobs: int | None = None
+    random_state: int = 0
+    out: object = None
+    progress_out: object = None
+    show_progress: bool = True
+
+
+def run_demo(options: DemoOptions | None = None, /, **changes):
     """Run the main job on the embedded simulated wiping data.
 
     Simulates ``n_episodes`` wiping episodes and cross-validates every
@@ -642,6 +659,11 @@ def run_demo(*, full=False, n_episodes=520, n_splits=None, raw_pipeline=None,
 
     Parameters
     ----------
+    options : DemoOptions, optional
+        The options below as one record (default: all defaults).
+    **changes
+        Options that replace those of ``options``:
+
     full : bool, default=False
         The whole thesis comparison: :data:`FULL_SPLITS`-fold CV of every
         configuration and the shapelets' origins. Default: the quick run,
@@ -681,54 +703,39 @@ def run_demo(*, full=False, n_episodes=520, n_splits=None, raw_pipeline=None,
     reports : dict of str to EventReport
         By configuration name; also ``"origins"`` when computed.
     """
-    out = sys.stdout if out is None else out
+    opts = replace(options or DemoOptions(), **changes)
+    out = sys.stdout if opts.out is None else opts.out
     t_start = time.perf_counter()
-    every = CONFIGURATIONS if configurations is None else list(configurations)
-    comparisons = COMPARISONS if comparisons is None else list(comparisons)
-    selected = [c for c in every if full or not c.full_only]
-    if raw_pipeline is not None:
+    every = CONFIGURATIONS if opts.configurations is None else list(
+        opts.configurations)
+    selected = [c for c in every if opts.full or not c.full_only]
+    if opts.raw_pipeline is not None:
         selected = [c for c in every
-                    if (c.data == "raw" and raw_pipeline)
+                    if (c.data == "raw" and opts.raw_pipeline)
                     or (c.data != "raw" and c in selected)]
-    n_splits = (FULL_SPLITS if full else QUICK_SPLITS) if n_splits is None \
-        else int(n_splits)
-    origins = full if origins is None else bool(origins)
-    print(_plan(selected, every, n_episodes, n_splits, full, origins), file=out,
-          flush=True)
+    n_splits = (FULL_SPLITS if opts.full else QUICK_SPLITS) if opts.n_splits is \
+        None else int(opts.n_splits)
+    origins = opts.full if opts.origins is None else bool(opts.origins)
+    print(_plan(selected, every, opts.n_episodes, n_splits, opts.full, origins),
+          file=out, flush=True)
     print(TERMS, file=out, flush=True)
-
-    data = {}
-
-    def dataset(key):
-        if key not in data:
-            t0 = time.perf_counter()
-            data[key] = DATASETS[key].load(n_episodes, random_state)
-            n_events = sum(len(e) for e in data[key][1])
-            print(f"\nsimulated {len(data[key][0])} {DATASETS[key].description} "
-                  f"with {n_events} events in {time.perf_counter() - t0:.1f} s",
-                  file=out, flush=True)
-        return data[key]
-
+    dataset = _Datasets(opts.n_episodes, opts.random_state, out)
     results = {}
     for c in selected:
         X, y = dataset(c.data)
         results[c.name] = run_configuration(
-            c, X, y, n_splits=n_splits, random_state=random_state, n_jobs=n_jobs,
-            progress_out=progress_out, show_progress=show_progress)
+            c, X, y, n_splits=n_splits, random_state=opts.random_state,
+            n_jobs=opts.n_jobs, progress_out=opts.progress_out,
+            show_progress=opts.show_progress)
         _print_result(results[c.name], out)
         out.flush()
-    for comp in comparisons:
-        if all(n in results for n in comp.names):
-            table = side_by_side({n: results[n].report for n in comp.names},
-                                 comp.columns, difference=comp.difference)
-            print(f"\n== {comp.title} ({n_splits}-fold CV)", file=out)
-            print(table.to_string(float_format=lambda v: f"{v:.3f}",
-                                  na_rep="-"), file=out)
+    _print_comparisons(COMPARISONS if opts.comparisons is None
+                       else opts.comparisons, results, n_splits, out)
     reports = {name: r.report for name, r in results.items()}
     model = None
     if origins:
         X, y = dataset("task")
-        model = WeakShapeletEventDetector(random_state=random_state,
+        model = WeakShapeletEventDetector(random_state=opts.random_state,
                                           **DEFAULT).fit(X, y)
         reports["origins"] = shapelet_origins(model, X, y)
         print("\n== where the default configuration's shapelets come from (fit on "
@@ -736,35 +743,73 @@ def run_demo(*, full=False, n_episodes=520, n_splits=None, raw_pipeline=None,
               file=out)
         print(reports["origins"].to_string(float_format=lambda v: f"{v:.2f}"),
               file=out)
-    if plots:
-        from ._demo_plots import save_demo_plots
+    if opts.plots:
+        _save_plots(model, results, dataset, opts.plots, out)
+    _print_end(time.perf_counter() - t_start, results, opts, out)
+    return reports
 
-        task = [r for r in results.values() if r.configuration.data == "task"]
-        if model is None and task:
-            model = task[0].last_estimator
-        if model is None:
-            print("\nno figures: no configuration ran on the task-frame data",
-                  file=out)
-        else:
-            X, y = dataset("task")
-            # report, offsets and confusion of out-of-fold predictions
-            y_pred = next((r.y_pred for r in task if r.configuration.name ==
-                           "default"), task[0].y_pred if task else None)
-            paths = save_demo_plots(model, X, y, plots, y_pred=y_pred)
-            print(f"\nsaved {len(paths)} figures to {plots}", file=out)
-    elapsed = time.perf_counter() - t_start
+
+class _Datasets:
+    """The simulated data sets of a demo run, each made once when first asked for."""
+
+    def __init__(self, n_episodes, random_state, out):
+        self.n_episodes, self.random_state, self.out = n_episodes, random_state, out
+        self.data = {}
+
+    def __call__(self, key):
+        if key not in self.data:
+            t0 = time.perf_counter()
+            self.data[key] = DATASETS[key].load(self.n_episodes, self.random_state)
+            n_events = sum(len(e) for e in self.data[key][1])
+            print(f"\nsimulated {len(self.data[key][0])} "
+                  f"{DATASETS[key].description} with {n_events} events in "
+                  f"{time.perf_counter() - t0:.1f} s", file=self.out, flush=True)
+        return self.data[key]
+
+
+def _print_comparisons(comparisons, results, n_splits, out):
+    """The side-by-side table of every comparison whose configurations ran."""
+    for comp in comparisons:
+        if all(n in results for n in comp.names):
+            table = side_by_side({n: results[n].report for n in comp.names},
+                                 comp.columns, difference=comp.difference)
+            print(f"\n== {comp.title} ({n_splits}-fold CV)", file=out)
+            print(table.to_string(float_format=lambda v: f"{v:.3f}",
+                                  na_rep="-"), file=out)
+
+
+def _save_plots(model, results, dataset, folder, out):
+    """The demo's figures (see ``plots`` of :func:`run_demo`)."""
+    from ._demo_plots import save_demo_plots
+
+    task = [r for r in results.values() if r.configuration.data == "task"]
+    if model is None and task:
+        model = task[0].last_estimator
+    if model is None:
+        print("\nno figures: no configuration ran on the task-frame data",
+              file=out)
+        return
+    X, y = dataset("task")
+    # report, offsets and confusion of out-of-fold predictions
+    y_pred = next((r.y_pred for r in task if r.configuration.name ==
+                   "default"), task[0].y_pred if task else None)
+    paths = save_demo_plots(model, X, y, folder, y_pred=y_pred)
+    print(f"\nsaved {len(paths)} figures to {folder}", file=out)
+
+
+def _print_end(elapsed, results, opts, out):
+    """The run's time and, for a quick run, the estimate of ``--full``."""
     print(f"\ndemo finished in {format_seconds(elapsed)}", file=out, end="")
     task_results = {n: r for n, r in results.items()
                     if r.configuration.data == "task"}
-    if not full and task_results:
-        low, high = _full_estimate(task_results, n_episodes)
+    if not opts.full and task_results:
+        low, high = _full_estimate(task_results, opts.n_episodes)
         print(f"; `skshapelet demo --full` takes {format_seconds(low)} to "
               f"{format_seconds(high)} here for {', '.join(task_results)} alone "
               f"(this run's fold times scaled to {FULL_SPLITS} folds of "
               f"{FULL_SPLITS - 1}/{FULL_SPLITS} of the episodes, linearly and "
               "quadratically), plus the rest", file=out, end="")
     print(file=out, flush=True)
-    return reports
 
 
 def _positive_int(text):
