@@ -14,8 +14,8 @@ detection does at the end of an episode.
 
 from __future__ import annotations
 
-import copy
 import datetime
+import math
 import numbers
 import reprlib
 import warnings
@@ -29,6 +29,7 @@ from ..core._data import (
     timedelta_seconds,
 )
 from ..core._params import check_gap_tolerance
+from ._chain import StreamChain, unpack
 from ._fitted import fitted_param
 from ._gaps import GAP_PERIODS, StreamGapWarning, detector_rate
 from ._incremental import (
@@ -41,12 +42,7 @@ from ._incremental import (
 from ._minima import event_time, minima_hold, minima_order, shapelet_window
 from ._multi import StreamMerger, all_shapelets
 from ._plan import allowed_events, check_schedule
-from ._stream_rate import (
-    check_stream_rate,
-    detector_rate_steps,
-    probe_rate,
-    start_probe,
-)
+from ._stream_rate import check_stream_rate, probe_rate, start_probe
 
 __all__ = ["OnlineEventDetector", "StreamGapWarning", "OnlineStepError"]
 
@@ -55,89 +51,9 @@ __all__ = ["OnlineEventDetector", "StreamGapWarning", "OnlineStepError"]
 BLOCK_SIZE = 1024
 
 
-# ---------------------------------------------------------------- pipeline steps
-
-
-class _StreamStep:
-    """One pipeline step run on a stream through its streaming protocol.
-
-    A transformer streams if it has ``stream_transform(values, times)``
-    returning the transformed chunk (an array with one row per input row) or
-    a pair ``(values, times)`` when it changes the rate, and optionally
-    ``reset_stream()`` (``reset_stream(start=None, end=None)`` for a step that
-    uses the episode's plan). The step is shallow-copied, so two streams of
-    one fitted pipeline do not share stream state.
-    """
-
-    def __init__(self, name, step):
-        self.name = name
-        self.step = copy.copy(step)
-        self.kind = type(step).__name__
-        self.channels = tuple(str(c) for c in step.feature_names_in_)
-        self.channels_out = tuple(str(c) for c in step.get_feature_names_out())
-        reset = getattr(self.step, "reset_stream", None)
-        self.takes_plan = reset is not None and "start" in _parameters(reset)
-        #: per-sample step: output row k from input rows <= k, one per row
-        self.per_sample = bool(getattr(step, "stream_per_sample", False))
-        #: rate-changing step that tells when its outputs are due
-        self.due = getattr(self.step, "stream_outputs_due", None)
-        self.countdown = getattr(self.step, "stream_countdown", None)
-        #: group delay (s) of the step's filter: outputs are stamped this much
-        #: before the input sample they are computed at
-        self.delay = float(getattr(step, "group_delay_", 0.0) or 0.0)
-
-    def __call__(self, values, times):
-        out = self.step.stream_transform(values, times)
-        if isinstance(out, tuple):
-            out_values, out_times = out
-            return (np.asarray(out_values, dtype=np.float64),
-                    np.asarray(out_times, dtype=np.float64))
-        return np.asarray(out, dtype=np.float64), times
-
-    def reset(self, plan):
-        reset = getattr(self.step, "reset_stream", None)
-        if reset is None:
-            return
-        try:
-            if self.takes_plan and plan is not None:
-                reset(start=plan[0], end=plan[1])
-            else:
-                reset()
-        except OnlineStepError as exc:
-            raise OnlineStepError(f"pipeline step {self.name!r} ({self.kind}) "
-                                  f"cannot run online: {exc}") from None
-
-
-def _parameters(method):
-    import inspect
-
-    try:
-        return inspect.signature(method).parameters
-    except (TypeError, ValueError):
-        return {}
-
-
-def _online_step(name, step):
-    """Return the streaming path of one pipeline step, or raise OnlineStepError."""
-    if hasattr(step, "stream_transform"):
-        return _StreamStep(name, step)
-    raise OnlineStepError(
-        f"pipeline step {name!r} ({type(step).__name__}) cannot run online: "
-        "skshapelet does not know whether it is causal. GravityCompensator, "
-        "TaskFrameTransformer and Downsampler(causal=True) stream; any other "
-        "transformer must provide stream_transform(values, times) returning "
-        "the transformed chunk (and optionally reset_stream())"
-    )
-
-
 #: ``value @ value`` of a sample at most this: finite, every |value| at most
 #: MAX_ABS_VALUE (a sufficient test; other samples take the general path).
 _MAX_SUMSQ = MAX_ABS_VALUE * MAX_ABS_VALUE
-
-
-def _takes_skip(countdown) -> bool:
-    """Whether a step's ``stream_countdown`` takes the number of outputs to skip."""
-    return len(_parameters(countdown)) >= 1
 
 
 def _is_number(value) -> bool:
@@ -175,62 +91,18 @@ def _as_clock(timestamps):
     return clock
 
 
+def _bad_rows(values):
+    """Rows of ``values`` with NaN or infinite values; None when there are none."""
+    finite = np.isfinite(values).all(axis=1)
+    return None if finite.all() else np.flatnonzero(~finite)
+
+
 def _order_error(where, before, after):
     what = "duplicated" if before == after else "out of order"
     return ValueError(
         f"timestamps must be strictly increasing: sample {where} of this update "
         f"is {what} (t={after!r} s after t={before!r} s); the stream state is "
         "unchanged")
-
-
-#: What a stream reads from the final estimator, all public: the fitted
-#: ``shapelets_``, ``classes_``, ``normalizer_``, ``feature_names_in_``,
-#: ``resampler_``, ``working_rate_``/``sampling_rate_`` and these parameters.
-#: (Duck-typed, so that this module does not import the detector's: the
-#: detector's ``stream()`` imports this one.)
-_DETECTOR_PARAMETERS = ("metric", "suppression_window", "sampling_rate")
-
-
-def _is_detector(estimator) -> bool:
-    return (callable(getattr(estimator, "predict_events", None))
-            and all(hasattr(estimator, a) for a in _DETECTOR_PARAMETERS))
-
-
-def _unpack(detector, rate=None):
-    """Split a fitted detector or Pipeline into (steps, detector).
-
-    A detector that decimates its input to its working rate (``resampler_``)
-    streams as that causal Downsampler followed by the detector, as batch
-    detection runs it; a stream at another ``rate`` gets the decimation batch
-    gives an episode at that rate (:mod:`skshapelet.detect._stream_rate`).
-    """
-    from sklearn.pipeline import Pipeline
-    from sklearn.utils.validation import check_is_fitted
-
-    steps = []
-    if isinstance(detector, Pipeline):
-        final = detector.steps[-1][1]
-        if not _is_detector(final):
-            raise TypeError(
-                "the Pipeline must end in a WeakShapeletEventDetector, got "
-                f"{type(final).__name__}"
-            )
-        for name, step in detector.steps[:-1]:
-            if step is None or (isinstance(step, str) and step == "passthrough"):
-                continue
-            check_is_fitted(step)
-            steps.append(_online_step(name, step))
-        detector = final
-    elif not _is_detector(detector):
-        raise TypeError(
-            "OnlineEventDetector needs a fitted WeakShapeletEventDetector or a "
-            f"Pipeline ending in one, got {type(detector).__name__}"
-        )
-    check_is_fitted(detector, "shapelets_")
-    # the causal decimation to the working rate, as in batch
-    for name, step in detector_rate_steps(detector, rate, steps):
-        steps.append(_online_step(name, step))
-    return steps, detector
 
 
 # ------------------------------------------------------------------ the detector
@@ -382,51 +254,34 @@ class OnlineEventDetector:
                  start=None, end=None):
         check_stream_rate(sampling_rate)
         self._source, self._gap_arg = detector, gap_tolerance
-        self.steps_, self.detector_ = _unpack(detector, sampling_rate)
-        if (start is None) != (end is None):
-            raise ValueError("give both start and end of the episode, or neither")
-        if start is not None and not any(st.takes_plan for st in self.steps_):
-            raise ValueError(
-                "start and end are the planned tool positions for a pipeline's "
-                "TaskFrameTransformer(direction='auto'); this "
-                + ("pipeline has none" if self.steps_ else "detector has no "
-                   "preprocessing steps"))
-        self._plan = None if start is None else (start, end)
-        for st in self.steps_:   # refuses steps that cannot stream, early
-            st.reset(self._plan)
+        self.steps_, self.detector_ = unpack(detector, sampling_rate)
+        self._plan = self._checked_plan(start, end)
         det = self.detector_
         self.classes_ = det.classes_
-        det_channels = tuple(str(c) for c in det.feature_names_in_)
-        self.channels_ = self.steps_[0].channels if self.steps_ else det_channels
-        produced = self.steps_[-1].channels_out if self.steps_ else det_channels
-        if self.steps_:
-            for prev, nxt in zip(self.steps_[:-1], self.steps_[1:]):
-                if prev.channels_out != nxt.channels:
-                    raise ValueError(
-                        f"pipeline step outputs {list(prev.channels_out)} but the "
-                        f"next step expects {list(nxt.channels)}")
-            missing = [c for c in det_channels if c not in produced]
-            if missing:
-                raise ValueError(
-                    f"the pipeline's last transformer outputs {list(produced)}, "
-                    f"the detector needs {list(det_channels)} (missing {missing})")
-        self._det_columns = np.array([produced.index(c) for c in det_channels],
-                                     dtype=np.intp)
-
+        self._chain = StreamChain(self.steps_,
+                                  [str(c) for c in det.feature_names_in_],
+                                  self._plan)
+        self.channels_ = self._chain.channels
+        self.preprocessing_delay_ = self._chain.delay
         det_rate = detector_rate(det)
         source_rates = [float(st.step.source_rate_) for st in self.steps_
                         if getattr(st.step, "source_rate_", None) is not None]
-        if sampling_rate is None:
-            rate = source_rates[0] if source_rates else det_rate
-        else:  # checked by check_stream_rate
-            rate = float(sampling_rate)
-        self.sampling_rate_ = rate
+        if sampling_rate is not None:  # checked by check_stream_rate
+            self.sampling_rate_ = float(sampling_rate)
+        else:
+            self.sampling_rate_ = source_rates[0] if source_rates else det_rate
         if gap_tolerance is None:
             gap_tolerance = GAP_PERIODS / det_rate
         self.gap_tolerance_ = check_gap_tolerance(gap_tolerance)
+        self._set_rule(all_shapelets(det))
+        self.reset()
+        start_probe(self, sampling_rate)  # timestamps: judged on the first ones
 
-        shapelets = all_shapelets(det)
+    def _set_rule(self, shapelets):
+        """Alg. 6 per shapelet: groups by length, holds, the multi-shapelet merge."""
+        det = self.detector_
         self._labels = [s.label for s in shapelets]
+        self._offsets = np.array([s.time_offset for s in shapelets])
         # Alg. 6's neighbourhood of every shapelet and the hold of a held rule
         # ("early": windows after a minimum in which later ones are dropped)
         rules = [(s.length, shapelet_window(det.suppression_window, s))
@@ -440,16 +295,14 @@ class OnlineEventDetector:
             np.asarray(det.normalizer_.sigma_min, dtype=np.float64),
             det.normalizer_.p, fitted_param(det, "metric"),
             orders=orders)
-        self._max_length = max((g.length for g in self._groups), default=1)
         # samples kept across updates: a window is confirmed ``order`` windows
         # after it starts, and its event time needs its samples' times
-        # (one more: the oldest window still waiting starts that early)
         self._keep = max((g.length + g.order for g in self._groups), default=0)
         self._capacity = self._keep + BLOCK_SIZE
         self.max_delay_samples_ = {
             s.label: s.length - 1 + orders[i] for i, s in enumerate(shapelets)}
         # labels with several shapelets: their detections wait in a merger
-        # until no other shapelet of the label can beat them (skshapelet.detect._multi)
+        # until no other shapelet of the label can beat them (detect._multi)
         ranks, multi = {}, {}
         for i, s in enumerate(shapelets):
             ranks[s.label] = ranks.get(s.label, -1) + 1
@@ -461,35 +314,20 @@ class OnlineEventDetector:
             self.max_delay_samples_[label] = max(
                 self._merger.max_delay(j) for j, m in multi.items()
                 if m[0] == label)
-        self.preprocessing_delay_ = float(sum(st.delay for st in self.steps_))
-        # Lazy chain: per-sample steps before one rate-changing step run only
-        # when that step has an output due (their results do not change by
-        # waiting), so a 500 Hz sample costs a buffer write most of the time.
-        # A chain of per-sample steps only is lazy too (every sample is due).
-        due = [i for i, st in enumerate(self.steps_) if st.due is not None]
-        if len(due) == 1 and all(st.per_sample for st in self.steps_[:due[0]]):
-            self._lazy, self._rate_step = True, self.steps_[due[0]]
-        else:
-            self._lazy = (not due and bool(self.steps_)
-                          and all(st.per_sample for st in self.steps_))
-            self._rate_step = None
-        rate_step = self._rate_step
-        self._lazy_gap = (float(rate_step.step.gap_tolerance_) if rate_step
-                          else self.gap_tolerance_)
-        # Deferred chain: while the detector's next tests cannot fire (see
-        # _slack), the chain waits for several outputs of the rate-changing
-        # step. Only while every raw step is short enough that its outputs
-        # cannot hold a detector gap (``factor`` raw steps per output), so
-        # that a gap still ends the detector's segment when it arrives.
-        factor = (getattr(rate_step.step, "factor_", None) if rate_step else 1)
-        self._defer = self._lazy and (rate_step is None or (
-            isinstance(factor, numbers.Integral) and factor >= 1
-            and rate_step.countdown is not None
-            and _takes_skip(rate_step.countdown)))
-        self._defer_step = (min(self._lazy_gap, self.gap_tolerance_ / factor)
-                            if self._defer else None)
-        self.reset()
-        start_probe(self, sampling_rate)  # timestamps: judged on the first ones
+
+    def _checked_plan(self, start, end, default=None):
+        """The episode's planned ``(start, end)``, or ``default`` without one."""
+        if (start is None) != (end is None):
+            raise ValueError("give both start and end of the episode, or neither")
+        if start is None:
+            return default
+        if not any(st.takes_plan for st in self.steps_):
+            raise ValueError(
+                "start and end are the planned tool positions for a pipeline's "
+                "TaskFrameTransformer(direction='auto'); this stream has none ("
+                + ("its pipeline has no such step)" if self.steps_ else
+                   "its detector has no preprocessing steps)"))
+        return (start, end)
 
     # ------------------------------------------------------------------ state
     def reset(self, start=None, end=None):
@@ -506,16 +344,8 @@ class OnlineEventDetector:
         -------
         self : OnlineEventDetector
         """
-        if (start is None) != (end is None):
-            raise ValueError("give both start and end of the episode, or neither")
-        if start is not None:
-            if not any(st.takes_plan for st in self.steps_):
-                raise ValueError("start and end are the planned tool positions "
-                                 "for a pipeline's TaskFrameTransformer"
-                                 "(direction='auto'); this stream has none")
-            self._plan = (start, end)
-        n_channels = len(self._det_columns)
-        self._samples = np.zeros((n_channels, self._capacity))
+        self._plan = self._checked_plan(start, end, self._plan)
+        self._samples = np.zeros((len(self._chain.columns), self._capacity))
         self._times = np.zeros(self._capacity)
         self._end = 0          # valid columns of the buffers
         self._segment = 0      # samples in the current segment
@@ -534,15 +364,6 @@ class OnlineEventDetector:
         self._origin = None     # first timestamp of a datetime-indexed stream
         self._explicit = False  # some timestamps were given
         self._det_last = None   # time of the last sample reaching the detector
-        # raw samples of a lazy chain not yet run (values, times, count), and
-        # the queue index at which the rate-changing step's next output is due
-        self._pending = None
-        self._next_due = 0
-        # the queue index of the step's next output (``_next_due`` is later
-        # while the detector can wait), and the time of the last raw sample
-        # the chain has processed
-        self._due_now = 0
-        self._chain_last = None
         self.n_samples_seen_ = 0
         # per shapelet: window start (in the segment) of its last candidate
         # (kept or not), for the hold of a held rule
@@ -551,8 +372,7 @@ class OnlineEventDetector:
         self._schedule = []
         if self._merger is not None:
             self._merger.reset()
-        for step in self.steps_:
-            step.reset(self._plan)
+        self._chain.reset(self._plan)
         return self
 
     def __repr__(self) -> str:
@@ -648,8 +468,8 @@ class OnlineEventDetector:
             raise ValueError("timestamps must be finite, got "
                              f"{times[~np.isfinite(times)][:3]}")
         self._check_magnitude(values)
-        steps = self._check_order(times)
-        return values, times, explicit, origin, steps
+        self._check_order(times)
+        return values, times, explicit, origin
 
     def _check_magnitude(self, values):
         """Refuse finite values that batch refuses too (their squares overflow)."""
@@ -896,21 +716,7 @@ DataFrame or Series
         return events
 
     def _update(self, samples, timestamps):
-        if (self._rate_probe is None and type(samples) is np.ndarray
-                and samples.ndim == 1
-                and (timestamps is None or type(timestamps) is float
-                     or (isinstance(timestamps, numbers.Real)
-                         and not isinstance(timestamps, bool)))
-                and samples.shape[0] == len(self.channels_)
-                and samples.dtype.kind in "fiu"):
-            # one numpy sample: the fast paths
-            if self._lazy:
-                events = self._queue_one(samples, timestamps)
-                if events is not None:
-                    return events
-            elif not self.steps_:
-                return self._update_one(samples, timestamps)
-        values, times, explicit, origin, steps = self._parse(samples, timestamps)
+        values, times, bad, explicit, origin = self._read(samples, timestamps)
         k = len(times)
         if k == 0:
             return []
@@ -920,17 +726,41 @@ DataFrame or Series
             if events is not None:
                 return events
         events: list = []
+        last = float(times[-1])
         if self.steps_:
-            self._update_chain(values, times, events)
-        else:
-            self._detect(values, times, np.isfinite(values).all(axis=1), events,
-                         steps)
+            values, times = self._chain.run(values, times, bad)
+            bad = _bad_rows(values) if len(times) else None
+        if len(times):
+            self._detect(values, times, bad, events)
         self._explicit |= explicit
         self._origin = origin
-        self._last_time = float(times[-1])
+        self._last_time = last
         self.n_samples_seen_ += k
-        events.sort(key=lambda e: (e[1], e[0]))
+        if len(events) > 1:
+            events.sort(key=lambda e: (e[1], e[0]))
         return events
+
+    def _read(self, samples, timestamps):
+        """``(values, times, bad, explicit, origin)`` of one update.
+
+        ``bad``: the rows with NaN or infinite values (None: none). The state
+        is unchanged. One numpy sample of finite, not too large values with a
+        number or no timestamp is read here (the common case); any other
+        input goes through :meth:`_parse`.
+        """
+        if (type(samples) is np.ndarray and samples.ndim == 1
+                and samples.shape[0] == len(self.channels_)
+                and samples.dtype.kind in "fiu"
+                and (timestamps is None or type(timestamps) is float
+                     or (isinstance(timestamps, numbers.Real)
+                         and not isinstance(timestamps, bool)))):
+            value = samples.astype(np.float64, copy=False)
+            # finite and every |value| <= MAX_ABS_VALUE: one test
+            if value @ value <= _MAX_SUMSQ:
+                return (value[None], np.array([self._one_time(timestamps)]),
+                        None, timestamps is not None, self._origin)
+        values, times, explicit, origin = self._parse(samples, timestamps)
+        return values, times, _bad_rows(values), explicit, origin
 
     def _rebuilt(self, rate):
         """A new stream of the same model for samples at ``rate``."""
@@ -938,17 +768,22 @@ DataFrame or Series
         return type(self)(self._source, gap_tolerance=self._gap_arg,
                           sampling_rate=rate, start=start, end=end)
 
-    def _detect(self, values, times, finite, events, steps=None):
+    def _detect(self, values, times, bad, events):
         """Feed samples at the detector's rate; split at gaps and bad rows."""
-        previous = self._det_last
-        if steps is None:
-            steps = times[1:] - times[:-1]
-        gap = np.empty(len(times), dtype=bool)
-        gap[0] = previous is not None and times[0] - previous > self.gap_tolerance_
-        np.greater(steps, self.gap_tolerance_, out=gap[1:])
-        if finite.all() and not gap.any() and not self._last_bad:
+        previous, k = self._det_last, len(times)
+        if k == 1:   # scalar tests
+            gap = np.array([previous is not None
+                            and times[0] - previous > self.gap_tolerance_])
+        else:
+            gap = np.empty(k, dtype=bool)
+            gap[0] = previous is not None and times[0] - previous > \
+                self.gap_tolerance_
+            np.greater(times[1:] - times[:-1], self.gap_tolerance_, out=gap[1:])
+        if bad is None and not self._last_bad and not gap.any():
             self._push(values, times, events)
         else:
+            finite = np.ones(k, dtype=bool)
+            finite[[] if bad is None else bad] = False
             self._push_interrupted(values, times, finite, gap, previous, events)
         self._det_last = float(times[-1])
 
@@ -960,81 +795,11 @@ DataFrame or Series
                 return previous + 1.0 / self.sampling_rate_
             return float(self.n_samples_seen_) / self.sampling_rate_
         time = float(timestamp)
-        if not np.isfinite(time):
+        if not math.isfinite(time):
             raise ValueError(f"timestamps must be finite, got {time!r}")
         if previous is not None and not time > previous:
             raise _order_error(0, previous, time)
         return time
-
-    def _queue_one(self, sample, timestamp):
-        """Queue one raw sample of a lazy chain when nothing is due.
-
-        Returns ``[]`` when it was queued, None when :meth:`update` must run
-        the general path (an output is due, the first sample, a long time
-        step, a bad timestamp or value, a full queue); the general path then
-        validates the sample as for any update.
-        """
-        pending = self._pending
-        if pending is None:
-            return None
-        buf_v, buf_t, n = pending
-        if n >= self._next_due or n >= len(buf_t):
-            return None
-        previous = self._last_time
-        if previous is None:
-            return None
-        if timestamp is None:
-            time = (previous + 1.0 / self.sampling_rate_ if self._explicit
-                    else float(self.n_samples_seen_) / self.sampling_rate_)
-        else:
-            time = float(timestamp)
-        step = time - previous
-        if not (0.0 < step <= self._lazy_gap):   # also NaN: general path
-            return None
-        if self._defer and step > self._defer_step:
-            # outputs from here on may hold a detector gap: stop deferring
-            self._next_due = self._due_now
-            if n >= self._next_due:
-                return None
-        value = sample.astype(np.float64, copy=False)
-        # finite and every |value| <= MAX_ABS_VALUE (else the general path
-        # drops or refuses it)
-        if not value @ value <= _MAX_SUMSQ:
-            return None
-        buf_v[n] = value
-        buf_t[n] = time
-        self._pending = (buf_v, buf_t, n + 1)
-        if timestamp is not None:
-            self._explicit = True
-        self._last_time = time
-        self.n_samples_seen_ += 1
-        return []
-
-    def _update_one(self, sample, timestamp):
-        """:meth:`update` with one numpy sample, with little Python overhead."""
-        value = sample.astype(np.float64, copy=False)
-        # finite, every |value| <= MAX_ABS_VALUE: one test (else the exact ones)
-        finite = bool(value @ value <= _MAX_SUMSQ)
-        if not finite:
-            self._check_magnitude(value[None])   # NaN/inf are dropped later
-            finite = bool(np.isfinite(value).all())
-        previous = self._last_time
-        time = self._one_time(timestamp)
-        if timestamp is not None:
-            self._explicit = True
-        events: list = []
-        gap = previous is not None and time - previous > self.gap_tolerance_
-        if finite and not gap and not self._last_bad:
-            self._push_one(value, time, events)
-        else:
-            self._push_interrupted(value[None], np.array([time]),
-                                   np.array([finite]), np.array([gap]),
-                                   previous, events)
-        self._last_time = self._det_last = time
-        self.n_samples_seen_ += 1
-        if len(events) > 1:
-            events.sort(key=lambda e: (e[1], e[0]))
-        return events
 
     def _push_interrupted(self, values, times, finite, gap, previous, events):
         """Split a chunk at gaps and bad samples; each ends the segment."""
@@ -1080,168 +845,7 @@ DataFrame or Series
             "stream interrupted: " + " and ".join(parts) + "; pending matches "
             "were decided as at the end of a stream and the windows restart "
             "after each interruption, so no event spans it",
-            StreamGapWarning, stacklevel=4)
-
-    # ------------------------------------------------------------ pipelines
-    def _update_chain(self, values, times, events):
-        """Run the pipeline's steps on raw samples, then detect on their output.
-
-        Non-finite raw samples never reach the steps; each reaches the
-        detector as a non-finite row (stamped like the outputs around it,
-        ``preprocessing_delay_`` early), which ends the detector's segment as
-        a bad sample does without preprocessing.
-        """
-        finite = np.isfinite(values).all(axis=1)
-        if finite.all():
-            out_v, out_t = self._run_chain(values, times, defer=True)
-        else:
-            # first the outputs a lazy chain deferred: they come before the
-            # bad sample's marker
-            v, t = self._run_chain(values[:0], times[:0])
-            parts_v, parts_t = [v], [t]
-            bad = np.flatnonzero(~finite)
-            bounds = [-1, *bad.tolist(), len(times)]
-            marker = np.full((1, len(self._det_columns)), np.nan)
-            for a, b in zip(bounds[:-1], bounds[1:]):
-                if a >= 0:
-                    parts_v.append(marker)
-                    parts_t.append(times[a:a + 1] - self.preprocessing_delay_)
-                if b > a + 1:
-                    v, t = self._run_chain(values[a + 1:b], times[a + 1:b])
-                    parts_v.append(v)
-                    parts_t.append(t)
-            out_v, out_t = np.concatenate(parts_v), np.concatenate(parts_t)
-        if len(out_t):
-            self._detect(out_v, out_t, np.isfinite(out_v).all(axis=1), events)
-        if self._defer:
-            self._wait_for_detector()
-
-    def _run_chain(self, values, times, defer=False):
-        """The steps' output for these raw samples (at the detector's columns).
-
-        ``defer``: the samples may wait in the queue while the detector's
-        tests cannot fire (see :meth:`_wait_for_detector`).
-        """
-        if self._lazy:
-            values, times = self._take_due(values, times, defer)
-            if not len(times):
-                return np.empty((0, len(self._det_columns))), times
-        v, t = np.ascontiguousarray(values), times
-        for step in self.steps_:
-            try:
-                v, t = step(v, t)
-            except ValueError as exc:
-                dropped = ("; its samples were dropped" if self._lazy
-                           else "; the stream state is unchanged")
-                raise ValueError(
-                    f"pipeline step {step.kind} failed on samples from "
-                    f"t={float(times[0])!r} to t={float(times[-1])!r} s: "
-                    f"{exc}{dropped}") from None
-            if not len(t):
-                break
-        if self._lazy:
-            # the queued rest (no gap, no output due) follows what the
-            # rate-changing step has now seen: its next output is due at
-            # this queue index (a lower bound is always safe)
-            self._next_due = self._due_now = self._countdown()
-        return v[:, self._det_columns], t
-
-    def _take_due(self, values, times, defer=False):
-        """Queue raw samples; return those up to the last one with an output due.
-
-        With ``defer``, nothing while every queued sample comes before the
-        one the detector may need (``_next_due``) and their time steps are
-        short (see :meth:`_wait_for_detector`).
-        """
-        k = len(times)
-        if self._pending is None:
-            self._pending = (np.empty((max(64, 2 * k), values.shape[1])),
-                             np.empty(max(64, 2 * k)), 0)
-        buf_v, buf_t, n = self._pending
-        if n + k > len(buf_t):
-            size = 2 * (n + k)
-            grown_v, grown_t = np.empty((size, buf_v.shape[1])), np.empty(size)
-            grown_v[:n], grown_t[:n] = buf_v[:n], buf_t[:n]
-            buf_v, buf_t = grown_v, grown_t
-        buf_v[n:n + k], buf_t[n:n + k] = values, times
-        n += k
-        if defer and self._defer and k and n <= self._next_due \
-                and self._last_time is not None:
-            steps = np.diff(buf_t[n - k - 1:n]) if n > k else np.diff(
-                np.concatenate([[self._last_time], times]))
-            if steps.max() <= self._defer_step:
-                self._pending = (buf_v, buf_t, n)
-                return values[:0], times[:0]
-        due = (self._rate_step.due(buf_t[:n]) if self._rate_step is not None
-               else np.arange(n))   # per-sample steps only: every sample
-        if not len(due):
-            self._pending = (buf_v, buf_t, n)
-            return values[:0], times[:0]
-        m = int(due[-1]) + 1
-        run_v, run_t = buf_v[:m].copy(), buf_t[:m].copy()
-        self._chain_last = float(run_t[-1])
-        rest = n - m
-        buf_v[:rest], buf_t[:rest] = buf_v[m:n], buf_t[m:n]
-        self._pending = (buf_v, buf_t, rest)
-        self._next_due = self._due_now = 0  # until the chain has run
-        return run_v, run_t
-
-    def _wait_for_detector(self):
-        """Let the queue defer the chain while the detector's tests cannot fire.
-
-        The chain then runs at the raw sample that completes the first
-        detector sample whose test may fire (:meth:`_slack`), so every event
-        is returned by the same update as without deferring.
-        """
-        slack = self._slack()
-        if not slack or self._pending is None:
-            return
-        buf_v, buf_t, n = self._pending
-        if n:
-            before = buf_t[0] - self._chain_last if self._chain_last is not None \
-                else 0.0
-            if before > self._defer_step or (
-                    n > 1 and (buf_t[1:n] - buf_t[:n - 1]).max() > self._defer_step):
-                return
-        self._next_due = self._countdown(slack)
-
-    def _countdown(self, skip=0):
-        """Queue index of the lazy chain's next output, or of ``skip`` more."""
-        step = self._rate_step
-        if step is None:
-            return skip           # per-sample steps only: every sample
-        if step.countdown is None:
-            return 0
-        return step.countdown(skip) if skip else step.countdown()
-
-    def _slack(self):
-        """How many more detector samples may arrive before one must be tested.
-
-        At a new sample, the relative-minimum test of a shapelet length looks
-        at the candidate window ``order`` windows before the newest; it needs
-        the detector's state only if that window's distance is not computed
-        yet or below a threshold. Returns the number of upcoming samples (of
-        one segment) at which no length needs it.
-        """
-        first = None
-        segment = self._segment
-        for gi, group in enumerate(self._groups):
-            length, order = group.length, group.order
-            done = self._done[gi]
-            # the candidate tested at the next sample (or the first one)
-            c = max(segment + 1 - length - order, 0)
-            if c < done:
-                below, head = self._below[gi], self._heads[gi]
-                size = len(below)
-                for window in range(c, done):   # rows of the known candidates
-                    if below[(head + window - done) % size]:
-                        break
-                else:
-                    window = done
-                c = window
-            at = c + length + order - segment   # the sample that tests window c
-            first = at if first is None else min(first, at)
-        return 0 if first is None else first - 1
+            StreamGapWarning, stacklevel=6)
 
     def flush(self) -> list:
         """End the stream: decide the pending matches and return their events.
@@ -1256,11 +860,6 @@ DataFrame or Series
         events : list of (label, time, distance, delay)
         """
         events: list = []
-        if self._pending is not None and self._pending[2]:
-            # outputs the chain deferred (see _wait_for_detector)
-            self._next_due = self._due_now
-            self._update_chain(np.empty((0, len(self.channels_))), np.empty(0),
-                               events)
         if self._end:
             self._end_segment(float(self._times[self._end - 1]), events)
         if self._schedule:
@@ -1451,9 +1050,8 @@ DataFrame or Series
             return
         cols = starts - base
         # seconds from the match centre to the reported event time (as batch)
-        offsets = np.array([s.time_offset for s in all_shapelets(self.detector_)])
         when = np.atleast_1d(event_time(self._times, cols, length,
-                                        offsets[group.members[members]]))
+                                        self._offsets[group.members[members]]))
         if reveal_time is None:
             confirm = self._times[cols + group.order + length - 1]
         else:

@@ -1351,23 +1351,17 @@ class Downsampler(_CollectionTransformer):
             self.reset_stream()
         return self._stream.decimator.next_outputs(times)
 
-    def stream_countdown(self, skip: int = 0) -> int:
+    def stream_countdown(self) -> int:
         """How many more samples without a gap pass before the next output.
-
-        Parameters
-        ----------
-        skip : int, default=0
-            Count until the output after ``skip`` more outputs instead
-            (``factor_`` samples each).
 
         Returns
         -------
         n : int
-            0 when the next sample produces an output (and ``skip=0``).
+            0 when the next sample produces an output.
         """
         if getattr(self, "_stream", None) is None:
             self.reset_stream()
-        return self._stream.decimator.countdown + int(skip) * self.factor_
+        return self._stream.decimator.countdown
 
 
 class _DownsamplerStream:
