@@ -771,9 +771,14 @@ DataFrame or Series
     def _detect(self, values, times, bad, events):
         """Feed samples at the detector's rate; split at gaps and bad rows."""
         previous, k = self._det_last, len(times)
-        if k == 1:   # scalar tests
-            gap = np.array([previous is not None
-                            and times[0] - previous > self.gap_tolerance_])
+        last = float(times[-1])
+        if k == 1:   # one sample: scalar tests
+            gap = previous is not None and last - previous > self.gap_tolerance_
+            if bad is None and not gap and not self._last_bad:
+                self._push_one(values[0], last, events)
+                self._det_last = last
+                return
+            gap = np.array([gap])
         else:
             gap = np.empty(k, dtype=bool)
             gap[0] = previous is not None and times[0] - previous > \
@@ -785,7 +790,7 @@ DataFrame or Series
             finite = np.ones(k, dtype=bool)
             finite[[] if bad is None else bad] = False
             self._push_interrupted(values, times, finite, gap, previous, events)
-        self._det_last = float(times[-1])
+        self._det_last = last
 
     def _one_time(self, timestamp):
         """Time of one sample given alone; raise for a bad timestamp."""
