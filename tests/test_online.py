@@ -397,7 +397,8 @@ def test_out_of_order_timestamps_raise_and_keep_state(detector, stream):
     times = np.arange(len(stream)) / RATE
     online = detector.stream()
     out = online.update(stream[:100], times[:100])
-    with pytest.raises(ValueError, match="out of order"):
+    with pytest.raises(ValueError, match="update at stream sample 100: the time "
+                                         "index .* decreasing at sample 0"):
         online.update(stream[100], times[50])
     with pytest.raises(ValueError, match="duplicated"):
         online.update(stream[100:110], np.r_[times[100:105], times[104:109]])
@@ -421,7 +422,7 @@ def test_wrong_width_names_channels(detector):
         online.update(frame)
     with pytest.raises(ValueError, match="timestamp"):
         online.update(np.zeros((3, 6)), [0.0, 0.1])
-    with pytest.raises(TypeError, match="index must be its time"):
+    with pytest.raises(TypeError, match="default RangeIndex, not a time index"):
         online.update(pd.DataFrame(np.zeros((2, 6)),
                                    columns=list(detector.feature_names_in_)))
     assert online.n_samples_seen_ == 0

@@ -512,8 +512,8 @@ BAD_INPUT = [
     # --------------------------------------------------------- streaming
     *cases(update, [
         ("short-sample", lambda c: np.zeros(5), ValueError,
-         r"a sample must have 6 values.*got 5 values"),
-        ("long-sample-list", lambda c: [0.0] * 7, ValueError, "got 7 values"),
+         r"update at stream sample 0: a sample must have 6 values.*shape \(5,\)"),
+        ("long-sample-list", lambda c: [0.0] * 7, ValueError, r"shape \(7,\)"),
         ("chunk-of-wrong-width", lambda c: np.zeros((3, 5)), ValueError,
          r"shape \(3, 5\), expected \(n_samples, 6\)"),
         ("3-D-chunk", lambda c: np.zeros((3, 6, 1)), ValueError,
@@ -521,56 +521,56 @@ BAD_INPUT = [
         ("scalar", lambda c: 1.0, ValueError, "a sample must have 6 values"),
         ("None", lambda c: None, TypeError, "samples is None"),
         ("strings", lambda c: ["a"] * 6, TypeError,
-         "samples cannot be read as numbers"),
+         "update at stream sample 0 cannot be read as a numeric array"),
         ("complex", lambda c: np.zeros(6, complex), ValueError,
-         "samples are complex"),
+         "update at stream sample 0 is complex"),
         ("frame-other-channels", lambda c: c.X[0].rename(columns={"fx": "ax"}),
-         ValueError, r"stream expects channels .*missing \['fx'\]"),
+         ValueError, r"stream sample 0 has channels .*missing \['fx'\]"),
         ("frame-complex", lambda c: c.X[0].astype(complex), ValueError,
-         "complex channels"),
+         "stream sample 0: channel 'fx' is complex"),
         ("frame-RangeIndex", lambda c: c.X[0].reset_index(drop=True), TypeError,
-         "index must be its time"),
+         "stream sample 0: the DataFrame has a default RangeIndex"),
         # issue 20: silently used the first of two columns of one name
         ("frame-duplicated-column", lambda c: pd.concat([c.X[0], c.X[0][["fx"]]],
                                                         axis=1), ValueError,
-         r"DataFrame chunk has duplicated channel names \['fx'\]"),
+         r"update at stream sample 0 has duplicated channel names \['fx'\]"),
         ("series-duplicated-name", lambda c: pd.Series(
             np.zeros(7), index=["fx", "fx", "fy", "fz", "tx", "ty", "tz"]),
-         ValueError, r"Series sample has duplicated channel names \['fx'\]"),
+         ValueError, r"stream sample 0 has duplicated channel names \['fx'\]"),
         # issue 20: sample numbers taken as seconds
         ("frame-integer-index", lambda c: sample_numbers(c.X[0]), TypeError,
-         r"chunk's index must be its time: the index holds integers .*sample "
-         "numbers"),
+         r"stream sample 0: the index holds integers .*sample numbers"),
         # issue 20: batch refuses values above 1e150, the stream took them
         ("huge-sample", lambda c: np.full(6, 1e300), ValueError,
-         r"sample 0 of this update has a value of magnitude above 1e\+150 in "
-         r"channel 'fx'.*batch detection refuses it too"),
+         r"update at stream sample 0 has values of magnitude above 1e\+150 in "
+         r"channel 'fx' \(first at sample 0: 1e\+300\)"),
         ("huge-chunk", lambda c: np.r_[np.zeros((2, 6)), [[0, 0, -1e200, 0, 0, 0]]],
-         ValueError, r"sample 2 .* magnitude above 1e\+150 in channel 'fz'"),
+         ValueError, r"magnitude above 1e\+150 in channel 'fz' \(first at "
+         "sample 2"),
         ("huge-frame", lambda c: c.X[0].assign(ty=1e300), ValueError,
          "magnitude above 1e\\+150 in channel 'ty'"),
         ("huge-int-sample", lambda c: np.full(6, 1e160).astype(object), ValueError,
          "magnitude above"),
         ("ragged-chunk", lambda c: [[0.0] * 6, [0.0] * 5], ValueError,
-         "samples are ragged"),
+         "update at stream sample 0 is ragged"),
         ("frame-string-value", lambda c: c.X[0].assign(fx="a"), TypeError,
-         r"DataFrame chunk's channel 'fx' is not numeric: it holds 'a' \(str\)"),
+         r"stream sample 0: channel 'fx' is not numeric"),
         ("series-string-value", lambda c: c.X[0].iloc[0].astype(object).where(
             lambda r: r.index != "tz", "x"), TypeError,
-         r"Series sample's channel 'tz' is not numeric: it holds 'x'"),
+         r"stream sample 0: channel 'tz' is not numeric: it holds 'x'"),
         ("transposed-chunk", lambda c: c.Xn[0].T, ValueError,
          r"shape \(6, 150\), expected \(n_samples, 6\); its rows look like "
          r"channels: pass chunk\.T"),
     ]),
     *cases(update_ts, [
         ("timestamp-NaN", lambda c: (np.zeros(6), float("nan")), ValueError,
-         "timestamps must be finite"),
+         "stream sample 0: the time index has NaN or infinite values"),
         ("timestamp-string", lambda c: (np.zeros((2, 6)), ["a", "b"]), TypeError,
          "timestamps must be numbers"),
         ("timestamps-count", lambda c: (np.zeros((3, 6)), [0.0, 1.0]), ValueError,
          r"3 sample\(s\) need 3 timestamp\(s\)"),
         ("timestamps-decreasing", lambda c: (np.zeros((3, 6)), [0.0, 2.0, 1.0]),
-         ValueError, "strictly increasing.*out of order"),
+         ValueError, "strictly increasing, but it is decreasing at sample 2"),
         ("frame-with-timestamps", lambda c: (c.X[0], np.arange(150.0)),
          TypeError, "do not also pass timestamps"),
         ("timestamps-datetimes-and-timedeltas", lambda c: (
@@ -578,7 +578,7 @@ BAD_INPUT = [
          TypeError, "timestamps mix datetimes and timedeltas"),
         ("timestamps-NaT", lambda c: (np.zeros((2, 6)), np.array(
             ["2026-01-01", "NaT"], dtype="datetime64[ns]")), ValueError,
-         "timestamps must be finite"),
+         "the time index has NaN or infinite values"),
         ("datetime-timestamps-count", lambda c: (np.zeros((3, 6)), np.array(
             ["2026-01-01", "2026-01-02"], dtype="datetime64[ns]")), ValueError,
          r"3 sample\(s\) need 3 timestamp\(s\)"),
@@ -589,7 +589,8 @@ BAD_INPUT = [
          ValueError, "duplicated"),
         ("backwards-across-updates", lambda c: ((np.zeros(6), 1.0),
                                                 (np.zeros(6), 0.5)),
-         ValueError, "out of order"),
+         ValueError, r"stream sample 1: the time index must be strictly "
+         r"increasing, but it is decreasing at sample 0 \(t=1\.0 then t=0\.5\)"),
         # issue 20: pandas' "Cannot subtract tz-naive and tz-aware" message
         ("tz-aware-then-naive", lambda c: ((clock(c.X[0].iloc[:50], "UTC"),),
                                            (clock(c.X[0]).iloc[50:],)),

@@ -201,28 +201,32 @@ def timedelta_seconds(delta) -> np.ndarray:
     return out
 
 
-def _time_seconds(index: pd.Index, i: int) -> np.ndarray:
-    """Convert a DataFrame index to float seconds."""
+def time_seconds(index: pd.Index, where: str, origin=None) -> np.ndarray:
+    """Convert a DataFrame index to float seconds (datetimes from ``origin``).
+
+    ``where`` names the input in messages (``"episode 3"``); ``origin``: the
+    datetime counted as t=0 (by default the first one).
+    """
     if isinstance(index, pd.DatetimeIndex):
-        return timedelta_seconds(index - index[0])
+        return timedelta_seconds(index - (index[0] if origin is None else origin))
     if isinstance(index, pd.TimedeltaIndex):
         return timedelta_seconds(index)
     if isinstance(index, pd.MultiIndex) or not pd.api.types.is_numeric_dtype(
         index.dtype
     ):
         raise TypeError(
-            f"episode {i}: the index must hold the time in seconds (numbers, "
+            f"{where}: the index must hold the time in seconds (numbers, "
             f"timedeltas or datetimes), got dtype {index.dtype}"
         )
     if isinstance(index, pd.RangeIndex):
         raise TypeError(
-            f"episode {i}: the DataFrame has a default RangeIndex, not a time "
+            f"{where}: the DataFrame has a default RangeIndex, not a time "
             "index; set the time in seconds as index (df.set_index('time')) or "
             "pass numpy arrays with sampling_rate"
         )
     if pd.api.types.is_bool_dtype(index.dtype) or pd.api.types.is_integer_dtype(
             index.dtype):
-        raise TypeError(f"episode {i}: {integer_index_problem(index)}")
+        raise TypeError(f"{where}: {integer_index_problem(index)}")
     return index.to_numpy(dtype=np.float64)
 
 
@@ -263,9 +267,12 @@ def integer_index_problem(index) -> str:
     )
 
 
-def _check_times(t: np.ndarray, i: int) -> None:
+def check_times(t: np.ndarray, where: str, previous=None) -> None:
+    """Refuse non-finite or not strictly increasing times (after ``previous``)."""
     if not np.all(np.isfinite(t)):
-        raise ValueError(f"episode {i}: the time index has NaN or infinite values")
+        raise ValueError(f"{where}: the time index has NaN or infinite values")
+    if previous is not None:
+        t = np.concatenate([[previous], t])
     if t.size > 1:
         steps = np.diff(t)
         bad = np.flatnonzero(steps <= 0)
@@ -273,24 +280,24 @@ def _check_times(t: np.ndarray, i: int) -> None:
             j = int(bad[0]) + 1
             what = "duplicated" if steps[bad[0]] == 0 else "decreasing"
             raise ValueError(
-                f"episode {i}: the time index must be strictly increasing, but it is "
-                f"{what} at sample {j} (t={float(t[j - 1])!r} then "
-                f"t={float(t[j])!r})"
+                f"{where}: the time index must be strictly increasing, but it is "
+                f"{what} at sample {j - (previous is not None)} "
+                f"(t={float(t[j - 1])!r} then t={float(t[j])!r})"
             )
 
 
-def _check_finite(values: np.ndarray, i: int, channels) -> None:
+def _check_finite(values: np.ndarray, where: str, channels) -> None:
     finite = np.isfinite(values)
     if not finite.all():
         row, col = np.argwhere(~finite)[0]
         raise ValueError(
-            f"episode {i} has NaN or infinite values in channel "
+            f"{where} has NaN or infinite values in channel "
             f"{channels[col]!r} (first at sample {row}); drop or interpolate "
             "them before fitting or predicting"
         )
 
 
-def _check_magnitude(values: np.ndarray, i: int, channels) -> None:
+def check_magnitude(values: np.ndarray, where: str, channels) -> None:
     """Refuse values whose squares overflow float64 (distances would be wrong)."""
     with np.errstate(invalid="ignore"):
         big = np.abs(values) > MAX_ABS_VALUE
@@ -298,23 +305,28 @@ def _check_magnitude(values: np.ndarray, i: int, channels) -> None:
     if big.any():
         row, col = np.argwhere(big)[0]
         raise ValueError(
-            f"episode {i} has values of magnitude above {MAX_ABS_VALUE:g} in channel "
+            f"{where} has values of magnitude above {MAX_ABS_VALUE:g} in channel "
             f"{channels[col]!r} (first at sample {row}: {values[row, col]:g}); "
             "their squares overflow, rescale the channel"
         )
 
 
-def _frame_values(df: pd.DataFrame, i: int) -> tuple[np.ndarray, tuple[str, ...]]:
-    columns = tuple(str(c) for c in df.columns)
+def check_unique_columns(columns, where: str) -> None:
     if len(set(columns)) != len(columns):
         dup = sorted({c for c in columns if columns.count(c) > 1})
-        raise ValueError(f"episode {i} has duplicated channel names {dup}")
+        raise ValueError(f"{where} has duplicated channel names {dup}")
+
+
+def frame_values(df: pd.DataFrame,
+                 where: str) -> tuple[np.ndarray, tuple[str, ...]]:
+    columns = tuple(str(c) for c in df.columns)
+    check_unique_columns(columns, where)
     if len(df) == 0:
-        raise ValueError(f"episode {i} has no samples")
+        raise ValueError(f"{where} has no samples")
     for c, dtype in zip(columns, df.dtypes):
         if pd.api.types.is_complex_dtype(dtype):
             raise ValueError(
-                f"episode {i}: channel {c!r} is complex (dtype {dtype}); Complex "
+                f"{where}: channel {c!r} is complex (dtype {dtype}); Complex "
                 "data not supported, channels must be real numbers"
             )
         if dtype == np.dtype(object):
@@ -324,22 +336,22 @@ def _frame_values(df: pd.DataFrame, i: int) -> tuple[np.ndarray, tuple[str, ...]
             if bad is None:
                 continue  # Python numbers (e.g. after a concat): read as floats
             raise TypeError(
-                f"episode {i}: channel {c!r} is not numeric: it holds {bad!r} "
+                f"{where}: channel {c!r} is not numeric: it holds {bad!r} "
                 f"({type(bad).__name__})"
             )
         if not (pd.api.types.is_numeric_dtype(dtype) or pd.api.types.is_bool_dtype(
             dtype
         )):
             raise TypeError(
-                f"episode {i}: channel {c!r} is not numeric (dtype {dtype})"
+                f"{where}: channel {c!r} is not numeric (dtype {dtype})"
             )
     try:
         return df.to_numpy(dtype=np.float64, na_value=np.nan), columns
     except (TypeError, ValueError) as exc:
-        raise TypeError(f"episode {i} cannot be read as numbers: {exc}") from None
+        raise TypeError(f"{where} cannot be read as numbers: {exc}") from None
 
 
-def _array_values(ep, i: int) -> np.ndarray:
+def array_values(ep, where: str) -> np.ndarray:
     """Read one numpy-like episode as a float64 array, refusing non-numbers."""
     if isinstance(ep, np.ma.MaskedArray) and ep.dtype.kind in "fiub":
         # masked entries were not measured: NaN, refused (or dropped) like NaN
@@ -348,14 +360,14 @@ def _array_values(ep, i: int) -> np.ndarray:
         raw = np.asarray(ep)
     except ValueError:  # nested lists of unequal lengths
         raise ValueError(
-            f"episode {i} is ragged: its rows have different numbers of values; "
+            f"{where} is ragged: its rows have different numbers of values; "
             "each episode must be a 2-D array (n_samples, n_channels)"
         ) from None
     kind = raw.dtype.kind
     if kind in "fiub":
         return raw.astype(np.float64, copy=False)
     if kind == "c":
-        raise ValueError(f"episode {i} is complex (dtype {raw.dtype}); Complex data "
+        raise ValueError(f"{where} is complex (dtype {raw.dtype}); Complex data "
                          "not supported, samples must be real numbers")
     if kind == "O":
         bad = [x for x in raw.ravel() if not isinstance(x, (numbers.Real,
@@ -363,10 +375,19 @@ def _array_values(ep, i: int) -> np.ndarray:
         if not bad:
             return raw.astype(np.float64)
         bad = bad[0]
-        raise TypeError(f"episode {i} cannot be read as a numeric array: it holds "
+        raise TypeError(f"{where} cannot be read as a numeric array: it holds "
                         f"{bad!r} ({type(bad).__name__})")
-    raise TypeError(f"episode {i} cannot be read as a numeric array: its values "
+    raise TypeError(f"{where} cannot be read as a numeric array: its values "
                     f"have dtype {raw.dtype}")
+
+
+def channel_message(where: str, columns, names, extra_ok=False) -> str:
+    """Why ``columns`` are not the channels ``names``."""
+    missing = [c for c in names if c not in columns]
+    extra = [] if extra_ok else [c for c in columns if c not in names]
+    return (f"{where} has channels {list(columns)}, expected {list(names)}"
+            + (f" (missing {missing})" if missing else "")
+            + (f" (unexpected {extra})" if extra else ""))
 
 
 #: More "channels" than this, and than samples, is taken for a transposed layout.
@@ -511,26 +532,20 @@ n_samples, n_channels)
     values, times, origins = [], [], []
     names = None if channels is None else tuple(str(c) for c in channels)
     for i, ep in enumerate(episodes):
+        where = f"episode {i}"
         if isinstance(ep, pd.Series):
             ep = ep.to_frame()
         if isinstance(ep, pd.DataFrame):
             ep_kind = FRAMES
-            v, cols = _frame_values(ep, i)
-            t = _time_seconds(ep.index, i)
+            v, cols = frame_values(ep, where)
+            t = time_seconds(ep.index, where)
             origins.append(ep.index[0] if isinstance(ep.index, pd.DatetimeIndex)
                            and len(ep.index) else None)
             if names is None:
                 names = cols
             if cols != names:
-                missing = [c for c in names if c not in cols]
-                extra = [c for c in cols if c not in names]
-                if missing or extra or not reorder:
-                    raise ValueError(
-                        f"episode {i} has channels {list(cols)}, expected "
-                        f"{list(names)}"
-                        + (f" (missing {missing})" if missing else "")
-                        + (f" (unexpected {extra})" if extra else "")
-                    )
+                if set(cols) != set(names) or not reorder:
+                    raise ValueError(channel_message(where, cols, names))
                 v = v[:, [cols.index(c) for c in names]]
         else:
             ep_kind = ARRAYS
@@ -539,7 +554,7 @@ n_samples, n_channels)
                     f"episode {i} must be a DataFrame or a 2-D array, got "
                     f"{type(ep).__name__}"
                 )
-            v = _array_values(ep, i)
+            v = array_values(ep, where)
             if v.ndim != 2:
                 raise ValueError(
                     f"episode {i} is a {v.ndim}-D array of shape {v.shape}; each "
@@ -569,10 +584,10 @@ n_samples, n_channels)
             raise ValueError(f"episode {i} has no channels")
         if v.shape[0] == 0:
             raise ValueError(f"episode {i} has no samples")
-        _check_times(t, i)
+        check_times(t, where)
         if not allow_nan:
-            _check_finite(v, i, names)
-        _check_magnitude(v, i, names)
+            _check_finite(v, where, names)
+        check_magnitude(v, where, names)
         values.append(np.ascontiguousarray(v))
         times.append(t)
     return Collection(tuple(values), tuple(times), tuple(names), kind,

@@ -25,8 +25,13 @@ import pandas as pd
 
 from ..core._data import (
     MAX_ABS_VALUE,
-    integer_index_problem,
-    timedelta_seconds,
+    array_values,
+    channel_message,
+    check_magnitude,
+    check_times,
+    check_unique_columns,
+    frame_values,
+    time_seconds,
 )
 from ..core._params import check_gap_tolerance
 from ._chain import StreamChain, unpack
@@ -54,11 +59,6 @@ BLOCK_SIZE = 1024
 #: ``value @ value`` of a sample at most this: finite, every |value| at most
 #: MAX_ABS_VALUE (a sufficient test; other samples take the general path).
 _MAX_SUMSQ = MAX_ABS_VALUE * MAX_ABS_VALUE
-
-
-def _is_number(value) -> bool:
-    return value is None or isinstance(value, (numbers.Real, np.bool_)) or \
-        value is pd.NA
 
 
 _CLOCK_SCALARS = (datetime.datetime, datetime.timedelta, np.datetime64,
@@ -95,14 +95,6 @@ def _bad_rows(values):
     """Rows of ``values`` with NaN or infinite values; None when there are none."""
     finite = np.isfinite(values).all(axis=1)
     return None if finite.all() else np.flatnonzero(~finite)
-
-
-def _order_error(where, before, after):
-    what = "duplicated" if before == after else "out of order"
-    return ValueError(
-        f"timestamps must be strictly increasing: sample {where} of this update "
-        f"is {what} (t={after!r} s after t={before!r} s); the stream state is "
-        "unchanged")
 
 
 # ------------------------------------------------------------------ the detector
@@ -387,110 +379,68 @@ class OnlineEventDetector:
                    + sum(r.nbytes for r in self._rings))
 
     # ------------------------------------------------------------------ input
+    def _where(self):
+        return f"the update at stream sample {self.n_samples_seen_}"
+
     def _parse(self, samples, timestamps):
         """Validate one update's input without touching the stream's state.
 
-        Returns ``(values (k, n_in), times (k,), explicit, origin, steps)``:
-        whether the times were given, the origin of a datetime index and the
-        time steps within the update.
+        The samples go through the batch validator's checks
+        (:mod:`skshapelet.core._data`), named by their stream position.
+        Returns ``(values (k, n_in), times (k,), explicit, origin)``: whether
+        the times were given and the origin of a datetime index.
         """
-        channels = self.channels_
-        origin = self._origin
-        if isinstance(samples, pd.Series):  # one sample, matched by name
-            values = self._frame_values(samples.to_frame().T)
-            if timestamps is None:
-                times, explicit = self._implicit_times(1), False
-            else:
-                times, origin = self._explicit_times(timestamps, 1, origin)
-                explicit = True
-        elif isinstance(samples, pd.DataFrame):
+        where, channels, origin = self._where(), self.channels_, self._origin
+        if isinstance(samples, pd.DataFrame):
             if timestamps is not None:
                 raise TypeError("a DataFrame chunk carries its times in its index; "
                                 "do not also pass timestamps")
-            values = self._frame_values(samples)
-            index = samples.index
-            if isinstance(index, (pd.DatetimeIndex, pd.TimedeltaIndex)):
-                times, origin = self._clock_seconds(index, origin)
-            elif (isinstance(index, (pd.RangeIndex, pd.MultiIndex))
-                  or not pd.api.types.is_numeric_dtype(index.dtype)):
-                raise TypeError(
-                    "a DataFrame chunk's index must be its time (seconds as "
-                    "numbers, timedeltas or datetimes), got "
-                    f"{type(index).__name__} of dtype {index.dtype}; use "
-                    "df.set_index('time')")
-            elif pd.api.types.is_bool_dtype(index.dtype) or \
-                    pd.api.types.is_integer_dtype(index.dtype):
-                raise TypeError("a DataFrame chunk's index must be its time: "
-                                + integer_index_problem(index))
-            else:
-                times = self._seconds(index.to_numpy(dtype=np.float64), origin)
-            explicit = True
+            values = self._chunk_values(samples, where)
+            times, origin = self._index_seconds(samples.index, where, origin)
+        elif isinstance(samples, pd.Series):  # one sample, matched by name
+            values = self._chunk_values(samples.to_frame().T, where)
         else:
             if samples is None:
                 raise TypeError("samples is None: pass one sample (n_channels,), a "
                                 "chunk (k, n_channels) or a DataFrame chunk")
-            if isinstance(samples, np.ma.MaskedArray):  # masked: not measured
-                samples = np.ma.filled(samples.astype(np.float64), np.nan)
-            try:
-                complex_input = np.iscomplexobj(samples)
-            except ValueError:   # nested lists of unequal lengths
-                raise ValueError("samples are ragged: rows of different lengths; "
-                                 "pass one sample (n_channels,) or a chunk "
-                                 "(k, n_channels)") from None
-            if complex_input:
-                raise ValueError("samples are complex; Complex data not supported, "
-                                 "samples must be real numbers")
-            try:
-                values = np.asarray(samples, dtype=np.float64)
-            except (TypeError, ValueError):
-                raise TypeError("samples cannot be read as numbers: got "
-                                f"{reprlib.repr(samples)}") from None
-            single = values.ndim == 1
-            if single:
+            values = array_values(samples, where)
+            if values.ndim == 1:
                 values = values[None, :]
             if values.ndim != 2 or values.shape[1] != len(channels):
                 raise ValueError(
-                    f"a sample must have {len(channels)} values, one per channel "
-                    f"{list(channels)}; got "
-                    + (f"{values.shape[1]} values" if single else
-                       f"an array of shape {np.shape(samples)}, expected "
-                       f"(n_samples, {len(channels)})")
+                    f"{where}: a sample must have {len(channels)} values, one per "
+                    f"channel {list(channels)}; got an array of shape "
+                    f"{np.shape(samples)}, expected (n_samples, {len(channels)})"
                     + ("; its rows look like channels: pass chunk.T"
                        if values.ndim == 2 and values.shape[0] == len(channels)
                        else ""))
-            k = values.shape[0]
-            if timestamps is None:
-                times, explicit = self._implicit_times(k), False
-            else:
-                times, origin = self._explicit_times(timestamps, k, origin)
-                explicit = True
-        if explicit and not np.all(np.isfinite(times)):
-            raise ValueError("timestamps must be finite, got "
-                             f"{times[~np.isfinite(times)][:3]}")
-        self._check_magnitude(values)
-        self._check_order(times)
+        explicit = timestamps is not None or isinstance(samples, pd.DataFrame)
+        if timestamps is not None:
+            times, origin = self._given_times(timestamps, len(values), where, origin)
+        elif not explicit:
+            times = self._implicit_times(len(values))
+        if explicit:
+            check_times(times, where, self._last_time)
+        check_magnitude(values, where, channels)
         return values, times, explicit, origin
 
-    def _check_magnitude(self, values):
-        """Refuse finite values that batch refuses too (their squares overflow)."""
-        with np.errstate(invalid="ignore"):
-            big = np.abs(values) > MAX_ABS_VALUE
-        big &= np.isfinite(values)
-        if big.any():
-            row, col = np.argwhere(big)[0]
-            channels = self.channels_
-            name = channels[col] if col < len(channels) else col
-            raise ValueError(
-                f"sample {row} of this update has a value of magnitude above "
-                f"{MAX_ABS_VALUE:g} in channel {name!r} ({values[row, col]:g}); "
-                "batch detection refuses it too (its square overflows), rescale "
-                "the channel; the stream state is unchanged")
+    def _chunk_values(self, frame, where):
+        """A DataFrame chunk's channels (matched by name, others ignored)."""
+        cols = tuple(str(c) for c in frame.columns)
+        check_unique_columns(cols, where)
+        if any(c not in cols for c in self.channels_):
+            raise ValueError(channel_message(where, cols, self.channels_,
+                                              extra_ok=True))
+        if not len(frame):
+            return np.empty((0, len(self.channels_)))
+        frame = frame.iloc[:, [cols.index(c) for c in self.channels_]]
+        return frame_values(frame, where)[0]
 
-    def _explicit_times(self, timestamps, k, origin):
+    def _given_times(self, timestamps, k, where, origin):
         """Seconds of given timestamps (numbers, datetimes or timedeltas)."""
         clock = _as_clock(timestamps)
         if clock is not None:
-            times, origin = self._clock_seconds(clock, origin)
+            times, origin = self._index_seconds(clock, where, origin)
         else:
             if isinstance(timestamps, (bool, np.bool_)) or (
                     isinstance(timestamps, (np.ndarray, list, tuple))
@@ -503,31 +453,22 @@ class OnlineEventDetector:
                 raise TypeError(
                     "timestamps must be numbers (seconds), datetimes or "
                     f"timedeltas, got {reprlib.repr(timestamps)}") from None
-            times = self._seconds(times, origin)
+            self._same_clock(origin, "numbers")
         if times.shape != (k,):
             raise ValueError(f"{k} sample(s) need {k} timestamp(s), got shape "
                              f"{np.shape(timestamps)}")
         return times, origin
 
-    @staticmethod
-    def _seconds(times, origin, what="numbers"):
-        """Numeric timestamps: refused once the stream's clock is datetimes."""
-        if origin is not None:
-            raise TypeError(
-                "this stream's timestamps are datetimes (counted from "
-                f"{origin}), these are {what}; use one kind of timestamps per "
-                "stream (flush() or reset() starts a new one)")
-        return times
-
-    def _clock_seconds(self, clock, origin):
-        """Seconds of a DatetimeIndex (from the stream's origin) or TimedeltaIndex.
+    def _index_seconds(self, index, where, origin):
+        """Seconds of a chunk's time index; datetimes count from the stream's origin.
 
         Returns ``(times, origin)``; the first datetime of a stream becomes its
         origin, as the first sample of a DatetimeIndex episode is t=0 in batch.
         """
-        if isinstance(clock, pd.TimedeltaIndex):
-            self._seconds(None, origin, "timedeltas")
-            return timedelta_seconds(clock), origin
+        if not isinstance(index, pd.DatetimeIndex):
+            self._same_clock(origin, "timedeltas" if isinstance(
+                index, pd.TimedeltaIndex) else "numbers")
+            return time_seconds(index, where), origin
         if origin is None:
             if self._last_time is not None:
                 raise TypeError(
@@ -537,76 +478,33 @@ class OnlineEventDetector:
                        "no timestamps (implicit times at sampling_rate_)")
                     + "; use one kind of timestamps per stream (flush() or "
                     "reset() starts a new one)")
-            if not len(clock):
+            if not len(index):
                 return np.empty(0), origin
-            origin = clock[0]
-        if (origin.tz is None) != (clock.tz is None):
+            origin = index[0]
+        if (origin.tz is None) != (index.tz is None):
             have, got = (("tz-naive", "tz-aware") if origin.tz is None
                          else ("tz-aware", "tz-naive"))
             raise ValueError(
                 f"the stream's timestamps are {have} (origin {origin}) but these "
-                f"are {got} ({clock[0] if len(clock) else clock.dtype}); use one "
+                f"are {got} ({index[0] if len(index) else index.dtype}); use one "
                 "kind, e.g. index.tz_localize('UTC') or index.tz_convert(None); "
                 "the stream state is unchanged")
-        return timedelta_seconds(clock - origin), origin
+        return time_seconds(index, where, origin), origin
 
-    def _frame_values(self, frame):
-        cols = [str(c) for c in frame.columns]
-        if len(set(cols)) != len(cols):
-            dup = sorted({c for c in cols if cols.count(c) > 1})
-            raise ValueError(
-                f"the {'Series sample' if len(frame) == 1 else 'DataFrame chunk'}"
-                f" has duplicated channel names {dup}; batch detection refuses "
-                "them too")
-        missing = [c for c in self.channels_ if c not in cols]
-        if missing:
-            raise ValueError(
-                f"the DataFrame chunk has columns {cols}; the stream expects "
-                f"channels {list(self.channels_)} (missing {missing})")
-        idx = [cols.index(c) for c in self.channels_]
-        complex_cols = [cols[i] for i in idx
-                        if pd.api.types.is_complex_dtype(frame.dtypes.iloc[i])]
-        if complex_cols:
-            raise ValueError(f"the DataFrame chunk has complex channels "
-                             f"{complex_cols}; Complex data not supported")
-        try:
-            return frame.iloc[:, idx].to_numpy(dtype=np.float64, na_value=np.nan)
-        except (TypeError, ValueError):
-            for i in idx:
-                column = frame.iloc[:, i]
-                try:
-                    column.to_numpy(dtype=np.float64, na_value=np.nan)
-                except (TypeError, ValueError):
-                    bad = next((v for v in column if not _is_number(v)), None)
-                    what = "Series sample" if len(frame) == 1 else "DataFrame chunk"
-                    raise TypeError(
-                        f"the {what}'s channel {cols[i]!r} is not numeric: it "
-                        f"holds {bad!r} ({type(bad).__name__})") from None
-            raise
+    @staticmethod
+    def _same_clock(origin, what):
+        """Refuse numbers or timedeltas once the stream's clock is datetimes."""
+        if origin is not None:
+            raise TypeError(
+                "this stream's timestamps are datetimes (counted from "
+                f"{origin}), these are {what}; use one kind of timestamps per "
+                "stream (flush() or reset() starts a new one)")
 
     def _implicit_times(self, k):
         if self._explicit and self._last_time is not None:
             return self._last_time + np.arange(1, k + 1) / self.sampling_rate_
         start = self.n_samples_seen_
         return (np.arange(k, dtype=np.float64) + start) / self.sampling_rate_
-
-    def _check_order(self, times):
-        """Raise unless times increase strictly; return their steps."""
-        steps = times[1:] - times[:-1]
-        if times.size == 0:
-            return steps
-        previous = self._last_time
-        where = None
-        if previous is not None and not times[0] > previous:
-            where, before, after = 0, previous, float(times[0])
-        elif not (steps > 0).all():
-            bad = np.flatnonzero(~(steps > 0))
-            if bad.size:
-                j = int(bad[0])
-                where, before, after = j + 1, float(times[j]), float(times[j + 1])
-        if where is not None:
-            raise _order_error(where, before, after)
-        return steps
 
     # ------------------------------------------------------------------ update
     def set_allowed(self, labels=None, since=None):
@@ -800,10 +698,9 @@ DataFrame or Series
                 return previous + 1.0 / self.sampling_rate_
             return float(self.n_samples_seen_) / self.sampling_rate_
         time = float(timestamp)
-        if not math.isfinite(time):
-            raise ValueError(f"timestamps must be finite, got {time!r}")
-        if previous is not None and not time > previous:
-            raise _order_error(0, previous, time)
+        if not (math.isfinite(time) and (previous is None or time > previous)):
+            check_times(np.array([time]), self._where(), previous)  # raises
+        self._same_clock(self._origin, "numbers")
         return time
 
     def _push_interrupted(self, values, times, finite, gap, previous, events):
