@@ -135,8 +135,7 @@ MAX_PARAMETERS = 8
 #: estimator's ``__init__`` lists every parameter (its convention), so it is not
 #: counted; the others are still to be split.
 LONG_FUNCTIONS = {
-    "core/_data.py::check_collection": 139,
-    "detect/_online.py::OnlineEventDetector.__init__": 113,
+    "core/_data.py::check_collection": 133,
     "preprocessing/_kinematics.py::calibrate_payload": 89,
     "cli/_demo.py::run_demo": 88,
 }

@@ -27,7 +27,6 @@ live in :mod:`skshapelet.core._distance`.
 from __future__ import annotations
 
 import numpy as np
-from numpy.lib.stride_tricks import sliding_window_view
 from scipy.ndimage import minimum_filter1d
 
 from ._early import early_hold, early_look_ahead, suppress_following
@@ -141,16 +140,62 @@ def minima_hold(length: int, window: str = "shapelet") -> int:
     return 0 if rule is None else rule(length)
 
 
+def strict_minima(values: np.ndarray, order: int) -> tuple[np.ndarray, np.ndarray]:
+    """Alg. 6's rule: entries strictly below every other within ``±order`` rows.
+
+    The one kernel of the relative-minimum rule, for a whole series
+    (:func:`relative_minima`) and for the candidates of a stream
+    (:func:`confirmed_minima`). Rows outside ``values`` count as ``+inf``, and
+    an infinite entry is never a minimum. Only comparisons: the result does
+    not depend on how the values were cut. The neighbourhood minimum comes from
+    :func:`scipy.ndimage.minimum_filter1d`, whose cost does not grow with
+    ``order``; the few entries that equal it and are below both direct
+    neighbours are then checked for strictness.
+
+    Parameters
+    ----------
+    values : ndarray of shape (n, k)
+        ``k`` series of ``n`` values, each on its own.
+    order : int
+        Neighbourhood half-width (at least 1).
+
+    Returns
+    -------
+    rows, cols : ndarray of int
+        The minima, sorted by row.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> strict_minima(np.array([[1.0, 2], [0.5, 1], [1.0, 1], [0.2, 3]]), 1)
+    (array([1, 3]), array([0, 0]))
+    """
+    values = np.asarray(values, dtype=np.float64)
+    n, order = values.shape[0], int(order)
+    low = minimum_filter1d(values, 2 * order + 1, axis=0, mode="constant",
+                           cval=np.inf)
+    padded = np.full((n + 2 * order, values.shape[1]), np.inf)
+    padded[order:order + n] = values
+    # equal to the neighbourhood's minimum and below both direct neighbours
+    at = (values == low) & (values < padded[order - 1:order - 1 + n]) & (
+        values < padded[order + 1:order + 1 + n])
+    rows, cols = np.nonzero(at)
+    if rows.size:
+        # strict: no other value of the neighbourhood equals the minimum
+        hood = padded[rows[:, None] + np.arange(2 * order + 1), cols[:, None]]
+        strict = (hood == values[rows, cols][:, None]).sum(axis=1) == 1
+        rows, cols = rows[strict], cols[strict]
+    return rows.astype(np.intp), cols.astype(np.intp)
+
+
 def relative_minima(series: np.ndarray, order: int) -> np.ndarray:
     """Indices of strict relative minima within ``±order`` samples.
 
     ``series[i]`` is a minimum when it is strictly lower than every other value
-    in ``[i - order, i + order]`` clipped to the series, and it has a neighbour
-    on both sides (a minimum at either end is not confirmed): the result of
-    :func:`scipy.signal.argrelmin` with ``mode="clip"``. It is computed with
-    :func:`scipy.ndimage.minimum_filter1d`, whose cost does not grow with
-    ``order``, and a strictness check of the few positions that equal their
-    neighbourhood's minimum.
+    in ``[i - order, i + order]`` clipped to the series (:func:`strict_minima`),
+    and it has a neighbour on both sides (a minimum at either end is not
+    confirmed): the result of :func:`scipy.signal.argrelmin` with
+    ``mode="clip"``.
 
     Parameters
     ----------
@@ -176,21 +221,10 @@ def relative_minima(series: np.ndarray, order: int) -> np.ndarray:
     """
     series = np.asarray(series, dtype=np.float64)
     n = series.size
-    order = int(order)
     if n < 3:
         return np.empty(0, dtype=np.intp)
-    low = minimum_filter1d(series, 2 * order + 1, mode="constant", cval=np.inf)
-    inner = series[1:-1]
-    # equal to the neighbourhood's minimum and below both direct neighbours
-    at = 1 + np.flatnonzero((inner == low[1:-1]) & (inner < series[:-2])
-                            & (inner < series[2:]))
-    if not at.size:
-        return at.astype(np.intp)
-    # strict: no other value of the neighbourhood equals the minimum
-    padded = np.concatenate([np.full(order, np.inf), series, np.full(order, np.inf)])
-    hood = padded[at[:, None] + np.arange(2 * order + 1)]
-    strict = (hood == series[at, None]).sum(axis=1) == 1
-    return at[strict].astype(np.intp)
+    at, _ = strict_minima(series[:, None], order)
+    return at[(at >= 1) & (at <= n - 2)]
 
 
 def event_minima(clipped: np.ndarray, delta: float, length: int,
@@ -332,13 +366,9 @@ def confirmed_minima(history: np.ndarray, delta: np.ndarray, order: int,
     cols = np.flatnonzero(below.any(axis=0))
     sub = np.minimum(history[first - order:first + n_candidates + order, cols],
                      delta[cols])
-    centre = sub[order:order + n_candidates]
-    win = sliding_window_view(sub, order, axis=0)  # (n_rows - order + 1, k, order)
-    left = win[:n_candidates].min(axis=-1)
-    right = win[order + 1:order + 1 + n_candidates].min(axis=-1)
-    is_min = (centre < left) & (centre < right)
-    r, c = np.nonzero(is_min)
-    return r + first, cols[c]
+    r, c = strict_minima(sub, order)
+    keep = (r >= order) & (r < order + n_candidates)
+    return r[keep] + first - order, cols[c[keep]]
 
 
 # ------------------------------------------- merge of a label's shapelets
