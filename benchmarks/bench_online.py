@@ -31,10 +31,12 @@ processes' load (the load average is recorded).
 
 Against an earlier commit (issue 17: online timings within 10 %):
 ``--other /path/to/checkout`` also fits the 25 Hz detector with that checkout's
-code and feeds it one sample at a time, alternating the two checkouts in child
-processes so that both see the same load (medians; the JSON records the ratio
-and whether both give the same events). ``--versions-only`` runs just that and
-writes ``benchmarks/results/bench_online_versions.json``.
+code and feeds it one sample at a time and in 25-sample chunks, alternating the
+two checkouts in child processes so that both see the same load (medians; the
+JSON records the ratios and whether both give the same events);
+``--other-raw-episodes N`` adds the raw chain fitted on N raw episodes, fed
+single raw samples and chunks of 10 and 500. ``--versions-only`` runs just that
+and writes ``benchmarks/results/bench_online_versions.json``.
 """
 
 from __future__ import annotations
@@ -335,73 +337,137 @@ def raw_main(args, report):
 
 #: One measurement in a child process of either checkout (its cwd, so that
 #: ``-c`` imports that checkout's package): the 25 Hz detector of
-#: :func:`fit_detector` fed one sample at a time, CPU and wall medians.
+#: :func:`fit_detector` fed one sample at a time and in 25-sample chunks, and
+#: the raw chain of :func:`fit_raw_chain` (fitted on ``n_raw`` raw episodes)
+#: fed 3 unseen raw episodes one sample at a time and in chunks of 10 and 500;
+#: CPU and wall medians per sample.
 VERSION_CHILD = r"""
-import json, sys, time
+import json, sys, time, warnings
 import numpy as np
-from skshapelet import WeakShapeletEventDetector
+from skshapelet import (Downsampler, GravityCompensator, TaskFrameTransformer,
+                        WeakShapeletEventDetector)
 from skshapelet.datasets import make_wiping_episodes
-n_fit, n_stream, inner = (int(a) for a in sys.argv[1:4])
+from skshapelet.pipeline import make_event_pipeline
+n_fit, n_stream, inner, n_raw = (int(a) for a in sys.argv[1:5])
 X, y = make_wiping_episodes(n_fit, raw=False, random_state=0)
 det = WeakShapeletEventDetector(threshold=0.2, max_length=50, n_lengths=3,
                                 max_dims=2, random_state=0).fit(X, y)
 Xs, _ = make_wiping_episodes(n_stream, raw=False, random_state=1)
 stream = np.concatenate([x.to_numpy() for x in Xs])
 ref = det.predict_events([stream])[0]
-cpus, walls = [], []
-for _ in range(inner):
-    online = det.stream()
-    events = []
-    cpu, wall = time.process_time(), time.perf_counter()
-    for sample in stream:
-        events += online.update(sample)
-    events += online.flush()
-    walls.append(time.perf_counter() - wall)
-    cpus.append(time.process_time() - cpu)
+out = {"samples": len(stream), "events": [[e[0], e[1], e[2]] for e in ref]}
+
+def timed(run):
+    cpus, walls = [], []
+    for _ in range(inner):
+        cpu, wall = time.process_time(), time.perf_counter()
+        run()
+        walls.append(time.perf_counter() - wall)
+        cpus.append(time.process_time() - cpu)
+    return float(np.median(cpus)), float(np.median(walls))
+
+def feed(chunk):
+    online, events = det.stream(), []
+    for pos in range(0, len(stream), chunk):
+        events.extend(online.update(stream[pos] if chunk == 1
+                                    else stream[pos:pos + chunk]))
+    events.extend(online.flush())
     got = sorted((e[:3] for e in events), key=lambda e: (e[1], e[0]))
     assert got == ref, "streamed events differ from predict_events"
-print(json.dumps({"cpu_us": 1e6 * float(np.median(cpus)) / len(stream),
-                  "wall_us": 1e6 * float(np.median(walls)) / len(stream),
-                  "samples": len(stream),
-                  "events": [[e[0], e[1], e[2]] for e in ref]}))
+
+for name, chunk in (("", 1), ("chunk25_", 25)):
+    cpu, wall = timed(lambda: feed(chunk))
+    out[name + "cpu_us"] = 1e6 * cpu / len(stream)
+    out[name + "wall_us"] = 1e6 * wall / len(stream)
+if n_raw:
+    Xr, yr = make_wiping_episodes(n_raw, raw=True, random_state=0)
+    pipe = make_event_pipeline(
+        GravityCompensator(), TaskFrameTransformer(),
+        Downsampler(25.0, causal=True), WeakShapeletEventDetector(
+            threshold=0.2, max_length=50, n_lengths=3, max_dims=2,
+            random_state=0))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        pipe.fit(Xr, yr)
+    Xt, _ = make_wiping_episodes(3, raw=True, random_state=2)
+    data = [(ep.to_numpy(), ep.index.to_numpy(),
+             ep[["px", "py", "pz"]].to_numpy()[[0, -1]]) for ep in Xt]
+    n = sum(len(v) for v, _, _ in data)
+    raw_ref = pipe.predict_events(Xt)
+    out["raw_samples"] = n
+    out["raw_events"] = [[list(e) for e in r] for r in raw_ref]
+
+    def feed_raw(chunk):
+        for (values, times, plan), want in zip(data, raw_ref):
+            online, events = pipe.stream(start=plan[0], end=plan[1]), []
+            for pos in range(0, len(values), chunk):
+                if chunk == 1:
+                    events.extend(online.update(values[pos], float(times[pos])))
+                else:
+                    events.extend(online.update(values[pos:pos + chunk],
+                                                times[pos:pos + chunk]))
+            events.extend(online.flush())
+            got = sorted((e[:3] for e in events), key=lambda e: (e[1], e[0]))
+            assert got == want, "raw stream differs from predict_events"
+
+    for chunk in (1, 10, 500):
+        cpu, wall = timed(lambda: feed_raw(chunk))
+        out[f"raw{chunk}_cpu_us"] = 1e6 * cpu / n
+        out[f"raw{chunk}_wall_us"] = 1e6 * wall / n
+print(json.dumps(out))
 """
 
+#: The figures of :data:`VERSION_CHILD` compared (``cpu_us`` is the single
+#: samples of the 25 Hz detector, the comparison of issue 17).
+VERSION_MODES = ("", "chunk25_", "raw1_", "raw10_", "raw500_")
 
-def _version_run(root, n_fit, n_stream, inner):
+
+def _version_run(root, n_fit, n_stream, inner, n_raw):
     out = subprocess.run([sys.executable, "-c", VERSION_CHILD, str(n_fit),
-                          str(n_stream), str(inner)], cwd=root,
+                          str(n_stream), str(inner), str(n_raw)], cwd=root,
                          capture_output=True, text=True, check=True)
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def versions(other, repeats, n_fit, n_stream, inner=3):
-    """Single-sample detector cost of this checkout and ``other``, alternated."""
+def versions(other, repeats, n_fit, n_stream, inner=3, n_raw=0):
+    """Online costs of this checkout and ``other``, alternated (medians)."""
     other = Path(other).resolve()
     runs = {"this": [], "other": []}
     events = {}
     for _ in range(repeats):
         for name, root in (("other", other), ("this", REPO)):
-            r = _version_run(root, n_fit, n_stream, inner)
+            r = _version_run(root, n_fit, n_stream, inner, n_raw)
             runs[name].append(r)
-            events[name] = r["events"]
+            events[name] = (r["events"], r.get("raw_events"))
     out = {"other": str(other), "repeats": repeats, "inner_repeats": inner,
-           "fit_episodes": n_fit, "stream_samples": runs["this"][0]["samples"],
+           "fit_episodes": n_fit, "raw_fit_episodes": n_raw,
+           "stream_samples": runs["this"][0]["samples"],
            "same_events": events["this"] == events["other"]}
+    modes = [m for m in VERSION_MODES if m + "cpu_us" in runs["this"][0]]
     for name, rs in runs.items():
-        out[name] = {"cpu_us_per_sample": float(np.median([r["cpu_us"] for r in rs])),
-                     "wall_us_per_sample": float(np.median([r["wall_us"]
-                                                            for r in rs])),
-                     "cpu_runs": [round(r["cpu_us"], 2) for r in rs]}
+        out[name] = {}
+        for m in modes:
+            key = m.rstrip("_") or "single"
+            out[name][key] = {
+                "cpu_us_per_sample": float(np.median([r[m + "cpu_us"] for r in rs])),
+                "wall_us_per_sample": float(np.median([r[m + "wall_us"]
+                                                       for r in rs])),
+                "cpu_runs": [round(r[m + "cpu_us"], 2) for r in rs]}
+        # the single-sample figures at the top level, as before
+        out[name].update(out[name]["single"])
     out["cpu_ratio_this_over_other"] = (out["this"]["cpu_us_per_sample"]
                                         / out["other"]["cpu_us_per_sample"])
     out["wall_ratio_this_over_other"] = (out["this"]["wall_us_per_sample"]
                                          / out["other"]["wall_us_per_sample"])
-    print(f"single-sample detector vs {other}: this "
-          f"{out['this']['cpu_us_per_sample']:.1f} us CPU, other "
-          f"{out['other']['cpu_us_per_sample']:.1f} us CPU per sample (ratio "
-          f"{out['cpu_ratio_this_over_other']:.2f}; wall ratio "
-          f"{out['wall_ratio_this_over_other']:.2f}); same events: "
-          f"{out['same_events']}")
+    out["cpu_ratios"] = {}
+    for m in modes:
+        key = m.rstrip("_") or "single"
+        this, that = out["this"][key], out["other"][key]
+        out["cpu_ratios"][key] = this["cpu_us_per_sample"] / that["cpu_us_per_sample"]
+        print(f"{key:<10} this {this['cpu_us_per_sample']:6.1f} us CPU, other "
+              f"{that['cpu_us_per_sample']:6.1f} us CPU per sample (ratio "
+              f"{out['cpu_ratios'][key]:.2f})")
+    print(f"vs {other}: same events: {out['same_events']}")
     return out
 
 
@@ -421,6 +487,9 @@ def main():
     parser.add_argument("--other", default=None,
                         help="a checkout of an earlier commit: also measure its "
                              "single-sample detector, alternating with this one")
+    parser.add_argument("--other-raw-episodes", type=int, default=0,
+                        help="with --other: also compare the raw chain, fitted "
+                             "on this many raw episodes (0: not)")
     parser.add_argument("--versions-only", action="store_true",
                         help="with --other: only that comparison, written to "
                              "bench_online_versions.json")
@@ -437,7 +506,8 @@ def main():
             parser.error("--versions-only needs --other")
         report = {"benchmark": "bench_online (versions)",
                   "versions": versions(args.other, args.repeats, args.episodes,
-                                       args.stream_episodes)}
+                                       args.stream_episodes,
+                                       n_raw=args.other_raw_episodes)}
         _machine(report)
         write_results(RESULTS.with_name("bench_online_versions_quick.json"
                                         if args.quick else
@@ -509,7 +579,8 @@ def main():
     raw_main(args, report)
     if args.other:
         report["versions"] = versions(args.other, args.repeats, args.episodes,
-                                      args.stream_episodes)
+                                      args.stream_episodes,
+                                      n_raw=args.other_raw_episodes)
     _machine(report)
     write_results(RESULTS.with_name("bench_online_quick.json") if args.quick
                   else RESULTS, report)
