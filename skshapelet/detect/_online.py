@@ -207,8 +207,8 @@ class OnlineEventDetector:
     **Cost.** Work is done when a result may change: a window's distance is
     computed when the relative-minimum test needs it (a quiet stream
     computes ``order + 1`` windows per kernel call), and per-sample steps
-    (``stream_per_sample``) before a Downsampler run only when the detector
-    may confirm an event or needs new distances, so most raw samples cost a
+    (``stream_per_sample``) before a Downsampler run only when it has an
+    output due (:mod:`skshapelet.detect._chain`), so most raw samples cost a
     queue write; the events and the update that returns each are the same as
     when every step ran at every sample. A step that fails on queued samples
     raises a ValueError and those samples are dropped.
@@ -598,7 +598,8 @@ DataFrame or Series
         ValueError
             For a sample of the wrong width, a missing DataFrame column, a
             wrong number of timestamps, non-finite, duplicated or decreasing
-            timestamps; the stream's state is then unchanged.
+            timestamps (the batch validator's checks, naming the update's
+            position in the stream); the stream's state is then unchanged.
         TypeError
             For non-numeric samples or a DataFrame without a time index.
 
