@@ -254,6 +254,7 @@ class OnlineEventDetector:
                                   [str(c) for c in det.feature_names_in_],
                                   self._plan)
         self.channels_ = self._chain.channels
+        self._one_shape = (len(self.channels_),)   # of one numpy sample
         self.preprocessing_delay_ = self._chain.delay
         det_rate = detector_rate(det)
         source_rates = [float(st.step.source_rate_) for st in self.steps_
@@ -626,16 +627,17 @@ DataFrame or Series
                 return events
         events: list = []
         last = float(times[-1])
-        if self.steps_:
-            values, times = self._chain.run(values, times, bad)
-            bad = _bad_rows(values) if len(times) else None
-        if len(times):
+        if not self.steps_:
             self._detect(values, times, bad, events)
+        else:
+            values, times = self._chain.run(values, times, bad)
+            if len(times):
+                self._detect(values, times, _bad_rows(values), events)
         self._explicit |= explicit
         self._origin = origin
         self._last_time = last
         self.n_samples_seen_ += k
-        if len(events) > 1:
+        if events:
             events.sort(key=lambda e: (e[1], e[0]))
         return events
 
@@ -647,8 +649,7 @@ DataFrame or Series
         number or no timestamp is read here (the common case); any other
         input goes through :meth:`_parse`.
         """
-        if (type(samples) is np.ndarray and samples.ndim == 1
-                and samples.shape[0] == len(self.channels_)
+        if (type(samples) is np.ndarray and samples.shape == self._one_shape
                 and samples.dtype.kind in "fiu"
                 and (timestamps is None or type(timestamps) is float
                      or (isinstance(timestamps, numbers.Real)
