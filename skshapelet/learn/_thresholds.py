@@ -141,22 +141,33 @@ def sorted_splits(d):
     Returns
     -------
     splits : tuple of ndarray
-        ``order`` (argsort of each row), ``mids`` (midpoints of consecutive
-        sorted distances, the thresholds Alg. 2 tests) and ``n_left`` (how many
-        distances lie strictly below each midpoint).
+        ``order`` (argsort of each row; the order within a run of equal
+        distances is unspecified), ``mids`` (midpoints of consecutive sorted
+        distances, the thresholds Alg. 2 tests) and ``n_left`` (how many
+        distances lie strictly below each midpoint). Every ``n_left`` ends a
+        run of equal distances, so the first ``n_left`` entries of ``order``
+        are the same set whatever the order within runs.
     """
     d = np.atleast_2d(np.asarray(d, dtype=np.float64))
     k, n = d.shape
-    order = np.argsort(d, axis=1, kind="stable")
+    order = np.argsort(d, axis=1)
     ds = np.take_along_axis(d, order, axis=1)
     mids = (ds[:, :-1] + ds[:, 1:]) / 2.0
     # strictly below each midpoint: i + 1, unless the midpoint equals ds[i]
-    # (equal neighbours), then everything before the run of ds[i]
-    idx = np.arange(n)
-    new_run = np.ones((k, n), dtype=bool)
-    new_run[:, 1:] = ds[:, 1:] != ds[:, :-1]
-    run_start = np.maximum.accumulate(np.where(new_run, idx, 0), axis=1)
-    n_left = np.where(ds[:, :-1] < mids, idx[:-1] + 1, run_start[:, :-1])
+    # (equal neighbours, or neighbours one rounding apart), then everything
+    # before the run of ds[i]; the runs are searched in the rows that need them
+    below = ds[:, :-1] < mids
+    n_left = np.broadcast_to(np.arange(1, n, dtype=np.intp), (k, n - 1)).copy()
+    rows = np.flatnonzero(~below.all(axis=1))
+    if rows.size:
+        sub = ds[rows]
+        idx = np.arange(n, dtype=np.intp)
+        new_run = np.ones((rows.size, n), dtype=bool)
+        new_run[:, 1:] = sub[:, 1:] != sub[:, :-1]
+        # the running maximum along the contiguous axis of the transpose
+        run_start = np.maximum.accumulate(
+            np.where(new_run, idx, 0).T, axis=0).T
+        n_left[rows] = np.where(below[rows], idx[:-1] + 1, run_start[:, :-1])
     return order, mids, n_left
 
 
@@ -294,15 +305,38 @@ def label_scores(d, labels, threshold, tables=None):
     if n < 2:
         return np.zeros_like(delta), np.zeros_like(ig), np.where(q > 0, q, 0.0)
     order, mids, n_left = sorted_splits(d)
+    # positives left of each split: the cumulated labels in sorted order at
+    # n_left, which is i + 1 at the i-th split except where distances tie
+    # (or round together); only those rows are gathered. Labels are packed
+    # into bit fields of one integer (a field holds counts up to n), so one
+    # gather and one cumulative sum serve several labels.
     rows = np.arange(k)
-    cum = np.zeros((k, n + 1), dtype=np.intp)
-    for j, table in enumerate(tables):
-        np.cumsum(labels[j][order], axis=1, out=cum[:, 1:])
-        gains = split_gains(table, np.take_along_axis(cum, n_left, axis=1),
-                            n_left, int(n_pos[j]), n)
-        best = np.argmax(gains, axis=1)
-        ig[j] = gains[rows, best]
-        delta[j] = mids[rows, best]
+    tied = np.flatnonzero((n_left != np.arange(1, n, dtype=np.intp)).any(axis=1))
+    bits = int(n).bit_length()
+    per_word = max(1, 63 // bits)
+    mask = (1 << bits) - 1
+    cum = np.zeros((k, n + 1), dtype=np.int64)
+    for first in range(0, len(labels), per_word):
+        group = range(first, min(len(labels), first + per_word))
+        word = np.zeros(n, dtype=np.int64)
+        for f, j in enumerate(group):
+            word |= labels[j].astype(np.int64) << (f * bits)
+        np.cumsum(word[order], axis=1, out=cum[:, 1:])
+        packed = cum[:, 1:n].copy()
+        if tied.size:
+            packed[tied] = np.take_along_axis(cum[tied], n_left[tied], axis=1)
+        for f, j in enumerate(group):
+            left_pos = (packed >> (f * bits)) & mask
+            table = tables[j]
+            if table is not None:  # flat look-up: table[left_pos, n_left]
+                left_pos *= n + 1
+                left_pos += n_left
+                gains = table.ravel()[left_pos]
+            else:
+                gains = split_gains(None, left_pos, n_left, int(n_pos[j]), n)
+            best = np.argmax(gains, axis=1)
+            ig[j] = gains[rows, best]
+            delta[j] = mids[rows, best]
     none = (ig <= 0) & (q <= 0)
     return (np.where(none, 0.0, delta), np.where(none, 0.0, ig),
             np.where(none, 0.0, q))
