@@ -130,7 +130,27 @@ class _Alg5:
         rows = group_distances(self.candidates[block], self.candidates[idx],
                                self.metric)
         m_rows = self.to_metric(rows, self.n_dims)
+        # a seed with nothing but itself within radius when the block starts
+        # stays so (rows only lose entries): if still remaining at its turn,
+        # it is its own cluster and centre. Their columns are struck from the
+        # rows in one step before the next cluster that reads them.
+        near = rows <= self.radius + _SLACK
+        own = np.searchsorted(idx, block)
+        lonely = (np.count_nonzero(near, axis=1) == 1) & near[np.arange(len(block)),
+                                                               own]
+        struck = []
         for b, seed in enumerate(block):
+            if lonely[b]:
+                if self.alive[seed]:
+                    self.centers.append(int(seed))
+                    self.alive[seed] = False
+                    struck.append(own[b])
+                continue
+            if struck:
+                rows[:, struck] = np.inf
+                if m_rows is not rows:
+                    m_rows[:, struck] = np.inf
+                struck = []
             # Alg. 5 keeps taking the first remaining candidate as seed, so a
             # seed that its own centre does not absorb seeds the next cluster.
             while self.alive[seed]:
@@ -168,7 +188,7 @@ class _Alg5:
         members; ties within :data:`NN_TIE_TOL`: the first by index.
         """
         ins = idx[row <= self.radius]
-        mean = self.candidates[ins].mean(axis=0)  # Eq. 3.28
+        mean = self.candidates[ins].sum(axis=0) / len(ins)  # Eq. 3.28
         d_ins = self.direct(mean, ins)
         to_mean = float(self.to_metric(d_ins[ins == seed][0], self.n_dims))
         best = float(self.to_metric(d_ins.min() + NN_TIE_TOL, self.n_dims))
