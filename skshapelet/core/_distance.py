@@ -96,8 +96,9 @@ def _euclidean_rows(v, sq, unit_norm, dtype, window):
     out = np.empty((v.shape[0], v.shape[1] + 2), dtype=dtype)
     if window:
         out[:, :-2], out[:, -2], out[:, -1] = v, sq, 1.0
-    else:
-        out[:, :-2], out[:, -2], out[:, -1] = -2.0 * v, 1.0, sq
+    else:  # -2 v written in place (no temporary of the size of v)
+        np.multiply(v, -2.0, out=out[:, :-2])
+        out[:, -2], out[:, -1] = 1.0, sq
     return out
 
 
