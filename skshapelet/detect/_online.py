@@ -616,7 +616,26 @@ DataFrame or Series
         return events
 
     def _update(self, samples, timestamps):
-        values, times, bad, explicit, origin = self._read(samples, timestamps)
+        one = self._one_sample(samples, timestamps)
+        if one is not None and not self.steps_ and self._rate_probe is None:
+            # one clean sample straight to the detector: scalar tests only
+            value, time = one
+            previous = self._det_last
+            if not self._last_bad and (
+                    previous is None or time - previous <= self.gap_tolerance_):
+                events: list = []
+                self._push_one(value, time, events)
+                self._det_last = time
+                self._commit(time, 1, timestamps is not None, self._origin)
+                if len(events) > 1:
+                    events.sort(key=lambda e: (e[1], e[0]))
+                return events
+        if one is not None:
+            values, times, bad = one[0][None], np.array([one[1]]), None
+            explicit, origin = timestamps is not None, self._origin
+        else:
+            values, times, explicit, origin = self._parse(samples, timestamps)
+            bad = _bad_rows(values)
         k = len(times)
         if k == 0:
             return []
@@ -625,7 +644,7 @@ DataFrame or Series
                                 self._rebuilt)
             if events is not None:
                 return events
-        events: list = []
+        events = []
         last = float(times[-1])
         if not self.steps_:
             self._detect(values, times, bad, events)
@@ -633,21 +652,24 @@ DataFrame or Series
             values, times = self._chain.run(values, times, bad)
             if len(times):
                 self._detect(values, times, _bad_rows(values), events)
-        self._explicit |= explicit
-        self._origin = origin
-        self._last_time = last
-        self.n_samples_seen_ += k
+        self._commit(last, k, explicit, origin)
         if events:
             events.sort(key=lambda e: (e[1], e[0]))
         return events
 
-    def _read(self, samples, timestamps):
-        """``(values, times, bad, explicit, origin)`` of one update.
+    def _commit(self, last, k, explicit, origin):
+        """The stream's clock after an update of ``k`` samples ending at ``last``."""
+        self._explicit |= explicit
+        self._origin = origin
+        self._last_time = last
+        self.n_samples_seen_ += k
 
-        ``bad``: the rows with NaN or infinite values (None: none). The state
-        is unchanged. One numpy sample of finite, not too large values with a
-        number or no timestamp is read here (the common case); any other
-        input goes through :meth:`_parse`.
+    def _one_sample(self, samples, timestamps):
+        """``(value, time)`` of one clean numpy sample, else None.
+
+        Clean: finite values of at most ``MAX_ABS_VALUE`` and a number or no
+        timestamp (the common case); any other input goes through
+        :meth:`_parse`, the batch validator's checks.
         """
         if (type(samples) is np.ndarray and samples.shape == self._one_shape
                 and samples.dtype.kind in "fiu"
@@ -657,10 +679,8 @@ DataFrame or Series
             value = samples.astype(np.float64, copy=False)
             # finite and every |value| <= MAX_ABS_VALUE: one test
             if value @ value <= _MAX_SUMSQ:
-                return (value[None], np.array([self._one_time(timestamps)]),
-                        None, timestamps is not None, self._origin)
-        values, times, explicit, origin = self._parse(samples, timestamps)
-        return values, times, _bad_rows(values), explicit, origin
+                return value, self._one_time(timestamps)
+        return None
 
     def _rebuilt(self, rate):
         """A new stream of the same model for samples at ``rate``."""
