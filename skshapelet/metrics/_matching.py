@@ -258,22 +258,27 @@ def match_nearest_free(
         return _EMPTY, _EMPTY
     tkey, pkey = _sort_keys((true_group, pred_group), (true_time, pred_time))
     by_pred = np.argsort(pkey, kind="stable")
-    sorted_group, sorted_time = pred_group[by_pred], pred_time[by_pred]
+    # every (true, prediction) pair of a group, nearest first for each true event
+    sorted_group = pred_group[by_pred]
+    lo = np.searchsorted(sorted_group, true_group, side="left")
+    count = np.searchsorted(sorted_group, true_group, side="right") - lo
+    ti = np.repeat(np.arange(len(true_time)), count)
+    pos = np.arange(ti.size) - np.repeat(np.cumsum(count) - count, count) + \
+        np.repeat(lo, count)
+    s, e = _abs_diff(pred_time[by_pred[pos]], true_time[ti])
+    ok = _within(s, e, dt_max)
+    ti, pos, s, e = ti[ok], pos[ok], s[ok], e[ok]
+    true_rank = np.empty(len(true_time), dtype=np.intp)
+    true_rank[np.argsort(tkey, kind="stable")] = np.arange(len(true_time))
+    order = np.lexsort((pos, e, s, true_rank[ti]))  # ties: the earlier prediction
     free = np.ones(by_pred.size, dtype=bool)
+    done = np.zeros(len(true_time), dtype=bool)
     true_index, pred_index = [], []
-    for i in np.argsort(tkey, kind="stable"):
-        lo, hi = np.searchsorted(sorted_group, true_group[i], side="left"), \
-            np.searchsorted(sorted_group, true_group[i], side="right")
-        s, e = _abs_diff(sorted_time[lo:hi], true_time[i])
-        ok = np.flatnonzero(free[lo:hi] & _within(s, e, dt_max))
-        if ok.size:
-            best = ok[0]
-            for k in ok[1:]:  # exact minimum, the first of equal ones
-                if _less(s[k], e[k], s[best], e[best]):
-                    best = k
-            free[lo + best] = False
+    for i, j in zip(ti[order].tolist(), pos[order].tolist()):
+        if not done[i] and free[j]:
+            done[i], free[j] = True, False
             true_index.append(i)
-            pred_index.append(by_pred[lo + best])
+            pred_index.append(by_pred[j])
     return (np.asarray(true_index, dtype=np.intp),
             np.asarray(pred_index, dtype=np.intp))
 
