@@ -49,7 +49,8 @@ from ..learn._diagnosis import (
 )
 from ..learn._early_choice import EARLY_ANCHORS
 from ..learn._fit import FitContext, FitSettings, fit_shapelets
-from ..learn._search import SearchSettings, candidate_lengths, channel_subsets
+from ..learn._lengths import LENGTH_SPACINGS, shapelet_lengths
+from ..learn._search import SearchSettings, channel_subsets
 from ..preprocessing._np_normalizer import NpNormalizer
 from ..preprocessing._transformers import Downsampler
 from ._fitted import fitted_param, record_fitted
@@ -284,6 +285,12 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
     n_lengths : int, default=3
         Number of shapelet lengths (``N_max`` of Eq. 3.14): lengths
         ``floor(max_length * i / n_lengths)``.
+    length_spacing : {"linear", "octaves"}, default="linear"
+        How the ``n_lengths`` lengths are spaced. "linear" is Eq. 3.14 (the
+        thesis); "octaves" halves the length from ``max_length`` down
+        (``max_length / 2**k``, none below 4 samples), so that short events
+        such as impacts get a window not much longer than themselves (see
+        :mod:`skshapelet.learn._lengths` and ``docs/will_it_work.md``).
     max_dims : int, default=3
         Largest channel subset of a shapelet (``dim_max``).
     channel_search : {"auto", "forward", "exhaustive"}, default="auto"
@@ -544,6 +551,7 @@ default="shapelet"
                       Interval(Real, 0, None, closed="neither")],
         "max_length": [Interval(Integral, 2, None, closed="left"), None],
         "n_lengths": [Interval(Integral, 1, None, closed="left")],
+        "length_spacing": [StrOptions(set(LENGTH_SPACINGS))],
         "max_dims": [Interval(Integral, 1, None, closed="left")],
         "channel_search": [StrOptions({"auto", "forward", "exhaustive"})],
         "extrema_window": [Interval(Real, 1, None, closed="left"), None,
@@ -577,6 +585,7 @@ default="shapelet"
         threshold="kde",
         max_length=None,
         n_lengths=3,
+        length_spacing="linear",
         max_dims=3,
         channel_search="auto",
         extrema_window=None,
@@ -602,6 +611,7 @@ default="shapelet"
         self.threshold = threshold
         self.max_length = max_length
         self.n_lengths = n_lengths
+        self.length_spacing = length_spacing
         self.max_dims = max_dims
         self.channel_search = channel_search
         self.extrema_window = extrema_window
@@ -700,7 +710,7 @@ default="shapelet"
         collection, fit_order, labels = self._fit_input(X, y)
         max_length = (self.max_length if self.max_length is not None else
                       max(2, int(round(MAX_SHAPELET_SECONDS * self.working_rate_))))
-        lengths = candidate_lengths(max_length, self.n_lengths)
+        lengths = shapelet_lengths(max_length, self.n_lengths, self.length_spacing)
         p = self._checked_p()
         ctx = self._fit_context(collection, fit_order, labels, lengths, p)
         learnable, skipped = _learnable(labels.classes, ctx.sets)
@@ -1242,6 +1252,7 @@ default="shapelet"
         state.setdefault("working_rate", None)
         state.setdefault("max_shapelets_per_label", 1)
         state.setdefault("unreliable_labels", "keep")
+        state.setdefault("length_spacing", "linear")
         state.setdefault("channels", None)
         if "shapelets_" in state:  # a fitted model of an earlier version
             state.setdefault("shapelets_per_label_", {

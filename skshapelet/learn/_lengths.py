@@ -1,0 +1,73 @@
+"""Candidate shapelet lengths: the thesis's linear grid and an octave grid.
+
+The thesis (Eq. 3.14) spaces the ``N_max`` lengths linearly,
+``floor(sl_max * i / N_max)``: with three lengths and ``sl_max`` 2 s the
+shortest is 2/3 s. An event much shorter than a window is diluted in it: a
+transient of ``w`` samples in a window of ``L`` raises the window's standard
+deviation by a factor that shrinks like ``sqrt(w / L)``, so a short impact in
+a 2/3 s window stays below a noise floor it clears in a 1/4 s window, and its
+window becomes the zero vector (thesis §3.4.2), neither a candidate nor a
+match. Durations of contact events span several scales (an impact lasts
+tenths of a second, a phase change seconds), and a change of scale matters in
+ratio, not in difference, so :func:`octave_lengths` halves the length from
+``sl_max`` down: the same count of lengths covers durations from 2 s to
+``2 / 2**(N_max - 1)`` s, and because the shorter windows cost less, four
+octaves cost about what three linear lengths do.
+"""
+
+from __future__ import annotations
+
+__all__ = ["octave_lengths", "shapelet_lengths", "LENGTH_SPACINGS",
+           "MIN_OCTAVE_LENGTH"]
+
+#: ``length_spacing`` options of the detector.
+LENGTH_SPACINGS = ("linear", "octaves")
+#: Shortest octave length in samples: fewer samples hardly have a shape.
+MIN_OCTAVE_LENGTH = 4
+
+
+def octave_lengths(max_length: int, n_lengths: int) -> list[int]:
+    """``n_lengths`` lengths halving from ``max_length``, none below 4 samples.
+
+    Parameters
+    ----------
+    max_length : int
+        The longest length (``sl_max``), in samples.
+    n_lengths : int
+        Number of lengths (``N_max``); lengths below :data:`MIN_OCTAVE_LENGTH`
+        (or below ``max_length`` when that is shorter) are left out.
+
+    Returns
+    -------
+    lengths : list of int
+        Increasing, without repeats.
+
+    Examples
+    --------
+    >>> octave_lengths(50, 4)
+    [6, 12, 25, 50]
+    >>> octave_lengths(40, 4), octave_lengths(10, 4)
+    ([5, 10, 20, 40], [5, 10])
+    """
+    max_length = int(max_length)
+    floor = min(MIN_OCTAVE_LENGTH, max_length)
+    lengths = {int(round(max_length / 2 ** k)) for k in range(int(n_lengths))}
+    return sorted(v for v in lengths if v >= floor)
+
+
+def shapelet_lengths(max_length: int, n_lengths: int, spacing: str) -> list[int]:
+    """The candidate lengths of one ``length_spacing`` rule.
+
+    Examples
+    --------
+    >>> shapelet_lengths(50, 3, "linear"), shapelet_lengths(50, 3, "octaves")
+    ([16, 33, 50], [12, 25, 50])
+    """
+    if spacing == "linear":
+        from ._search import candidate_lengths
+
+        return candidate_lengths(max_length, n_lengths)
+    if spacing == "octaves":
+        return octave_lengths(max_length, n_lengths)
+    raise ValueError(f"length_spacing must be one of {LENGTH_SPACINGS}, "
+                     f"got {spacing!r}")
