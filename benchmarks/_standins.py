@@ -115,7 +115,13 @@ GAIT_CHANNELS = tuple(f"gyro_{s}_{a}" for s in ("pelvis", "thigh", "shank")
 
 
 def make_gait(n_episodes=200, *, p_event=0.5, rate=100.0, random_state=None):
-    """Gait at 100 Hz on nine gyroscopes: starts, stops, turns."""
+    """Gait at 100 Hz on nine gyroscopes: starts, stops, turns.
+
+    Subjects differ (amplitude 0.4-1.6, per-channel gains +-40 %, stride
+    0.7-1.3 Hz); a stop fades out over 0.3-2 s into a slow sway; half of the
+    walking episodes slow down to 30-50 % of their amplitude for a while
+    without stopping (a look-alike of a stop).
+    """
     rng = check_random_state(random_state)
     n = int(round(16.0 * rate))
     t = np.arange(n) / rate
@@ -125,17 +131,23 @@ def make_gait(n_episodes=200, *, p_event=0.5, rate=100.0, random_state=None):
         x = rng.normal(0, 0.05, (n, 9))
         start = rng.uniform(2.0, 5.0) if rng.rand() < p_event else -10.0
         stop = rng.uniform(10.5, 14.0) if rng.rand() < p_event else 99.0
-        f = rng.uniform(0.8, 1.2)
+        f = rng.uniform(0.7, 1.3)
         phase = rng.uniform(0, 2 * np.pi)
-        ramp_in, ramp_out = rng.uniform(0.5, 1.5), rng.uniform(0.3, 1.0)
+        ramp_in, ramp_out = rng.uniform(0.5, 1.5), rng.uniform(0.3, 2.0)
         envelope = _step(t - start, ramp_in) * (1 - _step(t - stop, ramp_out))
-        amp = rng.uniform(0.7, 1.3)
+        if rng.rand() < 0.5:  # a slow-down that is not a stop
+            at = rng.uniform(max(start, 0) + 2.0, max(start, 0) + 5.0)
+            depth = rng.uniform(0.5, 0.7)
+            envelope *= 1 - depth * _pulse(t - at, rng.uniform(2.0, 4.0))
+        amp = rng.uniform(0.4, 1.6)
+        g = gains * rng.uniform(0.6, 1.4, gains.shape)
+        sway = 0.1 * np.sin(2 * np.pi * rng.uniform(0.2, 0.4) * t)
         for s in range(3):
             for a in range(3):
                 lag = 0.3 * s + 0.5 * a
                 h = np.sin(2 * np.pi * f * t + phase + lag) + 0.3 * np.sin(
                     4 * np.pi * f * t + phase + 2 * lag)
-                x[:, 3 * s + a] += amp * gains[s, a] * envelope * h
+                x[:, 3 * s + a] += amp * g[s, a] * envelope * h + sway * g[s, a]
         events = []
         if start > 0:
             events.append(("gait_start", float(start + ramp_in / 2)))
@@ -147,7 +159,7 @@ def make_gait(n_episodes=200, *, p_event=0.5, rate=100.0, random_state=None):
             d = rng.uniform(1.0, 2.0)
             sign = rng.choice([-1, 1])
             for s in range(3):
-                x[:, 3 * s + 2] += sign * (1.0 + 0.3 * s) * _pulse(t - at, d)
+                x[:, 3 * s + 2] += sign * (1.0 + 0.3 * s) * amp * _pulse(t - at, d)
             events.append(("turn", float(at + d / 2)))
         events.sort(key=lambda e: e[1])
         X.append(_frame(x, t, GAIT_CHANNELS))
@@ -161,29 +173,41 @@ PHASES = ("grasp", "lift", "place", "release")
 
 
 def make_bimanual(n_episodes=200, *, rate=100.0, random_state=None):
-    """Bimanual F/T at 100 Hz: the changes between the phases of a joint lift."""
+    """Bimanual F/T at 100 Hz: the changes between the phases of a joint lift.
+
+    Noise (0.5 N, 0.05 N m) above the thesis's floors, a drifting offset,
+    phase changes of 0.3-2.5 s, squeeze 2-10 N and load 2-15 N, and the
+    carrying motion's inertial wobble on every channel while lifted.
+    """
     rng = check_random_state(random_state)
-    n = int(round(14.0 * rate))
+    n = int(round(16.0 * rate))
     t = np.arange(n) / rate
+    torque = [3, 4, 5, 9, 10, 11]
     X, y = [], []
     for _ in range(n_episodes):
-        x = rng.normal(0, 0.3, (n, 12))
-        x[:, [3, 4, 5, 9, 10, 11]] *= 0.1
+        x = rng.normal(0, 0.5, (n, 12))
+        x[:, torque] *= 0.1
         # a drifting offset (a warm sensor), a random walk per channel
-        drift = np.cumsum(rng.normal(0, 0.01, (n, 12)), axis=0)
-        drift[:, [3, 4, 5, 9, 10, 11]] *= 0.1
+        drift = np.cumsum(rng.normal(0, 0.02, (n, 12)), axis=0)
+        drift[:, torque] *= 0.1
         x += drift
         k = rng.randint(0, 5)  # the first k phases happen
-        times = 1.5 + np.cumsum(rng.uniform(1.5, 3.0, 4))
-        squeeze, mass = rng.uniform(5, 10), rng.uniform(5, 15)
+        times = 1.0 + np.cumsum(rng.uniform(2.0, 3.2, 4))
+        squeeze, mass = rng.uniform(2, 10), rng.uniform(2, 15)
         events = []
         profile = np.zeros((4, n))
         for i in range(k):
-            width = rng.uniform(0.3, 1.0)
+            width = rng.uniform(0.3, 2.5)
             profile[i] = _step(t - times[i], width)
             events.append((PHASES[i], float(times[i] + width / 2)))
         grip = profile[0] * (1 - profile[3])
         load = profile[1] * (1 - profile[2])
+        wobble = np.zeros((n, 12))
+        for c in range(12):
+            f = rng.uniform(0.3, 1.0)
+            wobble[:, c] = 0.15 * mass * np.sin(2 * np.pi * f * t + rng.uniform(0, 6))
+        wobble[:, torque] *= 0.1
+        x += wobble * load[:, None]
         for side, sign in ((0, 1.0), (6, -1.0)):
             x[:, side + 0] += sign * squeeze * grip
             x[:, side + 2] -= 0.5 * mass * load

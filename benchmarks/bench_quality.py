@@ -20,7 +20,11 @@ is that of the weak labels).
 Run from the repository root::
 
     python benchmarks/bench_quality.py [--data sim,hiro,contacts,gripper]
-        [--folds K] [--output FILE]
+        [--folds K] [--params name=value,...] [--output FILE]
+
+``--params`` sets detector parameters for every fit (strings, or numbers
+where they parse as such), e.g. ``--params length_spacing=linear,n_lengths=3``
+for the earlier length rule.
 """
 
 from __future__ import annotations
@@ -53,13 +57,27 @@ def load_any(name, folds):
     return load(name, folds)
 
 
-def run(name, folds):
+def parse_params(text):
+    out = {}
+    for item in filter(None, (text or "").split(",")):
+        key, value = item.split("=", 1)
+        for kind in (int, float):
+            try:
+                value = kind(value)
+                break
+            except ValueError:
+                continue
+        out[key.strip()] = value
+    return out
+
+
+def run(name, folds, params=None):
     X, y, splits, factory = load_any(name, folds)
     keep = [None] * len(X)
     drop = [None] * len(X)
     estimates, flagged, seconds = {}, {}, []
     for train, test in splits:
-        model = factory()
+        model = factory(**(params or {}))
         start = time.perf_counter()
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
@@ -150,12 +168,15 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--data", default="sim,hiro,contacts,gripper")
     parser.add_argument("--folds", type=int, default=None)
+    parser.add_argument("--params", default="")
     parser.add_argument("--output", default="bench_quality.json")
     args = parser.parse_args(argv)
+    params = parse_params(args.params)
     results = {}
     for name in args.data.split(","):
         start = time.perf_counter()
-        results[name] = run(name, args.folds)
+        results[name] = run(name, args.folds, params)
+        results[name]["params"] = params
         results[name]["seconds"] = round(time.perf_counter() - start, 1)
         print_table(name, results[name])
     commit, dirty = git_state()

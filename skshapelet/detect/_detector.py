@@ -282,14 +282,15 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         Longest shapelet, in samples at the working rate (``sl_max`` of Eq.
         3.14). None: 2 s worth (50 samples at the thesis's 25 Hz), at any
         sampling rate.
-    n_lengths : int, default=3
-        Number of shapelet lengths (``N_max`` of Eq. 3.14): lengths
-        ``floor(max_length * i / n_lengths)``.
+    n_lengths : int or None, default=None
+        Number of shapelet lengths (``N_max`` of Eq. 3.14). None: 3 with
+        ``length_spacing="linear"`` (the thesis), 4 with "octaves".
     length_spacing : {"linear", "octaves"}, default="linear"
         How the ``n_lengths`` lengths are spaced. "linear" is Eq. 3.14 (the
-        thesis); "octaves" halves the length from ``max_length`` down
-        (``max_length / 2**k``, none below 4 samples), so that short events
-        such as impacts get a window not much longer than themselves (see
+        thesis), ``floor(max_length * i / n_lengths)``; "octaves" halves the
+        length from ``max_length`` down (``max_length / 2**k``, none below 4
+        samples), so that short events such as impacts get a window not much
+        longer than themselves (see
         :mod:`skshapelet.learn._lengths` and ``docs/will_it_work.md``).
     max_dims : int, default=3
         Largest channel subset of a shapelet (``dim_max``).
@@ -550,7 +551,7 @@ default="shapelet"
         "threshold": [StrOptions({"kde", "max_ig"}),
                       Interval(Real, 0, None, closed="neither")],
         "max_length": [Interval(Integral, 2, None, closed="left"), None],
-        "n_lengths": [Interval(Integral, 1, None, closed="left")],
+        "n_lengths": [Interval(Integral, 1, None, closed="left"), None],
         "length_spacing": [StrOptions(set(LENGTH_SPACINGS))],
         "max_dims": [Interval(Integral, 1, None, closed="left")],
         "channel_search": [StrOptions({"auto", "forward", "exhaustive"})],
@@ -584,7 +585,7 @@ default="shapelet"
         sigma_min=None,
         threshold="kde",
         max_length=None,
-        n_lengths=3,
+        n_lengths=None,
         length_spacing="linear",
         max_dims=3,
         channel_search="auto",

@@ -59,7 +59,8 @@ __all__ = ["UnreliableLabelWarning", "ScoredEpisodes",
            "warning_text",
            "report_rows", "QUALITY_FLOOR", "MIN_POSITIVE", "WIDE_SPREAD", "N_FOLDS",
            "cooccurring_labels", "matches_quiet", "fold_of", "fold_deltas",
-           "weak_quality", "timing_spread", "label_causes", "below_floor"]
+           "weak_quality", "chance_corrected_recall", "timing_spread",
+           "label_causes", "below_floor"]
 
 #: A label whose estimated precision or recall is below this is named in the
 #: fit's warning (below 0.5 precision: more false alarms than hits).
@@ -194,6 +195,30 @@ def fold_deltas(bmd, positive, folds, choose, fallback) -> np.ndarray:
     return out
 
 
+def chance_corrected_recall(detected, false_rate):
+    """Recall without the positive episodes that false alarms alone detect.
+
+    A positive episode counts as detected when it holds a detection, but a
+    detection there may be a false alarm: if false alarms occur at the rate
+    ``false_rate`` per episode that negative episodes show (Poisson, apart
+    from the event), an episode whose event is missed still holds one with
+    probability ``c = 1 - exp(-false_rate)``, so the detected share is
+    ``R + (1 - R) c`` for a true recall ``R``; this returns
+    ``(detected - c) / (1 - c)``, at least 0.
+
+    Examples
+    --------
+    >>> chance_corrected_recall(0.9, 0.0)
+    0.9
+    >>> round(chance_corrected_recall(0.5, np.log(2)), 3)  # c = 0.5
+    0.0
+    """
+    c = 1.0 - float(np.exp(-max(float(false_rate), 0.0)))
+    if c >= 1.0:
+        return 0.0
+    return float(max(0.0, (float(detected) - c) / (1.0 - c)))
+
+
 def weak_quality(counts, positive, likely):
     """Weak precision, recall and false alarms per event from detection counts.
 
@@ -208,21 +233,25 @@ def weak_quality(counts, positive, likely):
     Returns
     -------
     quality : dict
-        ``precision`` and ``recall`` (hits are detections up to ``likely`` in
-        a positive episode; false alarms are every detection in a negative
-        episode plus the surplus beyond ``likely``; misses the likely events
-        without a detection), ``false_per_event`` (false alarms per likely
-        event), ``false_negative`` (false alarms in negative episodes only,
-        per negative episode) and the counts ``hits``, ``false``,
-        ``missed``.
+        ``precision`` (hits are detections up to ``likely`` in a positive
+        episode; false alarms are every detection in a negative episode plus
+        the surplus beyond ``likely``), ``recall`` (the share of likely
+        events with a hit, less those that false alarms at the rate of the
+        negative episodes would explain, :func:`chance_corrected_recall`),
+        ``detected_share`` (that share uncorrected, the recall before 0.3.x),
+        ``false_per_event`` (false alarms per likely event),
+        ``false_negative`` (false alarms in negative episodes only, per
+        negative episode) and the counts ``hits``, ``false``, ``missed``.
 
     Examples
     --------
     >>> import numpy as np
     >>> q = weak_quality(np.array([1, 2, 0, 0, 1]),
     ...                  np.array([True, True, True, False, False]), 1)
-    >>> q["precision"], round(q["recall"], 3), q["false_per_event"]
-    (0.5, 0.667, 0.6666666666666666)
+    >>> q["precision"], round(q["detected_share"], 3), round(q["recall"], 3)
+    (0.5, 0.667, 0.45)
+    >>> q["false_per_event"]
+    0.6666666666666666
     """
     counts = np.asarray(counts, dtype=np.int64)
     positive = np.asarray(positive, dtype=bool)
@@ -233,12 +262,16 @@ def weak_quality(counts, positive, likely):
     in_negative = int(counts[~positive].sum())
     false = in_negative + surplus
     events = likely * int(positive.sum())
+    per_negative = (in_negative / int((~positive).sum())
+                    if (~positive).any() else float("nan"))
+    share = hits / events if events else 0.0
     return {
         "precision": hits / (hits + false) if hits + false else 0.0,
-        "recall": hits / events if events else 0.0,
+        "recall": (chance_corrected_recall(share, per_negative / likely)
+                   if np.isfinite(per_negative) else share),
+        "detected_share": share,
         "false_per_event": false / events if events else float("nan"),
-        "false_negative": (in_negative / int((~positive).sum())
-                           if (~positive).any() else float("nan")),
+        "false_negative": per_negative,
         "hits": hits, "false": false, "missed": events - hits,
     }
 

@@ -18,10 +18,13 @@ octaves cost about what three linear lengths do.
 from __future__ import annotations
 
 __all__ = ["octave_lengths", "shapelet_lengths", "LENGTH_SPACINGS",
-           "MIN_OCTAVE_LENGTH"]
+           "MIN_OCTAVE_LENGTH", "DEFAULT_N_LENGTHS"]
 
 #: ``length_spacing`` options of the detector.
 LENGTH_SPACINGS = ("linear", "octaves")
+#: ``n_lengths=None``: the thesis's three linear lengths (2/3, 4/3 and 2 s at
+#: the default ``max_length``), four octaves (1/4, 1/2, 1 and 2 s).
+DEFAULT_N_LENGTHS = {"linear": 3, "octaves": 4}
 #: Shortest octave length in samples: fewer samples hardly have a shape.
 MIN_OCTAVE_LENGTH = 4
 
@@ -55,14 +58,20 @@ def octave_lengths(max_length: int, n_lengths: int) -> list[int]:
     return sorted(v for v in lengths if v >= floor)
 
 
-def shapelet_lengths(max_length: int, n_lengths: int, spacing: str) -> list[int]:
+def shapelet_lengths(max_length: int, n_lengths, spacing: str) -> list[int]:
     """The candidate lengths of one ``length_spacing`` rule.
+
+    ``n_lengths=None`` takes :data:`DEFAULT_N_LENGTHS` of the rule.
 
     Examples
     --------
     >>> shapelet_lengths(50, 3, "linear"), shapelet_lengths(50, 3, "octaves")
     ([16, 33, 50], [12, 25, 50])
+    >>> shapelet_lengths(50, None, "linear"), shapelet_lengths(50, None, "octaves")
+    ([16, 33, 50], [6, 12, 25, 50])
     """
+    if n_lengths is None and spacing in DEFAULT_N_LENGTHS:
+        n_lengths = DEFAULT_N_LENGTHS[spacing]
     if spacing == "linear":
         from ._search import candidate_lengths
 
