@@ -37,6 +37,7 @@ VARIANTS = {
     "linear": {"length_spacing": "linear"},
     "octaves3": {"length_spacing": "octaves"},
     "octaves4": {"length_spacing": "octaves", "n_lengths": 4},
+    "both": {"length_spacing": "linear+octaves"},
 }
 
 

@@ -21,10 +21,10 @@ __all__ = ["octave_lengths", "shapelet_lengths", "LENGTH_SPACINGS",
            "MIN_OCTAVE_LENGTH", "DEFAULT_N_LENGTHS"]
 
 #: ``length_spacing`` options of the detector.
-LENGTH_SPACINGS = ("linear", "octaves")
+LENGTH_SPACINGS = ("linear", "octaves", "linear+octaves")
 #: ``n_lengths=None``: the thesis's three linear lengths (2/3, 4/3 and 2 s at
 #: the default ``max_length``), four octaves (1/4, 1/2, 1 and 2 s).
-DEFAULT_N_LENGTHS = {"linear": 3, "octaves": 4}
+DEFAULT_N_LENGTHS = {"linear": 3, "octaves": 4, "linear+octaves": 3}
 #: Shortest octave length in samples: fewer samples hardly have a shape.
 MIN_OCTAVE_LENGTH = 4
 
@@ -58,6 +58,22 @@ def octave_lengths(max_length: int, n_lengths: int) -> list[int]:
     return sorted(v for v in lengths if v >= floor)
 
 
+def short_octaves(lengths, ratio=8):
+    """Octaves below the shortest of ``lengths``, down to ``max / ratio`` (>= 4).
+
+    Examples
+    --------
+    >>> short_octaves([16, 33, 50])
+    [6, 12]
+    >>> short_octaves([13, 26, 40]), short_octaves([5, 10])
+    ([5, 10], [])
+    """
+    top = max(lengths)
+    low = max(MIN_OCTAVE_LENGTH, top / ratio - 0.5)
+    out = [v for v in octave_lengths(top, 8) if low <= v < min(lengths)]
+    return sorted(out)
+
+
 def shapelet_lengths(max_length: int, n_lengths, spacing: str) -> list[int]:
     """The candidate lengths of one ``length_spacing`` rule.
 
@@ -78,5 +94,10 @@ def shapelet_lengths(max_length: int, n_lengths, spacing: str) -> list[int]:
         return candidate_lengths(max_length, n_lengths)
     if spacing == "octaves":
         return octave_lengths(max_length, n_lengths)
+    if spacing == "linear+octaves":
+        from ._search import candidate_lengths
+
+        linear = candidate_lengths(max_length, n_lengths)
+        return short_octaves(linear) + linear
     raise ValueError(f"length_spacing must be one of {LENGTH_SPACINGS}, "
                      f"got {spacing!r}")
