@@ -61,6 +61,9 @@ def parse_params(text):
     out = {}
     for item in filter(None, (text or "").split(",")):
         key, value = item.split("=", 1)
+        if value in ("True", "False"):
+            out[key.strip()] = value == "True"
+            continue
         for kind in (int, float):
             try:
                 value = kind(value)

@@ -38,6 +38,9 @@ VARIANTS = {
     "octaves3": {"length_spacing": "octaves"},
     "octaves4": {"length_spacing": "octaves", "n_lengths": 4},
     "both": {"length_spacing": "linear+octaves"},
+    "spread": {"spread_extrema": True},
+    "spread+both": {"spread_extrema": True, "length_spacing": "linear+octaves"},
+    "spread+octaves": {"spread_extrema": True, "length_spacing": "octaves"},
 }
 
 

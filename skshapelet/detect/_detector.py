@@ -309,6 +309,13 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         Candidates are centred on extrema within ``±extrema_window`` samples of
         each channel and its derivative (``w_ext``, thesis §3.4.4.1). None or
         ``inf`` uses global extrema only (thesis §4.2.6).
+    spread_extrema : bool, default=False
+        Also centre candidates on the extrema of the derivative of each
+        channel's moving standard deviation over half the longest shapelet
+        (not in the thesis; :func:`skshapelet.learn._extrema.spread_extrema`):
+        where an oscillation or a vibration starts or stops, which changes a
+        signal's spread but has no extremum of its value or slope. False: the
+        thesis's extrema only (see ``docs/will_it_work.md``).
     cluster_radius : float or "auto", default="auto"
         ``d_max`` of the candidate clustering (Alg. 5); "auto" is 0.5 for the
         euclidean and manhattan metrics and 0.15 for the angular one. 0 turns
@@ -557,6 +564,7 @@ default="shapelet"
         "channel_search": [StrOptions({"auto", "forward", "exhaustive"})],
         "extrema_window": [Interval(Real, 1, None, closed="left"), None,
                            Options(Real, {np.inf})],
+        "spread_extrema": ["boolean"],
         "cluster_radius": [Interval(Real, 0, None, closed="left"),
                            StrOptions({"auto"})],
         "sampling_rate": [Interval(Real, 0, None, closed="neither")],
@@ -590,6 +598,7 @@ default="shapelet"
         max_dims=3,
         channel_search="auto",
         extrema_window=None,
+        spread_extrema=False,
         cluster_radius="auto",
         sampling_rate=25.0,
         working_rate=WORKING_RATE,
@@ -616,6 +625,7 @@ default="shapelet"
         self.max_dims = max_dims
         self.channel_search = channel_search
         self.extrema_window = extrema_window
+        self.spread_extrema = spread_extrema
         self.cluster_radius = cluster_radius
         self.sampling_rate = sampling_rate
         self.working_rate = working_rate
@@ -871,6 +881,8 @@ default="shapelet"
             screen_top_k=self.screen_top_k,
             shortlist=self.selection == "detections",
             anchors=EARLY_ANCHORS if self.suppression_window == "early" else (0.5,),
+            spread_window=(max(2, max(lengths) // 2) if self.spread_extrema
+                           else None),
             n_jobs=self.n_jobs,
             verbose=self.verbose)
         # partial supervision: the given events of the timed episodes
@@ -1254,6 +1266,7 @@ default="shapelet"
         state.setdefault("max_shapelets_per_label", 1)
         state.setdefault("unreliable_labels", "keep")
         state.setdefault("length_spacing", "linear")
+        state.setdefault("spread_extrema", False)
         state.setdefault("channels", None)
         if "shapelets_" in state:  # a fitted model of an earlier version
             state.setdefault("shapelets_per_label_", {

@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy.ndimage import maximum_filter1d, minimum_filter1d
+from scipy.ndimage import maximum_filter1d, minimum_filter1d, uniform_filter1d
 
-__all__ = ["relative_extrema", "episode_extrema"]
+__all__ = ["relative_extrema", "episode_extrema", "moving_std", "spread_extrema"]
 
 
 def relative_extrema(x: np.ndarray, window: int | None) -> np.ndarray:
@@ -51,19 +51,63 @@ def relative_extrema(x: np.ndarray, window: int | None) -> np.ndarray:
     return np.flatnonzero(keep & ~same_as_prev)
 
 
-def episode_extrema(values: np.ndarray, window: int | None) -> list[np.ndarray]:
+def moving_std(x: np.ndarray, size: int) -> np.ndarray:
+    """Standard deviation of the ``size`` samples around every sample.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> np.round(moving_std(np.array([0.0, 0.0, 0.0, 1.0, -1.0, 1.0, -1.0]), 3), 2)
+    array([0.  , 0.  , 0.47, 0.82, 0.94, 0.94, 0.94])
+    """
+    x = np.asarray(x, dtype=np.float64)
+    x = x - x.mean()  # the same spread, less cancellation
+    mean = uniform_filter1d(x, int(size), mode="nearest")
+    square = uniform_filter1d(x * x, int(size), mode="nearest")
+    return np.sqrt(np.maximum(square - mean * mean, 0.0))
+
+
+def spread_extrema(x: np.ndarray, size: int, window: int | None) -> np.ndarray:
+    """Extrema of the derivative of the moving standard deviation of ``x``.
+
+    An oscillation that starts or stops (a gait, a vibration, a wiping
+    motion) changes the signal's spread, not its level or slope: neither the
+    signal nor its derivative has an extremum there, but the derivative of
+    its spread over ``size`` samples has one where it rises (start) or falls
+    (stop) fastest. ``window`` as in :func:`relative_extrema`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.arange(200)
+    >>> x = np.where((t > 60) & (t < 140), np.sin(t), 0.0)
+    >>> spread_extrema(x, 20, None).tolist()  # within half a window of 60, 140
+    [52, 149]
+    """
+    if x.size <= 2 or size < 2:
+        return np.empty(0, dtype=np.intp)
+    return relative_extrema(np.gradient(moving_std(x, size)), window)
+
+
+def episode_extrema(values: np.ndarray, window: int | None,
+                    spread: int | None = None) -> list[np.ndarray]:
     """Extrema of every channel and of its derivative (thesis §3.4.4.1).
 
     Parameters
     ----------
     values : ndarray of shape (n_samples, n_channels)
     window : int or None
+    spread : int or None, default=None
+        Also the extrema of the derivative of each channel's moving standard
+        deviation over this many samples (:func:`spread_extrema`; not in the
+        thesis). None: the thesis's extrema only.
 
     Returns
     -------
     positions : list of ndarray
         For each channel, the sorted union of the extrema of the channel and of
-        its derivative (central differences, :func:`numpy.gradient`).
+        its derivative (central differences, :func:`numpy.gradient`), and of
+        its spread's derivative with ``spread``.
     """
     out = []
     for x in range(values.shape[1]):
@@ -71,5 +115,7 @@ def episode_extrema(values: np.ndarray, window: int | None) -> list[np.ndarray]:
         pos = relative_extrema(sig, window)
         if sig.size > 1:
             pos = np.union1d(pos, relative_extrema(np.gradient(sig), window))
-        out.append(pos)
+        if spread is not None:
+            pos = np.union1d(pos, spread_extrema(sig, spread, window))
+        out.append(pos.astype(np.intp))
     return out

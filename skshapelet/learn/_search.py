@@ -100,6 +100,10 @@ class SearchSettings:
         The threshold method (Alg. 3, Alg. 2 or a fixed delta).
     extrema_window : int or None
         Neighbourhood of the extrema of Alg. 4 step 1 (None: every extremum).
+    spread_window : int or None
+        Also the extrema of the change of each channel's spread over this
+        many samples (:func:`skshapelet.learn._extrema.spread_extrema`; None:
+        the thesis's extrema only).
     cluster_radius : float
         Radius of Alg. 5 (0: no clustering).
     max_sources : int or None
@@ -156,6 +160,7 @@ class SearchSettings:
     channel_search: str = "exhaustive"
     max_dims: int = 1
     anchors: tuple = (0.5,)
+    spread_window: int | None = None
     n_jobs: int | None = None
     verbose: int = 0
 
@@ -786,8 +791,9 @@ def _prepare_sources(episodes, membership, settings, random_state,
     if extra_positions:  # episodes with given event times are always sources
         src = np.union1d(src, list(extra_positions)).astype(np.intp)
     sources = Sources.pack([episodes[i] for i in src], [
-        with_extra(episode_extrema(episodes[i], settings.extrema_window),
-                    extra_positions.get(int(i))) for i in src])
+        with_extra(episode_extrema(episodes[i], settings.extrema_window,
+                                   settings.spread_window),
+                   extra_positions.get(int(i))) for i in src])
     n_windows = [int(sum(len(v) - length + 1 for v in episodes))
                  for length in settings.lengths]
     return src, sources, n_windows
