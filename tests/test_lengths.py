@@ -90,3 +90,49 @@ def test_chance_corrected_recall_known_answer():
     assert chance_corrected_recall(1.0, 5.0) == pytest.approx(1.0)
     assert chance_corrected_recall(0.2, 5.0) == 0.0
     assert chance_corrected_recall(0.7, np.inf) == 0.0
+
+
+def _stops(n, rng):
+    """25 Hz, two gyroscopes: walking whose oscillation stops (label) or slows."""
+    rate, n_samples = 25.0, 400
+    t = np.arange(n_samples) / rate
+    X, y = [], []
+    for i in range(n):
+        f, phase = rng.uniform(0.7, 1.3), rng.uniform(0, 6.3)
+        amp = rng.uniform(0.5, 1.5)
+        envelope = np.ones(n_samples)
+        events = []
+        if i % 2:
+            stop = rng.uniform(8, 12)
+            fade = rng.uniform(0.3, 1.5)
+            envelope = 1 - np.clip((t - stop) / fade, 0, 1)
+            events.append(("stop", float(stop + fade / 2)))
+        else:  # a slow-down to half the amplitude, not a stop
+            at = rng.uniform(4, 10)
+            envelope = 1 - 0.5 * np.exp(-0.5 * ((t - at) / 1.0) ** 2)
+        x = np.stack([np.sin(2 * np.pi * f * t + phase),
+                      np.sin(2 * np.pi * f * t + phase + 1.0)], axis=1)
+        x = amp * envelope[:, None] * x + rng.normal(0, 0.05, (n_samples, 2))
+        X.append(pd.DataFrame(x, index=pd.Index(t, name="time"),
+                              columns=["gyro_x", "gyro_y"]))
+        y.append(events)
+    return X, y
+
+
+def test_stop_of_an_oscillation_needs_spread_extrema():
+    # the end of an oscillation is no extremum of the signal or its slope:
+    # the thesis's candidates are wherever a stride peaks; the extrema of the
+    # change of spread put candidates at the stop
+    rng = np.random.RandomState(0)
+    X, y = _stops(80, rng)
+    Xt, yt = _stops(60, rng)
+    f1 = {}
+    for spread in (False, True):
+        det = WeakShapeletEventDetector(spread_extrema=spread, max_dims=1,
+                                        random_state=0)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)
+            det.fit(X, [{lab for lab, _ in ev} for ev in y])
+        pred = det.predict_events(Xt)
+        f1[spread] = event_precision_recall_fscore(yt, pred, labels=["stop"])[2][0]
+    assert f1[False] < 0.9 < f1[True]
