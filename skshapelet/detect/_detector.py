@@ -462,7 +462,10 @@ default="shapelet"
         ``recall`` and ``false_per_event`` of Alg. 6 on the training episodes
         with weak labels (a detection in an episode without the label is a
         false alarm, a positive episode without one a miss, detections beyond
-        its ``likely_count`` surplus), each episode scored at the threshold
+        its ``likely_count`` surplus; the recall leaves out the positive
+        episodes that false alarms at the negative episodes' rate would
+        explain, ``detected_share`` keeps the uncorrected share), each
+        episode scored at the threshold
         the threshold method gives on the other half of the episodes and
         never on the shapelet's own source episode (on a label-stratified
         sample of about 256 training episodes); with timed ``y`` also

@@ -238,7 +238,7 @@ def weak_quality(counts, positive, likely):
         the surplus beyond ``likely``), ``recall`` (the share of likely
         events with a hit, less those that false alarms at the rate of the
         negative episodes would explain, :func:`chance_corrected_recall`),
-        ``detected_share`` (that share uncorrected, the recall before 0.3.x),
+        ``detected_share`` (that share uncorrected, the earlier recall),
         ``false_per_event`` (false alarms per likely event),
         ``false_negative`` (false alarms in negative episodes only, per
         negative episode) and the counts ``hits``, ``false``, ``missed``.
@@ -458,8 +458,8 @@ def assess_labels(scored_episodes, per_label, channels, rules, metric, threshold
     Returns
     -------
     quality : dict of str to dict
-        Per label: ``precision``, ``recall``, ``false_per_event`` (see
-        :func:`weak_quality`), ``likely_count``, ``n_positive``,
+        Per label: ``precision``, ``recall``, ``detected_share``,
+        ``false_per_event`` (see :func:`weak_quality`), ``likely_count``, ``n_positive``,
         ``n_scored``, ``timed_precision`` and ``timed_recall`` (the event
         precision and recall, Alg. 7 with a 2 s tolerance, on the scored
         episodes whose times are given; NaN without any),
@@ -524,6 +524,7 @@ def assess_labels(scored_episodes, per_label, channels, rules, metric, threshold
             summary += ": " + ", ".join(causes)
         out[lab] = {
             "precision": float(q["precision"]), "recall": float(q["recall"]),
+            "detected_share": float(q["detected_share"]),
             "false_per_event": float(q["false_per_event"]),
             "likely_count": max(1.0, float(round(likely))),
             "n_positive": int(n_positive[lab]), "n_scored": int(scored.sum()),
