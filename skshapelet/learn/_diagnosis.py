@@ -459,7 +459,8 @@ def assess_labels(scored_episodes, per_label, channels, rules, metric, threshold
     -------
     quality : dict of str to dict
         Per label: ``precision``, ``recall``, ``detected_share``,
-        ``false_per_event`` (see :func:`weak_quality`), ``likely_count``, ``n_positive``,
+        ``false_per_event`` (see :func:`weak_quality`), ``likely_count``,
+        ``n_positive``,
         ``n_scored``, ``timed_precision`` and ``timed_recall`` (the event
         precision and recall, Alg. 7 with a 2 s tolerance, on the scored
         episodes whose times are given; NaN without any),
