@@ -285,12 +285,13 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
     n_lengths : int or None, default=None
         Number of shapelet lengths (``N_max`` of Eq. 3.14). None: 3 with
         ``length_spacing="linear"`` (the thesis), 4 with "octaves".
-    length_spacing : {"linear", "octaves"}, default="linear"
+    length_spacing : {"linear", "octaves", "linear+octaves"}, default="linear"
         How the ``n_lengths`` lengths are spaced. "linear" is Eq. 3.14 (the
         thesis), ``floor(max_length * i / n_lengths)``; "octaves" halves the
         length from ``max_length`` down (``max_length / 2**k``, none below 4
         samples), so that short events such as impacts get a window not much
-        longer than themselves (see
+        longer than themselves; "linear+octaves" adds to the linear lengths
+        the octaves below them down to ``max_length / 8`` (see
         :mod:`skshapelet.learn._lengths` and ``docs/will_it_work.md``).
     max_dims : int, default=3
         Largest channel subset of a shapelet (``dim_max``).
