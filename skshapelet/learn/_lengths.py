@@ -11,8 +11,7 @@ match. Durations of contact events span several scales (an impact lasts
 tenths of a second, a phase change seconds), and a change of scale matters in
 ratio, not in difference, so :func:`octave_lengths` halves the length from
 ``sl_max`` down: the same count of lengths covers durations from 2 s to
-``2 / 2**(N_max - 1)`` s, and because the shorter windows cost less, four
-octaves cost about what three linear lengths do.
+``2 / 2**(N_max - 1)`` s.
 """
 
 from __future__ import annotations
