@@ -49,7 +49,8 @@ from ..learn._diagnosis import (
 )
 from ..learn._early_choice import EARLY_ANCHORS
 from ..learn._fit import FitContext, FitSettings, fit_shapelets
-from ..learn._search import SearchSettings, candidate_lengths, channel_subsets
+from ..learn._lengths import LENGTH_SPACINGS, shapelet_lengths
+from ..learn._search import SearchSettings, channel_subsets
 from ..preprocessing._np_normalizer import NpNormalizer
 from ..preprocessing._transformers import Downsampler
 from ._fitted import fitted_param, record_fitted
@@ -281,9 +282,17 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         Longest shapelet, in samples at the working rate (``sl_max`` of Eq.
         3.14). None: 2 s worth (50 samples at the thesis's 25 Hz), at any
         sampling rate.
-    n_lengths : int, default=3
-        Number of shapelet lengths (``N_max`` of Eq. 3.14): lengths
-        ``floor(max_length * i / n_lengths)``.
+    n_lengths : int or None, default=None
+        Number of shapelet lengths (``N_max`` of Eq. 3.14). None: 3 with
+        ``length_spacing="linear"`` (the thesis), 4 with "octaves".
+    length_spacing : {"linear", "octaves", "linear+octaves"}, default="linear"
+        How the ``n_lengths`` lengths are spaced. "linear" is Eq. 3.14 (the
+        thesis), ``floor(max_length * i / n_lengths)``; "octaves" halves the
+        length from ``max_length`` down (``max_length / 2**k``, none below 4
+        samples), so that short events such as impacts get a window not much
+        longer than themselves; "linear+octaves" adds to the linear lengths
+        the octaves below them down to ``max_length / 8`` (see
+        :mod:`skshapelet.learn._lengths` and ``docs/will_it_work.md``).
     max_dims : int, default=3
         Largest channel subset of a shapelet (``dim_max``).
     channel_search : {"auto", "forward", "exhaustive"}, default="auto"
@@ -301,6 +310,13 @@ class WeakShapeletEventDetector(TransformerMixin, BaseEstimator):
         Candidates are centred on extrema within ``±extrema_window`` samples of
         each channel and its derivative (``w_ext``, thesis §3.4.4.1). None or
         ``inf`` uses global extrema only (thesis §4.2.6).
+    spread_extrema : bool, default=False
+        Also centre candidates on the extrema of the derivative of each
+        channel's moving standard deviation over half the longest shapelet
+        (not in the thesis; :func:`skshapelet.learn._extrema.spread_extrema`):
+        where an oscillation or a vibration starts or stops, which changes a
+        signal's spread but has no extremum of its value or slope. False: the
+        thesis's extrema only (see ``docs/will_it_work.md``).
     cluster_radius : float or "auto", default="auto"
         ``d_max`` of the candidate clustering (Alg. 5); "auto" is 0.5 for the
         euclidean and manhattan metrics and 0.15 for the angular one. 0 turns
@@ -447,7 +463,10 @@ default="shapelet"
         ``recall`` and ``false_per_event`` of Alg. 6 on the training episodes
         with weak labels (a detection in an episode without the label is a
         false alarm, a positive episode without one a miss, detections beyond
-        its ``likely_count`` surplus), each episode scored at the threshold
+        its ``likely_count`` surplus; the recall leaves out the positive
+        episodes that false alarms at the negative episodes' rate would
+        explain, ``detected_share`` keeps the uncorrected share), each
+        episode scored at the threshold
         the threshold method gives on the other half of the episodes and
         never on the shapelet's own source episode (on a label-stratified
         sample of about 256 training episodes); with timed ``y`` also
@@ -543,11 +562,13 @@ default="shapelet"
         "threshold": [StrOptions({"kde", "max_ig"}),
                       Interval(Real, 0, None, closed="neither")],
         "max_length": [Interval(Integral, 2, None, closed="left"), None],
-        "n_lengths": [Interval(Integral, 1, None, closed="left")],
+        "n_lengths": [Interval(Integral, 1, None, closed="left"), None],
+        "length_spacing": [StrOptions(set(LENGTH_SPACINGS))],
         "max_dims": [Interval(Integral, 1, None, closed="left")],
         "channel_search": [StrOptions({"auto", "forward", "exhaustive"})],
         "extrema_window": [Interval(Real, 1, None, closed="left"), None,
                            Options(Real, {np.inf})],
+        "spread_extrema": ["boolean"],
         "cluster_radius": [Interval(Real, 0, None, closed="left"),
                            StrOptions({"auto"})],
         "sampling_rate": [Interval(Real, 0, None, closed="neither")],
@@ -576,10 +597,12 @@ default="shapelet"
         sigma_min=None,
         threshold="kde",
         max_length=None,
-        n_lengths=3,
+        n_lengths=None,
+        length_spacing="linear",
         max_dims=3,
         channel_search="auto",
         extrema_window=None,
+        spread_extrema=False,
         cluster_radius="auto",
         sampling_rate=25.0,
         working_rate=WORKING_RATE,
@@ -602,9 +625,11 @@ default="shapelet"
         self.threshold = threshold
         self.max_length = max_length
         self.n_lengths = n_lengths
+        self.length_spacing = length_spacing
         self.max_dims = max_dims
         self.channel_search = channel_search
         self.extrema_window = extrema_window
+        self.spread_extrema = spread_extrema
         self.cluster_radius = cluster_radius
         self.sampling_rate = sampling_rate
         self.working_rate = working_rate
@@ -700,7 +725,7 @@ default="shapelet"
         collection, fit_order, labels = self._fit_input(X, y)
         max_length = (self.max_length if self.max_length is not None else
                       max(2, int(round(MAX_SHAPELET_SECONDS * self.working_rate_))))
-        lengths = candidate_lengths(max_length, self.n_lengths)
+        lengths = shapelet_lengths(max_length, self.n_lengths, self.length_spacing)
         p = self._checked_p()
         ctx = self._fit_context(collection, fit_order, labels, lengths, p)
         learnable, skipped = _learnable(labels.classes, ctx.sets)
@@ -860,6 +885,8 @@ default="shapelet"
             screen_top_k=self.screen_top_k,
             shortlist=self.selection == "detections",
             anchors=EARLY_ANCHORS if self.suppression_window == "early" else (0.5,),
+            spread_window=(max(2, max(lengths) // 2) if self.spread_extrema
+                           else None),
             n_jobs=self.n_jobs,
             verbose=self.verbose)
         # partial supervision: the given events of the timed episodes
@@ -1242,6 +1269,8 @@ default="shapelet"
         state.setdefault("working_rate", None)
         state.setdefault("max_shapelets_per_label", 1)
         state.setdefault("unreliable_labels", "keep")
+        state.setdefault("length_spacing", "linear")
+        state.setdefault("spread_extrema", False)
         state.setdefault("channels", None)
         if "shapelets_" in state:  # a fitted model of an earlier version
             state.setdefault("shapelets_per_label_", {
