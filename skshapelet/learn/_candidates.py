@@ -197,22 +197,6 @@ def _cluster_group(values, radius, metric, seed):
     return np.arange(len(values))
 
 
-def _cluster_apart(values, centred, radius, metric, seed):
-    """Alg. 5 on the centred windows and, apart, on the others (other anchors).
-
-    Clustered together, a window ending at an extremum can become the centre
-    of a cluster that holds the best centred window, which is then no longer
-    a candidate; apart, the centred candidates are those of Alg. 4 alone.
-    """
-    if centred.all():
-        return _cluster_group(values, radius, metric, seed)
-    parts = []
-    for part in (centred, ~centred):
-        idx = np.flatnonzero(part)
-        parts.append(idx[_cluster_group(values[idx], radius, metric, seed)])
-    return np.concatenate(parts)
-
-
 #: Tasks per candidate length in the clustering phase (each cuts and
 #: normalises the windows at the extrema of its length once).
 MAX_SUBSET_BLOCKS = 4
@@ -244,7 +228,7 @@ def length_groups(sources, source_index, length, subsets, seeds, settings,
                        source_index[lc.episodes[keep]], lc.starts[keep],
                        n_windows, int(mask.sum()), int(keep.size),
                        centred=lc.centred[keep])
-        c.keep_only(_cluster_apart(c.values, c.centred, settings.cluster_radius,
+        c.keep_only(_cluster_group(c.values, settings.cluster_radius,
                                    settings.metric, seed))
         groups.append(c)
     return groups
