@@ -193,58 +193,6 @@ def test_candidates_end_at_the_extremum_too():
     both = _length_candidates(src, 10, 2, np.array([0.1]), anchors=(0.5, 1.0))
     assert centred.starts.tolist() == [25]
     assert sorted(both.starts.tolist()) == [21, 25]   # window 21..30 ends at it
-    assert centred.centred.tolist() == [True]
-    assert dict(zip(both.starts.tolist(), both.centred.tolist())) == {
-        21: False, 25: True}
-
-
-def test_a_window_centred_on_one_extremum_and_ending_at_another_is_centred():
-    from skshapelet.learn._candidates import Sources, _length_candidates
-
-    x = np.zeros((60, 1))
-    x[[26, 30], 0] = 5.0
-    src = Sources.pack([x], [[np.array([26, 30])]])
-    both = _length_candidates(src, 10, 2, np.array([0.1]), anchors=(0.5, 1.0))
-    # 21..30 is centred on 26 and ends at 30; 17..26 only ends at 26
-    assert dict(zip(both.starts.tolist(), both.centred.tolist())) == {
-        17: False, 21: True, 25: True}
-
-
-def _guard_case():
-    """An anchored candidate that wins on all episodes but not held out."""
-    positive = np.arange(16) < 8
-    centre = (np.arange(2, 8), np.zeros(6), np.full(6, 30))      # misses 0, 1
-    # every positive episode, and false alarms in 9 and 11 (the same half)
-    ends = np.r_[np.arange(8), 9, 11]
-    anchored = (ends, np.zeros(10), np.full(10, 4))
-    return [centre, anchored], positive
-
-
-def test_guard_drops_an_anchored_win_that_loses_held_out():
-    from skshapelet.learn._early_choice import early_choice, guard_anchored
-
-    found, positive = _guard_case()
-    lengths, waits, centred = [20, 20], [2, 2], np.array([True, False])
-    choice, f1 = early_choice(found, positive, lengths, waits)
-    assert choice == 1 and f1[1] > f1[0]          # it wins in sample
-    keep, margin = guard_anchored(found, positive, lengths, waits, centred)
-    assert not keep and margin < 0
-    assert early_choice(found, positive, lengths, waits, among=centred)[0] == 0
-
-
-def test_guard_keeps_an_anchored_win_that_holds_out():
-    from skshapelet.learn._early_choice import guard_anchored
-
-    (centre, anchored), positive = _guard_case()
-    # false alarms spread over both halves: anchored is better on each of them
-    spread = (np.r_[np.arange(8), 9], np.zeros(9), np.full(9, 4))
-    keep, margin = guard_anchored([centre, spread], positive, [20, 20], [2, 2],
-                                  np.array([True, False]))
-    assert keep and margin > 0
-    # nothing to compare: every candidate centred
-    assert guard_anchored([centre, anchored], positive, [20, 20], [2, 2],
-                          np.array([True, True]))[0]
-
 
 
 def test_prefer_early_needs_shared_detections_and_near_equal_scores():

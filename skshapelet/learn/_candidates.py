@@ -34,18 +34,11 @@ class Candidates:
     n_windows: int
     n_extrema: int
     n_nonzero: int
-    #: whether each centre is a window centred on an extremum (Alg. 4); False
-    #: only for a window cut solely at another anchor (:func:`anchor_offsets`)
-    centred: np.ndarray = None
-
-    def __post_init__(self):
-        if self.centred is None:
-            self.centred = np.ones(len(self.starts), dtype=bool)
 
     def keep_only(self, idx):
         """Keep the centres ``idx`` (indices or a boolean mask), in place."""
-        self.values, self.episodes, self.starts, self.centred = (
-            self.values[idx], self.episodes[idx], self.starts[idx], self.centred[idx])
+        self.values, self.episodes, self.starts = (
+            self.values[idx], self.episodes[idx], self.starts[idx])
 
 
 @dataclass
@@ -58,7 +51,6 @@ class _LengthCandidates:
     found_by: np.ndarray  # (n, n_channels) bool: extremum of that channel
     n_windows: int  # windows of this length in the episodes given
     positions: np.ndarray = None  # (n,) start in the concatenated episodes
-    centred: np.ndarray = None  # (n,) bool: cut centred on some extremum
 
 
 @dataclass
@@ -138,15 +130,6 @@ def _length_candidates(sources, length, p, sigma_min, channels=None,
     found_by[inverse, chans] = True
     first = np.zeros(uniq.size, dtype=np.intp)
     first[inverse[::-1]] = np.arange(key.size)[::-1]
-    # windows cut at the centring anchor (0.5) of some extremum
-    centred = np.zeros(uniq.size, dtype=bool)
-    at_centre = [k for k, a in enumerate(anchors) if a == 0.5]
-    if at_centre:
-        n_on = int(on.sum())
-        block = np.zeros(key.size, dtype=bool)
-        for k in at_centre:
-            block[k * n_on:(k + 1) * n_on] = True
-        centred[inverse[block]] = True
     values = None
     if normalise:
         windows = sources.values[:, channels][uniq[:, None] + np.arange(length)]
@@ -154,7 +137,7 @@ def _length_candidates(sources, length, p, sigma_min, channels=None,
     return _LengthCandidates(
         episodes=eps[first], starts=starts[first], values=values,
         found_by=found_by, n_windows=int((lengths - length + 1).sum()),
-        positions=uniq, centred=centred)
+        positions=uniq)
 
 
 def _floors(sigma_min, n_channels):
@@ -226,8 +209,7 @@ def length_groups(sources, source_index, length, subsets, seeds, settings,
                           axis=2)
         c = Candidates(length, tuple(subset), values,
                        source_index[lc.episodes[keep]], lc.starts[keep],
-                       n_windows, int(mask.sum()), int(keep.size),
-                       centred=lc.centred[keep])
+                       n_windows, int(mask.sum()), int(keep.size))
         c.keep_only(_cluster_group(c.values, settings.cluster_radius,
                                    settings.metric, seed))
         groups.append(c)

@@ -13,13 +13,6 @@ their completion samples there is measured without knowing the event's time.
 where both fire; :func:`prefer_early` picks, among the candidates whose weak
 detection F1 is within :data:`NEAR_EQUAL_F1` of the chosen one, the one that
 completes earliest relative to it (the chosen one when none is earlier).
-
-The candidates that end at an extremum, not centred on it, make the choice
-sooner, and also bigger: with three windows per extremum, one of them can win
-the in-sample comparison by chance. :func:`guard_anchored` keeps such a win
-only where choosing among all the candidates does at least as well as
-choosing among the centred ones on episodes that did not take part in the
-choice (a stratified 2-fold split of the sampled episodes).
 """
 
 from __future__ import annotations
@@ -27,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = ["EARLY_ANCHORS", "NEAR_EQUAL_F1", "MIN_SHARED_FRACTION", "completion_lead",
-           "prefer_early", "early_choice", "guard_anchored", "two_folds"]
+           "prefer_early"]
 
 #: Where the early rule's candidate windows hold their extremum (fractions of
 #: the length, :func:`skshapelet.learn._candidates.anchor_offsets`): centred
@@ -154,146 +147,3 @@ def prefer_early(found, scores, choice, lengths, waits,
         if shared >= min_shared and lead > best_lead:
             best, best_lead = i, lead
     return best
-
-
-def _on_episodes(found, keep):
-    """Detections restricted to the episodes where ``keep`` (bool per episode)."""
-    out = []
-    for ep, dist, start in found:
-        m = keep[np.asarray(ep, dtype=np.intp)]
-        out.append((ep[m], dist[m], start[m]))
-    return out
-
-
-def early_choice(found, positive, lengths, waits, known=None, among=None):
-    """The early rule's choice: best weak detection F1, then :func:`prefer_early`.
-
-    Parameters
-    ----------
-    found : list of tuples
-        Detections of every shortlisted candidate.
-    positive : ndarray of bool of shape (n_episodes,)
-    lengths, waits : sequence of int
-    known : ndarray of int of shape (n_episodes,), optional
-        Known event counts (-1 where unknown).
-    among : ndarray of bool of shape (n_candidates,), optional
-        Only these candidates may be chosen (default: all).
-
-    Returns
-    -------
-    choice : int
-    scores : ndarray of shape (n_candidates,)
-        Every candidate's weak detection F1 (the likely counts come from all
-        of them, whatever ``among`` says).
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> a = (np.array([0, 1]), np.zeros(2), np.array([10, 40]))
-    >>> b = (np.array([0, 2]), np.zeros(2), np.array([10, 40]))  # a false alarm
-    >>> positive = np.array([True, True, False])
-    >>> early_choice([b, a], positive, [20, 20], [2, 2])[0]
-    1
-    >>> early_choice([b, a], positive, [20, 20], [2, 2],
-    ...              among=np.array([True, False]))[0]
-    0
-    """
-    from ._refine import _likely, weak_detection_scores
-
-    positive = np.asarray(positive, dtype=bool)
-    n = positive.size
-    counts = np.array([np.bincount(f[0], minlength=n) for f in found])
-    f1 = weak_detection_scores(counts, positive, _likely(counts, positive, known))[0]
-    allowed = np.ones(len(found), dtype=bool) if among is None else np.asarray(among)
-    masked = np.where(allowed, f1, -np.inf)
-    choice = int(np.argmax(masked))
-    return prefer_early(found, masked, choice, lengths, waits), f1
-
-
-def two_folds(positive):
-    """A stratified split of the episodes in two halves (bool: in the second).
-
-    Positive and negative episodes alternate between the halves in their
-    order, so each half holds half of each (deterministic, no random state).
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> two_folds(np.array([True, True, False, True, False])).tolist()
-    [False, True, False, False, True]
-    """
-    positive = np.asarray(positive, dtype=bool)
-    second = np.zeros(positive.size, dtype=bool)
-    for group in (np.flatnonzero(positive), np.flatnonzero(~positive)):
-        second[group[1::2]] = True
-    return second
-
-
-def guard_anchored(found, positive, lengths, waits, centred, known=None):
-    """Whether the end-anchored candidates may take part in the early choice.
-
-    The choice of :func:`early_choice` among all candidates and among the
-    centred ones only is made on one half of the episodes (:func:`two_folds`)
-    and scored by weak detection F1 on the other, both ways round.
-
-    Parameters
-    ----------
-    found : list of tuples
-        Detections of every shortlisted candidate.
-    positive : ndarray of bool of shape (n_episodes,)
-    lengths, waits : sequence of int
-    centred : ndarray of bool of shape (n_candidates,)
-        Which candidates are centred on an extremum.
-    known : ndarray of int of shape (n_episodes,), optional
-
-    Returns
-    -------
-    keep : bool
-        True unless choosing among all the candidates is worse held out (the
-        summed F1 of the two halves is lower) than choosing among the centred
-        ones; True also when there is nothing to compare (no centred or no
-        anchored candidate, or fewer than two positive or negative episodes).
-    margin : float
-        The summed held-out F1 of the choice among all minus that among the
-        centred ones (NaN when nothing was compared).
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> positive = np.arange(16) < 8       # 8 positive, 8 negative episodes
-    >>> centre = (np.arange(2, 8), np.zeros(6), np.full(6, 30))   # misses 0, 1
-    >>> # fires in every positive episode, and falsely in 9 and 11 (both in
-    >>> # the second half): better on all episodes, worse on the second half
-    >>> ends = np.r_[np.arange(8), 9, 11]
-    >>> anchored = (ends, np.zeros(10), np.full(10, 4))
-    >>> keep, margin = guard_anchored([centre, anchored], positive, [20, 20],
-    ...                               [2, 2], np.array([True, False]))
-    >>> keep
-    False
-    """
-    centred = np.asarray(centred, dtype=bool)
-    positive = np.asarray(positive, dtype=bool)
-    if centred.all() or not centred.any() or min(
-            positive.sum(), (~positive).sum()) < 2:
-        return True, float("nan")
-    second = two_folds(positive)
-    margin = 0.0
-    for held in (second, ~second):
-        train = ~held
-        on_train = _on_episodes(found, train)
-        on_held = _on_episodes(found, held)
-        idx_t, idx_h = np.flatnonzero(train), np.flatnonzero(held)
-        remap_t = np.full(positive.size, -1, dtype=np.intp)
-        remap_t[idx_t] = np.arange(idx_t.size)
-        remap_h = np.full(positive.size, -1, dtype=np.intp)
-        remap_h[idx_h] = np.arange(idx_h.size)
-        on_train = [(remap_t[e], d, s) for e, d, s in on_train]
-        on_held = [(remap_h[e], d, s) for e, d, s in on_held]
-        k_t = None if known is None else np.asarray(known)[train]
-        k_h = None if known is None else np.asarray(known)[held]
-        pick_all = early_choice(on_train, positive[train], lengths, waits, k_t)[0]
-        pick_centred = early_choice(on_train, positive[train], lengths, waits, k_t,
-                                    among=centred)[0]
-        f1_held = early_choice(on_held, positive[held], lengths, waits, k_h)[1]
-        margin += float(f1_held[pick_all] - f1_held[pick_centred])
-    return margin >= 0, margin

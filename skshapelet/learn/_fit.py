@@ -43,7 +43,7 @@ from ..detect._minima import (
 )
 from ._ambiguity import MAX_CHECKED, alternatives, match_times
 from ._calibration import calibrate_shapelet, calibrated_timed_scores
-from ._early_choice import early_choice, guard_anchored, prefer_early
+from ._early_choice import prefer_early
 from ._refine import (
     SampleWindows,
     best_match_of,
@@ -345,7 +345,6 @@ def choose_by_detections(ctx, result):
         mine = {w: [found[w][i] for i in np.flatnonzero(owner == j)]
                 for w in rules}
         known = known_counts(lab, ctx.given, sample)
-        guard = {}
         if auto:
             rule, choice, f1 = choose_rule_and_candidate(
                 mine, membership[j, sample], len(sample), known)
@@ -356,19 +355,8 @@ def choose_by_detections(ctx, result):
             if rules[0] == "early":   # the soonest of the near-equal ones
                 lengths = [int(cands[i][0].shape[0])
                            for i in np.flatnonzero(owner == j)]
-                waits = [minima_order(n, "early") for n in lengths]
-                choice = prefer_early(mine[rules[0]], f1, choice, lengths, waits)
-                centred = np.array([bool(result.groups[c.group].centred[c.index])
-                                    for c in short])
-                if not centred[choice]:   # an end-anchored win, checked held out
-                    keep, margin = guard_anchored(
-                        mine[rules[0]], membership[j, sample], lengths, waits,
-                        centred, known)
-                    if not keep:
-                        choice = early_choice(mine[rules[0]], membership[j, sample],
-                                              lengths, waits, known, centred)[0]
-                    guard = {"anchored_guard_margin": margin,
-                             "anchored_kept": bool(keep)}
+                choice = prefer_early(mine[rules[0]], f1, choice, lengths,
+                                      [minima_order(n, "early") for n in lengths])
         best[lab] = short[choice]
         counts = np.array([np.bincount(f[0], minlength=len(sample))
                            for f in mine[rules[-1]]])
@@ -379,7 +367,6 @@ def choose_by_detections(ctx, result):
                        "weak_f1": float(f1[choice])}
         if auto:
             report[lab]["window"] = rule
-        report[lab].update(guard)
     return best, report
 
 
