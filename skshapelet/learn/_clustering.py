@@ -37,7 +37,9 @@ class _Direct:
 
     def __call__(self, vec, idx):
         v = np.ascontiguousarray(vec.T, dtype=np.float64)  # (n_dims, length)
-        return self.pair(self.c[idx], v).sum(axis=1) / self.n_dims
+        d = self.pair(self.c[idx], v)
+        # one channel: the mean over channels is the value itself
+        return d[:, 0] if self.n_dims == 1 else d.sum(axis=1) / self.n_dims
 
 
 def radius_clustering(candidates, radius, metric, rng, block_size=32):
@@ -187,13 +189,19 @@ class _Alg5:
         - m(seed, mean)|`` does not exceed the best distance found among the
         members; ties within :data:`NN_TIE_TOL`: the first by index.
         """
-        ins = idx[row <= self.radius]
+        at = np.flatnonzero(row <= self.radius)  # the members, in idx
+        ins = idx[at]
         mean = self.candidates[ins].sum(axis=0) / len(ins)  # Eq. 3.28
         d_ins = self.direct(mean, ins)
         to_mean = float(self.to_metric(d_ins[ins == seed][0], self.n_dims))
         best = float(self.to_metric(d_ins.min() + NN_TIE_TOL, self.n_dims))
         hood = np.flatnonzero(np.abs(m_row - to_mean) <= best + _SLACK)
-        d_hood = self.direct(mean, idx[hood])
+        # row-wise distances: those of members are known already
+        known = np.searchsorted(at, hood)
+        if known.size and known[-1] < at.size and np.array_equal(at[known], hood):
+            d_hood = d_ins[known]
+        else:
+            d_hood = self.direct(mean, idx[hood])
         return hood[np.flatnonzero(d_hood <= d_hood.min() + NN_TIE_TOL)[0]]
 
     def _within_radius(self, center, first, idx, m_row):
