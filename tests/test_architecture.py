@@ -135,7 +135,6 @@ MAX_PARAMETERS = 8
 #: estimator's ``__init__`` lists every parameter (its convention), so it is not
 #: counted; the wide ones are public functions whose keywords are user options.
 LONG_FUNCTIONS = {
-    "detect/_online.py::OnlineEventDetector.__init__": 113,
 }
 WIDE_FUNCTIONS = {
     # documented in docs/online.md: the options of `skshapelet replay` in Python
