@@ -630,6 +630,10 @@ def test_pipeline_step_failure_keeps_state(raw_training):
     with pytest.raises(ValueError, match="GravityCompensator failed.*zero norm"):
         online.update(chunk)
     assert online.n_samples_seen_ == 0
+    # the failed samples are dropped: the stream goes on
+    online.flush()
+    assert by_time(online.update(frames[1]) + online.flush()) == \
+        model.predict([frames[1]])[0]
 
 
 def test_custom_stream_transform_protocol(detector, stream):

@@ -241,6 +241,10 @@ class StreamChain:
         lazy = len(due) == 1 and all(st.per_sample for st in steps[:due[0]])
         self.queue = (_RawQueue(steps[due[0]], len(self.channels)) if lazy
                       else None)
+        #: per-sample steps only: the detector runs them on its buffered raw
+        #: samples when it needs their values (their output does not change by
+        #: waiting), see :meth:`OnlineEventDetector._convert`
+        self.late = bool(steps) and not due and all(st.per_sample for st in steps)
 
     def reset(self, plan):
         for step in self.steps:
@@ -282,7 +286,8 @@ class StreamChain:
             try:
                 v, t = step(v, t)
             except ValueError as exc:
-                dropped = ("; its samples were dropped" if queue is not None
+                dropped = ("; its samples were dropped"
+                           if queue is not None or self.late
                            else "; the stream state is unchanged")
                 raise ValueError(
                     f"pipeline step {step.kind} failed on samples from "

@@ -255,6 +255,9 @@ class OnlineEventDetector:
                                   self._plan)
         self.channels_ = self._chain.channels
         self._one_shape = (len(self.channels_),)   # of one numpy sample
+        # samples reach the detector as given (no steps, or per-sample steps
+        # that the detector runs on its buffer, see _convert)
+        self._direct = not self.steps_ or self._chain.late
         self.preprocessing_delay_ = self._chain.delay
         det_rate = detector_rate(det)
         source_rates = [float(st.step.source_rate_) for st in self.steps_
@@ -339,6 +342,11 @@ class OnlineEventDetector:
         """
         self._plan = self._checked_plan(start, end, self._plan)
         self._samples = np.zeros((len(self._chain.columns), self._capacity))
+        # per-sample steps run late: the raw samples, converted up to column
+        # ``_converted`` of the buffers
+        self._raw = (np.zeros((len(self.channels_), self._capacity))
+                     if self._chain.late else self._samples)
+        self._converted = 0
         self._times = np.zeros(self._capacity)
         self._end = 0          # valid columns of the buffers
         self._segment = 0      # samples in the current segment
@@ -377,6 +385,7 @@ class OnlineEventDetector:
     def nbytes(self) -> int:
         """Bytes held by the stream's buffers (bounded, see Notes)."""
         return int(self._samples.nbytes + self._times.nbytes
+                   + (self._raw.nbytes if self._chain.late else 0)
                    + sum(r.nbytes for r in self._rings))
 
     # ------------------------------------------------------------------ input
@@ -617,7 +626,7 @@ DataFrame or Series
 
     def _update(self, samples, timestamps):
         one = self._one_sample(samples, timestamps)
-        if one is not None and not self.steps_ and self._rate_probe is None:
+        if one is not None and self._direct and self._rate_probe is None:
             # one clean sample straight to the detector: scalar tests only
             value, time = one
             previous = self._det_last
@@ -646,7 +655,7 @@ DataFrame or Series
                 return events
         events = []
         last = float(times[-1])
-        if not self.steps_:
+        if self._direct:
             self._detect(values, times, bad, events)
         else:
             values, times = self._chain.run(values, times, bad)
@@ -809,10 +818,30 @@ DataFrame or Series
 
     def _make_room(self, k):
         if self._end + k > self._capacity:
+            self._convert()
             keep = min(self._end, self._keep)
             self._samples[:, :keep] = self._samples[:, self._end - keep:self._end]
             self._times[:keep] = self._times[self._end - keep:self._end]
-            self._end = keep
+            self._end = self._converted = keep
+
+    def _convert(self):
+        """Run per-sample pipeline steps on the raw samples buffered since last.
+
+        Their output row of a sample depends on it and earlier samples only, so
+        running them when the detector needs the values (a window's distance)
+        gives the rows of running them at every sample.
+        """
+        first, end = self._converted, self._end
+        if first < end and self._chain.late:
+            try:
+                values, _ = self._chain.run(self._raw[:, first:end].T,
+                                            self._times[first:end])
+            except ValueError:   # the samples are dropped (the message says so)
+                self._segment -= end - first
+                self._end = first
+                raise
+            self._samples[:, first:end] = values.T
+        self._converted = end
 
     def _push_one(self, value, time, events):
         """Append one good sample (the single-sample fast path).
@@ -827,7 +856,7 @@ DataFrame or Series
         """
         self._make_room(1)
         end = self._end
-        self._samples[:, end] = value
+        self._raw[:, end] = value
         self._times[end] = time
         self._end = end + 1
         self._segment = new = self._segment + 1
@@ -864,6 +893,7 @@ DataFrame or Series
         count = n_windows - first
         if count <= 0:
             return
+        self._convert()
         length = group.length
         col = first - (self._segment - self._end)   # buffer column of window first
         rows = group.rows if group.rows is not None else group.used
@@ -895,9 +925,10 @@ DataFrame or Series
         k = len(values)
         self._make_room(k)
         end = self._end + k
-        self._samples[:, self._end:end] = values.T
+        self._raw[:, self._end:end] = values.T
         self._times[self._end:end] = times
         self._end = end
+        self._convert()
         old = self._segment
         self._segment = new = old + k
         base = new - end  # segment index of buffer column 0
@@ -937,6 +968,7 @@ DataFrame or Series
 
     def _end_segment(self, reveal_time, events):
         """Decide the pending windows of the segment as at a stream's end."""
+        self._convert()   # the steps see every sample, in order
         for gi, group in enumerate(self._groups):
             n = self._segment - group.length + 1
             order = group.order
@@ -962,7 +994,7 @@ DataFrame or Series
                 events.append((label, t, distance,
                                reveal_time - t + self.preprocessing_delay_))
         self._segment = 0
-        self._end = 0
+        self._end = self._converted = 0
 
     def _emit(self, group, rows, members, history, window0, base, reveal_time,
               events):
