@@ -14,10 +14,12 @@ weight), this script
 5. saves it with joblib, loads it back and checks that it predicts the same.
 
 Run ``python examples/grid_search_pipeline.py`` (about 30 s on two cores);
-add ``--dask`` to run the grid search on a local dask cluster instead, the
+``SKSHAPELET_EXAMPLES_SMALL=1`` makes it smaller (40 episodes, a 2 x 2 grid,
+2 folds: the same steps, about a quarter of the fits); add ``--dask`` to run the grid search on a local dask cluster instead, the
 same code as on a real cluster (see ``docs/scaling.md``).
 """
 
+import os
 import sys
 import tempfile
 import time
@@ -40,6 +42,8 @@ from skshapelet.datasets import make_wiping_episodes
 from skshapelet.metrics import event_report, event_scorers
 from skshapelet.pipeline import make_event_pipeline
 
+SMALL = os.environ.get("SKSHAPELET_EXAMPLES_SMALL") == "1"
+
 #: Where the full-data figure is: 10-fold CV of the default detector on the 520
 #: simulated task-frame episodes (``python benchmarks/bench_precision.py --data
 #: sim --variants thesis,new``).
@@ -52,12 +56,16 @@ def main(use_dask: bool = False) -> None:
     # labels missing from a small training fold are skipped with a warning
     warnings.filterwarnings("ignore", message="label .* cannot be learned")
 
-    # -- data: 60 raw episodes, 45 to tune and evaluate, 15 held out -----------
-    X, y = make_wiping_episodes(60, raw=True, random_state=0)
-    X_train, y_train, X_test, y_test = X[:45], y[:45], X[45:], y[45:]
-    print(f"{len(X)} of the 520 simulated raw episodes, {X[0].shape[1]} channels "
-          "at 500 Hz; cheap detector settings (one length of 0.8 s, one channel "
-          "per shapelet)")
+    # -- data: 60 raw episodes (40 small), 3/4 to tune and evaluate, 1/4 held out
+    n = 40 if SMALL else 60
+    X, y = make_wiping_episodes(n, raw=True, random_state=0)
+    n_train = n * 3 // 4
+    X_train, y_train = X[:n_train], y[:n_train]
+    X_test, y_test = X[n_train:], y[n_train:]
+    print(f"{len(X)} of the 520 simulated raw episodes"
+          f"{' (SKSHAPELET_EXAMPLES_SMALL=1)' if SMALL else ''}, {X[0].shape[1]} "
+          "channels at 500 Hz; cheap detector settings (one length of 0.8 s, one "
+          "channel per shapelet)")
 
     # -- 1. calibrate the payload once, from recordings that start in free
     #    space (cut recordings start in contact and would bias the fit) ---------
@@ -81,9 +89,10 @@ def main(use_dask: bool = False) -> None:
     # -- 3. grid search over a transformer and a detector parameter ------------
     grid = {
         "downsampler__method": ["decimate", "poly"],
-        "weakshapeleteventdetector__threshold": [0.15, 0.2, 0.25],
+        "weakshapeleteventdetector__threshold": [0.15, 0.25] if SMALL
+        else [0.15, 0.2, 0.25],
     }
-    cv = KFold(3, shuffle=True, random_state=0)
+    cv = KFold(2 if SMALL else 3, shuffle=True, random_state=0)
     search = GridSearchCV(pipe, grid, scoring=event_scorers(dt_max=2.0),
                           refit="f1", cv=cv, n_jobs=2)
     t = time.perf_counter()
@@ -129,7 +138,7 @@ def main(use_dask: bool = False) -> None:
               f"predicts {'the same' if same else 'DIFFERENTLY'}")
         assert same
     reference = full_data_f1(*SIM_DEFAULT_F1)
-    print("(60 episodes and cheap settings: expect less than on the full data"
+    print(f"({len(X)} episodes and cheap settings: expect less than on the full data"
           + ("" if reference is None else
              f", where the default detector gives macro F1 {reference:.3f} on the "
              f"task-frame data, benchmarks/results/{SIM_DEFAULT_F1[0]}")

@@ -1,4 +1,5 @@
 import argparse
+import dataclasses
 import io
 import re
 
@@ -33,8 +34,19 @@ def cheap(**extra):
 
 
 def test_quick_run_prints_its_plan_both_reports_and_the_comparison():
+    # the quick run as `skshapelet demo` runs it, on 40 episodes; the thesis and
+    # default configurations as they are (their F1 is checked below), the three
+    # others with CHEAP search settings on top of their own (same tables, same
+    # comparisons, same progress lines, a fraction of the fits' time)
+    real = {"thesis", "default"}
+    configs = [c if c.name in real or c.full_only else dataclasses.replace(
+        c, make_estimator=lambda rs, make=c.make_estimator: make(rs).set_params(
+            **CHEAP)) for c in CONFIGURATIONS]
+    assert [c.name for c in configs if not c.full_only] == [
+        "thesis", "default", "thesis_rules", "timed", "early"]
     out, progress = io.StringIO(), io.StringIO()
-    reports = run_demo(n_episodes=40, n_splits=2, out=out, progress_out=progress)
+    reports = run_demo(n_episodes=40, n_splits=2, configurations=configs, out=out,
+                       progress_out=progress)
     text = out.getvalue()
     # the plan: what this run does and what --full adds
     assert text.startswith("skshapelet demo (quick run): 2-fold CV on all 40")
@@ -230,12 +242,24 @@ def test_cli_options(monkeypatch):
     parser = add_demo_arguments(argparse.ArgumentParser())
     args = parser.parse_args([])
     assert (args.full, args.folds, args.raw, args.n_jobs) == (False, None, None, -1)
+    assert args.timing is not False
     args = parser.parse_args(["--full", "--no-raw", "--folds", "5", "--no-progress"])
-    seen = {}
+    seen, timed = {}, []
     monkeypatch.setattr(_demo, "run_demo", lambda **kw: seen.update(kw))
+    # the timing loop (tested in tests/test_calibration.py) runs after the demo
+    # on the demo's data set; here only that it is called, and on what
+    monkeypatch.setitem(_demo.DATASETS, "task", DataSet(
+        "task", lambda n, rs: (["X", n, rs], ["y"])))
+    monkeypatch.setattr(_demo, "_print_timing_loop",
+                        lambda X, y, out, rs: timed.append((X, y, rs)))
     assert run_demo_from_args(args) == 0
     assert seen["full"] and seen["raw_pipeline"] is False and seen["n_splits"] == 5
     assert seen["show_progress"] is False
+    assert timed == [(["X", args.n_episodes, args.random_state], ["y"],
+                      args.random_state)]
+    timed.clear()
+    assert run_demo_from_args(parser.parse_args(["--no-timing"])) == 0
+    assert timed == [] and seen["full"] is False
     with pytest.raises(SystemExit):
         parser.parse_args(["--raw", "--no-raw"])
 

@@ -49,6 +49,20 @@ def detector(data):
     return det.fit(X, y)
 
 
+@pytest.fixture(scope="module")
+def few_labels(data):
+    """The data and a detector of three of its labels: every kind of figure of
+    the per-label files at a third of the drawing (a figure costs more than a
+    fit of these settings)."""
+    X, y = data
+    keep = {"wipe_start", "wipe_end", "slide_left_start"}
+    y = [[e for e in ev if e[0] in keep] for ev in y]
+    det = WeakShapeletEventDetector(max_length=20, n_lengths=1, threshold=0.2,
+                                    random_state=0).fit(X, y)
+    assert set(det.classes_) == keep
+    return X, y, det
+
+
 def _episode_with(y, label):
     return next(i for i, ev in enumerate(y) if any(e[0] == label for e in ev))
 
@@ -135,8 +149,8 @@ def test_plot_detection_numpy_episode_and_bad_input(data, detector):
         plot_detection(object(), X[0])
 
 
-def test_plot_detection_runs_the_pipeline(data, tmp_path):
-    X, y = data
+def test_plot_detection_runs_the_pipeline(few_labels, tmp_path):
+    X, y, _ = few_labels
     # a pipeline whose first step changes the time base: 25 Hz -> 12.5 Hz
     model = make_pipeline(
         Downsampler(target_rate=12.5),
@@ -306,8 +320,8 @@ def test_plot_label_confusion(data, detector):
     assert sum(int(t.get_text()) for t in ax.texts) == sum(map(len, y_pred))
 
 
-def test_save_demo_plots_writes_pngs(tmp_path, data, detector):
-    X, y = data
+def test_save_demo_plots_writes_pngs(tmp_path, few_labels):
+    X, y, detector = few_labels
     out = tmp_path / "plots"
     paths = save_demo_plots(detector, X[:12], y[:12], out)
     names = {p.name for p in paths}
