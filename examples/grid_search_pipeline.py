@@ -15,8 +15,9 @@ weight), this script
 
 Run ``python examples/grid_search_pipeline.py`` (about 30 s on two cores);
 ``SKSHAPELET_EXAMPLES_SMALL=1`` makes it smaller (40 episodes, a 2 x 2 grid,
-2 folds: the same steps, about a quarter of the fits); add ``--dask`` to run the grid search on a local dask cluster instead, the
-same code as on a real cluster (see ``docs/scaling.md``).
+2 folds: the same steps, about a half of the fits on less data); add
+``--dask`` to run the grid search on a local dask cluster instead, the same
+code as on a real cluster (see ``docs/scaling.md``).
 """
 
 import os
