@@ -316,11 +316,14 @@ def test_fit_does_not_keep_training_data(toy, fitted):
         assert not isinstance(value, (list, pd.DataFrame)) or len(value) < 10
 
 
-def test_warning_free_fit_on_clean_data(toy):
+def test_warning_free_fit_on_clean_data(toy, fitted):
     X, y = toy
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        WeakShapeletEventDetector(**FAST).fit(X, y)
+        det = WeakShapeletEventDetector(**FAST).fit(X, y)
+    # and it learned every label (the same model as the module's)
+    assert set(det.classes_) == {lab for ev in y for lab, _ in ev}
+    _same_model(det, fitted)
 
 
 # ---------------------------------------------------------------- screening

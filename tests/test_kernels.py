@@ -1,6 +1,5 @@
 """Every fast learning/detection kernel against its loop twin in ``tests/_naive.py``."""
 
-from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -605,11 +604,8 @@ def test_learn_shapelets_matches_naive_pipeline(seed, metric, threshold):
         assert got[lab][:3] == want[lab][:3], lab
         # float32 best match distances: ~1e-4 near zero (sqrt of rounding)
         np.testing.assert_allclose(got[lab][3:], want[lab][3:], atol=1e-3)
-    # n_jobs does not change the result
-    res2 = learn_shapelets(episodes, sets, ["a", "b"], replace(settings, n_jobs=2),
-                           random_state=np.random.RandomState(seed))
-    assert res2.best == res.best
-    assert res2.n_candidates == res.n_candidates
+    # n_jobs (ten episodes: it would run in process anyway): once, with the work
+    # really on two workers, in tests/test_reliability_determinism.py
 
 
 @pytest.mark.parametrize("metric", METRICS)

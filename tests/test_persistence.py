@@ -220,11 +220,15 @@ def test_pickle_holds_shapelets_not_training_data(detector, pipeline, task_data,
 # ------------------------------------------------------------ versions
 
 
-def test_same_version_loads_silently(detector):
+def test_same_version_loads_silently(detector, task_data):
+    X, _ = task_data
     data = dumps(detector)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        loads(data)
+        loaded = loads(data)
+    # silently, and the same model
+    assert loaded.get_params() == detector.get_params()
+    assert list(loaded.predict_events(X[:5])) == list(detector.predict_events(X[:5]))
 
 
 def test_other_skshapelet_version_warns(detector, task_data):

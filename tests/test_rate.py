@@ -126,4 +126,8 @@ def test_dataframe_rate_is_read_from_the_index(fast_model, fast_data):
                          index=pd.Index(np.arange(len(X[30])) / 200.0, name="time"))
     with warnings.catch_warnings():
         warnings.simplefilter("error", SamplingRateWarning)
-        fast_model.predict_events([frame])
+        events = fast_model.predict_events([frame])
+    # in seconds of the index (a rate taken as 25 Hz would put them past its
+    # end), the events of the generator's own frame
+    assert len(events[0]) and all(t <= frame.index[-1] for _, t, _ in events[0])
+    assert list(events) == list(fast_model.predict_events([X[30]]))

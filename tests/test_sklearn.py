@@ -544,9 +544,7 @@ def test_set_output_pandas_transformers():
         Downsampler().set_output(transform="polars")
 
 
-def test_set_output_pandas_event_pipeline():
-    # numpy episodes in, pandas between the steps: the detector then reads the
-    # time index, and events are unchanged
+def _bumps_at_50_hz():
     rng = np.random.RandomState(1)
     bump = np.sin(np.linspace(0, np.pi, 24)) * 3
     X, y = [], []
@@ -556,17 +554,26 @@ def test_set_output_pandas_event_pipeline():
             x[60 + 4 * i:84 + 4 * i, 0] += bump
         X.append(x)
         y.append({"bump"} if i % 2 else set())
-    base = make_event_pipeline(
-        Downsampler(25.0, source_rate=50.0),
-        WeakShapeletEventDetector(max_length=12, n_lengths=1, sigma_min=0.2,
-                                  random_state=0))
+    return X, y
+
+
+def _bump_detector():
+    return WeakShapeletEventDetector(max_length=12, n_lengths=1, sigma_min=0.2,
+                                     random_state=0)
+
+
+@pytest.mark.parametrize("make", [make_event_pipeline, make_pipeline])
+def test_set_output_pandas_event_pipeline(make):
+    # numpy episodes in, pandas between the steps: the detector then reads the
+    # time index, and events are unchanged; in skshapelet's EventPipeline and
+    # in a plain scikit-learn Pipeline
+    X, y = _bumps_at_50_hz()
+    base = make(Downsampler(25.0, source_rate=50.0), _bump_detector())
     plain = clone(base).fit(X, y)
-    pandas = clone(base).set_output(transform="pandas").fit(X, y)
+    pandas = clone(base).set_output(transform="pandas")
+    assert pandas[0].get_params() == plain[0].get_params()
+    pandas.fit(X, y)
     assert isinstance(pandas[:-1].transform(X)[0], pd.DataFrame)
+    assert not isinstance(plain[:-1].transform(X)[0], pd.DataFrame)
     same_events(pandas.predict_events(X), plain.predict_events(X))
     assert sum(map(len, plain.predict_events(X))) > 0
-
-
-def test_sklearn_pipeline_set_output_with_detector():
-    make_pipeline(Downsampler(), WeakShapeletEventDetector()).set_output(
-        transform="pandas")
