@@ -575,5 +575,6 @@ def test_set_output_pandas_event_pipeline(make):
     pandas.fit(X, y)
     assert isinstance(pandas[:-1].transform(X)[0], pd.DataFrame)
     assert not isinstance(plain[:-1].transform(X)[0], pd.DataFrame)
-    same_events(pandas.predict_events(X), plain.predict_events(X))
-    assert sum(map(len, plain.predict_events(X))) > 0
+    # (predict returns the events; a plain Pipeline has no predict_events)
+    same_events(pandas.predict(X), plain.predict(X))
+    assert sum(map(len, plain.predict(X))) > 0
