@@ -22,21 +22,21 @@ import sys
 import time
 import warnings
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
-from joblib import delayed
 from sklearn.base import clone
 from sklearn.model_selection import KFold
 
-from ..core._parallel import run_tasks
 from ..core._progress import Progress, format_seconds
 from ..detect._detector import WeakShapeletEventDetector
 from ..learn._ambiguity import AmbiguousLabelWarning
+from ..metrics._evaluation import cross_validate_events
 
 __all__ = ["Configuration", "Comparison", "ConfigurationResult", "CONFIGURATIONS",
+           "DemoOptions",
            "COMPARISONS", "DATASETS", "QUICK_SPLITS", "FULL_SPLITS",
-           "add_demo_arguments", "cross_validate_events", "run_configuration",
+           "add_demo_arguments", "run_configuration",
            "run_demo", "run_demo_from_args", "shapelet_origins", "side_by_side",
            "timing_loop",
            "THESIS_BEST", "DEFAULT"]
@@ -281,33 +281,6 @@ class ConfigurationResult:
     y_stream: list | None = field(default=None, repr=False)
 
 
-def _streamed(model, episodes):
-    """The events of every episode streamed through ``model``, with delays."""
-    online = model.stream()
-    out = []
-    for episode in episodes:
-        out.append(online.update(episode) + online.flush())
-    return out
-
-
-def _fold(estimator, X, y, train, test, fit_labels, stream=False):
-    est = clone(estimator)
-    y_train = [y[i] for i in train]
-    if fit_labels is not None:
-        y_train = fit_labels(y_train, train)
-    # the fold's warnings are recorded (also in a worker process) and given
-    # once per kind for all folds (_warn_once)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        t0 = time.perf_counter()
-        est.fit([X[i] for i in train], y_train)
-        fit_time = time.perf_counter() - t0
-        pred = est.predict([X[i] for i in test])  # events; Pipelines too
-        streamed = _streamed(est, [X[i] for i in test]) if stream else None
-    found = [(w.category, str(w.message)) for w in caught]
-    return test, list(pred), fit_time, est, streamed, found
-
-
 #: The labels an AmbiguousLabelWarning names.
 _AMBIGUOUS = re.compile(r"'([^']+)': \d+ distinct shapelet")
 
@@ -342,79 +315,10 @@ def _warn_once(found, n_splits) -> None:
             "from those without almost as well. The [timed] configuration shows "
             "what the times of a few events change; with your own data, give them "
             "in the labels file's 'time' column and fit with --param "
-            "use_event_times=true", AmbiguousLabelWarning, stacklevel=3)
+            "use_event_times=true", AmbiguousLabelWarning, stacklevel=2)
     for (category, _), (message, n) in others.items():
         suffix = f" (in {n} of {n_splits} folds)" if n_splits > 1 else ""
-        warnings.warn(message + suffix, category, stacklevel=3)
-
-
-def cross_validate_events(estimator, X, y, *, n_splits=10, random_state=0,
-                          n_jobs=None, fit_labels=None, progress=None,
-                          return_estimator=False, return_stream=False):
-    """K-fold predictions of every episode and the fit time of every fold.
-
-    Parameters
-    ----------
-    estimator : estimator or Pipeline whose ``predict`` returns events
-    X : list of episodes
-    y : list of timed events
-    n_splits : int, default=10
-    random_state : int, default=0
-        Seeds the shuffled split (thesis §4.1: random 10-fold CV).
-    n_jobs : int or None, default=None
-        Folds run in parallel through :func:`skshapelet.core._parallel.run_tasks`.
-    fit_labels : callable or None, default=None
-        See :class:`Configuration`.
-    progress : Progress or None, default=None
-        Advanced once per finished fold (with its fit time).
-    return_estimator : bool, default=False
-        Also return the model of the last fold.
-    return_stream : bool, default=False
-        Also stream every test episode through its fold's model and return
-        the streamed events (with their delays).
-
-    Returns
-    -------
-    y_pred : list of list of tuple
-        Out-of-fold predicted events of every episode.
-    fit_times : list of float
-        Seconds per fold.
-    estimator : estimator
-        Only with ``return_estimator``.
-    y_stream : list of list of tuple
-        Only with ``return_stream``: out-of-fold streamed events
-        ``(label, time, distance, delay)`` of every episode.
-
-    Examples
-    --------
-    >>> from skshapelet.datasets import make_wiping_episodes
-    >>> X, y = make_wiping_episodes(30, raw=False, random_state=0)
-    >>> det = WeakShapeletEventDetector(threshold=0.2, random_state=0)
-    >>> y_pred, fit_times = cross_validate_events(det, X, y, n_splits=2)
-    >>> len(y_pred), len(fit_times)
-    (30, 2)
-    """
-    folds = KFold(n_splits, shuffle=True, random_state=random_state).split(X)
-    results = run_tasks(
-        (delayed(_fold)(estimator, X, y, train, test, fit_labels, return_stream)
-         for train, test in folds), n_jobs=n_jobs, total=n_splits,
-        progress=progress, note=lambda r: f"fit {r[2]:.1f} s")
-    y_pred = [None] * len(X)
-    y_stream = [None] * len(X) if return_stream else None
-    fit_times = []
-    _warn_once([r[5] for r in results], n_splits)
-    for test, pred, fit_time, _, streamed, _ in results:
-        for k, (i, p) in enumerate(zip(test, pred)):
-            y_pred[i] = p
-            if return_stream:
-                y_stream[i] = streamed[k]
-        fit_times.append(fit_time)
-    out = (y_pred, fit_times)
-    if return_estimator:
-        out += (results[-1][3],)
-    if return_stream:
-        out += (y_stream,)
-    return out
+        warnings.warn(message + suffix, category, stacklevel=2)
 
 
 def run_configuration(configuration, X, y, *, n_splits, random_state=0,
@@ -455,15 +359,16 @@ def run_configuration(configuration, X, y, *, n_splits, random_state=0,
     with warnings.catch_warnings():
         for pattern in configuration.ignore_warnings:
             warnings.filterwarnings("ignore", message=pattern)
-        y_pred, fit_times, last, *streamed = cross_validate_events(
-            est, X, y, n_splits=n_splits, random_state=random_state, n_jobs=n_jobs,
-            fit_labels=configuration.fit_labels, progress=progress,
-            return_estimator=True, return_stream=configuration.latency)
-    y_stream = streamed[0] if streamed else None
-    report = event_report(y, y_pred, latency=y_stream)
+        cv = cross_validate_events(
+            est, X, y, cv=KFold(n_splits, shuffle=True, random_state=random_state),
+            n_jobs=n_jobs, fit_labels=configuration.fit_labels, progress=progress,
+            stream=configuration.latency)
+        _warn_once(cv.warnings, n_splits)
+    report = event_report(y, cv.y_pred, latency=cv.y_stream)
     n_train = int(round(len(X) * (n_splits - 1) / n_splits))
-    return ConfigurationResult(configuration, report, y_pred, fit_times, n_splits,
-                               n_train, time.perf_counter() - t0, last, y_stream)
+    return ConfigurationResult(configuration, report, cv.y_pred, cv.fit_times,
+                               n_splits, n_train, time.perf_counter() - t0,
+                               cv.last_estimator, cv.y_stream)
 
 
 def side_by_side(reports, columns=("precision", "recall", "F1"), *,
@@ -721,10 +626,26 @@ def _full_estimate(results, n_episodes):
     return low, high
 
 
-def run_demo(*, full=False, n_episodes=520, n_splits=None, raw_pipeline=None,
-             configurations=None, comparisons=None, origins=None, plots=None,
-             n_jobs=None, random_state=0, out=None, progress_out=None,
-             show_progress=True):
+@dataclass(frozen=True)
+class DemoOptions:
+    """The options of :func:`run_demo` (each is documented there)."""
+
+    full: bool = False
+    n_episodes: int = 520
+    n_splits: int | None = None
+    raw_pipeline: bool | None = None
+    configurations: list | None = None
+    comparisons: list | None = None
+    origins: bool | None = None
+    plots: str | None = None
+    n_jobs: int | None = None
+    random_state: int = 0
+    out: object = None
+    progress_out: object = None
+    show_progress: bool = True
+
+
+def run_demo(options: DemoOptions | None = None, /, **changes):
     """Run the main job on the embedded simulated wiping data.
 
     Simulates ``n_episodes`` wiping episodes and cross-validates every
@@ -738,6 +659,11 @@ def run_demo(*, full=False, n_episodes=520, n_splits=None, raw_pipeline=None,
 
     Parameters
     ----------
+    options : DemoOptions, optional
+        The options below as one record (default: all defaults).
+    **changes
+        Options that replace those of ``options``:
+
     full : bool, default=False
         The whole thesis comparison: :data:`FULL_SPLITS`-fold CV of every
         configuration and the shapelets' origins. Default: the quick run,
@@ -777,54 +703,39 @@ def run_demo(*, full=False, n_episodes=520, n_splits=None, raw_pipeline=None,
     reports : dict of str to EventReport
         By configuration name; also ``"origins"`` when computed.
     """
-    out = sys.stdout if out is None else out
+    opts = replace(options or DemoOptions(), **changes)
+    out = sys.stdout if opts.out is None else opts.out
     t_start = time.perf_counter()
-    every = CONFIGURATIONS if configurations is None else list(configurations)
-    comparisons = COMPARISONS if comparisons is None else list(comparisons)
-    selected = [c for c in every if full or not c.full_only]
-    if raw_pipeline is not None:
+    every = CONFIGURATIONS if opts.configurations is None else list(
+        opts.configurations)
+    selected = [c for c in every if opts.full or not c.full_only]
+    if opts.raw_pipeline is not None:
         selected = [c for c in every
-                    if (c.data == "raw" and raw_pipeline)
+                    if (c.data == "raw" and opts.raw_pipeline)
                     or (c.data != "raw" and c in selected)]
-    n_splits = (FULL_SPLITS if full else QUICK_SPLITS) if n_splits is None \
-        else int(n_splits)
-    origins = full if origins is None else bool(origins)
-    print(_plan(selected, every, n_episodes, n_splits, full, origins), file=out,
-          flush=True)
+    n_splits = (FULL_SPLITS if opts.full else QUICK_SPLITS) if opts.n_splits is \
+        None else int(opts.n_splits)
+    origins = opts.full if opts.origins is None else bool(opts.origins)
+    print(_plan(selected, every, opts.n_episodes, n_splits, opts.full, origins),
+          file=out, flush=True)
     print(TERMS, file=out, flush=True)
-
-    data = {}
-
-    def dataset(key):
-        if key not in data:
-            t0 = time.perf_counter()
-            data[key] = DATASETS[key].load(n_episodes, random_state)
-            n_events = sum(len(e) for e in data[key][1])
-            print(f"\nsimulated {len(data[key][0])} {DATASETS[key].description} "
-                  f"with {n_events} events in {time.perf_counter() - t0:.1f} s",
-                  file=out, flush=True)
-        return data[key]
-
+    dataset = _Datasets(opts.n_episodes, opts.random_state, out)
     results = {}
     for c in selected:
         X, y = dataset(c.data)
         results[c.name] = run_configuration(
-            c, X, y, n_splits=n_splits, random_state=random_state, n_jobs=n_jobs,
-            progress_out=progress_out, show_progress=show_progress)
+            c, X, y, n_splits=n_splits, random_state=opts.random_state,
+            n_jobs=opts.n_jobs, progress_out=opts.progress_out,
+            show_progress=opts.show_progress)
         _print_result(results[c.name], out)
         out.flush()
-    for comp in comparisons:
-        if all(n in results for n in comp.names):
-            table = side_by_side({n: results[n].report for n in comp.names},
-                                 comp.columns, difference=comp.difference)
-            print(f"\n== {comp.title} ({n_splits}-fold CV)", file=out)
-            print(table.to_string(float_format=lambda v: f"{v:.3f}",
-                                  na_rep="-"), file=out)
+    _print_comparisons(COMPARISONS if opts.comparisons is None
+                       else opts.comparisons, results, n_splits, out)
     reports = {name: r.report for name, r in results.items()}
     model = None
     if origins:
         X, y = dataset("task")
-        model = WeakShapeletEventDetector(random_state=random_state,
+        model = WeakShapeletEventDetector(random_state=opts.random_state,
                                           **DEFAULT).fit(X, y)
         reports["origins"] = shapelet_origins(model, X, y)
         print("\n== where the default configuration's shapelets come from (fit on "
@@ -832,35 +743,73 @@ def run_demo(*, full=False, n_episodes=520, n_splits=None, raw_pipeline=None,
               file=out)
         print(reports["origins"].to_string(float_format=lambda v: f"{v:.2f}"),
               file=out)
-    if plots:
-        from ..plotting import save_demo_plots
+    if opts.plots:
+        _save_plots(model, results, dataset, opts.plots, out)
+    _print_end(time.perf_counter() - t_start, results, opts, out)
+    return reports
 
-        task = [r for r in results.values() if r.configuration.data == "task"]
-        if model is None and task:
-            model = task[0].last_estimator
-        if model is None:
-            print("\nno figures: no configuration ran on the task-frame data",
-                  file=out)
-        else:
-            X, y = dataset("task")
-            # report, offsets and confusion of out-of-fold predictions
-            y_pred = next((r.y_pred for r in task if r.configuration.name ==
-                           "default"), task[0].y_pred if task else None)
-            paths = save_demo_plots(model, X, y, plots, y_pred=y_pred)
-            print(f"\nsaved {len(paths)} figures to {plots}", file=out)
-    elapsed = time.perf_counter() - t_start
+
+class _Datasets:
+    """The simulated data sets of a demo run, each made once when first asked for."""
+
+    def __init__(self, n_episodes, random_state, out):
+        self.n_episodes, self.random_state, self.out = n_episodes, random_state, out
+        self.data = {}
+
+    def __call__(self, key):
+        if key not in self.data:
+            t0 = time.perf_counter()
+            self.data[key] = DATASETS[key].load(self.n_episodes, self.random_state)
+            n_events = sum(len(e) for e in self.data[key][1])
+            print(f"\nsimulated {len(self.data[key][0])} "
+                  f"{DATASETS[key].description} with {n_events} events in "
+                  f"{time.perf_counter() - t0:.1f} s", file=self.out, flush=True)
+        return self.data[key]
+
+
+def _print_comparisons(comparisons, results, n_splits, out):
+    """The side-by-side table of every comparison whose configurations ran."""
+    for comp in comparisons:
+        if all(n in results for n in comp.names):
+            table = side_by_side({n: results[n].report for n in comp.names},
+                                 comp.columns, difference=comp.difference)
+            print(f"\n== {comp.title} ({n_splits}-fold CV)", file=out)
+            print(table.to_string(float_format=lambda v: f"{v:.3f}",
+                                  na_rep="-"), file=out)
+
+
+def _save_plots(model, results, dataset, folder, out):
+    """The demo's figures (see ``plots`` of :func:`run_demo`)."""
+    from ._demo_plots import save_demo_plots
+
+    task = [r for r in results.values() if r.configuration.data == "task"]
+    if model is None and task:
+        model = task[0].last_estimator
+    if model is None:
+        print("\nno figures: no configuration ran on the task-frame data",
+              file=out)
+        return
+    X, y = dataset("task")
+    # report, offsets and confusion of out-of-fold predictions
+    y_pred = next((r.y_pred for r in task if r.configuration.name ==
+                   "default"), task[0].y_pred if task else None)
+    paths = save_demo_plots(model, X, y, folder, y_pred=y_pred)
+    print(f"\nsaved {len(paths)} figures to {folder}", file=out)
+
+
+def _print_end(elapsed, results, opts, out):
+    """The run's time and, for a quick run, the estimate of ``--full``."""
     print(f"\ndemo finished in {format_seconds(elapsed)}", file=out, end="")
     task_results = {n: r for n, r in results.items()
                     if r.configuration.data == "task"}
-    if not full and task_results:
-        low, high = _full_estimate(task_results, n_episodes)
+    if not opts.full and task_results:
+        low, high = _full_estimate(task_results, opts.n_episodes)
         print(f"; `skshapelet demo --full` takes {format_seconds(low)} to "
               f"{format_seconds(high)} here for {', '.join(task_results)} alone "
               f"(this run's fold times scaled to {FULL_SPLITS} folds of "
               f"{FULL_SPLITS - 1}/{FULL_SPLITS} of the episodes, linearly and "
               "quadratically), plus the rest", file=out, end="")
     print(file=out, flush=True)
-    return reports
 
 
 def _positive_int(text):
