@@ -14,7 +14,12 @@ An extended subset is extended further when its best gain is larger than
 the gain of every beam subset it extends, and it is *admitted* (its centres
 may be chosen) only when its gain is also larger than that of every smaller
 subset admitted before: a channel enters a shapelet only when it adds
-information gain. The cost after stage 1 depends on the number of labels,
+information gain. Both comparisons require the child's gain to exceed the
+other gain by more than the child's sampling error
+(:func:`gain_standard_error`, the delta-method standard error of the
+empirical mutual information of the child's split): a gain higher only by
+chance, as a noise channel can add on a finite set of episodes, does not
+admit a channel. The cost after stage 1 depends on the number of labels,
 the beam and the channel shortlist, not on ``n``.
 
 Gains here are each subset's best gain (Alg. 2's for the KDE method, whose
@@ -25,7 +30,8 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["BEAM_WIDTH", "TOP_CHANNELS", "subset_gains", "ForwardState"]
+__all__ = ["BEAM_WIDTH", "TOP_CHANNELS", "subset_gains", "gain_standard_error",
+           "split_standard_errors", "beats", "ForwardState"]
 
 #: Subsets per label kept at every stage and extended by one channel.
 BEAM_WIDTH = 3
@@ -63,6 +69,109 @@ def subset_gains(gains, possible, subset_index, n_subsets):
         at = np.flatnonzero(possible[j])
         np.maximum.at(best[j], subset_index[at], gains[j, at])
     return best
+
+
+def split_standard_errors(n_pos, n):
+    """Gain and its standard error for every split of ``n`` items.
+
+    The gain of a split (Eq. 3.10) is the empirical mutual information, in
+    bits, of the 2x2 table (side of the split) x (label) with cell
+    frequencies ``p_ij``. Its delta-method variance is
+    ``(sum_ij p_ij * log2(p_ij / (p_i. * p_.j))**2 - I**2) / n``.
+
+    Parameters
+    ----------
+    n_pos, n : int
+        Positives and items.
+
+    Returns
+    -------
+    gain, se : ndarray of shape (n_pos + 1, n + 1)
+        Entry ``[a, b]`` for a left side of ``b`` items of which ``a`` are
+        positive; impossible entries are ``nan``.
+
+    Examples
+    --------
+    >>> gain, se = split_standard_errors(2, 4)
+    >>> float(gain[2, 2]), float(se[2, 2])
+    (1.0, 0.0)
+    """
+    a = np.arange(n_pos + 1, dtype=float)[:, None]
+    b = np.arange(n + 1, dtype=float)[None, :]
+    ok = (a <= b) & (n_pos - a <= n - b)
+    cells = [a, b - a, n_pos - a, (n - b) - (n_pos - a)]  # left+, left-, right+, right-
+    side = [b, b, n - b, n - b]
+    label = [n_pos, n - n_pos, n_pos, n - n_pos]
+    gain = np.zeros(ok.shape)
+    second = np.zeros(ok.shape)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for c, r, k in zip(cells, side, label):
+            term = np.where(c > 0, np.log2(c * n / (r * k)), 0.0)
+            gain += c / n * term
+            second += c / n * term ** 2
+        var = np.maximum(second - gain ** 2, 0.0) / n
+    return np.where(ok, gain, np.nan), np.where(ok, np.sqrt(var), np.nan)
+
+
+def gain_standard_error(gains, n_pos, n, grid=None):
+    """Standard errors of gains of splits of ``n`` items with ``n_pos`` positives.
+
+    A gain does not name its split: the standard error is the largest one
+    among the splits whose gain equals it (the nearest gain when none does
+    within rounding), so the margin is never smaller than the split's own.
+
+    Parameters
+    ----------
+    gains : array-like of float
+        Gains (``-inf`` or ``nan`` entries give ``nan``).
+    n_pos, n : int
+    grid : tuple of ndarray, optional
+        :func:`split_standard_errors` ``(n_pos, n)``, computed if not given.
+
+    Returns
+    -------
+    se : ndarray of the shape of ``gains``
+
+    Examples
+    --------
+    A perfect split is certain; a weaker one of the same items is not:
+
+    >>> import numpy as np
+    >>> se = gain_standard_error(np.array([1.0, 0.3113]), 4, 8)
+    >>> float(se[0]), bool(se[1] > 0.1)
+    (0.0, True)
+    """
+    gain, se = split_standard_errors(n_pos, n) if grid is None else grid
+    ok = np.isfinite(gain)
+    flat_gain, flat_se = gain[ok], se[ok]
+    order = np.argsort(flat_gain, kind="stable")
+    flat_gain, flat_se = flat_gain[order], flat_se[order]
+    values = np.asarray(gains, dtype=float)
+    out = np.full(values.shape, np.nan)
+    for idx in zip(*np.nonzero(np.isfinite(values))):
+        v = values[idx]
+        lo = np.searchsorted(flat_gain, v - 1e-9, side="left")
+        hi = np.searchsorted(flat_gain, v + 1e-9, side="right")
+        if hi <= lo:  # no split has this gain: the nearest ones
+            near = np.abs(flat_gain - v)
+            out[idx] = float(np.max(flat_se[near == near.min()]))
+        else:
+            out[idx] = float(np.max(flat_se[lo:hi]))
+    return out
+
+
+def beats(child, other, child_se):
+    """Whether a child's gain exceeds ``other`` by more than its standard error.
+
+    ``child > other + child_se``; a missing (``nan``) error counts as zero.
+
+    Examples
+    --------
+    >>> beats(0.50, 0.45, 0.08), beats(0.70, 0.45, 0.08)
+    (False, True)
+    """
+    margin = 0.0 if not np.isfinite(child_se) else float(child_se)
+    return bool(child > other + margin)
 
 
 def _ranked(subsets, gains, k):
@@ -124,16 +233,19 @@ class ForwardState:
         self._admitted = [set() for _ in range(n_labels)]
         self.best = [-np.inf] * n_labels  # best gain of an admitted subset
 
-    def update(self, subsets, gains):
+    def update(self, subsets, gains, errors=None):
         """Record a stage: ``gains[j, i]`` is the best gain of ``subsets[i]``.
 
         The first stage holds every single channel (all admitted). In a later
         stage, per label, the proposed subsets whose gain exceeds the gain of
         every beam subset they extend form the next beam, and those whose gain
         also exceeds the best gain of every subset admitted before are
-        admitted.
+        admitted, both by more than ``errors[j, i]`` (the gain's standard
+        error, see :func:`beats`; no margin when ``errors`` is None).
         """
         subsets = [tuple(s) for s in subsets]
+        if errors is None:
+            errors = np.zeros(np.shape(gains))
         self.size += 1
         for j in range(len(self.beams)):
             g = gains[j]
@@ -146,19 +258,21 @@ class ForwardState:
                 self.best[j] = float(np.max(g, initial=-np.inf))
                 continue
             parents = dict(self.beams[j])
-            grown, grown_gain = [], []
+            grown, grown_gain, grown_se = [], [], []
             for i, s in enumerate(subsets):
                 if s not in self.proposed[j]:
                     continue
                 parent = max(parents[p] for p in _drop_one(s) if p in parents)
-                if g[i] > parent:
+                if beats(g[i], parent, errors[j][i]):
                     grown.append(s)
                     grown_gain.append(g[i])
+                    grown_se.append(errors[j][i])
             # chosen only above every smaller subset; extended when better
             # than the subsets it extends
             best = self.best[j]
-            self._admitted[j].update(s for s, v in zip(grown, grown_gain)
-                                     if v > best)
+            self._admitted[j].update(
+                s for s, v, e in zip(grown, grown_gain, grown_se)
+                if beats(v, best, e))
             self.best[j] = max([best] + grown_gain)
             self.beams[j] = [(s, grown_gain[grown.index(s)])
                              for s in _ranked(grown, grown_gain, self.beam_width)]
