@@ -87,32 +87,21 @@ def test_channel_search_is_validated(toy):
         WeakShapeletEventDetector(channel_search="greedy").fit(X, sets)
 
 
-def test_gain_standard_error_matches_gains_and_admission_margin():
-    from skshapelet.learn._channels import (
-        beats,
-        gain_standard_error,
-        split_standard_errors,
-    )
-    from skshapelet.learn._thresholds import gain_table
+def test_chance_gain_is_the_null_quantile_and_the_admission_margin():
+    from skshapelet.learn._channels import beats, chance_gain
+    from skshapelet.learn._thresholds import information_gain
 
-    gain, se = split_standard_errors(30, 120)
-    ok = np.isfinite(gain)
-    np.testing.assert_allclose(gain[ok], gain_table(30, 120)[ok], atol=1e-9)
-    # the delta method against the spread of the empirical gain of resampled splits
+    # splits independent of the label: 95 % of their gains stay below the margin
     rng = np.random.default_rng(0)
-    p = np.array([0.15, 0.1, 0.1, 0.65])  # left+, left-, right+, right-
-    draws = rng.multinomial(120, p, size=300)
-    a, b, k = draws[:, 0], draws[:, 0] + draws[:, 1], draws[:, 0] + draws[:, 2]
-    g = np.array([split_standard_errors(int(ki), 120)[0][ai, bi]
-                  for ai, bi, ki in zip(a, b, k)])
-    expected = gain_standard_error(np.array([gain[18, 30]]), 30, 120)[0]
-    assert 0.5 * expected < g.std() < 2 * expected
-    # admission: above the parent by less than the child's error is refused
-    child = gain[18, 30]
-    child_se = gain_standard_error(np.array([child]), 30, 120)[0]
-    assert child_se > 0
-    assert not beats(child, child - 0.5 * child_se, child_se)
-    assert beats(child, child - 3 * child_se, child_se)
+    n = 400
+    gains = np.array([float(information_gain(rng.random(n), rng.random(n) < 0.3,
+                                             0.5)) for _ in range(2000)])
+    margin = chance_gain(n)
+    assert 0.93 < np.mean(gains < margin) < 0.97
+    assert chance_gain(2 * n) == pytest.approx(margin / 2)
+    # a child above its parent by less than the margin is refused, far above admitted
+    assert not beats(0.40 + 0.5 * margin, 0.40, margin)
+    assert beats(0.40 + 3 * margin, 0.40, margin)
 
 
 def test_forward_state_margin_refuses_a_chance_gain():
@@ -120,11 +109,11 @@ def test_forward_state_margin_refuses_a_chance_gain():
 
     singles = [(0,), (1,), (2,)]
     first = np.array([[0.30, 0.20, 0.10]])
-    for errors, expected in [(np.array([[0.0, 0.0]]), [(0, 1), (0, 2)]),
-                             (np.array([[0.05, 0.05]]), [(0, 1)])]:
-        state = ForwardState(1, max_dims=2, beam_width=1, top_channels=3)
-        state.update(singles, first, np.zeros((1, 3)))
+    for margin, expected in [(0.0, [(0, 1), (0, 2)]), (0.05, [(0, 1)])]:
+        state = ForwardState(1, max_dims=2, beam_width=1, top_channels=3,
+                             margin=margin)
+        state.update(singles, first)
         assert state.proposals() == [(0, 1), (0, 2)]
-        # (0, 1) far above its parent (0,); (0, 2) above it by less than its error
-        state.update([(0, 1), (0, 2)], np.array([[0.60, 0.33]]), errors)
+        # (0, 1) far above its parent (0,); (0, 2) above it by less than the margin
+        state.update([(0, 1), (0, 2)], np.array([[0.60, 0.33]]))
         assert [s for s in state.admitted(0) if len(s) == 2] == expected

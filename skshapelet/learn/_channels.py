@@ -15,12 +15,11 @@ the gain of every beam subset it extends, and it is *admitted* (its centres
 may be chosen) only when its gain is also larger than that of every smaller
 subset admitted before: a channel enters a shapelet only when it adds
 information gain. Both comparisons require the child's gain to exceed the
-other gain by more than the child's sampling error
-(:func:`gain_standard_error`, the delta-method standard error of the
-empirical mutual information of the child's split): a gain higher only by
-chance, as a noise channel can add on a finite set of episodes, does not
-admit a channel. The cost after stage 1 depends on the number of labels,
-the beam and the channel shortlist, not on ``n``.
+other gain by more than :func:`chance_gain`, the gain a split carrying no
+information reaches by chance on the episodes (a G-test at the 5 % level):
+a gain higher only by chance, as a noise channel can add on a finite set of
+episodes, does not admit a channel. The cost after stage 1 depends on the
+number of labels, the beam and the channel shortlist, not on ``n``.
 
 Gains here are each subset's best gain (Alg. 2's for the KDE method, whose
 gains bound any threshold's) over the centres that can explain the label.
@@ -29,9 +28,10 @@ gains bound any threshold's) over the centres that can explain the label.
 from __future__ import annotations
 
 import numpy as np
+from scipy.stats import chi2
 
-__all__ = ["BEAM_WIDTH", "TOP_CHANNELS", "subset_gains", "gain_standard_error",
-           "split_standard_errors", "beats", "ForwardState"]
+__all__ = ["BEAM_WIDTH", "TOP_CHANNELS", "subset_gains", "chance_gain", "beats",
+           "ForwardState"]
 
 #: Subsets per label kept at every stage and extended by one channel.
 BEAM_WIDTH = 3
@@ -71,106 +71,42 @@ def subset_gains(gains, possible, subset_index, n_subsets):
     return best
 
 
-def split_standard_errors(n_pos, n):
-    """Gain and its standard error for every split of ``n`` items.
+def chance_gain(n, level=0.95):
+    """The gain a split of ``n`` items that carries no information stays below.
 
-    The gain of a split (Eq. 3.10) is the empirical mutual information, in
-    bits, of the 2x2 table (side of the split) x (label) with cell
-    frequencies ``p_ij``. Its delta-method variance is
-    ``(sum_ij p_ij * log2(p_ij / (p_i. * p_.j))**2 - I**2) / n``.
-
-    Parameters
-    ----------
-    n_pos, n : int
-        Positives and items.
-
-    Returns
-    -------
-    gain, se : ndarray of shape (n_pos + 1, n + 1)
-        Entry ``[a, b]`` for a left side of ``b`` items of which ``a`` are
-        positive; impossible entries are ``nan``.
-
-    Examples
-    --------
-    >>> gain, se = split_standard_errors(2, 4)
-    >>> float(gain[2, 2]), float(se[2, 2])
-    (1.0, 0.0)
-    """
-    a = np.arange(n_pos + 1, dtype=float)[:, None]
-    b = np.arange(n + 1, dtype=float)[None, :]
-    ok = (a <= b) & (n_pos - a <= n - b)
-    cells = [a, b - a, n_pos - a, (n - b) - (n_pos - a)]  # left+, left-, right+, right-
-    side = [b, b, n - b, n - b]
-    label = [n_pos, n - n_pos, n_pos, n - n_pos]
-    gain = np.zeros(ok.shape)
-    second = np.zeros(ok.shape)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        for c, r, k in zip(cells, side, label):
-            term = np.where(c > 0, np.log2(c * n / (r * k)), 0.0)
-            gain += c / n * term
-            second += c / n * term ** 2
-        var = np.maximum(second - gain ** 2, 0.0) / n
-    return np.where(ok, gain, np.nan), np.where(ok, np.sqrt(var), np.nan)
-
-
-def gain_standard_error(gains, n_pos, n, grid=None):
-    """Standard errors of gains of splits of ``n`` items with ``n_pos`` positives.
-
-    A gain does not name its split: the standard error is the largest one
-    among the splits whose gain equals it (the nearest gain when none does
-    within rounding), so the margin is never smaller than the split's own.
+    Under independence of the split and the label, ``2 * n * ln(2) * I`` (the
+    G statistic of the 2x2 table, with ``I`` the gain in bits, Eq. 3.10) is
+    asymptotically chi-squared with one degree of freedom, so an added
+    channel that carries no information raises the gain by less than the
+    ``level`` quantile of that law over ``2 * n * ln(2)`` with probability
+    ``level``. The forward search admits a channel only above this margin.
 
     Parameters
     ----------
-    gains : array-like of float
-        Gains (``-inf`` or ``nan`` entries give ``nan``).
-    n_pos, n : int
-    grid : tuple of ndarray, optional
-        :func:`split_standard_errors` ``(n_pos, n)``, computed if not given.
+    n : int
+        Items (episodes) split.
+    level : float, default=0.95
 
     Returns
     -------
-    se : ndarray of the shape of ``gains``
+    margin : float
 
     Examples
     --------
-    A perfect split is certain; a weaker one of the same items is not:
-
-    >>> import numpy as np
-    >>> se = gain_standard_error(np.array([1.0, 0.3113]), 4, 8)
-    >>> float(se[0]), bool(se[1] > 0.1)
-    (0.0, True)
+    >>> round(chance_gain(520), 4)
+    0.0053
     """
-    gain, se = split_standard_errors(n_pos, n) if grid is None else grid
-    ok = np.isfinite(gain)
-    flat_gain, flat_se = gain[ok], se[ok]
-    order = np.argsort(flat_gain, kind="stable")
-    flat_gain, flat_se = flat_gain[order], flat_se[order]
-    values = np.asarray(gains, dtype=float)
-    out = np.full(values.shape, np.nan)
-    for idx in zip(*np.nonzero(np.isfinite(values))):
-        v = values[idx]
-        lo = np.searchsorted(flat_gain, v - 1e-9, side="left")
-        hi = np.searchsorted(flat_gain, v + 1e-9, side="right")
-        if hi <= lo:  # no split has this gain: the nearest ones
-            near = np.abs(flat_gain - v)
-            out[idx] = float(np.max(flat_se[near == near.min()]))
-        else:
-            out[idx] = float(np.max(flat_se[lo:hi]))
-    return out
+    return float(chi2.ppf(level, 1) / (2.0 * n * np.log(2.0)))
 
 
-def beats(child, other, child_se):
-    """Whether a child's gain exceeds ``other`` by more than its standard error.
-
-    ``child > other + child_se``; a missing (``nan``) error counts as zero.
+def beats(child, other, margin):
+    """Whether a child's gain exceeds ``other`` by more than ``margin``.
 
     Examples
     --------
     >>> beats(0.50, 0.45, 0.08), beats(0.70, 0.45, 0.08)
     (False, True)
     """
-    margin = 0.0 if not np.isfinite(child_se) else float(child_se)
     return bool(child > other + margin)
 
 
@@ -198,6 +134,9 @@ class ForwardState:
     max_gains : array-like of shape (n_labels,), optional
         The largest gain each label can reach (its episodes split perfectly):
         a label whose best subset reaches it proposes no more subsets.
+    margin : float, default=0.0
+        How much a subset's gain must exceed the gains it is compared with
+        (see :func:`chance_gain`).
 
     Examples
     --------
@@ -220,7 +159,8 @@ class ForwardState:
     """
 
     def __init__(self, n_labels, max_dims, beam_width=BEAM_WIDTH,
-                 top_channels=TOP_CHANNELS, max_gains=None):
+                 top_channels=TOP_CHANNELS, max_gains=None, margin=0.0):
+        self.margin = float(margin)
         self.max_dims = int(max_dims)
         self.max_gains = (np.full(n_labels, np.inf) if max_gains is None
                           else np.asarray(max_gains, dtype=float))
@@ -233,19 +173,16 @@ class ForwardState:
         self._admitted = [set() for _ in range(n_labels)]
         self.best = [-np.inf] * n_labels  # best gain of an admitted subset
 
-    def update(self, subsets, gains, errors=None):
+    def update(self, subsets, gains):
         """Record a stage: ``gains[j, i]`` is the best gain of ``subsets[i]``.
 
         The first stage holds every single channel (all admitted). In a later
         stage, per label, the proposed subsets whose gain exceeds the gain of
         every beam subset they extend form the next beam, and those whose gain
         also exceeds the best gain of every subset admitted before are
-        admitted, both by more than ``errors[j, i]`` (the gain's standard
-        error, see :func:`beats`; no margin when ``errors`` is None).
+        admitted, both by more than the state's ``margin``.
         """
         subsets = [tuple(s) for s in subsets]
-        if errors is None:
-            errors = np.zeros(np.shape(gains))
         self.size += 1
         for j in range(len(self.beams)):
             g = gains[j]
@@ -258,21 +195,19 @@ class ForwardState:
                 self.best[j] = float(np.max(g, initial=-np.inf))
                 continue
             parents = dict(self.beams[j])
-            grown, grown_gain, grown_se = [], [], []
+            grown, grown_gain = [], []
             for i, s in enumerate(subsets):
                 if s not in self.proposed[j]:
                     continue
                 parent = max(parents[p] for p in _drop_one(s) if p in parents)
-                if beats(g[i], parent, errors[j][i]):
+                if beats(g[i], parent, self.margin):
                     grown.append(s)
                     grown_gain.append(g[i])
-                    grown_se.append(errors[j][i])
             # chosen only above every smaller subset; extended when better
             # than the subsets it extends
             best = self.best[j]
-            self._admitted[j].update(
-                s for s, v, e in zip(grown, grown_gain, grown_se)
-                if beats(v, best, e))
+            self._admitted[j].update(s for s, v in zip(grown, grown_gain)
+                                     if beats(v, best, self.margin))
             self.best[j] = max([best] + grown_gain)
             self.beams[j] = [(s, grown_gain[grown.index(s)])
                              for s in _ranked(grown, grown_gain, self.beam_width)]

@@ -43,12 +43,7 @@ from ._candidates import (
     length_groups,
     with_extra,
 )
-from ._channels import (
-    ForwardState,
-    gain_standard_error,
-    split_standard_errors,
-    subset_gains,
-)
+from ._channels import ForwardState, chance_gain, subset_gains
 from ._extrema import episode_extrema
 from ._thresholds import gain_table, kde_threshold, label_scores, split_gains
 from ._thresholds import scoring_method as _scoring_method
@@ -885,8 +880,8 @@ def _learn_forward(episodes, membership, labels, settings, random_state,
     # the gain of a perfect split bounds every gain of a label
     perfect = [float(split_gains(None, np.array([k]), np.array([k]), k, n_ep)[0])
                for k in n_pos]
-    state = ForwardState(len(labels), settings.max_dims, max_gains=perfect)
-    grids = [split_standard_errors(int(k), n_ep) for k in n_pos]
+    state = ForwardState(len(labels), settings.max_dims, max_gains=perfect,
+                         margin=chance_gain(n_ep))
     stage_subsets = list(settings.subsets)
     groups, parts, counts, subset_of = [], [], [], []
     while stage_subsets:
@@ -905,9 +900,7 @@ def _learn_forward(episodes, membership, labels, settings, random_state,
                              len(stage_subsets))
         if settings.threshold == "kde":
             gains = scores.kde_subset_gains(of, gains)
-        errors = np.array([gain_standard_error(g, int(k), n_ep, grid)
-                           for g, k, grid in zip(gains, n_pos, grids)])
-        state.update(stage_subsets, gains, errors)
+        state.update(stage_subsets, gains)
         groups += cand_groups
         parts.append(scores)
         subset_of += [stage_subsets[i] for i in of]
