@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import copy
 import inspect
+import numbers
 
 import numpy as np
 
@@ -155,7 +156,11 @@ class _RawQueue:
 
     def __init__(self, step, n_channels):
         self.step = step
-        self.gap = float(step.step.gap_tolerance_)
+        self.gap = self.quiet_gap = float(step.step.gap_tolerance_)
+        factor = getattr(step.step, "factor_", None)
+        #: raw samples per output while no gap restarts the step (None: unknown)
+        self.factor = (int(factor) if isinstance(factor, numbers.Integral)
+                       and factor >= 1 and step.countdown is not None else None)
         self.values = np.empty((64, n_channels))
         self.times = np.empty(64)
         self.reset()
@@ -164,6 +169,8 @@ class _RawQueue:
         self.n = 0          # queued samples
         self.due = 0        # queue position of the next output (0: ask)
         self.last = None    # time of the last queued sample
+        self.seen = None    # time of the last sample the step has seen
+        self.fresh = False  # the step has just run: ``due`` may be moved on
 
     def take_due(self, values, times):
         """Queue these samples; return the queued ones up to the last one due."""
@@ -174,12 +181,15 @@ class _RawQueue:
             grown_v[:n], grown_t[:n] = self.values[:n], self.times[:n]
             self.values, self.times = grown_v, grown_t
         self.values[n:n + k], self.times[n:n + k] = values, times
-        quiet = self.last is not None and times[0] - self.last <= self.gap and (
-            k == 1 or (times[1:] - times[:-1]).max() <= self.gap)
-        self.last = float(times[-1])
+        gap = self.quiet_gap
+        quiet = k and self.last is not None and times[0] - self.last <= gap and (
+            k == 1 or (times[1:] - times[:-1]).max() <= gap)
+        if k:
+            self.last = float(times[-1])
         self.n = n = n + k
         if quiet and n <= self.due:
             return values[:0], times[:0]
+        self.due = 0        # a wait (see :meth:`wait`) ends at a longer step
         due = self.step.due(self.times[:n])
         if not len(due):
             return values[:0], times[:0]
@@ -187,11 +197,35 @@ class _RawQueue:
         run_v, run_t = self.values[:m].copy(), self.times[:m].copy()
         self.values[:n - m], self.times[:n - m] = self.values[m:n], self.times[m:n]
         self.n, self.due = n - m, 0
+        self.seen = float(run_t[-1])
         return run_v, run_t
 
     def ran(self):
         """The step has seen the samples taken: its next output's position."""
         self.due = self.step.countdown() if self.step.countdown is not None else 0
+        self.fresh = True
+
+    def wait(self, outputs, detector_gap):
+        """Let the next ``outputs`` outputs wait in the queue (after a run).
+
+        The detector tests none of its next ``outputs`` samples (see
+        ``OnlineEventDetector._slack``), so the step runs at the raw sample
+        that completes the one after them, as the outputs would reach the
+        detector one by one, and returns every event in the same update.
+        Only while every raw time step is short enough that neither the step
+        restarts nor its outputs hold a detector gap: a longer step ends the
+        wait (``take_due`` then asks the step), so a gap is seen when it comes.
+        """
+        self.fresh = False
+        if not outputs or self.factor is None or self.seen is None:
+            return
+        self.quiet_gap = gap = min(self.gap, detector_gap / self.factor)
+        n = self.n
+        if n:
+            t = self.times[:n]
+            if t[0] - self.seen > gap or (n > 1 and (t[1:] - t[:-1]).max() > gap):
+                return
+        self.due += outputs * self.factor
 
 
 class StreamChain:
@@ -262,7 +296,9 @@ class StreamChain:
         """
         if bad is None:
             return self._run(values, times)
-        parts_v, parts_t = [], []
+        # the outputs waiting in the queue come before the first marker
+        parts_v, parts_t = self.drain()
+        parts_v, parts_t = [parts_v], [parts_t]
         bounds = [-1, *bad.tolist(), len(times)]
         marker = np.full((1, len(self.columns)), np.nan)
         for a, b in zip(bounds[:-1], bounds[1:]):
@@ -274,6 +310,24 @@ class StreamChain:
                 parts_v.append(v)
                 parts_t.append(t)
         return np.concatenate(parts_v), np.concatenate(parts_t)
+
+    @property
+    def fresh(self) -> bool:
+        """Whether the queued steps have just run (a wait may start)."""
+        return self.queue is not None and self.queue.fresh
+
+    def wait(self, outputs, detector_gap):
+        """Hold the queue for ``outputs`` outputs no test needs (:class:`_RawQueue`)."""
+        self.queue.wait(outputs, detector_gap)
+
+    def drain(self):
+        """The outputs due among the queued samples (those a wait held)."""
+        if self.queue is None or not self.queue.n:
+            if self.queue is not None:
+                self.queue.due = 0
+            return np.empty((0, len(self.columns))), np.empty(0)
+        self.queue.due = 0
+        return self._run(np.empty((0, len(self.channels))), np.empty(0))
 
     def _run(self, values, times):
         queue = self.queue

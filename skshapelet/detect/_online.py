@@ -661,6 +661,8 @@ DataFrame or Series
             values, times = self._chain.run(values, times, bad)
             if len(times):
                 self._detect(values, times, _bad_rows(values), events)
+            if self._chain.fresh:
+                self._chain.wait(self._slack(), self.gap_tolerance_)
         self._commit(last, k, explicit, origin)
         if events:
             events.sort(key=lambda e: (e[1], e[0]))
@@ -793,6 +795,9 @@ DataFrame or Series
         events : list of (label, time, distance, delay)
         """
         events: list = []
+        values, times = self._chain.drain()   # outputs a wait held
+        if len(times):
+            self._detect(values, times, _bad_rows(values), events)
         if self._end:
             self._end_segment(float(self._times[self._end - 1]), events)
         if self._schedule:
@@ -800,6 +805,38 @@ DataFrame or Series
         self.reset()
         events.sort(key=lambda e: (e[1], e[0]))
         return events
+
+    def _slack(self):
+        """How many more detector samples may arrive before one must be tested.
+
+        At a new sample, the relative-minimum test of a shapelet length looks
+        at the candidate window ``order`` windows before the newest; it needs
+        the detector's state only if that window's distance is not computed
+        yet or below its threshold (:meth:`_push_one`). Returns the number of
+        upcoming samples of this segment at which no length needs it (0 with
+        multi-shapelet labels, whose merged detections are released by count).
+        """
+        if self._merger is not None:
+            return 0
+        first = None
+        segment = self._segment
+        for gi, group in enumerate(self._groups):
+            length, order = group.length, group.order
+            done = self._done[gi]
+            # the candidate tested at the next sample (or the first one)
+            c = max(segment + 1 - length - order, 0)
+            if c < done:
+                below, head = self._below[gi], self._heads[gi]
+                size = len(below)
+                for window in range(c, done):   # rows of the known candidates
+                    if below[(head + window - done) % size]:
+                        break
+                else:
+                    window = done
+                c = window
+            at = c + length + order - segment   # the sample that tests window c
+            first = at if first is None else min(first, at)
+        return 0 if first is None else first - 1
 
     # ---------------------------------------------------------------- kernels
     def _push(self, values, times, events):
