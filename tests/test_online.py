@@ -827,6 +827,47 @@ def test_raw_chain_events_come_with_the_sample_that_confirms_them(raw_chain,
     assert by_time(got) == by_time(reference)
 
 
+def test_raw_chain_wait_ends_at_stalls_the_downsampler_bridges(raw_chain,
+                                                               wiping_raw):
+    """Raw steps too short for the Downsampler to restart, long for a wait.
+
+    Stalls below the Downsampler's gap tolerance but whose outputs may be
+    further apart than the detector's: one raw sample at a time and in
+    chunks of 10, every event comes with the update holding its confirming
+    sample, and the events are those of one whole-episode update.
+    """
+    episode = wiping_raw[2][3]
+    values = episode.to_numpy().copy()
+    times = episode.index.to_numpy().copy()
+    n = len(values)
+    down = raw_chain.named_steps["downsampler"]
+    start, end = plan(episode)
+    first = raw_chain.stream(start=start, end=end)
+    confirms = [t + delay for _, t, _, delay in first.update(values, times)]
+    # a stall between each match and its confirmation: the gap reveals it
+    for i, at in enumerate(np.searchsorted(times, confirms) - 45):
+        times[at:] += (0.55, 0.95)[i % 2] * down.gap_tolerance_
+    values[n // 3] = np.nan
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", StreamGapWarning)
+        whole = raw_chain.stream(start=start, end=end)
+        reference = whole.update(values, times) + whole.flush()
+        assert len(reference) >= 1
+        for size in (1, 10):
+            online, got = raw_chain.stream(start=start, end=end), []
+            for pos in range(0, n, size):
+                chunk_times = times[pos:pos + size]
+                out = (online.update(values[pos], float(times[pos])) if size == 1
+                       else online.update(values[pos:pos + size], chunk_times))
+                for event in out:
+                    confirmed = event[1] + event[3]
+                    assert (chunk_times[0] - 1e-9 <= confirmed
+                            <= chunk_times[-1] + 1e-9)
+                    got.append(event)
+            got += online.flush()
+            assert by_time(got) == by_time(reference)
+
+
 def test_two_streams_of_one_pipeline_do_not_share_state(raw_chain, wiping_raw):
     a, b = wiping_raw[2][0], wiping_raw[2][2]
     reference = raw_chain.predict_events([a, b])
