@@ -7,9 +7,11 @@ samples are dropped before the steps and reach the detector as a NaN row, which
 ends its segment. A chain of per-sample steps (``stream_per_sample``) before
 one rate-changing step (a ``Downsampler``) queues the raw samples and runs the
 steps only at the raw sample that completes an output of that step
-(:class:`_RawQueue`): the per-sample steps give the same rows whenever they
-run, so the outputs, and the update that returns each event, are those of
-running every step at every sample, and most raw samples cost a copy.
+(:class:`_RawQueue`), or, while the detector's next tests cannot fire, at the
+one that completes the output its next test needs (:meth:`_RawQueue.wait`):
+the per-sample steps give the same rows whenever they run, so the outputs, and
+the update that returns each event, are those of running every step at every
+sample, and most raw samples cost a copy.
 """
 
 from __future__ import annotations
