@@ -324,11 +324,10 @@ class StreamChain:
 
     def drain(self):
         """The outputs due among the queued samples (those a wait held)."""
+        if self.queue is not None:
+            self.queue.due = 0
         if self.queue is None or not self.queue.n:
-            if self.queue is not None:
-                self.queue.due = 0
             return np.empty((0, len(self.columns))), np.empty(0)
-        self.queue.due = 0
         return self._run(np.empty((0, len(self.channels))), np.empty(0))
 
     def _run(self, values, times):

@@ -16,6 +16,8 @@ ratio, not in difference, so :func:`octave_lengths` halves the length from
 
 from __future__ import annotations
 
+from ._search import candidate_lengths
+
 __all__ = ["octave_lengths", "shapelet_lengths", "LENGTH_SPACINGS",
            "MIN_OCTAVE_LENGTH", "DEFAULT_N_LENGTHS"]
 
@@ -88,14 +90,10 @@ def shapelet_lengths(max_length: int, n_lengths, spacing: str) -> list[int]:
     if n_lengths is None and spacing in DEFAULT_N_LENGTHS:
         n_lengths = DEFAULT_N_LENGTHS[spacing]
     if spacing == "linear":
-        from ._search import candidate_lengths
-
         return candidate_lengths(max_length, n_lengths)
     if spacing == "octaves":
         return octave_lengths(max_length, n_lengths)
     if spacing == "linear+octaves":
-        from ._search import candidate_lengths
-
         linear = candidate_lengths(max_length, n_lengths)
         return short_octaves(linear) + linear
     raise ValueError(f"length_spacing must be one of {LENGTH_SPACINGS}, "
