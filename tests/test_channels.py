@@ -117,3 +117,56 @@ def test_forward_state_margin_refuses_a_chance_gain():
         # (0, 1) far above its parent (0,); (0, 2) above it by less than the margin
         state.update([(0, 1), (0, 2)], np.array([[0.60, 0.33]]))
         assert [s for s in state.admitted(0) if len(s) == 2] == expected
+
+
+def test_forward_state_users_are_the_labels_that_proposed_a_subset():
+    state = ForwardState(2, max_dims=2, beam_width=1, top_channels=2)
+    state.update([(0,), (1,), (2,)], np.array([[0.5, 0.2, 0.0], [0.0, 0.1, 0.4]]))
+    proposals = state.proposals()
+    assert proposals == [(0, 1), (1, 2)]
+    users = state.users(proposals)
+    assert users[(0, 1)].tolist() == [True, False]
+    assert users[(1, 2)].tolist() == [False, True]
+
+
+def test_later_stages_serve_only_the_labels_that_proposed_them(monkeypatch):
+    """After stage 1, a subset's candidates come from the episodes of the labels
+    that proposed it, and only those labels rank and may choose its centres."""
+    from skshapelet.learn import _search
+
+    from skshapelet.datasets import make_wiping_episodes
+
+    X, y = make_wiping_episodes(60, raw=False, random_state=0)
+    sets = [{lab for lab, _ in ev} for ev in y]
+    Xn = _with_walks(X, 6)
+    seen = []
+    candidate_groups, score_groups = _search._candidate_groups, _search._score_groups
+
+    def record_candidates(*args, **kwargs):
+        groups = candidate_groups(*args, **kwargs)
+        seen.append({"uses": kwargs.get("uses", args[7] if len(args) > 7 else None),
+                     "membership": args[1],
+                     "sources": [set(c.episodes.tolist()) for c in groups],
+                     "channels": [c.channels for c in groups]})
+        return groups
+
+    def record_scores(episodes, groups, membership, settings, sample, rs, uses=None):
+        scores = score_groups(episodes, groups, membership, settings, sample, rs,
+                              uses)
+        seen[-1]["possible"] = scores.possible.copy()
+        seen[-1]["kept_channels"] = [c.channels for c in groups
+                                     for _ in range(len(c.values))]
+        return scores
+
+    monkeypatch.setattr(_search, "_candidate_groups", record_candidates)
+    monkeypatch.setattr(_search, "_score_groups", record_scores)
+    WeakShapeletEventDetector(random_state=0, channel_search="forward").fit(Xn, sets)
+    assert seen[0]["uses"] is None and len(seen) >= 2
+    for stage in seen[1:]:
+        uses, membership = stage["uses"], stage["membership"]
+        for channels, sources in zip(stage["channels"], stage["sources"]):
+            holds = membership[uses[channels]].any(axis=0)
+            assert all(holds[e] for e in sources), channels
+        for j in range(membership.shape[0]):
+            mine = np.array([uses[c][j] for c in stage["kept_channels"]], bool)
+            assert not stage["possible"][j, ~mine].any()

@@ -186,13 +186,15 @@ MAX_SUBSET_BLOCKS = 4
 
 
 def length_groups(sources, source_index, length, subsets, seeds, settings,
-                   n_windows):
+                   n_windows, source_masks=None):
     """Alg. 4 for one length and some channel subsets: the cluster centres.
 
     Candidates at the extrema (step 1), without the zero vector (step 2),
     clustered by Alg. 5 with one seed per subset (step 3). ``sources`` are the
     packed source episodes (:class:`Sources`), ``source_index`` their
     indices among all episodes; ``settings`` a :class:`SearchSettings`.
+    ``source_masks`` (one boolean array over the sources per subset, or
+    None) restricts the sources each subset's candidates are cut from.
     """
     needed = sorted({c for subset in subsets for c in subset})
     column = {c: i for i, c in enumerate(needed)}
@@ -201,8 +203,10 @@ def length_groups(sources, source_index, length, subsets, seeds, settings,
     planes = _channel_planes(sources, lc, length, settings.p, settings.sigma_min,
                              needed, subsets)
     groups = []
-    for subset, seed in zip(subsets, seeds):
+    for i, (subset, seed) in enumerate(zip(subsets, seeds)):
         mask = lc.found_by[:, [column[c] for c in subset]].any(axis=1)
+        if source_masks is not None:
+            mask &= source_masks[i][lc.episodes]
         # without the candidates that are the zero vector on every channel
         keep = np.flatnonzero(mask & np.any([planes[x][2] for x in subset], axis=0))
         values = np.stack([planes[x][1][planes[x][0][keep]] for x in subset],

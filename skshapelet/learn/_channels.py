@@ -231,6 +231,14 @@ class ForwardState:
             out |= self.proposed[j]
         return sorted(out)
 
+    def users(self, subsets):
+        """Per subset of the last :meth:`proposals`, the labels that proposed it.
+
+        Returns a dict of subset to a boolean array of shape ``(n_labels,)``.
+        """
+        return {tuple(s): np.array([tuple(s) in p for p in self.proposed])
+                for s in subsets}
+
     def admitted(self, j):
         """The subsets whose centres may be chosen for label ``j``, sorted."""
         return sorted(self._admitted[j], key=lambda s: (len(s), s))

@@ -372,8 +372,10 @@ class _Scores:
     did not keep).
     """
 
-    def __init__(self, n_candidates, membership, cluster_radius, threshold):
+    def __init__(self, n_candidates, membership, cluster_radius, threshold,
+                 allowed=None):
         self.membership = membership
+        self.allowed = allowed
         self.radius = cluster_radius
         self.threshold = threshold
         self.method = _scoring_method(threshold)
@@ -400,6 +402,8 @@ class _Scores:
                                         @ self.ind).T > 0
             else:
                 self.possible[:, sl] = True
+            if self.allowed is not None:
+                self.possible[:, sl] &= self.allowed[:, sl]
             self.scores[:, :, sl] = label_scores(d, self.membership, self.method,
                                                  self.tables)
             if self.threshold == "kde":
@@ -427,6 +431,7 @@ class _Scores:
         out = cls.__new__(cls)
         out.membership, out.radius = first.membership, first.radius
         out.threshold, out.method = first.threshold, first.method
+        out.allowed = None
         out.tables, out.ind = first.tables, first.ind
         out.possible = np.concatenate([s.possible for s in parts], axis=1)
         out.scores = np.concatenate([s.scores for s in parts], axis=2)
@@ -600,7 +605,7 @@ SCREEN_FIRST_MIN_PER_CLASS = 8
 
 
 def _stream_scores(episodes, cand_groups, membership, cols, known, settings,
-                   keep_rows=False):
+                   keep_rows=False, uses=None):
     """Alg. 1's scores of every centre on the episodes ``cols`` (sorted).
 
     The centres are scored by ``settings.threshold`` (a threshold method, or
@@ -610,7 +615,8 @@ def _stream_scores(episodes, cand_groups, membership, cols, known, settings,
     already computed for the episodes ``known_cols`` (a sorted subset of
     ``cols``), one float32 row per centre; only the other episodes are
     streamed. Returns the :class:`_Scores` and, with ``keep_rows``, the rows
-    ``(n_centres, len(cols))``.
+    ``(n_centres, len(cols))``. ``uses`` (see :func:`_label_uses`) limits the
+    labels each centre is scored for.
     """
     n = int(sum(len(c.values) for c in cand_groups))
     known_cols, known_rows = known if known is not None else (
@@ -618,7 +624,7 @@ def _stream_scores(episodes, cand_groups, membership, cols, known, settings,
     new = np.setdiff1d(cols, known_cols)
     at_new, at_known = np.searchsorted(cols, new), np.searchsorted(cols, known_cols)
     scores = _Scores(n, membership[:, cols], settings.cluster_radius,
-                     settings.threshold)
+                     settings.threshold, _label_uses(uses, cand_groups))
     saved = np.empty((n, len(cols)), dtype=np.float32) if keep_rows else None
 
     def consume(start, rows):
@@ -644,7 +650,31 @@ def _keep_centres(cand_groups, kept):
         c.keep_only(kept[(kept >= a) & (kept < b)] - a)
 
 
-def _screen(episodes, cand_groups, membership, settings, sample, random_state):
+def _label_uses(uses, cand_groups):
+    """Which labels may use each centre: ``(n_labels, n_centres)`` or None.
+
+    ``uses`` maps a channel subset to the labels (a boolean row) that may
+    choose its centres; None lets every label use every centre.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from types import SimpleNamespace as G
+    >>> groups = [G(channels=(0,), values=np.zeros((2, 4, 1))),
+    ...           G(channels=(0, 1), values=np.zeros((1, 4, 2)))]
+    >>> uses = {(0,): np.array([True, True]), (0, 1): np.array([False, True])}
+    >>> _label_uses(uses, groups).astype(int)
+    array([[1, 1, 0],
+           [1, 1, 1]])
+    """
+    if uses is None:
+        return None
+    return np.concatenate([np.repeat(uses[c.channels][:, None], len(c.values), 1)
+                           for c in cand_groups], axis=1)
+
+
+def _screen(episodes, cand_groups, membership, settings, sample, random_state,
+            uses=None):
     """Keep the centres worth scoring on every episode: the screening pass.
 
     Every centre is scored on the episodes ``sample`` only (best match
@@ -660,6 +690,9 @@ def _screen(episodes, cand_groups, membership, settings, sample, random_state):
     Modifies ``cand_groups`` in place and returns ``(sample, rows)``: the best
     match distances of the kept centres to the sample, reused by the final
     pass.
+
+    A label ranks only the centres it may use (``uses``, see
+    :func:`_label_uses`).
     """
     top_k = settings.screen_top_k
     rounds = [(sample, top_k)]
@@ -673,8 +706,10 @@ def _screen(episodes, cand_groups, membership, settings, sample, random_state):
     for cols, k in rounds:
         source_of = np.concatenate([c.episodes for c in cand_groups])
         scores, rows = _stream_scores(episodes, cand_groups, membership, cols,
-                                      known, scoring, keep_rows=True)
+                                      known, scoring, keep_rows=True, uses=uses)
         possible = scores.possible | membership[:, source_of]
+        if uses is not None:
+            possible &= _label_uses(uses, cand_groups)
         keep = np.zeros(len(source_of), dtype=bool)
         for ranking in screen_rankings(scores.scores, possible):
             keep[ranking[:k]] = True
@@ -744,7 +779,7 @@ def learn_shapelets(episodes, label_sets, labels, settings, *, random_state,
 
 
 def _candidate_groups(episodes, membership, settings, random_state,
-                      extra_positions, prepared=None, seeds=None):
+                      extra_positions, prepared=None, seeds=None, uses=None):
     """Alg. 4 and 5 on every (length, channel subset): the candidate groups.
 
     One task per length and block of channel subsets; each task cuts its own
@@ -753,6 +788,8 @@ def _candidate_groups(episodes, membership, settings, random_state,
     the list; at most :data:`MAX_SUBSET_BLOCKS` per length, as every task
     holds its length's windows). ``prepared`` (from :func:`_prepare_sources`)
     and ``seeds`` (one per length and subset) are drawn here when not given.
+    With ``uses`` (see :func:`_label_uses`), a subset's candidates are cut
+    only from the source episodes that hold a label which uses it.
     """
     lengths, subsets = settings.lengths, settings.subsets
     # Alg. 4 step 3 / Alg. 5, one seed per group drawn up front so that the
@@ -764,6 +801,10 @@ def _candidate_groups(episodes, membership, settings, random_state,
         prepared = _prepare_sources(episodes, membership, settings, random_state,
                                     extra_positions)
     src, sources, n_windows = prepared
+    masks = None
+    if uses is not None:
+        masks = [(uses[s][:, None] & membership[:, src]).any(axis=0)
+                 for s in subsets]
     n_blocks = min(effective_n_jobs(settings.n_jobs), MAX_SUBSET_BLOCKS,
                    len(subsets))
     tasks = [(li, np.arange(b, len(subsets), n_blocks))
@@ -771,7 +812,8 @@ def _candidate_groups(episodes, membership, settings, random_state,
     results = run_tasks(
         (delayed(length_groups)(
             sources, src, lengths[li], [subsets[j] for j in idx],
-            seeds[li, idx], settings, n_windows[li])
+            seeds[li, idx], settings, n_windows[li],
+            None if masks is None else [masks[j] for j in idx])
          for li, idx in tasks), n_jobs=settings.n_jobs, verbose=settings.verbose,
         desc="candidates and clustering", total=len(tasks), n_episodes=len(src))
     slots = {}
@@ -832,7 +874,7 @@ def _counts(cand_groups):
 
 
 def _score_groups(episodes, cand_groups, membership, settings, sample,
-                  random_state):
+                  random_state, uses=None):
     """The screening pass on ``sample`` (if not None), then scores on all episodes.
 
     Keeps only the screened centres in ``cand_groups`` (in place).
@@ -840,10 +882,11 @@ def _score_groups(episodes, cand_groups, membership, settings, sample,
     known = None
     if sample is not None:
         known = _screen(episodes, cand_groups, membership, settings, sample,
-                        random_state)
+                        random_state, uses)
     # the screening sample's distances are known: only the rest is computed
     scores, _ = _stream_scores(episodes, cand_groups, membership,
-                               np.arange(len(episodes)), known, settings)
+                               np.arange(len(episodes)), known, settings,
+                               uses=uses)
     return scores
 
 
@@ -886,13 +929,16 @@ def _learn_forward(episodes, membership, labels, settings, random_state,
     groups, parts, counts, subset_of = [], [], [], []
     while stage_subsets:
         stage = replace(settings, subsets=stage_subsets)
+        # after stage 1, a label scores only the subsets it proposed, cut from
+        # the episodes that hold it
+        uses = state.users(stage_subsets) if state.size else None
         cand_groups = _candidate_groups(
             episodes, membership, stage, random_state, extra_positions, prepared,
-            _subset_seeds(base, len(settings.lengths), stage_subsets))
+            _subset_seeds(base, len(settings.lengths), stage_subsets), uses)
         counts.append(_counts(cand_groups))
         screened = sample if _screens(stage, episodes, cand_groups) else None
         scores = _score_groups(episodes, cand_groups, membership, stage, screened,
-                               random_state)
+                               random_state, uses)
         index = {s: i for i, s in enumerate(stage_subsets)}
         of = np.concatenate([np.full(len(c.values), index[c.channels], np.intp)
                              for c in cand_groups] + [np.empty(0, np.intp)])
