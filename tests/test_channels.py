@@ -132,9 +132,8 @@ def test_forward_state_users_are_the_labels_that_proposed_a_subset():
 def test_later_stages_serve_only_the_labels_that_proposed_them(monkeypatch):
     """After stage 1, a subset's candidates come from the episodes of the labels
     that proposed it, and only those labels rank and may choose its centres."""
-    from skshapelet.learn import _search
-
     from skshapelet.datasets import make_wiping_episodes
+    from skshapelet.learn import _search
 
     X, y = make_wiping_episodes(60, raw=False, random_state=0)
     sets = [{lab for lab, _ in ev} for ev in y]
