@@ -181,16 +181,19 @@ def _sweep_fit(n_channels, mode, n_train, repeats):
     X, y = make_wiping_episodes(n_train + 100, raw=False, random_state=0)
     X = widen(X, n_channels)
     sets = [{lab for lab, _ in ev} for ev in y[:n_train]]
-    times = []
+    times, cpu = [], []
     for _ in range(repeats):
         est = WeakShapeletEventDetector(random_state=0, channel_search=mode)
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         est.fit(X[:n_train], sets)
         times.append(time.perf_counter() - start)
+        cpu.append(time.process_time() - start_cpu)
     f1 = make_event_scorer()(est, X[n_train:], y[n_train:])
     used = sorted({c for s in est.shapelets_.values() for c in s.channels})
     return {"median_s": round(float(np.median(times)), 3),
             "runs_s": [round(t, 3) for t in times],
+            "median_cpu_s": round(float(np.median(cpu)), 3),
+            "channel_search_": est.channel_search_,
             "peak_rss_gb": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
                                  / 2**20, 3),
             "channels_used": used,
@@ -214,10 +217,14 @@ def channel_sweep(args):
             with ProcessPoolExecutor(1, mp_context=get_context("spawn")) as pool:
                 rows[n] = pool.submit(_sweep_fit, n, mode, args.sweep_episodes,
                                       args.repeats).result()
-            base = rows[min(rows)]["median_s"]
-            rows[n]["x_first"] = round(rows[n]["median_s"] / base, 3)
+            base = rows[min(rows)]
+            rows[n]["x_first"] = round(rows[n]["median_s"] / base["median_s"], 3)
+            rows[n]["x_first_cpu"] = round(rows[n]["median_cpu_s"]
+                                           / base["median_cpu_s"], 3)
             print(f"channels {mode:10s} {n:3d}: fit {rows[n]['median_s']:7.2f} s "
-                  f"(x{rows[n]['x_first']:.2f}), peak RSS "
+                  f"(x{rows[n]['x_first']:.2f}), CPU {rows[n]['median_cpu_s']:7.2f} s "
+                  f"(x{rows[n]['x_first_cpu']:.2f}, {rows[n]['channel_search_']}), "
+                  "peak RSS "
                   f"{rows[n]['peak_rss_gb']:.2f} GB, held-out macro F1 "
                   f"{rows[n]['heldout_macro_f1']:.3f}, channels "
                   f"{' '.join(rows[n]['channels_used'])}", flush=True)
