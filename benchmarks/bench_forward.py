@@ -1,6 +1,7 @@
 """The forward channel search of this tree beside another checkout's (issue 28).
 
-Runs ``channel_search="forward"`` with the default detector (``random_state=0``)
+Runs ``channel_search="forward"`` with the default detector (``random_state=0``,
+or ``--random-state``; ``--search exhaustive`` runs the thesis's search instead)
 on data sets with many channels, 3-fold cross-validation (``KFold(shuffle=True,
 random_state=0)``, weak labels in the training folds), and reports per data
 set the median CPU seconds of a fit (one core) and the event F1 per label and
@@ -55,7 +56,7 @@ from skshapelet import WeakShapeletEventDetector
 from skshapelet.datasets import make_contact_episodes, make_wiping_episodes
 from skshapelet.metrics import event_precision_recall_fscore
 
-name, n, walks = json.loads(sys.argv[1])
+name, n, walks, seed, search = json.loads(sys.argv[1])
 if name == "sim":
     X, y = make_wiping_episodes(n, raw=False, random_state=0)
 elif name == "contacts":
@@ -67,7 +68,7 @@ if walks:
 y = [[(e[0], float(e[1])) for e in ev] for ev in y]
 preds, cpu, channels = [None] * len(X), [], []
 for train, test in KFold(3, shuffle=True, random_state=0).split(X):
-    det = WeakShapeletEventDetector(random_state=0, channel_search="forward")
+    det = WeakShapeletEventDetector(random_state=seed, channel_search=search)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         start = time.process_time()
@@ -85,8 +86,10 @@ print(json.dumps({"cpu_s": float(np.median(cpu)), "macro_f1": float(np.mean(f1))
 """
 
 
-def run(root, spec):
-    out = subprocess.run([sys.executable, "-c", CHILD, json.dumps(spec)], cwd=root,
+def run(root, spec, seed, search):
+    out = subprocess.run([sys.executable, "-c", CHILD,
+                          json.dumps([*spec, seed, search])],
+                         cwd=root,
                          capture_output=True, text=True, check=True)
     return json.loads(out.stdout.strip().splitlines()[-1])
 
@@ -95,15 +98,23 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--other", help="checkout to compare with")
     parser.add_argument("--data", default=",".join(DATA))
+    parser.add_argument("--random-state", type=int, default=0,
+                        help="the detector's random_state (clustering seeds)")
+    parser.add_argument("--search", default="forward",
+                        help="channel_search of the detector (default: forward)")
     parser.add_argument("--output", default="bench_forward.json")
     args = parser.parse_args(argv)
     trees = {"this": REPO}
     if args.other:
         trees = {"other": args.other, "this": REPO}
-    results = {"meta": machine_meta(other=args.other, folds=3), "git": git_state(),
+    results = {"meta": machine_meta(other=args.other, folds=3,
+                                    random_state=args.random_state,
+                                    channel_search=args.search),
+               "git": git_state(),
                "data": {}}
     for name in args.data.split(","):
-        entry = {tree: run(root, DATA[name]) for tree, root in trees.items()}
+        entry = {tree: run(root, DATA[name], args.random_state, args.search)
+                 for tree, root in trees.items()}
         entry["episodes"], entry["walks"] = DATA[name][1], DATA[name][2]
         results["data"][name] = entry
         for tree in trees:
