@@ -6,7 +6,7 @@ new streams offline and online, event-aware metrics and scikit-learn
 preprocessing transformers for robot force/torque data.
 """
 
-__version__ = "0.4.0"
+__version__ = "0.4.1"
 
 from . import _legacy  # noqa: E402
 

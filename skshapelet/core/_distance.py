@@ -328,10 +328,30 @@ def group_distances(a: np.ndarray, b: np.ndarray, metric: str) -> np.ndarray:
     return total
 
 
-def _raw_channel_windows(episodes, channel, length):
-    """All windows of one channel of every episode, stacked ``(n, length)``."""
-    parts = [sliding_window_view(v[:, channel], length) for v in episodes]
-    return np.concatenate(parts, axis=0) if len(parts) > 1 else parts[0]
+def stacked_windows(episodes, channel: int, length: int) -> np.ndarray:
+    """All windows of one channel of every episode, stacked ``(n, length)``.
+
+    Episode after episode, each episode's windows in order (episodes shorter
+    than ``length`` have none). The channel of all episodes is joined into one
+    series first and its windows gathered at once, so the cost does not grow
+    with a per-episode overhead.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> a, b = np.arange(4.0)[:, None], 10 + np.arange(3.0)[:, None]
+    >>> stacked_windows([a, b], 0, 3)
+    array([[ 0.,  1.,  2.],
+           [ 1.,  2.,  3.],
+           [10., 11., 12.]])
+    """
+    if len(episodes) == 1:
+        return sliding_window_view(episodes[0][:, channel], length)
+    n = np.array([len(v) for v in episodes], dtype=np.intp)
+    n_win = np.maximum(n - length + 1, 0)
+    shift = np.repeat((np.cumsum(n) - n) - (np.cumsum(n_win) - n_win), n_win)
+    series = np.concatenate([v[:, channel] for v in episodes])
+    return sliding_window_view(series, length)[np.arange(shift.size) + shift]
 
 
 #: Windows per tile of the BMD kernel (bounds the per-channel distance tiles).
@@ -497,7 +517,7 @@ def _bmd_chunk(episodes, plan, length, p, sigma_min, outs):
     pattern = np.zeros(int(n_win.sum()), dtype=np.int64)
     for bit, x in enumerate(plan.channels):
         wins[x], active[x] = _prepared_windows(
-            _raw_channel_windows(episodes, x, length), p, sigma_min[x],
+            stacked_windows(episodes, x, length), p, sigma_min[x],
             plan.metric, plan.dtype)
         pattern |= active[x].astype(np.int64) << bit
     # windows with none of a group's channels non-zero: the constant base

@@ -29,7 +29,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..core._distance import channel_distances, prepare_rows, prepared_distances
+from ..core._distance import (
+    channel_distances,
+    prepare_rows,
+    prepared_distances,
+    stacked_windows,
+)
 from ..core._normalization import normalize_rows
 from ..detect._minima import (
     SUPPRESSION_WINDOWS,
@@ -46,13 +51,6 @@ __all__ = ["SampleWindows", "detections_of", "detections_by_rule", "likely_count
 #: Candidates whose distance rows are computed at once (bounds the memory of
 #: the (windows x candidates) block).
 PROFILE_BLOCK = 32
-
-
-def _windows(episodes, channel, length):
-    from numpy.lib.stride_tricks import sliding_window_view
-
-    return np.concatenate([sliding_window_view(v[:, channel], length)
-                           for v in episodes], axis=0)
 
 
 def detections_of(episodes, candidates, p, sigma_min, metric, window):
@@ -155,8 +153,9 @@ class SampleWindows:
         if key in self._rows:
             return self._rows[key]
         usable = [v for v in self.episodes if len(v) >= length]
-        rows = prepare_rows(normalize_rows(_windows(usable, channel, length), self.p,
-                                           self.sigma_min[channel]), self.metric)
+        raw = np.ascontiguousarray(stacked_windows(usable, channel, length))
+        rows = prepare_rows(normalize_rows(raw, self.p, self.sigma_min[channel]),
+                            self.metric)
         self._rows[key] = rows
         total = sum(r.nbytes for r in self._rows.values())
         while total > CACHE_BYTES and len(self._rows) > 1:
@@ -468,7 +467,8 @@ def best_match_of(episodes, candidate, p, sigma_min, metric):
             continue
         total = np.zeros(len(v) - length + 1)
         for j, c in enumerate(channels):
-            w = normalize_rows(_windows([v], c, length), p, sigma_min[c])
+            w = normalize_rows(np.ascontiguousarray(stacked_windows([v], c, length)),
+                               p, sigma_min[c])
             total += channel_distances(w, values[None, :, j], metric)[:, 0]
         out[i] = total.min() / len(channels)
     return out
