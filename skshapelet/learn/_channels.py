@@ -19,7 +19,9 @@ other gain by more than :func:`chance_gain`, the gain a split carrying no
 information reaches by chance on the episodes (a G-test at the 5 % level):
 a gain higher only by chance, as a noise channel can add on a finite set of
 episodes, does not admit a channel. The cost after stage 1 depends on the
-number of labels, the beam and the channel shortlist, not on ``n``.
+number of labels, the beam and the channel shortlist, not on ``n``; a later
+stage's subset is scored only for the labels that proposed it
+(:meth:`ForwardState.users`).
 
 Gains here are each subset's best gain (Alg. 2's for the KDE method, whose
 gains bound any threshold's) over the centres that can explain the label.

@@ -910,8 +910,11 @@ def _learn_forward(episodes, membership, labels, settings, random_state,
     every later stage the extensions proposed by
     :class:`~skshapelet.learn._channels.ForwardState`; each stage is a full
     candidate search (Alg. 4, 5, screening, scores on all episodes) on its
-    subsets, from the same source episodes and screening sample. A label's
-    choice is made among the centres of the subsets admitted for it.
+    subsets, from the same source episodes and screening sample. After stage
+    1 a subset serves only the labels that proposed it: its candidates are
+    cut from the source episodes holding one of them, and only they rank and
+    may choose its centres (``uses``). A label's choice is made among the
+    centres of the subsets admitted for it.
     """
     base = int(random_state.randint(np.iinfo(np.int32).max))
     prepared = _prepare_sources(episodes, membership, settings, random_state,
