@@ -2,8 +2,11 @@
 
 Fits the default :class:`~skshapelet.WeakShapeletEventDetector` (``n_jobs=None``,
 ``random_state=0``) on ``make_wiping_episodes(520, raw=False, random_state=0)``
-(``--train-size`` episodes, default all 520) once per ``--threshold`` (default
-``kde`` and ``0.2``, the thesis's best configuration) and reports
+(``--train-size`` episodes, default all 520) ``--repeats`` times (default once)
+per ``--threshold`` (default ``kde`` and ``0.2``, the thesis's best
+configuration), all in one process (the first fit of a process also pays its
+first imports and allocations; ``--warm-up`` fits once untimed first), and
+reports, for the fit of median CPU time,
 
 - the wall and CPU seconds of the fit (CPU time of this process, less
   sensitive than the wall time to other processes on a shared machine);
@@ -14,9 +17,9 @@ Fits the default :class:`~skshapelet.WeakShapeletEventDetector` (``n_jobs=None``
 - with ``--cprofile``, a second fit under :mod:`cProfile` and its
   ``--top`` functions by own time.
 
-Run ``python benchmarks/profile_fit.py [--threshold kde 0.2] [--cprofile]
-[--out NAME]``; it prints the tables and writes ``benchmarks/results/NAME``
-(default ``profile_fit.json``).
+Run ``python benchmarks/profile_fit.py [--threshold kde 0.2] [--repeats N]
+[--warm-up] [--cprofile] [--out NAME]``; it prints the tables and writes
+``benchmarks/results/NAME`` (default ``profile_fit.json``).
 """
 
 import argparse
@@ -92,20 +95,33 @@ def main():
     parser.add_argument("--train-size", type=int, default=520)
     parser.add_argument("--cprofile", action="store_true")
     parser.add_argument("--top", type=int, default=12)
+    parser.add_argument("--repeats", type=int, default=1,
+                        help="timed fits per threshold (medians reported)")
+    parser.add_argument("--warm-up", action="store_true",
+                        help="one untimed default fit first, so that no timed fit "
+                        "pays the process's first imports and allocations")
     parser.add_argument("--out", default="profile_fit.json")
     args = parser.parse_args()
     X, y = make_wiping_episodes(520, raw=False, random_state=0)
     X, y = X[:args.train_size], y[:args.train_size]
-    results = {"load_before": os.getloadavg()}
+    results = {"load_before": os.getloadavg(), "warm_up": args.warm_up,
+               "repeats": args.repeats}
+    if args.warm_up:
+        one_fit(X, y, "kde")
     for text in args.threshold:
         threshold = text if text in ("kde", "max_ig") else float(text)
-        spent = {}
-        est, wall, cpu = one_fit(X, y, threshold, spent)
+        runs = []
+        for _ in range(args.repeats):
+            spent = {}
+            est, wall, cpu = one_fit(X, y, threshold, spent)
+            runs.append((cpu, wall, spent))
+        cpu, wall, spent = sorted(runs, key=lambda r: r[0])[len(runs) // 2]
         row = {"wall_s": round(wall, 2), "cpu_s": round(cpu, 2),
+               "cpu_runs_s": [round(r[0], 2) for r in runs],
                "phases_wall_s": {k: round(v, 2) for k, v in spent.items()},
                "n_candidates": {k: int(v) for k, v in est.n_candidates_.items()}}
         print(f"threshold={text}: fit {wall:.2f} s wall, {cpu:.2f} s CPU "
-              f"(load {os.getloadavg()[0]:.1f})", flush=True)
+              f"(median of {len(runs)}; load {os.getloadavg()[0]:.1f})", flush=True)
         for label in [p[2] for p in PHASES if p[2] in spent]:
             print(f"  {label:40s} {spent[label]:7.2f} s", flush=True)
         if args.cprofile:
