@@ -344,11 +344,15 @@ def stacked_windows(episodes, channel: int, length: int) -> np.ndarray:
     array([[ 0.,  1.,  2.],
            [ 1.,  2.,  3.],
            [10., 11., 12.]])
+    >>> stacked_windows([b, b], 0, 4).shape
+    (0, 4)
     """
-    if len(episodes) == 1:
-        return sliding_window_view(episodes[0][:, channel], length)
     n = np.array([len(v) for v in episodes], dtype=np.intp)
     n_win = np.maximum(n - length + 1, 0)
+    if not n_win.sum():
+        return np.empty((0, length))
+    if len(episodes) == 1:
+        return sliding_window_view(episodes[0][:, channel], length)
     shift = np.repeat((np.cumsum(n) - n) - (np.cumsum(n_win) - n_win), n_win)
     series = np.concatenate([v[:, channel] for v in episodes])
     return sliding_window_view(series, length)[np.arange(shift.size) + shift]

@@ -669,8 +669,10 @@ def _label_uses(uses, cand_groups):
     """
     if uses is None:
         return None
+    n_labels = len(next(iter(uses.values())))
     return np.concatenate([np.repeat(uses[c.channels][:, None], len(c.values), 1)
-                           for c in cand_groups], axis=1)
+                           for c in cand_groups]
+                          + [np.zeros((n_labels, 0), dtype=bool)], axis=1)
 
 
 def _screen(episodes, cand_groups, membership, settings, sample, random_state,
