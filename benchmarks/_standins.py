@@ -30,15 +30,8 @@ import numpy as np
 import pandas as pd
 from sklearn.utils import check_random_state
 
-
-def _step(t, width):
-    u = np.clip(t / width, 0.0, 1.0)
-    return 0.5 - 0.5 * np.cos(np.pi * u)
-
-
-def _pulse(t, width):
-    inside = (t >= 0) & (t <= width)
-    return np.where(inside, 0.5 - 0.5 * np.cos(2 * np.pi * t / width), 0.0)
+from skshapelet.datasets._shapes import pulse as _pulse
+from skshapelet.datasets._shapes import smooth_step as _step
 
 
 def _frame(x, t, columns):

@@ -56,6 +56,16 @@ def _impacts(n, rng, amp=6.0):
     return X, y
 
 
+def _held_out_f1(X, y, X_test, y_test, label, **params):
+    """Event F1 of ``label`` on the test episodes of a one-channel detector."""
+    det = WeakShapeletEventDetector(max_dims=1, random_state=0, **params)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # the label report's
+        det.fit(X, [{lab for lab, _ in ev} for ev in y])
+    pred = det.predict_events(X_test)
+    return event_precision_recall_fscore(y_test, pred, labels=[label])[2][0]
+
+
 def test_short_impact_needs_short_windows():
     # an impact of 3 samples in a window of 13 (the shortest linear length at
     # 20 Hz) dilutes below the estimated noise floor: the window becomes the
@@ -63,15 +73,8 @@ def test_short_impact_needs_short_windows():
     rng = np.random.RandomState(0)
     X, y = _impacts(80, rng)
     Xt, yt = _impacts(60, rng)
-    f1 = {}
-    for spacing in ("linear", "octaves"):
-        det = WeakShapeletEventDetector(length_spacing=spacing, max_dims=1,
-                                        random_state=0)
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", UserWarning)  # the label report's
-            det.fit(X, [{lab for lab, _ in ev} for ev in y])
-        pred = det.predict_events(Xt)
-        f1[spacing] = event_precision_recall_fscore(yt, pred, labels=["impact"])[2][0]
+    f1 = {spacing: _held_out_f1(X, y, Xt, yt, "impact", length_spacing=spacing)
+          for spacing in ("linear", "octaves")}
     assert f1["linear"] < 0.6
     assert f1["octaves"] > 0.85
 
@@ -126,13 +129,6 @@ def test_stop_of_an_oscillation_needs_spread_extrema():
     rng = np.random.RandomState(0)
     X, y = _stops(80, rng)
     Xt, yt = _stops(60, rng)
-    f1 = {}
-    for spread in (False, True):
-        det = WeakShapeletEventDetector(spread_extrema=spread, max_dims=1,
-                                        random_state=0)
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", UserWarning)
-            det.fit(X, [{lab for lab, _ in ev} for ev in y])
-        pred = det.predict_events(Xt)
-        f1[spread] = event_precision_recall_fscore(yt, pred, labels=["stop"])[2][0]
+    f1 = {spread: _held_out_f1(X, y, Xt, yt, "stop", spread_extrema=spread)
+          for spread in (False, True)}
     assert f1[False] < 0.9 < f1[True]

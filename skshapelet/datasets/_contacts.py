@@ -33,6 +33,7 @@ import pandas as pd
 from sklearn.utils import check_random_state
 
 from ..core._params import check_generator
+from ._shapes import pulse as _pulse
 
 __all__ = ["make_contact_episodes", "CONTACT_KINDS"]
 
@@ -43,12 +44,6 @@ CONTACT_KINDS = ("oscillating", "double", "ramp", "lookalike", "confound",
                  "two_families")
 #: Seconds reserved for one event (its shape and what follows it).
 _SLOT = 6.0
-
-
-def _pulse(t, width):
-    """A smooth pulse of unit height over ``[0, width]`` (a raised cosine)."""
-    inside = (t >= 0) & (t <= width)
-    return np.where(inside, 0.5 - 0.5 * np.cos(2 * np.pi * t / width), 0.0)
 
 
 def _event(kind, t, rng):

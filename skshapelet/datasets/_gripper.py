@@ -40,6 +40,8 @@ import pandas as pd
 from sklearn.utils import check_random_state
 
 from ..core._params import check_generator
+from ._shapes import pulse as _pulse
+from ._shapes import smooth_step as _smooth_step
 
 __all__ = ["make_gripper_episodes", "GRIPPER_KINDS"]
 
@@ -49,17 +51,6 @@ GRIPPER_CHANNELS = ("fz", "tactile_left", "tactile_right", "tool_speed")
 GRIPPER_KINDS = ("slip", "collision", "empty_grasp", "state_tag", "handover")
 #: Episode length (s).
 _DURATION = 24.0
-
-
-def _smooth_step(t, width):
-    """0 before 0, 1 after ``width``, a raised-cosine rise in between."""
-    u = np.clip(t / width, 0.0, 1.0)
-    return 0.5 - 0.5 * np.cos(np.pi * u)
-
-
-def _pulse(t, width):
-    inside = (t >= 0) & (t <= width)
-    return np.where(inside, 0.5 - 0.5 * np.cos(2 * np.pi * t / width), 0.0)
 
 
 def make_gripper_episodes(

@@ -710,8 +710,8 @@ def _screen(episodes, cand_groups, membership, settings, sample, random_state,
         scores, rows = _stream_scores(episodes, cand_groups, membership, cols,
                                       known, scoring, keep_rows=True, uses=uses)
         possible = scores.possible | membership[:, source_of]
-        if uses is not None:
-            possible &= _label_uses(uses, cand_groups)
+        if scores.allowed is not None:
+            possible &= scores.allowed
         keep = np.zeros(len(source_of), dtype=bool)
         for ranking in screen_rankings(scores.scores, possible):
             keep[ranking[:k]] = True
